@@ -1,0 +1,77 @@
+cmake_minimum_required(VERSION 3.25)
+project(hdgltf VERSION 0.1.0 LANGUAGES CXX)
+
+# hdgltf: a Hydra-style glTF 2.0 pipeline. Layout and dependency rules:
+#   schema/  core library, depends on nothing of ours (no GL, no glTF)
+#   plugin/  scene delegate plugins, depend on schema/ only
+#   render/  render delegates, image output and the CLI host, depend on schema/ only
+# plugin/ and render/ never include each other; target links below enforce it.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_CXX_VISIBILITY_PRESET hidden)
+set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
+
+option(HDGLTF_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(HDGLTF_BUILD_TESTS "Build the test suite" ON)
+option(HDGLTF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+include(GNUInstallDirs)
+# Build tree mirrors the install tree, so plugins are found the same way in both.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_BINDIR})
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR})
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR})
+set(HDGLTF_PLUGIN_SUBDIR ${CMAKE_INSTALL_LIBDIR}/hdgltf/plugins)
+set(HDGLTF_PLUGIN_BUILD_DIR ${PROJECT_BINARY_DIR}/${HDGLTF_PLUGIN_SUBDIR})
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR};$ORIGIN/../../..")
+
+add_library(hdgltf_warnings INTERFACE)
+target_compile_options(hdgltf_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local
+  $<$<BOOL:${HDGLTF_WARNINGS_AS_ERRORS}>:-Werror>)
+if(HDGLTF_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Third-party dependencies: Debian 12 packages only (testenv/setup.sh installs them).
+find_package(PkgConfig REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(glm REQUIRED)
+find_package(TBB REQUIRED)
+find_package(TinyGLTF REQUIRED)
+find_package(OpenImageIO REQUIRED)
+# Debian installs OpenColorIOConfig.cmake straight into /usr/share/cmake, off CMake's search
+# layout; pkg-config finds it reliably.
+pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO)
+# Debian's OpenSubdivTargets.cmake lists static libraries the package does not ship, so
+# find_package(OpenSubdiv) fails; locate the shared CPU library directly.
+find_path(OSD_INCLUDE_DIR opensubdiv/far/topologyRefiner.h REQUIRED)
+find_library(OSD_CPU_LIBRARY NAMES osdCPU REQUIRED)
+add_library(hdgltf_osd INTERFACE)
+target_include_directories(hdgltf_osd SYSTEM INTERFACE ${OSD_INCLUDE_DIR})
+target_link_libraries(hdgltf_osd INTERFACE ${OSD_CPU_LIBRARY})
+find_package(CLI11 REQUIRED)
+pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+
+add_subdirectory(schema)
+add_subdirectory(testenv)
+add_subdirectory(plugin)
+add_subdirectory(render)
+
+if(HDGLTF_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+# Exported CMake package: find_package(hdgltf) gives hdgltf::schema.
+include(CMakePackageConfigHelpers)
+install(EXPORT hdgltfTargets NAMESPACE hdgltf:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hdgltf)
+configure_package_config_file(cmake/hdgltfConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/hdgltfConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hdgltf)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/hdgltfConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/hdgltfConfig.cmake ${PROJECT_BINARY_DIR}/hdgltfConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hdgltf)

@@ -1,0 +1,60 @@
+#pragma once
+// PrimPath: an interned, absolute, hierarchical prim path ("/Scene/Helmet/mesh0").
+// Each path element is a Token; paths compare and hash by pointer. Thread safe.
+//   PrimPath p = PrimPath::Parse("/World/Box").value();
+//   p.GetParent() == PrimPath::Parse("/World").value();  p.AppendChild("mesh0");
+#include <cstddef>
+#include <functional>
+#include <iosfwd>
+#include <string>
+#include <string_view>
+
+#include "hdgltf/schema/result.h"
+#include "hdgltf/schema/token.h"
+
+namespace hdgltf {
+
+class HDGLTF_API PrimPath {
+ public:
+  PrimPath() = default;  ///< the empty (invalid) path
+  /// The absolute root path "/".
+  static PrimPath AbsoluteRoot();
+  /// Parses "/a/b"; each element must match [A-Za-z_][A-Za-z0-9_]*. "/" is the root.
+  static Expected<PrimPath> Parse(std::string_view text);
+  /// Turns arbitrary text (a glTF name) into a valid element: other characters become '_',
+  /// a leading digit gets a '_' prefix, empty text becomes `fallback`.
+  static std::string MakeValidName(std::string_view text, std::string_view fallback = "prim");
+  static bool IsValidName(std::string_view name);
+
+  /// Child path; precondition: IsValidName(name) and !IsEmpty().
+  PrimPath AppendChild(const Token& name) const;
+  PrimPath AppendChild(std::string_view name) const { return AppendChild(Token(name)); }
+
+  PrimPath GetParent() const;     ///< root's parent is empty
+  const Token& GetName() const;   ///< last element; empty for the root
+  const std::string& GetString() const;
+  std::size_t GetElementCount() const;  ///< 0 for root
+  bool IsEmpty() const { return _node == nullptr; }
+  bool IsRoot() const;
+  bool HasPrefix(const PrimPath& prefix) const;  ///< true if prefix is this path or an ancestor
+
+  bool operator==(const PrimPath& o) const { return _node == o._node; }
+  bool operator!=(const PrimPath& o) const { return _node != o._node; }
+  bool operator<(const PrimPath& o) const { return GetString() < o.GetString(); }
+  std::size_t Hash() const { return std::hash<const void*>()(_node); }
+
+  struct Node;
+
+ private:
+  explicit PrimPath(const Node* n) : _node(n) {}
+  const Node* _node = nullptr;
+};
+
+HDGLTF_API std::ostream& operator<<(std::ostream& os, const PrimPath& p);
+
+}  // namespace hdgltf
+
+template <>
+struct std::hash<hdgltf::PrimPath> {
+  std::size_t operator()(const hdgltf::PrimPath& p) const noexcept { return p.Hash(); }
+};

@@ -1,0 +1,74 @@
+#pragma once
+// RenderIndex: the prims of a scene as the render delegate created them, with their scene
+// delegates and dirty state (Hydra's HdRenderIndex). SyncAll pulls only dirty prims, in
+// parallel (TBB), in the order bprims, sprims, rprims (textures and materials before meshes).
+//   RenderIndex index(renderDelegate);        // delegate held weakly
+//   sceneDelegate->Populate(index);           // Insert* calls
+//   index.SyncAll();
+#include <functional>
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "hdgltf/schema/changeTracker.h"
+#include "hdgltf/schema/prim.h"
+#include "hdgltf/schema/renderDelegate.h"
+
+namespace hdgltf {
+
+class SceneDelegate;
+
+class HDGLTF_API RenderIndex {
+ public:
+  explicit RenderIndex(RenderDelegate& renderDelegate);
+  ~RenderIndex();
+  RenderIndex(const RenderIndex&) = delete;
+  RenderIndex& operator=(const RenderIndex&) = delete;
+
+  /// Insert creates the prim through the render delegate. Returns false when the delegate
+  /// does not support the type or the id is taken (the scene delegate then reports it).
+  bool InsertRprim(const Token& typeId, SceneDelegate* delegate, const PrimPath& id);
+  bool InsertSprim(const Token& typeId, SceneDelegate* delegate, const PrimPath& id);
+  bool InsertBprim(const Token& typeId, SceneDelegate* delegate, const PrimPath& id);
+  void RemoveRprim(const PrimPath& id);
+  void RemoveSprim(const PrimPath& id);
+  void RemoveBprim(const PrimPath& id);
+  /// Removes every prim (Finalize is called on each).
+  void Clear();
+
+  Rprim* GetRprim(const PrimPath& id) const;
+  Sprim* GetSprim(const Token& typeId, const PrimPath& id) const;
+  Bprim* GetBprim(const Token& typeId, const PrimPath& id) const;
+  Token GetRprimType(const PrimPath& id) const;
+  /// Ids of the prims of one kind, sorted by path (deterministic order).
+  std::vector<PrimPath> GetRprimIds() const;
+  std::vector<PrimPath> GetSprimIds(const Token& typeId) const;
+  std::vector<PrimPath> GetBprimIds(const Token& typeId) const;
+  SceneDelegate* GetSceneDelegateFor(const PrimPath& id) const;
+
+  /// Syncs every dirty prim once: bprims, then sprims, then rprims, each group in parallel.
+  /// Returns how many prims were synced.
+  std::size_t SyncAll();
+
+  ChangeTracker& GetChangeTracker() { return _tracker; }
+  const ChangeTracker& GetChangeTracker() const { return _tracker; }
+  RenderDelegate& GetRenderDelegate() const { return _renderDelegate; }
+
+ private:
+  template <class P>
+  struct Entry {
+    Token typeId;
+    SceneDelegate* delegate = nullptr;  // held weakly
+    std::unique_ptr<P> prim;
+  };
+  template <class P>
+  std::size_t SyncGroup(PrimKind kind, std::map<PrimPath, Entry<P>>& prims);
+
+  RenderDelegate& _renderDelegate;  // held weakly
+  ChangeTracker _tracker;
+  std::map<PrimPath, Entry<Rprim>> _rprims;
+  std::map<PrimPath, Entry<Sprim>> _sprims;
+  std::map<PrimPath, Entry<Bprim>> _bprims;
+};
+
+}  // namespace hdgltf

@@ -1,0 +1,96 @@
+#pragma once
+// SceneDelegate: the pull interface a render index uses to read a scene (Hydra's
+// HdSceneDelegate), plus Load/Populate for file-backed delegates loaded as plugins.
+// Spaces and units: transforms are object-to-world (parents included), column-major,
+// double precision, meters, Y-up (glTF's convention). Extents are local (before transform).
+// Thread safety: after Populate, every Get* method may be called concurrently from
+// RenderIndex::SyncAll worker threads; implementations must make them safe for that.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+#include "hdgltf/schema/materialNetwork.h"
+#include "hdgltf/schema/meshTopology.h"
+#include "hdgltf/schema/primvar.h"
+#include "hdgltf/schema/result.h"
+#include "hdgltf/schema/value.h"
+
+namespace hdgltf {
+
+class RenderIndex;
+
+/// Axis-aligned box; empty when min > max.
+struct Range3d {
+  glm::dvec3 min{1e300}, max{-1e300};
+  bool IsEmpty() const { return min.x > max.x || min.y > max.y || min.z > max.z; }
+  void Extend(const glm::dvec3& p);
+  void Extend(const Range3d& r);
+};
+
+enum class CullStyle { DontCare, Nothing, Back, Front, BackUnlessDoubleSided };
+
+/// Per-prim display options (Hydra's HdDisplayStyle). refineLevel is 0..8.
+struct DisplayStyle {
+  int refineLevel = 0;
+  bool flatShadingEnabled = false;
+  bool displacementEnabled = true;
+};
+
+/// What to open: a file path, or bytes in memory named by `path` (its extension picks the
+/// plugin; relative resources then resolve against `baseDirectory`, empty = none allowed).
+struct SceneSource {
+  std::string path;
+  std::shared_ptr<const std::vector<std::uint8_t>> bytes;  ///< null: read `path` from disk
+  std::string baseDirectory;
+};
+
+struct SceneLoadOptions {
+  int sceneIndex = -1;        ///< -1: the asset's default scene
+  std::string sceneName;      ///< when set, selects the scene by name
+  double time = 0.0;          ///< animation time in seconds
+};
+
+class HDGLTF_API SceneDelegate {
+ public:
+  virtual ~SceneDelegate();
+
+  /// Parses the source. Errors name the file and JSON pointer. Called once.
+  virtual Expected<void> Load(const SceneSource& source, const SceneLoadOptions& options) = 0;
+  /// Inserts this scene's prims into `index` (held weakly; it must outlive the delegate's use).
+  virtual void Populate(RenderIndex& index) = 0;
+  /// Warnings and notes collected while loading and populating.
+  virtual std::vector<Diagnostic> GetDiagnostics() const { return {}; }
+
+  // --- Rprim queries -----------------------------------------------------------------
+  virtual MeshTopology GetMeshTopology(const PrimPath& id);
+  virtual SubdivTags GetSubdivTags(const PrimPath& id);
+  virtual Range3d GetExtent(const PrimPath& id);
+  virtual glm::dmat4 GetTransform(const PrimPath& id);
+  virtual bool GetVisible(const PrimPath& id);
+  virtual bool GetDoubleSided(const PrimPath& id);
+  virtual CullStyle GetCullStyle(const PrimPath& id);
+  virtual DisplayStyle GetDisplayStyle(const PrimPath& id);
+  /// Named data of a prim ("points", "normals", "st0", "displayColor", "image", ...).
+  /// Returns an empty Value when the prim has no such data.
+  virtual Value Get(const PrimPath& id, const Token& key);
+  virtual PrimvarDescriptorVector GetPrimvarDescriptors(const PrimPath& id, Interpolation interpolation);
+  virtual PrimPath GetMaterialId(const PrimPath& rprimId);
+  /// Integer id a picking/primId AOV reports for this rprim (>= 0).
+  virtual int GetPrimId(const PrimPath& rprimId);
+
+  // --- Sprim queries -----------------------------------------------------------------
+  virtual MaterialNetwork GetMaterialResource(const PrimPath& materialId);
+  virtual Value GetCameraParamValue(const PrimPath& cameraId, const Token& key);
+  virtual Value GetLightParamValue(const PrimPath& lightId, const Token& key);
+
+  // --- Instancing ---------------------------------------------------------------------
+  virtual PrimPath GetInstancerId(const PrimPath& prototypeId);
+  virtual ValueArray<int> GetInstanceIndices(const PrimPath& instancerId, const PrimPath& prototypeId);
+  virtual glm::dmat4 GetInstancerTransform(const PrimPath& instancerId);
+};
+
+}  // namespace hdgltf

@@ -1,0 +1,159 @@
+#include "hdgltf/schema/renderIndex.h"
+
+#include <tbb/parallel_for.h>
+
+#include "hdgltf/schema/sceneDelegate.h"
+
+namespace hdgltf {
+
+RenderIndex::RenderIndex(RenderDelegate& renderDelegate) : _renderDelegate(renderDelegate) {}
+
+RenderIndex::~RenderIndex() { Clear(); }
+
+bool RenderIndex::InsertRprim(const Token& typeId, SceneDelegate* delegate, const PrimPath& id) {
+  if (id.IsEmpty() || _rprims.count(id)) return false;
+  std::unique_ptr<Rprim> prim = _renderDelegate.CreateRprim(typeId, id);
+  if (!prim) return false;
+  _tracker.PrimInserted(PrimKind::Rprim, id, prim->GetInitialDirtyBitsMask());
+  _rprims[id] = Entry<Rprim>{typeId, delegate, std::move(prim)};
+  return true;
+}
+
+bool RenderIndex::InsertSprim(const Token& typeId, SceneDelegate* delegate, const PrimPath& id) {
+  if (id.IsEmpty() || _sprims.count(id)) return false;
+  std::unique_ptr<Sprim> prim = _renderDelegate.CreateSprim(typeId, id);
+  if (!prim) return false;
+  _tracker.PrimInserted(PrimKind::Sprim, id, prim->GetInitialDirtyBitsMask());
+  _sprims[id] = Entry<Sprim>{typeId, delegate, std::move(prim)};
+  return true;
+}
+
+bool RenderIndex::InsertBprim(const Token& typeId, SceneDelegate* delegate, const PrimPath& id) {
+  if (id.IsEmpty() || _bprims.count(id)) return false;
+  std::unique_ptr<Bprim> prim = _renderDelegate.CreateBprim(typeId, id);
+  if (!prim) return false;
+  _tracker.PrimInserted(PrimKind::Bprim, id, prim->GetInitialDirtyBitsMask());
+  _bprims[id] = Entry<Bprim>{typeId, delegate, std::move(prim)};
+  return true;
+}
+
+template <class P>
+static void RemoveFrom(std::map<PrimPath, P>& m, const PrimPath& id, ChangeTracker& tracker, PrimKind kind,
+                       RenderParam* param) {
+  auto it = m.find(id);
+  if (it == m.end()) return;
+  it->second.prim->Finalize(param);
+  m.erase(it);
+  tracker.PrimRemoved(kind, id);
+}
+
+void RenderIndex::RemoveRprim(const PrimPath& id) {
+  RemoveFrom(_rprims, id, _tracker, PrimKind::Rprim, _renderDelegate.GetRenderParam());
+}
+void RenderIndex::RemoveSprim(const PrimPath& id) {
+  RemoveFrom(_sprims, id, _tracker, PrimKind::Sprim, _renderDelegate.GetRenderParam());
+}
+void RenderIndex::RemoveBprim(const PrimPath& id) {
+  RemoveFrom(_bprims, id, _tracker, PrimKind::Bprim, _renderDelegate.GetRenderParam());
+}
+
+void RenderIndex::Clear() {
+  RenderParam* param = _renderDelegate.GetRenderParam();
+  // Rprims first: they may refer to materials and textures.
+  for (auto& [id, e] : _rprims) e.prim->Finalize(param);
+  for (auto& [id, e] : _sprims) e.prim->Finalize(param);
+  for (auto& [id, e] : _bprims) e.prim->Finalize(param);
+  for (auto& [id, e] : _rprims) _tracker.PrimRemoved(PrimKind::Rprim, id);
+  for (auto& [id, e] : _sprims) _tracker.PrimRemoved(PrimKind::Sprim, id);
+  for (auto& [id, e] : _bprims) _tracker.PrimRemoved(PrimKind::Bprim, id);
+  _rprims.clear();
+  _sprims.clear();
+  _bprims.clear();
+}
+
+Rprim* RenderIndex::GetRprim(const PrimPath& id) const {
+  auto it = _rprims.find(id);
+  return it == _rprims.end() ? nullptr : it->second.prim.get();
+}
+
+Sprim* RenderIndex::GetSprim(const Token& typeId, const PrimPath& id) const {
+  auto it = _sprims.find(id);
+  return it == _sprims.end() || it->second.typeId != typeId ? nullptr : it->second.prim.get();
+}
+
+Bprim* RenderIndex::GetBprim(const Token& typeId, const PrimPath& id) const {
+  auto it = _bprims.find(id);
+  return it == _bprims.end() || it->second.typeId != typeId ? nullptr : it->second.prim.get();
+}
+
+Token RenderIndex::GetRprimType(const PrimPath& id) const {
+  auto it = _rprims.find(id);
+  return it == _rprims.end() ? Token() : it->second.typeId;
+}
+
+std::vector<PrimPath> RenderIndex::GetRprimIds() const {
+  std::vector<PrimPath> ids;
+  ids.reserve(_rprims.size());
+  for (const auto& [id, e] : _rprims) ids.push_back(id);
+  return ids;  // std::map order is path order
+}
+
+std::vector<PrimPath> RenderIndex::GetSprimIds(const Token& typeId) const {
+  std::vector<PrimPath> ids;
+  for (const auto& [id, e] : _sprims) {
+    if (e.typeId == typeId) ids.push_back(id);
+  }
+  return ids;
+}
+
+std::vector<PrimPath> RenderIndex::GetBprimIds(const Token& typeId) const {
+  std::vector<PrimPath> ids;
+  for (const auto& [id, e] : _bprims) {
+    if (e.typeId == typeId) ids.push_back(id);
+  }
+  return ids;
+}
+
+SceneDelegate* RenderIndex::GetSceneDelegateFor(const PrimPath& id) const {
+  if (auto it = _rprims.find(id); it != _rprims.end()) return it->second.delegate;
+  if (auto it = _sprims.find(id); it != _sprims.end()) return it->second.delegate;
+  if (auto it = _bprims.find(id); it != _bprims.end()) return it->second.delegate;
+  return nullptr;
+}
+
+template <class P>
+std::size_t RenderIndex::SyncGroup(PrimKind kind, std::map<PrimPath, Entry<P>>& prims) {
+  // Collect serially (the tracker is not thread safe), sync in parallel, clean serially.
+  struct Work {
+    Entry<P>* entry;
+    PrimPath id;
+    DirtyBits bits;
+  };
+  std::vector<Work> work;
+  for (const PrimPath& id : _tracker.GetDirtyPrims(kind)) {
+    auto it = prims.find(id);
+    if (it == prims.end()) continue;
+    work.push_back({&it->second, id, _tracker.GetDirtyBits(kind, id)});
+  }
+  RenderParam* param = _renderDelegate.GetRenderParam();
+  tbb::parallel_for(std::size_t(0), work.size(), [&](std::size_t i) {
+    Work& w = work[i];
+    w.entry->prim->IncrementSyncCount();
+    w.entry->prim->Sync(w.entry->delegate, param, &w.bits);
+  });
+  for (const Work& w : work) {
+    // Bits a prim left set stay dirty only if it asked (custom bits); scene bits are consumed.
+    _tracker.MarkClean(kind, w.id, w.bits & ~RprimDirtyBits::AllSceneDirtyBits);
+  }
+  return work.size();
+}
+
+std::size_t RenderIndex::SyncAll() {
+  std::size_t n = 0;
+  n += SyncGroup(PrimKind::Bprim, _bprims);
+  n += SyncGroup(PrimKind::Sprim, _sprims);
+  n += SyncGroup(PrimKind::Rprim, _rprims);
+  return n;
+}
+
+}  // namespace hdgltf
