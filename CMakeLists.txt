@@ -41,7 +41,9 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(glm REQUIRED)
 find_package(TBB REQUIRED)
 find_package(TinyGLTF REQUIRED)
-find_package(OpenImageIO REQUIRED)
+# Debian's OpenImageIOConfig.cmake points at /usr/include/opencv4 (absent without OpenCV's
+# headers); its pkg-config file is self-contained.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 # Debian installs OpenColorIOConfig.cmake straight into /usr/share/cmake, off CMake's search
 # layout; pkg-config finds it reliably.
 pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET OpenColorIO)

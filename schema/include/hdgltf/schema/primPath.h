@@ -29,6 +29,8 @@ class HDGLTF_API PrimPath {
   /// Child path; precondition: IsValidName(name) and !IsEmpty().
   PrimPath AppendChild(const Token& name) const;
   PrimPath AppendChild(std::string_view name) const { return AppendChild(Token(name)); }
+  PrimPath AppendChild(const char* name) const { return AppendChild(Token(name)); }
+  PrimPath AppendChild(const std::string& name) const { return AppendChild(Token(name)); }
 
   PrimPath GetParent() const;     ///< root's parent is empty
   const Token& GetName() const;   ///< last element; empty for the root

@@ -1,0 +1,720 @@
+#include "gltfSceneDelegate.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <cstring>
+#include <set>
+
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <glm/matrix.hpp>
+#include <tiny_gltf.h>
+
+#include "accessorReader.h"
+#include "hdgltf/schema/tokens.h"
+#include "imageDecoder.h"
+#include "materialTranslator.h"
+
+namespace hdgltf::gltf {
+namespace fs = std::filesystem;
+
+// One rprim: a primitive of a mesh placed by a node. Arrays are shared between every
+// instance of the same glTF primitive (a mesh used by several nodes has one topology).
+struct GltfSceneDelegate::Mesh {
+  int nodeIndex = -1;
+  MeshTopology topology;
+  ValueArray<glm::vec3> points, normals;
+  std::vector<ValueArray<glm::vec2>> texcoords;  // TEXCOORD_n
+  ValueArray<glm::vec4> color0;
+  PrimPath materialId;
+  bool doubleSided = false;
+  Range3d extent;
+  int primId = 0;
+};
+
+struct GltfSceneDelegate::Texture {
+  int imageIndex = -1;
+  Token colorSpace;
+  std::once_flag once;
+  std::shared_ptr<const ImageData> image;
+};
+
+struct GltfSceneDelegate::Node {
+  int index = -1;
+  int parent = -1;
+  PrimPath path;
+  glm::dmat4 local{1.0};
+  glm::dmat4 world{1.0};
+  bool visibleSelf = true;
+  bool visible = true;
+  std::vector<PrimPath> rprims;
+  PrimPath camera, light;
+};
+
+// Shared arrays of one glTF primitive, converted once.
+struct GltfSceneDelegate::PrimitiveArrays {
+  MeshTopology topology;  // orientation set per instance
+  ValueArray<glm::vec3> points, normals;
+  std::vector<ValueArray<glm::vec2>> texcoords;
+  ValueArray<glm::vec4> color0;
+  Range3d extent;
+};
+
+namespace {
+
+const std::set<std::string>& SupportedExtensions() {
+  static const std::set<std::string> kSupported = {
+      "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_unlit", "KHR_mesh_quantization"};
+  return kSupported;
+}
+
+glm::dmat4 LocalTransform(const tinygltf::Node& n) {
+  if (n.matrix.size() == 16) return glm::make_mat4(n.matrix.data());  // column-major (§5.25)
+  glm::dmat4 m(1.0);
+  if (n.translation.size() == 3) m = glm::translate(m, glm::dvec3(n.translation[0], n.translation[1], n.translation[2]));
+  if (n.rotation.size() == 4) {
+    // glTF quaternions are (x, y, z, w); glm::dquat's constructor takes w first.
+    m *= glm::mat4_cast(glm::normalize(glm::dquat(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2])));
+  }
+  if (n.scale.size() == 3) m = glm::scale(m, glm::dvec3(n.scale[0], n.scale[1], n.scale[2]));
+  return m;
+}
+
+// Reads files only below `base` (the asset's directory): a glTF must not reach elsewhere.
+struct FsGuard {
+  std::string base;
+};
+
+bool GuardedFileExists(const std::string& path, void* user) {
+  auto* g = static_cast<FsGuard*>(user);
+  if (g->base.empty()) return false;
+  std::error_code ec;
+  return fs::is_regular_file(path, ec);
+}
+
+std::string GuardedExpand(const std::string& path, void*) { return path; }
+
+bool GuardedRead(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+  auto* g = static_cast<FsGuard*>(user);
+  std::error_code ec;
+  const fs::path canon = fs::weakly_canonical(path, ec);
+  const std::string c = canon.string();
+  if (g->base.empty() || ec || c.compare(0, g->base.size(), g->base) != 0) {
+    if (err) *err += "refusing to read '" + path + "': outside the asset's directory";
+    return false;
+  }
+  std::ifstream f(c, std::ios::binary | std::ios::ate);
+  if (!f) {
+    if (err) *err += "cannot read '" + path + "'";
+    return false;
+  }
+  const std::streamoff size = f.tellg();
+  if (size < 0 || size > (std::streamoff(1) << 32)) {
+    if (err) *err += "'" + path + "' is too large";
+    return false;
+  }
+  out->resize(std::size_t(size));
+  f.seekg(0);
+  f.read(reinterpret_cast<char*>(out->data()), size);
+  return bool(f);
+}
+
+bool GuardedWrite(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+  if (err) *err += "writing is not allowed";
+  return false;
+}
+
+// tinygltf image callback: keep the encoded bytes; decoding happens later, only if used.
+struct ImageSink {
+  std::vector<std::vector<std::uint8_t>>* images;
+};
+bool StoreEncodedImage(tinygltf::Image* image, const int index, std::string*, std::string*, int, int,
+                       const unsigned char* bytes, int size, void* user) {
+  auto* sink = static_cast<ImageSink*>(user);
+  if (index < 0) return false;
+  if (std::size_t(index) >= sink->images->size()) sink->images->resize(std::size_t(index) + 1);
+  (*sink->images)[std::size_t(index)].assign(bytes, bytes + std::max(size, 0));
+  image->as_is = true;
+  return true;
+}
+
+}  // namespace
+
+GltfSceneDelegate::GltfSceneDelegate() : _model(std::make_unique<tinygltf::Model>()) {}
+GltfSceneDelegate::~GltfSceneDelegate() = default;
+
+void GltfSceneDelegate::Warn(const std::string& message, const std::string& pointer) {
+  std::lock_guard lock(_diagMutex);
+  _diagnostics.push_back({Severity::Warning, message, _file, pointer});
+}
+
+std::vector<Diagnostic> GltfSceneDelegate::GetDiagnostics() const {
+  std::lock_guard lock(_diagMutex);
+  return _diagnostics;
+}
+
+Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoadOptions& options) {
+  _file = source.path;
+  std::vector<std::uint8_t> fileBytes;
+  const std::vector<std::uint8_t>* bytes = source.bytes.get();
+  FsGuard guard;
+  std::error_code ec;
+  if (!bytes) {
+    if (!fs::is_regular_file(source.path, ec)) return MakeError(ErrorCode::FileNotFound, "no such file", _file);
+    std::ifstream f(source.path, std::ios::binary);
+    fileBytes.assign(std::istreambuf_iterator<char>(f), {});
+    if (!f && !f.eof()) return MakeError(ErrorCode::FileRead, "cannot read file", _file);
+    bytes = &fileBytes;
+    _baseDir = fs::weakly_canonical(fs::absolute(source.path).parent_path(), ec).string();
+  } else if (!source.baseDirectory.empty()) {
+    _baseDir = fs::weakly_canonical(source.baseDirectory, ec).string();
+  }
+  guard.base = _baseDir.empty() ? std::string() : (fs::path(_baseDir) / "").string();
+
+  tinygltf::TinyGLTF loader;
+  loader.SetFsCallbacks({&GuardedFileExists, &GuardedExpand, &GuardedRead, &GuardedWrite, &guard});
+  ImageSink sink{&_encodedImages};
+  loader.SetImageLoader(&StoreEncodedImage, &sink);
+  std::string err, warn;
+  bool ok = false;
+  const bool binary = bytes->size() >= 4 && std::equal(bytes->begin(), bytes->begin() + 4, "glTF");
+  try {
+    if (binary) {
+      ok = loader.LoadBinaryFromMemory(_model.get(), &err, &warn, bytes->data(), unsigned(bytes->size()), _baseDir);
+    } else {
+      const std::string text(bytes->begin(), bytes->end());
+      ok = loader.LoadASCIIFromString(_model.get(), &err, &warn, text.data(), unsigned(text.size()), _baseDir);
+    }
+  } catch (const std::exception& e) {
+    ok = false;
+    err = e.what();
+  }
+  if (!ok) {
+    std::string msg = err.empty() ? "cannot parse glTF" : err;
+    if (auto nl = msg.find('\n'); nl != std::string::npos) msg = msg.substr(0, nl);
+    return MakeError(ErrorCode::InvalidGltf, msg, _file);
+  }
+  if (!warn.empty()) Warn(warn.substr(0, warn.find('\n')), "");
+
+  // Extensions (§3.12): required ones we lack are fatal, optional ones are ignored with a note.
+  for (std::size_t i = 0; i < _model->extensionsRequired.size(); ++i) {
+    const std::string& e = _model->extensionsRequired[i];
+    if (!SupportedExtensions().count(e)) {
+      return MakeError(ErrorCode::UnsupportedExtension, "required extension " + e + " is not supported", _file,
+                       "/extensionsRequired/" + std::to_string(i));
+    }
+  }
+  for (std::size_t i = 0; i < _model->extensionsUsed.size(); ++i) {
+    if (!SupportedExtensions().count(_model->extensionsUsed[i])) {
+      Warn("extension " + _model->extensionsUsed[i] + " is not supported and is ignored", "/extensionsUsed/" + std::to_string(i));
+    }
+  }
+
+  // Scene selection: by name, by index, else the default scene, else scene 0 (§3.5.1).
+  const int sceneCount = int(_model->scenes.size());
+  _sceneIndex = _model->defaultScene >= 0 ? _model->defaultScene : (sceneCount ? 0 : -1);
+  if (!options.sceneName.empty()) {
+    auto it = std::find_if(_model->scenes.begin(), _model->scenes.end(), [&](const auto& s) { return s.name == options.sceneName; });
+    if (it == _model->scenes.end()) return MakeError(ErrorCode::InvalidValue, "no scene named '" + options.sceneName + "'", _file, "/scenes");
+    _sceneIndex = int(it - _model->scenes.begin());
+  } else if (options.sceneIndex >= 0) {
+    if (options.sceneIndex >= sceneCount) {
+      return MakeError(ErrorCode::InvalidValue, "scene " + std::to_string(options.sceneIndex) + " does not exist", _file, "/scenes");
+    }
+    _sceneIndex = options.sceneIndex;
+  }
+  if (_sceneIndex >= sceneCount) return MakeError(ErrorCode::InvalidGltf, "default scene does not exist", _file, "/scene");
+
+  _materialTranslator = CreateMetallicRoughnessTranslator(_file);
+  _nodes.resize(_model->nodes.size());
+
+  // Translate the hierarchy now (cheap: no decoding); prims are inserted by Populate.
+  std::vector<int> stack;
+  const PrimPath root = PrimPath::AbsoluteRoot().AppendChild("Scene");
+  if (_sceneIndex >= 0) {
+    const auto& roots = _model->scenes[_sceneIndex].nodes;
+    for (std::size_t i = 0; i < roots.size(); ++i) {
+      if (roots[i] < 0 || std::size_t(roots[i]) >= _model->nodes.size()) {
+        return MakeError(ErrorCode::OutOfBounds, "node " + std::to_string(roots[i]) + " does not exist", _file,
+                         "/scenes/" + std::to_string(_sceneIndex) + "/nodes/" + std::to_string(i));
+      }
+      TranslateNode(roots[i], root, glm::dmat4(1.0), true, stack);
+    }
+  }
+  // Errors found while translating primitives (bad accessors) are fatal: report the first.
+  for (const auto& d : _diagnostics) {
+    if (d.severity == Severity::Error) return MakeError(ErrorCode::InvalidGltf, d.message, d.file, d.jsonPointer);
+  }
+  // Prim ids in path order: deterministic across runs.
+  int id = 0;
+  for (auto& [path, mesh] : _meshes) mesh->primId = id++;
+  return {};
+}
+
+void GltfSceneDelegate::TranslateNode(int nodeIndex, const PrimPath& parentPath, const glm::dmat4& parentWorld,
+                                      bool parentVisible, std::vector<int>& stack) {
+  const std::string ptr = "/nodes/" + std::to_string(nodeIndex);
+  if (std::find(stack.begin(), stack.end(), nodeIndex) != stack.end() || _nodes[nodeIndex]) {
+    // §3.5.3: the node hierarchy is a forest; a node with two parents or a cycle is invalid.
+    std::lock_guard lock(_diagMutex);
+    _diagnostics.push_back({Severity::Error, "node is reached twice (a cycle or two parents)", _file, ptr});
+    return;
+  }
+  const tinygltf::Node& n = _model->nodes[nodeIndex];
+  auto node = std::make_unique<Node>();
+  node->index = nodeIndex;
+  node->parent = stack.empty() ? -1 : stack.back();
+  std::string name = PrimPath::MakeValidName(n.name, "node");
+  if (n.name.empty()) name = "node" + std::to_string(nodeIndex);
+  PrimPath path = parentPath.AppendChild(name);
+  // Siblings with the same name get the node index appended.
+  for (const auto& other : _nodes) {
+    if (other && other->path == path) {
+      path = parentPath.AppendChild(name + "_" + std::to_string(nodeIndex));
+      break;
+    }
+  }
+  node->path = path;
+  node->local = LocalTransform(n);
+  node->world = parentWorld * node->local;
+  node->visible = parentVisible;
+  Node* raw = node.get();
+  _nodes[nodeIndex] = std::move(node);
+
+  if (n.mesh >= 0) {
+    if (std::size_t(n.mesh) >= _model->meshes.size()) {
+      std::lock_guard lock(_diagMutex);
+      _diagnostics.push_back({Severity::Error, "mesh " + std::to_string(n.mesh) + " does not exist", _file, ptr + "/mesh"});
+    } else {
+      TranslatePrimitives(nodeIndex, path, raw->world);
+    }
+  }
+  if (n.camera >= 0) {
+    if (std::size_t(n.camera) >= _model->cameras.size()) {
+      Warn("camera " + std::to_string(n.camera) + " does not exist; ignored", ptr + "/camera");
+    } else {
+      raw->camera = path.AppendChild("camera");
+      _cameras[raw->camera] = nodeIndex;
+    }
+  }
+  if (auto it = n.extensions.find("KHR_lights_punctual"); it != n.extensions.end()) {
+    const tinygltf::Value& l = it->second.Get("light");
+    const int li = l.IsInt() ? l.GetNumberAsInt() : -1;
+    if (li < 0 || std::size_t(li) >= _model->lights.size()) {
+      Warn("light does not exist; ignored", ptr + "/extensions/KHR_lights_punctual/light");
+    } else {
+      raw->light = path.AppendChild("light");
+      _lights[raw->light] = nodeIndex;
+    }
+  }
+  stack.push_back(nodeIndex);
+  for (std::size_t c = 0; c < n.children.size(); ++c) {
+    const int child = n.children[c];
+    if (child < 0 || std::size_t(child) >= _model->nodes.size()) {
+      std::lock_guard lock(_diagMutex);
+      _diagnostics.push_back({Severity::Error, "child node " + std::to_string(child) + " does not exist", _file,
+                              ptr + "/children/" + std::to_string(c)});
+      continue;
+    }
+    TranslateNode(child, path, raw->world, raw->visible, stack);
+  }
+  stack.pop_back();
+}
+
+void GltfSceneDelegate::TranslatePrimitives(int nodeIndex, const PrimPath& nodePath, const glm::dmat4& world) {
+  const int meshIndex = _model->nodes[nodeIndex].mesh;
+  const tinygltf::Mesh& mesh = _model->meshes[meshIndex];
+  const bool mirrored = glm::determinant(glm::dmat3(world)) < 0.0;  // §3.7.4: flip the winding
+  for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
+    const tinygltf::Primitive& prim = mesh.primitives[p];
+    const std::string ptr = "/meshes/" + std::to_string(meshIndex) + "/primitives/" + std::to_string(p);
+    auto fail = [&](const Error& e) {
+      std::lock_guard lock(_diagMutex);
+      _diagnostics.push_back({Severity::Error, e.message, _file, e.jsonPointer.empty() ? ptr : e.jsonPointer});
+    };
+    const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
+    if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+      Warn("primitive mode " + std::to_string(mode) + " (points/lines) is not rendered yet; skipped", ptr + "/mode");
+      continue;
+    }
+    auto pos = prim.attributes.find("POSITION");
+    if (pos == prim.attributes.end()) {
+      Warn("primitive has no POSITION; skipped", ptr + "/attributes");
+      continue;
+    }
+    // Convert the primitive's arrays (shared by every node that uses this mesh).
+    auto cacheKey = std::make_pair(meshIndex, int(p));
+    auto& cache = _primitiveCache;
+    std::shared_ptr<PrimitiveArrays> arrays = cache[cacheKey];
+    if (!arrays) {
+      arrays = std::make_shared<PrimitiveArrays>();
+      auto positions = ReadAccessorFloats(*_model, pos->second, 3, _file);
+      if (!positions) return fail(positions.error());
+      const std::size_t vertexCount = positions->size() / 3;
+      std::vector<glm::vec3> pts(vertexCount);
+      std::memcpy(pts.data(), positions->data(), vertexCount * sizeof(glm::vec3));
+      for (const auto& v : pts) arrays->extent.Extend(glm::dvec3(v));
+      arrays->points = ValueArray<glm::vec3>(std::move(pts));
+      if (auto it = prim.attributes.find("NORMAL"); it != prim.attributes.end()) {
+        auto normals = ReadAccessorFloats(*_model, it->second, 3, _file);
+        if (!normals) return fail(normals.error());
+        if (normals->size() / 3 != vertexCount) return fail(MakeError(ErrorCode::InvalidGltf, "NORMAL count differs from POSITION", _file, ptr + "/attributes/NORMAL"));
+        std::vector<glm::vec3> nrm(vertexCount);
+        std::memcpy(nrm.data(), normals->data(), vertexCount * sizeof(glm::vec3));
+        arrays->normals = ValueArray<glm::vec3>(std::move(nrm));
+      }
+      for (int set = 0; set < 4; ++set) {
+        auto it = prim.attributes.find("TEXCOORD_" + std::to_string(set));
+        if (it == prim.attributes.end()) break;
+        auto uv = ReadAccessorFloats(*_model, it->second, 2, _file);
+        if (!uv) return fail(uv.error());
+        if (uv->size() / 2 != vertexCount) return fail(MakeError(ErrorCode::InvalidGltf, "TEXCOORD count differs from POSITION", _file, ptr + "/attributes/TEXCOORD_" + std::to_string(set)));
+        std::vector<glm::vec2> st(vertexCount);
+        std::memcpy(st.data(), uv->data(), vertexCount * sizeof(glm::vec2));
+        arrays->texcoords.push_back(ValueArray<glm::vec2>(std::move(st)));
+      }
+      if (auto it = prim.attributes.find("COLOR_0"); it != prim.attributes.end()) {
+        auto c = ReadAccessorFloats(*_model, it->second, 0, _file);
+        if (!c) return fail(c.error());
+        const int comps = AccessorComponents(_model->accessors[it->second].type);
+        if ((comps != 3 && comps != 4) || c->size() / comps != vertexCount) {
+          return fail(MakeError(ErrorCode::InvalidGltf, "COLOR_0 must be VEC3/VEC4 with one value per vertex", _file, ptr + "/attributes/COLOR_0"));
+        }
+        std::vector<glm::vec4> col(vertexCount, glm::vec4(1.0f));
+        for (std::size_t v = 0; v < vertexCount; ++v) {
+          for (int k = 0; k < comps; ++k) col[v][k] = (*c)[v * comps + k];
+        }
+        arrays->color0 = ValueArray<glm::vec4>(std::move(col));
+      }
+      std::vector<std::uint32_t> idx;
+      if (prim.indices >= 0) {
+        auto r = ReadAccessorIndices(*_model, prim.indices, vertexCount, _file);
+        if (!r) return fail(r.error());
+        idx = std::move(*r);
+      } else {
+        idx.resize(vertexCount);
+        for (std::size_t v = 0; v < vertexCount; ++v) idx[v] = std::uint32_t(v);
+      }
+      // Strips and fans become triangle lists with consistent winding (§3.7.2.1).
+      std::vector<int> tris;
+      if (mode == TINYGLTF_MODE_TRIANGLES) {
+        tris.assign(idx.begin(), idx.begin() + (idx.size() / 3) * 3);
+      } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+        for (std::size_t i = 2; i < idx.size(); ++i) {
+          if (i % 2 == 0) tris.insert(tris.end(), {int(idx[i - 2]), int(idx[i - 1]), int(idx[i])});
+          else tris.insert(tris.end(), {int(idx[i - 1]), int(idx[i - 2]), int(idx[i])});
+        }
+      } else {
+        for (std::size_t i = 2; i < idx.size(); ++i) tris.insert(tris.end(), {int(idx[0]), int(idx[i - 1]), int(idx[i])});
+      }
+      arrays->topology.faceVertexIndices = std::move(tris);
+      arrays->topology.faceVertexCounts.assign(arrays->topology.faceVertexIndices.size() / 3, 3);
+      cache[cacheKey] = arrays;
+    }
+    auto m = std::make_unique<Mesh>();
+    m->nodeIndex = nodeIndex;
+    m->topology = arrays->topology;
+    m->topology.orientation = mirrored ? Orientation::LeftHanded : Orientation::RightHanded;
+    m->points = arrays->points;
+    m->normals = arrays->normals;
+    m->texcoords = arrays->texcoords;
+    m->color0 = arrays->color0;
+    m->extent = arrays->extent;
+    if (prim.material >= 0 && std::size_t(prim.material) >= _model->materials.size()) {
+      Warn("material " + std::to_string(prim.material) + " does not exist; using the default material", ptr + "/material");
+      m->materialId = MaterialPathFor(-1);
+    } else {
+      m->materialId = MaterialPathFor(prim.material);
+      if (prim.material >= 0) m->doubleSided = _model->materials[prim.material].doubleSided;
+    }
+    const PrimPath id = nodePath.AppendChild("prim" + std::to_string(p));
+    _nodes[nodeIndex]->rprims.push_back(id);
+    _meshes[id] = std::move(m);
+  }
+}
+
+PrimPath GltfSceneDelegate::MaterialPathFor(int materialIndex) {
+  if (auto it = _materialPaths.find(materialIndex); it != _materialPaths.end()) return it->second;
+  const PrimPath materials = PrimPath::AbsoluteRoot().AppendChild("Materials");
+  std::string name = materialIndex < 0 ? std::string("DefaultMaterial")
+                                       : PrimPath::MakeValidName(_model->materials[materialIndex].name, "material");
+  if (materialIndex >= 0) name += "_" + std::to_string(materialIndex);
+  const PrimPath path = materials.AppendChild(name);
+  _materialPaths[materialIndex] = path;
+
+  // Texture bprims are created here, per (image, color space), only for used materials.
+  TextureResolver resolver = [this](int textureIndex, const Token& colorSpace, const std::string& ptr) -> PrimPath {
+    if (textureIndex < 0 || std::size_t(textureIndex) >= _model->textures.size()) {
+      Warn("texture " + std::to_string(textureIndex) + " does not exist; ignored", ptr + "/index");
+      return {};
+    }
+    const int source = _model->textures[textureIndex].source;
+    if (source < 0 || std::size_t(source) >= _model->images.size()) {
+      Warn("texture has no valid source image; ignored", "/textures/" + std::to_string(textureIndex) + "/source");
+      return {};
+    }
+    const PrimPath tex = PrimPath::AbsoluteRoot().AppendChild("Textures").AppendChild(
+        "image" + std::to_string(source) + "_" + colorSpace.GetString());
+    auto& entry = _textures[tex];
+    if (!entry) {
+      entry = std::make_unique<Texture>();
+      entry->imageIndex = source;
+      entry->colorSpace = colorSpace;
+    }
+    return tex;
+  };
+  std::vector<Diagnostic> diags;
+  _materials[path] = _materialTranslator->Translate(*_model, materialIndex, path, resolver, diags);
+  for (auto& d : diags) {
+    std::lock_guard lock(_diagMutex);
+    _diagnostics.push_back(std::move(d));
+  }
+  return path;
+}
+
+void GltfSceneDelegate::Populate(RenderIndex& index) {
+  _index = &index;
+  const auto& t = PrimTypeTokens();
+  for (const auto& [path, tex] : _textures) index.InsertBprim(t.texture, this, path);
+  for (const auto& [path, net] : _materials) index.InsertSprim(t.material, this, path);
+  for (const auto& [path, node] : _cameras) index.InsertSprim(t.camera, this, path);
+  for (const auto& [path, node] : _lights) index.InsertSprim(t.light, this, path);
+  for (const auto& [path, mesh] : _meshes) index.InsertRprim(t.mesh, this, path);
+}
+
+MeshTopology GltfSceneDelegate::GetMeshTopology(const PrimPath& id) {
+  auto it = _meshes.find(id);
+  return it == _meshes.end() ? MeshTopology() : it->second->topology;
+}
+
+Range3d GltfSceneDelegate::GetExtent(const PrimPath& id) {
+  auto it = _meshes.find(id);
+  return it == _meshes.end() ? Range3d() : it->second->extent;
+}
+
+glm::dmat4 GltfSceneDelegate::GetTransform(const PrimPath& id) {
+  if (auto it = _meshes.find(id); it != _meshes.end()) return _nodes[it->second->nodeIndex]->world;
+  if (auto it = _cameras.find(id); it != _cameras.end()) return _nodes[it->second]->world;
+  if (auto it = _lights.find(id); it != _lights.end()) return _nodes[it->second]->world;
+  return glm::dmat4(1.0);
+}
+
+bool GltfSceneDelegate::GetVisible(const PrimPath& id) {
+  auto it = _meshes.find(id);
+  return it != _meshes.end() && _nodes[it->second->nodeIndex]->visible;
+}
+
+bool GltfSceneDelegate::GetDoubleSided(const PrimPath& id) {
+  auto it = _meshes.find(id);
+  return it != _meshes.end() && it->second->doubleSided;
+}
+
+CullStyle GltfSceneDelegate::GetCullStyle(const PrimPath& id) {
+  // glTF §3.9.6: single-sided materials cull back faces; doubleSided disables culling.
+  return GetDoubleSided(id) ? CullStyle::Nothing : CullStyle::BackUnlessDoubleSided;
+}
+
+Value GltfSceneDelegate::Get(const PrimPath& id, const Token& key) {
+  const auto& pv = PrimvarTokens();
+  if (auto it = _meshes.find(id); it != _meshes.end()) {
+    const Mesh& m = *it->second;
+    if (key == pv.points) return m.points;
+    if (key == pv.normals) return m.normals.empty() ? Value() : Value(m.normals);
+    if (key == pv.color0) return m.color0.empty() ? Value() : Value(m.color0);
+    const Token sets[4] = {pv.st0, pv.st1, pv.st2, pv.st3};
+    for (std::size_t s = 0; s < 4 && s < m.texcoords.size(); ++s) {
+      if (key == sets[s]) return m.texcoords[s];
+    }
+    return {};
+  }
+  if (auto it = _textures.find(id); it != _textures.end()) {
+    const auto& tt = TextureTokens();
+    Texture& tex = *it->second;
+    if (key == tt.colorSpace) return tex.colorSpace;
+    if (key == tt.sourcePath) {
+      const tinygltf::Image& img = _model->images[tex.imageIndex];
+      return img.uri.empty() || img.uri.rfind("data:", 0) == 0 ? std::string() : (fs::path(_baseDir) / img.uri).string();
+    }
+    if (key != tt.image) return {};
+    // Decode on first request, once, whichever thread asks first.
+    std::call_once(tex.once, [&] {
+      const tinygltf::Image& img = _model->images[tex.imageIndex];
+      const std::string ptr = "/images/" + std::to_string(tex.imageIndex);
+      static const std::vector<std::uint8_t> kNone;
+      const auto& bytes = std::size_t(tex.imageIndex) < _encodedImages.size() ? _encodedImages[tex.imageIndex] : kNone;
+      auto decoded = DecodeImage(bytes, img.uri.empty() || img.uri.rfind("data:", 0) == 0 ? img.name : img.uri, img.mimeType,
+                                 tex.colorSpace);
+      if (!decoded) {
+        Warn(decoded.error().message + "; the texture reads as its fallback", ptr);
+        return;
+      }
+      tex.image = *decoded;
+    });
+    return tex.image ? Value(tex.image) : Value();
+  }
+  return {};
+}
+
+PrimvarDescriptorVector GltfSceneDelegate::GetPrimvarDescriptors(const PrimPath& id, Interpolation interpolation) {
+  PrimvarDescriptorVector out;
+  auto it = _meshes.find(id);
+  if (it == _meshes.end() || interpolation != Interpolation::Vertex) return out;
+  const auto& pv = PrimvarTokens();
+  const Mesh& m = *it->second;
+  out.push_back({pv.points, Interpolation::Vertex, PrimvarRole::Point, false});
+  if (!m.normals.empty()) out.push_back({pv.normals, Interpolation::Vertex, PrimvarRole::Normal, false});
+  const Token sets[4] = {pv.st0, pv.st1, pv.st2, pv.st3};
+  for (std::size_t s = 0; s < m.texcoords.size() && s < 4; ++s) {
+    out.push_back({sets[s], Interpolation::Vertex, PrimvarRole::TextureCoordinate, false});
+  }
+  if (!m.color0.empty()) out.push_back({pv.color0, Interpolation::Vertex, PrimvarRole::Color, false});
+  return out;
+}
+
+PrimPath GltfSceneDelegate::GetMaterialId(const PrimPath& rprimId) {
+  auto it = _meshes.find(rprimId);
+  return it == _meshes.end() ? PrimPath() : it->second->materialId;
+}
+
+int GltfSceneDelegate::GetPrimId(const PrimPath& rprimId) {
+  auto it = _meshes.find(rprimId);
+  return it == _meshes.end() ? 0 : it->second->primId;
+}
+
+MaterialNetwork GltfSceneDelegate::GetMaterialResource(const PrimPath& materialId) {
+  auto it = _materials.find(materialId);
+  return it == _materials.end() ? MaterialNetwork() : it->second;
+}
+
+Value GltfSceneDelegate::GetCameraParamValue(const PrimPath& cameraId, const Token& key) {
+  auto it = _cameras.find(cameraId);
+  if (it == _cameras.end()) return {};
+  const auto& t = CameraTokens();
+  const int ci = _model->nodes[it->second].camera;
+  const tinygltf::Camera& c = _model->cameras[ci];
+  const bool ortho = c.type == "orthographic";
+  if (key == t.projection) return ortho ? t.orthographic : t.perspective;
+  if (key == t.sourceName) return c.name;
+  if (key == t.sourceIndex) return ci;
+  if (ortho) {
+    if (key == t.xmag) return c.orthographic.xmag;
+    if (key == t.ymag) return c.orthographic.ymag;
+    if (key == t.znear) return c.orthographic.znear;
+    if (key == t.zfar) return c.orthographic.zfar;
+    return {};
+  }
+  if (key == t.yfov) return c.perspective.yfov;
+  if (key == t.aspectRatio) return c.perspective.aspectRatio;
+  if (key == t.znear) return c.perspective.znear;
+  if (key == t.zfar) return c.perspective.zfar;  // 0 = infinite (§5.13)
+  return {};
+}
+
+Value GltfSceneDelegate::GetLightParamValue(const PrimPath& lightId, const Token& key) {
+  auto it = _lights.find(lightId);
+  if (it == _lights.end()) return {};
+  const auto& t = LightTokens();
+  const tinygltf::Value& l = _model->nodes[it->second].extensions.at("KHR_lights_punctual").Get("light");
+  const tinygltf::Light& light = _model->lights[l.GetNumberAsInt()];
+  if (key == t.lightType) return light.type == "spot" ? t.spot : light.type == "point" ? t.point : t.directional;
+  if (key == t.color) {
+    glm::vec3 c(1.0f);
+    for (int i = 0; i < 3 && i < int(light.color.size()); ++i) c[i] = float(light.color[i]);
+    return c;
+  }
+  if (key == t.intensity) return light.intensity;
+  if (key == t.range) return light.range;
+  if (key == t.innerConeAngle) return light.spot.innerConeAngle;
+  if (key == t.outerConeAngle) return light.spot.outerConeAngle;
+  if (key == t.sourceName) return light.name;
+  return {};
+}
+
+std::vector<PrimPath> GltfSceneDelegate::GetCameraIds() const {
+  std::vector<std::pair<int, PrimPath>> ordered;
+  for (const auto& [path, node] : _cameras) ordered.push_back({_model->nodes[node].camera * 100000 + node, path});
+  std::sort(ordered.begin(), ordered.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<PrimPath> out;
+  for (auto& o : ordered) out.push_back(o.second);
+  return out;
+}
+
+// --- Edits ------------------------------------------------------------------------------
+
+Expected<void> GltfSceneDelegate::SetMaterialParameter(const PrimPath& nodePath, const Token& input, const Value& value) {
+  const PrimPath material = nodePath.GetParent();
+  auto it = _materials.find(material);
+  if (it == _materials.end() || !it->second.nodes.count(nodePath)) {
+    return MakeError(ErrorCode::InvalidValue, "no material node " + nodePath.GetString(), _file);
+  }
+  it->second.nodes[nodePath].parameters[input] = value;
+  if (_index) _index->GetChangeTracker().MarkSprimDirty(material, MaterialDirtyBits::DirtyParams);
+  return {};
+}
+
+void GltfSceneDelegate::UpdateWorldTransforms(int nodeIndex, const glm::dmat4& parentWorld, bool parentVisible) {
+  Node& n = *_nodes[nodeIndex];
+  n.world = parentWorld * n.local;
+  const bool wasVisible = n.visible;
+  n.visible = parentVisible && n.visibleSelf;
+  if (_index) {
+    auto& tracker = _index->GetChangeTracker();
+    DirtyBits bits = RprimDirtyBits::DirtyTransform;
+    if (wasVisible != n.visible) bits |= RprimDirtyBits::DirtyVisibility;
+    for (const PrimPath& r : n.rprims) tracker.MarkRprimDirty(r, bits);
+    if (!n.camera.IsEmpty()) tracker.MarkSprimDirty(n.camera, CameraDirtyBits::DirtyTransform);
+    if (!n.light.IsEmpty()) tracker.MarkSprimDirty(n.light, LightDirtyBits::DirtyTransform);
+  }
+  for (int child : _model->nodes[nodeIndex].children) {
+    if (child >= 0 && std::size_t(child) < _nodes.size() && _nodes[child]) UpdateWorldTransforms(child, n.world, n.visible);
+  }
+}
+
+namespace {
+int FindNode(const tinygltf::Model& model, const std::vector<std::unique_ptr<GltfSceneDelegate::Node>>& nodes,
+             const std::string& name) {
+  for (std::size_t i = 0; i < model.nodes.size(); ++i) {
+    if (nodes[i] && model.nodes[i].name == name) return int(i);
+  }
+  return -1;
+}
+}  // namespace
+
+Expected<void> GltfSceneDelegate::SetNodeLocalTransform(const std::string& nodeName, const glm::dmat4& local) {
+  const int i = FindNode(*_model, _nodes, nodeName);
+  if (i < 0) return MakeError(ErrorCode::InvalidValue, "no node named '" + nodeName + "' in the scene", _file);
+  _nodes[i]->local = local;
+  const Node& n = *_nodes[i];
+  const glm::dmat4 parentWorld = n.parent >= 0 ? _nodes[n.parent]->world : glm::dmat4(1.0);
+  const bool parentVisible = n.parent >= 0 ? _nodes[n.parent]->visible : true;
+  UpdateWorldTransforms(i, parentWorld, parentVisible);
+  return {};
+}
+
+Expected<void> GltfSceneDelegate::SetNodeVisible(const std::string& nodeName, bool visible) {
+  const int i = FindNode(*_model, _nodes, nodeName);
+  if (i < 0) return MakeError(ErrorCode::InvalidValue, "no node named '" + nodeName + "' in the scene", _file);
+  _nodes[i]->visibleSelf = visible;
+  const Node& n = *_nodes[i];
+  const bool parentVisible = n.parent >= 0 ? _nodes[n.parent]->visible : true;
+  // Only visibility changes here; transforms stay, so mark just DirtyVisibility.
+  std::vector<int> stack{i};
+  while (!stack.empty()) {
+    const int k = stack.back();
+    stack.pop_back();
+    Node& nk = *_nodes[k];
+    const bool pv = nk.parent >= 0 && k != i ? _nodes[nk.parent]->visible : parentVisible;
+    const bool was = nk.visible;
+    nk.visible = pv && nk.visibleSelf;
+    if (was != nk.visible && _index) {
+      for (const PrimPath& r : nk.rprims) _index->GetChangeTracker().MarkRprimDirty(r, RprimDirtyBits::DirtyVisibility);
+    }
+    for (int child : _model->nodes[k].children) {
+      if (child >= 0 && std::size_t(child) < _nodes.size() && _nodes[child]) stack.push_back(child);
+    }
+  }
+  return {};
+}
+
+}  // namespace hdgltf::gltf

@@ -1,0 +1,97 @@
+#pragma once
+// GltfSceneDelegate: translates a glTF 2.0 asset (.gltf/.glb, parsed by tinygltf) into
+// render-index prims and answers the render index's pull queries.
+// Prims it inserts:
+//   rprims  "mesh"    <nodePath>/prim<k>       one per triangle primitive instance
+//   sprims  "material" /Materials/<name>       one per glTF material used (+ a default)
+//           "camera"  <nodePath>/camera        "light" <nodePath>/light
+//   bprims  "texture" /Textures/image<i>_<cs>  one per (image, color space) a material uses
+// Images are decoded (OpenImageIO) lazily, the first time a texture bprim asks, once each.
+// Thread safety: after Populate, all Get* methods are safe to call concurrently.
+// Edits (SetMaterialParameter, SetNodeTransform, SetVisible) mark only the affected prims dirty.
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "hdgltf/schema/renderIndex.h"
+#include "hdgltf/schema/sceneDelegate.h"
+
+namespace tinygltf {
+class Model;
+}
+
+namespace hdgltf::gltf {
+
+class MaterialTranslator;
+
+class GltfSceneDelegate : public SceneDelegate {
+ public:
+  GltfSceneDelegate();
+  ~GltfSceneDelegate() override;
+
+  Expected<void> Load(const SceneSource& source, const SceneLoadOptions& options) override;
+  void Populate(RenderIndex& index) override;
+  std::vector<Diagnostic> GetDiagnostics() const override;
+
+  MeshTopology GetMeshTopology(const PrimPath& id) override;
+  Range3d GetExtent(const PrimPath& id) override;
+  glm::dmat4 GetTransform(const PrimPath& id) override;
+  bool GetVisible(const PrimPath& id) override;
+  bool GetDoubleSided(const PrimPath& id) override;
+  CullStyle GetCullStyle(const PrimPath& id) override;
+  Value Get(const PrimPath& id, const Token& key) override;
+  PrimvarDescriptorVector GetPrimvarDescriptors(const PrimPath& id, Interpolation interpolation) override;
+  PrimPath GetMaterialId(const PrimPath& rprimId) override;
+  int GetPrimId(const PrimPath& rprimId) override;
+  MaterialNetwork GetMaterialResource(const PrimPath& materialId) override;
+  Value GetCameraParamValue(const PrimPath& cameraId, const Token& key) override;
+  Value GetLightParamValue(const PrimPath& lightId, const Token& key) override;
+
+  // --- Scripted edits (call between renders, on the thread that drives the engine) ------
+  /// Sets a parameter of a node in a material network; marks the material DirtyParams.
+  Expected<void> SetMaterialParameter(const PrimPath& nodePath, const Token& input, const Value& value);
+  /// Replaces a glTF node's local transform; marks the rprims/cameras/lights under it.
+  Expected<void> SetNodeLocalTransform(const std::string& nodeName, const glm::dmat4& local);
+  /// Shows or hides a glTF node and its descendants; marks their rprims DirtyVisibility.
+  Expected<void> SetNodeVisible(const std::string& nodeName, bool visible);
+
+  /// Prim ids of the scene's glTF cameras in glTF camera-index order of first use.
+  std::vector<PrimPath> GetCameraIds() const;
+
+  struct Mesh;
+  struct Texture;
+  struct Node;
+  struct PrimitiveArrays;
+
+ private:
+  void Warn(const std::string& message, const std::string& pointer);
+  void TranslateNode(int nodeIndex, const PrimPath& parentPath, const glm::dmat4& parentWorld, bool parentVisible,
+                     std::vector<int>& stack);
+  void TranslatePrimitives(int nodeIndex, const PrimPath& nodePath, const glm::dmat4& world);
+  PrimPath MaterialPathFor(int materialIndex);
+  void UpdateWorldTransforms(int nodeIndex, const glm::dmat4& parentWorld, bool parentVisible);
+
+  std::unique_ptr<tinygltf::Model> _model;
+  std::unique_ptr<MaterialTranslator> _materialTranslator;
+  std::string _file;
+  std::string _baseDir;
+  int _sceneIndex = -1;
+  RenderIndex* _index = nullptr;  // held weakly, set by Populate
+
+  std::vector<std::vector<std::uint8_t>> _encodedImages;  // raw file bytes per glTF image
+  std::map<PrimPath, std::unique_ptr<Mesh>> _meshes;
+  std::map<PrimPath, MaterialNetwork> _materials;
+  std::map<int, PrimPath> _materialPaths;
+  std::map<PrimPath, std::unique_ptr<Texture>> _textures;
+  std::map<PrimPath, int> _cameras;  // -> glTF node index
+  std::map<PrimPath, int> _lights;   // -> glTF node index
+  std::vector<std::unique_ptr<Node>> _nodes;  // per glTF node index, scene nodes only
+  std::map<std::pair<int, int>, std::shared_ptr<PrimitiveArrays>> _primitiveCache;  // (mesh, primitive)
+  std::vector<Diagnostic> _diagnostics;
+  mutable std::mutex _diagMutex;
+};
+
+}  // namespace hdgltf::gltf

@@ -1,0 +1,47 @@
+#include "imageDecoder.h"
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+
+namespace hdgltf::gltf {
+
+Expected<std::shared_ptr<const ImageData>> DecodeImage(const std::vector<std::uint8_t>& bytes, const std::string& nameHint,
+                                                       const std::string& mimeType, const Token& colorSpace) {
+  if (bytes.empty()) return MakeError(ErrorCode::ImageIO, "image has no data", nameHint);
+  // OpenImageIO picks the reader by file name; glTF images are PNG or JPEG by mime type.
+  std::string ext = ".png";
+  if (mimeType == "image/jpeg" || (bytes.size() > 2 && bytes[0] == 0xFF && bytes[1] == 0xD8)) ext = ".jpg";
+  else if (mimeType == "image/webp") ext = ".webp";
+  OIIO::Filesystem::IOMemReader reader(bytes.data(), bytes.size());
+  auto in = OIIO::ImageInput::open("memory" + ext, nullptr, &reader);
+  if (!in) return MakeError(ErrorCode::ImageIO, "cannot decode image: " + OIIO::geterror(), nameHint);
+  const OIIO::ImageSpec& spec = in->spec();
+  if (spec.width <= 0 || spec.height <= 0 || spec.width > 16384 || spec.height > 16384 || spec.nchannels <= 0) {
+    return MakeError(ErrorCode::ImageIO, "image size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+                                             " is outside 1..16384", nameHint);
+  }
+  auto img = std::make_shared<ImageData>();
+  img->width = spec.width;
+  img->height = spec.height;
+  img->channels = std::min(spec.nchannels, 4);
+  img->colorSpace = colorSpace;
+  OIIO::TypeDesc type = OIIO::TypeDesc::UINT8;
+  std::size_t bytesPerChannel = 1;
+  if (spec.format == OIIO::TypeDesc::UINT16) {
+    type = OIIO::TypeDesc::UINT16;
+    img->format = ImageData::Format::UInt16;
+    bytesPerChannel = 2;
+  } else if (spec.format.basetype == OIIO::TypeDesc::FLOAT || spec.format.basetype == OIIO::TypeDesc::HALF) {
+    type = OIIO::TypeDesc::FLOAT;
+    img->format = ImageData::Format::Float32;
+    bytesPerChannel = 4;
+  }
+  img->pixels.resize(std::size_t(spec.width) * spec.height * img->channels * bytesPerChannel);
+  if (!in->read_image(0, 0, 0, img->channels, type, img->pixels.data())) {
+    return MakeError(ErrorCode::ImageIO, "cannot decode image: " + in->geterror(), nameHint);
+  }
+  in->close();
+  return std::shared_ptr<const ImageData>(std::move(img));
+}
+
+}  // namespace hdgltf::gltf

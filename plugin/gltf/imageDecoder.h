@@ -1,0 +1,19 @@
+#pragma once
+// Decodes encoded image bytes (PNG, JPEG, ... whatever OpenImageIO reads) into ImageData.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "hdgltf/schema/result.h"
+#include "hdgltf/schema/value.h"
+
+namespace hdgltf::gltf {
+
+/// `nameHint` names the image in errors and picks the format by extension when the bytes
+/// do not (".png", ".jpg"). The color space is recorded, never guessed from bit depth.
+/// Pixel dimensions above 16384 or images over 1 GiB are rejected.
+Expected<std::shared_ptr<const ImageData>> DecodeImage(const std::vector<std::uint8_t>& bytes, const std::string& nameHint,
+                                                       const std::string& mimeType, const Token& colorSpace);
+
+}  // namespace hdgltf::gltf

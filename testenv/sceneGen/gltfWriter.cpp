@@ -1,0 +1,350 @@
+#include "gltfWriter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include <glm/common.hpp>
+#include <OpenImageIO/imageio.h>
+#include <unistd.h>
+
+namespace hdgltf::scenegen {
+using json = nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+constexpr int kFloat = 5126;
+constexpr int kUInt32 = 5125;
+constexpr int kArrayBuffer = 34962;
+constexpr int kElementArrayBuffer = 34963;
+constexpr double kPi = 3.14159265358979323846;
+}  // namespace
+
+MeshData MakeUvSphere(int segments, int rings, float radius) {
+  MeshData m;
+  for (int r = 0; r <= rings; ++r) {
+    const double v = double(r) / rings;
+    const double phi = v * kPi;  // 0 at +Y
+    for (int s = 0; s <= segments; ++s) {
+      const double u = double(s) / segments;
+      const double theta = u * 2.0 * kPi;
+      const glm::vec3 n(float(std::sin(phi) * std::sin(theta)), float(std::cos(phi)), float(std::sin(phi) * std::cos(theta)));
+      m.positions.push_back(n * radius);
+      m.normals.push_back(n);
+      m.uvs.push_back({float(u), float(v)});
+    }
+  }
+  const int stride = segments + 1;
+  for (int r = 0; r < rings; ++r) {
+    for (int s = 0; s < segments; ++s) {
+      const std::uint32_t a = r * stride + s, b = a + stride, c = b + 1, d = a + 1;
+      if (r != 0) m.indices.insert(m.indices.end(), {a, b, d});
+      if (r != rings - 1) m.indices.insert(m.indices.end(), {d, b, c});
+    }
+  }
+  return m;
+}
+
+MeshData MakePlane(float size, float uvRepeat) {
+  MeshData m;
+  const float h = size * 0.5f;
+  m.positions = {{-h, 0, -h}, {-h, 0, h}, {h, 0, h}, {h, 0, -h}};
+  m.normals.assign(4, {0, 1, 0});
+  m.uvs = {{0, 0}, {0, uvRepeat}, {uvRepeat, uvRepeat}, {uvRepeat, 0}};
+  m.indices = {0, 1, 2, 0, 2, 3};
+  return m;
+}
+
+MeshData MakeCube(float size) {
+  MeshData m;
+  const float h = size * 0.5f;
+  const glm::vec3 axes[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (const glm::vec3& n : axes) {
+    // Two tangents spanning the face, chosen so (t, b, n) is right-handed.
+    const glm::vec3 t = std::abs(n.y) > 0.5f ? glm::vec3(1, 0, 0) : glm::vec3(-n.z, 0, n.x);
+    const glm::vec3 b(n.y * t.z - n.z * t.y, n.z * t.x - n.x * t.z, n.x * t.y - n.y * t.x);
+    const std::uint32_t base = static_cast<std::uint32_t>(m.positions.size());
+    const glm::vec2 corners[4] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+    for (const glm::vec2& c : corners) {
+      m.positions.push_back((n + t * c.x + b * c.y) * h);
+      m.normals.push_back(n);
+      m.uvs.push_back({(c.x + 1) * 0.5f, 1.0f - (c.y + 1) * 0.5f});
+    }
+    m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+  }
+  return m;
+}
+
+Rgba8Image MakeChecker(int size, int cells, glm::u8vec4 a, glm::u8vec4 b) {
+  Rgba8Image img;
+  img.width = img.height = size;
+  img.pixels.resize(std::size_t(size) * size * 4);
+  const int cell = std::max(1, size / cells);
+  for (int y = 0; y < size; ++y) {
+    for (int x = 0; x < size; ++x) {
+      const glm::u8vec4 c = ((x / cell + y / cell) % 2) ? b : a;
+      std::memcpy(&img.pixels[(std::size_t(y) * size + x) * 4], &c, 4);
+    }
+  }
+  return img;
+}
+
+std::vector<std::uint8_t> EncodePng(const Rgba8Image& image) {
+  char tmpl[] = "/tmp/hdgltf_png_XXXXXX";
+  const int fd = mkstemp(tmpl);
+  if (fd < 0) return {};
+  close(fd);
+  const std::string path = std::string(tmpl) + ".png";
+  std::rename(tmpl, path.c_str());
+  std::vector<std::uint8_t> bytes;
+  auto out = OIIO::ImageOutput::create(path);
+  if (out) {
+    OIIO::ImageSpec spec(image.width, image.height, 4, OIIO::TypeDesc::UINT8);
+    if (out->open(path, spec) && out->write_image(OIIO::TypeDesc::UINT8, image.pixels.data()) && out->close()) {
+      std::ifstream in(path, std::ios::binary);
+      bytes.assign(std::istreambuf_iterator<char>(in), {});
+    }
+  }
+  std::remove(path.c_str());
+  return bytes;
+}
+
+GltfWriter::GltfWriter() {
+  _json = {{"asset", {{"version", "2.0"}, {"generator", "hdgltf sceneGen"}}},
+           {"scene", 0},
+           {"scenes", json::array({json{{"nodes", json::array()}}})}};
+}
+
+int GltfWriter::AddBufferView(const void* data, std::size_t bytes, int target) {
+  while (_bin.size() % 4) _bin.push_back(0);
+  const std::size_t offset = _bin.size();
+  _bin.resize(offset + bytes);
+  std::memcpy(_bin.data() + offset, data, bytes);
+  json view = {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", bytes}};
+  if (target) view["target"] = target;
+  _json["bufferViews"].push_back(view);
+  return int(_json["bufferViews"].size()) - 1;
+}
+
+int GltfWriter::AddAccessor(int bufferView, int componentType, std::size_t count, const char* type,
+                            const std::vector<float>& min, const std::vector<float>& max) {
+  json acc = {{"bufferView", bufferView}, {"componentType", componentType}, {"count", count}, {"type", type}};
+  if (!min.empty()) acc["min"] = min;
+  if (!max.empty()) acc["max"] = max;
+  _json["accessors"].push_back(acc);
+  return int(_json["accessors"].size()) - 1;
+}
+
+int GltfWriter::AddGeometry(const MeshData& m) {
+  json attrs;
+  glm::vec3 lo(1e30f), hi(-1e30f);
+  for (const auto& p : m.positions) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  attrs["POSITION"] = AddAccessor(AddBufferView(m.positions.data(), m.positions.size() * 12, kArrayBuffer), kFloat,
+                                  m.positions.size(), "VEC3", {lo.x, lo.y, lo.z}, {hi.x, hi.y, hi.z});
+  if (!m.normals.empty())
+    attrs["NORMAL"] = AddAccessor(AddBufferView(m.normals.data(), m.normals.size() * 12, kArrayBuffer), kFloat, m.normals.size(), "VEC3");
+  if (!m.uvs.empty())
+    attrs["TEXCOORD_0"] = AddAccessor(AddBufferView(m.uvs.data(), m.uvs.size() * 8, kArrayBuffer), kFloat, m.uvs.size(), "VEC2");
+  if (!m.colors.empty())
+    attrs["COLOR_0"] = AddAccessor(AddBufferView(m.colors.data(), m.colors.size() * 16, kArrayBuffer), kFloat, m.colors.size(), "VEC4");
+  json prim = {{"attributes", attrs}, {"mode", 4}};
+  if (!m.indices.empty())
+    prim["indices"] = AddAccessor(AddBufferView(m.indices.data(), m.indices.size() * 4, kElementArrayBuffer), kUInt32, m.indices.size(), "SCALAR");
+  _geometries.push_back(prim);
+  return int(_geometries.size()) - 1;
+}
+
+int GltfWriter::AddMesh(int geometry, int material, const std::string& name) {
+  json prim = _geometries.at(geometry);
+  if (material >= 0) prim["material"] = material;
+  json mesh = {{"primitives", json::array({prim})}};
+  if (!name.empty()) mesh["name"] = name;
+  _json["meshes"].push_back(mesh);
+  return int(_json["meshes"].size()) - 1;
+}
+
+int GltfWriter::AddMaterial(const json& material) {
+  _json["materials"].push_back(material);
+  return int(_json["materials"].size()) - 1;
+}
+
+int GltfWriter::AddImage(const Rgba8Image& image, const std::string& name) {
+  ImageBlob blob{name, EncodePng(image), -1};
+  blob.bufferView = AddBufferView(blob.png.data(), blob.png.size(), 0);
+  _images.push_back(std::move(blob));
+  _json["images"].push_back({{"name", name}, {"mimeType", "image/png"}});
+  return int(_json["images"].size()) - 1;
+}
+
+int GltfWriter::AddTexture(int image, int magFilter, int minFilter, int wrapS, int wrapT) {
+  _json["samplers"].push_back({{"magFilter", magFilter}, {"minFilter", minFilter}, {"wrapS", wrapS}, {"wrapT", wrapT}});
+  _json["textures"].push_back({{"source", image}, {"sampler", int(_json["samplers"].size()) - 1}});
+  return int(_json["textures"].size()) - 1;
+}
+
+int GltfWriter::AddCamera(const json& camera) {
+  _json["cameras"].push_back(camera);
+  return int(_json["cameras"].size()) - 1;
+}
+
+int GltfWriter::AddLight(const json& light) {
+  auto& used = _json["extensionsUsed"];
+  if (!used.is_array() || std::find(used.begin(), used.end(), "KHR_lights_punctual") == used.end()) {
+    used.push_back("KHR_lights_punctual");
+  }
+  auto& lights = _json["extensions"]["KHR_lights_punctual"]["lights"];
+  lights.push_back(light);
+  return int(lights.size()) - 1;
+}
+
+int GltfWriter::AddNode(const json& node) {
+  _json["nodes"].push_back(node);
+  return int(_json["nodes"].size()) - 1;
+}
+
+int GltfWriter::AddRootNode(const json& node) {
+  const int n = AddNode(node);
+  _json["scenes"][0]["nodes"].push_back(n);
+  return n;
+}
+
+void GltfWriter::AddChild(int parent, int child) { _json["nodes"][parent]["children"].push_back(child); }
+
+std::vector<std::uint8_t> GltfWriter::ToGlb() const {
+  json j = _json;
+  std::vector<std::uint8_t> bin = _bin;
+  while (bin.size() % 4) bin.push_back(0);
+  if (!bin.empty()) j["buffers"] = json::array({json{{"byteLength", bin.size()}}});
+  for (std::size_t i = 0; i < _images.size(); ++i) j["images"][i]["bufferView"] = _images[i].bufferView;
+  std::string text = j.dump();
+  while (text.size() % 4) text.push_back(' ');
+  std::vector<std::uint8_t> out;
+  auto u32 = [&](std::uint32_t v) {
+    for (int k = 0; k < 4; ++k) out.push_back(std::uint8_t(v >> (8 * k)));
+  };
+  const std::uint32_t total = 12 + 8 + std::uint32_t(text.size()) + (bin.empty() ? 0 : 8 + std::uint32_t(bin.size()));
+  u32(0x46546C67);  // "glTF"
+  u32(2);
+  u32(total);
+  u32(std::uint32_t(text.size()));
+  u32(0x4E4F534A);  // "JSON"
+  out.insert(out.end(), text.begin(), text.end());
+  if (!bin.empty()) {
+    u32(std::uint32_t(bin.size()));
+    u32(0x004E4942);  // "BIN\0"
+    out.insert(out.end(), bin.begin(), bin.end());
+  }
+  return out;
+}
+
+bool GltfWriter::Write(const std::string& path) const {
+  const fs::path p(path);
+  if (p.extension() == ".glb") {
+    const auto bytes = ToGlb();
+    std::ofstream f(path, std::ios::binary);
+    f.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+    return bool(f);
+  }
+  // .gltf: buffer and images as files beside it.
+  json j = _json;
+  const std::string binName = p.stem().string() + ".bin";
+  if (!_bin.empty()) {
+    j["buffers"] = json::array({json{{"byteLength", _bin.size()}, {"uri", binName}}});
+    std::ofstream b(p.parent_path() / binName, std::ios::binary);
+    b.write(reinterpret_cast<const char*>(_bin.data()), std::streamsize(_bin.size()));
+    if (!b) return false;
+  }
+  for (std::size_t i = 0; i < _images.size(); ++i) {
+    const std::string name = p.stem().string() + "_" + _images[i].name + ".png";
+    j["images"][i] = {{"uri", name}, {"name", _images[i].name}};
+    std::ofstream im(p.parent_path() / name, std::ios::binary);
+    im.write(reinterpret_cast<const char*>(_images[i].png.data()), std::streamsize(_images[i].png.size()));
+    if (!im) return false;
+  }
+  std::ofstream f(path);
+  f << j.dump(1);
+  return bool(f);
+}
+
+GltfWriter BuildDemoScene() {
+  GltfWriter w;
+  const int sphere = w.AddGeometry(MakeUvSphere(48, 24, 0.42f));
+  const int n = 5;
+  for (int row = 0; row < n; ++row) {
+    for (int col = 0; col < n; ++col) {
+      const double metallic = double(col) / (n - 1), roughness = double(row) / (n - 1);
+      const int mat = w.AddMaterial({{"name", "m" + std::to_string(col) + "_r" + std::to_string(row)},
+                                     {"pbrMetallicRoughness",
+                                      {{"baseColorFactor", {0.9, 0.55, 0.25, 1.0}},
+                                       {"metallicFactor", metallic},
+                                       {"roughnessFactor", roughness}}}});
+      const int mesh = w.AddMesh(sphere, mat, "sphere");
+      w.AddRootNode({{"name", "sphere_m" + std::to_string(col) + "_r" + std::to_string(row)},
+                     {"mesh", mesh},
+                     {"translation", {(col - 2) * 1.0, 0.5 + row * 1.0, 0.0}}});
+    }
+  }
+  const int checkerImage = w.AddImage(MakeChecker(256, 8, {200, 200, 200, 255}, {70, 70, 80, 255}), "checker");
+  const int checker = w.AddTexture(checkerImage);
+  const int groundMat = w.AddMaterial({{"name", "ground"},
+                                       {"pbrMetallicRoughness",
+                                        {{"baseColorTexture", {{"index", checker}}},
+                                         {"metallicFactor", 0.0},
+                                         {"roughnessFactor", 0.8}}}});
+  const int ground = w.AddMesh(w.AddGeometry(MakePlane(12.0f, 6.0f)), groundMat, "ground");
+  w.AddRootNode({{"name", "ground"}, {"mesh", ground}, {"translation", {0.0, 0.0, -0.6}}});
+  const int cam = w.AddCamera({{"type", "perspective"},
+                               {"perspective", {{"yfov", 0.75}, {"znear", 0.1}, {"zfar", 100.0}}}});
+  // Camera at (0, 3.2, 7.5) looking at (0, 2.4, 0): a small downward pitch about X.
+  const double pitch = std::atan2(0.8, 7.5);
+  w.AddRootNode({{"name", "camera"},
+                 {"camera", cam},
+                 {"translation", {0.0, 3.2, 7.5}},
+                 {"rotation", {-std::sin(pitch / 2), 0.0, 0.0, std::cos(pitch / 2)}}});
+  const int sun = w.AddLight({{"type", "directional"}, {"color", {1.0, 0.97, 0.92}}, {"intensity", 3.0}, {"name", "sun"}});
+  // Sun from upper left front: rotate -Z toward (-0.5, -0.7, -0.5).
+  w.AddRootNode({{"name", "sun"},
+                 {"extensions", {{"KHR_lights_punctual", {{"light", sun}}}}},
+                 {"rotation", {-0.3535534, -0.3535534, -0.1464466, 0.8535534}}});
+  return w;
+}
+
+GltfWriter BuildTexturedQuadScene() {
+  GltfWriter w;
+  const int img = w.AddImage(MakeChecker(64, 4, {230, 40, 40, 255}, {40, 40, 230, 255}), "checker");
+  const int tex = w.AddTexture(img, 9728, 9728);  // NEAREST: crisp cells
+  const int mat = w.AddMaterial({{"name", "checker"},
+                                 {"pbrMetallicRoughness",
+                                  {{"baseColorTexture", {{"index", tex}}}, {"metallicFactor", 0.0}, {"roughnessFactor", 1.0}}}});
+  MeshData quad = MakePlane(2.0f, 1.0f);
+  const int mesh = w.AddMesh(w.AddGeometry(quad), mat, "quad");
+  // Rotate the XZ plane to face +Z (the camera).
+  w.AddRootNode({{"name", "quad"}, {"mesh", mesh}, {"rotation", {0.7071068, 0.0, 0.0, 0.7071068}}});
+  const int cam = w.AddCamera({{"type", "perspective"}, {"perspective", {{"yfov", 0.9}, {"znear", 0.1}}}});
+  w.AddRootNode({{"name", "camera"}, {"camera", cam}, {"translation", {0.0, 0.0, 2.6}}});
+  return w;
+}
+
+GltfWriter BuildHierarchyScene() {
+  GltfWriter w;
+  const int cube = w.AddGeometry(MakeCube(1.0f));
+  const int red = w.AddMaterial({{"pbrMetallicRoughness", {{"baseColorFactor", {0.8, 0.1, 0.1, 1.0}}, {"metallicFactor", 0.0}}}});
+  const int green = w.AddMaterial({{"pbrMetallicRoughness", {{"baseColorFactor", {0.1, 0.8, 0.1, 1.0}}, {"metallicFactor", 0.0}}}});
+  const int parent = w.AddRootNode({{"name", "parent"}, {"translation", {0.0, 0.5, 0.0}}, {"rotation", {0.0, 0.3826834, 0.0, 0.9238795}}});
+  const int a = w.AddNode({{"name", "left"}, {"mesh", w.AddMesh(cube, red)}, {"translation", {-1.0, 0.0, 0.0}}});
+  const int b = w.AddNode({{"name", "right"}, {"mesh", w.AddMesh(cube, green)},
+                           {"matrix", {0.5, 0, 0, 0, 0, 0.5, 0, 0, 0, 0, 0.5, 0, 1.0, 0.0, 0.0, 1}}});
+  w.AddChild(parent, a);
+  w.AddChild(parent, b);
+  const int cam = w.AddCamera({{"type", "perspective"}, {"perspective", {{"yfov", 0.8}, {"znear", 0.1}, {"zfar", 50.0}}}});
+  w.AddRootNode({{"name", "camera"}, {"camera", cam}, {"translation", {0.0, 0.5, 5.0}}});
+  return w;
+}
+
+}  // namespace hdgltf::scenegen

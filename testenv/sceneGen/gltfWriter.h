@@ -1,0 +1,94 @@
+#pragma once
+// A small glTF 2.0 writer for the project's own test scenes and the embedded demo scene.
+// It builds the JSON with nlohmann-json and one binary buffer; images are PNG-encoded with
+// OpenImageIO. Not a general exporter: just enough to generate every test scene in code.
+//   GltfWriter w;
+//   int geo = w.AddGeometry(MakeUvSphere(32, 16, 1.0f));
+//   int mat = w.AddMaterial({{"pbrMetallicRoughness", {{"metallicFactor", 0.0}}}});
+//   int mesh = w.AddMesh(geo, mat);
+//   w.AddRootNode({{"mesh", mesh}});
+//   w.WriteGlb("scene.glb");
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+#include <nlohmann/json.hpp>
+
+namespace hdgltf::scenegen {
+
+/// Triangle mesh data, right-handed, Y-up, counter-clockwise front faces, glTF UVs (0,0 top-left).
+struct MeshData {
+  std::vector<glm::vec3> positions;
+  std::vector<glm::vec3> normals;     ///< may be empty
+  std::vector<glm::vec2> uvs;         ///< may be empty
+  std::vector<glm::vec4> colors;      ///< may be empty (COLOR_0)
+  std::vector<std::uint32_t> indices; ///< may be empty (non-indexed)
+};
+
+MeshData MakeUvSphere(int segments, int rings, float radius);
+/// Square in the XZ plane facing +Y, centered at the origin; UVs repeat `uvRepeat` times.
+MeshData MakePlane(float size, float uvRepeat);
+/// Axis-aligned cube with per-face normals and UVs.
+MeshData MakeCube(float size);
+
+/// 8-bit RGBA image, rows top to bottom.
+struct Rgba8Image {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> pixels;
+};
+Rgba8Image MakeChecker(int size, int cells, glm::u8vec4 a, glm::u8vec4 b);
+/// PNG bytes of the image (OpenImageIO, through a temporary file); empty on failure.
+std::vector<std::uint8_t> EncodePng(const Rgba8Image& image);
+
+class GltfWriter {
+ public:
+  GltfWriter();
+  /// Stores the mesh's attributes once; several meshes may share a geometry.
+  int AddGeometry(const MeshData& mesh);
+  /// A mesh with one triangle primitive over `geometry`; material -1 = none (default material).
+  int AddMesh(int geometry, int material, const std::string& name = {});
+  int AddMaterial(const nlohmann::json& material);
+  /// PNG image stored in the buffer (GLB) or beside the file (.gltf); returns the image index.
+  int AddImage(const Rgba8Image& image, const std::string& name);
+  /// Texture over an image with a sampler (glTF enums: 9729 LINEAR, 10497 REPEAT, ...).
+  int AddTexture(int image, int magFilter = 9729, int minFilter = 9987, int wrapS = 10497, int wrapT = 10497);
+  int AddCamera(const nlohmann::json& camera);
+  /// KHR_lights_punctual light; adds the extension to extensionsUsed.
+  int AddLight(const nlohmann::json& light);
+  int AddNode(const nlohmann::json& node);  ///< not in the scene unless a root or a child
+  int AddRootNode(const nlohmann::json& node);
+  void AddChild(int parent, int child);
+  nlohmann::json& Json() { return _json; }
+
+  /// Binary glTF with everything embedded.
+  std::vector<std::uint8_t> ToGlb() const;
+  /// Writes `path` (.glb embedded, or .gltf with <stem>.bin and images beside it). False on I/O error.
+  bool Write(const std::string& path) const;
+
+ private:
+  int AddBufferView(const void* data, std::size_t bytes, int target);
+  int AddAccessor(int bufferView, int componentType, std::size_t count, const char* type,
+                  const std::vector<float>& min = {}, const std::vector<float>& max = {});
+  nlohmann::json _json;
+  std::vector<std::uint8_t> _bin;
+  struct ImageBlob {
+    std::string name;
+    std::vector<std::uint8_t> png;
+    int bufferView;
+  };
+  std::vector<ImageBlob> _images;
+  std::vector<nlohmann::json> _geometries;  // attribute/indices accessors per geometry
+};
+
+/// The embedded demo: a 5×5 grid of spheres (metallic 0→1 left to right, roughness 0→1
+/// bottom to top) over a checker-textured ground plane, a camera and a directional light.
+GltfWriter BuildDemoScene();
+/// A textured quad facing the camera, for render tests: checker base color texture.
+GltfWriter BuildTexturedQuadScene();
+/// A transform hierarchy: a parent node rotated and translated with two children.
+GltfWriter BuildHierarchyScene();
+
+}  // namespace hdgltf::scenegen
