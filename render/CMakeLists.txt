@@ -1,1 +1,3 @@
-
+add_subdirectory(gl)
+add_subdirectory(io)
+add_subdirectory(cli)

@@ -43,7 +43,7 @@ struct NodeOutputDef {
   NodeValueType type = NodeValueType::Float;
 };
 
-struct NodeDefinition {
+struct HDGLTF_API NodeDefinition {
   Token id;
   Token context;  ///< "surface", "texture", "geometry", "math"
   std::string doc;

@@ -24,7 +24,7 @@ namespace hdgltf {
 class RenderIndex;
 
 /// Axis-aligned box; empty when min > max.
-struct Range3d {
+struct HDGLTF_API Range3d {
   glm::dvec3 min{1e300}, max{-1e300};
   bool IsEmpty() const { return min.x > max.x || min.y > max.y || min.z > max.z; }
   void Extend(const glm::dvec3& p);

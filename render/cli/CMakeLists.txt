@@ -1,0 +1,16 @@
+# The hdgltf command-line host. It links the core library and image output only; the glTF
+# scene delegate and the GL render delegate are reached through the plugin registry.
+set(demo_glb ${CMAKE_CURRENT_BINARY_DIR}/demo.glb)
+set(demo_cpp ${CMAKE_CURRENT_BINARY_DIR}/demoScene.cpp)
+add_custom_command(OUTPUT ${demo_glb}
+  COMMAND hdgltf_scenegen_tool demo ${demo_glb}
+  DEPENDS hdgltf_scenegen_tool COMMENT "Generating the embedded demo scene")
+add_custom_command(OUTPUT ${demo_cpp}
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${demo_glb} -DOUTPUT=${demo_cpp} -DSYMBOL=kHdgltfDemoScene
+          -P ${PROJECT_SOURCE_DIR}/cmake/EmbedFile.cmake
+  DEPENDS ${demo_glb} ${PROJECT_SOURCE_DIR}/cmake/EmbedFile.cmake COMMENT "Embedding the demo scene")
+
+add_executable(hdgltf main.cpp host.cpp ${demo_cpp})
+target_link_libraries(hdgltf PRIVATE hdgltf::schema hdgltf_io CLI11::CLI11 nlohmann_json::nlohmann_json hdgltf_warnings)
+install(TARGETS hdgltf RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+add_dependencies(hdgltf hdGltf hdGl)

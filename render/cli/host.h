@@ -1,0 +1,72 @@
+#pragma once
+// The hdgltf host: opens a scene through the plugin registry (scene delegate chosen by file
+// extension from plugInfo.json), renders it with the highest-priority render delegate, and
+// writes AOVs with render/io. Knows no plugin type: only schema/ interfaces.
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "hdgltf/schema/engine.h"
+#include "hdgltf/schema/pluginRegistry.h"
+#include "hdgltf/schema/renderIndex.h"
+#include "hdgltf/schema/sceneDelegate.h"
+
+namespace hdgltf::cli {
+
+struct RenderOptions {
+  int width = 960;
+  int height = 540;
+  std::string camera;                  ///< glTF camera name or index; empty = automatic
+  std::optional<glm::dvec3> orbit;     ///< theta, phi (degrees), radius (model-viewer)
+  std::optional<glm::dvec3> target;
+  double yfovDegrees = 45.0;
+  std::vector<std::string> aovs{"color"};
+  int msaa = 4;
+};
+
+struct Frame {
+  int width = 0, height = 0;
+  struct Aov {
+    std::string name;
+    int channels = 0;
+    std::vector<float> pixels;  ///< rows top to bottom
+  };
+  std::vector<Aov> aovs;
+  std::string cameraDescription;
+};
+
+class Host {
+ public:
+  explicit Host(PluginRegistry& registry) : _registry(registry) {}
+  ~Host();
+
+  /// Loads the scene with the scene delegate plugin registered for its extension.
+  Expected<void> Open(const SceneSource& source, const SceneLoadOptions& options);
+  /// Creates and initializes the render delegate plugin, then populates the index.
+  Expected<void> CreateRenderer(const std::string& renderDelegateType = {});
+  Expected<Frame> Render(const RenderOptions& options);
+
+  SceneDelegate* GetSceneDelegate() const { return _scene.get(); }
+  RenderDelegate* GetRenderDelegate() const { return _renderer.get(); }
+  RenderIndex* GetRenderIndex() const { return _index.get(); }
+  const std::string& GetSceneDelegateType() const { return _sceneType; }
+  /// World-space bounds of every visible rprim.
+  Range3d ComputeWorldBounds() const;
+
+ private:
+  Expected<PrimPath> ResolveCamera(const std::string& spec) const;
+
+  PluginRegistry& _registry;
+  std::unique_ptr<SceneDelegate> _scene;
+  std::unique_ptr<RenderDelegate> _renderer;
+  std::unique_ptr<RenderIndex> _index;
+  std::unique_ptr<RenderTask> _task;
+  Engine _engine;
+  std::string _sceneType;
+  std::string _file;
+};
+
+}  // namespace hdgltf::cli

@@ -1,0 +1,181 @@
+// hdgltf: command-line host. Exit codes: 0 success, 1 the input or the render failed,
+// 2 usage error. Errors go to stderr, one line each, naming the file and JSON pointer.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "hdgltf/schema/tokens.h"
+#include "host.h"
+#include "imageOutput.h"
+
+extern const std::uint8_t kHdgltfDemoScene[];
+extern const std::size_t kHdgltfDemoSceneSize;
+
+namespace {
+
+using namespace hdgltf;
+
+constexpr int kExitOk = 0;
+constexpr int kExitFailed = 1;
+constexpr int kExitUsage = 2;
+
+int Fail(const Error& e) {
+  std::cerr << "hdgltf: " << e.ToString() << "\n";
+  return kExitFailed;
+}
+
+SceneSource SourceFor(const std::string& input) {
+  SceneSource src;
+  if (input.empty()) {
+    // The embedded demo: bytes compiled into the binary, no file access at all.
+    src.path = "<embedded>/demo.glb";
+    src.bytes = std::make_shared<std::vector<std::uint8_t>>(kHdgltfDemoScene, kHdgltfDemoScene + kHdgltfDemoSceneSize);
+  } else {
+    src.path = input;
+  }
+  return src;
+}
+
+void PrintDiagnostics(const SceneDelegate& scene) {
+  for (const Diagnostic& d : scene.GetDiagnostics()) std::cerr << "hdgltf: " << d.ToString() << "\n";
+}
+
+int RunRender(const std::string& input, const std::string& output, cli::RenderOptions options, int sceneIndex,
+              const std::string& orbit, const std::string& target, bool quiet) {
+  const auto start = std::chrono::steady_clock::now();
+  auto parse3 = [](const std::string& s, glm::dvec3& out) {
+    return std::sscanf(s.c_str(), "%lf,%lf,%lf", &out.x, &out.y, &out.z) == 3;
+  };
+  if (!orbit.empty()) {
+    glm::dvec3 o;
+    if (!parse3(orbit, o)) {
+      std::cerr << "hdgltf: --orbit expects THETA,PHI,RADIUS\n";
+      return kExitUsage;
+    }
+    options.orbit = o;
+  }
+  if (!target.empty()) {
+    glm::dvec3 t;
+    if (!parse3(target, t)) {
+      std::cerr << "hdgltf: --target expects X,Y,Z\n";
+      return kExitUsage;
+    }
+    options.target = t;
+  }
+  const std::string ext = std::filesystem::path(output).extension().string();
+  if (ext != ".png" && ext != ".exr") {
+    std::cerr << "hdgltf: " << output << ": output must end in .png or .exr\n";
+    return kExitUsage;
+  }
+  cli::Host host(PluginRegistry::GetInstance());
+  SceneLoadOptions load;
+  load.sceneIndex = sceneIndex;
+  if (auto ok = host.Open(SourceFor(input), load); !ok) return Fail(ok.error());
+  if (auto ok = host.CreateRenderer(); !ok) return Fail(ok.error());
+  auto frame = host.Render(options);
+  if (!frame) return Fail(frame.error());
+  PrintDiagnostics(*host.GetSceneDelegate());
+  {
+    const auto stats = host.GetRenderDelegate()->GetRenderStats();
+    if (auto it = stats.find("errors"); it != stats.end()) {
+      const std::string text = ValueGetOr(it->second, std::string());
+      std::size_t b = 0;
+      while (b < text.size()) {
+        std::size_t e = text.find('\n', b);
+        if (e == std::string::npos) e = text.size();
+        if (e > b) std::cerr << "hdgltf: warning: " << text.substr(b, e - b) << "\n";
+        b = e + 1;
+      }
+    }
+  }
+
+  std::vector<io::ImageLayer> layers;
+  for (const auto& a : frame->aovs) {
+    io::ImageLayer l;
+    l.name = a.name;
+    l.channels = a.channels;
+    l.pixels = a.pixels;
+    if (a.name == "color") l.channelNames = {"R", "G", "B", "A"};
+    else if (a.name == "depth") l.channelNames = {"Z"};
+    else if (a.name == "normal") l.channelNames = {"N.X", "N.Y", "N.Z"};
+    else l.channelNames = {a.name};
+    layers.push_back(std::move(l));
+  }
+  if (ext == ".png" && layers.front().name != "color") {
+    std::cerr << "hdgltf: " << output << ": PNG output needs the color AOV first\n";
+    return kExitUsage;
+  }
+  auto display = io::DisplayTransform::CreateSrgbStandard();
+  if (!display) return Fail(display.error());
+  const std::map<std::string, std::string> metadata = {
+      {"hdgltf:camera", frame->cameraDescription},
+      {"hdgltf:colorSpace", "lin_rec709"},
+      {"hdgltf:input", input.empty() ? std::string("<embedded demo>") : input},
+      {"hdgltf:msaa", std::to_string(options.msaa)}};
+  if (auto ok = io::WriteImage(output, frame->width, frame->height, layers, metadata, &*display); !ok) return Fail(ok.error());
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!quiet) {
+    const auto stats = host.GetRenderDelegate()->GetRenderStats();
+    auto stat = [&](const char* k) { auto it = stats.find(k); return it == stats.end() ? 0 : ValueGetOr(it->second, 0); };
+    std::printf("hdgltf: wrote %s (%dx%d, camera %s) in %.3f s; %d programs compiled, %d textures, %d draws\n",
+                output.c_str(), frame->width, frame->height, frame->cameraDescription.c_str(), seconds,
+                stat("programsCompiled"), stat("texturesUploaded"), stat("drawCalls"));
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"hdgltf: a Hydra-style glTF 2.0 pipeline (scene delegate -> render index -> OpenGL)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "hdgltf 0.1.0");
+
+  // render
+  auto* render = app.add_subcommand("render", "Render a glTF file (or the embedded demo scene) to PNG or EXR");
+  std::string input, output;
+  cli::RenderOptions options;
+  int sceneIndex = -1;
+  std::string orbit, target, aovList = "color";
+  bool quiet = false;
+  render->add_option("input", input, "scene file (.gltf/.glb); omit for the embedded demo scene");
+  render->add_option("-o,--output", output, "output image (.png display-referred, .exr scene-linear)")->required();
+  render->add_option("--width", options.width, "image width in pixels")->capture_default_str()->check(CLI::Range(1, 16384));
+  render->add_option("--height", options.height, "image height in pixels")->capture_default_str()->check(CLI::Range(1, 16384));
+  render->add_option("--camera", options.camera, "glTF camera by name or index (default: the first, else automatic)");
+  auto* orbitOpt = render->add_option("--orbit", orbit, "THETA,PHI,RADIUS: model-viewer orbit (degrees, scene units)");
+  render->add_option("--target", target, "X,Y,Z orbit target (default: scene bounds center)")->needs(orbitOpt);
+  render->add_option("--yfov", options.yfovDegrees, "vertical field of view in degrees for orbit/automatic cameras")
+      ->capture_default_str()->check(CLI::Range(1.0, 179.0));
+  render->add_option("--aov", aovList, "comma-separated AOVs: color,depth,normal,primId (EXR holds all)")->capture_default_str();
+  render->add_option("--msaa", options.msaa, "MSAA samples (1 = off)")->capture_default_str()->check(CLI::Range(1, 16));
+  render->add_option("--scene", sceneIndex, "glTF scene index (default: the asset's default scene)");
+  render->add_flag("-q,--quiet", quiet, "print nothing on success");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitUsage;
+  }
+  if (*render) {
+    options.aovs.clear();
+    std::size_t start = 0;
+    while (start <= aovList.size()) {
+      std::size_t end = aovList.find(',', start);
+      if (end == std::string::npos) end = aovList.size();
+      if (end > start) options.aovs.push_back(aovList.substr(start, end - start));
+      start = end + 1;
+    }
+    if (!orbit.empty() && !options.camera.empty()) {
+      std::cerr << "hdgltf: --camera and --orbit exclude each other\n";
+      return kExitUsage;
+    }
+    return RunRender(input, output, options, sceneIndex, orbit, target, quiet);
+  }
+  return kExitUsage;
+}

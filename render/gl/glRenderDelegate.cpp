@@ -1,0 +1,456 @@
+#include "glRenderDelegate.h"
+
+#include <cmath>
+#include <cstring>
+
+#include <glm/matrix.hpp>
+
+#include "hdgltf/schema/tokens.h"
+
+namespace hdgltf::gl {
+
+// --- Prims: CPU side (Sync runs on worker threads; no GL calls here) ---------------------
+
+void GlTexture::Sync(SceneDelegate* delegate, RenderParam*, DirtyBits* dirtyBits) {
+  if (delegate && (*dirtyBits & BprimDirtyBits::DirtyTexture)) {
+    const Value v = delegate->Get(GetId(), TextureTokens().image);  // decodes on first use
+    auto* img = ValueGet<std::shared_ptr<const ImageData>>(v);
+    _image = img ? *img : nullptr;
+    _needsUpload = _image != nullptr;
+    _available = _image != nullptr;
+  }
+  *dirtyBits = 0;
+}
+
+void GlMaterial::SetNetwork(const MaterialNetwork& net, const GlRenderParam& param) {
+  auto available = [&param](const PrimPath& tex) {
+    auto it = param.textures.find(tex);
+    return it != param.textures.end() && it->second->IsAvailable();
+  };
+  _compiled = CompileNetwork(net, *param.registry, available);
+  _errors = _compiled.errors;
+}
+
+void GlMaterial::Sync(SceneDelegate* delegate, RenderParam* param, DirtyBits* dirtyBits) {
+  // Params and resource both recompile the CPU description; only a changed structure
+  // (signature) makes a new GL program, so a value edit re-uploads uniforms only.
+  if (delegate && (*dirtyBits & (MaterialDirtyBits::DirtyParams | MaterialDirtyBits::DirtyResource))) {
+    SetNetwork(delegate->GetMaterialResource(GetId()), *static_cast<GlRenderParam*>(param));
+  }
+  *dirtyBits = 0;
+}
+
+DirtyBits GlMesh::GetInitialDirtyBitsMask() const {
+  using B = RprimDirtyBits;
+  return B::InitRepr | B::DirtyPoints | B::DirtyTopology | B::DirtyNormals | B::DirtyPrimvar | B::DirtyTransform |
+         B::DirtyVisibility | B::DirtyMaterialId | B::DirtyDoubleSided | B::DirtyExtent | B::DirtyPrimID | B::DirtyCullStyle;
+}
+
+void GlMesh::Sync(SceneDelegate* delegate, RenderParam*, DirtyBits* dirtyBits) {
+  using B = RprimDirtyBits;
+  const PrimPath& id = GetId();
+  const auto& pv = PrimvarTokens();
+  const DirtyBits bits = *dirtyBits;
+  if (bits & B::DirtyTopology) {
+    const MeshTopology topo = delegate->GetMeshTopology(id);
+    _indices = topo.Triangulate();
+    _leftHanded = topo.orientation == Orientation::LeftHanded;
+    _geometryDirty = true;
+  }
+  if (bits & B::DirtyPoints) {
+    _points = ValueGetOr(delegate->Get(id, pv.points), ValueArray<glm::vec3>());
+    _geometryDirty = true;
+  }
+  if (bits & B::DirtyNormals) {
+    _normals = ValueGetOr(delegate->Get(id, pv.normals), ValueArray<glm::vec3>());
+    _geometryDirty = true;
+  }
+  if (bits & B::DirtyPrimvar) {
+    const Token sets[4] = {pv.st0, pv.st1, pv.st2, pv.st3};
+    for (int s = 0; s < 4; ++s) _st[s] = ValueGetOr(delegate->Get(id, sets[s]), ValueArray<glm::vec2>());
+    _color0 = ValueGetOr(delegate->Get(id, pv.color0), ValueArray<glm::vec4>());
+    _geometryDirty = true;
+  }
+  if (bits & B::DirtyTransform) _transform = delegate->GetTransform(id);
+  if (bits & B::DirtyExtent) _extent = delegate->GetExtent(id);
+  if (bits & B::DirtyVisibility) _visible = delegate->GetVisible(id);
+  if (bits & (B::DirtyDoubleSided | B::DirtyCullStyle)) _doubleSided = delegate->GetDoubleSided(id);
+  if (bits & B::DirtyMaterialId) _materialId = delegate->GetMaterialId(id);
+  if (bits & B::DirtyPrimID) _primId = delegate->GetPrimId(id);
+  // Drop indices that point past the points (a delegate bug must not read GPU memory wildly).
+  if (_geometryDirty) {
+    const std::size_t n = _points.size();
+    std::vector<std::uint32_t> safe;
+    safe.reserve(_indices.size());
+    for (std::size_t t = 0; t + 2 < _indices.size(); t += 3) {
+      if (_indices[t] < n && _indices[t + 1] < n && _indices[t + 2] < n) {
+        safe.insert(safe.end(), {_indices[t], _indices[t + 1], _indices[t + 2]});
+      }
+    }
+    _indices.swap(safe);
+  }
+  *dirtyBits = 0;
+}
+
+bool GlRenderBuffer::Allocate(int width, int height, AovFormat format, bool multiSampled) {
+  if (width <= 0 || height <= 0 || width > 16384 || height > 16384) return false;
+  _width = width;
+  _height = height;
+  _format = format;
+  _multiSampled = multiSampled;
+  _texture.Reset();  // (re)created by the render pass on the GL thread
+  return true;
+}
+
+const void* GlRenderBuffer::Map() {
+  if (!_texture) return nullptr;
+  _cpu.resize(std::size_t(_width) * _height * AovFormatBytesPerPixel(_format));
+  glBindTexture(GL_TEXTURE_2D, _texture.Get());
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  switch (_format) {
+    case AovFormat::Float32x4: glGetTexImage(GL_TEXTURE_2D, 0, GL_RGBA, GL_FLOAT, _cpu.data()); break;
+    case AovFormat::Float32x3: glGetTexImage(GL_TEXTURE_2D, 0, GL_RGB, GL_FLOAT, _cpu.data()); break;
+    case AovFormat::Float32: glGetTexImage(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT, GL_FLOAT, _cpu.data()); break;
+    case AovFormat::Int32: glGetTexImage(GL_TEXTURE_2D, 0, GL_RED_INTEGER, GL_INT, _cpu.data()); break;
+    case AovFormat::UNorm8x4: glGetTexImage(GL_TEXTURE_2D, 0, GL_RGBA, GL_UNSIGNED_BYTE, _cpu.data()); break;
+  }
+  return _cpu.data();
+}
+
+GLint GlProgram::Location(const std::string& name) {
+  auto it = locations.find(name);
+  if (it != locations.end()) return it->second;
+  const GLint loc = glGetUniformLocation(program.Get(), name.c_str());
+  locations.emplace(name, loc);
+  return loc;
+}
+
+// --- Delegate -----------------------------------------------------------------------------
+
+GlRenderDelegate::GlRenderDelegate() { _param.registry = &NodeRegistry::GetBuiltin(); }
+
+GlRenderDelegate::~GlRenderDelegate() {
+  // GL objects must die while the context is current.
+  if (_initialized) _context.MakeCurrent();
+  _programs.clear();
+  _samplers.clear();
+  _background.reset();
+}
+
+Expected<void> GlRenderDelegate::Initialize() {
+  if (_initialized) return {};
+  if (auto ok = _context.Create(); !ok) return ok;
+  _initialized = true;
+  _fallbackMaterial = std::make_unique<GlMaterial>(PrimPath::AbsoluteRoot().AppendChild("FallbackMaterial"));
+  MaterialNetwork net;
+  const PrimPath surface = _fallbackMaterial->GetId().AppendChild("surface");
+  net.nodes[surface].nodeTypeId = NodeTypeTokens().gltf_pbr;
+  net.terminals[MaterialTerminalTokens().surface] = {surface, NodeInputTokens().out};
+  _fallbackMaterial->SetNetwork(net, _param);
+  return {};
+}
+
+std::vector<Token> GlRenderDelegate::GetSupportedRprimTypes() const { return {PrimTypeTokens().mesh}; }
+std::vector<Token> GlRenderDelegate::GetSupportedSprimTypes() const {
+  const auto& t = PrimTypeTokens();
+  return {t.material, t.camera, t.light};
+}
+std::vector<Token> GlRenderDelegate::GetSupportedBprimTypes() const {
+  const auto& t = PrimTypeTokens();
+  return {t.texture, t.renderBuffer};
+}
+
+std::unique_ptr<Rprim> GlRenderDelegate::CreateRprim(const Token& typeId, const PrimPath& id) {
+  if (typeId == PrimTypeTokens().mesh) return std::make_unique<GlMesh>(id);
+  return nullptr;
+}
+
+std::unique_ptr<Sprim> GlRenderDelegate::CreateSprim(const Token& typeId, const PrimPath& id) {
+  const auto& t = PrimTypeTokens();
+  if (typeId == t.material) return std::make_unique<GlMaterial>(id);
+  if (typeId == t.camera) return std::make_unique<Camera>(id);
+  if (typeId == t.light) return std::make_unique<Light>(id);
+  return nullptr;
+}
+
+std::unique_ptr<Bprim> GlRenderDelegate::CreateBprim(const Token& typeId, const PrimPath& id) {
+  const auto& t = PrimTypeTokens();
+  if (typeId == t.texture) {
+    auto tex = std::make_unique<GlTexture>(id);
+    _param.textures[id] = tex.get();
+    return tex;
+  }
+  if (typeId == t.renderBuffer) return std::make_unique<GlRenderBuffer>(id);
+  return nullptr;
+}
+
+std::vector<RenderSettingDescriptor> GlRenderDelegate::GetRenderSettingDescriptors() const {
+  const auto& t = RenderSettingsTokens();
+  return {{"MSAA samples (1 = off)", t.msaaSamples, 1},
+          {"Add a default light when the scene has none", t.defaultLighting, true},
+          {"Background (linear RGBA); alpha 0 shows the default environment", t.clearColor, glm::vec4(0.0f)}};
+}
+
+std::map<std::string, Value> GlRenderDelegate::GetRenderStats() const {
+  return {{"programsCompiled", int(_programsCompiled)},
+          {"programsCached", int(_programs.size())},
+          {"texturesUploaded", int(_texturesUploaded)},
+          {"meshesUploaded", int(_meshesUploaded)},
+          {"drawCalls", int(_drawCalls)},
+          {"context", _context.Describe()},
+          {"errors", [this] {
+             std::string all;
+             for (const auto& e : _errors) all += e + "\n";
+             return all;
+           }()}};
+}
+
+std::vector<std::string> GlRenderDelegate::TakeErrors() { return std::exchange(_errors, {}); }
+
+namespace {
+// sRGB EOTF (IEC 61966-2-1), for sRGB images that need a float texture.
+float SrgbToLinear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
+}  // namespace
+
+void GlRenderDelegate::UploadTexture(GlTexture& t) {
+  const ImageData& img = *t._image;
+  const bool srgb = t._image->colorSpace == ColorSpaceTokens().srgb_texture;
+  const std::size_t pixels = std::size_t(img.width) * img.height;
+  GLuint name = 0;
+  glGenTextures(1, &name);
+  t._texture.Reset(name);
+  glBindTexture(GL_TEXTURE_2D, name);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  // Expand to RGBA (1 channel: gray, 2: gray + alpha, 3: alpha 1), so hardware sRGB decode
+  // applies to every 8-bit color image; sRGB is decided by the texture's role, never by bit depth.
+  if (img.format == ImageData::Format::UInt8) {
+    std::vector<std::uint8_t> rgba(pixels * 4);
+    for (std::size_t p = 0; p < pixels; ++p) {
+      const std::uint8_t* s = &img.pixels[p * img.channels];
+      std::uint8_t* d = &rgba[p * 4];
+      if (img.channels >= 3) {
+        d[0] = s[0]; d[1] = s[1]; d[2] = s[2]; d[3] = img.channels == 4 ? s[3] : 255;
+      } else {
+        d[0] = d[1] = d[2] = s[0]; d[3] = img.channels == 2 ? s[1] : 255;
+      }
+    }
+    glTexImage2D(GL_TEXTURE_2D, 0, srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8, img.width, img.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                 rgba.data());
+  } else {
+    std::vector<float> rgba(pixels * 4);
+    for (std::size_t p = 0; p < pixels; ++p) {
+      float c[4] = {0, 0, 0, 1};
+      for (int k = 0; k < img.channels; ++k) {
+        if (img.format == ImageData::Format::UInt16) {
+          std::uint16_t v;
+          std::memcpy(&v, &img.pixels[(p * img.channels + k) * 2], 2);
+          c[k] = float(v) / 65535.0f;
+        } else {
+          std::memcpy(&c[k], &img.pixels[(p * img.channels + k) * 4], 4);
+        }
+      }
+      if (img.channels < 3) {
+        const float a = img.channels == 2 ? c[1] : 1.0f;
+        c[1] = c[2] = c[0];
+        c[3] = a;
+      }
+      for (int k = 0; k < 3; ++k) rgba[p * 4 + k] = srgb ? SrgbToLinear(c[k]) : c[k];
+      rgba[p * 4 + 3] = c[3];
+    }
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, img.width, img.height, 0, GL_RGBA, GL_FLOAT, rgba.data());
+  }
+  glGenerateMipmap(GL_TEXTURE_2D);
+  t._needsUpload = false;
+  t._image.reset();  // pixels live on the GPU now
+  ++_texturesUploaded;
+}
+
+PrimFeatures GlRenderDelegate::FeaturesOf(const GlMesh& m) const {
+  PrimFeatures f;
+  f.hasNormals = m._normals.size() == m._points.size() && !m._normals.empty();
+  f.hasColor0 = m._color0.size() == m._points.size() && !m._color0.empty();
+  f.doubleSided = m._doubleSided;
+  for (int s = 0; s < 4; ++s) {
+    if (m._st[s].size() == m._points.size() && !m._st[s].empty()) f.texcoordSets |= 1u << s;
+  }
+  return f;
+}
+
+void GlRenderDelegate::UploadMesh(GlMesh& m, const GlMaterial& material) {
+  const PrimFeatures f = FeaturesOf(m);
+  // Upload only what the material reads (texcoord sets) plus what the spec always uses.
+  const std::uint32_t sets = UsedTexcoordSets(material._compiled, f);
+  if (!m._geometryDirty && sets == m._uploadedSets && m._vao) return;
+  if (!m._vao) {
+    GLuint vao = 0;
+    glGenVertexArrays(1, &vao);
+    m._vao.Reset(vao);
+  }
+  glBindVertexArray(m._vao.Get());
+  auto upload = [](BufferHandle& buf, GLenum target, const void* data, std::size_t bytes) {
+    if (!buf) {
+      GLuint b = 0;
+      glGenBuffers(1, &b);
+      buf.Reset(b);
+    }
+    glBindBuffer(target, buf.Get());
+    glBufferData(target, GLsizeiptr(bytes), data, GL_STATIC_DRAW);
+  };
+  auto attrib = [&](BufferHandle& buf, GLuint location, int comps, const void* data, std::size_t count, bool enable) {
+    if (!enable) {
+      glDisableVertexAttribArray(location);
+      buf.Reset();
+      return;
+    }
+    upload(buf, GL_ARRAY_BUFFER, data, count * comps * sizeof(float));
+    glEnableVertexAttribArray(location);
+    glVertexAttribPointer(location, comps, GL_FLOAT, GL_FALSE, 0, nullptr);
+  };
+  attrib(m._positions, 0, 3, m._points.data(), m._points.size(), true);
+  attrib(m._normalsBuffer, 1, 3, m._normals.data(), m._normals.size(), f.hasNormals);
+  attrib(m._color0Buffer, 2, 4, m._color0.data(), m._color0.size(), f.hasColor0);
+  for (int s = 0; s < 4; ++s) attrib(m._stBuffers[s], 3 + s, 2, m._st[s].data(), m._st[s].size(), sets & (1u << s));
+  upload(m._indexBuffer, GL_ELEMENT_ARRAY_BUFFER, m._indices.data(), m._indices.size() * 4);
+  m._indexCount = GLsizei(m._indices.size());
+  m._uploadedSets = sets;
+  m._geometryDirty = false;
+  glBindVertexArray(0);
+  ++_meshesUploaded;
+}
+
+void GlRenderDelegate::CommitResources(RenderIndex& index) {
+  if (!_initialized) return;
+  _context.MakeCurrent();
+  const auto& types = PrimTypeTokens();
+  for (const PrimPath& id : index.GetBprimIds(types.texture)) {
+    auto* t = static_cast<GlTexture*>(index.GetBprim(types.texture, id));
+    if (t && t->_needsUpload) UploadTexture(*t);
+  }
+  for (const PrimPath& id : index.GetRprimIds()) {
+    auto* m = dynamic_cast<GlMesh*>(index.GetRprim(id));
+    if (!m || !m->_visible) continue;  // hidden prims upload nothing until shown
+    auto* mat = dynamic_cast<GlMaterial*>(index.GetSprim(types.material, m->_materialId));
+    const GlMaterial& material = mat && mat->_compiled.valid ? *mat : *_fallbackMaterial;
+    UploadMesh(*m, material);
+    ProgramFor(material, *m);  // compile now, not mid-pass
+  }
+}
+
+namespace {
+GLuint Compile(GLenum stage, const std::string& src, std::string& log) {
+  GLuint s = glCreateShader(stage);
+  const char* text = src.c_str();
+  glShaderSource(s, 1, &text, nullptr);
+  glCompileShader(s);
+  GLint ok = 0;
+  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char buf[2048];
+    glGetShaderInfoLog(s, sizeof buf, nullptr, buf);
+    log = buf;
+    glDeleteShader(s);
+    return 0;
+  }
+  return s;
+}
+
+std::unique_ptr<GlProgram> Link(const ShaderSources& src, std::string& log) {
+  ShaderHandle vs(Compile(GL_VERTEX_SHADER, src.vertex, log));
+  if (!vs) return nullptr;
+  ShaderHandle fs(Compile(GL_FRAGMENT_SHADER, src.fragment, log));
+  if (!fs) return nullptr;
+  auto p = std::make_unique<GlProgram>();
+  p->program.Reset(glCreateProgram());
+  glAttachShader(p->program.Get(), vs.Get());
+  glAttachShader(p->program.Get(), fs.Get());
+  glLinkProgram(p->program.Get());
+  GLint ok = 0;
+  glGetProgramiv(p->program.Get(), GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char buf[2048];
+    glGetProgramInfoLog(p->program.Get(), sizeof buf, nullptr, buf);
+    log = buf;
+    return nullptr;
+  }
+  return p;
+}
+}  // namespace
+
+GlProgram* GlRenderDelegate::ProgramFor(const GlMaterial& material, const GlMesh& mesh) {
+  const PrimFeatures f = FeaturesOf(mesh);
+  ProgramKey key{material._compiled.structureHash, f.Bits()};
+  auto it = _programs.find(key);
+  if (it != _programs.end()) return it->second.get();
+  std::string log;
+  auto program = Link(GenerateShaders(material._compiled, f), log);
+  if (!program) {
+    std::string first = log.substr(0, log.find('\n'));
+    _errors.push_back(material.GetId().GetString() + ": shader compile failed: " + first);
+    _programs[key] = nullptr;  // do not retry every frame
+    return nullptr;
+  }
+  ++_programsCompiled;
+  GlProgram* raw = program.get();
+  _programs[key] = std::move(program);
+  return raw;
+}
+
+GLuint GlRenderDelegate::SamplerFor(const SamplerState& s) {
+  for (auto& [state, handle] : _samplers) {
+    if (state == s) return handle.Get();
+  }
+  GLuint name = 0;
+  glGenSamplers(1, &name);
+  auto wrap = [](SamplerState::Wrap w) -> GLint {
+    switch (w) {
+      case SamplerState::Wrap::Clamp: return GL_CLAMP_TO_EDGE;
+      case SamplerState::Wrap::Mirror: return GL_MIRRORED_REPEAT;
+      case SamplerState::Wrap::Constant: return GL_CLAMP_TO_BORDER;
+      default: return GL_REPEAT;
+    }
+  };
+  glSamplerParameteri(name, GL_TEXTURE_WRAP_S, wrap(s.wrapS));
+  glSamplerParameteri(name, GL_TEXTURE_WRAP_T, wrap(s.wrapT));
+  glSamplerParameteri(name, GL_TEXTURE_MIN_FILTER, s.nearest ? GL_NEAREST : GL_LINEAR_MIPMAP_LINEAR);
+  glSamplerParameteri(name, GL_TEXTURE_MAG_FILTER, s.nearest ? GL_NEAREST : GL_LINEAR);
+  _samplers.emplace_back(s, SamplerHandle(name));
+  return name;
+}
+
+GlProgram& GlRenderDelegate::BackgroundProgram() {
+  if (_background) return *_background;
+  // Full-screen triangle showing the default environment in the view direction.
+  ShaderSources src;
+  src.vertex = R"GLSL(#version 410 core
+out vec2 v_ndc;
+void main() {
+  vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2) * 2.0 - 1.0;
+  v_ndc = p;
+  gl_Position = vec4(p, 1.0, 1.0);
+}
+)GLSL";
+  src.fragment = R"GLSL(#version 410 core
+in vec2 v_ndc;
+layout(location = 0) out vec4 o_color;
+uniform mat4 u_inverseViewRotationProjection;
+uniform vec3 u_envSky;
+uniform vec3 u_envGround;
+uniform float u_envIntensity;
+uniform vec4 u_clearColor;
+void main() {
+  if (u_clearColor.a > 0.0) { o_color = u_clearColor; return; }
+  vec4 w = u_inverseViewRotationProjection * vec4(v_ndc, 1.0, 1.0);
+  vec3 d = normalize(w.xyz / w.w);
+  o_color = vec4(u_envIntensity * mix(u_envGround, u_envSky, smoothstep(-0.02, 0.02, d.y)), 1.0);
+}
+)GLSL";
+  std::string log;
+  _background = Link(src, log);
+  if (!_background) {
+    _errors.push_back("background shader failed: " + log.substr(0, log.find('\n')));
+    _background = std::make_unique<GlProgram>();
+  }
+  return *_background;
+}
+
+}  // namespace hdgltf::gl

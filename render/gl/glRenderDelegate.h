@@ -1,0 +1,157 @@
+#pragma once
+// GlRenderDelegate: executes a render index with OpenGL 4.1+ core through a headless EGL
+// context. Prims pull CPU data in Sync (parallel); CommitResources uploads only what changed
+// (geometry, textures, material programs) on the GL thread; GlRenderPass draws
+// opaque -> mask -> blend (sorted back to front) into color/depth/normal/primId AOVs.
+// Programs are cached by ProgramKey (network structure + primitive features) and shared.
+//   GlRenderDelegate d; if (auto ok = d.Initialize(); !ok) ...;
+#include <map>
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+
+#include "eglContext.h"
+#include "glResources.h"
+#include "hdgltf/schema/camera.h"
+#include "hdgltf/schema/renderDelegate.h"
+#include "hdgltf/schema/renderIndex.h"
+#include "hdgltf/schema/sceneDelegate.h"
+#include "shaderGen.h"
+
+namespace hdgltf::gl {
+
+class GlTexture;
+class GlMaterial;
+
+/// Shared state the delegate's prims see during Sync (read-only there).
+struct GlRenderParam : RenderParam {
+  std::map<PrimPath, GlTexture*> textures;  // held weakly; owned by the render index
+  const NodeRegistry* registry = nullptr;
+};
+
+class GlTexture : public Bprim {
+ public:
+  using Bprim::Bprim;
+  DirtyBits GetInitialDirtyBitsMask() const override { return BprimDirtyBits::AllDirty; }
+  void Sync(SceneDelegate* delegate, RenderParam* param, DirtyBits* dirtyBits) override;
+  bool IsAvailable() const { return _available; }
+
+  std::shared_ptr<const ImageData> _image;  // CPU pixels until uploaded
+  bool _needsUpload = false;
+  bool _available = false;  // decoded successfully (stays true after upload)
+  TextureHandle _texture;
+};
+
+class GlMaterial : public Sprim {
+ public:
+  using Sprim::Sprim;
+  DirtyBits GetInitialDirtyBitsMask() const override { return MaterialDirtyBits::AllDirty; }
+  void Sync(SceneDelegate* delegate, RenderParam* param, DirtyBits* dirtyBits) override;
+  /// Compiles `net` directly (the fallback material, tests).
+  void SetNetwork(const MaterialNetwork& net, const GlRenderParam& param);
+
+  CompiledNetwork _compiled;
+  std::vector<std::string> _errors;  // why the network fell back
+};
+
+class GlMesh : public Rprim {
+ public:
+  using Rprim::Rprim;
+  DirtyBits GetInitialDirtyBitsMask() const override;
+  void Sync(SceneDelegate* delegate, RenderParam* param, DirtyBits* dirtyBits) override;
+
+  // CPU state pulled in Sync.
+  std::vector<std::uint32_t> _indices;
+  ValueArray<glm::vec3> _points, _normals;
+  ValueArray<glm::vec2> _st[4];
+  ValueArray<glm::vec4> _color0;
+  glm::dmat4 _transform{1.0};
+  Range3d _extent;
+  bool _visible = true;
+  bool _doubleSided = false;
+  bool _leftHanded = false;
+  PrimPath _materialId;
+  int _primId = 0;
+  bool _geometryDirty = true;
+  // GPU state.
+  VertexArrayHandle _vao;
+  BufferHandle _positions, _normalsBuffer, _color0Buffer, _stBuffers[4], _indexBuffer;
+  std::uint32_t _uploadedSets = 0;
+  GLsizei _indexCount = 0;
+};
+
+class GlRenderBuffer : public RenderBuffer {
+ public:
+  using RenderBuffer::RenderBuffer;
+  DirtyBits GetInitialDirtyBitsMask() const override { return BprimDirtyBits::Clean; }
+  void Sync(SceneDelegate*, RenderParam*, DirtyBits* dirtyBits) override { *dirtyBits = 0; }
+  bool Allocate(int width, int height, AovFormat format, bool multiSampled) override;
+  int GetWidth() const override { return _width; }
+  int GetHeight() const override { return _height; }
+  AovFormat GetFormat() const override { return _format; }
+  bool IsMultiSampled() const override { return _multiSampled; }
+  const void* Map() override;
+  void Unmap() override {}
+  void Resolve() override {}
+
+  int _width = 0, _height = 0;
+  AovFormat _format = AovFormat::Float32x4;
+  bool _multiSampled = false;
+  TextureHandle _texture;  // resolved single-sample pixels
+  std::vector<std::uint8_t> _cpu;
+};
+
+struct GlProgram {
+  ProgramHandle program;
+  std::unordered_map<std::string, GLint> locations;
+  GLint Location(const std::string& name);
+};
+
+class GlRenderDelegate : public RenderDelegate {
+ public:
+  GlRenderDelegate();
+  ~GlRenderDelegate() override;
+
+  Expected<void> Initialize() override;
+  std::vector<Token> GetSupportedRprimTypes() const override;
+  std::vector<Token> GetSupportedSprimTypes() const override;
+  std::vector<Token> GetSupportedBprimTypes() const override;
+  std::unique_ptr<Rprim> CreateRprim(const Token& typeId, const PrimPath& id) override;
+  std::unique_ptr<Sprim> CreateSprim(const Token& typeId, const PrimPath& id) override;
+  std::unique_ptr<Bprim> CreateBprim(const Token& typeId, const PrimPath& id) override;
+  std::unique_ptr<RenderPass> CreateRenderPass(RenderIndex& index) override;
+  void CommitResources(RenderIndex& index) override;
+  RenderParam* GetRenderParam() override { return &_param; }
+  std::vector<RenderSettingDescriptor> GetRenderSettingDescriptors() const override;
+  std::map<std::string, Value> GetRenderStats() const override;
+
+  // Used by the render pass.
+  GlProgram* ProgramFor(const GlMaterial& material, const GlMesh& mesh);
+  const GlMaterial& FallbackMaterial() const { return *_fallbackMaterial; }
+  GLuint SamplerFor(const SamplerState& s);
+  GlProgram& BackgroundProgram();
+  void CountDraw() { ++_drawCalls; }
+  const std::string& GetContextDescription() const { return _context.Describe(); }
+  /// Errors met while uploading or compiling (one line each).
+  std::vector<std::string> TakeErrors();
+
+ private:
+  void UploadTexture(GlTexture& t);
+  void UploadMesh(GlMesh& m, const GlMaterial& material);
+  PrimFeatures FeaturesOf(const GlMesh& m) const;
+
+  EglContext _context;
+  bool _initialized = false;
+  GlRenderParam _param;
+  std::unique_ptr<GlMaterial> _fallbackMaterial;
+  std::unordered_map<ProgramKey, std::unique_ptr<GlProgram>, ProgramKeyHash> _programs;
+  std::vector<std::pair<SamplerState, SamplerHandle>> _samplers;
+  std::unique_ptr<GlProgram> _background;
+  std::vector<std::string> _errors;
+  std::uint64_t _programsCompiled = 0, _texturesUploaded = 0, _meshesUploaded = 0, _drawCalls = 0;
+};
+
+}  // namespace hdgltf::gl

@@ -1,0 +1,360 @@
+#include "glRenderPass.h"
+
+#include <algorithm>
+
+#include <glm/gtc/type_ptr.hpp>
+#include <glm/matrix.hpp>
+
+#include "hdgltf/schema/tokens.h"
+
+namespace hdgltf::gl {
+namespace {
+
+void AllocateTexture(GlRenderBuffer& rb) {
+  if (rb._texture) return;
+  GLuint t = 0;
+  glGenTextures(1, &t);
+  rb._texture.Reset(t);
+  glBindTexture(GL_TEXTURE_2D, t);
+  switch (rb._format) {
+    case AovFormat::Float32x4:
+    case AovFormat::Float32x3: glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, rb._width, rb._height, 0, GL_RGBA, GL_FLOAT, nullptr); break;
+    case AovFormat::Float32:
+      glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT32F, rb._width, rb._height, 0, GL_DEPTH_COMPONENT, GL_FLOAT, nullptr);
+      break;
+    case AovFormat::Int32: glTexImage2D(GL_TEXTURE_2D, 0, GL_R32I, rb._width, rb._height, 0, GL_RED_INTEGER, GL_INT, nullptr); break;
+    case AovFormat::UNorm8x4: glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, rb._width, rb._height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr); break;
+  }
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+}
+
+glm::mat4 ToFloat(const glm::dmat4& m) { return glm::mat4(m); }
+
+void SetUniform(GlProgram& p, const CompiledNetwork::Uniform& u) {
+  const GLint loc = p.Location(u.glslName);
+  if (loc < 0) return;
+  switch (u.type) {
+    case NodeValueType::Boolean: glUniform1i(loc, ValueGetOr(u.value, false) ? 1 : 0); break;
+    case NodeValueType::Integer: glUniform1i(loc, ValueGetOr(u.value, 0)); break;
+    case NodeValueType::Float: glUniform1f(loc, ValueGetOr(u.value, 0.0f)); break;
+    case NodeValueType::Vector2: glUniform2fv(loc, 1, glm::value_ptr(ValueGetOr(u.value, glm::vec2(0.0f)))); break;
+    case NodeValueType::Vector3:
+    case NodeValueType::Color3: glUniform3fv(loc, 1, glm::value_ptr(ValueGetOr(u.value, glm::vec3(0.0f)))); break;
+    case NodeValueType::Vector4:
+    case NodeValueType::Color4: glUniform4fv(loc, 1, glm::value_ptr(ValueGetOr(u.value, glm::vec4(0.0f)))); break;
+    case NodeValueType::Matrix33: glUniformMatrix3fv(loc, 1, GL_FALSE, glm::value_ptr(ValueGetOr(u.value, glm::mat3(1.0f)))); break;
+    default: break;
+  }
+}
+
+// Default environment (documented in docs/architecture.md): a soft sky over a warm ground.
+const glm::vec3 kSky(0.62f, 0.72f, 0.90f);
+const glm::vec3 kGround(0.28f, 0.25f, 0.22f);
+constexpr float kEnvIntensity = 0.8f;
+
+}  // namespace
+
+void GlRenderPass::EnsureTargets(int width, int height, int samples, const AovBindingVector& aovs) {
+  const auto& a = AovTokens();
+  _color = _normal = _primId = _depth = nullptr;
+  for (const AovBinding& b : aovs) {
+    auto* rb = dynamic_cast<GlRenderBuffer*>(b.renderBuffer);
+    if (!rb || rb->_width != width || rb->_height != height) continue;
+    if (b.aovName == a.color) _color = rb;
+    else if (b.aovName == a.normal) _normal = rb;
+    else if (b.aovName == a.primId) _primId = rb;
+    else if (b.aovName == a.depth) _depth = rb;
+  }
+  for (GlRenderBuffer* rb : {_color, _normal, _primId, _depth}) {
+    if (rb) AllocateTexture(*rb);
+  }
+  const bool sizeChanged = width != _width || height != _height || samples != _samples;
+  _width = width;
+  _height = height;
+  _samples = samples;
+  if (!_fbo) {
+    GLuint f = 0;
+    glGenFramebuffers(1, &f);
+    _fbo.Reset(f);
+  }
+  if (!_depth && (sizeChanged || !_depthFallback)) {
+    GLuint t = 0;
+    glGenTextures(1, &t);
+    _depthFallback.Reset(t);
+    glBindTexture(GL_TEXTURE_2D, t);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT32F, width, height, 0, GL_DEPTH_COMPONENT, GL_FLOAT, nullptr);
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, _fbo.Get());
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, _color ? _color->_texture.Get() : 0, 0);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_TEXTURE_2D, _normal ? _normal->_texture.Get() : 0, 0);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT2, GL_TEXTURE_2D, _primId ? _primId->_texture.Get() : 0, 0);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D,
+                         _depth ? _depth->_texture.Get() : _depthFallback.Get(), 0);
+  if (samples > 1 && (sizeChanged || !_msFbo)) {
+    // Multisampled color + normal + depth; resolved into the AOV textures by blits.
+    GLuint f = 0;
+    glGenFramebuffers(1, &f);
+    _msFbo.Reset(f);
+    glBindFramebuffer(GL_FRAMEBUFFER, f);
+    for (int i = 0; i < 2; ++i) {
+      GLuint r = 0;
+      glGenRenderbuffers(1, &r);
+      _msColor[i].Reset(r);
+      glBindRenderbuffer(GL_RENDERBUFFER, r);
+      glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA32F, width, height);
+      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + i, GL_RENDERBUFFER, r);
+    }
+    GLuint d = 0;
+    glGenRenderbuffers(1, &d);
+    _msDepth.Reset(d);
+    glBindRenderbuffer(GL_RENDERBUFFER, d);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT32F, width, height);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, d);
+  }
+}
+
+void GlRenderPass::DrawScene(const RenderPassState& state, bool colorPass) {
+  const auto& types = PrimTypeTokens();
+  // Camera-relative matrices: world -> camera-relative world is a translation by -eye in
+  // double precision; the view keeps only its rotation.
+  const glm::dvec3 eye = state.cameraPosition;
+  glm::dmat4 viewRotation = state.viewMatrix;
+  viewRotation[3] = glm::dvec4(0, 0, 0, 1);
+  const glm::mat4 viewRotProj = ToFloat(state.projectionMatrix * viewRotation);
+  glm::dmat4 toRelative(1.0);
+  toRelative[3] = glm::dvec4(-eye, 1.0);
+
+  // Lights: scene lights, else (setting) one default key light.
+  struct LightU {
+    int type;
+    glm::vec3 color, position, direction;
+    float range;
+    glm::vec2 cone;
+  };
+  std::vector<LightU> lights;
+  for (const PrimPath& id : _index.GetSprimIds(types.light)) {
+    auto* l = dynamic_cast<Light*>(_index.GetSprim(types.light, id));
+    if (!l || int(lights.size()) >= kMaxLights) continue;
+    LightU u;
+    u.type = l->type == Light::Type::Directional ? 0 : l->type == Light::Type::Point ? 1 : 2;
+    u.color = l->color * l->intensity;
+    u.position = glm::vec3(glm::dvec3(l->transform[3]) - eye);
+    u.direction = glm::vec3(glm::normalize(-glm::dvec3(l->transform[2])));  // local -Z
+    u.range = l->range;
+    const float cosOuter = std::cos(l->outerConeAngle), cosInner = std::cos(l->innerConeAngle);
+    const float scale = 1.0f / std::max(0.001f, cosInner - cosOuter);
+    u.cone = {scale, -cosOuter * scale};
+    lights.push_back(u);
+  }
+  const Value defaultLighting = _delegate.GetRenderSetting(RenderSettingsTokens().defaultLighting, true);
+  if (lights.empty() && ValueGetOr(defaultLighting, true)) {
+    lights.push_back({0, glm::vec3(2.5f), glm::vec3(0.0f), glm::normalize(glm::vec3(-0.4f, -0.8f, -0.45f)), 0.0f, {1, 0}});
+  }
+
+  struct Draw {
+    GlMesh* mesh;
+    const GlMaterial* material;
+    double depth;
+  };
+  std::vector<Draw> opaque, blended;
+  for (const PrimPath& id : _index.GetRprimIds()) {
+    auto* m = dynamic_cast<GlMesh*>(_index.GetRprim(id));
+    if (!m || !m->_visible || !m->_vao || m->_indexCount == 0) continue;
+    auto* mat = dynamic_cast<GlMaterial*>(_index.GetSprim(types.material, m->_materialId));
+    const GlMaterial* material = mat && mat->_compiled.valid ? mat : &_delegate.FallbackMaterial();
+    const glm::dvec3 center = m->_extent.IsEmpty() ? glm::dvec3(0.0) : (m->_extent.min + m->_extent.max) * 0.5;
+    const glm::dvec4 viewPos = state.viewMatrix * m->_transform * glm::dvec4(center, 1.0);
+    Draw d{m, material, viewPos.z};
+    (material->_compiled.alphaMode == 2 ? blended : opaque).push_back(d);
+  }
+  // Back to front: most negative view z first; ties by path keep the order deterministic.
+  std::stable_sort(blended.begin(), blended.end(), [](const Draw& a, const Draw& b) { return a.depth < b.depth; });
+
+  auto drawOne = [&](const Draw& d) {
+    GlProgram* program = _delegate.ProgramFor(*d.material, *d.mesh);
+    if (!program || !program->program) return;
+    glUseProgram(program->program.Get());
+    const glm::dmat4 modelRel = toRelative * d.mesh->_transform;
+    const glm::mat4 modelRelF = ToFloat(modelRel);
+    const glm::mat3 normalMatrix = glm::mat3(glm::transpose(glm::inverse(glm::dmat3(modelRel))));
+    glUniformMatrix4fv(program->Location("u_modelRelative"), 1, GL_FALSE, glm::value_ptr(modelRelF));
+    glUniformMatrix3fv(program->Location("u_normalMatrix"), 1, GL_FALSE, glm::value_ptr(normalMatrix));
+    glUniformMatrix4fv(program->Location("u_viewRotationProjection"), 1, GL_FALSE, glm::value_ptr(viewRotProj));
+    glUniform1i(program->Location("u_primId"), d.mesh->_primId);
+    glUniform1i(program->Location("u_lightCount"), int(lights.size()));
+    for (std::size_t i = 0; i < lights.size(); ++i) {
+      const std::string idx = "[" + std::to_string(i) + "]";
+      glUniform1i(program->Location("u_lightType" + idx), lights[i].type);
+      glUniform3fv(program->Location("u_lightColor" + idx), 1, glm::value_ptr(lights[i].color));
+      glUniform3fv(program->Location("u_lightPosition" + idx), 1, glm::value_ptr(lights[i].position));
+      glUniform3fv(program->Location("u_lightDirection" + idx), 1, glm::value_ptr(lights[i].direction));
+      glUniform1f(program->Location("u_lightRange" + idx), lights[i].range);
+      glUniform2fv(program->Location("u_lightCone" + idx), 1, glm::value_ptr(lights[i].cone));
+    }
+    glUniform3fv(program->Location("u_envSky"), 1, glm::value_ptr(kSky));
+    glUniform3fv(program->Location("u_envGround"), 1, glm::value_ptr(kGround));
+    glUniform1f(program->Location("u_envIntensity"), kEnvIntensity);
+    for (const auto& u : d.material->_compiled.uniforms) SetUniform(*program, u);
+    const auto& slots = d.material->_compiled.textures;
+    for (std::size_t i = 0; i < slots.size(); ++i) {
+      auto* tex = dynamic_cast<GlTexture*>(_index.GetBprim(types.texture, slots[i].texture));
+      glActiveTexture(GL_TEXTURE0 + GLenum(i));
+      glBindTexture(GL_TEXTURE_2D, tex ? tex->_texture.Get() : 0);
+      glBindSampler(GLuint(i), _delegate.SamplerFor(slots[i].sampler));
+      glUniform1i(program->Location(slots[i].glslName), GLint(i));
+    }
+    // Culling: back faces unless double-sided; mirrored transforms flip the front face.
+    if (d.mesh->_doubleSided) glDisable(GL_CULL_FACE);
+    else glEnable(GL_CULL_FACE);
+    glFrontFace(d.mesh->_leftHanded ? GL_CW : GL_CCW);
+    glBindVertexArray(d.mesh->_vao.Get());
+    glDrawElements(GL_TRIANGLES, d.mesh->_indexCount, GL_UNSIGNED_INT, nullptr);
+    _delegate.CountDraw();
+  };
+
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDepthMask(GL_TRUE);
+  glDisable(GL_BLEND);
+  for (const Draw& d : opaque) drawOne(d);
+  if (colorPass && !blended.empty()) {
+    glDepthMask(GL_FALSE);
+    glEnablei(GL_BLEND, 0);
+    glBlendFunci(0, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);  // premultiplied "over"
+    glColorMaski(1, GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    glColorMaski(2, GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    for (const Draw& d : blended) drawOne(d);
+    glColorMaski(1, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glColorMaski(2, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    glDisablei(GL_BLEND, 0);
+    glDepthMask(GL_TRUE);
+  }
+  glBindVertexArray(0);
+}
+
+void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector& aovs) {
+  int width = state.viewport.z, height = state.viewport.w;
+  for (const AovBinding& b : aovs) {
+    if (b.renderBuffer && (width <= 0 || height <= 0)) {
+      width = b.renderBuffer->GetWidth();
+      height = b.renderBuffer->GetHeight();
+    }
+  }
+  if (width <= 0 || height <= 0) return;
+  const int samples = std::clamp(ValueGetOr(_delegate.GetRenderSetting(RenderSettingsTokens().msaaSamples, 1), 1), 1, 16);
+  EnsureTargets(width, height, samples, aovs);
+  const glm::vec4 clear = ValueGetOr(_delegate.GetRenderSetting(RenderSettingsTokens().clearColor, glm::vec4(0.0f)), glm::vec4(0.0f));
+  glm::dmat4 viewRotation = state.viewMatrix;
+  viewRotation[3] = glm::dvec4(0, 0, 0, 1);
+  const glm::mat4 invViewRotProj = ToFloat(glm::inverse(state.projectionMatrix * viewRotation));
+
+  auto clearAndBackground = [&](bool withBackground) {
+    const GLenum bufs[3] = {GLenum(_color ? GL_COLOR_ATTACHMENT0 : GL_NONE), GLenum(_normal ? GL_COLOR_ATTACHMENT1 : GL_NONE),
+                            GLenum(_primId ? GL_COLOR_ATTACHMENT2 : GL_NONE)};
+    glDrawBuffers(3, bufs);
+    glViewport(0, 0, width, height);
+    const float zero[4] = {0, 0, 0, 0};
+    const GLint noPrim[4] = {-1, -1, -1, -1};
+    if (_color) glClearBufferfv(GL_COLOR, 0, zero);
+    if (_normal) glClearBufferfv(GL_COLOR, 1, zero);
+    if (_primId) glClearBufferiv(GL_COLOR, 2, noPrim);
+    const float one = 1.0f;
+    glClearBufferfv(GL_DEPTH, 0, &one);
+    if (withBackground && _color) {
+      GlProgram& bg = _delegate.BackgroundProgram();
+      if (bg.program) {
+        const GLenum colorOnly[1] = {GL_COLOR_ATTACHMENT0};
+        glDrawBuffers(1, colorOnly);
+        glDisable(GL_DEPTH_TEST);
+        glDepthMask(GL_FALSE);
+        glDisable(GL_CULL_FACE);
+        glUseProgram(bg.program.Get());
+        glUniformMatrix4fv(bg.Location("u_inverseViewRotationProjection"), 1, GL_FALSE, glm::value_ptr(invViewRotProj));
+        glUniform3fv(bg.Location("u_envSky"), 1, glm::value_ptr(kSky));
+        glUniform3fv(bg.Location("u_envGround"), 1, glm::value_ptr(kGround));
+        glUniform1f(bg.Location("u_envIntensity"), kEnvIntensity);
+        glUniform4fv(bg.Location("u_clearColor"), 1, glm::value_ptr(clear));
+        GLuint vao = 0;
+        glGenVertexArrays(1, &vao);
+        glBindVertexArray(vao);
+        glDrawArrays(GL_TRIANGLES, 0, 3);
+        glDeleteVertexArrays(1, &vao);
+        glDepthMask(GL_TRUE);
+        glDrawBuffers(3, bufs);
+      }
+    }
+  };
+
+  if (samples > 1 && _msFbo) {
+    // MSAA: color and normal at N samples, then resolved; primId is drawn single-sampled
+    // in a second pass (integer ids cannot be averaged).
+    glBindFramebuffer(GL_FRAMEBUFFER, _msFbo.Get());
+    const GLenum bufs[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+    glDrawBuffers(2, bufs);
+    glViewport(0, 0, width, height);
+    const float zero[4] = {0, 0, 0, 0};
+    const float one = 1.0f;
+    glClearBufferfv(GL_COLOR, 0, zero);
+    glClearBufferfv(GL_COLOR, 1, zero);
+    glClearBufferfv(GL_DEPTH, 0, &one);
+    // Background into the multisampled color: draw it like the single-sample path.
+    {
+      GlProgram& bg = _delegate.BackgroundProgram();
+      if (bg.program) {
+        const GLenum colorOnly[1] = {GL_COLOR_ATTACHMENT0};
+        glDrawBuffers(1, colorOnly);
+        glDisable(GL_DEPTH_TEST);
+        glDepthMask(GL_FALSE);
+        glDisable(GL_CULL_FACE);
+        glUseProgram(bg.program.Get());
+        glUniformMatrix4fv(bg.Location("u_inverseViewRotationProjection"), 1, GL_FALSE, glm::value_ptr(invViewRotProj));
+        glUniform3fv(bg.Location("u_envSky"), 1, glm::value_ptr(kSky));
+        glUniform3fv(bg.Location("u_envGround"), 1, glm::value_ptr(kGround));
+        glUniform1f(bg.Location("u_envIntensity"), kEnvIntensity);
+        glUniform4fv(bg.Location("u_clearColor"), 1, glm::value_ptr(clear));
+        GLuint vao = 0;
+        glGenVertexArrays(1, &vao);
+        glBindVertexArray(vao);
+        glDrawArrays(GL_TRIANGLES, 0, 3);
+        glDeleteVertexArrays(1, &vao);
+        glDepthMask(GL_TRUE);
+        glDrawBuffers(2, bufs);
+      }
+    }
+    DrawScene(state, true);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, _msFbo.Get());
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, _fbo.Get());
+    for (int i = 0; i < 2; ++i) {
+      GlRenderBuffer* target = i == 0 ? _color : _normal;
+      if (!target) continue;
+      glReadBuffer(GL_COLOR_ATTACHMENT0 + i);
+      const GLenum dst[3] = {GLenum(i == 0 ? GL_COLOR_ATTACHMENT0 : GL_NONE), GLenum(i == 1 ? GL_COLOR_ATTACHMENT1 : GL_NONE), GL_NONE};
+      glDrawBuffers(3, dst);
+      glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    }
+    glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_DEPTH_BUFFER_BIT, GL_NEAREST);
+    if (_primId) {
+      glBindFramebuffer(GL_FRAMEBUFFER, _fbo.Get());
+      const GLenum idOnly[3] = {GL_NONE, GL_NONE, GL_COLOR_ATTACHMENT2};
+      glDrawBuffers(3, idOnly);
+      const GLint noPrim[4] = {-1, -1, -1, -1};
+      const float one2 = 1.0f;
+      glClearBufferiv(GL_COLOR, 2, noPrim);
+      glClearBufferfv(GL_DEPTH, 0, &one2);
+      DrawScene(state, false);
+    }
+  } else {
+    glBindFramebuffer(GL_FRAMEBUFFER, _fbo.Get());
+    clearAndBackground(true);
+    DrawScene(state, true);
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glFinish();
+}
+
+std::unique_ptr<RenderPass> GlRenderDelegate::CreateRenderPass(RenderIndex& index) {
+  return std::make_unique<GlRenderPass>(index, *this);
+}
+
+}  // namespace hdgltf::gl

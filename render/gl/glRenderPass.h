@@ -1,0 +1,31 @@
+#pragma once
+#include "glRenderDelegate.h"
+
+namespace hdgltf::gl {
+
+/// Draws every visible mesh of the index: background, opaque and mask (depth write on),
+/// then blend sorted back to front per primitive (depth write off), with optional MSAA.
+/// Rendering is camera-relative: model matrices are offset by the camera position in double
+/// precision before conversion to float, so far-from-origin assets keep their precision.
+class GlRenderPass : public RenderPass {
+ public:
+  GlRenderPass(RenderIndex& index, GlRenderDelegate& delegate) : _index(index), _delegate(delegate) {}
+  void Execute(const RenderPassState& state, const AovBindingVector& aovs) override;
+
+ private:
+  void EnsureTargets(int width, int height, int samples, const AovBindingVector& aovs);
+  void DrawScene(const RenderPassState& state, bool colorPass);
+
+  RenderIndex& _index;          // held weakly
+  GlRenderDelegate& _delegate;  // held weakly
+  FramebufferHandle _fbo, _msFbo;
+  RenderbufferHandle _msColor[2], _msDepth;
+  TextureHandle _depthFallback;
+  int _width = 0, _height = 0, _samples = 0;
+  GlRenderBuffer* _color = nullptr;
+  GlRenderBuffer* _normal = nullptr;
+  GlRenderBuffer* _primId = nullptr;
+  GlRenderBuffer* _depth = nullptr;
+};
+
+}  // namespace hdgltf::gl
