@@ -1,1 +1,47 @@
+# Tests mirror the tree. Labels: unit (no GL), render (headless GL through EGL), cli.
+include(GoogleTest)
 
+# Plugin libraries for the registry tests.
+add_library(hdgltf_test_plugin_good MODULE support/testPlugins.cpp)
+target_compile_definitions(hdgltf_test_plugin_good PRIVATE HDGLTF_TEST_PLUGIN_GOOD)
+add_library(hdgltf_test_plugin_badversion MODULE support/testPlugins.cpp)
+target_compile_definitions(hdgltf_test_plugin_badversion PRIVATE HDGLTF_TEST_PLUGIN_BAD_VERSION)
+add_library(hdgltf_test_plugin_noentry MODULE support/testPlugins.cpp)
+foreach(t hdgltf_test_plugin_good hdgltf_test_plugin_badversion hdgltf_test_plugin_noentry)
+  target_link_libraries(${t} PRIVATE hdgltf::schema)
+  set_target_properties(${t} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/plugins)
+endforeach()
+
+add_executable(hdgltf_unit_tests
+  schema/token_test.cpp schema/primPath_test.cpp schema/value_test.cpp schema/meshTopology_test.cpp
+  schema/nodeRegistry_test.cpp schema/changeTracker_test.cpp schema/renderIndex_test.cpp schema/engine_test.cpp
+  schema/pluginRegistry_test.cpp
+  plugin/gltf/accessorReader_test.cpp plugin/gltf/gltfSceneDelegate_test.cpp
+  render/gl/shaderGen_test.cpp)
+target_link_libraries(hdgltf_unit_tests PRIVATE hdgltf::schema hdgltf_gltf_core hdgltf_gl_core hdgltf_scenegen
+  TinyGLTF::TinyGLTF GTest::gtest_main hdgltf_warnings)
+target_compile_definitions(hdgltf_unit_tests PRIVATE
+  HDGLTF_TEST_PLUGIN_GOOD_PATH="$<TARGET_FILE:hdgltf_test_plugin_good>"
+  HDGLTF_TEST_PLUGIN_BADVERSION_PATH="$<TARGET_FILE:hdgltf_test_plugin_badversion>"
+  HDGLTF_TEST_PLUGIN_NOENTRY_PATH="$<TARGET_FILE:hdgltf_test_plugin_noentry>")
+add_dependencies(hdgltf_unit_tests hdgltf_test_plugin_good hdgltf_test_plugin_badversion hdgltf_test_plugin_noentry)
+gtest_discover_tests(hdgltf_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+add_library(hdgltf_test_support STATIC support/imageCompare.cpp)
+target_link_libraries(hdgltf_test_support PUBLIC PkgConfig::OIIO)
+target_compile_definitions(hdgltf_test_support PRIVATE
+  HDGLTF_BASELINE_DIR="${PROJECT_SOURCE_DIR}/testenv/baselines"
+  HDGLTF_TEST_ARTIFACTS_DIR="${PROJECT_BINARY_DIR}/test-artifacts")
+
+add_executable(hdgltf_render_tests render/render_test.cpp render/gl/incrementalSync_test.cpp)
+target_link_libraries(hdgltf_render_tests PRIVATE hdgltf_host hdgltf_io hdgltf_gl_core hdgltf_gltf_core hdgltf_scenegen
+  hdgltf_test_support GTest::gtest_main hdgltf_warnings)
+target_compile_definitions(hdgltf_render_tests PRIVATE HDGLTF_PLUGIN_BUILD_DIR="${HDGLTF_PLUGIN_BUILD_DIR}")
+add_dependencies(hdgltf_render_tests hdGltf hdGl)
+gtest_discover_tests(hdgltf_render_tests PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
+
+# The command line as users run it, plugin discovery included.
+add_test(NAME cli.commandLine COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh
+  $<TARGET_FILE:hdgltf> $<TARGET_FILE:hdgltf_scenegen_tool> $<TARGET_FILE:hdgltf_schema> ${HDGLTF_PLUGIN_BUILD_DIR}
+  ${PROJECT_BINARY_DIR}/test-artifacts/cli)
+set_tests_properties(cli.commandLine PROPERTIES LABELS "cli;render")

@@ -344,7 +344,9 @@ void GltfSceneDelegate::TranslatePrimitives(int nodeIndex, const PrimPath& nodeP
       continue;
     }
     // Convert the primitive's arrays (shared by every node that uses this mesh).
-    auto cacheKey = std::make_pair(meshIndex, int(p));
+    // Keyed by the accessors the primitive reads: meshes that reuse accessors share arrays.
+    std::string cacheKey = std::to_string(mode) + "/" + std::to_string(prim.indices);
+    for (const auto& [name, accessor] : prim.attributes) cacheKey += "/" + name + "=" + std::to_string(accessor);
     auto& cache = _primitiveCache;
     std::shared_ptr<PrimitiveArrays> arrays = cache[cacheKey];
     if (!arrays) {
@@ -629,6 +631,12 @@ Value GltfSceneDelegate::GetLightParamValue(const PrimPath& lightId, const Token
   if (key == t.outerConeAngle) return light.spot.outerConeAngle;
   if (key == t.sourceName) return light.name;
   return {};
+}
+
+std::size_t GltfSceneDelegate::GetDecodedImageCount() const {
+  std::size_t n = 0;
+  for (const auto& [path, tex] : _textures) n += tex->image ? 1 : 0;
+  return n;
 }
 
 std::vector<PrimPath> GltfSceneDelegate::GetCameraIds() const {

@@ -58,6 +58,8 @@ class GltfSceneDelegate : public SceneDelegate {
   /// Shows or hides a glTF node and its descendants; marks their rprims DirtyVisibility.
   Expected<void> SetNodeVisible(const std::string& nodeName, bool visible);
 
+  /// How many images have been decoded so far (laziness tests, statistics).
+  std::size_t GetDecodedImageCount() const;
   /// Prim ids of the scene's glTF cameras in glTF camera-index order of first use.
   std::vector<PrimPath> GetCameraIds() const;
 
@@ -89,7 +91,7 @@ class GltfSceneDelegate : public SceneDelegate {
   std::map<PrimPath, int> _cameras;  // -> glTF node index
   std::map<PrimPath, int> _lights;   // -> glTF node index
   std::vector<std::unique_ptr<Node>> _nodes;  // per glTF node index, scene nodes only
-  std::map<std::pair<int, int>, std::shared_ptr<PrimitiveArrays>> _primitiveCache;  // (mesh, primitive)
+  std::map<std::string, std::shared_ptr<PrimitiveArrays>> _primitiveCache;  // by accessor set
   std::vector<Diagnostic> _diagnostics;
   mutable std::mutex _diagMutex;
 };

@@ -10,7 +10,11 @@ add_custom_command(OUTPUT ${demo_cpp}
           -P ${PROJECT_SOURCE_DIR}/cmake/EmbedFile.cmake
   DEPENDS ${demo_glb} ${PROJECT_SOURCE_DIR}/cmake/EmbedFile.cmake COMMENT "Embedding the demo scene")
 
-add_executable(hdgltf main.cpp host.cpp ${demo_cpp})
-target_link_libraries(hdgltf PRIVATE hdgltf::schema hdgltf_io CLI11::CLI11 nlohmann_json::nlohmann_json hdgltf_warnings)
+add_library(hdgltf_host STATIC host.cpp)
+target_include_directories(hdgltf_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hdgltf_host PUBLIC hdgltf::schema PRIVATE hdgltf_warnings)
+
+add_executable(hdgltf main.cpp ${demo_cpp})
+target_link_libraries(hdgltf PRIVATE hdgltf_host hdgltf_io CLI11::CLI11 nlohmann_json::nlohmann_json hdgltf_warnings)
 install(TARGETS hdgltf RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 add_dependencies(hdgltf hdGltf hdGl)

@@ -102,6 +102,8 @@ Expected<void> WriteImage(const std::string& path, int width, int height, const 
       spec.attribute("oiio:ColorSpace", "lin_rec709");
       spec.attribute("Software", "hdgltf");
       for (const auto& [k, v] : metadata) spec.attribute(k, v);
+      // A fixed timestamp keeps files byte-identical run after run (OIIO would stamp "now").
+      spec.attribute("DateTime", "1970:01:01 00:00:00");
       if (!out->open(path, spec) || !out->write_image(OIIO::TypeDesc::FLOAT, data.data()) || !out->close()) {
         return MakeError(ErrorCode::ImageIO, "cannot write EXR: " + out->geterror(), path);
       }

@@ -162,10 +162,13 @@ std::vector<PluginTypeInfo> PluginRegistry::GetTypesDerivedFrom(const Token& bas
 }
 
 namespace {
-std::string SearchedWhere(const std::vector<std::string>& paths) {
+std::string SearchedWhere(const std::vector<std::string>& paths, const std::vector<Error>& manifestErrors) {
   std::string s;
   for (const auto& p : paths) s += (s.empty() ? "" : ":") + p;
-  return s.empty() ? "(no search paths; set HDGLTF_PLUGINPATH)" : s;
+  if (s.empty()) s = "(no search paths; set HDGLTF_PLUGINPATH)";
+  // A broken manifest is the usual reason a plugin is missing: say so.
+  for (const auto& e : manifestErrors) s += "; skipped " + e.ToString();
+  return s;
 }
 }  // namespace
 
@@ -177,7 +180,7 @@ Expected<PluginTypeInfo> PluginRegistry::FindSceneDelegateForExtension(const std
     if (std::find(t.fileExtensions.begin(), t.fileExtensions.end(), ext) != t.fileExtensions.end()) return t;
   }
   return MakeError(ErrorCode::PluginNotFound, "no scene delegate plugin for '." + ext + "' files in " +
-                                                  SearchedWhere(_searchPaths) + " (no plugInfo.json declares it)");
+                                                  SearchedWhere(_searchPaths, _manifestErrors) + " (no plugInfo.json declares it)");
 }
 
 Expected<PluginTypeInfo> PluginRegistry::FindRenderDelegate(const std::string& typeName) const {
@@ -186,7 +189,7 @@ Expected<PluginTypeInfo> PluginRegistry::FindRenderDelegate(const std::string& t
   }
   return MakeError(ErrorCode::PluginNotFound,
                    (typeName.empty() ? std::string("no render delegate plugin") : "no render delegate plugin '" + typeName + "'") +
-                       " in " + SearchedWhere(_searchPaths) + " (no plugInfo.json declares it)");
+                       " in " + SearchedWhere(_searchPaths, _manifestErrors) + " (no plugInfo.json declares it)");
 }
 
 Expected<const PluginApi*> PluginRegistry::LoadLocked(const PluginTypeInfo& info) {
@@ -207,12 +210,12 @@ Expected<const PluginApi*> PluginRegistry::LoadLocked(const PluginTypeInfo& info
                                                         kPluginEntryPointName, info.manifestPath);
   }
   const PluginApi* api = entry();
-  if (!api || api->interfaceVersion != kPluginInterfaceVersion) {
+  const std::uint32_t version = api ? api->interfaceVersion : 0;  // read before any dlclose
+  if (version != kPluginInterfaceVersion) {
     dlclose(handle);
     return MakeError(ErrorCode::InterfaceVersion,
-                     "plugin library '" + info.libraryPath + "' implements interface version " +
-                         std::to_string(api ? api->interfaceVersion : 0) + ", this host needs " +
-                         std::to_string(kPluginInterfaceVersion), info.manifestPath);
+                     "plugin library '" + info.libraryPath + "' implements interface version " + std::to_string(version) +
+                         ", this host needs " + std::to_string(kPluginInterfaceVersion), info.manifestPath);
   }
   // The handle is kept open for the life of the process: delegates' vtables live there.
   _loaded[info.libraryPath] = api;

@@ -133,7 +133,8 @@ std::size_t RenderIndex::SyncGroup(PrimKind kind, std::map<PrimPath, Entry<P>>& 
   for (const PrimPath& id : _tracker.GetDirtyPrims(kind)) {
     auto it = prims.find(id);
     if (it == prims.end()) continue;
-    work.push_back({&it->second, id, _tracker.GetDirtyBits(kind, id)});
+    // Varying is the tracker's own hint; prims see only what changed.
+    work.push_back({&it->second, id, _tracker.GetDirtyBits(kind, id) & ~(kind == PrimKind::Rprim ? DirtyBits(RprimDirtyBits::Varying) : DirtyBits(0))});
   }
   RenderParam* param = _renderDelegate.GetRenderParam();
   tbb::parallel_for(std::size_t(0), work.size(), [&](std::size_t i) {

@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# Command-line tests: the hdgltf binary as users run it, including plugin discovery through
+# plugInfo.json. Usage: cli_test.sh HDGLTF SCENEGEN LIBSCHEMA PLUGINDIR WORKDIR
+set -u
+hdgltf=$1 scenegen=$2 libschema=$3 plugindir=$4 work=$5
+rm -rf "$work"; mkdir -p "$work"
+passed=0 failed=0
+check() {  # check NAME COMMAND...: passes when the command succeeds
+  local name=$1; shift
+  if "$@" >"$work/$name.log" 2>&1; then passed=$((passed + 1)); echo "PASS $name"
+  else failed=$((failed + 1)); echo "FAIL $name"; sed 's/^/    /' "$work/$name.log"; fi
+}
+expect_exit() {  # expect_exit CODE PATTERN COMMAND...: exit code and one-line stderr match
+  local code=$1 pattern=$2; shift 2
+  local err rc
+  err=$("$@" 2>&1 >/dev/null); rc=$?
+  [ "$rc" -eq "$code" ] || { echo "exit $rc, expected $code: $err"; return 1; }
+  [ -z "$pattern" ] || echo "$err" | grep -q -- "$pattern" || { echo "stderr lacks '$pattern': $err"; return 1; }
+}
+png_ok() { [ -s "$1" ] && [ "$(head -c 8 "$1" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ]; }
+
+# 1. The embedded demo renders to a PNG.
+check demo_png bash -c "'$hdgltf' render -o '$work/demo.png' --width 320 --height 180 -q && [ -s '$work/demo.png' ]"
+check demo_png_signature png_ok "$work/demo.png"
+
+# 2. A generated file on disk (.gltf + .bin + .png beside it) renders.
+"$scenegen" quad "$work/quad.gltf" >/dev/null
+check file_render bash -c "'$hdgltf' render '$work/quad.gltf' -o '$work/quad.png' --width 64 --height 64 -q && [ -s '$work/quad.png' ]"
+
+# 3. EXR holds every requested AOV as channels.
+check exr_aovs bash -c "'$hdgltf' render '$work/quad.gltf' -o '$work/quad.exr' --aov color,depth,normal,primId --width 32 --height 32 -q &&
+  info=\$(oiiotool --info -v '$work/quad.exr') && for c in R G B A Z N.X N.Y N.Z primId; do echo \"\$info\" | grep 'channel list' | grep -qw \"\$c\" || exit 1; done"
+
+# 4. Same input and options: byte-identical output.
+check deterministic_exr bash -c "'$hdgltf' render -o '$work/a.exr' --aov color,depth --width 32 --height 24 -q && '$hdgltf' render -o '$work/b.exr' --aov color,depth --width 32 --height 24 -q && cmp '$work/a.exr' '$work/b.exr'"
+check deterministic bash -c "'$hdgltf' render -o '$work/a.png' --width 64 --height 48 -q && '$hdgltf' render -o '$work/b.png' --width 64 --height 48 -q && cmp '$work/a.png' '$work/b.png'"
+
+# 5. Errors: one line, naming the file; documented exit codes.
+check missing_input expect_exit 1 "nosuch.glb: no such file" "$hdgltf" render "$work/nosuch.glb" -o "$work/x.png"
+check bad_extension expect_exit 2 "must end in .png or .exr" "$hdgltf" render -o "$work/x.jpg"
+check usage_error expect_exit 2 "" "$hdgltf" render --width -5 -o "$work/x.png"
+printf '{"asset":{"version":"2.0"},"scenes":[{"nodes":[0]}],"nodes":[{"mesh":3}]}' > "$work/badmesh.gltf"
+check bad_gltf expect_exit 1 "badmesh.gltf: /nodes/0/mesh" "$hdgltf" render "$work/badmesh.gltf" -o "$work/x.png"
+check unknown_camera expect_exit 1 "no camera 'nope'" "$hdgltf" render --camera nope -o "$work/x.png"
+
+# 6. Plugins are found only through plugInfo.json: a copy of the core library elsewhere
+#    (LD_LIBRARY_PATH wins over the build RPATH) has no install-location plugins.
+mkdir -p "$work/isolated/lib"
+cp "$libschema" "$work/isolated/lib/"
+for f in "$(dirname "$libschema")"/libhdgltf_schema.so*; do cp -P "$f" "$work/isolated/lib/" 2>/dev/null; done
+isolated() { env -u HDGLTF_PLUGINPATH LD_LIBRARY_PATH="$work/isolated/lib" "$@"; }
+check no_plugins expect_exit 1 "no scene delegate plugin for '.glb'" isolated "$hdgltf" render -o "$work/x.png"
+check pluginpath_finds_them bash -c "HDGLTF_PLUGINPATH='$plugindir' LD_LIBRARY_PATH='$work/isolated/lib' '$hdgltf' render -o '$work/p.png' --width 32 --height 32 -q"
+cp -r "$plugindir" "$work/plugins_copy"
+rm "$work/plugins_copy/hdGl/plugInfo.json"
+check removed_manifest expect_exit 1 "no render delegate plugin" env HDGLTF_PLUGINPATH="$work/plugins_copy" LD_LIBRARY_PATH="$work/isolated/lib" "$hdgltf" render -o "$work/x.png"
+printf '{"Plugins": [' > "$work/plugins_copy/hdGl/plugInfo.json"
+check broken_manifest expect_exit 1 "hdGl/plugInfo.json: manifest is not valid JSON" env HDGLTF_PLUGINPATH="$work/plugins_copy" LD_LIBRARY_PATH="$work/isolated/lib" "$hdgltf" render -o "$work/x.png"
+rm "$work/plugins_copy/hdGl/hdGl.so"
+cp "$plugindir/hdGl/plugInfo.json" "$work/plugins_copy/hdGl/plugInfo.json"
+check missing_library expect_exit 1 "hdGl.so' does not exist" env HDGLTF_PLUGINPATH="$work/plugins_copy" LD_LIBRARY_PATH="$work/isolated/lib" "$hdgltf" render -o "$work/x.png"
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]

@@ -1,0 +1,288 @@
+#include "gltfSceneDelegate.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <nlohmann/json.hpp>
+
+#include "../../support/fakeDelegates.h"
+#include "gltfWriter.h"
+#include "hdgltf/schema/nodeRegistry.h"
+
+using namespace hdgltf;
+using namespace hdgltf::test;
+using hdgltf::gltf::GltfSceneDelegate;
+using json = nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path TempDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("hdgltf_test_" + name + "_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+SceneSource FromWriter(const scenegen::GltfWriter& w, const std::string& name) {
+  SceneSource s;
+  s.path = name + ".glb";
+  s.bytes = std::make_shared<std::vector<std::uint8_t>>(w.ToGlb());
+  return s;
+}
+
+struct Loaded {
+  std::unique_ptr<GltfSceneDelegate> scene = std::make_unique<GltfSceneDelegate>();
+  FakeRenderDelegate renderDelegate;
+  std::unique_ptr<RenderIndex> index;
+};
+
+std::unique_ptr<Loaded> Load(const SceneSource& src) {
+  auto l = std::make_unique<Loaded>();
+  auto ok = l->scene->Load(src, {});
+  EXPECT_TRUE(ok) << (ok ? "" : ok.error().ToString());
+  if (!ok) return nullptr;
+  l->index = std::make_unique<RenderIndex>(l->renderDelegate);
+  l->scene->Populate(*l->index);
+  return l;
+}
+
+// A one-triangle glTF with its buffer in a data URI; `patch` edits the JSON.
+std::string TriangleGltf(const std::function<void(json&)>& patch = {}) {
+  const float pos[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  std::string bin(reinterpret_cast<const char*>(pos), sizeof pos);
+  static const char* b64 = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string enc;
+  for (std::size_t i = 0; i < bin.size(); i += 3) {
+    const unsigned n = (unsigned char)bin[i] << 16 | (i + 1 < bin.size() ? (unsigned char)bin[i + 1] << 8 : 0) |
+                       (i + 2 < bin.size() ? (unsigned char)bin[i + 2] : 0);
+    enc += b64[(n >> 18) & 63];
+    enc += b64[(n >> 12) & 63];
+    enc += i + 1 < bin.size() ? b64[(n >> 6) & 63] : '=';
+    enc += i + 2 < bin.size() ? b64[n & 63] : '=';
+  }
+  json j = {{"asset", {{"version", "2.0"}}},
+            {"scene", 0},
+            {"scenes", {{{"nodes", {0}}}}},
+            {"nodes", {{{"mesh", 0}, {"name", "tri"}}}},
+            {"meshes", {{{"primitives", {{{"attributes", {{"POSITION", 0}}}}}}}}},
+            {"accessors", {{{"bufferView", 0}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"},
+                            {"min", {0, 0, 0}}, {"max", {1, 1, 0}}}}},
+            {"bufferViews", {{{"buffer", 0}, {"byteLength", 36}}}},
+            {"buffers", {{{"byteLength", 36}, {"uri", "data:application/octet-stream;base64," + enc}}}}};
+  if (patch) patch(j);
+  return j.dump();
+}
+
+SceneSource TextSource(const std::string& text, const std::string& name = "test.gltf") {
+  SceneSource s;
+  s.path = name;
+  s.bytes = std::make_shared<std::vector<std::uint8_t>>(text.begin(), text.end());
+  return s;
+}
+
+Error LoadError(const std::string& text) {
+  GltfSceneDelegate d;
+  auto ok = d.Load(TextSource(text), {});
+  EXPECT_FALSE(ok);
+  return ok ? Error{} : ok.error();
+}
+
+}  // namespace
+
+TEST(GltfSceneDelegate, DemoSceneBecomesPrims) {
+  auto l = Load(FromWriter(scenegen::BuildDemoScene(), "demo"));
+  ASSERT_TRUE(l);
+  EXPECT_EQ(l->index->GetRprimIds().size(), 26u);
+  EXPECT_EQ(l->index->GetSprimIds(PrimTypeTokens().material).size(), 26u);
+  EXPECT_EQ(l->index->GetSprimIds(PrimTypeTokens().camera).size(), 1u);
+  EXPECT_EQ(l->index->GetSprimIds(PrimTypeTokens().light).size(), 1u);
+  EXPECT_EQ(l->index->GetBprimIds(PrimTypeTokens().texture).size(), 1u);
+  // Every material network validates against the shipped node definitions.
+  for (const PrimPath& m : l->index->GetSprimIds(PrimTypeTokens().material)) {
+    const auto errors = NodeRegistry::GetBuiltin().Validate(l->scene->GetMaterialResource(m));
+    EXPECT_TRUE(errors.empty()) << m << ": " << (errors.empty() ? "" : errors[0].message);
+  }
+}
+
+TEST(GltfSceneDelegate, MeshUsedByManyNodesSharesItsArrays) {
+  auto l = Load(FromWriter(scenegen::BuildDemoScene(), "demo"));
+  ASSERT_TRUE(l);
+  const PrimPath a = P("/Scene/sphere_m0_r0/prim0"), b = P("/Scene/sphere_m4_r4/prim0");
+  const auto pa = ValueGetOr(l->scene->Get(a, PrimvarTokens().points), ValueArray<glm::vec3>());
+  const auto pb = ValueGetOr(l->scene->Get(b, PrimvarTokens().points), ValueArray<glm::vec3>());
+  ASSERT_FALSE(pa.empty());
+  EXPECT_EQ(pa.data(), pb.data());
+  EXPECT_NE(l->scene->GetMaterialId(a), l->scene->GetMaterialId(b));
+}
+
+TEST(GltfSceneDelegate, WorldTransformsComposeTheHierarchy) {
+  auto l = Load(FromWriter(scenegen::BuildHierarchyScene(), "hier"));
+  ASSERT_TRUE(l);
+  const glm::dmat4 parent = glm::translate(glm::dmat4(1.0), glm::dvec3(0, 0.5, 0)) *
+                            glm::mat4_cast(glm::dquat(0.9238795, 0.0, 0.3826834, 0.0));
+  const glm::dmat4 left = parent * glm::translate(glm::dmat4(1.0), glm::dvec3(-1, 0, 0));
+  const glm::dmat4 got = l->scene->GetTransform(P("/Scene/parent/left/prim0"));
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r) EXPECT_NEAR(got[c][r], left[c][r], 1e-6);
+  const glm::dmat4 right = l->scene->GetTransform(P("/Scene/parent/right/prim0"));
+  EXPECT_NEAR(glm::length(glm::dvec3(right[0])), 0.5, 1e-6);  // matrix node scale 0.5
+}
+
+TEST(GltfSceneDelegate, MirroredTransformFlipsOrientation) {
+  auto text = TriangleGltf([](json& j) { j["nodes"][0]["scale"] = {-1.0, 1.0, 1.0}; });
+  auto l = Load(TextSource(text));
+  ASSERT_TRUE(l);
+  EXPECT_EQ(l->scene->GetMeshTopology(P("/Scene/tri/prim0")).orientation, Orientation::LeftHanded);
+  auto plain = Load(TextSource(TriangleGltf()));
+  EXPECT_EQ(plain->scene->GetMeshTopology(P("/Scene/tri/prim0")).orientation, Orientation::RightHanded);
+}
+
+TEST(GltfSceneDelegate, PrimitiveWithoutMaterialGetsTheSpecDefault) {
+  auto l = Load(TextSource(TriangleGltf()));
+  ASSERT_TRUE(l);
+  const PrimPath mat = l->scene->GetMaterialId(P("/Scene/tri/prim0"));
+  EXPECT_EQ(mat, P("/Materials/DefaultMaterial"));
+  const MaterialNetwork net = l->scene->GetMaterialResource(mat);
+  ASSERT_EQ(net.nodes.size(), 1u);
+  EXPECT_TRUE(net.nodes.begin()->second.parameters.empty());  // all gltf_pbr defaults
+  EXPECT_TRUE(NodeRegistry::GetBuiltin().Validate(net).empty());
+}
+
+TEST(GltfSceneDelegate, ImagesAreDecodedOnlyWhenAsked) {
+  auto l = Load(FromWriter(scenegen::BuildTexturedQuadScene(), "quad"));
+  ASSERT_TRUE(l);
+  EXPECT_EQ(l->scene->GetDecodedImageCount(), 0u);
+  const auto textures = l->index->GetBprimIds(PrimTypeTokens().texture);
+  ASSERT_EQ(textures.size(), 1u);
+  EXPECT_EQ(textures[0], P("/Textures/image0_srgb_texture"));
+  const Value v = l->scene->Get(textures[0], TextureTokens().image);
+  auto* img = ValueGet<std::shared_ptr<const ImageData>>(v);
+  ASSERT_TRUE(img && *img);
+  EXPECT_EQ((*img)->width, 64);
+  EXPECT_EQ((*img)->colorSpace, ColorSpaceTokens().srgb_texture);
+  EXPECT_EQ(l->scene->GetDecodedImageCount(), 1u);
+  l->scene->Get(textures[0], TextureTokens().image);
+  EXPECT_EQ(l->scene->GetDecodedImageCount(), 1u);  // decoded once
+}
+
+TEST(GltfSceneDelegate, MaterialEditMarksOnlyThatMaterial) {
+  auto l = Load(FromWriter(scenegen::BuildDemoScene(), "demo"));
+  ASSERT_TRUE(l);
+  l->index->SyncAll();
+  l->renderDelegate.log.events.clear();
+  const PrimPath surface = P("/Materials/m2_r2_12/surface");
+  ASSERT_TRUE(l->scene->SetMaterialParameter(surface, Token("roughness"), 0.9f));
+  EXPECT_EQ(l->index->SyncAll(), 1u);
+  EXPECT_EQ(l->renderDelegate.log.events, std::vector<std::string>{"sprim:/Materials/m2_r2_12"});
+  EXPECT_EQ(ValueGetOr(l->scene->GetMaterialResource(P("/Materials/m2_r2_12")).nodes[surface].parameters[Token("roughness")], 0.0f), 0.9f);
+  EXPECT_FALSE(l->scene->SetMaterialParameter(P("/Materials/nope/surface"), Token("roughness"), 0.1f));
+}
+
+TEST(GltfSceneDelegate, TransformEditMarksOnlyTheSubtree) {
+  auto l = Load(FromWriter(scenegen::BuildHierarchyScene(), "hier"));
+  ASSERT_TRUE(l);
+  l->index->SyncAll();
+  l->renderDelegate.log.events.clear();
+  ASSERT_TRUE(l->scene->SetNodeLocalTransform("left", glm::translate(glm::dmat4(1.0), glm::dvec3(-2, 0, 0))));
+  EXPECT_EQ(l->index->SyncAll(), 1u);
+  EXPECT_EQ(l->renderDelegate.log.events, std::vector<std::string>{"rprim:/Scene/parent/left/prim0"});
+  EXPECT_EQ(l->renderDelegate.log.lastBits["rprim:/Scene/parent/left/prim0"], DirtyBits(RprimDirtyBits::DirtyTransform));
+  l->renderDelegate.log.events.clear();
+  ASSERT_TRUE(l->scene->SetNodeLocalTransform("parent", glm::dmat4(1.0)));
+  EXPECT_EQ(l->index->SyncAll(), 2u);  // both children moved
+  l->renderDelegate.log.events.clear();
+  ASSERT_TRUE(l->scene->SetNodeVisible("right", false));
+  EXPECT_EQ(l->index->SyncAll(), 1u);
+  EXPECT_FALSE(l->scene->GetVisible(P("/Scene/parent/right/prim0")));
+  EXPECT_TRUE(l->scene->GetVisible(P("/Scene/parent/left/prim0")));
+}
+
+TEST(GltfSceneDelegate, CameraParametersComeFromTheAsset) {
+  auto l = Load(FromWriter(scenegen::BuildDemoScene(), "demo"));
+  ASSERT_TRUE(l);
+  const PrimPath cam = P("/Scene/camera/camera");
+  EXPECT_EQ(ValueGetOr(l->scene->GetCameraParamValue(cam, CameraTokens().projection), Token()), CameraTokens().perspective);
+  EXPECT_DOUBLE_EQ(ValueGetOr(l->scene->GetCameraParamValue(cam, CameraTokens().yfov), 0.0), 0.75);
+  l->index->SyncAll();
+  auto* c = dynamic_cast<Camera*>(l->index->GetSprim(PrimTypeTokens().camera, cam));
+  ASSERT_NE(c, nullptr);
+  EXPECT_NEAR(c->transform[3].z, 7.5, 1e-9);
+}
+
+TEST(GltfSceneDelegate, ExternalBufferAndImageFilesLoad) {
+  const fs::path dir = TempDir("external");
+  ASSERT_TRUE(scenegen::BuildTexturedQuadScene().Write((dir / "quad.gltf").string()));
+  SceneSource src;
+  src.path = (dir / "quad.gltf").string();
+  auto l = Load(src);
+  ASSERT_TRUE(l);
+  const auto tex = l->index->GetBprimIds(PrimTypeTokens().texture);
+  ASSERT_EQ(tex.size(), 1u);
+  EXPECT_TRUE(ValueGet<std::shared_ptr<const ImageData>>(l->scene->Get(tex[0], TextureTokens().image)));
+}
+
+TEST(GltfSceneDelegate, FilesOutsideTheAssetDirectoryAreNotRead) {
+  const fs::path dir = TempDir("escape");
+  fs::create_directories(dir / "asset");
+  std::ofstream(dir / "secret.bin", std::ios::binary) << std::string(36, '\0');
+  auto text = TriangleGltf([](json& j) { j["buffers"][0]["uri"] = "../secret.bin"; });
+  std::ofstream(dir / "asset" / "a.gltf") << text;
+  GltfSceneDelegate d;
+  SceneSource src;
+  src.path = (dir / "asset" / "a.gltf").string();
+  auto ok = d.Load(src, {});
+  ASSERT_FALSE(ok);
+  EXPECT_NE(ok.error().message.find("outside"), std::string::npos) << ok.error().ToString();
+}
+
+TEST(GltfSceneDelegate, BadAccessorIsAnErrorWithPointer) {
+  Error e = LoadError(TriangleGltf([](json& j) { j["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = 7; }));
+  EXPECT_EQ(e.jsonPointer.rfind("/meshes/0/primitives/0", 0) == 0 || e.jsonPointer == "/accessors/7", true) << e.ToString();
+}
+
+TEST(GltfSceneDelegate, AccessorPastItsBufferViewIsAnError) {
+  Error e = LoadError(TriangleGltf([](json& j) { j["accessors"][0]["count"] = 4; }));
+  EXPECT_FALSE(e.message.empty());
+  EXPECT_EQ(e.file, "test.gltf");
+}
+
+TEST(GltfSceneDelegate, UnsupportedRequiredExtensionIsAnError) {
+  Error e = LoadError(TriangleGltf([](json& j) {
+    j["extensionsUsed"] = {"EXT_future_thing"};
+    j["extensionsRequired"] = {"EXT_future_thing"};
+  }));
+  EXPECT_EQ(e.code, ErrorCode::UnsupportedExtension);
+  EXPECT_EQ(e.jsonPointer, "/extensionsRequired/0");
+}
+
+TEST(GltfSceneDelegate, UnknownOptionalExtensionIsAWarning) {
+  auto l = Load(TextSource(TriangleGltf([](json& j) { j["extensionsUsed"] = {"EXT_future_thing"}; })));
+  ASSERT_TRUE(l);
+  bool warned = false;
+  for (const auto& d : l->scene->GetDiagnostics()) warned |= d.jsonPointer == "/extensionsUsed/0";
+  EXPECT_TRUE(warned);
+}
+
+TEST(GltfSceneDelegate, GarbageAndMissingFilesFailCleanly) {
+  EXPECT_EQ(LoadError("{ this is not json").code, ErrorCode::InvalidGltf);
+  EXPECT_EQ(LoadError("glTF\x02\0\0\0garbage").code, ErrorCode::InvalidGltf);
+  GltfSceneDelegate d;
+  SceneSource src;
+  src.path = "/nonexistent/file.glb";
+  auto ok = d.Load(src, {});
+  ASSERT_FALSE(ok);
+  EXPECT_EQ(ok.error().code, ErrorCode::FileNotFound);
+}
+
+TEST(GltfSceneDelegate, NodeCycleIsAnError) {
+  Error e = LoadError(TriangleGltf([](json& j) {
+    j["nodes"][0]["children"] = {1};
+    j["nodes"].push_back({{"children", {0}}});
+  }));
+  EXPECT_EQ(e.code, ErrorCode::InvalidGltf);
+  EXPECT_EQ(e.jsonPointer, "/nodes/0");
+}

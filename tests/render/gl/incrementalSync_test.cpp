@@ -1,0 +1,99 @@
+// Incremental edits on the GL path: a scripted edit re-syncs and re-uploads only what it
+// touched (Hydra's dirty-bit contract), and the image changes accordingly.
+#include <gtest/gtest.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "glRenderDelegate.h"
+#include "gltfSceneDelegate.h"
+#include "gltfWriter.h"
+#include "hdgltf/schema/engine.h"
+#include "hdgltf/schema/tokens.h"
+
+using namespace hdgltf;
+
+namespace {
+
+struct Fixture {
+  gl::GlRenderDelegate renderer;
+  gltf::GltfSceneDelegate scene;
+  std::unique_ptr<RenderIndex> index;
+  std::unique_ptr<RenderTask> task;
+  Engine engine;
+  PrimPath buffer = PrimPath::Parse("/Render/color").value();
+
+  bool Init() {
+    SceneSource src;
+    src.path = "demo.glb";
+    src.bytes = std::make_shared<std::vector<std::uint8_t>>(scenegen::BuildDemoScene().ToGlb());
+    if (!scene.Load(src, {})) return false;
+    if (auto ok = renderer.Initialize(); !ok) {
+      ADD_FAILURE() << ok.error().ToString();
+      return false;
+    }
+    renderer.SetRenderSetting(RenderSettingsTokens().msaaSamples, 1);
+    index = std::make_unique<RenderIndex>(renderer);
+    scene.Populate(*index);
+    index->InsertBprim(PrimTypeTokens().renderBuffer, nullptr, buffer);
+    auto* rb = dynamic_cast<RenderBuffer*>(index->GetBprim(PrimTypeTokens().renderBuffer, buffer));
+    rb->Allocate(64, 36, AovFormat::Float32x4, false);
+    RenderTask::Params p;
+    p.cameraId = PrimPath::Parse("/Scene/camera/camera").value();
+    p.viewport = {0, 0, 64, 36};
+    p.aovBindings = {{AovTokens().color, buffer, nullptr, {}}};
+    task = std::make_unique<RenderTask>(p);
+    return true;
+  }
+  std::vector<float> Frame() {
+    engine.Execute(*index, {task.get()});
+    auto* rb = dynamic_cast<RenderBuffer*>(index->GetBprim(PrimTypeTokens().renderBuffer, buffer));
+    const float* px = static_cast<const float*>(rb->Map());
+    return std::vector<float>(px, px + 64 * 36 * 4);
+  }
+  int Stat(const char* k) { return ValueGetOr(renderer.GetRenderStats().at(k), 0); }
+  ~Fixture() {
+    index.reset();  // prims before the delegate
+  }
+};
+
+}  // namespace
+
+TEST(IncrementalSync, MaterialEditResyncsOneMaterialAndUploadsNothing) {
+  Fixture f;
+  ASSERT_TRUE(f.Init());
+  const auto before = f.Frame();
+  EXPECT_EQ(f.engine.GetLastSyncCount(), 26u + 26u + 1u + 1u + 1u);  // rprims, materials, camera, light, texture
+  const int meshes = f.Stat("meshesUploaded"), programs = f.Stat("programsCompiled"), textures = f.Stat("texturesUploaded");
+  const PrimPath mat = PrimPath::Parse("/Materials/m2_r2_12").value();
+  ASSERT_TRUE(f.scene.SetMaterialParameter(mat.AppendChild("surface"), Token("base_color"), glm::vec3(0.0f, 0.2f, 1.0f)));
+  const auto after = f.Frame();
+  EXPECT_EQ(f.engine.GetLastSyncCount(), 1u);
+  EXPECT_EQ(f.index->GetSprim(PrimTypeTokens().material, mat)->GetSyncCount(), 2u);
+  EXPECT_EQ(f.Stat("meshesUploaded"), meshes);      // no geometry re-upload
+  EXPECT_EQ(f.Stat("programsCompiled"), programs);  // a value edit is a uniform update
+  EXPECT_EQ(f.Stat("texturesUploaded"), textures);
+  EXPECT_NE(before, after);
+}
+
+TEST(IncrementalSync, TransformEditResyncsOnlyThatMesh) {
+  Fixture f;
+  ASSERT_TRUE(f.Init());
+  const auto before = f.Frame();
+  const int meshes = f.Stat("meshesUploaded");
+  ASSERT_TRUE(f.scene.SetNodeLocalTransform("sphere_m0_r0", glm::translate(glm::dmat4(1.0), glm::dvec3(-2.0, 3.0, 0.5))));
+  const auto after = f.Frame();
+  EXPECT_EQ(f.engine.GetLastSyncCount(), 1u);
+  EXPECT_EQ(f.index->GetRprim(PrimPath::Parse("/Scene/sphere_m0_r0/prim0").value())->GetSyncCount(), 2u);
+  EXPECT_EQ(f.index->GetRprim(PrimPath::Parse("/Scene/sphere_m1_r0/prim0").value())->GetSyncCount(), 1u);
+  EXPECT_EQ(f.Stat("meshesUploaded"), meshes);  // a transform is a uniform, not geometry
+  EXPECT_NE(before, after);
+}
+
+TEST(IncrementalSync, NothingChangedMeansNothingSynced) {
+  Fixture f;
+  ASSERT_TRUE(f.Init());
+  const auto a = f.Frame();
+  const auto b = f.Frame();
+  EXPECT_EQ(f.engine.GetLastSyncCount(), 0u);
+  EXPECT_EQ(a, b);
+}
