@@ -14,7 +14,13 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_CXX_VISIBILITY_PRESET hidden)
 set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
 
-option(HDGLTF_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+# Warnings are errors in CI (CI=true in the environment) and a courtesy elsewhere.
+if(DEFINED ENV{CI} AND "$ENV{CI}" STREQUAL "true")
+  set(_hdgltf_werror_default ON)
+else()
+  set(_hdgltf_werror_default OFF)
+endif()
+option(HDGLTF_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ${_hdgltf_werror_default})
 option(HDGLTF_BUILD_TESTS "Build the test suite" ON)
 option(HDGLTF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 

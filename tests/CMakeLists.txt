@@ -36,12 +36,19 @@ target_compile_definitions(hdgltf_test_support PRIVATE
 add_executable(hdgltf_render_tests render/render_test.cpp render/gl/incrementalSync_test.cpp)
 target_link_libraries(hdgltf_render_tests PRIVATE hdgltf_host hdgltf_io hdgltf_gl_core hdgltf_gltf_core hdgltf_scenegen
   hdgltf_test_support GTest::gtest_main hdgltf_warnings)
-target_compile_definitions(hdgltf_render_tests PRIVATE HDGLTF_PLUGIN_BUILD_DIR="${HDGLTF_PLUGIN_BUILD_DIR}")
+target_compile_definitions(hdgltf_render_tests PRIVATE HDGLTF_PLUGIN_BUILD_DIR="${HDGLTF_PLUGIN_BUILD_DIR}"
+  HDGLTF_CORPUS_DIR="${PROJECT_SOURCE_DIR}/../shared/corpus")
 add_dependencies(hdgltf_render_tests hdGltf hdGl)
-gtest_discover_tests(hdgltf_render_tests PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(hdgltf_render_tests TEST_FILTER "-RenderCorpus.*" PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(hdgltf_render_tests TEST_FILTER "RenderCorpus.*" PROPERTIES LABELS "corpus;render" DISCOVERY_TIMEOUT 60)
 
 # The command line as users run it, plugin discovery included.
 add_test(NAME cli.commandLine COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh
   $<TARGET_FILE:hdgltf> $<TARGET_FILE:hdgltf_scenegen_tool> $<TARGET_FILE:hdgltf_schema> ${HDGLTF_PLUGIN_BUILD_DIR}
   ${PROJECT_BINARY_DIR}/test-artifacts/cli)
 set_tests_properties(cli.commandLine PROPERTIES LABELS "cli;render")
+
+# Install rules and the exported package, checked from a consumer project.
+add_test(NAME install.findPackage COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh
+  ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test-artifacts/install)
+set_tests_properties(install.findPackage PROPERTIES LABELS "install")

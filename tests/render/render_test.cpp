@@ -131,3 +131,27 @@ TEST(Render, IdenticalMaterialsShareOneProgram) {
   EXPECT_EQ(ValueGetOr(stats.at("programsCompiled"), 0), 2);
   EXPECT_EQ(ValueGetOr(stats.at("texturesUploaded"), 0), 1);
 }
+
+// Third-party assets from ../shared/corpus (skipped when the corpus is absent).
+TEST(RenderCorpus, DamagedHelmetRendersWithAllTexturesAndMatchesBaseline) {
+  const fs::path helmet = fs::path(HDGLTF_CORPUS_DIR) / "gltf-transform" / "DamagedHelmet.glb";
+  if (!fs::exists(helmet)) GTEST_SKIP() << "corpus not found at " << HDGLTF_CORPUS_DIR;
+  SceneSource src;
+  src.path = helmet.string();
+  cli::Host host(BuildRegistry());
+  ASSERT_TRUE(host.Open(src, {}));
+  ASSERT_TRUE(host.CreateRenderer());
+  cli::RenderOptions o = Small(160, 160);
+  o.orbit = glm::dvec3(0.0, 75.0, 3.2);
+  o.target = glm::dvec3(0.0);
+  o.yfovDegrees = 45.0;
+  auto frame = host.Render(o);
+  ASSERT_TRUE(frame) << frame.error().ToString();
+  const auto stats = host.GetRenderDelegate()->GetRenderStats();
+  EXPECT_EQ(ValueGetOr(stats.at("texturesUploaded"), 0), 5);  // base, MR, normal, occlusion, emissive
+  io::ImageLayer color{"color", {"R", "G", "B", "A"}, 4, frame->aovs[0].pixels};
+  auto display = io::DisplayTransform::CreateSrgbStandard();
+  const std::string path = (fs::path(test::ArtifactsDir()) / "corpus_damaged_helmet.png").string();
+  ASSERT_TRUE(io::WriteImage(path, frame->width, frame->height, {color}, {}, &*display));
+  ExpectMatchesBaseline("corpus_damaged_helmet", path);
+}
