@@ -50,5 +50,6 @@ set_tests_properties(cli.commandLine PROPERTIES LABELS "cli;render")
 
 # Install rules and the exported package, checked from a consumer project.
 add_test(NAME install.findPackage COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh
-  ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test-artifacts/install)
+  ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test-artifacts/install
+  "$<$<BOOL:${HDGLTF_SANITIZE}>:-fsanitize=address,undefined>")
 set_tests_properties(install.findPackage PROPERTIES LABELS "install")
