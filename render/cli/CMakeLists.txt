@@ -12,7 +12,7 @@ add_custom_command(OUTPUT ${demo_cpp}
 
 add_library(hdgltf_host STATIC host.cpp)
 target_include_directories(hdgltf_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hdgltf_host PUBLIC hdgltf::schema PRIVATE hdgltf_warnings)
+target_link_libraries(hdgltf_host PUBLIC hdgltf::schema PRIVATE hdgltf_color hdgltf_warnings)
 
 add_executable(hdgltf main.cpp ${demo_cpp})
 target_link_libraries(hdgltf PRIVATE hdgltf_host hdgltf_io CLI11::CLI11 nlohmann_json::nlohmann_json hdgltf_warnings)

@@ -6,6 +6,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "colorConfig.h"
 #include "hdgltf/schema/camera.h"
 #include "hdgltf/schema/tokens.h"
 
@@ -86,7 +87,15 @@ Expected<Frame> Host::Render(const RenderOptions& options) {
   }
   const auto& aovTokens = AovTokens();
   const auto& types = PrimTypeTokens();
-  _renderer->SetRenderSetting(RenderSettingsTokens().msaaSamples, std::max(1, options.msaa));
+  // Color settings are checked here, before any work, so a bad config is a clear error.
+  auto color = color::ResolveColorSettings(options.ocioConfig, options.workingSpace, options.display, options.view);
+  if (!color) return color.error();
+  const auto& settings = RenderSettingsTokens();
+  _renderer->SetRenderSetting(settings.msaaSamples, std::max(1, options.msaa));
+  _renderer->SetRenderSetting(settings.ocioConfig, options.ocioConfig);
+  _renderer->SetRenderSetting(settings.ocioDisplay, options.display);
+  _renderer->SetRenderSetting(settings.ocioView, options.view);
+  _renderer->SetRenderSetting(settings.workingSpace, options.workingSpace);
 
   // Render buffers, one per requested AOV.
   struct AovSpec {
@@ -101,6 +110,11 @@ Expected<Frame> Host::Render(const RenderOptions& options) {
     else if (a == "normal") specs.push_back({aovTokens.normal, AovFormat::Float32x3, {"N.X", "N.Y", "N.Z"}});
     else if (a == "primId") specs.push_back({aovTokens.primId, AovFormat::Int32, {"primId"}});
     else return MakeError(ErrorCode::InvalidValue, "unknown AOV '" + a + "' (color, depth, normal, primId)");
+  }
+  if (options.displayColor) {
+    const bool hasColor = std::any_of(specs.begin(), specs.end(), [&](const AovSpec& s) { return s.name == aovTokens.color; });
+    if (!hasColor) specs.push_back({aovTokens.color, AovFormat::Float32x4, {"R", "G", "B", "A"}});
+    specs.push_back({aovTokens.displayColor, AovFormat::Float32x4, {"R", "G", "B", "A"}});
   }
   AovBindingVector bindings;
   const PrimPath renderRoot = PrimPath::AbsoluteRoot().AppendChild("Render");
@@ -156,7 +170,9 @@ Expected<Frame> Host::Render(const RenderOptions& options) {
   if (!_task) _task = std::make_unique<RenderTask>(params);
   else _task->SetParams(params);
   _engine.Execute(*_index, {_task.get()});
-
+  frame.workingSpace = color->workingSpace;
+  frame.display = color->display;
+  frame.view = color->view;
   frame.width = options.width;
   frame.height = options.height;
   for (std::size_t i = 0; i < specs.size(); ++i) {

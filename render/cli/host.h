@@ -25,6 +25,11 @@ struct RenderOptions {
   double yfovDegrees = 45.0;
   std::vector<std::string> aovs{"color"};
   int msaa = 4;
+  // Color (OpenColorIO): empty strings mean the config's defaults.
+  std::string ocioConfig;              ///< empty: $OCIO, else the shipped config
+  std::string display, view;
+  std::string workingSpace = "lin_rec709";
+  bool displayColor = true;            ///< also produce the display-referred "displayColor" AOV
 };
 
 struct Frame {
@@ -36,6 +41,8 @@ struct Frame {
   };
   std::vector<Aov> aovs;
   std::string cameraDescription;
+  std::string workingSpace;  ///< color space of the scene-linear color AOV
+  std::string display, view; ///< of the displayColor AOV
 };
 
 class Host {

@@ -72,6 +72,9 @@ int RunRender(const std::string& input, const std::string& output, cli::RenderOp
     std::cerr << "hdgltf: " << output << ": output must end in .png or .exr\n";
     return kExitUsage;
   }
+  // PNG needs only the color AOV and its display-referred version; EXR only what was asked.
+  options.displayColor = ext == ".png";
+  if (ext == ".png") options.aovs = {"color"};
   cli::Host host(PluginRegistry::GetInstance());
   SceneLoadOptions load;
   load.sceneIndex = sceneIndex;
@@ -94,37 +97,38 @@ int RunRender(const std::string& input, const std::string& output, cli::RenderOp
     }
   }
 
+  // PNG: the display-referred AOV (OCIO display/view on the GPU). EXR: scene-linear AOVs in
+  // the working space, with the color space in the metadata.
   std::vector<io::ImageLayer> layers;
   for (const auto& a : frame->aovs) {
+    const bool display = a.name == "displayColor";
+    if ((ext == ".png") != display) continue;
     io::ImageLayer l;
     l.name = a.name;
     l.channels = a.channels;
     l.pixels = a.pixels;
-    if (a.name == "color") l.channelNames = {"R", "G", "B", "A"};
+    if (a.name == "color" || display) l.channelNames = {"R", "G", "B", "A"};
     else if (a.name == "depth") l.channelNames = {"Z"};
     else if (a.name == "normal") l.channelNames = {"N.X", "N.Y", "N.Z"};
     else l.channelNames = {a.name};
     layers.push_back(std::move(l));
   }
-  if (ext == ".png" && layers.front().name != "color") {
-    std::cerr << "hdgltf: " << output << ": PNG output needs the color AOV first\n";
-    return kExitUsage;
-  }
-  auto display = io::DisplayTransform::CreateSrgbStandard();
-  if (!display) return Fail(display.error());
   const std::map<std::string, std::string> metadata = {
       {"hdgltf:camera", frame->cameraDescription},
-      {"hdgltf:colorSpace", "lin_rec709"},
       {"hdgltf:input", input.empty() ? std::string("<embedded demo>") : input},
-      {"hdgltf:msaa", std::to_string(options.msaa)}};
-  if (auto ok = io::WriteImage(output, frame->width, frame->height, layers, metadata, &*display); !ok) return Fail(ok.error());
+      {"hdgltf:msaa", std::to_string(options.msaa)},
+      {"hdgltf:ocioConfig", options.ocioConfig}};
+  if (auto ok = io::WriteImage(output, frame->width, frame->height, layers, metadata, frame->workingSpace); !ok) {
+    return Fail(ok.error());
+  }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!quiet) {
     const auto stats = host.GetRenderDelegate()->GetRenderStats();
     auto stat = [&](const char* k) { auto it = stats.find(k); return it == stats.end() ? 0 : ValueGetOr(it->second, 0); };
-    std::printf("hdgltf: wrote %s (%dx%d, camera %s) in %.3f s; %d programs compiled, %d textures, %d draws\n",
-                output.c_str(), frame->width, frame->height, frame->cameraDescription.c_str(), seconds,
-                stat("programsCompiled"), stat("texturesUploaded"), stat("drawCalls"));
+    std::printf("hdgltf: wrote %s (%dx%d, camera %s, %s -> %s / %s) in %.3f s; %d programs compiled, %d textures, %d draws\n",
+                output.c_str(), frame->width, frame->height, frame->cameraDescription.c_str(), frame->workingSpace.c_str(),
+                frame->display.c_str(), frame->view.c_str(), seconds, stat("programsCompiled"), stat("texturesUploaded"),
+                stat("drawCalls"));
   }
   return kExitOk;
 }
@@ -155,6 +159,11 @@ int main(int argc, char** argv) {
   render->add_option("--aov", aovList, "comma-separated AOVs: color,depth,normal,primId (EXR holds all)")->capture_default_str();
   render->add_option("--msaa", options.msaa, "MSAA samples (1 = off)")->capture_default_str()->check(CLI::Range(1, 16));
   render->add_option("--scene", sceneIndex, "glTF scene index (default: the asset's default scene)");
+  render->add_option("--display", options.display, "OCIO display for PNG output (default: the config's)");
+  render->add_option("--view", options.view, "OCIO view, e.g. Standard, \"Khronos PBR Neutral\", \"ACES 1.0 - SDR Video\", \"Khronos SR Compat\"");
+  render->add_option("--ocio-config", options.ocioConfig, "OCIO config file (default: $OCIO, else the shipped config)");
+  render->add_option("--working-space", options.workingSpace, "rendering color space: lin_rec709 or acescg")
+      ->capture_default_str();
   render->add_flag("-q,--quiet", quiet, "print nothing on success");
 
   try {

@@ -1,5 +1,6 @@
 #include "glRenderDelegate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -187,6 +188,10 @@ std::unique_ptr<Bprim> GlRenderDelegate::CreateBprim(const Token& typeId, const 
 std::vector<RenderSettingDescriptor> GlRenderDelegate::GetRenderSettingDescriptors() const {
   const auto& t = RenderSettingsTokens();
   return {{"MSAA samples (1 = off)", t.msaaSamples, 1},
+          {"OCIO config file (empty: $OCIO, else the shipped config)", t.ocioConfig, std::string()},
+          {"OCIO display (empty: the config's default)", t.ocioDisplay, std::string()},
+          {"OCIO view (empty: the display's default)", t.ocioView, std::string()},
+          {"Working (rendering) color space", t.workingSpace, std::string("lin_rec709")},
           {"Add a default light when the scene has none", t.defaultLighting, true},
           {"Background (linear RGBA); alpha 0 shows the default environment", t.clearColor, glm::vec4(0.0f)}};
 }
@@ -198,6 +203,8 @@ std::map<std::string, Value> GlRenderDelegate::GetRenderStats() const {
           {"meshesUploaded", int(_meshesUploaded)},
           {"drawCalls", int(_drawCalls)},
           {"context", _context.Describe()},
+          {"workingSpace", _workingSpace},
+          {"displayPrograms", int(_displayTransform.GetProgramCount())},
           {"errors", [this] {
              std::string all;
              for (const auto& e : _errors) all += e + "\n";
@@ -206,6 +213,74 @@ std::map<std::string, Value> GlRenderDelegate::GetRenderStats() const {
 }
 
 std::vector<std::string> GlRenderDelegate::TakeErrors() { return std::exchange(_errors, {}); }
+
+Expected<void> GlRenderDelegate::UpdateColor() {
+  if (_colorSettingsVersion == GetRenderSettingsVersion()) {
+    if (_colorError.code != ErrorCode::None) return _colorError;
+    return {};
+  }
+  _colorSettingsVersion = GetRenderSettingsVersion();
+  const auto& t = RenderSettingsTokens();
+  auto resolved = color::ResolveColorSettings(ValueGetOr(GetRenderSetting(t.ocioConfig), std::string()),
+                                              ValueGetOr(GetRenderSetting(t.workingSpace), std::string("lin_rec709")),
+                                              ValueGetOr(GetRenderSetting(t.ocioDisplay), std::string()),
+                                              ValueGetOr(GetRenderSetting(t.ocioView), std::string()));
+  if (!resolved) {
+    _colorError = resolved.error();
+    return _colorError;
+  }
+  _colorError = {};
+  _toWorking = resolved->toWorking;
+  _workingSpace = resolved->workingSpace;
+  _display = resolved->display;
+  _view = resolved->view;
+  _colorConfig = std::move(resolved->config);
+  return {};
+}
+
+Expected<void> GlRenderDelegate::RunDisplayTransform(GLuint input, int width, int height) {
+  if (auto ok = UpdateColor(); !ok) return ok;
+  const std::string key = _workingSpace + "|" + _display + "|" + _view;
+  auto it = _displayPrograms.find(key);
+  if (it == _displayPrograms.end()) {
+    auto program = _colorConfig->GetDisplayTransformGpu(_workingSpace, _display, _view);
+    if (!program) return program.error();
+    it = _displayPrograms.emplace(key, std::move(*program)).first;
+  }
+  if (auto ok = _displayTransform.Use(it->second); !ok) return ok;
+  _displayTransform.Run(input, width, height);
+  return {};
+}
+
+Expected<std::vector<float>> GlRenderDelegate::ApplyDisplayTransformOnGpu(const std::vector<float>& rgba, int width,
+                                                                          int height) {
+  if (!_initialized) return MakeError(ErrorCode::ContextCreation, "render delegate not initialized");
+  if (rgba.size() != std::size_t(width) * height * 4) return MakeError(ErrorCode::InvalidValue, "pixel count mismatch");
+  _context.MakeCurrent();
+  GLuint tex[2] = {0, 0};
+  glGenTextures(2, tex);
+  TextureHandle in(tex[0]), out(tex[1]);
+  glBindTexture(GL_TEXTURE_2D, in.Get());
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, width, height, 0, GL_RGBA, GL_FLOAT, rgba.data());
+  glBindTexture(GL_TEXTURE_2D, out.Get());
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, width, height, 0, GL_RGBA, GL_FLOAT, nullptr);
+  GLuint fbo = 0;
+  glGenFramebuffers(1, &fbo);
+  FramebufferHandle f(fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, out.Get(), 0);
+  const GLenum buf = GL_COLOR_ATTACHMENT0;
+  glDrawBuffers(1, &buf);
+  if (auto ok = RunDisplayTransform(in.Get(), width, height); !ok) {
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    return ok.error();
+  }
+  std::vector<float> result(rgba.size());
+  glBindTexture(GL_TEXTURE_2D, out.Get());
+  glGetTexImage(GL_TEXTURE_2D, 0, GL_RGBA, GL_FLOAT, result.data());
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  return result;
+}
 
 namespace {
 // sRGB EOTF (IEC 61966-2-1), for sRGB images that need a float texture.
@@ -321,6 +396,10 @@ void GlRenderDelegate::UploadMesh(GlMesh& m, const GlMaterial& material) {
 void GlRenderDelegate::CommitResources(RenderIndex& index) {
   if (!_initialized) return;
   _context.MakeCurrent();
+  if (auto ok = UpdateColor(); !ok) {
+    const std::string msg = ok.error().ToString();
+    if (std::find(_errors.begin(), _errors.end(), msg) == _errors.end()) _errors.push_back(msg);
+  }
   const auto& types = PrimTypeTokens();
   for (const PrimPath& id : index.GetBprimIds(types.texture)) {
     auto* t = static_cast<GlTexture*>(index.GetBprim(types.texture, id));

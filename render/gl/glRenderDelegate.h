@@ -5,7 +5,9 @@
 // opaque -> mask -> blend (sorted back to front) into color/depth/normal/primId AOVs.
 // Programs are cached by ProgramKey (network structure + primitive features) and shared.
 //   GlRenderDelegate d; if (auto ok = d.Initialize(); !ok) ...;
+#include <algorithm>
 #include <map>
+#include <optional>
 #include <memory>
 #include <string>
 #include <unordered_map>
@@ -13,7 +15,9 @@
 
 #include <glm/mat4x4.hpp>
 
+#include "colorConfig.h"
 #include "eglContext.h"
+#include "glDisplayTransform.h"
 #include "glResources.h"
 #include "hdgltf/schema/camera.h"
 #include "hdgltf/schema/renderDelegate.h"
@@ -134,9 +138,25 @@ class GlRenderDelegate : public RenderDelegate {
   GLuint SamplerFor(const SamplerState& s);
   GlProgram& BackgroundProgram();
   void CountDraw() { ++_drawCalls; }
+  /// Records an error once (shown by hosts through GetRenderStats()["errors"]).
+  void ReportError(const std::string& message) {
+    if (std::find(_errors.begin(), _errors.end(), message) == _errors.end()) _errors.push_back(message);
+  }
   const std::string& GetContextDescription() const { return _context.Describe(); }
   /// Errors met while uploading or compiling (one line each).
   std::vector<std::string> TakeErrors();
+
+  // --- Color (render settings ocioConfig, ocioDisplay, ocioView, workingSpace) -----------
+  /// Loads the OCIO config and working-space matrix the settings name (cached by settings
+  /// version). Errors: missing/broken config, unknown working space, display or view.
+  Expected<void> UpdateColor();
+  /// Linear Rec.709 -> working space (identity for lin_rec709).
+  const glm::mat3& ToWorking() const { return _toWorking; }
+  const std::string& GetWorkingSpace() const { return _workingSpace; }
+  /// Runs the display/view transform on the GPU from `input` into the bound framebuffer.
+  Expected<void> RunDisplayTransform(GLuint input, int width, int height);
+  /// The same GPU path on caller pixels (RGBA float, rows bottom-up), for tests and tools.
+  Expected<std::vector<float>> ApplyDisplayTransformOnGpu(const std::vector<float>& rgba, int width, int height);
 
  private:
   void UploadTexture(GlTexture& t);
@@ -151,6 +171,14 @@ class GlRenderDelegate : public RenderDelegate {
   std::vector<std::pair<SamplerState, SamplerHandle>> _samplers;
   std::unique_ptr<GlProgram> _background;
   std::vector<std::string> _errors;
+  std::optional<color::ColorConfig> _colorConfig;
+  std::uint64_t _colorSettingsVersion = 0;
+  Error _colorError;
+  glm::mat3 _toWorking{1.0f};
+  std::string _workingSpace = "lin_rec709";
+  std::string _display, _view;
+  std::map<std::string, color::GpuShaderProgram> _displayPrograms;  // by working|display|view
+  GlDisplayTransform _displayTransform;
   std::uint64_t _programsCompiled = 0, _texturesUploaded = 0, _meshesUploaded = 0, _drawCalls = 0;
 };
 

@@ -31,7 +31,7 @@ void AllocateTexture(GlRenderBuffer& rb) {
 
 glm::mat4 ToFloat(const glm::dmat4& m) { return glm::mat4(m); }
 
-void SetUniform(GlProgram& p, const CompiledNetwork::Uniform& u) {
+void SetUniform(GlProgram& p, const CompiledNetwork::Uniform& u, const glm::mat3& toWorking) {
   const GLint loc = p.Location(u.glslName);
   if (loc < 0) return;
   switch (u.type) {
@@ -39,10 +39,16 @@ void SetUniform(GlProgram& p, const CompiledNetwork::Uniform& u) {
     case NodeValueType::Integer: glUniform1i(loc, ValueGetOr(u.value, 0)); break;
     case NodeValueType::Float: glUniform1f(loc, ValueGetOr(u.value, 0.0f)); break;
     case NodeValueType::Vector2: glUniform2fv(loc, 1, glm::value_ptr(ValueGetOr(u.value, glm::vec2(0.0f)))); break;
-    case NodeValueType::Vector3:
-    case NodeValueType::Color3: glUniform3fv(loc, 1, glm::value_ptr(ValueGetOr(u.value, glm::vec3(0.0f)))); break;
-    case NodeValueType::Vector4:
-    case NodeValueType::Color4: glUniform4fv(loc, 1, glm::value_ptr(ValueGetOr(u.value, glm::vec4(0.0f)))); break;
+    case NodeValueType::Vector3: glUniform3fv(loc, 1, glm::value_ptr(ValueGetOr(u.value, glm::vec3(0.0f)))); break;
+    case NodeValueType::Vector4: glUniform4fv(loc, 1, glm::value_ptr(ValueGetOr(u.value, glm::vec4(0.0f)))); break;
+    // Color inputs hold linear Rec.709 (glTF factors); they move to the working space.
+    case NodeValueType::Color3: glUniform3fv(loc, 1, glm::value_ptr(toWorking * ValueGetOr(u.value, glm::vec3(0.0f)))); break;
+    case NodeValueType::Color4: {
+      const glm::vec4 c = ValueGetOr(u.value, glm::vec4(0.0f));
+      const glm::vec4 w(toWorking * glm::vec3(c), c.a);
+      glUniform4fv(loc, 1, glm::value_ptr(w));
+      break;
+    }
     case NodeValueType::Matrix33: glUniformMatrix3fv(loc, 1, GL_FALSE, glm::value_ptr(ValueGetOr(u.value, glm::mat3(1.0f)))); break;
     default: break;
   }
@@ -57,7 +63,7 @@ constexpr float kEnvIntensity = 0.8f;
 
 void GlRenderPass::EnsureTargets(int width, int height, int samples, const AovBindingVector& aovs) {
   const auto& a = AovTokens();
-  _color = _normal = _primId = _depth = nullptr;
+  _color = _normal = _primId = _depth = _displayColor = nullptr;
   for (const AovBinding& b : aovs) {
     auto* rb = dynamic_cast<GlRenderBuffer*>(b.renderBuffer);
     if (!rb || rb->_width != width || rb->_height != height) continue;
@@ -65,8 +71,9 @@ void GlRenderPass::EnsureTargets(int width, int height, int samples, const AovBi
     else if (b.aovName == a.normal) _normal = rb;
     else if (b.aovName == a.primId) _primId = rb;
     else if (b.aovName == a.depth) _depth = rb;
+    else if (b.aovName == a.displayColor) _displayColor = rb;
   }
-  for (GlRenderBuffer* rb : {_color, _normal, _primId, _depth}) {
+  for (GlRenderBuffer* rb : {_color, _normal, _primId, _depth, _displayColor}) {
     if (rb) AllocateTexture(*rb);
   }
   const bool sizeChanged = width != _width || height != _height || samples != _samples;
@@ -119,6 +126,9 @@ void GlRenderPass::DrawScene(const RenderPassState& state, bool colorPass) {
   // Camera-relative matrices: world -> camera-relative world is a translation by -eye in
   // double precision; the view keeps only its rotation.
   const glm::dvec3 eye = state.cameraPosition;
+  // Everything shaded is in the working space: light and environment colors move there.
+  const glm::mat3 toWorking = _delegate.ToWorking();
+  const glm::vec3 sky = toWorking * kSky, ground = toWorking * kGround;
   glm::dmat4 viewRotation = state.viewMatrix;
   viewRotation[3] = glm::dvec4(0, 0, 0, 1);
   const glm::mat4 viewRotProj = ToFloat(state.projectionMatrix * viewRotation);
@@ -138,7 +148,7 @@ void GlRenderPass::DrawScene(const RenderPassState& state, bool colorPass) {
     if (!l || int(lights.size()) >= kMaxLights) continue;
     LightU u;
     u.type = l->type == Light::Type::Directional ? 0 : l->type == Light::Type::Point ? 1 : 2;
-    u.color = l->color * l->intensity;
+    u.color = toWorking * (l->color * l->intensity);
     u.position = glm::vec3(glm::dvec3(l->transform[3]) - eye);
     u.direction = glm::vec3(glm::normalize(-glm::dvec3(l->transform[2])));  // local -Z
     u.range = l->range;
@@ -149,7 +159,7 @@ void GlRenderPass::DrawScene(const RenderPassState& state, bool colorPass) {
   }
   const Value defaultLighting = _delegate.GetRenderSetting(RenderSettingsTokens().defaultLighting, true);
   if (lights.empty() && ValueGetOr(defaultLighting, true)) {
-    lights.push_back({0, glm::vec3(2.5f), glm::vec3(0.0f), glm::normalize(glm::vec3(-0.4f, -0.8f, -0.45f)), 0.0f, {1, 0}});
+    lights.push_back({0, toWorking * glm::vec3(2.5f), glm::vec3(0.0f), glm::normalize(glm::vec3(-0.4f, -0.8f, -0.45f)), 0.0f, {1, 0}});
   }
 
   struct Draw {
@@ -192,10 +202,11 @@ void GlRenderPass::DrawScene(const RenderPassState& state, bool colorPass) {
       glUniform1f(program->Location("u_lightRange" + idx), lights[i].range);
       glUniform2fv(program->Location("u_lightCone" + idx), 1, glm::value_ptr(lights[i].cone));
     }
-    glUniform3fv(program->Location("u_envSky"), 1, glm::value_ptr(kSky));
-    glUniform3fv(program->Location("u_envGround"), 1, glm::value_ptr(kGround));
+    glUniform3fv(program->Location("u_envSky"), 1, glm::value_ptr(sky));
+    glUniform3fv(program->Location("u_envGround"), 1, glm::value_ptr(ground));
     glUniform1f(program->Location("u_envIntensity"), kEnvIntensity);
-    for (const auto& u : d.material->_compiled.uniforms) SetUniform(*program, u);
+    for (const auto& u : d.material->_compiled.uniforms) SetUniform(*program, u, toWorking);
+    glUniformMatrix3fv(program->Location("u_toWorking"), 1, GL_FALSE, glm::value_ptr(toWorking));
     const auto& slots = d.material->_compiled.textures;
     for (std::size_t i = 0; i < slots.size(); ++i) {
       auto* tex = dynamic_cast<GlTexture*>(_index.GetBprim(types.texture, slots[i].texture));
@@ -248,6 +259,7 @@ void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector&
   glm::dmat4 viewRotation = state.viewMatrix;
   viewRotation[3] = glm::dvec4(0, 0, 0, 1);
   const glm::mat4 invViewRotProj = ToFloat(glm::inverse(state.projectionMatrix * viewRotation));
+  const glm::vec3 bgSky = _delegate.ToWorking() * kSky, bgGround = _delegate.ToWorking() * kGround;
 
   auto clearAndBackground = [&](bool withBackground) {
     const GLenum bufs[3] = {GLenum(_color ? GL_COLOR_ATTACHMENT0 : GL_NONE), GLenum(_normal ? GL_COLOR_ATTACHMENT1 : GL_NONE),
@@ -271,8 +283,8 @@ void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector&
         glDisable(GL_CULL_FACE);
         glUseProgram(bg.program.Get());
         glUniformMatrix4fv(bg.Location("u_inverseViewRotationProjection"), 1, GL_FALSE, glm::value_ptr(invViewRotProj));
-        glUniform3fv(bg.Location("u_envSky"), 1, glm::value_ptr(kSky));
-        glUniform3fv(bg.Location("u_envGround"), 1, glm::value_ptr(kGround));
+        glUniform3fv(bg.Location("u_envSky"), 1, glm::value_ptr(bgSky));
+        glUniform3fv(bg.Location("u_envGround"), 1, glm::value_ptr(bgGround));
         glUniform1f(bg.Location("u_envIntensity"), kEnvIntensity);
         glUniform4fv(bg.Location("u_clearColor"), 1, glm::value_ptr(clear));
         GLuint vao = 0;
@@ -309,8 +321,8 @@ void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector&
         glDisable(GL_CULL_FACE);
         glUseProgram(bg.program.Get());
         glUniformMatrix4fv(bg.Location("u_inverseViewRotationProjection"), 1, GL_FALSE, glm::value_ptr(invViewRotProj));
-        glUniform3fv(bg.Location("u_envSky"), 1, glm::value_ptr(kSky));
-        glUniform3fv(bg.Location("u_envGround"), 1, glm::value_ptr(kGround));
+        glUniform3fv(bg.Location("u_envSky"), 1, glm::value_ptr(bgSky));
+        glUniform3fv(bg.Location("u_envGround"), 1, glm::value_ptr(bgGround));
         glUniform1f(bg.Location("u_envIntensity"), kEnvIntensity);
         glUniform4fv(bg.Location("u_clearColor"), 1, glm::value_ptr(clear));
         GLuint vao = 0;
@@ -348,6 +360,20 @@ void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector&
     glBindFramebuffer(GL_FRAMEBUFFER, _fbo.Get());
     clearAndBackground(true);
     DrawScene(state, true);
+  }
+  // Display-referred color: the OCIO display/view transform on the GPU, from the
+  // scene-linear color AOV (working space) into the displayColor AOV.
+  if (_displayColor && _color) {
+    if (!_displayFbo) {
+      GLuint f = 0;
+      glGenFramebuffers(1, &f);
+      _displayFbo.Reset(f);
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, _displayFbo.Get());
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, _displayColor->_texture.Get(), 0);
+    const GLenum buf = GL_COLOR_ATTACHMENT0;
+    glDrawBuffers(1, &buf);
+    if (auto ok = _delegate.RunDisplayTransform(_color->_texture.Get(), width, height); !ok) _delegate.ReportError(ok.error().ToString());
   }
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   glFinish();

@@ -26,6 +26,8 @@ class GlRenderPass : public RenderPass {
   GlRenderBuffer* _normal = nullptr;
   GlRenderBuffer* _primId = nullptr;
   GlRenderBuffer* _depth = nullptr;
+  GlRenderBuffer* _displayColor = nullptr;
+  FramebufferHandle _displayFbo;
 };
 
 }  // namespace hdgltf::gl

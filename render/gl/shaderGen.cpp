@@ -181,7 +181,11 @@ class Emitter {
     _out.textures.push_back({sampler2d, tex, sampler});
     _decls << "uniform sampler2D " << sampler2d << ";\n";
     _lastUv = uv;
-    return "texture(" + sampler2d + ", " + uv + ")";
+    // Color textures arrive in linear Rec.709 (hardware sRGB decode or CPU conversion) and
+    // move to the working space here; raw data (normals, metallic-roughness, occlusion) never does.
+    const bool isColor = AsString(Structural(k, n, def, in.colorspace)) != "raw";
+    const std::string lookup = "texture(" + sampler2d + ", " + uv + ")";
+    return isColor ? "hdToWorking(" + lookup + ")" : lookup;
   }
 
   bool EmitNode(int k, const MaterialNode& n, const NodeDefinition& def) {
@@ -299,9 +303,11 @@ uniform vec3 u_lightPosition[HD_MAX_LIGHTS]; // camera-relative world position
 uniform vec3 u_lightDirection[HD_MAX_LIGHTS];// world direction the light travels
 uniform float u_lightRange[HD_MAX_LIGHTS];   // 0 = infinite
 uniform vec2 u_lightCone[HD_MAX_LIGHTS];     // spot: (scale, offset) on cos(angle)
-uniform vec3 u_envSky;
+uniform vec3 u_envSky;      // in the working space
 uniform vec3 u_envGround;
 uniform float u_envIntensity;
+uniform mat3 u_toWorking;   // linear Rec.709 -> working space
+vec4 hdToWorking(vec4 c) { return vec4(u_toWorking * c.rgb, c.a); }
 
 // Default environment: sky over ground; `blur` widens the horizon for rough reflections.
 vec3 hdEnvironment(vec3 dir, float blur) {
@@ -438,6 +444,7 @@ ShaderSources GenerateShaders(const CompiledNetwork& net, const PrimFeatures& pr
     if (sets & (1u << s)) vs << "layout(location = " << 3 + s << ") in vec2 a_st" << s << ";\n";
   }
   vs << "uniform mat4 u_modelRelative;  // object -> camera-relative world\n"
+     << "uniform mat3 u_toWorking;  // linear Rec.709 -> working space (COLOR_0 is linear Rec.709)\n"
      << "uniform mat3 u_normalMatrix;\n"
      << "uniform mat4 u_viewRotationProjection;\n"
      << "out vec3 v_position;\n"
@@ -448,7 +455,7 @@ ShaderSources GenerateShaders(const CompiledNetwork& net, const PrimFeatures& pr
   vs << "void main() {\n"
      << "  vec4 p = u_modelRelative * vec4(a_position, 1.0);\n"
      << "  v_position = p.xyz;\n"
-     << (prim.hasNormals ? "  v_normal = u_normalMatrix * a_normal;\n" : "") << (color0 ? "  v_color0 = a_color0;\n" : "");
+     << (prim.hasNormals ? "  v_normal = u_normalMatrix * a_normal;\n" : "") << (color0 ? "  v_color0 = vec4(u_toWorking * a_color0.rgb, a_color0.a);\n" : "");
   for (int s = 0; s < 4; ++s) {
     if (sets & (1u << s)) vs << "  v_st" << s << " = a_st" << s << ";\n";
   }

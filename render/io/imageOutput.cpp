@@ -4,49 +4,12 @@
 #include <cmath>
 #include <filesystem>
 
-#include <OpenColorIO/OpenColorIO.h>
 #include <OpenImageIO/imageio.h>
-
-namespace OCIO = OCIO_NAMESPACE;
 
 namespace hdgltf::io {
 
-Expected<DisplayTransform> DisplayTransform::CreateSrgbStandard() {
-  try {
-    auto config = OCIO::Config::CreateRaw();
-    auto t = OCIO::ExponentWithLinearTransform::Create();
-    const double gamma[4] = {2.4, 2.4, 2.4, 1.0};
-    const double offset[4] = {0.055, 0.055, 0.055, 0.0};
-    t->setGamma(gamma);
-    t->setOffset(offset);
-    t->setDirection(OCIO::TRANSFORM_DIR_INVERSE);  // linear -> encoded
-    auto processor = config->getProcessor(t);
-    auto cpu = processor->getOptimizedCPUProcessor(OCIO::BIT_DEPTH_F32, OCIO::BIT_DEPTH_F32, OCIO::OPTIMIZATION_DEFAULT);
-    DisplayTransform d;
-    d._processor = std::shared_ptr<const void>(new OCIO::ConstCPUProcessorRcPtr(cpu),
-                                               [](const void* p) { delete static_cast<const OCIO::ConstCPUProcessorRcPtr*>(p); });
-    d._description = "sRGB / Standard (OCIO " + std::string(OCIO::GetVersion()) + ")";
-    return d;
-  } catch (const std::exception& e) {
-    return MakeError(ErrorCode::Unsupported, std::string("OpenColorIO: ") + e.what());
-  }
-}
-
-void DisplayTransform::Apply(float* pixels, std::size_t pixelCount, int channels) const {
-  const auto& cpu = *static_cast<const OCIO::ConstCPUProcessorRcPtr*>(_processor.get());
-  // Negative and NaN inputs have no display encoding: clamp them to 0 first.
-  for (std::size_t i = 0; i < pixelCount; ++i) {
-    for (int c = 0; c < 3; ++c) {
-      float& v = pixels[i * channels + c];
-      if (!(v > 0.0f)) v = 0.0f;
-    }
-  }
-  OCIO::PackedImageDesc desc(pixels, long(pixelCount), 1, channels);
-  cpu->apply(desc);
-}
-
 Expected<void> WriteImage(const std::string& path, int width, int height, const std::vector<ImageLayer>& layers,
-                          const std::map<std::string, std::string>& metadata, const DisplayTransform* display) {
+                          const std::map<std::string, std::string>& metadata, const std::string& colorSpace) {
   if (layers.empty()) return MakeError(ErrorCode::InvalidValue, "nothing to write", path);
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
@@ -60,13 +23,12 @@ Expected<void> WriteImage(const std::string& path, int width, int height, const 
       for (std::size_t p = 0; p < pixels; ++p) {
         for (int c = 0; c < std::min(color.channels, 4); ++c) rgba[p * 4 + c] = color.pixels[p * color.channels + c];
       }
-      if (display) display->Apply(rgba.data(), pixels, 4);
       std::vector<std::uint8_t> bytes(pixels * 4);
       for (std::size_t i = 0; i < bytes.size(); ++i) {
         bytes[i] = std::uint8_t(std::lround(std::clamp(rgba[i], 0.0f, 1.0f) * 255.0f));
       }
       OIIO::ImageSpec spec(width, height, 4, OIIO::TypeDesc::UINT8);
-      spec.attribute("oiio:ColorSpace", display ? "sRGB" : "Linear");
+      spec.attribute("oiio:ColorSpace", "sRGB");
       spec.attribute("Software", "hdgltf");
       if (!out->open(path, spec) || !out->write_image(OIIO::TypeDesc::UINT8, bytes.data()) || !out->close()) {
         return MakeError(ErrorCode::ImageIO, "cannot write PNG: " + out->geterror(), path);
@@ -99,7 +61,8 @@ Expected<void> WriteImage(const std::string& path, int width, int height, const 
         if (names[i] == "Z") spec.z_channel = int(i);
       }
       spec.attribute("compression", "zip");
-      spec.attribute("oiio:ColorSpace", "lin_rec709");
+      spec.attribute("oiio:ColorSpace", colorSpace);
+      spec.attribute("hdgltf:colorSpace", colorSpace);
       spec.attribute("Software", "hdgltf");
       for (const auto& [k, v] : metadata) spec.attribute(k, v);
       // A fixed timestamp keeps files byte-identical run after run (OIIO would stamp "now").

@@ -26,6 +26,15 @@ SceneSource FromWriter(const scenegen::GltfWriter& w, const std::string& name) {
   return s;
 }
 
+// The display-referred AOV of a frame as a PNG layer.
+io::ImageLayer DisplayLayer(const cli::Frame& f) {
+  for (const auto& a : f.aovs) {
+    if (a.name == "displayColor") return {"displayColor", {"R", "G", "B", "A"}, 4, a.pixels};
+  }
+  ADD_FAILURE() << "no displayColor AOV";
+  return {};
+}
+
 // Renders `src` and writes <artifacts>/<name>.png; returns its path ("" on failure).
 std::string RenderToPng(const SceneSource& src, const std::string& name, cli::RenderOptions opts) {
   cli::Host host(BuildRegistry());
@@ -38,11 +47,8 @@ std::string RenderToPng(const SceneSource& src, const std::string& name, cli::Re
   auto frame = host.Render(opts);
   EXPECT_TRUE(frame) << (frame ? "" : frame.error().ToString());
   if (!frame) return {};
-  io::ImageLayer color{"color", {"R", "G", "B", "A"}, 4, frame->aovs[0].pixels};
-  auto display = io::DisplayTransform::CreateSrgbStandard();
-  EXPECT_TRUE(display);
   const std::string path = (fs::path(test::ArtifactsDir()) / (name + ".png")).string();
-  auto w = io::WriteImage(path, frame->width, frame->height, {color}, {}, &*display);
+  auto w = io::WriteImage(path, frame->width, frame->height, {DisplayLayer(*frame)}, {}, frame->workingSpace);
   EXPECT_TRUE(w) << (w ? "" : w.error().ToString());
   return w ? path : std::string();
 }
@@ -110,9 +116,10 @@ TEST(Render, AovsHoldDepthNormalAndPrimId) {
   cli::RenderOptions o = Small(64, 64);
   o.aovs = {"color", "depth", "normal", "primId"};
   o.msaa = 1;
+  o.displayColor = false;
   auto f = host.Render(o);
   ASSERT_TRUE(f) << f.error().ToString();
-  ASSERT_EQ(f->aovs.size(), 4u);
+  ASSERT_EQ(f->aovs.size(), 4u);  // nothing more than asked: no display transform ran
   const std::size_t center = 32 * 64 + 32, corner = 0;
   EXPECT_LT(f->aovs[1].pixels[center], 1.0f);           // the quad is in front of the far plane
   EXPECT_FLOAT_EQ(f->aovs[1].pixels[corner], 1.0f);     // background at the far plane
@@ -149,9 +156,7 @@ TEST(RenderCorpus, DamagedHelmetRendersWithAllTexturesAndMatchesBaseline) {
   ASSERT_TRUE(frame) << frame.error().ToString();
   const auto stats = host.GetRenderDelegate()->GetRenderStats();
   EXPECT_EQ(ValueGetOr(stats.at("texturesUploaded"), 0), 5);  // base, MR, normal, occlusion, emissive
-  io::ImageLayer color{"color", {"R", "G", "B", "A"}, 4, frame->aovs[0].pixels};
-  auto display = io::DisplayTransform::CreateSrgbStandard();
   const std::string path = (fs::path(test::ArtifactsDir()) / "corpus_damaged_helmet.png").string();
-  ASSERT_TRUE(io::WriteImage(path, frame->width, frame->height, {color}, {}, &*display));
+  ASSERT_TRUE(io::WriteImage(path, frame->width, frame->height, {DisplayLayer(*frame)}, {}, frame->workingSpace));
   ExpectMatchesBaseline("corpus_damaged_helmet", path);
 }
