@@ -17,8 +17,8 @@ add_executable(hdgltf_unit_tests
   schema/nodeRegistry_test.cpp schema/changeTracker_test.cpp schema/renderIndex_test.cpp schema/engine_test.cpp
   schema/pluginRegistry_test.cpp
   plugin/gltf/accessorReader_test.cpp plugin/gltf/gltfSceneDelegate_test.cpp
-  render/gl/shaderGen_test.cpp)
-target_link_libraries(hdgltf_unit_tests PRIVATE hdgltf::schema hdgltf_gltf_core hdgltf_gl_core hdgltf_scenegen
+  render/gl/shaderGen_test.cpp render/color/colorConfig_test.cpp)
+target_link_libraries(hdgltf_unit_tests PRIVATE hdgltf::schema hdgltf_gltf_core hdgltf_gl_core hdgltf_color hdgltf_scenegen
   TinyGLTF::TinyGLTF GTest::gtest_main hdgltf_warnings)
 target_compile_definitions(hdgltf_unit_tests PRIVATE
   HDGLTF_TEST_PLUGIN_GOOD_PATH="$<TARGET_FILE:hdgltf_test_plugin_good>"
@@ -33,8 +33,8 @@ target_compile_definitions(hdgltf_test_support PRIVATE
   HDGLTF_BASELINE_DIR="${PROJECT_SOURCE_DIR}/testenv/baselines"
   HDGLTF_TEST_ARTIFACTS_DIR="${PROJECT_BINARY_DIR}/test-artifacts")
 
-add_executable(hdgltf_render_tests render/render_test.cpp render/gl/incrementalSync_test.cpp)
-target_link_libraries(hdgltf_render_tests PRIVATE hdgltf_host hdgltf_io hdgltf_gl_core hdgltf_gltf_core hdgltf_scenegen
+add_executable(hdgltf_render_tests render/render_test.cpp render/gl/incrementalSync_test.cpp render/color_test.cpp)
+target_link_libraries(hdgltf_render_tests PRIVATE hdgltf_host hdgltf_io hdgltf_color hdgltf_gl_core hdgltf_gltf_core hdgltf_scenegen
   hdgltf_test_support GTest::gtest_main hdgltf_warnings)
 target_compile_definitions(hdgltf_render_tests PRIVATE HDGLTF_PLUGIN_BUILD_DIR="${HDGLTF_PLUGIN_BUILD_DIR}"
   HDGLTF_CORPUS_DIR="${PROJECT_SOURCE_DIR}/../shared/corpus")

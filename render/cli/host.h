@@ -28,7 +28,7 @@ struct RenderOptions {
   // Color (OpenColorIO): empty strings mean the config's defaults.
   std::string ocioConfig;              ///< empty: $OCIO, else the shipped config
   std::string display, view;
-  std::string workingSpace = "lin_rec709";
+  std::string workingSpace;            ///< empty: the config's scene_linear role
   bool displayColor = true;            ///< also produce the display-referred "displayColor" AOV
 };
 

@@ -162,8 +162,7 @@ int main(int argc, char** argv) {
   render->add_option("--display", options.display, "OCIO display for PNG output (default: the config's)");
   render->add_option("--view", options.view, "OCIO view, e.g. Standard, \"Khronos PBR Neutral\", \"ACES 1.0 - SDR Video\", \"Khronos SR Compat\"");
   render->add_option("--ocio-config", options.ocioConfig, "OCIO config file (default: $OCIO, else the shipped config)");
-  render->add_option("--working-space", options.workingSpace, "rendering color space: lin_rec709 or acescg")
-      ->capture_default_str();
+  render->add_option("--working-space", options.workingSpace, "rendering color space, e.g. lin_rec709 or acescg (default: the config's scene_linear)");
   render->add_flag("-q,--quiet", quiet, "print nothing on success");
 
   try {

@@ -233,18 +233,29 @@ Expected<glm::mat3> ColorConfig::GetConversionMatrix(const std::string& from, co
   return m;
 }
 
+std::string FindLinearRec709(const ColorConfig& config) {
+  for (const char* name : {"lin_rec709", "Linear Rec.709 (sRGB)", "lin_srgb", "Utility - Linear - sRGB", "Linear sRGB"}) {
+    if (config.HasColorSpace(name)) return config.ResolveColorSpace(name);
+  }
+  return {};
+}
+
 Expected<ColorSettings> ResolveColorSettings(const std::string& configPath, const std::string& workingSpace,
                                              const std::string& display, const std::string& view) {
   auto cfg = ColorConfig::Load(configPath);
   if (!cfg) return cfg.error();
-  const std::string working = workingSpace.empty() ? std::string("lin_rec709") : workingSpace;
+  const std::string working = workingSpace.empty() ? std::string("scene_linear") : workingSpace;
   if (!cfg->HasColorSpace(working)) {
     return MakeError(ErrorCode::InvalidValue, "working space '" + working + "' is not in the OCIO config", cfg->GetPath());
   }
   // Scene colors are linear Rec.709 (glTF); the config must know that space to convert.
-  auto m = cfg->GetConversionMatrix("lin_rec709", working);
+  const std::string rec709 = FindLinearRec709(*cfg);
+  if (rec709.empty()) {
+    return MakeError(ErrorCode::InvalidValue, "the OCIO config has no linear Rec.709 color space (glTF's)", cfg->GetPath());
+  }
+  auto m = cfg->GetConversionMatrix(rec709, working);
   if (!m) return m.error();
-  ColorSettings s{*cfg, cfg->ResolveColorSpace(working), display, view, *m};
+  ColorSettings s{*cfg, cfg->ResolveColorSpace(working), display, view, *m, rec709};
   if (s.display.empty()) s.display = cfg->GetDefaultDisplay();
   if (s.view.empty()) s.view = cfg->GetDefaultView(s.display);
   const auto displays = cfg->GetDisplays();

@@ -93,9 +93,14 @@ struct ColorSettings {
   std::string workingSpace;  ///< canonical name
   std::string display, view; ///< defaults filled in
   glm::mat3 toWorking{1.0f}; ///< linear Rec.709 (glTF's space) -> working space
+  std::string linearRec709;  ///< the config's name for linear Rec.709 (glTF's color space)
 };
-/// Loads `configPath` (see ColorConfig::Load) and checks the working space (must be a
-/// linear conversion from lin_rec709), display and view; empty display/view = defaults.
+/// The config's color space for linear Rec.709 / sRGB primaries, by the names common configs
+/// use ("lin_rec709", "Linear Rec.709 (sRGB)", "lin_srgb", "Utility - Linear - sRGB"); empty if none.
+std::string FindLinearRec709(const ColorConfig& config);
+/// Loads `configPath` (see ColorConfig::Load) and checks the working space (empty: the
+/// config's scene_linear role; must be a linear conversion from linear Rec.709), display and
+/// view (empty: the config's defaults).
 Expected<ColorSettings> ResolveColorSettings(const std::string& configPath, const std::string& workingSpace,
                                              const std::string& display, const std::string& view);
 

@@ -191,7 +191,7 @@ std::vector<RenderSettingDescriptor> GlRenderDelegate::GetRenderSettingDescripto
           {"OCIO config file (empty: $OCIO, else the shipped config)", t.ocioConfig, std::string()},
           {"OCIO display (empty: the config's default)", t.ocioDisplay, std::string()},
           {"OCIO view (empty: the display's default)", t.ocioView, std::string()},
-          {"Working (rendering) color space", t.workingSpace, std::string("lin_rec709")},
+          {"Working (rendering) color space (empty: scene_linear)", t.workingSpace, std::string()},
           {"Add a default light when the scene has none", t.defaultLighting, true},
           {"Background (linear RGBA); alpha 0 shows the default environment", t.clearColor, glm::vec4(0.0f)}};
 }
@@ -222,7 +222,7 @@ Expected<void> GlRenderDelegate::UpdateColor() {
   _colorSettingsVersion = GetRenderSettingsVersion();
   const auto& t = RenderSettingsTokens();
   auto resolved = color::ResolveColorSettings(ValueGetOr(GetRenderSetting(t.ocioConfig), std::string()),
-                                              ValueGetOr(GetRenderSetting(t.workingSpace), std::string("lin_rec709")),
+                                              ValueGetOr(GetRenderSetting(t.workingSpace), std::string()),
                                               ValueGetOr(GetRenderSetting(t.ocioDisplay), std::string()),
                                               ValueGetOr(GetRenderSetting(t.ocioView), std::string()));
   if (!resolved) {
@@ -262,6 +262,8 @@ Expected<std::vector<float>> GlRenderDelegate::ApplyDisplayTransformOnGpu(const 
   TextureHandle in(tex[0]), out(tex[1]);
   glBindTexture(GL_TEXTURE_2D, in.Get());
   glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, width, height, 0, GL_RGBA, GL_FLOAT, rgba.data());
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);  // complete without mipmaps
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   glBindTexture(GL_TEXTURE_2D, out.Get());
   glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, width, height, 0, GL_RGBA, GL_FLOAT, nullptr);
   GLuint fbo = 0;
@@ -282,14 +284,15 @@ Expected<std::vector<float>> GlRenderDelegate::ApplyDisplayTransformOnGpu(const 
   return result;
 }
 
-namespace {
-// sRGB EOTF (IEC 61966-2-1), for sRGB images that need a float texture.
-float SrgbToLinear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
-}  // namespace
-
 void GlRenderDelegate::UploadTexture(GlTexture& t) {
   const ImageData& img = *t._image;
-  const bool srgb = t._image->colorSpace == ColorSpaceTokens().srgb_texture;
+  const auto& cs = ColorSpaceTokens();
+  const bool raw = img.colorSpace.IsEmpty() || img.colorSpace == cs.raw;
+  // Hardware sRGB decode is exact for 8-bit sRGB images; every other color image is
+  // converted to linear Rec.709 with an OCIO CPU processor (cached per color space).
+  const bool hardwareSrgb = img.colorSpace == cs.srgb_texture && img.format == ImageData::Format::UInt8;
+  const color::CpuTransform* toLinear = nullptr;
+  if (!raw && !hardwareSrgb) toLinear = TextureConversion(img.colorSpace, t.GetId());
   const std::size_t pixels = std::size_t(img.width) * img.height;
   GLuint name = 0;
   glGenTextures(1, &name);
@@ -298,8 +301,10 @@ void GlRenderDelegate::UploadTexture(GlTexture& t) {
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   // Expand to RGBA (1 channel: gray, 2: gray + alpha, 3: alpha 1), so hardware sRGB decode
   // applies to every 8-bit color image; sRGB is decided by the texture's role, never by bit depth.
+  std::vector<std::uint8_t> rgba8;
   if (img.format == ImageData::Format::UInt8) {
-    std::vector<std::uint8_t> rgba(pixels * 4);
+    std::vector<std::uint8_t>& rgba = rgba8;
+    rgba.resize(pixels * 4);
     for (std::size_t p = 0; p < pixels; ++p) {
       const std::uint8_t* s = &img.pixels[p * img.channels];
       std::uint8_t* d = &rgba[p * 4];
@@ -309,14 +314,18 @@ void GlRenderDelegate::UploadTexture(GlTexture& t) {
         d[0] = d[1] = d[2] = s[0]; d[3] = img.channels == 2 ? s[1] : 255;
       }
     }
-    glTexImage2D(GL_TEXTURE_2D, 0, srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8, img.width, img.height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
-                 rgba.data());
+  }
+  if (img.format == ImageData::Format::UInt8 && (raw || hardwareSrgb)) {
+    glTexImage2D(GL_TEXTURE_2D, 0, hardwareSrgb ? GL_SRGB8_ALPHA8 : GL_RGBA8, img.width, img.height, 0, GL_RGBA,
+                 GL_UNSIGNED_BYTE, rgba8.data());
   } else {
     std::vector<float> rgba(pixels * 4);
     for (std::size_t p = 0; p < pixels; ++p) {
       float c[4] = {0, 0, 0, 1};
       for (int k = 0; k < img.channels; ++k) {
-        if (img.format == ImageData::Format::UInt16) {
+        if (img.format == ImageData::Format::UInt8) {
+          c[k] = float(img.pixels[p * img.channels + k]) / 255.0f;
+        } else if (img.format == ImageData::Format::UInt16) {
           std::uint16_t v;
           std::memcpy(&v, &img.pixels[(p * img.channels + k) * 2], 2);
           c[k] = float(v) / 65535.0f;
@@ -329,15 +338,30 @@ void GlRenderDelegate::UploadTexture(GlTexture& t) {
         c[1] = c[2] = c[0];
         c[3] = a;
       }
-      for (int k = 0; k < 3; ++k) rgba[p * 4 + k] = srgb ? SrgbToLinear(c[k]) : c[k];
-      rgba[p * 4 + 3] = c[3];
+      for (int k = 0; k < 4; ++k) rgba[p * 4 + k] = c[k];
     }
+    if (toLinear) toLinear->Apply(rgba.data(), pixels, 4);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, img.width, img.height, 0, GL_RGBA, GL_FLOAT, rgba.data());
   }
   glGenerateMipmap(GL_TEXTURE_2D);
   t._needsUpload = false;
   t._image.reset();  // pixels live on the GPU now
   ++_texturesUploaded;
+}
+
+const color::CpuTransform* GlRenderDelegate::TextureConversion(const Token& colorSpace, const PrimPath& texture) {
+  auto it = _textureConversions.find(colorSpace);
+  if (it != _textureConversions.end()) return it->second ? &*it->second : nullptr;
+  std::optional<color::CpuTransform> cpu;
+  if (_colorConfig) {
+    const std::string rec709 = color::FindLinearRec709(*_colorConfig);
+    auto conv = _colorConfig->GetConversionCpu(colorSpace.GetString(), rec709);
+    if (conv) cpu = std::move(*conv);
+    else ReportError(texture.GetString() + ": " + conv.error().message + "; uploaded unconverted");
+  }
+  auto& slot = _textureConversions[colorSpace];
+  slot = std::move(cpu);
+  return slot ? &*slot : nullptr;
 }
 
 PrimFeatures GlRenderDelegate::FeaturesOf(const GlMesh& m) const {

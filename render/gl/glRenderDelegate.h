@@ -160,6 +160,8 @@ class GlRenderDelegate : public RenderDelegate {
 
  private:
   void UploadTexture(GlTexture& t);
+  /// OCIO CPU conversion of a texture color space to linear Rec.709 (cached); null = none.
+  const color::CpuTransform* TextureConversion(const Token& colorSpace, const PrimPath& texture);
   void UploadMesh(GlMesh& m, const GlMaterial& material);
   PrimFeatures FeaturesOf(const GlMesh& m) const;
 
@@ -179,6 +181,7 @@ class GlRenderDelegate : public RenderDelegate {
   std::string _display, _view;
   std::map<std::string, color::GpuShaderProgram> _displayPrograms;  // by working|display|view
   GlDisplayTransform _displayTransform;
+  std::map<Token, std::optional<color::CpuTransform>> _textureConversions;
   std::uint64_t _programsCompiled = 0, _texturesUploaded = 0, _meshesUploaded = 0, _drawCalls = 0;
 };
 

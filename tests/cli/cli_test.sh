@@ -43,7 +43,20 @@ printf '{"asset":{"version":"2.0"},"scenes":[{"nodes":[0]}],"nodes":[{"mesh":3}]
 check bad_gltf expect_exit 1 "badmesh.gltf: /nodes/0/mesh" "$hdgltf" render "$work/badmesh.gltf" -o "$work/x.png"
 check unknown_camera expect_exit 1 "no camera 'nope'" "$hdgltf" render --camera nope -o "$work/x.png"
 
-# 6. Plugins are found only through plugInfo.json: a copy of the core library elsewhere
+# 6. Color: $OCIO / --ocio-config select another config (a studio-style ACES config works
+#    and changes the output); a missing or broken config is an error, not a fallback.
+studio="$(dirname "$0")/data/studio_aces.ocio"
+"$hdgltf" render -o "$work/default_cfg.png" --width 64 --height 36 -q
+check ocio_env_studio bash -c "OCIO='$studio' '$hdgltf' render -o '$work/studio.png' --width 64 --height 36 -q && ! cmp -s '$work/default_cfg.png' '$work/studio.png'"
+check ocio_flag_studio bash -c "'$hdgltf' render -o '$work/studio2.png' --ocio-config '$studio' --width 64 --height 36 -q && cmp '$work/studio.png' '$work/studio2.png'"
+check ocio_missing expect_exit 1 "nosuch.ocio: OCIO config not found" "$hdgltf" render -o "$work/x.png" --ocio-config "$work/nosuch.ocio"
+printf 'ocio_profile_version: 2.1\ncolorspaces: [\n' > "$work/broken.ocio"
+check ocio_broken expect_exit 1 "broken.ocio: broken OCIO config" env OCIO="$work/broken.ocio" "$hdgltf" render -o "$work/x.png"
+check ocio_bad_view expect_exit 1 "has no view 'Nope'" "$hdgltf" render -o "$work/x.png" --view Nope
+check view_changes_output bash -c "'$hdgltf' render -o '$work/aces.png' --view 'ACES 1.0 - SDR Video' --width 64 --height 36 -q && ! cmp -s '$work/default_cfg.png' '$work/aces.png'"
+check exr_colorspace bash -c "'$hdgltf' render -o '$work/cg.exr' --working-space acescg --width 16 --height 16 -q && oiiotool --info -v '$work/cg.exr' | grep -q 'hdgltf:colorSpace: \"acescg\"'"
+
+# 7. Plugins are found only through plugInfo.json: a copy of the core library elsewhere
 #    (LD_LIBRARY_PATH wins over the build RPATH) has no install-location plugins.
 mkdir -p "$work/isolated/lib"
 cp "$libschema" "$work/isolated/lib/"
