@@ -3,6 +3,8 @@
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
+#include "hdgltf/schema/tokens.h"
+
 namespace hdgltf::gltf {
 
 Expected<std::shared_ptr<const ImageData>> DecodeImage(const std::vector<std::uint8_t>& bytes, const std::string& nameHint,
@@ -12,6 +14,8 @@ Expected<std::shared_ptr<const ImageData>> DecodeImage(const std::vector<std::ui
   std::string ext = ".png";
   if (mimeType == "image/jpeg" || (bytes.size() > 2 && bytes[0] == 0xFF && bytes[1] == 0xD8)) ext = ".jpg";
   else if (mimeType == "image/webp") ext = ".webp";
+  else if (bytes.size() > 4 && bytes[0] == 0x76 && bytes[1] == 0x2F && bytes[2] == 0x31 && bytes[3] == 0x01) ext = ".exr";
+  else if (bytes.size() > 2 && bytes[0] == '#' && bytes[1] == '?') ext = ".hdr";
   OIIO::Filesystem::IOMemReader reader(bytes.data(), bytes.size());
   auto in = OIIO::ImageInput::open("memory" + ext, nullptr, &reader);
   if (!in) return MakeError(ErrorCode::ImageIO, "cannot decode image: " + OIIO::geterror(), nameHint);
@@ -25,6 +29,17 @@ Expected<std::shared_ptr<const ImageData>> DecodeImage(const std::vector<std::ui
   img->height = spec.height;
   img->channels = std::min(spec.nchannels, 4);
   img->colorSpace = colorSpace;
+  // Honor a file's explicit color space only where glTF leaves room for it: float images
+  // (EXR/HDR) of a color role that declare themselves scene-linear Rec.709. 8-bit and
+  // 16-bit PNG/JPEG color textures are sRGB by the glTF rules, whatever their metadata says.
+  const bool floatImage = spec.format.basetype == OIIO::TypeDesc::FLOAT || spec.format.basetype == OIIO::TypeDesc::HALF;
+  if (floatImage && colorSpace != ColorSpaceTokens().raw) {
+    const std::string declared = spec.get_string_attribute("oiio:ColorSpace");
+    if (declared == "Linear" || declared == "linear" || declared == "lin_rec709" || declared == "lin_srgb" ||
+        declared == "scene_linear") {
+      img->colorSpace = ColorSpaceTokens().lin_rec709;
+    }
+  }
   OIIO::TypeDesc type = OIIO::TypeDesc::UINT8;
   std::size_t bytesPerChannel = 1;
   if (spec.format == OIIO::TypeDesc::UINT16) {

@@ -8,6 +8,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <nlohmann/json.hpp>
+#include <OpenImageIO/imageio.h>
 
 #include "../../support/fakeDelegates.h"
 #include "gltfWriter.h"
@@ -222,7 +223,8 @@ TEST(GltfSceneDelegate, ExternalBufferAndImageFilesLoad) {
   ASSERT_TRUE(l);
   const auto tex = l->index->GetBprimIds(PrimTypeTokens().texture);
   ASSERT_EQ(tex.size(), 1u);
-  EXPECT_TRUE(ValueGet<std::shared_ptr<const ImageData>>(l->scene->Get(tex[0], TextureTokens().image)));
+  const Value v = l->scene->Get(tex[0], TextureTokens().image);
+  EXPECT_TRUE(ValueGet<std::shared_ptr<const ImageData>>(v));
 }
 
 TEST(GltfSceneDelegate, FilesOutsideTheAssetDirectoryAreNotRead) {
@@ -285,4 +287,36 @@ TEST(GltfSceneDelegate, NodeCycleIsAnError) {
   }));
   EXPECT_EQ(e.code, ErrorCode::InvalidGltf);
   EXPECT_EQ(e.jsonPointer, "/nodes/0");
+}
+
+TEST(GltfSceneDelegate, LinearFloatImagesKeepTheirDeclaredColorSpace) {
+  // A base color texture stored as a float EXR that declares linear: honored (lin_rec709);
+  // the same role in an 8-bit PNG stays sRGB whatever the file says.
+  const fs::path dir = TempDir("exrtex");
+  {
+    auto out = OIIO::ImageOutput::create((dir / "albedo.exr").string());
+    ASSERT_TRUE(out);
+    OIIO::ImageSpec spec(2, 2, 4, OIIO::TypeDesc::HALF);
+    spec.attribute("oiio:ColorSpace", "Linear");
+    const float px[16] = {0.5f, 0.25f, 0.1f, 1, 0.5f, 0.25f, 0.1f, 1, 0.5f, 0.25f, 0.1f, 1, 0.5f, 0.25f, 0.1f, 1};
+    ASSERT_TRUE(out->open((dir / "albedo.exr").string(), spec) && out->write_image(OIIO::TypeDesc::FLOAT, px) && out->close());
+  }
+  auto text = TriangleGltf([](json& j) {
+    j["images"] = {{{"uri", "albedo.exr"}}};
+    j["textures"] = {{{"source", 0}}};
+    j["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}};
+    j["meshes"][0]["primitives"][0]["material"] = 0;
+  });
+  std::ofstream(dir / "exr.gltf") << text;
+  SceneSource src;
+  src.path = (dir / "exr.gltf").string();
+  auto l = Load(src);
+  ASSERT_TRUE(l);
+  const auto tex = l->index->GetBprimIds(PrimTypeTokens().texture);
+  ASSERT_EQ(tex.size(), 1u);
+  const Value v = l->scene->Get(tex[0], TextureTokens().image);
+  auto* img = ValueGet<std::shared_ptr<const ImageData>>(v);
+  ASSERT_TRUE(img && *img);
+  EXPECT_EQ((*img)->format, ImageData::Format::Float32);
+  EXPECT_EQ((*img)->colorSpace, ColorSpaceTokens().lin_rec709);
 }
