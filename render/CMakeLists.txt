@@ -1,4 +1,5 @@
 add_subdirectory(color)
+add_subdirectory(osd)
 add_subdirectory(gl)
 add_subdirectory(io)
 add_subdirectory(cli)

@@ -31,6 +31,7 @@ struct GltfSceneDelegate::Mesh {
   bool doubleSided = false;
   Range3d extent;
   int primId = 0;
+  int refineLevel = 0;  // from extras.subdivision.level (docs/subdivision.md)
 };
 
 struct GltfSceneDelegate::Texture {
@@ -227,6 +228,7 @@ Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoa
   if (_sceneIndex >= sceneCount) return MakeError(ErrorCode::InvalidGltf, "default scene does not exist", _file, "/scene");
 
   _materialTranslator = CreateMetallicRoughnessTranslator(_file);
+  _refineLevelOverride = options.refineLevel > 8 ? 8 : options.refineLevel;
   _nodes.resize(_model->nodes.size());
 
   // Translate the hierarchy now (cheap: no decoding); prims are inserted by Populate.
@@ -423,6 +425,7 @@ void GltfSceneDelegate::TranslatePrimitives(int nodeIndex, const PrimPath& nodeP
     m->texcoords = arrays->texcoords;
     m->color0 = arrays->color0;
     m->extent = arrays->extent;
+    if (mode == TINYGLTF_MODE_TRIANGLES) ApplySubdivisionExtras(nodeIndex, meshIndex, ptr, *m);
     if (prim.material >= 0 && std::size_t(prim.material) >= _model->materials.size()) {
       Warn("material " + std::to_string(prim.material) + " does not exist; using the default material", ptr + "/material");
       m->materialId = MaterialPathFor(-1);
@@ -572,6 +575,123 @@ PrimvarDescriptorVector GltfSceneDelegate::GetPrimvarDescriptors(const PrimPath&
   }
   if (!m.color0.empty()) out.push_back({pv.color0, Interpolation::Vertex, PrimvarRole::Color, false});
   return out;
+}
+
+namespace {
+const tinygltf::Value* SubdivisionExtras(const tinygltf::Value& extras) {
+  if (!extras.IsObject() || !extras.Has("subdivision")) return nullptr;
+  const tinygltf::Value& s = extras.Get("subdivision");
+  return s.IsObject() ? &s : nullptr;
+}
+double Number(const tinygltf::Value& v, double fallback) { return v.IsNumber() ? v.GetNumberAsDouble() : fallback; }
+}  // namespace
+
+// extras.subdivision on the node (wins) or the mesh; see docs/subdivision.md.
+void GltfSceneDelegate::ApplySubdivisionExtras(int nodeIndex, int meshIndex, const std::string& pointer, Mesh& mesh) {
+  const tinygltf::Value* sub = SubdivisionExtras(_model->nodes[nodeIndex].extras);
+  std::string ptr = "/nodes/" + std::to_string(nodeIndex) + "/extras/subdivision";
+  if (!sub) {
+    sub = SubdivisionExtras(_model->meshes[meshIndex].extras);
+    ptr = "/meshes/" + std::to_string(meshIndex) + "/extras/subdivision";
+  }
+  if (!sub) return;
+  (void)pointer;
+  MeshTopology& t = mesh.topology;
+  const std::string scheme = sub->Get("scheme").IsString() ? sub->Get("scheme").Get<std::string>() : "catmullClark";
+  if (scheme == "catmullClark") t.scheme = SubdivisionScheme::CatmullClark;
+  else if (scheme == "loop") t.scheme = SubdivisionScheme::Loop;
+  else if (scheme == "bilinear") t.scheme = SubdivisionScheme::Bilinear;
+  else if (scheme == "none") t.scheme = SubdivisionScheme::None;
+  else {
+    Warn("unknown subdivision scheme '" + scheme + "'; not subdivided", ptr + "/scheme");
+    return;
+  }
+  const int level = int(Number(sub->Get("level"), 1));
+  if (level < 0 || level > 8) Warn("subdivision level must be 0..8; clamped", ptr + "/level");
+  mesh.refineLevel = std::clamp(level, 0, 8);
+  if (sub->Get("adaptive").IsBool() && sub->Get("adaptive").Get<bool>()) {
+    Warn("adaptive refinement is not implemented yet; refined uniformly", ptr + "/adaptive");
+  }
+  // Polygons authored as triangle fans: recover them when the face counts are declared.
+  const tinygltf::Value& counts = sub->Get("faceVertexCounts");
+  if (counts.IsArray()) {
+    std::vector<int> polyCounts, polyIndices;
+    const auto& tri = t.faceVertexIndices;
+    std::size_t at = 0;
+    bool ok = true;
+    for (std::size_t f = 0; f < counts.ArrayLen() && ok; ++f) {
+      const int n = counts.Get(int(f)).IsInt() ? counts.Get(int(f)).GetNumberAsInt() : 0;
+      const std::size_t need = std::size_t(std::max(n - 2, 0)) * 3;
+      if (n < 3 || at + need > tri.size()) { ok = false; break; }
+      polyIndices.insert(polyIndices.end(), {tri[at], tri[at + 1], tri[at + 2]});
+      for (int k = 1; k < n - 2; ++k) {
+        const std::size_t b = at + std::size_t(k) * 3;
+        // A fan: every triangle starts at the polygon's first vertex and continues the last edge.
+        if (tri[b] != tri[at] || tri[b + 1] != polyIndices.back()) { ok = false; break; }
+        polyIndices.push_back(tri[b + 2]);
+      }
+      polyCounts.push_back(n);
+      at += need;
+    }
+    if (ok && at == tri.size()) {
+      t.faceVertexCounts = std::move(polyCounts);
+      t.faceVertexIndices = std::move(polyIndices);
+    } else {
+      Warn("faceVertexCounts do not match the triangles as fans; subdividing the triangles", ptr + "/faceVertexCounts");
+    }
+  }
+  const std::size_t vertexCount = mesh.points.size();
+  auto vertexOk = [&](int v) { return v >= 0 && std::size_t(v) < vertexCount; };
+  const tinygltf::Value& creases = sub->Get("creases");
+  for (std::size_t c = 0; creases.IsArray() && c < creases.ArrayLen(); ++c) {
+    const tinygltf::Value& cr = creases.Get(int(c));
+    const tinygltf::Value& verts = cr.Get("vertices");
+    if (!verts.IsArray() || verts.ArrayLen() < 2) {
+      Warn("crease needs at least two vertices; ignored", ptr + "/creases/" + std::to_string(c));
+      continue;
+    }
+    std::vector<int> chain;
+    for (std::size_t k = 0; k < verts.ArrayLen(); ++k) chain.push_back(verts.Get(int(k)).GetNumberAsInt());
+    if (!std::all_of(chain.begin(), chain.end(), vertexOk)) {
+      Warn("crease vertex out of range; ignored", ptr + "/creases/" + std::to_string(c));
+      continue;
+    }
+    t.subdivTags.creaseIndices.insert(t.subdivTags.creaseIndices.end(), chain.begin(), chain.end());
+    t.subdivTags.creaseLengths.push_back(int(chain.size()));
+    t.subdivTags.creaseWeights.push_back(float(Number(cr.Get("sharpness"), 10.0)));
+  }
+  const tinygltf::Value& corners = sub->Get("corners");
+  for (std::size_t c = 0; corners.IsArray() && c < corners.ArrayLen(); ++c) {
+    const tinygltf::Value& co = corners.Get(int(c));
+    const int v = co.Get("vertex").IsInt() ? co.Get("vertex").GetNumberAsInt() : -1;
+    if (!vertexOk(v)) {
+      Warn("corner vertex out of range; ignored", ptr + "/corners/" + std::to_string(c));
+      continue;
+    }
+    t.subdivTags.cornerIndices.push_back(v);
+    t.subdivTags.cornerWeights.push_back(float(Number(co.Get("sharpness"), 10.0)));
+  }
+  const std::string boundary = sub->Get("boundary").IsString() ? sub->Get("boundary").Get<std::string>() : "edgeAndCorner";
+  using VB = SubdivTags::VertexBoundary;
+  t.subdivTags.vertexInterpolation = boundary == "none" ? VB::None : boundary == "edgeOnly" ? VB::EdgeOnly : VB::EdgeAndCorner;
+  const std::string fvar = sub->Get("fvarLinear").IsString() ? sub->Get("fvarLinear").Get<std::string>() : "cornersPlus1";
+  using FB = SubdivTags::FaceVaryingBoundary;
+  t.subdivTags.faceVaryingInterpolation = fvar == "none" ? FB::None : fvar == "cornersOnly" ? FB::CornersOnly
+                                          : fvar == "cornersPlus2" ? FB::CornersPlus2 : fvar == "boundaries" ? FB::Boundaries
+                                          : fvar == "all" ? FB::All : FB::CornersPlus1;
+}
+
+DisplayStyle GltfSceneDelegate::GetDisplayStyle(const PrimPath& id) {
+  DisplayStyle s;
+  auto it = _meshes.find(id);
+  if (it == _meshes.end() || it->second->topology.scheme == SubdivisionScheme::None) return s;
+  s.refineLevel = _refineLevelOverride >= 0 ? _refineLevelOverride : it->second->refineLevel;
+  return s;
+}
+
+SubdivTags GltfSceneDelegate::GetSubdivTags(const PrimPath& id) {
+  auto it = _meshes.find(id);
+  return it == _meshes.end() ? SubdivTags() : it->second->topology.subdivTags;
 }
 
 PrimPath GltfSceneDelegate::GetMaterialId(const PrimPath& rprimId) {

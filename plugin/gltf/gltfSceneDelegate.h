@@ -45,6 +45,8 @@ class GltfSceneDelegate : public SceneDelegate {
   Value Get(const PrimPath& id, const Token& key) override;
   PrimvarDescriptorVector GetPrimvarDescriptors(const PrimPath& id, Interpolation interpolation) override;
   PrimPath GetMaterialId(const PrimPath& rprimId) override;
+  DisplayStyle GetDisplayStyle(const PrimPath& id) override;
+  SubdivTags GetSubdivTags(const PrimPath& id) override;
   int GetPrimId(const PrimPath& rprimId) override;
   MaterialNetwork GetMaterialResource(const PrimPath& materialId) override;
   Value GetCameraParamValue(const PrimPath& cameraId, const Token& key) override;
@@ -75,12 +77,14 @@ class GltfSceneDelegate : public SceneDelegate {
   void TranslatePrimitives(int nodeIndex, const PrimPath& nodePath, const glm::dmat4& world);
   PrimPath MaterialPathFor(int materialIndex);
   void UpdateWorldTransforms(int nodeIndex, const glm::dmat4& parentWorld, bool parentVisible);
+  void ApplySubdivisionExtras(int nodeIndex, int meshIndex, const std::string& pointer, Mesh& mesh);
 
   std::unique_ptr<tinygltf::Model> _model;
   std::unique_ptr<MaterialTranslator> _materialTranslator;
   std::string _file;
   std::string _baseDir;
   int _sceneIndex = -1;
+  int _refineLevelOverride = -1;
   RenderIndex* _index = nullptr;  // held weakly, set by Populate
 
   std::vector<std::vector<std::uint8_t>> _encodedImages;  // raw file bytes per glTF image

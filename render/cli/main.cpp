@@ -46,7 +46,7 @@ void PrintDiagnostics(const SceneDelegate& scene) {
 }
 
 int RunRender(const std::string& input, const std::string& output, cli::RenderOptions options, int sceneIndex,
-              const std::string& orbit, const std::string& target, bool quiet) {
+              int refineLevel, const std::string& orbit, const std::string& target, bool quiet) {
   const auto start = std::chrono::steady_clock::now();
   auto parse3 = [](const std::string& s, glm::dvec3& out) {
     return std::sscanf(s.c_str(), "%lf,%lf,%lf", &out.x, &out.y, &out.z) == 3;
@@ -78,6 +78,7 @@ int RunRender(const std::string& input, const std::string& output, cli::RenderOp
   cli::Host host(PluginRegistry::GetInstance());
   SceneLoadOptions load;
   load.sceneIndex = sceneIndex;
+  load.refineLevel = refineLevel;
   if (auto ok = host.Open(SourceFor(input), load); !ok) return Fail(ok.error());
   if (auto ok = host.CreateRenderer(); !ok) return Fail(ok.error());
   auto frame = host.Render(options);
@@ -159,6 +160,9 @@ int main(int argc, char** argv) {
   render->add_option("--aov", aovList, "comma-separated AOVs: color,depth,normal,primId (EXR holds all)")->capture_default_str();
   render->add_option("--msaa", options.msaa, "MSAA samples (1 = off)")->capture_default_str()->check(CLI::Range(1, 16));
   render->add_option("--scene", sceneIndex, "glTF scene index (default: the asset's default scene)");
+  int refineLevel = -1;
+  render->add_option("--refine-level", refineLevel, "subdivision level 0..8 for every mesh with a subdivision scheme")
+      ->check(CLI::Range(0, 8));
   render->add_option("--display", options.display, "OCIO display for PNG output (default: the config's)");
   render->add_option("--view", options.view, "OCIO view, e.g. Standard, \"Khronos PBR Neutral\", \"ACES 1.0 - SDR Video\", \"Khronos SR Compat\"");
   render->add_option("--ocio-config", options.ocioConfig, "OCIO config file (default: $OCIO, else the shipped config)");
@@ -183,7 +187,7 @@ int main(int argc, char** argv) {
       std::cerr << "hdgltf: --camera and --orbit exclude each other\n";
       return kExitUsage;
     }
-    return RunRender(input, output, options, sceneIndex, orbit, target, quiet);
+    return RunRender(input, output, options, sceneIndex, refineLevel, orbit, target, quiet);
   }
   return kExitUsage;
 }

@@ -2,7 +2,7 @@
 # Depends on hdgltf::schema only; never on plugin/.
 add_library(hdgltf_gl_core STATIC shaderGen.cpp eglContext.cpp glRenderDelegate.cpp glRenderPass.cpp glDisplayTransform.cpp)
 target_include_directories(hdgltf_gl_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hdgltf_gl_core PUBLIC hdgltf::schema hdgltf_color PkgConfig::EPOXY PRIVATE hdgltf_warnings)
+target_link_libraries(hdgltf_gl_core PUBLIC hdgltf::schema hdgltf_color hdgltf_osd_core PkgConfig::EPOXY PRIVATE hdgltf_warnings)
 
 add_library(hdGl MODULE pluginEntry.cpp)
 target_link_libraries(hdGl PRIVATE hdgltf_gl_core hdgltf_warnings)

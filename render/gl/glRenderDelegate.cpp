@@ -44,19 +44,25 @@ void GlMaterial::Sync(SceneDelegate* delegate, RenderParam* param, DirtyBits* di
 DirtyBits GlMesh::GetInitialDirtyBitsMask() const {
   using B = RprimDirtyBits;
   return B::InitRepr | B::DirtyPoints | B::DirtyTopology | B::DirtyNormals | B::DirtyPrimvar | B::DirtyTransform |
-         B::DirtyVisibility | B::DirtyMaterialId | B::DirtyDoubleSided | B::DirtyExtent | B::DirtyPrimID | B::DirtyCullStyle;
+         B::DirtyVisibility | B::DirtyMaterialId | B::DirtyDoubleSided | B::DirtyExtent | B::DirtyPrimID | B::DirtyCullStyle |
+         B::DirtyDisplayStyle | B::DirtySubdivTags;
 }
 
-void GlMesh::Sync(SceneDelegate* delegate, RenderParam*, DirtyBits* dirtyBits) {
+void GlMesh::Sync(SceneDelegate* delegate, RenderParam* renderParam, DirtyBits* dirtyBits) {
   using B = RprimDirtyBits;
   const PrimPath& id = GetId();
   const auto& pv = PrimvarTokens();
   const DirtyBits bits = *dirtyBits;
-  if (bits & B::DirtyTopology) {
-    const MeshTopology topo = delegate->GetMeshTopology(id);
-    _indices = topo.Triangulate();
-    _leftHanded = topo.orientation == Orientation::LeftHanded;
+  if (bits & (B::DirtyTopology | B::DirtySubdivTags)) {
+    _controlTopology = delegate->GetMeshTopology(id);
+    _controlTopology.subdivTags = delegate->GetSubdivTags(id);
+    _leftHanded = _controlTopology.orientation == Orientation::LeftHanded;
     _geometryDirty = true;
+  }
+  if (bits & B::DirtyDisplayStyle) {
+    const int level = std::clamp(delegate->GetDisplayStyle(id).refineLevel, 0, 8);
+    if (level != _refineLevel) _geometryDirty = true;
+    _refineLevel = level;
   }
   if (bits & B::DirtyPoints) {
     _points = ValueGetOr(delegate->Get(id, pv.points), ValueArray<glm::vec3>());
@@ -78,6 +84,37 @@ void GlMesh::Sync(SceneDelegate* delegate, RenderParam*, DirtyBits* dirtyBits) {
   if (bits & (B::DirtyDoubleSided | B::DirtyCullStyle)) _doubleSided = delegate->GetDoubleSided(id);
   if (bits & B::DirtyMaterialId) _materialId = delegate->GetMaterialId(id);
   if (bits & B::DirtyPrimID) _primId = delegate->GetPrimId(id);
+  if (_geometryDirty) {
+    _indices = _controlTopology.Triangulate();
+    _refineWarning.clear();
+    // Refine on this worker thread (CPU, OpenSubdiv) only when the mesh asks for it; the
+    // refiner and stencils are shared through the cache, so moving points reuses them.
+    auto* param = static_cast<GlRenderParam*>(renderParam);
+    if (_controlTopology.scheme != SubdivisionScheme::None && _refineLevel > 0 && param && param->subdivision) {
+      osd::SubdivInput in;
+      in.topology = _controlTopology;
+      in.level = _refineLevel;
+      in.points = _points;
+      for (const auto& st : _st) {
+        if (st.size() == _points.size()) in.st.push_back(st);
+      }
+      in.color0 = _color0;
+      auto refined = osd::Refine(in, *param->subdivision);
+      if (refined) {
+        _points = ValueArray<glm::vec3>(std::move(refined->points));
+        _normals = ValueArray<glm::vec3>(std::move(refined->normals));
+        std::size_t k = 0;
+        for (auto& st : _st) {
+          if (st.size() == in.points.size() && k < refined->st.size()) st = ValueArray<glm::vec2>(std::move(refined->st[k++]));
+          else st = ValueArray<glm::vec2>();
+        }
+        _color0 = refined->color0.empty() ? ValueArray<glm::vec4>() : ValueArray<glm::vec4>(std::move(refined->color0));
+        _indices = std::move(refined->triangles);
+      } else {
+        _refineWarning = id.GetString() + ": " + refined.error().message + "; drawn unrefined";
+      }
+    }
+  }
   // Drop indices that point past the points (a delegate bug must not read GPU memory wildly).
   if (_geometryDirty) {
     const std::size_t n = _points.size();
@@ -128,7 +165,10 @@ GLint GlProgram::Location(const std::string& name) {
 
 // --- Delegate -----------------------------------------------------------------------------
 
-GlRenderDelegate::GlRenderDelegate() { _param.registry = &NodeRegistry::GetBuiltin(); }
+GlRenderDelegate::GlRenderDelegate() {
+  _param.registry = &NodeRegistry::GetBuiltin();
+  _param.subdivision = &_subdivision;
+}
 
 GlRenderDelegate::~GlRenderDelegate() {
   // GL objects must die while the context is current.
@@ -205,6 +245,7 @@ std::map<std::string, Value> GlRenderDelegate::GetRenderStats() const {
           {"context", _context.Describe()},
           {"workingSpace", _workingSpace},
           {"displayPrograms", int(_displayTransform.GetProgramCount())},
+          {"refinerBuilds", int(_subdivision.GetRefinerBuildCount())},
           {"errors", [this] {
              std::string all;
              for (const auto& e : _errors) all += e + "\n";
@@ -434,6 +475,7 @@ void GlRenderDelegate::CommitResources(RenderIndex& index) {
     if (!m || !m->_visible) continue;  // hidden prims upload nothing until shown
     auto* mat = dynamic_cast<GlMaterial*>(index.GetSprim(types.material, m->_materialId));
     const GlMaterial& material = mat && mat->_compiled.valid ? *mat : *_fallbackMaterial;
+    if (!m->_refineWarning.empty()) ReportError(std::exchange(m->_refineWarning, std::string()));
     UploadMesh(*m, material);
     ProgramFor(material, *m);  // compile now, not mid-pass
   }

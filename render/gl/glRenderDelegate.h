@@ -24,6 +24,7 @@
 #include "hdgltf/schema/renderIndex.h"
 #include "hdgltf/schema/sceneDelegate.h"
 #include "shaderGen.h"
+#include "subdivision.h"
 
 namespace hdgltf::gl {
 
@@ -34,6 +35,7 @@ class GlMaterial;
 struct GlRenderParam : RenderParam {
   std::map<PrimPath, GlTexture*> textures;  // held weakly; owned by the render index
   const NodeRegistry* registry = nullptr;
+  osd::SubdivisionCache* subdivision = nullptr;  // shared refiners and stencils
 };
 
 class GlTexture : public Bprim {
@@ -80,6 +82,10 @@ class GlMesh : public Rprim {
   PrimPath _materialId;
   int _primId = 0;
   bool _geometryDirty = true;
+  // Subdivision: the control mesh and what refinement last made of it.
+  MeshTopology _controlTopology;
+  int _refineLevel = 0;
+  std::string _refineWarning;
   // GPU state.
   VertexArrayHandle _vao;
   BufferHandle _positions, _normalsBuffer, _color0Buffer, _stBuffers[4], _indexBuffer;
@@ -168,6 +174,7 @@ class GlRenderDelegate : public RenderDelegate {
   EglContext _context;
   bool _initialized = false;
   GlRenderParam _param;
+  osd::SubdivisionCache _subdivision;
   std::unique_ptr<GlMaterial> _fallbackMaterial;
   std::unordered_map<ProgramKey, std::unique_ptr<GlProgram>, ProgramKeyHash> _programs;
   std::vector<std::pair<SamplerState, SamplerHandle>> _samplers;

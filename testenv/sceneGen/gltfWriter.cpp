@@ -347,4 +347,30 @@ GltfWriter BuildHierarchyScene() {
   return w;
 }
 
+GltfWriter BuildSubdivisionScene(int level) {
+  GltfWriter w;
+  const int img = w.AddImage(MakeChecker(64, 4, {235, 235, 235, 255}, {40, 90, 200, 255}), "checker");
+  const int tex = w.AddTexture(img);
+  const int mat = w.AddMaterial({{"name", "checker"},
+                                 {"pbrMetallicRoughness",
+                                  {{"baseColorTexture", {{"index", tex}}}, {"metallicFactor", 0.0}, {"roughnessFactor", 0.5}}}});
+  const int geo = w.AddGeometry(MakeCube(1.2f));
+  // MakeCube: face k uses vertices 4k..4k+3; face 2 is +Y (the top).
+  const nlohmann::json counts = {4, 4, 4, 4, 4, 4};
+  nlohmann::json creased = {{"subdivision",
+                             {{"scheme", "catmullClark"}, {"level", level}, {"faceVertexCounts", counts},
+                              {"creases", {{{"vertices", {8, 9, 10, 11, 8}}, {"sharpness", 10.0}}}}}}};
+  nlohmann::json smooth = {{"subdivision", {{"scheme", "catmullClark"}, {"level", level}, {"faceVertexCounts", counts}}}};
+  w.AddRootNode({{"name", "creased"}, {"mesh", w.AddMesh(geo, mat, "cube")}, {"translation", {-0.85, 0.0, 0.0}}, {"extras", creased}});
+  w.AddRootNode({{"name", "smooth"}, {"mesh", w.AddMesh(geo, mat, "cube")}, {"translation", {0.85, 0.0, 0.0}}, {"extras", smooth}});
+  const int cam = w.AddCamera({{"type", "perspective"}, {"perspective", {{"yfov", 0.7}, {"znear", 0.1}, {"zfar", 50.0}}}});
+  // Camera up and to the front, looking down at the pair.
+  const double pitch = 0.45;
+  w.AddRootNode({{"name", "camera"},
+                 {"camera", cam},
+                 {"translation", {0.0, 2.1, 4.2}},
+                 {"rotation", {-std::sin(pitch / 2), 0.0, 0.0, std::cos(pitch / 2)}}});
+  return w;
+}
+
 }  // namespace hdgltf::scenegen

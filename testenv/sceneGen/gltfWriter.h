@@ -90,5 +90,9 @@ GltfWriter BuildDemoScene();
 GltfWriter BuildTexturedQuadScene();
 /// A transform hierarchy: a parent node rotated and translated with two children.
 GltfWriter BuildHierarchyScene();
+/// A checker-textured cube authored as triangle pairs, with extras.subdivision asking for
+/// Catmull-Clark at `level` (quads recovered from faceVertexCounts) and the top face's
+/// edges creased (sharpness 10), beside an uncreased copy.
+GltfWriter BuildSubdivisionScene(int level);
 
 }  // namespace hdgltf::scenegen

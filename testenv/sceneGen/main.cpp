@@ -1,5 +1,5 @@
 // hdgltf_scenegen: writes the project's generated test scenes.
-// Usage: hdgltf_scenegen (demo|quad|hierarchy) OUT.(glb|gltf)
+// Usage: hdgltf_scenegen (demo|quad|hierarchy|subdiv) OUT.(glb|gltf)
 #include <cstdio>
 #include <string>
 
@@ -8,14 +8,15 @@
 int main(int argc, char** argv) {
   using namespace hdgltf::scenegen;
   if (argc != 3) {
-    std::fprintf(stderr, "usage: hdgltf_scenegen (demo|quad|hierarchy) OUT.(glb|gltf)\n");
+    std::fprintf(stderr, "usage: hdgltf_scenegen (demo|quad|hierarchy|subdiv) OUT.(glb|gltf)\n");
     return 2;
   }
   const std::string which = argv[1];
   GltfWriter w = which == "demo" ? BuildDemoScene()
                  : which == "quad" ? BuildTexturedQuadScene()
-                 : which == "hierarchy" ? BuildHierarchyScene() : GltfWriter();
-  if (which != "demo" && which != "quad" && which != "hierarchy") {
+                 : which == "hierarchy" ? BuildHierarchyScene()
+                 : which == "subdiv" ? BuildSubdivisionScene(2) : GltfWriter();
+  if (which != "demo" && which != "quad" && which != "hierarchy" && which != "subdiv") {
     std::fprintf(stderr, "hdgltf_scenegen: unknown scene '%s'\n", which.c_str());
     return 2;
   }

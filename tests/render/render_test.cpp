@@ -160,3 +160,32 @@ TEST(RenderCorpus, DamagedHelmetRendersWithAllTexturesAndMatchesBaseline) {
   ASSERT_TRUE(io::WriteImage(path, frame->width, frame->height, {DisplayLayer(*frame)}, {}, frame->workingSpace));
   ExpectMatchesBaseline("corpus_damaged_helmet", path);
 }
+
+// Subdivision through the whole path: glTF extras -> topology -> OpenSubdiv -> GL.
+class RenderSubdivision : public ::testing::TestWithParam<int> {};
+
+TEST_P(RenderSubdivision, CubeAtLevelMatchesBaseline) {
+  const int level = GetParam();
+  const std::string name = "subdiv_level" + std::to_string(level);
+  ExpectMatchesBaseline(name, RenderToPng(FromWriter(scenegen::BuildSubdivisionScene(level), name), name, Small(180, 120)));
+}
+INSTANTIATE_TEST_SUITE_P(Levels, RenderSubdivision, ::testing::Values(0, 1, 2, 3));
+
+TEST(Render, MeshesWithoutSubdivisionNeverReachOpenSubdiv) {
+  cli::Host host(BuildRegistry());
+  ASSERT_TRUE(host.Open(FromWriter(scenegen::BuildDemoScene(), "demo"), {}));
+  ASSERT_TRUE(host.CreateRenderer());
+  ASSERT_TRUE(host.Render(Small(32, 32)));
+  EXPECT_EQ(ValueGetOr(host.GetRenderDelegate()->GetRenderStats().at("refinerBuilds"), -1), 0);
+}
+
+TEST(Render, TwoCubesWithOneTopologyShareOneRefiner) {
+  cli::Host host(BuildRegistry());
+  ASSERT_TRUE(host.Open(FromWriter(scenegen::BuildSubdivisionScene(2), "subdiv"), {}));
+  ASSERT_TRUE(host.CreateRenderer());
+  ASSERT_TRUE(host.Render(Small(32, 32)));
+  // The creased and the smooth cube differ in tags: two refiners, not one per draw or frame.
+  EXPECT_EQ(ValueGetOr(host.GetRenderDelegate()->GetRenderStats().at("refinerBuilds"), -1), 2);
+  ASSERT_TRUE(host.Render(Small(32, 32)));
+  EXPECT_EQ(ValueGetOr(host.GetRenderDelegate()->GetRenderStats().at("refinerBuilds"), -1), 2);
+}

@@ -320,3 +320,45 @@ TEST(GltfSceneDelegate, LinearFloatImagesKeepTheirDeclaredColorSpace) {
   EXPECT_EQ((*img)->format, ImageData::Format::Float32);
   EXPECT_EQ((*img)->colorSpace, ColorSpaceTokens().lin_rec709);
 }
+
+TEST(GltfSceneDelegate, SubdivisionExtrasBecomeTopologyTagsAndRefineLevel) {
+  auto l = Load(FromWriter(scenegen::BuildSubdivisionScene(2), "subdiv"));
+  ASSERT_TRUE(l);
+  const PrimPath creased = P("/Scene/creased/prim0"), smooth = P("/Scene/smooth/prim0");
+  const MeshTopology t = l->scene->GetMeshTopology(creased);
+  EXPECT_EQ(t.scheme, SubdivisionScheme::CatmullClark);
+  EXPECT_EQ(t.faceVertexCounts, std::vector<int>(6, 4));  // quads recovered from triangle pairs
+  EXPECT_TRUE(t.Validate(24));
+  EXPECT_EQ(l->scene->GetSubdivTags(creased).creaseLengths, std::vector<int>{5});
+  EXPECT_TRUE(l->scene->GetSubdivTags(smooth).creaseLengths.empty());
+  EXPECT_EQ(l->scene->GetDisplayStyle(creased).refineLevel, 2);
+  // Meshes without extras keep scheme none and level 0.
+  auto plain = Load(TextSource(TriangleGltf()));
+  EXPECT_EQ(plain->scene->GetMeshTopology(P("/Scene/tri/prim0")).scheme, SubdivisionScheme::None);
+  EXPECT_EQ(plain->scene->GetDisplayStyle(P("/Scene/tri/prim0")).refineLevel, 0);
+}
+
+TEST(GltfSceneDelegate, RefineLevelOptionOverridesSubdividedMeshesOnly) {
+  GltfSceneDelegate d;
+  SceneLoadOptions opts;
+  opts.refineLevel = 3;
+  ASSERT_TRUE(d.Load(FromWriter(scenegen::BuildSubdivisionScene(1), "subdiv"), opts));
+  EXPECT_EQ(d.GetDisplayStyle(P("/Scene/smooth/prim0")).refineLevel, 3);
+  GltfSceneDelegate plain;
+  ASSERT_TRUE(plain.Load(TextSource(TriangleGltf()), opts));
+  EXPECT_EQ(plain.GetDisplayStyle(P("/Scene/tri/prim0")).refineLevel, 0);
+}
+
+TEST(GltfSceneDelegate, BadSubdivisionExtrasWarnAndFallBack) {
+  auto text = TriangleGltf([](json& j) {
+    j["meshes"][0]["extras"] = {{"subdivision", {{"scheme", "loop"}, {"level", 12}, {"faceVertexCounts", {4}},
+                                                 {"creases", {{{"vertices", {0, 99}}}}}}}};
+  });
+  auto l = Load(TextSource(text));
+  ASSERT_TRUE(l);
+  int warnings = 0;
+  for (const auto& d : l->scene->GetDiagnostics()) warnings += d.jsonPointer.find("/extras/subdivision") != std::string::npos;
+  EXPECT_EQ(warnings, 3);  // level clamped, counts do not match, crease vertex out of range
+  EXPECT_EQ(l->scene->GetDisplayStyle(P("/Scene/tri/prim0")).refineLevel, 8);
+  EXPECT_EQ(l->scene->GetMeshTopology(P("/Scene/tri/prim0")).faceVertexCounts, std::vector<int>{3});
+}

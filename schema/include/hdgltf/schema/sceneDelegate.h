@@ -52,6 +52,7 @@ struct SceneLoadOptions {
   int sceneIndex = -1;        ///< -1: the asset's default scene
   std::string sceneName;      ///< when set, selects the scene by name
   double time = 0.0;          ///< animation time in seconds
+  int refineLevel = -1;       ///< 0..8: overrides the refine level of every subdivided mesh
 };
 
 class HDGLTF_API SceneDelegate {
