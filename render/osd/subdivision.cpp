@@ -7,6 +7,9 @@
 #include <map>
 
 #include <glm/geometric.hpp>
+#include <opensubdiv/bfr/refinerSurfaceFactory.h>
+#include <opensubdiv/bfr/surface.h>
+#include <opensubdiv/bfr/tessellation.h>
 #include <opensubdiv/far/primvarRefiner.h>
 #include <opensubdiv/far/stencilTable.h>
 #include <opensubdiv/far/stencilTableFactory.h>
@@ -140,53 +143,76 @@ Expected<std::shared_ptr<const SubdivisionCache::Entry>> SubdivisionCache::Get(c
   entry->level = level;
   entry->refiner.reset(Factory::Create(desc, Factory::Options(SchemeOf(welded.scheme), OptionsOf(tags))));
   if (!entry->refiner) return MakeError(ErrorCode::Unsupported, "OpenSubdiv cannot build this topology");
-  Far::TopologyRefiner::UniformOptions uniform(level);
-  uniform.fullTopologyInLastLevel = true;
-  entry->refiner->RefineUniform(uniform);
-  Far::StencilTableFactory::Options so;
-  so.generateIntermediateLevels = false;
-  so.generateOffsets = true;
-  so.interpolationMode = Far::StencilTableFactory::INTERPOLATE_VERTEX;
-  entry->vertexStencils.reset(Far::StencilTableFactory::Create(*entry->refiner, so));
-  so.interpolationMode = Far::StencilTableFactory::INTERPOLATE_FACE_VARYING;
-  so.fvarChannel = 0;
-  entry->fvarStencils.reset(Far::StencilTableFactory::Create(*entry->refiner, so));
-  if (!entry->vertexStencils || !entry->fvarStencils) return MakeError(ErrorCode::Unsupported, "OpenSubdiv built no stencils");
+  if (level > 0) {
+    Far::TopologyRefiner::UniformOptions uniform(level);
+    uniform.fullTopologyInLastLevel = true;
+    entry->refiner->RefineUniform(uniform);
+    Far::StencilTableFactory::Options so;
+    so.generateIntermediateLevels = false;
+    so.generateOffsets = true;
+    so.interpolationMode = Far::StencilTableFactory::INTERPOLATE_VERTEX;
+    entry->vertexStencils.reset(Far::StencilTableFactory::Create(*entry->refiner, so));
+    so.interpolationMode = Far::StencilTableFactory::INTERPOLATE_FACE_VARYING;
+    so.fvarChannel = 0;
+    entry->fvarStencils.reset(Far::StencilTableFactory::Create(*entry->refiner, so));
+    if (!entry->vertexStencils || !entry->fvarStencils) return MakeError(ErrorCode::Unsupported, "OpenSubdiv built no stencils");
+  }  // level 0: the unrefined base, for limit evaluation with Bfr
   std::lock_guard lock(_mutex);
   auto [it, inserted] = _entries.emplace(key, entry);
   if (inserted) ++_builds;
   return std::shared_ptr<const Entry>(it->second);
 }
 
-Expected<SubdivResult> Refine(const SubdivInput& in, SubdivisionCache& cache) {
+namespace {
+// The control mesh with positions welded (glTF splits them at UV seams): welded topology,
+// the original vertex per face corner (the face-varying channel), and the welded points.
+struct Welded {
+  MeshTopology topology;
+  std::vector<int> fvar;
+  std::vector<glm::vec3> points;
+};
+
+Expected<Welded> Weld(const SubdivInput& in) {
   const std::size_t n = in.points.size();
-  if (in.level < 1 || in.level > 8) return MakeError(ErrorCode::InvalidValue, "refine level must be 1..8");
   if (in.topology.scheme == SubdivisionScheme::None) return MakeError(ErrorCode::InvalidValue, "mesh has no subdivision scheme");
   if (auto ok = in.topology.Validate(n); !ok) return ok.error();
   for (std::size_t i = 0; i < n; ++i) {
     if (!Finite(in.points[i])) return MakeError(ErrorCode::InvalidValue, "non-finite point " + std::to_string(i));
   }
-  // Weld positions that glTF split at UV seams (exact equality): the surface stays closed,
-  // and the original vertices become the face-varying values.
+  Welded w;
   std::map<std::array<std::uint32_t, 3>, int> weldIndex;
   std::vector<int> weld(n);
-  std::vector<glm::vec3> welded;
   for (std::size_t i = 0; i < n; ++i) {
     std::array<std::uint32_t, 3> key;
     std::memcpy(key.data(), &in.points[i], 12);
-    auto [it, inserted] = weldIndex.emplace(key, int(welded.size()));
-    if (inserted) welded.push_back(in.points[i]);
+    auto [it, inserted] = weldIndex.emplace(key, int(w.points.size()));
+    if (inserted) w.points.push_back(in.points[i]);
     weld[i] = it->second;
   }
-  MeshTopology topo = in.topology;
-  std::vector<int> fvar = topo.faceVertexIndices;  // original vertex per face corner
-  for (int& v : topo.faceVertexIndices) v = weld[std::size_t(v)];
+  w.topology = in.topology;
+  w.fvar = w.topology.faceVertexIndices;  // original vertex per face corner
+  for (int& v : w.topology.faceVertexIndices) v = weld[std::size_t(v)];
   auto remap = [&](std::vector<int>& idx) {
     for (int& v : idx) v = (v >= 0 && std::size_t(v) < n) ? weld[std::size_t(v)] : 0;
   };
-  remap(topo.subdivTags.creaseIndices);
-  remap(topo.subdivTags.cornerIndices);
-  auto entry = cache.Get(topo, int(n), fvar, in.level);
+  remap(w.topology.subdivTags.creaseIndices);
+  remap(w.topology.subdivTags.cornerIndices);
+  return w;
+}
+
+bool AllQuads(const MeshTopology& t) {
+  return t.scheme == SubdivisionScheme::CatmullClark &&
+         std::all_of(t.faceVertexCounts.begin(), t.faceVertexCounts.end(), [](int c) { return c == 4; });
+}
+}  // namespace
+
+Expected<SubdivResult> Refine(const SubdivInput& in, SubdivisionCache& cache) {
+  const std::size_t n = in.points.size();
+  if (in.level < 1 || in.level > 8) return MakeError(ErrorCode::InvalidValue, "refine level must be 1..8");
+  auto weldedOr = Weld(in);
+  if (!weldedOr) return weldedOr.error();
+  const std::vector<glm::vec3>& welded = weldedOr->points;
+  auto entry = cache.Get(weldedOr->topology, int(n), weldedOr->fvar, in.level);
   if (!entry) return entry.error();
   const SubdivisionCache::Entry& e = **entry;
 
@@ -229,6 +255,50 @@ Expected<SubdivResult> Refine(const SubdivInput& in, SubdivisionCache& cache) {
       const std::size_t vtx = std::size_t(verts[k]), val = std::size_t(values[k]);
       r.points[val] = glm::vec3(fine[vtx].v[0], fine[vtx].v[1], fine[vtx].v[2]);
       r.limitPoints[val] = glm::vec3(limit[vtx].v[0], limit[vtx].v[1], limit[vtx].v[2]);
+    }
+  }
+  // Parameters of the refined faces within their base faces (all-quad Catmull-Clark), from
+  // the parent relations: a corner's child vertex keeps the corner's parameter, an edge's
+  // child vertex sits at the edge's middle, a face's at its center.
+  if (AllQuads(in.topology)) {
+    struct Rect {
+      int face;
+      std::vector<glm::vec2> c;  // parameter of each face corner, in face-vertex order
+    };
+    std::vector<Rect> rects;
+    const Far::TopologyLevel& base = e.refiner->GetLevel(0);
+    for (int f = 0; f < base.GetNumFaces(); ++f) rects.push_back({f, {{0, 0}, {1, 0}, {1, 1}, {0, 1}}});
+    for (int l = 1; l <= in.level; ++l) {
+      const Far::TopologyLevel& parent = e.refiner->GetLevel(l - 1);
+      const Far::TopologyLevel& child = e.refiner->GetLevel(l);
+      std::vector<Rect> next(std::size_t(child.GetNumFaces()));
+      std::map<int, glm::vec2> local;
+      for (int p = 0; p < parent.GetNumFaces(); ++p) {
+        const Rect& pr = rects[std::size_t(p)];
+        const auto verts = parent.GetFaceVertices(p);
+        const auto edges = parent.GetFaceEdges(p);
+        local.clear();
+        glm::vec2 center(0.0f);
+        for (int k = 0; k < verts.size(); ++k) {
+          local[parent.GetVertexChildVertex(verts[k])] = pr.c[std::size_t(k)];
+          center += pr.c[std::size_t(k)];
+          // Edge k joins corners k and k+1 (OpenSubdiv's face-edge order).
+          local[parent.GetEdgeChildVertex(edges[k])] = (pr.c[std::size_t(k)] + pr.c[std::size_t((k + 1) % verts.size())]) * 0.5f;
+        }
+        local[parent.GetFaceChildVertex(p)] = center / float(verts.size());
+        for (int kid : parent.GetFaceChildFaces(p)) {
+          Rect& cr = next[std::size_t(kid)];
+          cr.face = pr.face;
+          for (int v : child.GetFaceVertices(kid)) cr.c.push_back(local[v]);
+        }
+      }
+      rects.swap(next);
+    }
+    for (int f = 0; f < last.GetNumFaces(); ++f) {
+      const Rect& rc = rects[std::size_t(f)];
+      for (std::size_t k = 1; k + 1 < rc.c.size(); ++k) {
+        for (std::size_t q : {std::size_t(0), k, k + 1}) r.cornerParams.push_back({rc.face, rc.c[q].x, rc.c[q].y});
+      }
     }
   }
   // Limit normals, oriented like the faces; degenerate tangents fall back to face normals.
@@ -307,6 +377,161 @@ LimitError MeasureLimitError(const SubdivResult& r) {
     }
   }
   if (count) e.meanNormalDegrees /= double(count);
+  return e;
+}
+
+namespace {
+using PD = Bfr::Surface<float>::PointDescriptor;
+}  // namespace
+
+Expected<SubdivResult> RefineAdaptive(const SubdivInput& in, SubdivisionCache& cache) {
+  const std::size_t n = in.points.size();
+  if (in.level < 0 || in.level > 8) return MakeError(ErrorCode::InvalidValue, "refine level must be 0..8");
+  auto w = Weld(in);
+  if (!w) return w.error();
+  auto entry = cache.Get(w->topology, int(n), w->fvar, 0);
+  if (!entry) return entry.error();
+  Bfr::RefinerSurfaceFactory<> factory(*(*entry)->refiner);
+  Bfr::Surface<float> surface, fvSurface;
+  SubdivResult r;
+  r.level = in.level;
+  r.adaptive = true;
+  r.st.resize(in.st.size());
+  const int rate = 1 << in.level;
+  std::vector<float> patch, fvPatch, coords, uvPatch;
+  std::vector<int> facets;
+  const int faces = int(w->topology.faceVertexCounts.size());
+  for (int f = 0; f < faces; ++f) {
+    if (!factory.InitVertexSurface(f, &surface)) continue;  // holes have no surface
+    const bool fv = factory.InitFaceVaryingSurface(f, &fvSurface);
+    patch.resize(std::size_t(surface.GetNumPatchPoints()) * 3);
+    surface.PreparePatchPoints(&w->points[0].x, PD(3), patch.data(), PD(3));
+    Bfr::Tessellation tess(surface.GetParameterization(), rate);
+    coords.resize(std::size_t(tess.GetNumCoords()) * 2);
+    tess.GetCoords(coords.data());
+    facets.resize(std::size_t(tess.GetNumFacets()) * std::size_t(tess.GetFacetSize()));
+    tess.GetFacets(facets.data());
+    const std::uint32_t base = std::uint32_t(r.points.size());
+    for (int c = 0; c < tess.GetNumCoords(); ++c) {
+      float P[3], Du[3], Dv[3];
+      surface.Evaluate(&coords[std::size_t(c) * 2], patch.data(), PD(3), P, Du, Dv);
+      const glm::vec3 p(P[0], P[1], P[2]);
+      glm::vec3 nrm = glm::cross(glm::vec3(Du[0], Du[1], Du[2]), glm::vec3(Dv[0], Dv[1], Dv[2]));
+      const float len = glm::length(nrm);
+      nrm = len > 1e-20f && std::isfinite(len) ? nrm / len : glm::vec3(0, 0, 0);
+      r.points.push_back(p);
+      r.limitPoints.push_back(p);
+      r.normals.push_back(nrm);
+    }
+    // Face-varying data: each UV set and COLOR_0 over the same face-varying surface.
+    auto evalFv = [&](const float* values, int comps, auto emit) {
+      if (!fv) {
+        for (int c = 0; c < tess.GetNumCoords(); ++c) emit(nullptr);
+        return;
+      }
+      uvPatch.resize(std::size_t(fvSurface.GetNumPatchPoints()) * comps);
+      fvSurface.PreparePatchPoints(values, PD(comps), uvPatch.data(), PD(comps));
+      float out[4];
+      for (int c = 0; c < tess.GetNumCoords(); ++c) {
+        fvSurface.Evaluate(&coords[std::size_t(c) * 2], uvPatch.data(), PD(comps), out);
+        emit(out);
+      }
+    };
+    for (std::size_t k = 0; k < in.st.size(); ++k) {
+      if (in.st[k].size() != n) continue;
+      evalFv(&in.st[k].data()->x, 2, [&](const float* o) { r.st[k].push_back(o ? glm::vec2(o[0], o[1]) : glm::vec2(0.0f)); });
+    }
+    if (in.color0.size() == n) {
+      evalFv(&in.color0.data()->x, 4, [&](const float* o) { r.color0.push_back(o ? glm::vec4(o[0], o[1], o[2], o[3]) : glm::vec4(1.0f)); });
+    }
+    const int fs = tess.GetFacetSize();
+    for (int t = 0; t < tess.GetNumFacets(); ++t) {
+      const int* q = &facets[std::size_t(t) * std::size_t(fs)];
+      const int corners = (fs == 4 && q[3] >= 0) ? 4 : 3;
+      for (int k = 1; k + 1 < corners; ++k) {
+        for (int idx : {q[0], q[k], q[k + 1]}) {
+          r.triangles.push_back(base + std::uint32_t(idx));
+          r.cornerParams.push_back({f, coords[std::size_t(idx) * 2], coords[std::size_t(idx) * 2 + 1]});
+        }
+      }
+    }
+  }
+  // Orient normals like the triangles (Bfr's du x dv follows the face winding); fill any
+  // degenerate normal from the triangles around it.
+  std::vector<glm::vec3> faceSum(r.points.size(), glm::vec3(0.0f));
+  for (std::size_t t = 0; t + 2 < r.triangles.size(); t += 3) {
+    const glm::vec3 a = r.points[r.triangles[t]], b = r.points[r.triangles[t + 1]], c = r.points[r.triangles[t + 2]];
+    const glm::vec3 fn = glm::cross(b - a, c - a);
+    for (int k = 0; k < 3; ++k) faceSum[r.triangles[t + std::size_t(k)]] += fn;
+  }
+  for (std::size_t v = 0; v < r.points.size(); ++v) {
+    if (glm::length(r.normals[v]) == 0.0f) {
+      const float l = glm::length(faceSum[v]);
+      r.normals[v] = l > 0.0f ? faceSum[v] / l : glm::vec3(0, 1, 0);
+    } else if (glm::dot(r.normals[v], faceSum[v]) < 0.0f) {
+      r.normals[v] = -r.normals[v];
+    }
+  }
+  for (auto& st : r.st) {
+    if (st.size() != r.points.size()) st.clear();
+  }
+  r.st.erase(std::remove_if(r.st.begin(), r.st.end(), [](const auto& v) { return v.empty(); }), r.st.end());
+  return r;
+}
+
+Expected<LimitError> MeasureSurfaceError(const SubdivInput& in, const SubdivResult& r, SubdivisionCache& cache) {
+  if (r.cornerParams.size() != r.triangles.size() || r.triangles.empty()) {
+    return MakeError(ErrorCode::Unsupported, "no surface parameters for this result (only all-quad Catmull-Clark meshes or adaptive)");
+  }
+  auto w = Weld(in);
+  if (!w) return w.error();
+  auto entry = cache.Get(w->topology, int(in.points.size()), w->fvar, 0);
+  if (!entry) return entry.error();
+  Bfr::RefinerSurfaceFactory<> factory(*(*entry)->refiner);
+  // One surface and patch-point set per base face, made on first use.
+  std::map<int, std::pair<Bfr::Surface<float>, std::vector<float>>> surfaces;
+  glm::vec3 lo(1e30f), hi(-1e30f);
+  for (const auto& p : w->points) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  const double diag = std::max(1e-30, double(glm::length(hi - lo)));
+  LimitError e;
+  std::size_t samples = 0;
+  for (std::size_t t = 0; t + 2 < r.triangles.size(); t += 3) {
+    const auto& p0 = r.cornerParams[t];
+    const int face = p0.face;
+    auto it = surfaces.find(face);
+    if (it == surfaces.end()) {
+      Bfr::Surface<float> s;
+      if (!factory.InitVertexSurface(face, &s)) continue;
+      std::vector<float> pp(std::size_t(s.GetNumPatchPoints()) * 3);
+      s.PreparePatchPoints(&w->points[0].x, PD(3), pp.data(), PD(3));
+      it = surfaces.emplace(face, std::make_pair(s, std::move(pp))).first;
+    }
+    const float uv[2] = {(r.cornerParams[t].u + r.cornerParams[t + 1].u + r.cornerParams[t + 2].u) / 3.0f,
+                         (r.cornerParams[t].v + r.cornerParams[t + 1].v + r.cornerParams[t + 2].v) / 3.0f};
+    float P[3], Du[3], Dv[3];
+    it->second.first.Evaluate(uv, it->second.second.data(), PD(3), P, Du, Dv);
+    const glm::vec3 a = r.points[r.triangles[t]], b = r.points[r.triangles[t + 1]], c = r.points[r.triangles[t + 2]];
+    const glm::vec3 centroid = (a + b + c) / 3.0f;
+    const double d = double(glm::length(centroid - glm::vec3(P[0], P[1], P[2]))) / diag;
+    e.maxDistance = std::max(e.maxDistance, d);
+    e.meanDistance += d;
+    const glm::vec3 fn = glm::cross(b - a, c - a);
+    const glm::vec3 ln = glm::cross(glm::vec3(Du[0], Du[1], Du[2]), glm::vec3(Dv[0], Dv[1], Dv[2]));
+    if (glm::length(fn) > 0.0f && glm::length(ln) > 0.0f) {
+      const double cosA = std::abs(double(glm::dot(glm::normalize(fn), glm::normalize(ln))));
+      const double deg = std::acos(std::min(1.0, cosA)) * 57.29577951308232;
+      e.maxNormalDegrees = std::max(e.maxNormalDegrees, deg);
+      e.meanNormalDegrees += deg;
+    }
+    ++samples;
+  }
+  if (samples) {
+    e.meanDistance /= double(samples);
+    e.meanNormalDegrees /= double(samples);
+  }
   return e;
 }
 

@@ -43,6 +43,14 @@ struct SubdivResult {
   std::vector<glm::vec4> color0;
   std::vector<std::uint32_t> triangles;
   int level = 0;
+  bool adaptive = false;
+  /// Per triangle corner: the base face and its (u, v) in Bfr's parameterization of that
+  /// face, when known (all-quad Catmull-Clark meshes, and every adaptive result).
+  struct Param {
+    int face;
+    float u, v;
+  };
+  std::vector<Param> cornerParams;
 };
 
 class SubdivisionCache {
@@ -61,9 +69,14 @@ class SubdivisionCache {
   std::uint64_t _builds = 0;
 };
 
-/// Refines `in` with OpenSubdiv. Errors (OpenSubdiv cannot build the topology) leave the
-/// caller to draw the unrefined mesh; degenerate data never produces NaN in the result.
+/// Refines `in` uniformly with OpenSubdiv Far (stencil tables). Errors (OpenSubdiv cannot
+/// build the topology) leave the caller to draw the unrefined mesh; degenerate data never
+/// produces NaN in the result.
 Expected<SubdivResult> Refine(const SubdivInput& in, SubdivisionCache& cache);
+/// Adaptive alternative: every base face is evaluated on the exact limit surface (OpenSubdiv
+/// Bfr, which builds feature-adaptive patches) at 2^level segments per edge, so vertices lie
+/// on the limit and normals are exact; UVs and colors come from the face-varying surfaces.
+Expected<SubdivResult> RefineAdaptive(const SubdivInput& in, SubdivisionCache& cache);
 
 /// Distance of the refined surface from the exact limit surface, measured at the refined
 /// vertices (each against its own limit point, from OpenSubdiv's limit evaluation), relative
@@ -74,5 +87,9 @@ struct LimitError {
   double maxNormalDegrees = 0, meanNormalDegrees = 0;
 };
 LimitError MeasureLimitError(const SubdivResult& r);
+/// The same quantities measured where both refinement modes can be compared: at every
+/// output triangle's centroid against the exact limit point (Bfr) at the centroid's
+/// parameter, normals against the limit normal there. Needs `r.cornerParams`.
+Expected<LimitError> MeasureSurfaceError(const SubdivInput& in, const SubdivResult& r, SubdivisionCache& cache);
 
 }  // namespace hdgltf::osd

@@ -174,3 +174,37 @@ TEST(Subdivision, DegenerateMeshesNeverCrashOrProduceNaN) {
   bad.points = ValueArray<glm::vec3>(nanPts);
   EXPECT_FALSE(Refine(bad, cache));
 }
+
+TEST(Subdivision, UniformAndAdaptiveErrorsAtTriangleCentroidsFallWithLevel) {
+  SubdivisionCache cache;
+  double lastUniform = 1e9, lastAdaptive = 1e9;
+  for (int level = 1; level <= 4; ++level) {
+    auto u = Refine(Cube(level), cache);
+    auto a = RefineAdaptive(Cube(level), cache);
+    ASSERT_TRUE(u && a);
+    auto eu = MeasureSurfaceError(Cube(level), *u, cache);
+    auto ea = MeasureSurfaceError(Cube(level), *a, cache);
+    ASSERT_TRUE(eu) << eu.error().ToString();
+    ASSERT_TRUE(ea) << ea.error().ToString();
+    std::printf("level %d: uniform %zu tris max %.3e mean %.3e normal %.2f deg | adaptive %zu tris max %.3e mean %.3e normal %.2f deg\n",
+                level, u->triangles.size() / 3, eu->maxDistance, eu->meanDistance, eu->meanNormalDegrees,
+                a->triangles.size() / 3, ea->maxDistance, ea->meanDistance, ea->meanNormalDegrees);
+    // Both converge; which is closer at a level depends on the shape (chords of points on the
+    // limit cut inside a convex surface, refined vertices sit outside it).
+    EXPECT_LT(eu->meanDistance, lastUniform);
+    EXPECT_LT(ea->meanDistance, lastAdaptive / 2.0);
+    EXPECT_EQ(a->triangles.size(), u->triangles.size());  // same budget: 2^level segments per edge
+    EXPECT_TRUE(AllFinite(*a));
+    lastUniform = eu->meanDistance;
+    lastAdaptive = ea->meanDistance;
+  }
+}
+
+TEST(Subdivision, AdaptiveVerticesLieOnTheLimit) {
+  SubdivisionCache cache;
+  auto a = RefineAdaptive(Cube(2), cache);
+  ASSERT_TRUE(a);
+  EXPECT_LT(MeasureLimitError(*a).maxDistance, 1e-7);
+  ASSERT_EQ(a->st.size(), 1u);
+  EXPECT_EQ(a->st[0].size(), a->points.size());
+}
