@@ -32,6 +32,7 @@ struct GltfSceneDelegate::Mesh {
   Range3d extent;
   int primId = 0;
   int refineLevel = 0;  // from extras.subdivision.level (docs/subdivision.md)
+  bool adaptive = false;
 };
 
 struct GltfSceneDelegate::Texture {
@@ -609,9 +610,7 @@ void GltfSceneDelegate::ApplySubdivisionExtras(int nodeIndex, int meshIndex, con
   const int level = int(Number(sub->Get("level"), 1));
   if (level < 0 || level > 8) Warn("subdivision level must be 0..8; clamped", ptr + "/level");
   mesh.refineLevel = std::clamp(level, 0, 8);
-  if (sub->Get("adaptive").IsBool() && sub->Get("adaptive").Get<bool>()) {
-    Warn("adaptive refinement is not implemented yet; refined uniformly", ptr + "/adaptive");
-  }
+  mesh.adaptive = sub->Get("adaptive").IsBool() && sub->Get("adaptive").Get<bool>();
   // Polygons authored as triangle fans: recover them when the face counts are declared.
   const tinygltf::Value& counts = sub->Get("faceVertexCounts");
   if (counts.IsArray()) {
@@ -686,6 +685,7 @@ DisplayStyle GltfSceneDelegate::GetDisplayStyle(const PrimPath& id) {
   auto it = _meshes.find(id);
   if (it == _meshes.end() || it->second->topology.scheme == SubdivisionScheme::None) return s;
   s.refineLevel = _refineLevelOverride >= 0 ? _refineLevelOverride : it->second->refineLevel;
+  s.adaptiveRefinement = it->second->adaptive;
   return s;
 }
 

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hdgltf/schema/tokens.h"
+#include "bench.h"
 #include "host.h"
 #include "imageOutput.h"
 
@@ -169,6 +170,16 @@ int main(int argc, char** argv) {
   render->add_option("--working-space", options.workingSpace, "rendering color space, e.g. lin_rec709 or acescg (default: the config's scene_linear)");
   render->add_flag("-q,--quiet", quiet, "print nothing on success");
 
+  // bench
+  auto* bench = app.add_subcommand("bench", "Time-versus-error sweeps (subdivision: levels, uniform vs adaptive)");
+  cli::BenchOptions benchOptions;
+  bench->add_option("what", benchOptions.what, "the sweep to run")->capture_default_str();
+  bench->add_option("--max-level", benchOptions.maxLevel, "highest refinement level")->capture_default_str()->check(CLI::Range(1, 8));
+  bench->add_option("--repeats", benchOptions.repeats, "runs per measurement (the median is reported)")->capture_default_str()->check(CLI::Range(1, 1000));
+  bench->add_option("--input", benchOptions.input, "also sweep this asset's largest mesh (Loop)");
+  bench->add_option("--plot", benchOptions.plot, "write the time/error plot to this PNG");
+  bench->add_option("--table", benchOptions.table, "write the markdown table to this file");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -189,5 +200,6 @@ int main(int argc, char** argv) {
     }
     return RunRender(input, output, options, sceneIndex, refineLevel, orbit, target, quiet);
   }
+  if (*bench) return cli::RunBench(benchOptions);
   return kExitUsage;
 }

@@ -60,9 +60,11 @@ void GlMesh::Sync(SceneDelegate* delegate, RenderParam* renderParam, DirtyBits* 
     _geometryDirty = true;
   }
   if (bits & B::DirtyDisplayStyle) {
-    const int level = std::clamp(delegate->GetDisplayStyle(id).refineLevel, 0, 8);
-    if (level != _refineLevel) _geometryDirty = true;
+    const DisplayStyle style = delegate->GetDisplayStyle(id);
+    const int level = std::clamp(style.refineLevel, 0, 8);
+    if (level != _refineLevel || style.adaptiveRefinement != _adaptive) _geometryDirty = true;
     _refineLevel = level;
+    _adaptive = style.adaptiveRefinement;
   }
   if (bits & B::DirtyPoints) {
     _points = ValueGetOr(delegate->Get(id, pv.points), ValueArray<glm::vec3>());
@@ -99,7 +101,7 @@ void GlMesh::Sync(SceneDelegate* delegate, RenderParam* renderParam, DirtyBits* 
         if (st.size() == _points.size()) in.st.push_back(st);
       }
       in.color0 = _color0;
-      auto refined = osd::Refine(in, *param->subdivision);
+      auto refined = _adaptive ? osd::RefineAdaptive(in, *param->subdivision) : osd::Refine(in, *param->subdivision);
       if (refined) {
         _points = ValueArray<glm::vec3>(std::move(refined->points));
         _normals = ValueArray<glm::vec3>(std::move(refined->normals));

@@ -85,6 +85,7 @@ class GlMesh : public Rprim {
   // Subdivision: the control mesh and what refinement last made of it.
   MeshTopology _controlTopology;
   int _refineLevel = 0;
+  bool _adaptive = false;
   std::string _refineWarning;
   // GPU state.
   VertexArrayHandle _vao;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <map>
+#include <unordered_map>
 
 #include <glm/geometric.hpp>
 #include <opensubdiv/bfr/refinerSurfaceFactory.h>
@@ -180,7 +181,13 @@ Expected<Welded> Weld(const SubdivInput& in) {
     if (!Finite(in.points[i])) return MakeError(ErrorCode::InvalidValue, "non-finite point " + std::to_string(i));
   }
   Welded w;
-  std::map<std::array<std::uint32_t, 3>, int> weldIndex;
+  struct KeyHash {
+    std::size_t operator()(const std::array<std::uint32_t, 3>& k) const {
+      return std::size_t(k[0]) * 73856093u ^ std::size_t(k[1]) * 19349663u ^ std::size_t(k[2]) * 83492791u;
+    }
+  };
+  std::unordered_map<std::array<std::uint32_t, 3>, int, KeyHash> weldIndex;
+  weldIndex.reserve(n);
   std::vector<int> weld(n);
   for (std::size_t i = 0; i < n; ++i) {
     std::array<std::uint32_t, 3> key;
@@ -260,7 +267,7 @@ Expected<SubdivResult> Refine(const SubdivInput& in, SubdivisionCache& cache) {
   // Parameters of the refined faces within their base faces (all-quad Catmull-Clark), from
   // the parent relations: a corner's child vertex keeps the corner's parameter, an edge's
   // child vertex sits at the edge's middle, a face's at its center.
-  if (AllQuads(in.topology)) {
+  if (in.computeParams && AllQuads(in.topology)) {
     struct Rect {
       int face;
       std::vector<glm::vec2> c;  // parameter of each face corner, in face-vertex order
@@ -403,7 +410,7 @@ Expected<SubdivResult> RefineAdaptive(const SubdivInput& in, SubdivisionCache& c
   const int faces = int(w->topology.faceVertexCounts.size());
   for (int f = 0; f < faces; ++f) {
     if (!factory.InitVertexSurface(f, &surface)) continue;  // holes have no surface
-    const bool fv = factory.InitFaceVaryingSurface(f, &fvSurface);
+    const bool fv = factory.InitFaceVaryingSurface(f, &fvSurface, 0);  // channel 0: the original vertices
     patch.resize(std::size_t(surface.GetNumPatchPoints()) * 3);
     surface.PreparePatchPoints(&w->points[0].x, PD(3), patch.data(), PD(3));
     Bfr::Tessellation tess(surface.GetParameterization(), rate);
@@ -451,7 +458,7 @@ Expected<SubdivResult> RefineAdaptive(const SubdivInput& in, SubdivisionCache& c
       for (int k = 1; k + 1 < corners; ++k) {
         for (int idx : {q[0], q[k], q[k + 1]}) {
           r.triangles.push_back(base + std::uint32_t(idx));
-          r.cornerParams.push_back({f, coords[std::size_t(idx) * 2], coords[std::size_t(idx) * 2 + 1]});
+          if (in.computeParams) r.cornerParams.push_back({f, coords[std::size_t(idx) * 2], coords[std::size_t(idx) * 2 + 1]});
         }
       }
     }
@@ -533,6 +540,39 @@ Expected<LimitError> MeasureSurfaceError(const SubdivInput& in, const SubdivResu
     e.meanNormalDegrees /= double(samples);
   }
   return e;
+}
+
+Expected<std::size_t> RefineFloor(const SubdivInput& in) {
+  auto w = Weld(in);
+  if (!w) return w.error();
+  const MeshTopology& t = w->topology;
+  Far::TopologyDescriptor desc;
+  desc.numVertices = int(w->points.size());
+  desc.numFaces = int(t.faceVertexCounts.size());
+  desc.numVertsPerFace = t.faceVertexCounts.data();
+  desc.vertIndicesPerFace = t.faceVertexIndices.data();
+  Far::TopologyDescriptor::FVarChannel channel;
+  channel.numValues = int(in.points.size());
+  channel.valueIndices = w->fvar.data();
+  desc.numFVarChannels = 1;
+  desc.fvarChannels = &channel;
+  using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
+  std::unique_ptr<Far::TopologyRefiner> refiner(
+      Factory::Create(desc, Factory::Options(SchemeOf(t.scheme), OptionsOf(t.subdivTags))));
+  if (!refiner) return MakeError(ErrorCode::Unsupported, "OpenSubdiv cannot build this topology");
+  Far::TopologyRefiner::UniformOptions uniform(in.level);
+  uniform.fullTopologyInLastLevel = true;
+  refiner->RefineUniform(uniform);
+  Far::StencilTableFactory::Options so;
+  so.generateIntermediateLevels = false;
+  so.generateOffsets = true;
+  std::unique_ptr<const Far::StencilTable> vs(Far::StencilTableFactory::Create(*refiner, so));
+  so.interpolationMode = Far::StencilTableFactory::INTERPOLATE_FACE_VARYING;
+  std::unique_ptr<const Far::StencilTable> fs(Far::StencilTableFactory::Create(*refiner, so));
+  std::vector<E3> src(w->points.size()), dst(std::size_t(vs->GetNumStencils()));
+  for (std::size_t i = 0; i < w->points.size(); ++i) std::memcpy(src[i].v, &w->points[i], 12);
+  vs->UpdateValues(src.data(), dst.data());
+  return dst.size();
 }
 
 }  // namespace hdgltf::osd

@@ -32,6 +32,7 @@ struct SubdivInput {
   ValueArray<glm::vec3> points;          ///< one per original vertex
   std::vector<ValueArray<glm::vec2>> st; ///< per original vertex; interpolated face-varying
   ValueArray<glm::vec4> color0;          ///< per original vertex (may be empty)
+  bool computeParams = false;            ///< fill SubdivResult::cornerParams (error measurement)
 };
 
 /// The refined mesh, ready to draw: one output vertex per refined face-varying value.
@@ -77,6 +78,12 @@ Expected<SubdivResult> Refine(const SubdivInput& in, SubdivisionCache& cache);
 /// Bfr, which builds feature-adaptive patches) at 2^level segments per edge, so vertices lie
 /// on the limit and normals are exact; UVs and colors come from the face-varying surfaces.
 Expected<SubdivResult> RefineAdaptive(const SubdivInput& in, SubdivisionCache& cache);
+
+/// OpenSubdiv's own work for `in`, nothing of ours around it: build the refiner, refine
+/// uniformly, build the vertex and face-varying stencil tables and apply the vertex stencils.
+/// The floor our Refine is measured against in `hdgltf bench subdivision`. Returns the number
+/// of refined vertices.
+Expected<std::size_t> RefineFloor(const SubdivInput& in);
 
 /// Distance of the refined surface from the exact limit surface, measured at the refined
 /// vertices (each against its own limit point, from OpenSubdiv's limit evaluation), relative

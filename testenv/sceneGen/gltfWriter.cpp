@@ -1,6 +1,8 @@
 #include "gltfWriter.h"
 
 #include <algorithm>
+#include <array>
+#include <map>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -8,6 +10,7 @@
 #include <fstream>
 
 #include <glm/common.hpp>
+#include <glm/geometric.hpp>
 #include <OpenImageIO/imageio.h>
 #include <unistd.h>
 
@@ -74,6 +77,104 @@ MeshData MakeCube(float size) {
       m.uvs.push_back({(c.x + 1) * 0.5f, 1.0f - (c.y + 1) * 0.5f});
     }
     m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+  }
+  return m;
+}
+
+PolyMesh MakeQuadCube(int n, float size) {
+  // Vertices on an integer lattice (exact sharing on edges), scaled at the end.
+  PolyMesh m;
+  std::map<std::array<int, 3>, int> index;
+  auto vertex = [&](std::array<int, 3> p) {
+    auto [it, inserted] = index.emplace(p, int(m.positions.size()));
+    if (inserted) {
+      m.positions.push_back(glm::vec3(p[0], p[1], p[2]) * (size / float(n)) - glm::vec3(size * 0.5f));
+      m.uvs.push_back({0, 0});
+    }
+    return it->second;
+  };
+  // Each face: a fixed axis at 0 or n, two running axes in an order that faces outward.
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int side = 0; side < 2; ++side) {
+      const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+      for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < n; ++j) {
+          int corners[4][2] = {{i, j}, {i + 1, j}, {i + 1, j + 1}, {i, j + 1}};
+          m.faceVertexCounts.push_back(4);
+          for (int k = 0; k < 4; ++k) {
+            const int kk = side ? k : 3 - k;  // flip the winding on the low side
+            std::array<int, 3> p{};
+            p[axis] = side * n;
+            p[a] = corners[kk][0];
+            p[b] = corners[kk][1];
+            const int v = vertex(p);
+            m.faceVertexIndices.push_back(v);
+            m.uvs[std::size_t(v)] = {float(p[a]) / n, float(p[b]) / n};
+          }
+        }
+      }
+    }
+  }
+  return m;
+}
+
+PolyMesh MakeCreasedQuadCube(int n, float size) {
+  PolyMesh m = MakeQuadCube(n, size);
+  const float h = size * 0.5f;
+  auto at = [&](glm::vec3 p) {
+    for (std::size_t i = 0; i < m.positions.size(); ++i) {
+      if (glm::length(m.positions[i] - p) < 1e-5f * size) return int(i);
+    }
+    return -1;
+  };
+  // The 12 edges as vertex chains of n + 1 lattice points.
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int s1 = 0; s1 < 2; ++s1) {
+      for (int s2 = 0; s2 < 2; ++s2) {
+        std::vector<int> chain;
+        for (int t = 0; t <= n; ++t) {
+          glm::vec3 p;
+          p[axis] = -h + size * float(t) / float(n);
+          p[(axis + 1) % 3] = s1 ? h : -h;
+          p[(axis + 2) % 3] = s2 ? h : -h;
+          chain.push_back(at(p));
+        }
+        m.creaseIndices.insert(m.creaseIndices.end(), chain.begin(), chain.end());
+        m.creaseLengths.push_back(int(chain.size()));
+        m.creaseWeights.push_back(10.0f);
+      }
+    }
+  }
+  for (int c = 0; c < 8; ++c) {
+    m.cornerIndices.push_back(at({c & 1 ? h : -h, c & 2 ? h : -h, c & 4 ? h : -h}));
+    m.cornerWeights.push_back(10.0f);
+  }
+  return m;
+}
+
+PolyMesh MakeHighValenceDome(int valence, int rings) {
+  PolyMesh m;
+  const double kPi2 = 6.283185307179586;
+  m.positions.push_back({0, 1, 0});
+  m.uvs.push_back({0.5f, 0.5f});
+  // Ring r has 2 * valence vertices; the first ring's quads all touch the center.
+  for (int r = 1; r <= rings; ++r) {
+    for (int i = 0; i < 2 * valence; ++i) {
+      const double a = kPi2 * i / (2.0 * valence), rad = double(r) / rings;
+      m.positions.push_back({float(rad * std::cos(a)), float(1.0 - rad * rad), float(rad * std::sin(a))});
+      m.uvs.push_back({float(0.5 + 0.5 * rad * std::cos(a)), float(0.5 + 0.5 * rad * std::sin(a))});
+    }
+  }
+  auto ring = [&](int r, int i) { return 1 + (r - 1) * 2 * valence + ((i % (2 * valence)) + 2 * valence) % (2 * valence); };
+  for (int i = 0; i < valence; ++i) {
+    m.faceVertexCounts.push_back(4);
+    m.faceVertexIndices.insert(m.faceVertexIndices.end(), {0, ring(1, 2 * i + 2), ring(1, 2 * i + 1), ring(1, 2 * i)});
+  }
+  for (int r = 1; r < rings; ++r) {
+    for (int i = 0; i < 2 * valence; ++i) {
+      m.faceVertexCounts.push_back(4);
+      m.faceVertexIndices.insert(m.faceVertexIndices.end(), {ring(r, i), ring(r, i + 1), ring(r + 1, i + 1), ring(r + 1, i)});
+    }
   }
   return m;
 }
@@ -347,7 +448,7 @@ GltfWriter BuildHierarchyScene() {
   return w;
 }
 
-GltfWriter BuildSubdivisionScene(int level) {
+GltfWriter BuildSubdivisionScene(int level, bool adaptive) {
   GltfWriter w;
   const int img = w.AddImage(MakeChecker(64, 4, {235, 235, 235, 255}, {40, 90, 200, 255}), "checker");
   const int tex = w.AddTexture(img);
@@ -358,9 +459,9 @@ GltfWriter BuildSubdivisionScene(int level) {
   // MakeCube: face k uses vertices 4k..4k+3; face 2 is +Y (the top).
   const nlohmann::json counts = {4, 4, 4, 4, 4, 4};
   nlohmann::json creased = {{"subdivision",
-                             {{"scheme", "catmullClark"}, {"level", level}, {"faceVertexCounts", counts},
+                             {{"scheme", "catmullClark"}, {"level", level}, {"adaptive", adaptive}, {"faceVertexCounts", counts},
                               {"creases", {{{"vertices", {8, 9, 10, 11, 8}}, {"sharpness", 10.0}}}}}}};
-  nlohmann::json smooth = {{"subdivision", {{"scheme", "catmullClark"}, {"level", level}, {"faceVertexCounts", counts}}}};
+  nlohmann::json smooth = {{"subdivision", {{"scheme", "catmullClark"}, {"level", level}, {"adaptive", adaptive}, {"faceVertexCounts", counts}}}};
   w.AddRootNode({{"name", "creased"}, {"mesh", w.AddMesh(geo, mat, "cube")}, {"translation", {-0.85, 0.0, 0.0}}, {"extras", creased}});
   w.AddRootNode({{"name", "smooth"}, {"mesh", w.AddMesh(geo, mat, "cube")}, {"translation", {0.85, 0.0, 0.0}}, {"extras", smooth}});
   const int cam = w.AddCamera({{"type", "perspective"}, {"perspective", {{"yfov", 0.7}, {"znear", 0.1}, {"zfar", 50.0}}}});

@@ -34,6 +34,23 @@ MeshData MakePlane(float size, float uvRepeat);
 /// Axis-aligned cube with per-face normals and UVs.
 MeshData MakeCube(float size);
 
+/// Polygon meshes for subdivision tests and benchmarks (counts + indices, positions, UVs).
+struct PolyMesh {
+  std::vector<int> faceVertexCounts, faceVertexIndices;
+  std::vector<glm::vec3> positions;
+  std::vector<glm::vec2> uvs;  ///< per vertex
+  std::vector<int> creaseIndices, creaseLengths;  ///< crease chains (vertex indices)
+  std::vector<float> creaseWeights;               ///< one per chain
+  std::vector<int> cornerIndices;
+  std::vector<float> cornerWeights;
+};
+/// A cube of side `size` whose faces are n x n quads (shared vertices, closed).
+PolyMesh MakeQuadCube(int n, float size);
+/// The same cube with all 12 edges creased and the 8 corners sharp (sharpness 10).
+PolyMesh MakeCreasedQuadCube(int n, float size);
+/// A dome of quads around one vertex of valence `valence` (> 32 is high for OpenSubdiv).
+PolyMesh MakeHighValenceDome(int valence, int rings);
+
 /// 8-bit RGBA image, rows top to bottom.
 struct Rgba8Image {
   int width = 0, height = 0;
@@ -93,6 +110,6 @@ GltfWriter BuildHierarchyScene();
 /// A checker-textured cube authored as triangle pairs, with extras.subdivision asking for
 /// Catmull-Clark at `level` (quads recovered from faceVertexCounts) and the top face's
 /// edges creased (sharpness 10), beside an uncreased copy.
-GltfWriter BuildSubdivisionScene(int level);
+GltfWriter BuildSubdivisionScene(int level, bool adaptive = false);
 
 }  // namespace hdgltf::scenegen

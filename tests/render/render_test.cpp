@@ -189,3 +189,9 @@ TEST(Render, TwoCubesWithOneTopologyShareOneRefiner) {
   ASSERT_TRUE(host.Render(Small(32, 32)));
   EXPECT_EQ(ValueGetOr(host.GetRenderDelegate()->GetRenderStats().at("refinerBuilds"), -1), 2);
 }
+
+TEST(Render, AdaptiveSubdivisionMatchesBaseline) {
+  ExpectMatchesBaseline("subdiv_adaptive_level2",
+                        RenderToPng(FromWriter(scenegen::BuildSubdivisionScene(2, true), "subdiv_adaptive"),
+                                    "subdiv_adaptive_level2", Small(180, 120)));
+}

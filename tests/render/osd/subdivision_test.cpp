@@ -179,8 +179,10 @@ TEST(Subdivision, UniformAndAdaptiveErrorsAtTriangleCentroidsFallWithLevel) {
   SubdivisionCache cache;
   double lastUniform = 1e9, lastAdaptive = 1e9;
   for (int level = 1; level <= 4; ++level) {
-    auto u = Refine(Cube(level), cache);
-    auto a = RefineAdaptive(Cube(level), cache);
+    SubdivInput in = Cube(level);
+    in.computeParams = true;
+    auto u = Refine(in, cache);
+    auto a = RefineAdaptive(in, cache);
     ASSERT_TRUE(u && a);
     auto eu = MeasureSurfaceError(Cube(level), *u, cache);
     auto ea = MeasureSurfaceError(Cube(level), *a, cache);
@@ -205,6 +207,16 @@ TEST(Subdivision, AdaptiveVerticesLieOnTheLimit) {
   auto a = RefineAdaptive(Cube(2), cache);
   ASSERT_TRUE(a);
   EXPECT_LT(MeasureLimitError(*a).maxDistance, 1e-7);
+  EXPECT_TRUE(a->cornerParams.empty());  // only recorded when asked for
   ASSERT_EQ(a->st.size(), 1u);
-  EXPECT_EQ(a->st[0].size(), a->points.size());
+  ASSERT_EQ(a->st[0].size(), a->points.size());
+  // UVs come from the face-varying surface: they span each face's [0, 1] square.
+  glm::vec2 lo(1e9f), hi(-1e9f);
+  for (const auto& uv : a->st[0]) {
+    lo = glm::min(lo, uv);
+    hi = glm::max(hi, uv);
+  }
+  EXPECT_NEAR(lo.x, 0.0f, 1e-5f);
+  EXPECT_NEAR(hi.x, 1.0f, 1e-5f);
+  EXPECT_NEAR(hi.y, 1.0f, 1e-5f);
 }

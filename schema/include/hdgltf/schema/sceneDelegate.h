@@ -38,6 +38,8 @@ struct DisplayStyle {
   int refineLevel = 0;
   bool flatShadingEnabled = false;
   bool displacementEnabled = true;
+  /// hdgltf: evaluate the exact limit surface (feature-adaptive) instead of uniform refinement.
+  bool adaptiveRefinement = false;
 };
 
 /// What to open: a file path, or bytes in memory named by `path` (its extension picks the

@@ -1,0 +1,19 @@
+#pragma once
+// `hdgltf bench`: time-versus-error sweeps, printed as a markdown table and plotted to PNG.
+#include <string>
+
+namespace hdgltf::cli {
+
+struct BenchOptions {
+  std::string what = "subdivision";
+  int maxLevel = 4;
+  int repeats = 5;
+  std::string input;     ///< an extra asset (its largest mesh, refined with Loop)
+  std::string plot;      ///< PNG path for the error plot; empty: none
+  std::string table;     ///< markdown path for the table; empty: stdout only
+};
+
+/// Returns a process exit code (0 ok, 1 failure).
+int RunBench(const BenchOptions& options);
+
+}  // namespace hdgltf::cli
