@@ -53,3 +53,8 @@ add_test(NAME install.findPackage COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/insta
   ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test-artifacts/install
   "$<$<BOOL:${HDGLTF_SANITIZE}>:-fsanitize=address,undefined>")
 set_tests_properties(install.findPackage PROPERTIES LABELS "install")
+
+# The benchmark sweep still runs (a short smoke run; real numbers: docs/benchmarks.md).
+add_test(NAME bench.subdivisionSmoke COMMAND hdgltf bench subdivision --max-level 2 --repeats 1
+  --plot ${PROJECT_BINARY_DIR}/test-artifacts/bench_subdivision.png)
+set_tests_properties(bench.subdivisionSmoke PROPERTIES LABELS bench PASS_REGULAR_EXPRESSION "valence-40 dome \\(CC\\) \\| adaptive \\| 2")

@@ -572,6 +572,19 @@ Expected<std::size_t> RefineFloor(const SubdivInput& in) {
   std::vector<E3> src(w->points.size()), dst(std::size_t(vs->GetNumStencils()));
   for (std::size_t i = 0; i < w->points.size(); ++i) std::memcpy(src[i].v, &w->points[i], 12);
   vs->UpdateValues(src.data(), dst.data());
+  // The same outputs as Refine: face-varying data through its stencils, limit tangents.
+  for (const auto& st : in.st) {
+    if (st.size() != in.points.size()) continue;
+    std::vector<Elem<2>> s2(st.size()), d2(std::size_t(fs->GetNumStencils()));
+    std::memcpy(s2.data(), st.data(), st.size() * 8);
+    fs->UpdateValues(s2.data(), d2.data());
+  }
+  std::vector<E3> limit(dst.size()), du(dst.size()), dv(dst.size());
+  E3* finePtr = dst.data();
+  E3* limitPtr = limit.data();
+  E3* duPtr = du.data();
+  E3* dvPtr = dv.data();
+  Far::PrimvarRefiner(*refiner).Limit(finePtr, limitPtr, duPtr, dvPtr);
   return dst.size();
 }
 

@@ -79,10 +79,10 @@ Expected<SubdivResult> Refine(const SubdivInput& in, SubdivisionCache& cache);
 /// on the limit and normals are exact; UVs and colors come from the face-varying surfaces.
 Expected<SubdivResult> RefineAdaptive(const SubdivInput& in, SubdivisionCache& cache);
 
-/// OpenSubdiv's own work for `in`, nothing of ours around it: build the refiner, refine
-/// uniformly, build the vertex and face-varying stencil tables and apply the vertex stencils.
-/// The floor our Refine is measured against in `hdgltf bench subdivision`. Returns the number
-/// of refined vertices.
+/// OpenSubdiv's own work for the outputs Refine produces, nothing of ours around it: build
+/// the refiner, refine uniformly, build the vertex and face-varying stencil tables, apply
+/// them (points, UV sets) and evaluate the limit tangents (PrimvarRefiner::Limit). The floor
+/// our Refine is measured against in `hdgltf bench subdivision`. Returns the refined vertex count.
 Expected<std::size_t> RefineFloor(const SubdivInput& in);
 
 /// Distance of the refined surface from the exact limit surface, measured at the refined
