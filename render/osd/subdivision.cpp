@@ -74,6 +74,17 @@ Sdc::Options OptionsOf(const SubdivTags& t) {
 
 bool Finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
+// dP/du made orthogonal to the normal; any perpendicular when it degenerates (poles).
+glm::vec3 OrthoTangent(const glm::vec3& du, const glm::vec3& n) {
+  glm::vec3 t = du - n * glm::dot(n, du);
+  float len = glm::length(t);
+  if (!(len > 1e-20f) || !std::isfinite(len)) {
+    t = std::abs(n.x) < 0.9f ? glm::cross(n, glm::vec3(1, 0, 0)) : glm::cross(n, glm::vec3(0, 1, 0));
+    len = glm::length(t);
+  }
+  return len > 0.0f ? t / len : glm::vec3(1, 0, 0);
+}
+
 }  // namespace
 
 std::uint64_t SubdivisionCache::GetRefinerBuildCount() const {
@@ -244,7 +255,9 @@ Expected<SubdivResult> Refine(const SubdivInput& in, SubdivisionCache& cache) {
   r.points.assign(std::size_t(fineValues), glm::vec3(0.0f));
   r.limitPoints.assign(std::size_t(fineValues), glm::vec3(0.0f));
   r.normals.assign(std::size_t(fineValues), glm::vec3(0.0f));
+  r.tangents.assign(std::size_t(fineValues), glm::vec4(1, 0, 0, 1));
   std::vector<glm::vec3> vertexNormal(fine.size());
+  std::vector<glm::vec4> vertexTangent(fine.size());
   std::vector<glm::vec3> faceSum(fine.size(), glm::vec3(0.0f));
   for (int f = 0; f < last.GetNumFaces(); ++f) {
     const auto verts = last.GetFaceVertices(f);
@@ -317,11 +330,15 @@ Expected<SubdivResult> Refine(const SubdivInput& in, SubdivisionCache& cache) {
     else nrm /= len;
     if (glm::dot(nrm, faceSum[v]) < 0.0f) nrm = -nrm;
     vertexNormal[v] = nrm;
+    vertexTangent[v] = glm::vec4(OrthoTangent(glm::vec3(du[v].v[0], du[v].v[1], du[v].v[2]), nrm), 1.0f);
   }
   for (int f = 0; f < last.GetNumFaces(); ++f) {
     const auto verts = last.GetFaceVertices(f);
     const auto values = last.GetFaceFVarValues(f, 0);
-    for (int k = 0; k < verts.size(); ++k) r.normals[std::size_t(values[k])] = vertexNormal[std::size_t(verts[k])];
+    for (int k = 0; k < verts.size(); ++k) {
+      r.normals[std::size_t(values[k])] = vertexNormal[std::size_t(verts[k])];
+      r.tangents[std::size_t(values[k])] = vertexTangent[std::size_t(verts[k])];
+    }
   }
   // Face-varying data (UV sets, colors) through the face-varying stencils.
   auto fvInterp = [&](const float* data, int comps, std::vector<float>& out) {
@@ -429,6 +446,7 @@ Expected<SubdivResult> RefineAdaptive(const SubdivInput& in, SubdivisionCache& c
       r.points.push_back(p);
       r.limitPoints.push_back(p);
       r.normals.push_back(nrm);
+      r.tangents.push_back(glm::vec4(OrthoTangent(glm::vec3(Du[0], Du[1], Du[2]), nrm), 1.0f));
     }
     // Face-varying data: each UV set and COLOR_0 over the same face-varying surface.
     auto evalFv = [&](const float* values, int comps, auto emit) {

@@ -39,6 +39,7 @@ struct SubdivInput {
 struct SubdivResult {
   std::vector<glm::vec3> points;         ///< refined positions (level N, not projected to the limit)
   std::vector<glm::vec3> normals;        ///< limit-surface normals at the refined vertices
+  std::vector<glm::vec4> tangents;       ///< limit dP/du, orthogonal to the normal; w = +1
   std::vector<glm::vec3> limitPoints;    ///< limit positions of the refined vertices
   std::vector<std::vector<glm::vec2>> st;
   std::vector<glm::vec4> color0;

@@ -208,6 +208,11 @@ TEST(Subdivision, AdaptiveVerticesLieOnTheLimit) {
   ASSERT_TRUE(a);
   EXPECT_LT(MeasureLimitError(*a).maxDistance, 1e-7);
   EXPECT_TRUE(a->cornerParams.empty());  // only recorded when asked for
+  ASSERT_EQ(a->tangents.size(), a->points.size());
+  for (std::size_t i = 0; i < a->points.size(); ++i) {
+    EXPECT_NEAR(glm::dot(glm::vec3(a->tangents[i]), a->normals[i]), 0.0f, 1e-4f);  // tangent frame from the limit
+    EXPECT_NEAR(glm::length(glm::vec3(a->tangents[i])), 1.0f, 1e-4f);
+  }
   ASSERT_EQ(a->st.size(), 1u);
   ASSERT_EQ(a->st[0].size(), a->points.size());
   // UVs come from the face-varying surface: they span each face's [0, 1] square.
