@@ -96,6 +96,7 @@ Expected<Frame> Host::Render(const RenderOptions& options) {
   _renderer->SetRenderSetting(settings.ocioDisplay, options.display);
   _renderer->SetRenderSetting(settings.ocioView, options.view);
   _renderer->SetRenderSetting(settings.workingSpace, options.workingSpace);
+  _renderer->SetRenderSetting(settings.refineLevel, options.refineLevel);
 
   // Render buffers, one per requested AOV.
   struct AovSpec {

@@ -30,6 +30,7 @@ struct RenderOptions {
   std::string display, view;
   std::string workingSpace;            ///< empty: the config's scene_linear role
   bool displayColor = true;            ///< also produce the display-referred "displayColor" AOV
+  int refineLevel = -1;                ///< render setting refineLevel (-1: the scene's levels)
 };
 
 struct Frame {

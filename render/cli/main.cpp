@@ -79,7 +79,7 @@ int RunRender(const std::string& input, const std::string& output, cli::RenderOp
   cli::Host host(PluginRegistry::GetInstance());
   SceneLoadOptions load;
   load.sceneIndex = sceneIndex;
-  load.refineLevel = refineLevel;
+  options.refineLevel = refineLevel;  // the render setting, as Hydra applies refineLevel
   if (auto ok = host.Open(SourceFor(input), load); !ok) return Fail(ok.error());
   if (auto ok = host.CreateRenderer(); !ok) return Fail(ok.error());
   auto frame = host.Render(options);

@@ -61,7 +61,11 @@ void GlMesh::Sync(SceneDelegate* delegate, RenderParam* renderParam, DirtyBits* 
   }
   if (bits & B::DirtyDisplayStyle) {
     const DisplayStyle style = delegate->GetDisplayStyle(id);
-    const int level = std::clamp(style.refineLevel, 0, 8);
+    // The refineLevel render setting (>= 0) overrides the scene's level for meshes that
+    // have a subdivision scheme, like Hydra's display-style refine level.
+    auto* gp = static_cast<GlRenderParam*>(renderParam);
+    const int setting = gp && gp->delegate ? ValueGetOr(gp->delegate->GetRenderSetting(RenderSettingsTokens().refineLevel, -1), -1) : -1;
+    const int level = std::clamp(setting >= 0 ? setting : style.refineLevel, 0, 8);
     if (level != _refineLevel || style.adaptiveRefinement != _adaptive) _geometryDirty = true;
     _refineLevel = level;
     _adaptive = style.adaptiveRefinement;
@@ -170,6 +174,7 @@ GLint GlProgram::Location(const std::string& name) {
 GlRenderDelegate::GlRenderDelegate() {
   _param.registry = &NodeRegistry::GetBuiltin();
   _param.subdivision = &_subdivision;
+  _param.delegate = this;
 }
 
 GlRenderDelegate::~GlRenderDelegate() {
@@ -234,6 +239,7 @@ std::vector<RenderSettingDescriptor> GlRenderDelegate::GetRenderSettingDescripto
           {"OCIO display (empty: the config's default)", t.ocioDisplay, std::string()},
           {"OCIO view (empty: the display's default)", t.ocioView, std::string()},
           {"Working (rendering) color space (empty: scene_linear)", t.workingSpace, std::string()},
+          {"Refine level 0..8 for meshes with a subdivision scheme (-1: the scene's)", t.refineLevel, -1},
           {"Add a default light when the scene has none", t.defaultLighting, true},
           {"Background (linear RGBA); alpha 0 shows the default environment", t.clearColor, glm::vec4(0.0f)}};
 }

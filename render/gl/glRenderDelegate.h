@@ -36,6 +36,7 @@ struct GlRenderParam : RenderParam {
   std::map<PrimPath, GlTexture*> textures;  // held weakly; owned by the render index
   const NodeRegistry* registry = nullptr;
   osd::SubdivisionCache* subdivision = nullptr;  // shared refiners and stencils
+  const RenderDelegate* delegate = nullptr;      // for render settings (read-only in Sync)
 };
 
 class GlTexture : public Bprim {

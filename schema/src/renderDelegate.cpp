@@ -6,6 +6,8 @@ RenderPass::~RenderPass() = default;
 RenderDelegate::~RenderDelegate() = default;
 
 void RenderDelegate::SetRenderSetting(const Token& key, const Value& value) {
+  auto it = _settings.find(key);
+  if (it != _settings.end() && it->second == value) return;  // unchanged: no new version
   _settings[key] = value;
   ++_settingsVersion;
 }

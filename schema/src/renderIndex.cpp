@@ -150,6 +150,10 @@ std::size_t RenderIndex::SyncGroup(PrimKind kind, std::map<PrimPath, Entry<P>>& 
 }
 
 std::size_t RenderIndex::SyncAll() {
+  if (_settingsVersion != 0 && _settingsVersion != _renderDelegate.GetRenderSettingsVersion()) {
+    _tracker.MarkAllRprimsDirty(RprimDirtyBits::DirtyDisplayStyle);
+  }
+  _settingsVersion = _renderDelegate.GetRenderSettingsVersion();
   std::size_t n = 0;
   n += SyncGroup(PrimKind::Bprim, _bprims);
   n += SyncGroup(PrimKind::Sprim, _sprims);

@@ -195,3 +195,21 @@ TEST(Render, AdaptiveSubdivisionMatchesBaseline) {
                         RenderToPng(FromWriter(scenegen::BuildSubdivisionScene(2, true), "subdiv_adaptive"),
                                     "subdiv_adaptive_level2", Small(180, 120)));
 }
+
+TEST(Render, RefineLevelSettingOverridesTheScenesLevels) {
+  cli::Host host(BuildRegistry());
+  ASSERT_TRUE(host.Open(FromWriter(scenegen::BuildSubdivisionScene(1), "subdiv"), {}));
+  ASSERT_TRUE(host.CreateRenderer());
+  cli::RenderOptions o = Small(64, 40);
+  auto level1 = host.Render(o);
+  ASSERT_TRUE(level1);
+  const int builds = ValueGetOr(host.GetRenderDelegate()->GetRenderStats().at("refinerBuilds"), -1);
+  o.refineLevel = 3;  // a render-setting change re-syncs display style, refines again
+  auto level3 = host.Render(o);
+  ASSERT_TRUE(level3);
+  EXPECT_GT(ValueGetOr(host.GetRenderDelegate()->GetRenderStats().at("refinerBuilds"), -1), builds);
+  EXPECT_NE(level1->aovs[0].pixels, level3->aovs[0].pixels);
+  auto again = host.Render(o);  // unchanged settings: nothing re-synced
+  ASSERT_TRUE(again);
+  EXPECT_EQ(again->aovs[0].pixels, level3->aovs[0].pixels);
+}

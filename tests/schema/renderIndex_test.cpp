@@ -78,3 +78,16 @@ TEST(RenderIndex, RemovedPrimsAreGoneAndNotSynced) {
   EXPECT_EQ(index.SyncAll(), 0u);
   EXPECT_TRUE(index.GetRprimIds().empty());
 }
+
+TEST(RenderIndex, ChangedRenderSettingsMarkDisplayStyleOnce) {
+  FakeRenderDelegate rd;
+  RenderIndex index(rd);
+  index.InsertRprim(PrimTypeTokens().mesh, nullptr, P("/a"));
+  index.SyncAll();
+  rd.SetRenderSetting(RenderSettingsTokens().refineLevel, 2);
+  rd.log.events.clear();
+  EXPECT_EQ(index.SyncAll(), 1u);
+  EXPECT_EQ(rd.log.lastBits["rprim:/a"], DirtyBits(RprimDirtyBits::DirtyDisplayStyle));
+  rd.SetRenderSetting(RenderSettingsTokens().refineLevel, 2);  // same value: no change
+  EXPECT_EQ(index.SyncAll(), 0u);
+}

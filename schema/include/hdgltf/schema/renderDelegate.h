@@ -65,7 +65,7 @@ class HDGLTF_API RenderDelegate {
   virtual RenderParam* GetRenderParam() { return nullptr; }
 
   virtual std::vector<RenderSettingDescriptor> GetRenderSettingDescriptors() const { return {}; }
-  /// Stores a setting and bumps the settings version.
+  /// Stores a setting and bumps the settings version (only when the value changes).
   void SetRenderSetting(const Token& key, const Value& value);
   /// The setting's value, its descriptor's default, or `fallback`.
   Value GetRenderSetting(const Token& key, const Value& fallback = {}) const;

@@ -47,6 +47,8 @@ class HDGLTF_API RenderIndex {
   SceneDelegate* GetSceneDelegateFor(const PrimPath& id) const;
 
   /// Syncs every dirty prim once: bprims, then sprims, then rprims, each group in parallel.
+  /// A change of the render delegate's settings since the last call marks every rprim
+  /// DirtyDisplayStyle first (settings such as refineLevel change how prims draw).
   /// Returns how many prims were synced.
   std::size_t SyncAll();
 
@@ -69,6 +71,7 @@ class HDGLTF_API RenderIndex {
   std::map<PrimPath, Entry<Rprim>> _rprims;
   std::map<PrimPath, Entry<Sprim>> _sprims;
   std::map<PrimPath, Entry<Bprim>> _bprims;
+  std::uint64_t _settingsVersion = 0;
 };
 
 }  // namespace hdgltf
