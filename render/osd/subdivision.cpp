@@ -21,8 +21,10 @@ using namespace OpenSubdiv;
 
 struct SubdivisionCache::Entry {
   std::unique_ptr<Far::TopologyRefiner> refiner;
-  std::unique_ptr<const Far::StencilTable> vertexStencils;
-  std::unique_ptr<const Far::StencilTable> fvarStencils;
+  // The float factory is used directly: Far::StencilTableFactory::Create downcasts its result
+  // (undefined behaviour UBSan reports), the real-typed tables need no cast.
+  std::unique_ptr<const Far::StencilTableReal<float>> vertexStencils;
+  std::unique_ptr<const Far::StencilTableReal<float>> fvarStencils;
   int level = 0;
 };
 
@@ -163,10 +165,10 @@ Expected<std::shared_ptr<const SubdivisionCache::Entry>> SubdivisionCache::Get(c
     so.generateIntermediateLevels = false;
     so.generateOffsets = true;
     so.interpolationMode = Far::StencilTableFactory::INTERPOLATE_VERTEX;
-    entry->vertexStencils.reset(Far::StencilTableFactory::Create(*entry->refiner, so));
+    entry->vertexStencils.reset(Far::StencilTableFactoryReal<float>::Create(*entry->refiner, so));
     so.interpolationMode = Far::StencilTableFactory::INTERPOLATE_FACE_VARYING;
     so.fvarChannel = 0;
-    entry->fvarStencils.reset(Far::StencilTableFactory::Create(*entry->refiner, so));
+    entry->fvarStencils.reset(Far::StencilTableFactoryReal<float>::Create(*entry->refiner, so));
     if (!entry->vertexStencils || !entry->fvarStencils) return MakeError(ErrorCode::Unsupported, "OpenSubdiv built no stencils");
   }  // level 0: the unrefined base, for limit evaluation with Bfr
   std::lock_guard lock(_mutex);
@@ -584,9 +586,9 @@ Expected<std::size_t> RefineFloor(const SubdivInput& in) {
   Far::StencilTableFactory::Options so;
   so.generateIntermediateLevels = false;
   so.generateOffsets = true;
-  std::unique_ptr<const Far::StencilTable> vs(Far::StencilTableFactory::Create(*refiner, so));
+  std::unique_ptr<const Far::StencilTableReal<float>> vs(Far::StencilTableFactoryReal<float>::Create(*refiner, so));
   so.interpolationMode = Far::StencilTableFactory::INTERPOLATE_FACE_VARYING;
-  std::unique_ptr<const Far::StencilTable> fs(Far::StencilTableFactory::Create(*refiner, so));
+  std::unique_ptr<const Far::StencilTableReal<float>> fs(Far::StencilTableFactoryReal<float>::Create(*refiner, so));
   std::vector<E3> src(w->points.size()), dst(std::size_t(vs->GetNumStencils()));
   for (std::size_t i = 0; i < w->points.size(); ++i) std::memcpy(src[i].v, &w->points[i], 12);
   vs->UpdateValues(src.data(), dst.data());
