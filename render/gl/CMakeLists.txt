@@ -1,6 +1,6 @@
 # hdGl: the OpenGL render delegate plugin (EGL headless context, libepoxy for GL entry points).
 # Depends on hdgltf::schema only; never on plugin/.
-add_library(hdgltf_gl_core STATIC shaderGen.cpp eglContext.cpp glRenderDelegate.cpp glRenderPass.cpp glDisplayTransform.cpp)
+add_library(hdgltf_gl_core STATIC shaderGen.cpp eglContext.cpp glRenderDelegate.cpp glRenderPass.cpp glDisplayTransform.cpp glShader.cpp)
 target_include_directories(hdgltf_gl_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hdgltf_gl_core PUBLIC hdgltf::schema hdgltf_color hdgltf_osd_core PkgConfig::EPOXY PRIVATE hdgltf_warnings)
 

@@ -1,25 +1,8 @@
 #include "glDisplayTransform.h"
 
-namespace hdgltf::gl {
-namespace {
-GLuint CompileStage(GLenum stage, const std::string& src, std::string& log) {
-  GLuint s = glCreateShader(stage);
-  const char* text = src.c_str();
-  glShaderSource(s, 1, &text, nullptr);
-  glCompileShader(s);
-  GLint ok = 0;
-  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char buf[2048];
-    glGetShaderInfoLog(s, sizeof buf, nullptr, buf);
-    log = buf;
-    glDeleteShader(s);
-    return 0;
-  }
-  return s;
-}
-}  // namespace
+#include "glShader.h"
 
+namespace hdgltf::gl {
 Expected<void> GlDisplayTransform::Use(const color::GpuShaderProgram& p) {
   auto it = _programs.find(p.cacheId);
   if (it == _programs.end()) {
@@ -37,17 +20,10 @@ void main() {
 }
 )GLSL";
     std::string log;
-    ShaderHandle v(CompileStage(GL_VERTEX_SHADER, vs, log));
-    ShaderHandle f(v ? CompileStage(GL_FRAGMENT_SHADER, fs, log) : 0);
-    if (!v || !f) return MakeError(ErrorCode::ShaderCompile, "OCIO display shader: " + log.substr(0, log.find('\n')));
+    const GLuint linked = LinkProgram(vs, fs, log);
+    if (!linked) return MakeError(ErrorCode::ShaderCompile, "OCIO display shader: " + log.substr(0, log.find('\n')));
     auto prog = std::make_unique<Program>();
-    prog->program.Reset(glCreateProgram());
-    glAttachShader(prog->program.Get(), v.Get());
-    glAttachShader(prog->program.Get(), f.Get());
-    glLinkProgram(prog->program.Get());
-    GLint ok = 0;
-    glGetProgramiv(prog->program.Get(), GL_LINK_STATUS, &ok);
-    if (!ok) return MakeError(ErrorCode::ShaderCompile, "OCIO display shader failed to link");
+    prog->program.Reset(linked);
     // LUTs: 3D first, then 1D/2D (OCIO declares 1D LUTs as sampler1D when their height is 1).
     for (const auto& t : p.textures3d) {
       GLuint name = 0;

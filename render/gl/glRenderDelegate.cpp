@@ -6,6 +6,7 @@
 
 #include <glm/matrix.hpp>
 
+#include "glShader.h"
 #include "hdgltf/schema/tokens.h"
 
 namespace hdgltf::gl {
@@ -490,41 +491,11 @@ void GlRenderDelegate::CommitResources(RenderIndex& index) {
 }
 
 namespace {
-GLuint Compile(GLenum stage, const std::string& src, std::string& log) {
-  GLuint s = glCreateShader(stage);
-  const char* text = src.c_str();
-  glShaderSource(s, 1, &text, nullptr);
-  glCompileShader(s);
-  GLint ok = 0;
-  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char buf[2048];
-    glGetShaderInfoLog(s, sizeof buf, nullptr, buf);
-    log = buf;
-    glDeleteShader(s);
-    return 0;
-  }
-  return s;
-}
-
 std::unique_ptr<GlProgram> Link(const ShaderSources& src, std::string& log) {
-  ShaderHandle vs(Compile(GL_VERTEX_SHADER, src.vertex, log));
-  if (!vs) return nullptr;
-  ShaderHandle fs(Compile(GL_FRAGMENT_SHADER, src.fragment, log));
-  if (!fs) return nullptr;
+  const GLuint name = LinkProgram(src.vertex, src.fragment, log);
+  if (!name) return nullptr;
   auto p = std::make_unique<GlProgram>();
-  p->program.Reset(glCreateProgram());
-  glAttachShader(p->program.Get(), vs.Get());
-  glAttachShader(p->program.Get(), fs.Get());
-  glLinkProgram(p->program.Get());
-  GLint ok = 0;
-  glGetProgramiv(p->program.Get(), GL_LINK_STATUS, &ok);
-  if (!ok) {
-    char buf[2048];
-    glGetProgramInfoLog(p->program.Get(), sizeof buf, nullptr, buf);
-    log = buf;
-    return nullptr;
-  }
+  p->program.Reset(name);
   return p;
 }
 }  // namespace

@@ -244,6 +244,33 @@ void GlRenderPass::DrawScene(const RenderPassState& state, bool colorPass) {
   glBindVertexArray(0);
 }
 
+void GlRenderPass::DrawBackground(const glm::mat4& invViewRotProj, const glm::vec3& sky, const glm::vec3& ground,
+                                  const glm::vec4& clear) {
+  GlProgram& bg = _delegate.BackgroundProgram();
+  if (!bg.program) return;
+  // Color attachment 0 only, no depth: the environment seen through each pixel.
+  const GLenum colorOnly[1] = {GL_COLOR_ATTACHMENT0};
+  glDrawBuffers(1, colorOnly);
+  glDisable(GL_DEPTH_TEST);
+  glDepthMask(GL_FALSE);
+  glDisable(GL_CULL_FACE);
+  glUseProgram(bg.program.Get());
+  glUniformMatrix4fv(bg.Location("u_inverseViewRotationProjection"), 1, GL_FALSE, glm::value_ptr(invViewRotProj));
+  glUniform3fv(bg.Location("u_envSky"), 1, glm::value_ptr(sky));
+  glUniform3fv(bg.Location("u_envGround"), 1, glm::value_ptr(ground));
+  glUniform1f(bg.Location("u_envIntensity"), kEnvIntensity);
+  glUniform4fv(bg.Location("u_clearColor"), 1, glm::value_ptr(clear));
+  if (!_emptyVao) {
+    GLuint vao = 0;
+    glGenVertexArrays(1, &vao);
+    _emptyVao.Reset(vao);
+  }
+  glBindVertexArray(_emptyVao.Get());
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glBindVertexArray(0);
+  glDepthMask(GL_TRUE);
+}
+
 void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector& aovs) {
   int width = state.viewport.z, height = state.viewport.w;
   for (const AovBinding& b : aovs) {
@@ -274,27 +301,8 @@ void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector&
     const float one = 1.0f;
     glClearBufferfv(GL_DEPTH, 0, &one);
     if (withBackground && _color) {
-      GlProgram& bg = _delegate.BackgroundProgram();
-      if (bg.program) {
-        const GLenum colorOnly[1] = {GL_COLOR_ATTACHMENT0};
-        glDrawBuffers(1, colorOnly);
-        glDisable(GL_DEPTH_TEST);
-        glDepthMask(GL_FALSE);
-        glDisable(GL_CULL_FACE);
-        glUseProgram(bg.program.Get());
-        glUniformMatrix4fv(bg.Location("u_inverseViewRotationProjection"), 1, GL_FALSE, glm::value_ptr(invViewRotProj));
-        glUniform3fv(bg.Location("u_envSky"), 1, glm::value_ptr(bgSky));
-        glUniform3fv(bg.Location("u_envGround"), 1, glm::value_ptr(bgGround));
-        glUniform1f(bg.Location("u_envIntensity"), kEnvIntensity);
-        glUniform4fv(bg.Location("u_clearColor"), 1, glm::value_ptr(clear));
-        GLuint vao = 0;
-        glGenVertexArrays(1, &vao);
-        glBindVertexArray(vao);
-        glDrawArrays(GL_TRIANGLES, 0, 3);
-        glDeleteVertexArrays(1, &vao);
-        glDepthMask(GL_TRUE);
-        glDrawBuffers(3, bufs);
-      }
+      DrawBackground(invViewRotProj, bgSky, bgGround, clear);
+      glDrawBuffers(3, bufs);
     }
   };
 
@@ -310,30 +318,9 @@ void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector&
     glClearBufferfv(GL_COLOR, 0, zero);
     glClearBufferfv(GL_COLOR, 1, zero);
     glClearBufferfv(GL_DEPTH, 0, &one);
-    // Background into the multisampled color: draw it like the single-sample path.
-    {
-      GlProgram& bg = _delegate.BackgroundProgram();
-      if (bg.program) {
-        const GLenum colorOnly[1] = {GL_COLOR_ATTACHMENT0};
-        glDrawBuffers(1, colorOnly);
-        glDisable(GL_DEPTH_TEST);
-        glDepthMask(GL_FALSE);
-        glDisable(GL_CULL_FACE);
-        glUseProgram(bg.program.Get());
-        glUniformMatrix4fv(bg.Location("u_inverseViewRotationProjection"), 1, GL_FALSE, glm::value_ptr(invViewRotProj));
-        glUniform3fv(bg.Location("u_envSky"), 1, glm::value_ptr(bgSky));
-        glUniform3fv(bg.Location("u_envGround"), 1, glm::value_ptr(bgGround));
-        glUniform1f(bg.Location("u_envIntensity"), kEnvIntensity);
-        glUniform4fv(bg.Location("u_clearColor"), 1, glm::value_ptr(clear));
-        GLuint vao = 0;
-        glGenVertexArrays(1, &vao);
-        glBindVertexArray(vao);
-        glDrawArrays(GL_TRIANGLES, 0, 3);
-        glDeleteVertexArrays(1, &vao);
-        glDepthMask(GL_TRUE);
-        glDrawBuffers(2, bufs);
-      }
-    }
+    // Background into the multisampled color, as in the single-sample path.
+    DrawBackground(invViewRotProj, bgSky, bgGround, clear);
+    glDrawBuffers(2, bufs);
     DrawScene(state, true);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, _msFbo.Get());
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, _fbo.Get());

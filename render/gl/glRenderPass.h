@@ -15,12 +15,14 @@ class GlRenderPass : public RenderPass {
  private:
   void EnsureTargets(int width, int height, int samples, const AovBindingVector& aovs);
   void DrawScene(const RenderPassState& state, bool colorPass);
+  void DrawBackground(const glm::mat4& invViewRotProj, const glm::vec3& sky, const glm::vec3& ground, const glm::vec4& clear);
 
   RenderIndex& _index;          // held weakly
   GlRenderDelegate& _delegate;  // held weakly
   FramebufferHandle _fbo, _msFbo;
   RenderbufferHandle _msColor[2], _msDepth;
   TextureHandle _depthFallback;
+  VertexArrayHandle _emptyVao;  // full-screen passes draw without attributes
   int _width = 0, _height = 0, _samples = 0;
   GlRenderBuffer* _color = nullptr;
   GlRenderBuffer* _normal = nullptr;
