@@ -11,23 +11,18 @@
 #include "gltfWriter.h"
 #include "hdgltf/schema/tokens.h"
 #include "host.h"
+#include "../support/renderHelpers.h"
 
 using namespace hdgltf;
+using test::BuildRegistry;
+using test::FromWriter;
 using json = nlohmann::json;
 
 namespace {
 
-PluginRegistry& BuildRegistry() {
-  static PluginRegistry reg({HDGLTF_PLUGIN_BUILD_DIR});
-  return reg;
-}
-
 std::vector<float> DisplayPixels(const scenegen::GltfWriter& w, cli::RenderOptions o) {
-  SceneSource s;
-  s.path = "scene.glb";
-  s.bytes = std::make_shared<std::vector<std::uint8_t>>(w.ToGlb());
   cli::Host host(BuildRegistry());
-  EXPECT_TRUE(host.Open(s, {}));
+  EXPECT_TRUE(host.Open(FromWriter(w, "scene"), {}));
   EXPECT_TRUE(host.CreateRenderer());
   auto f = host.Render(o);
   EXPECT_TRUE(f) << (f ? "" : f.error().ToString());
@@ -163,11 +158,8 @@ TEST(ColorGpu, ViewsChangeTheImageAndBadViewsFail) {
   o.view = "ACES 1.0 - SDR Video";
   const auto aces = DisplayPixels(scenegen::BuildDemoScene(), o);
   EXPECT_GT(Compare(standard, aces).mean, 2.0 / 255.0);
-  SceneSource s;
-  s.path = "demo.glb";
-  s.bytes = std::make_shared<std::vector<std::uint8_t>>(scenegen::BuildDemoScene().ToGlb());
   cli::Host host(BuildRegistry());
-  ASSERT_TRUE(host.Open(s, {}));
+  ASSERT_TRUE(host.Open(FromWriter(scenegen::BuildDemoScene(), "demo"), {}));
   ASSERT_TRUE(host.CreateRenderer());
   o.view = "No Such View";
   auto f = host.Render(o);

@@ -7,24 +7,15 @@
 #include "../support/imageCompare.h"
 #include "gltfWriter.h"
 #include "host.h"
+#include "../support/renderHelpers.h"
 #include "imageOutput.h"
 
 using namespace hdgltf;
+using test::BuildRegistry;
+using test::FromWriter;
 namespace fs = std::filesystem;
 
 namespace {
-
-PluginRegistry& BuildRegistry() {
-  static PluginRegistry reg({HDGLTF_PLUGIN_BUILD_DIR});
-  return reg;
-}
-
-SceneSource FromWriter(const scenegen::GltfWriter& w, const std::string& name) {
-  SceneSource s;
-  s.path = name + ".glb";
-  s.bytes = std::make_shared<std::vector<std::uint8_t>>(w.ToGlb());
-  return s;
-}
 
 // The display-referred AOV of a frame as a PNG layer.
 io::ImageLayer DisplayLayer(const cli::Frame& f) {
