@@ -13,6 +13,7 @@
 #include <OpenImageIO/imagebufalgo.h>
 
 #include "gltfWriter.h"
+#include "recordingDelegate.h"
 #include "hdgltf/schema/pluginRegistry.h"
 #include "hdgltf/schema/renderIndex.h"
 #include "hdgltf/schema/tokens.h"
@@ -71,35 +72,6 @@ osd::SubdivInput FromPoly(const scenegen::PolyMesh& m) {
   return in;
 }
 
-// A render delegate that only records mesh rprims, to read an asset through its plugin.
-class MeshListDelegate : public RenderDelegate {
-  class Mesh : public Rprim {
-   public:
-    using Rprim::Rprim;
-    DirtyBits GetInitialDirtyBitsMask() const override { return 0; }
-    void Sync(SceneDelegate*, RenderParam*, DirtyBits* b) override { *b = 0; }
-  };
-  class Nothing : public Sprim {
-   public:
-    using Sprim::Sprim;
-    DirtyBits GetInitialDirtyBitsMask() const override { return 0; }
-    void Sync(SceneDelegate*, RenderParam*, DirtyBits* b) override { *b = 0; }
-  };
-
- public:
-  Expected<void> Initialize() override { return {}; }
-  std::vector<Token> GetSupportedRprimTypes() const override { return {PrimTypeTokens().mesh}; }
-  std::vector<Token> GetSupportedSprimTypes() const override { return {}; }
-  std::vector<Token> GetSupportedBprimTypes() const override { return {}; }
-  std::unique_ptr<Rprim> CreateRprim(const Token& t, const PrimPath& id) override {
-    return t == PrimTypeTokens().mesh ? std::make_unique<Mesh>(id) : nullptr;
-  }
-  std::unique_ptr<Sprim> CreateSprim(const Token&, const PrimPath&) override { return nullptr; }
-  std::unique_ptr<Bprim> CreateBprim(const Token&, const PrimPath&) override { return nullptr; }
-  std::unique_ptr<RenderPass> CreateRenderPass(RenderIndex&) override { return nullptr; }
-  void CommitResources(RenderIndex&) override {}
-};
-
 Expected<Case> CaseFromAsset(const std::string& path) {
   PluginRegistry& reg = PluginRegistry::GetInstance();
   std::string ext = path.substr(path.find_last_of('.') + 1);
@@ -110,11 +82,12 @@ Expected<Case> CaseFromAsset(const std::string& path) {
   SceneSource src;
   src.path = path;
   if (auto ok = (*scene)->Load(src, {}); !ok) return ok.error();
-  MeshListDelegate rd;
+  RecordingRenderDelegate rd;
   RenderIndex index(rd);
   (*scene)->Populate(index);
   Case best;
   for (const PrimPath& id : index.GetRprimIds()) {
+    if (index.GetRprimType(id) != PrimTypeTokens().mesh) continue;
     osd::SubdivInput in;
     in.topology = (*scene)->GetMeshTopology(id);
     in.points = ValueGetOr((*scene)->Get(id, PrimvarTokens().points), ValueArray<glm::vec3>());

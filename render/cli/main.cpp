@@ -11,6 +11,7 @@
 
 #include "hdgltf/schema/tokens.h"
 #include "bench.h"
+#include "inspect.h"
 #include "host.h"
 #include "imageOutput.h"
 
@@ -170,6 +171,20 @@ int main(int argc, char** argv) {
   render->add_option("--working-space", options.workingSpace, "rendering color space, e.g. lin_rec709 or acescg (default: the config's scene_linear)");
   render->add_flag("-q,--quiet", quiet, "print nothing on success");
 
+  // info, validate
+  auto* info = app.add_subcommand("info", "What a scene holds and what rendering it needs (no rendering)");
+  std::string infoInput;
+  bool infoJson = false;
+  info->add_option("input", infoInput, "scene file (.gltf/.glb)")->required();
+  info->add_flag("--json", infoJson, "JSON on stdout");
+  auto* validate = app.add_subcommand("validate", "Check scenes; exit 0 when all are valid, 1 otherwise");
+  std::vector<std::string> validateInputs;
+  bool validateJson = false;
+  int validateJobs = 1;
+  validate->add_option("inputs", validateInputs, "files and directories (searched for .gltf/.glb)")->required();
+  validate->add_flag("--json", validateJson, "JSON report on stdout");
+  validate->add_option("-j,--jobs", validateJobs, "parallel jobs")->capture_default_str()->check(CLI::Range(1, 64));
+
   // bench
   auto* bench = app.add_subcommand("bench", "Time-versus-error sweeps (subdivision: levels, uniform vs adaptive)");
   cli::BenchOptions benchOptions;
@@ -201,5 +216,7 @@ int main(int argc, char** argv) {
     return RunRender(input, output, options, sceneIndex, refineLevel, orbit, target, quiet);
   }
   if (*bench) return cli::RunBench(benchOptions);
+  if (*info) return cli::RunInfo(infoInput, infoJson);
+  if (*validate) return cli::RunValidate(validateInputs, validateJson, validateJobs);
   return kExitUsage;
 }

@@ -43,6 +43,14 @@ printf '{"asset":{"version":"2.0"},"scenes":[{"nodes":[0]}],"nodes":[{"mesh":3}]
 check bad_gltf expect_exit 1 "badmesh.gltf: /nodes/0/mesh" "$hdgltf" render "$work/badmesh.gltf" -o "$work/x.png"
 check unknown_camera expect_exit 1 "no camera 'nope'" "$hdgltf" render --camera nope -o "$work/x.png"
 
+# 5b. info and validate read scenes without rendering; a batch never stops at a bad file.
+check info_json bash -c "'$hdgltf' info '$work/quad.gltf' --json | grep -q '\"texturesToDecode\"' && '$hdgltf' info '$work/quad.gltf' --json | grep -q 'srgb_texture'"
+check validate_ok expect_exit 0 "" "$hdgltf" validate "$work/quad.gltf"
+check validate_bad expect_exit 1 "" "$hdgltf" validate "$work/badmesh.gltf"
+mkdir -p "$work/batch/sub"; cp "$work/quad.gltf" "$work/quad.bin" "$work"/quad_*.png "$work/batch/"; cp "$work/badmesh.gltf" "$work/batch/sub/"
+check validate_batch bash -c "'$hdgltf' validate '$work/batch' -j 2 > '$work/batch.log'; [ \$? -eq 1 ] && grep -q '2 files, 1 valid, 1 invalid' '$work/batch.log' && grep -q 'badmesh.gltf: /nodes/0/mesh' '$work/batch.log'"
+check validate_json bash -c "'$hdgltf' validate '$work/batch' --json | grep -q '\"invalid\": 1'"
+
 # 6. Color: $OCIO / --ocio-config select another config (a studio-style ACES config works
 #    and changes the output); a missing or broken config is an error, not a fallback.
 studio="$(dirname "$0")/data/studio_aces.ocio"

@@ -1,0 +1,208 @@
+#include "inspect.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "hdgltf/schema/nodeRegistry.h"
+#include "hdgltf/schema/pluginRegistry.h"
+#include "hdgltf/schema/renderIndex.h"
+#include "hdgltf/schema/tokens.h"
+#include "recordingDelegate.h"
+
+namespace hdgltf::cli {
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+
+struct Inspection {
+  std::string file;
+  std::optional<Error> error;
+  std::vector<Diagnostic> diagnostics;
+  json info;
+};
+
+Inspection Inspect(const std::string& path) {
+  Inspection r;
+  r.file = path;
+  PluginRegistry& reg = PluginRegistry::GetInstance();
+  auto type = reg.FindSceneDelegateForExtension(fs::path(path).extension().string());
+  if (!type) {
+    Error e = type.error();
+    e.file = path;
+    r.error = e;
+    return r;
+  }
+  auto scene = reg.CreateSceneDelegate(type->typeName);
+  if (!scene) {
+    r.error = scene.error();
+    return r;
+  }
+  SceneSource src;
+  src.path = path;
+  if (auto ok = (*scene)->Load(src, {}); !ok) {
+    r.error = ok.error();
+    r.diagnostics = (*scene)->GetDiagnostics();
+    return r;
+  }
+  RecordingRenderDelegate rd;
+  RenderIndex index(rd);
+  (*scene)->Populate(index);
+  r.diagnostics = (*scene)->GetDiagnostics();
+  const auto& t = PrimTypeTokens();
+  std::size_t triangles = 0, vertices = 0, subdivided = 0;
+  json meshes = json::array();
+  for (const PrimPath& id : index.GetRprimIds()) {
+    const MeshTopology topo = (*scene)->GetMeshTopology(id);
+    const auto pts = ValueGetOr((*scene)->Get(id, PrimvarTokens().points), ValueArray<glm::vec3>());
+    triangles += topo.Triangulate().size() / 3;
+    vertices += pts.size();
+    subdivided += topo.scheme != SubdivisionScheme::None;
+  }
+  json textures = json::array();
+  for (const PrimPath& id : index.GetBprimIds(t.texture)) {
+    textures.push_back({{"id", id.GetString()},
+                        {"colorSpace", ValueGetOr((*scene)->Get(id, TextureTokens().colorSpace), Token()).GetString()}});
+  }
+  json cameras = json::array();
+  for (const PrimPath& id : index.GetSprimIds(t.camera)) {
+    cameras.push_back({{"id", id.GetString()},
+                       {"name", ValueGetOr((*scene)->GetCameraParamValue(id, CameraTokens().sourceName), std::string())},
+                       {"index", ValueGetOr((*scene)->GetCameraParamValue(id, CameraTokens().sourceIndex), 0)}});
+  }
+  json materials = json::array();
+  for (const PrimPath& id : index.GetSprimIds(t.material)) {
+    const MaterialNetwork net = (*scene)->GetMaterialResource(id);
+    materials.push_back({{"id", id.GetString()}, {"nodes", net.nodes.size()},
+                         {"valid", NodeRegistry::GetBuiltin().Validate(net).empty()}});
+  }
+  r.info = {{"file", path},
+            {"sceneDelegate", type->typeName.GetString()},
+            {"meshes", index.GetRprimIds().size()},
+            {"subdividedMeshes", subdivided},
+            {"triangles", triangles},
+            {"vertices", vertices},
+            {"materials", materials},
+            {"texturesToDecode", textures},
+            {"cameras", cameras},
+            {"lights", index.GetSprimIds(t.light).size()}};
+  return r;
+}
+
+json DiagnosticsJson(const std::vector<Diagnostic>& ds) {
+  json out = json::array();
+  for (const Diagnostic& d : ds) {
+    out.push_back({{"severity", d.severity == Severity::Error ? "error" : d.severity == Severity::Warning ? "warning" : "info"},
+                   {"message", d.message},
+                   {"pointer", d.jsonPointer}});
+  }
+  return out;
+}
+
+std::vector<std::string> Expand(const std::vector<std::string>& inputs, std::vector<std::string>& missing) {
+  std::vector<std::string> files;
+  for (const std::string& in : inputs) {
+    std::error_code ec;
+    if (fs::is_directory(in, ec)) {
+      std::vector<std::string> found;
+      for (auto it = fs::recursive_directory_iterator(in, fs::directory_options::skip_permission_denied, ec);
+           it != fs::recursive_directory_iterator(); it.increment(ec)) {
+        const std::string ext = it->path().extension().string();
+        if (it->is_regular_file(ec) && (ext == ".gltf" || ext == ".glb")) found.push_back(it->path().string());
+      }
+      std::sort(found.begin(), found.end());
+      files.insert(files.end(), found.begin(), found.end());
+    } else if (fs::exists(in, ec)) {
+      files.push_back(in);
+    } else {
+      missing.push_back(in);
+    }
+  }
+  return files;
+}
+
+}  // namespace
+
+int RunInfo(const std::string& input, bool asJson) {
+  Inspection r = Inspect(input);
+  if (r.error) {
+    if (asJson) {
+      std::cout << json{{"file", input}, {"valid", false}, {"error", r.error->ToString()}}.dump(2) << "\n";
+    }
+    std::cerr << "hdgltf: " << r.error->ToString() << "\n";
+    return 1;
+  }
+  r.info["diagnostics"] = DiagnosticsJson(r.diagnostics);
+  if (asJson) {
+    std::cout << r.info.dump(2) << "\n";
+    return 0;
+  }
+  const json& i = r.info;
+  std::printf("%s (%s)\n", input.c_str(), i["sceneDelegate"].get<std::string>().c_str());
+  std::printf("  meshes %zu (%zu subdivided), %zu triangles, %zu vertices\n", i["meshes"].get<std::size_t>(),
+              i["subdividedMeshes"].get<std::size_t>(), i["triangles"].get<std::size_t>(), i["vertices"].get<std::size_t>());
+  std::printf("  materials %zu, textures to decode %zu, cameras %zu, lights %zu\n", i["materials"].size(),
+              i["texturesToDecode"].size(), i["cameras"].size(), i["lights"].get<std::size_t>());
+  for (const auto& tex : i["texturesToDecode"]) {
+    std::printf("    %s (%s)\n", tex["id"].get<std::string>().c_str(), tex["colorSpace"].get<std::string>().c_str());
+  }
+  for (const Diagnostic& d : r.diagnostics) std::printf("  %s\n", d.ToString().c_str());
+  return 0;
+}
+
+int RunValidate(const std::vector<std::string>& inputs, bool asJson, int jobs) {
+  std::vector<std::string> missing;
+  const std::vector<std::string> files = Expand(inputs, missing);
+  std::vector<Inspection> results(files.size());
+  std::atomic<std::size_t> next{0}, done{0};
+  std::mutex printMutex;
+  const bool progress = !asJson;
+  auto worker = [&] {
+    for (std::size_t k = next++; k < files.size(); k = next++) {
+      results[k] = Inspect(files[k]);
+      const std::size_t n = ++done;
+      if (progress) {
+        std::lock_guard lock(printMutex);
+        const bool ok = !results[k].error;
+        std::printf("[%zu/%zu] %s: %s\n", n, files.size(), files[k].c_str(), ok ? "valid" : "INVALID");
+        std::fflush(stdout);
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 0; j < std::max(1, jobs); ++j) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+
+  std::size_t invalid = missing.size();
+  json report = json::array();
+  for (const Inspection& r : results) {
+    invalid += r.error.has_value();
+    json entry = {{"file", r.file}, {"valid", !r.error.has_value()}, {"diagnostics", DiagnosticsJson(r.diagnostics)}};
+    if (r.error) entry["error"] = r.error->ToString();
+    report.push_back(entry);
+  }
+  for (const std::string& m : missing) report.push_back({{"file", m}, {"valid", false}, {"error", m + ": no such file"}});
+  if (asJson) {
+    std::cout << json{{"files", report.size()}, {"invalid", invalid}, {"results", report}}.dump(2) << "\n";
+  } else {
+    std::printf("%zu files, %zu valid, %zu invalid\n", files.size() + missing.size(), files.size() + missing.size() - invalid,
+                invalid);
+    for (const Inspection& r : results) {
+      if (r.error) std::printf("  %s\n", r.error->ToString().c_str());
+    }
+    for (const std::string& m : missing) std::printf("  %s: no such file\n", m.c_str());
+  }
+  return invalid ? 1 : 0;
+}
+
+}  // namespace hdgltf::cli
