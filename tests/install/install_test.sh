@@ -12,4 +12,17 @@ cmake --build "$work/consumer" > "$work/build.log"
 # The installed CLI finds its plugins beside the installed core library.
 "$work/prefix/bin/hdgltf" render -o "$work/demo.png" --width 64 --height 36 -q
 test -s "$work/demo.png"
-echo "install: 1 passed, 0 failed"
+# The plugin host example from docs/ builds against the install and renders through the
+# registry: first from the install location, then only through $HDGLTF_PLUGINPATH.
+cmake -S "$src/docs/examples/pluginHost" -B "$work/host" -G Ninja -DCMAKE_PREFIX_PATH="$work/prefix" \
+  -DCMAKE_CXX_FLAGS="$cxxflags" -DCMAKE_EXE_LINKER_FLAGS="$cxxflags" > "$work/host-configure.log"
+cmake --build "$work/host" > "$work/host-build.log"
+"$build/bin/hdgltf_scenegen" quad "$work/quad.glb"
+"$work/host/plugin_host" "$work/quad.glb" "$work/quad.ppm"
+test "$(head -c 2 "$work/quad.ppm")" = "P6"
+mv "$work/prefix/lib/hdgltf/plugins" "$work/moved_plugins"
+if "$work/host/plugin_host" "$work/quad.glb" "$work/none.ppm" 2> "$work/none.log"; then echo "found plugins without manifests"; exit 1; fi
+grep -q "no scene delegate plugin" "$work/none.log"
+HDGLTF_PLUGINPATH="$work/moved_plugins" "$work/host/plugin_host" "$work/quad.glb" "$work/quad2.ppm"
+cmp "$work/quad.ppm" "$work/quad2.ppm"
+echo "install: 2 passed, 0 failed"
