@@ -17,7 +17,12 @@ Expected<std::shared_ptr<const ImageData>> DecodeImage(const std::vector<std::ui
   else if (bytes.size() > 4 && bytes[0] == 0x76 && bytes[1] == 0x2F && bytes[2] == 0x31 && bytes[3] == 0x01) ext = ".exr";
   else if (bytes.size() > 2 && bytes[0] == '#' && bytes[1] == '?') ext = ".hdr";
   OIIO::Filesystem::IOMemReader reader(bytes.data(), bytes.size());
-  auto in = OIIO::ImageInput::open("memory" + ext, nullptr, &reader);
+  // glTF images carry straight (unassociated) alpha; OpenImageIO would premultiply PNGs.
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  void* proxy = &reader;  // with a config, OIIO takes the proxy from it
+  config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
+  auto in = OIIO::ImageInput::open("memory" + ext, &config, &reader);
   if (!in) return MakeError(ErrorCode::ImageIO, "cannot decode image: " + OIIO::geterror(), nameHint);
   const OIIO::ImageSpec& spec = in->spec();
   if (spec.width <= 0 || spec.height <= 0 || spec.width > 16384 || spec.height > 16384 || spec.nchannels <= 0) {

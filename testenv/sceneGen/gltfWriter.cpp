@@ -204,6 +204,7 @@ std::vector<std::uint8_t> EncodePng(const Rgba8Image& image) {
   auto out = OIIO::ImageOutput::create(path);
   if (out) {
     OIIO::ImageSpec spec(image.width, image.height, 4, OIIO::TypeDesc::UINT8);
+    spec.attribute("oiio:UnassociatedAlpha", 1);  // straight alpha, written as given
     if (out->open(path, spec) && out->write_image(OIIO::TypeDesc::UINT8, image.pixels.data()) && out->close()) {
       std::ifstream in(path, std::ios::binary);
       bytes.assign(std::istreambuf_iterator<char>(in), {});
@@ -470,6 +471,82 @@ GltfWriter BuildSubdivisionScene(int level, bool adaptive) {
   w.AddRootNode({{"name", "camera"},
                  {"camera", cam},
                  {"translation", {0.0, 2.1, 4.2}},
+                 {"rotation", {-std::sin(pitch / 2), 0.0, 0.0, std::cos(pitch / 2)}}});
+  return w;
+}
+
+namespace {
+// A quad in the XY plane facing +Z, centered at (x, y, z).
+int Quad(GltfWriter& w, int geometry, int material, const std::string& name, double x, double y, double z) {
+  return w.AddRootNode({{"name", name}, {"mesh", w.AddMesh(geometry, material, name)}, {"translation", {x, y, z}},
+                        {"rotation", {0.7071068, 0.0, 0.0, 0.7071068}}});
+}
+}  // namespace
+
+GltfWriter BuildAlphaModesScene() {
+  GltfWriter w;
+  Rgba8Image ramp;
+  ramp.width = 64;
+  ramp.height = 8;
+  for (int y = 0; y < ramp.height; ++y) {
+    for (int x = 0; x < ramp.width; ++x) {
+      const std::uint8_t a = std::uint8_t(x * 255 / (ramp.width - 1));
+      ramp.pixels.insert(ramp.pixels.end(), {230, 60, 40, a});
+    }
+  }
+  const int rampTex = w.AddTexture(w.AddImage(ramp, "ramp"), 9729, 9729, 33071, 33071);
+  const int wallTex = w.AddTexture(w.AddImage(MakeChecker(64, 8, {220, 220, 220, 255}, {30, 30, 30, 255}), "wall"));
+  const int quad = w.AddGeometry(MakePlane(1.0f, 1.0f));
+  const int wallGeo = w.AddGeometry(MakePlane(4.0f, 4.0f));
+  const int wall = w.AddMaterial({{"name", "wall"}, {"pbrMetallicRoughness", {{"baseColorTexture", {{"index", wallTex}}}, {"metallicFactor", 0.0}}}});
+  Quad(w, wallGeo, wall, "wall", 0.0, 0.0, -0.5);
+  const char* modes[3] = {"OPAQUE", "MASK", "BLEND"};
+  for (int i = 0; i < 3; ++i) {
+    const int mat = w.AddMaterial({{"name", modes[i]},
+                                   {"alphaMode", modes[i]},
+                                   {"alphaCutoff", 0.5},
+                                   {"pbrMetallicRoughness", {{"baseColorTexture", {{"index", rampTex}}}, {"metallicFactor", 0.0}, {"roughnessFactor", 1.0}}}});
+    Quad(w, quad, mat, std::string("quad_") + modes[i], (i - 1) * 1.15, 0.0, 0.0);
+  }
+  const int cam = w.AddCamera({{"type", "perspective"}, {"perspective", {{"yfov", 0.6}, {"znear", 0.1}, {"zfar", 20.0}}}});
+  w.AddRootNode({{"name", "camera"}, {"camera", cam}, {"translation", {0.0, 0.0, 3.6}}});
+  return w;
+}
+
+GltfWriter BuildDoubleSidedScene() {
+  GltfWriter w;
+  const int quad = w.AddGeometry(MakePlane(1.0f, 1.0f));
+  const int single = w.AddMaterial({{"name", "single"}, {"pbrMetallicRoughness", {{"baseColorFactor", {0.9, 0.3, 0.2, 1.0}}, {"metallicFactor", 0.0}}}});
+  const int twoSided = w.AddMaterial({{"name", "double"}, {"doubleSided", true},
+                                      {"pbrMetallicRoughness", {{"baseColorFactor", {0.2, 0.5, 0.9, 1.0}}, {"metallicFactor", 0.0}}}});
+  // Quads face -Z (rotated 180 degrees about Y after facing +Z): the camera at +Z sees their backs.
+  for (int i = 0; i < 2; ++i) {
+    w.AddRootNode({{"name", i ? "double" : "single"},
+                   {"mesh", w.AddMesh(quad, i ? twoSided : single)},
+                   {"translation", {i ? 0.65 : -0.65, 0.0, 0.0}},
+                   {"rotation", {0.0, 0.7071068, -0.7071068, 0.0}}});
+  }
+  const int cam = w.AddCamera({{"type", "perspective"}, {"perspective", {{"yfov", 0.7}, {"znear", 0.1}, {"zfar", 20.0}}}});
+  w.AddRootNode({{"name", "camera"}, {"camera", cam}, {"translation", {0.0, 0.0, 2.4}}});
+  return w;
+}
+
+GltfWriter BuildPunctualLightsScene() {
+  GltfWriter w;
+  const int gray = w.AddMaterial({{"name", "gray"}, {"pbrMetallicRoughness", {{"baseColorFactor", {0.7, 0.7, 0.7, 1.0}}, {"metallicFactor", 0.0}, {"roughnessFactor", 0.6}}}});
+  w.AddRootNode({{"name", "ground"}, {"mesh", w.AddMesh(w.AddGeometry(MakePlane(8.0f, 1.0f)), gray)}});
+  const int sphere = w.AddGeometry(MakeUvSphere(32, 16, 0.4f));
+  for (int i = 0; i < 3; ++i) w.AddRootNode({{"name", "sphere" + std::to_string(i)}, {"mesh", w.AddMesh(sphere, gray)}, {"translation", {(i - 1) * 1.2, 0.4, 0.0}}});
+  const int point = w.AddLight({{"type", "point"}, {"color", {1.0, 0.6, 0.3}}, {"intensity", 6.0}, {"range", 3.0}, {"name", "point"}});
+  w.AddRootNode({{"name", "point"}, {"translation", {-1.2, 1.4, 0.8}}, {"extensions", {{"KHR_lights_punctual", {{"light", point}}}}}});
+  const int spot = w.AddLight({{"type", "spot"}, {"color", {0.4, 0.7, 1.0}}, {"intensity", 20.0}, {"name", "spot"},
+                               {"spot", {{"innerConeAngle", 0.25}, {"outerConeAngle", 0.45}}}});
+  // Straight down onto the right sphere: rotate -Z to -Y (90 degrees about X).
+  w.AddRootNode({{"name", "spot"}, {"translation", {1.2, 2.5, 0.0}}, {"rotation", {-0.7071068, 0.0, 0.0, 0.7071068}},
+                 {"extensions", {{"KHR_lights_punctual", {{"light", spot}}}}}});
+  const int cam = w.AddCamera({{"type", "perspective"}, {"perspective", {{"yfov", 0.7}, {"znear", 0.1}, {"zfar", 50.0}}}});
+  const double pitch = 0.5;
+  w.AddRootNode({{"name", "camera"}, {"camera", cam}, {"translation", {0.0, 2.2, 4.0}},
                  {"rotation", {-std::sin(pitch / 2), 0.0, 0.0, std::cos(pitch / 2)}}});
   return w;
 }

@@ -107,6 +107,14 @@ GltfWriter BuildDemoScene();
 GltfWriter BuildTexturedQuadScene();
 /// A transform hierarchy: a parent node rotated and translated with two children.
 GltfWriter BuildHierarchyScene();
+/// Three quads with a horizontal alpha ramp texture (alpha 0 -> 1) in front of a checker wall:
+/// OPAQUE (left), MASK with alphaCutoff 0.5 (middle), BLEND (right).
+GltfWriter BuildAlphaModesScene();
+/// Two quads seen from behind: single-sided (culled, invisible) left, doubleSided right
+/// (drawn, lit with the reversed normal).
+GltfWriter BuildDoubleSidedScene();
+/// A gray ground plane and spheres lit only by a point light (with range) and a spot light.
+GltfWriter BuildPunctualLightsScene();
 /// A checker-textured cube authored as triangle pairs, with extras.subdivision asking for
 /// Catmull-Clark at `level` (quads recovered from faceVertexCounts) and the top face's
 /// edges creased (sharpness 10), beside an uncreased copy.

@@ -204,3 +204,17 @@ TEST(Render, RefineLevelSettingOverridesTheScenesLevels) {
   ASSERT_TRUE(again);
   EXPECT_EQ(again->aovs[0].pixels, level3->aovs[0].pixels);
 }
+
+// Material rules and punctual lights on generated scenes.
+TEST(Render, AlphaModesMatchBaseline) {
+  ExpectMatchesBaseline("alpha_modes", RenderToPng(FromWriter(scenegen::BuildAlphaModesScene(), "alpha"), "alpha_modes", Small(240, 100)));
+}
+
+TEST(Render, DoubleSidedMatchesBaseline) {
+  ExpectMatchesBaseline("double_sided", RenderToPng(FromWriter(scenegen::BuildDoubleSidedScene(), "ds"), "double_sided", Small(160, 80)));
+}
+
+TEST(Render, PunctualLightsMatchBaseline) {
+  ExpectMatchesBaseline("punctual_lights",
+                        RenderToPng(FromWriter(scenegen::BuildPunctualLightsScene(), "lights"), "punctual_lights", Small(200, 120)));
+}
