@@ -64,6 +64,8 @@ find_package(CLI11 REQUIRED)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 
+include(cmake/HdgltfPlugin.cmake)
+
 add_subdirectory(schema)
 add_subdirectory(testenv)
 add_subdirectory(plugin)
