@@ -23,8 +23,11 @@ namespace fs = std::filesystem;
 // instance of the same glTF primitive (a mesh used by several nodes has one topology).
 struct GltfSceneDelegate::Mesh {
   int nodeIndex = -1;
+  Token type;  // mesh, basisCurves (lines) or points
   MeshTopology topology;
+  BasisCurvesTopology curves;
   ValueArray<glm::vec3> points, normals;
+  ValueArray<glm::vec4> tangents;
   std::vector<ValueArray<glm::vec2>> texcoords;  // TEXCOORD_n
   ValueArray<glm::vec4> color0;
   PrimPath materialId;
@@ -56,8 +59,11 @@ struct GltfSceneDelegate::Node {
 
 // Shared arrays of one glTF primitive, converted once.
 struct GltfSceneDelegate::PrimitiveArrays {
+  Token type;
   MeshTopology topology;  // orientation set per instance
+  BasisCurvesTopology curves;
   ValueArray<glm::vec3> points, normals;
+  ValueArray<glm::vec4> tangents;
   std::vector<ValueArray<glm::vec2>> texcoords;
   ValueArray<glm::vec4> color0;
   Range3d extent;
@@ -67,7 +73,8 @@ namespace {
 
 const std::set<std::string>& SupportedExtensions() {
   static const std::set<std::string> kSupported = {
-      "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_unlit", "KHR_mesh_quantization"};
+      "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_unlit", "KHR_mesh_quantization",
+      "KHR_materials_ior", "KHR_materials_specular", "KHR_materials_clearcoat", "KHR_texture_transform"};
   return kSupported;
 }
 
@@ -337,8 +344,8 @@ void GltfSceneDelegate::TranslatePrimitives(int nodeIndex, const PrimPath& nodeP
       _diagnostics.push_back({Severity::Error, e.message, _file, e.jsonPointer.empty() ? ptr : e.jsonPointer});
     };
     const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
-    if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
-      Warn("primitive mode " + std::to_string(mode) + " (points/lines) is not rendered yet; skipped", ptr + "/mode");
+    if (mode < TINYGLTF_MODE_POINTS || mode > TINYGLTF_MODE_TRIANGLE_FAN) {
+      Warn("primitive mode " + std::to_string(mode) + " is not a glTF mode; skipped", ptr + "/mode");
       continue;
     }
     auto pos = prim.attributes.find("POSITION");
@@ -368,6 +375,14 @@ void GltfSceneDelegate::TranslatePrimitives(int nodeIndex, const PrimPath& nodeP
         std::vector<glm::vec3> nrm(vertexCount);
         std::memcpy(nrm.data(), normals->data(), vertexCount * sizeof(glm::vec3));
         arrays->normals = ValueArray<glm::vec3>(std::move(nrm));
+      }
+      if (auto it = prim.attributes.find("TANGENT"); it != prim.attributes.end()) {
+        auto t = ReadAccessorFloats(*_model, it->second, 4, _file);
+        if (!t) return fail(t.error());
+        if (t->size() / 4 != vertexCount) return fail(MakeError(ErrorCode::InvalidGltf, "TANGENT count differs from POSITION", _file, ptr + "/attributes/TANGENT"));
+        std::vector<glm::vec4> tan(vertexCount);
+        std::memcpy(tan.data(), t->data(), vertexCount * sizeof(glm::vec4));
+        arrays->tangents = ValueArray<glm::vec4>(std::move(tan));
       }
       for (int set = 0; set < 4; ++set) {
         auto it = prim.attributes.find("TEXCOORD_" + std::to_string(set));
@@ -401,9 +416,38 @@ void GltfSceneDelegate::TranslatePrimitives(int nodeIndex, const PrimPath& nodeP
         idx.resize(vertexCount);
         for (std::size_t v = 0; v < vertexCount; ++v) idx[v] = std::uint32_t(v);
       }
+      const auto& pt = PrimTypeTokens();
+      arrays->type = mode == TINYGLTF_MODE_POINTS ? pt.points : mode <= TINYGLTF_MODE_LINE_STRIP ? pt.basisCurves : pt.mesh;
+      if (mode == TINYGLTF_MODE_POINTS && prim.indices >= 0) {
+        // Indexed points draw the referenced vertices: gather them (points have no topology).
+        auto gather = [&](auto& array) {
+          if (array.empty()) return;
+          using T = std::decay_t<decltype(array[0])>;
+          std::vector<T> out;
+          out.reserve(idx.size());
+          for (std::uint32_t i : idx) out.push_back(array[i]);
+          array = ValueArray<T>(std::move(out));
+        };
+        gather(arrays->points);
+        gather(arrays->normals);
+        gather(arrays->tangents);
+        gather(arrays->color0);
+        for (auto& st : arrays->texcoords) gather(st);
+      }
+      if (mode == TINYGLTF_MODE_LINE || mode == TINYGLTF_MODE_LINE_LOOP || mode == TINYGLTF_MODE_LINE_STRIP) {
+        BasisCurvesTopology& c = arrays->curves;
+        c.wrap = mode == TINYGLTF_MODE_LINE ? BasisCurvesTopology::Wrap::Segmented
+                 : mode == TINYGLTF_MODE_LINE_LOOP ? BasisCurvesTopology::Wrap::Periodic
+                                                   : BasisCurvesTopology::Wrap::Nonperiodic;
+        c.curveIndices.assign(idx.begin(), idx.end());
+        if (mode == TINYGLTF_MODE_LINE) c.curveVertexCounts.assign(idx.size() / 2, 2);
+        else c.curveVertexCounts = {int(idx.size())};
+      }
       // Strips and fans become triangle lists with consistent winding (§3.7.2.1).
       std::vector<int> tris;
-      if (mode == TINYGLTF_MODE_TRIANGLES) {
+      if (mode < TINYGLTF_MODE_TRIANGLES) {
+        // points and lines: no faces
+      } else if (mode == TINYGLTF_MODE_TRIANGLES) {
         tris.assign(idx.begin(), idx.begin() + (idx.size() / 3) * 3);
       } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
         for (std::size_t i = 2; i < idx.size(); ++i) {
@@ -421,8 +465,11 @@ void GltfSceneDelegate::TranslatePrimitives(int nodeIndex, const PrimPath& nodeP
     m->nodeIndex = nodeIndex;
     m->topology = arrays->topology;
     m->topology.orientation = mirrored ? Orientation::LeftHanded : Orientation::RightHanded;
+    m->type = arrays->type;
+    m->curves = arrays->curves;
     m->points = arrays->points;
     m->normals = arrays->normals;
+    m->tangents = arrays->tangents;
     m->texcoords = arrays->texcoords;
     m->color0 = arrays->color0;
     m->extent = arrays->extent;
@@ -486,12 +533,17 @@ void GltfSceneDelegate::Populate(RenderIndex& index) {
   for (const auto& [path, net] : _materials) index.InsertSprim(t.material, this, path);
   for (const auto& [path, node] : _cameras) index.InsertSprim(t.camera, this, path);
   for (const auto& [path, node] : _lights) index.InsertSprim(t.light, this, path);
-  for (const auto& [path, mesh] : _meshes) index.InsertRprim(t.mesh, this, path);
+  for (const auto& [path, mesh] : _meshes) index.InsertRprim(mesh->type, this, path);
 }
 
 MeshTopology GltfSceneDelegate::GetMeshTopology(const PrimPath& id) {
   auto it = _meshes.find(id);
   return it == _meshes.end() ? MeshTopology() : it->second->topology;
+}
+
+BasisCurvesTopology GltfSceneDelegate::GetBasisCurvesTopology(const PrimPath& id) {
+  auto it = _meshes.find(id);
+  return it == _meshes.end() ? BasisCurvesTopology() : it->second->curves;
 }
 
 Range3d GltfSceneDelegate::GetExtent(const PrimPath& id) {
@@ -527,6 +579,7 @@ Value GltfSceneDelegate::Get(const PrimPath& id, const Token& key) {
     const Mesh& m = *it->second;
     if (key == pv.points) return m.points;
     if (key == pv.normals) return m.normals.empty() ? Value() : Value(m.normals);
+    if (key == pv.tangents) return m.tangents.empty() ? Value() : Value(m.tangents);
     if (key == pv.color0) return m.color0.empty() ? Value() : Value(m.color0);
     const Token sets[4] = {pv.st0, pv.st1, pv.st2, pv.st3};
     for (std::size_t s = 0; s < 4 && s < m.texcoords.size(); ++s) {
@@ -570,6 +623,7 @@ PrimvarDescriptorVector GltfSceneDelegate::GetPrimvarDescriptors(const PrimPath&
   const Mesh& m = *it->second;
   out.push_back({pv.points, Interpolation::Vertex, PrimvarRole::Point, false});
   if (!m.normals.empty()) out.push_back({pv.normals, Interpolation::Vertex, PrimvarRole::Normal, false});
+  if (!m.tangents.empty()) out.push_back({pv.tangents, Interpolation::Vertex, PrimvarRole::Vector, false});
   const Token sets[4] = {pv.st0, pv.st1, pv.st2, pv.st3};
   for (std::size_t s = 0; s < m.texcoords.size() && s < 4; ++s) {
     out.push_back({sets[s], Interpolation::Vertex, PrimvarRole::TextureCoordinate, false});
@@ -778,6 +832,14 @@ Expected<void> GltfSceneDelegate::SetMaterialParameter(const PrimPath& nodePath,
   }
   it->second.nodes[nodePath].parameters[input] = value;
   if (_index) _index->GetChangeTracker().MarkSprimDirty(material, MaterialDirtyBits::DirtyParams);
+  return {};
+}
+
+Expected<void> GltfSceneDelegate::SetMaterialNetwork(const PrimPath& materialId, MaterialNetwork network) {
+  auto it = _materials.find(materialId);
+  if (it == _materials.end()) return MakeError(ErrorCode::InvalidValue, "no material " + materialId.GetString(), _file);
+  it->second = std::move(network);
+  if (_index) _index->GetChangeTracker().MarkSprimDirty(materialId, MaterialDirtyBits::DirtyResource);
   return {};
 }
 

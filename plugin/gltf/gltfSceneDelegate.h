@@ -37,6 +37,7 @@ class GltfSceneDelegate : public SceneDelegate {
   std::vector<Diagnostic> GetDiagnostics() const override;
 
   MeshTopology GetMeshTopology(const PrimPath& id) override;
+  BasisCurvesTopology GetBasisCurvesTopology(const PrimPath& id) override;
   Range3d GetExtent(const PrimPath& id) override;
   glm::dmat4 GetTransform(const PrimPath& id) override;
   bool GetVisible(const PrimPath& id) override;
@@ -55,6 +56,8 @@ class GltfSceneDelegate : public SceneDelegate {
   // --- Scripted edits (call between renders, on the thread that drives the engine) ------
   /// Sets a parameter of a node in a material network; marks the material DirtyParams.
   Expected<void> SetMaterialParameter(const PrimPath& nodePath, const Token& input, const Value& value);
+  /// Replaces a material's whole network (any registered material model); marks DirtyResource.
+  Expected<void> SetMaterialNetwork(const PrimPath& materialId, MaterialNetwork network);
   /// Replaces a glTF node's local transform; marks the rprims/cameras/lights under it.
   Expected<void> SetNodeLocalTransform(const std::string& nodeName, const glm::dmat4& local);
   /// Shows or hides a glTF node and its descendants; marks their rprims DirtyVisibility.

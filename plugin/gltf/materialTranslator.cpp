@@ -16,6 +16,29 @@ std::string AddressMode(int wrap) {
   }
 }
 
+// A glTF textureInfo (core or extension), with its KHR_texture_transform if any.
+struct TexRef {
+  int index = -1;
+  int texCoord = 0;
+  const tinygltf::Value* transform = nullptr;
+};
+const tinygltf::Value* TransformOf(const tinygltf::ExtensionMap& ext) {
+  auto it = ext.find("KHR_texture_transform");
+  return it == ext.end() ? nullptr : &it->second;
+}
+TexRef Ref(const tinygltf::TextureInfo& t) { return {t.index, t.texCoord, TransformOf(t.extensions)}; }
+TexRef Ref(const tinygltf::NormalTextureInfo& t) { return {t.index, t.texCoord, TransformOf(t.extensions)}; }
+TexRef Ref(const tinygltf::OcclusionTextureInfo& t) { return {t.index, t.texCoord, TransformOf(t.extensions)}; }
+TexRef Ref(const tinygltf::Value& v) {
+  TexRef r;
+  if (!v.IsObject() || !v.Get("index").IsInt()) return r;
+  r.index = v.Get("index").GetNumberAsInt();
+  if (v.Get("texCoord").IsInt()) r.texCoord = v.Get("texCoord").GetNumberAsInt();
+  const tinygltf::Value& ext = v.Get("extensions");
+  if (ext.IsObject() && ext.Has("KHR_texture_transform")) r.transform = &ext.Get("KHR_texture_transform");
+  return r;
+}
+
 class MetallicRoughnessTranslator : public MaterialTranslator {
  public:
   explicit MetallicRoughnessTranslator(std::string file) : _file(std::move(file)) {}
@@ -37,18 +60,51 @@ class MetallicRoughnessTranslator : public MaterialTranslator {
     glm::vec4 baseFactor(1.0f);
     for (int i = 0; i < 4 && i < int(pbr.baseColorFactor.size()); ++i) baseFactor[i] = float(pbr.baseColorFactor[i]);
 
-    // Adds a texture node of `type` reading glTF texture `info` and connects `output`.
-    auto addTexture = [&](const char* name, const Token& type, int textureIndex, int texCoord, const Token& colorSpace,
+    // Adds a texture node of `type` reading glTF texture `ref`; KHR_texture_transform maps
+    // onto the node's place2d inputs (docs/materials.md derives the mapping).
+    auto addTexture = [&](const char* name, const Token& type, const TexRef& ref, const Token& colorSpace,
                           const std::string& ptr) -> PrimPath {
-      const PrimPath tex = textures(textureIndex, colorSpace, ptr);
+      const PrimPath tex = textures(ref.index, colorSpace, ptr);
       if (tex.IsEmpty()) return {};
       const PrimPath nodePath = path.AppendChild(name);
       MaterialNode& node = net.nodes[nodePath];
       node.nodeTypeId = type;
       node.parameters[in.file] = tex;
-      node.parameters[in.uvindex] = texCoord;
+      int texCoord = ref.texCoord;
       node.parameters[in.colorspace] = colorSpace.GetString();
-      const tinygltf::Texture& t = model.textures[textureIndex];
+      // An image that fails to decode reads as white, so the factor alone remains.
+      if (type == n.gltf_colorimage) node.parameters[in.default_] = glm::vec4(1.0f);
+      else if (type == n.gltf_image_float) node.parameters[in.default_] = 1.0f;
+      else if (type == n.gltf_image_color3 || type == n.gltf_image_vector3) node.parameters[in.default_] = glm::vec3(1.0f);
+      if (ref.transform && ref.transform->IsObject()) {
+        const tinygltf::Value& x = *ref.transform;
+        glm::vec2 offset(0.0f), scale(1.0f);
+        float rotation = 0.0f;
+        auto vec2 = [](const tinygltf::Value& v, glm::vec2 fallback) {
+          if (!v.IsArray() || v.ArrayLen() != 2 || !v.Get(0).IsNumber() || !v.Get(1).IsNumber()) return fallback;
+          return glm::vec2(float(v.Get(0).GetNumberAsDouble()), float(v.Get(1).GetNumberAsDouble()));
+        };
+        offset = vec2(x.Get("offset"), offset);
+        scale = vec2(x.Get("scale"), scale);
+        if (x.Get("rotation").IsNumber()) rotation = float(x.Get("rotation").GetNumberAsDouble());
+        if (x.Get("texCoord").IsInt()) texCoord = x.Get("texCoord").GetNumberAsInt();
+        // KHR: uv' = T(offset) R(rotation) S(scale) uv in glTF's v-down space.
+        // place2d (SRT, pivot (0,1), MaterialX v-up space) gives the same uv' with
+        // scale' = 1/scale, rotate' = -degrees(rotation), offset' = (-offset.x, offset.y).
+        auto inverse = [&](float v, const char* axis) {
+          if (v != 0.0f) return 1.0f / v;
+          diagnostics.push_back({Severity::Warning, std::string("KHR_texture_transform scale ") + axis + " is 0", _file,
+                                 ptr + "/extensions/KHR_texture_transform/scale"});
+          return 1e30f;
+        };
+        node.parameters[in.pivot] = glm::vec2(0.0f, 1.0f);
+        node.parameters[in.scale] = glm::vec2(inverse(scale.x, "x"), inverse(scale.y, "y"));
+        node.parameters[in.rotate] = -rotation * 57.29577951308232f;
+        node.parameters[in.offset] = glm::vec2(-offset.x, offset.y);
+        node.parameters[in.operationorder] = 0;
+      }
+      node.parameters[in.uvindex] = texCoord;
+      const tinygltf::Texture& t = model.textures[ref.index];
       if (t.sampler >= 0 && std::size_t(t.sampler) < model.samplers.size()) {
         const tinygltf::Sampler& s = model.samplers[t.sampler];
         node.parameters[in.uaddressmode] = AddressMode(s.wrapS);
@@ -69,8 +125,7 @@ class MetallicRoughnessTranslator : public MaterialTranslator {
 
     // Base color: factor × texture (sRGB) × COLOR_0 (glTF §3.9.2).
     if (pbr.baseColorTexture.index >= 0) {
-      const PrimPath tex = addTexture("base_color_texture", n.gltf_colorimage, pbr.baseColorTexture.index,
-                                      pbr.baseColorTexture.texCoord, cs.srgb_texture,
+      const PrimPath tex = addTexture("base_color_texture", n.gltf_colorimage, Ref(pbr.baseColorTexture), cs.srgb_texture,
                                       mptr + "/pbrMetallicRoughness/baseColorTexture");
       if (!tex.IsEmpty()) {
         net.nodes[tex].parameters[in.color] = baseFactor;
@@ -88,8 +143,7 @@ class MetallicRoughnessTranslator : public MaterialTranslator {
 
     // metallicRoughness: roughness = G, metallic = B, each times its factor (§3.9.2).
     if (pbr.metallicRoughnessTexture.index >= 0) {
-      const PrimPath tex = addTexture("metallic_roughness_texture", n.gltf_image_vector3, pbr.metallicRoughnessTexture.index,
-                                      pbr.metallicRoughnessTexture.texCoord, cs.raw,
+      const PrimPath tex = addTexture("metallic_roughness_texture", n.gltf_image_vector3, Ref(pbr.metallicRoughnessTexture), cs.raw,
                                       mptr + "/pbrMetallicRoughness/metallicRoughnessTexture");
       if (!tex.IsEmpty()) {
         struct Channel {
@@ -116,8 +170,7 @@ class MetallicRoughnessTranslator : public MaterialTranslator {
 
     // Normal map (raw), scale multiplies x and y (§3.9.3).
     if (m.normalTexture.index >= 0) {
-      const PrimPath tex = addTexture("normal_texture", n.gltf_normalmap, m.normalTexture.index, m.normalTexture.texCoord,
-                                      cs.raw, mptr + "/normalTexture");
+      const PrimPath tex = addTexture("normal_texture", n.gltf_normalmap, Ref(m.normalTexture), cs.raw, mptr + "/normalTexture");
       if (!tex.IsEmpty()) {
         net.nodes[tex].parameters[in.normal_scale] = float(m.normalTexture.scale);
         connect(net.nodes[surfacePath], in.normal, tex, in.out);
@@ -125,8 +178,7 @@ class MetallicRoughnessTranslator : public MaterialTranslator {
     }
     // Occlusion (raw, R channel): 1 + strength * (texel - 1) = mix(1, texel, strength) (§3.9.4).
     if (m.occlusionTexture.index >= 0) {
-      const PrimPath tex = addTexture("occlusion_texture", n.gltf_image_float, m.occlusionTexture.index,
-                                      m.occlusionTexture.texCoord, cs.raw, mptr + "/occlusionTexture");
+      const PrimPath tex = addTexture("occlusion_texture", n.gltf_image_float, Ref(m.occlusionTexture), cs.raw, mptr + "/occlusionTexture");
       if (!tex.IsEmpty()) {
         const PrimPath mix = path.AppendChild("occlusion_strength");
         net.nodes[mix].nodeTypeId = n.mix_float;
@@ -140,8 +192,7 @@ class MetallicRoughnessTranslator : public MaterialTranslator {
     glm::vec3 emissive(0.0f);
     for (int i = 0; i < 3 && i < int(m.emissiveFactor.size()); ++i) emissive[i] = float(m.emissiveFactor[i]);
     if (m.emissiveTexture.index >= 0) {
-      const PrimPath tex = addTexture("emissive_texture", n.gltf_image_color3, m.emissiveTexture.index,
-                                      m.emissiveTexture.texCoord, cs.srgb_texture, mptr + "/emissiveTexture");
+      const PrimPath tex = addTexture("emissive_texture", n.gltf_image_color3, Ref(m.emissiveTexture), cs.srgb_texture, mptr + "/emissiveTexture");
       if (!tex.IsEmpty()) {
         net.nodes[tex].parameters[in.factor] = emissive;
         connect(net.nodes[surfacePath], in.emissive, tex, in.out);
@@ -154,6 +205,66 @@ class MetallicRoughnessTranslator : public MaterialTranslator {
       if (v.IsNumber()) surf.parameters[in.emissive_strength] = float(v.GetNumberAsDouble());
     }
     if (m.extensions.count("KHR_materials_unlit")) surf.parameters[in.unlit] = true;
+
+    // A factor input of the surface, optionally times one channel of an extension texture.
+    auto factorTimesTexture = [&](const tinygltf::Value& ext, const std::string& extPtr, const char* factorName,
+                                  float factorDefault, const char* textureName, int channel, const Token& input) {
+      const tinygltf::Value& f = ext.Get(factorName);
+      const float factor = f.IsNumber() ? float(f.GetNumberAsDouble()) : factorDefault;
+      const TexRef ref = Ref(ext.Get(textureName));
+      if (ref.index >= 0) {
+        const std::string nodeName = std::string(input.GetString()) + "_texture";
+        const PrimPath tex = addTexture(nodeName.c_str(), n.gltf_image_float, ref, cs.raw, extPtr + "/" + textureName);
+        if (!tex.IsEmpty()) {
+          net.nodes[tex].parameters[in.channel] = channel;
+          net.nodes[tex].parameters[in.factor] = factor;
+          connect(net.nodes[surfacePath], input, tex, in.out);
+          return;
+        }
+      }
+      net.nodes[surfacePath].parameters[input] = factor;
+    };
+    // KHR_materials_ior: the dielectric F0 = ((ior - 1) / (ior + 1))^2.
+    if (auto it = m.extensions.find("KHR_materials_ior"); it != m.extensions.end()) {
+      const tinygltf::Value& v = it->second.Get("ior");
+      if (v.IsNumber()) surf.parameters[in.ior] = float(v.GetNumberAsDouble());
+    }
+    // KHR_materials_specular: weight = specularFactor * specularTexture.a (raw); F0 color =
+    // specularColorFactor * specularColorTexture.rgb (sRGB).
+    if (auto it = m.extensions.find("KHR_materials_specular"); it != m.extensions.end()) {
+      const std::string extPtr = mptr + "/extensions/KHR_materials_specular";
+      factorTimesTexture(it->second, extPtr, "specularFactor", 1.0f, "specularTexture", 3, in.specular);
+      glm::vec3 color(1.0f);
+      const tinygltf::Value& cf = it->second.Get("specularColorFactor");
+      if (cf.IsArray() && cf.ArrayLen() == 3) {
+        for (int i = 0; i < 3; ++i) color[i] = float(cf.Get(i).GetNumberAsDouble());
+      }
+      const TexRef ref = Ref(it->second.Get("specularColorTexture"));
+      PrimPath tex;
+      if (ref.index >= 0) tex = addTexture("specular_color_texture", n.gltf_image_color3, ref, cs.srgb_texture, extPtr + "/specularColorTexture");
+      if (!tex.IsEmpty()) {
+        net.nodes[tex].parameters[in.factor] = color;
+        connect(net.nodes[surfacePath], in.specular_color, tex, in.out);
+      } else {
+        net.nodes[surfacePath].parameters[in.specular_color] = color;
+      }
+    }
+    // KHR_materials_clearcoat: layer weight (R), roughness (G), its own normal map.
+    if (auto it = m.extensions.find("KHR_materials_clearcoat"); it != m.extensions.end()) {
+      const std::string extPtr = mptr + "/extensions/KHR_materials_clearcoat";
+      factorTimesTexture(it->second, extPtr, "clearcoatFactor", 0.0f, "clearcoatTexture", 0, in.clearcoat);
+      factorTimesTexture(it->second, extPtr, "clearcoatRoughnessFactor", 0.0f, "clearcoatRoughnessTexture", 1,
+                         in.clearcoat_roughness);
+      const tinygltf::Value& nt = it->second.Get("clearcoatNormalTexture");
+      const TexRef ref = Ref(nt);
+      if (ref.index >= 0) {
+        const PrimPath tex = addTexture("clearcoat_normal_texture", n.gltf_normalmap, ref, cs.raw, extPtr + "/clearcoatNormalTexture");
+        if (!tex.IsEmpty()) {
+          net.nodes[tex].parameters[in.normal_scale] = nt.Get("scale").IsNumber() ? float(nt.Get("scale").GetNumberAsDouble()) : 1.0f;
+          connect(net.nodes[surfacePath], in.clearcoat_normal, tex, in.out);
+        }
+      }
+    }
 
     // Alpha (§3.9.5): OPAQUE ignores alpha; MASK compares with alphaCutoff; BLEND composites.
     int alphaMode = 0;

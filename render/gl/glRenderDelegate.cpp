@@ -54,7 +54,11 @@ void GlMesh::Sync(SceneDelegate* delegate, RenderParam* renderParam, DirtyBits* 
   const PrimPath& id = GetId();
   const auto& pv = PrimvarTokens();
   const DirtyBits bits = *dirtyBits;
-  if (bits & (B::DirtyTopology | B::DirtySubdivTags)) {
+  if ((bits & B::DirtyTopology) && _kind == PrimitiveKind::Lines) {
+    _curves = delegate->GetBasisCurvesTopology(id);
+    _geometryDirty = true;
+  }
+  if ((bits & (B::DirtyTopology | B::DirtySubdivTags)) && _kind == PrimitiveKind::Triangles) {
     _controlTopology = delegate->GetMeshTopology(id);
     _controlTopology.subdivTags = delegate->GetSubdivTags(id);
     _leftHanded = _controlTopology.orientation == Orientation::LeftHanded;
@@ -77,6 +81,7 @@ void GlMesh::Sync(SceneDelegate* delegate, RenderParam* renderParam, DirtyBits* 
   }
   if (bits & B::DirtyNormals) {
     _normals = ValueGetOr(delegate->Get(id, pv.normals), ValueArray<glm::vec3>());
+    _tangents = ValueGetOr(delegate->Get(id, pv.tangents), ValueArray<glm::vec4>());
     _geometryDirty = true;
   }
   if (bits & B::DirtyPrimvar) {
@@ -91,7 +96,12 @@ void GlMesh::Sync(SceneDelegate* delegate, RenderParam* renderParam, DirtyBits* 
   if (bits & (B::DirtyDoubleSided | B::DirtyCullStyle)) _doubleSided = delegate->GetDoubleSided(id);
   if (bits & B::DirtyMaterialId) _materialId = delegate->GetMaterialId(id);
   if (bits & B::DirtyPrimID) _primId = delegate->GetPrimId(id);
-  if (_geometryDirty) {
+  if (_geometryDirty && _kind == PrimitiveKind::Lines) {
+    _indices = _curves.LineSegments(_points.size());
+  } else if (_geometryDirty && _kind == PrimitiveKind::Points) {
+    _indices.resize(_points.size());
+    for (std::size_t i = 0; i < _indices.size(); ++i) _indices[i] = std::uint32_t(i);
+  } else if (_geometryDirty) {
     _indices = _controlTopology.Triangulate();
     _refineWarning.clear();
     // Refine on this worker thread (CPU, OpenSubdiv) only when the mesh asks for it; the
@@ -122,15 +132,17 @@ void GlMesh::Sync(SceneDelegate* delegate, RenderParam* renderParam, DirtyBits* 
       }
     }
   }
-  // Drop indices that point past the points (a delegate bug must not read GPU memory wildly).
+  // Drop primitives whose indices point past the points (a delegate bug must not make the
+  // GPU read out of bounds).
   if (_geometryDirty) {
     const std::size_t n = _points.size();
+    const std::size_t per = _kind == PrimitiveKind::Triangles ? 3 : _kind == PrimitiveKind::Lines ? 2 : 1;
     std::vector<std::uint32_t> safe;
     safe.reserve(_indices.size());
-    for (std::size_t t = 0; t + 2 < _indices.size(); t += 3) {
-      if (_indices[t] < n && _indices[t + 1] < n && _indices[t + 2] < n) {
-        safe.insert(safe.end(), {_indices[t], _indices[t + 1], _indices[t + 2]});
-      }
+    for (std::size_t t = 0; t + per <= _indices.size(); t += per) {
+      bool ok = true;
+      for (std::size_t k = 0; k < per; ++k) ok = ok && _indices[t + k] < n;
+      if (ok) safe.insert(safe.end(), _indices.begin() + std::ptrdiff_t(t), _indices.begin() + std::ptrdiff_t(t + per));
     }
     _indices.swap(safe);
   }
@@ -199,7 +211,10 @@ Expected<void> GlRenderDelegate::Initialize() {
   return {};
 }
 
-std::vector<Token> GlRenderDelegate::GetSupportedRprimTypes() const { return {PrimTypeTokens().mesh}; }
+std::vector<Token> GlRenderDelegate::GetSupportedRprimTypes() const {
+  const auto& t = PrimTypeTokens();
+  return {t.mesh, t.basisCurves, t.points};
+}
 std::vector<Token> GlRenderDelegate::GetSupportedSprimTypes() const {
   const auto& t = PrimTypeTokens();
   return {t.material, t.camera, t.light};
@@ -210,7 +225,10 @@ std::vector<Token> GlRenderDelegate::GetSupportedBprimTypes() const {
 }
 
 std::unique_ptr<Rprim> GlRenderDelegate::CreateRprim(const Token& typeId, const PrimPath& id) {
-  if (typeId == PrimTypeTokens().mesh) return std::make_unique<GlMesh>(id);
+  const auto& t = PrimTypeTokens();
+  if (typeId == t.mesh) return std::make_unique<GlMesh>(id, PrimitiveKind::Triangles);
+  if (typeId == t.basisCurves) return std::make_unique<GlMesh>(id, PrimitiveKind::Lines);
+  if (typeId == t.points) return std::make_unique<GlMesh>(id, PrimitiveKind::Points);
   return nullptr;
 }
 
@@ -416,7 +434,9 @@ const color::CpuTransform* GlRenderDelegate::TextureConversion(const Token& colo
 
 PrimFeatures GlRenderDelegate::FeaturesOf(const GlMesh& m) const {
   PrimFeatures f;
+  f.kind = m._kind;
   f.hasNormals = m._normals.size() == m._points.size() && !m._normals.empty();
+  f.hasTangents = m._tangents.size() == m._points.size() && !m._tangents.empty();
   f.hasColor0 = m._color0.size() == m._points.size() && !m._color0.empty();
   f.doubleSided = m._doubleSided;
   for (int s = 0; s < 4; ++s) {
@@ -426,10 +446,10 @@ PrimFeatures GlRenderDelegate::FeaturesOf(const GlMesh& m) const {
 }
 
 void GlRenderDelegate::UploadMesh(GlMesh& m, const GlMaterial& material) {
-  const PrimFeatures f = FeaturesOf(m);
-  // Upload only what the material reads (texcoord sets) plus what the spec always uses.
-  const std::uint32_t sets = UsedTexcoordSets(material._compiled, f);
-  if (!m._geometryDirty && sets == m._uploadedSets && m._vao) return;
+  // Upload only what the material reads (texcoord sets, tangents under a normal map, COLOR_0
+  // when the model reads it) plus positions and normals.
+  const PrimFeatures f = EffectiveFeatures(material._compiled, FeaturesOf(m));
+  if (!m._geometryDirty && f.Bits() == m._uploadedBits && m._vao) return;
   if (!m._vao) {
     GLuint vao = 0;
     glGenVertexArrays(1, &vao);
@@ -458,10 +478,11 @@ void GlRenderDelegate::UploadMesh(GlMesh& m, const GlMaterial& material) {
   attrib(m._positions, 0, 3, m._points.data(), m._points.size(), true);
   attrib(m._normalsBuffer, 1, 3, m._normals.data(), m._normals.size(), f.hasNormals);
   attrib(m._color0Buffer, 2, 4, m._color0.data(), m._color0.size(), f.hasColor0);
-  for (int s = 0; s < 4; ++s) attrib(m._stBuffers[s], 3 + s, 2, m._st[s].data(), m._st[s].size(), sets & (1u << s));
+  for (int s = 0; s < 4; ++s) attrib(m._stBuffers[s], 3 + s, 2, m._st[s].data(), m._st[s].size(), f.texcoordSets & (1u << s));
+  attrib(m._tangentBuffer, 7, 4, m._tangents.data(), m._tangents.size(), f.hasTangents);
   upload(m._indexBuffer, GL_ELEMENT_ARRAY_BUFFER, m._indices.data(), m._indices.size() * 4);
   m._indexCount = GLsizei(m._indices.size());
-  m._uploadedSets = sets;
+  m._uploadedBits = f.Bits();
   m._geometryDirty = false;
   glBindVertexArray(0);
   ++_meshesUploaded;
@@ -502,7 +523,7 @@ std::unique_ptr<GlProgram> Link(const ShaderSources& src, std::string& log) {
 
 GlProgram* GlRenderDelegate::ProgramFor(const GlMaterial& material, const GlMesh& mesh) {
   const PrimFeatures f = FeaturesOf(mesh);
-  ProgramKey key{material._compiled.structureHash, f.Bits()};
+  const ProgramKey key = MakeProgramKey(material._compiled, f);
   auto it = _programs.find(key);
   if (it != _programs.end()) return it->second.get();
   std::string log;

@@ -64,15 +64,18 @@ class GlMaterial : public Sprim {
   std::vector<std::string> _errors;  // why the network fell back
 };
 
+/// Meshes, linear basisCurves (glTF lines) and points: one prim class, three draw modes.
 class GlMesh : public Rprim {
  public:
-  using Rprim::Rprim;
+  GlMesh(PrimPath id, PrimitiveKind kind) : Rprim(id), _kind(kind) {}
   DirtyBits GetInitialDirtyBitsMask() const override;
   void Sync(SceneDelegate* delegate, RenderParam* param, DirtyBits* dirtyBits) override;
 
   // CPU state pulled in Sync.
-  std::vector<std::uint32_t> _indices;
+  PrimitiveKind _kind = PrimitiveKind::Triangles;
+  std::vector<std::uint32_t> _indices;  // triangles, segments or points
   ValueArray<glm::vec3> _points, _normals;
+  ValueArray<glm::vec4> _tangents;
   ValueArray<glm::vec2> _st[4];
   ValueArray<glm::vec4> _color0;
   glm::dmat4 _transform{1.0};
@@ -85,13 +88,14 @@ class GlMesh : public Rprim {
   bool _geometryDirty = true;
   // Subdivision: the control mesh and what refinement last made of it.
   MeshTopology _controlTopology;
+  BasisCurvesTopology _curves;
   int _refineLevel = 0;
   bool _adaptive = false;
   std::string _refineWarning;
   // GPU state.
   VertexArrayHandle _vao;
-  BufferHandle _positions, _normalsBuffer, _color0Buffer, _stBuffers[4], _indexBuffer;
-  std::uint32_t _uploadedSets = 0;
+  BufferHandle _positions, _normalsBuffer, _tangentBuffer, _color0Buffer, _stBuffers[4], _indexBuffer;
+  std::uint32_t _uploadedBits = ~0u;  // EffectiveFeatures bits of the last upload
   GLsizei _indexCount = 0;
 };
 

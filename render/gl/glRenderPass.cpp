@@ -216,11 +216,18 @@ void GlRenderPass::DrawScene(const RenderPassState& state, bool colorPass) {
       glUniform1i(program->Location(slots[i].glslName), GLint(i));
     }
     // Culling: back faces unless double-sided; mirrored transforms flip the front face.
-    if (d.mesh->_doubleSided) glDisable(GL_CULL_FACE);
+    // Points and lines are 1 pixel wide and never culled.
+    const bool triangles = d.mesh->_kind == PrimitiveKind::Triangles;
+    if (d.mesh->_doubleSided || !triangles) glDisable(GL_CULL_FACE);
     else glEnable(GL_CULL_FACE);
     glFrontFace(d.mesh->_leftHanded ? GL_CW : GL_CCW);
     glBindVertexArray(d.mesh->_vao.Get());
-    glDrawElements(GL_TRIANGLES, d.mesh->_indexCount, GL_UNSIGNED_INT, nullptr);
+    const GLenum mode = triangles ? GL_TRIANGLES : d.mesh->_kind == PrimitiveKind::Lines ? GL_LINES : GL_POINTS;
+    if (!triangles) {
+      glLineWidth(1.0f);
+      glPointSize(1.0f);
+    }
+    glDrawElements(mode, d.mesh->_indexCount, GL_UNSIGNED_INT, nullptr);
     _delegate.CountDraw();
   };
 

@@ -1,6 +1,8 @@
 #include "shaderGen.h"
 
+#include <cstdio>
 #include <map>
+#include <mutex>
 #include <set>
 #include <sstream>
 
@@ -54,6 +56,242 @@ SamplerState::Wrap ParseWrap(const std::string& s) {
   return SamplerState::Wrap::Periodic;
 }
 
+// The glTF 2.0 BRDF (Appendix B, with KHR_materials_ior/specular/clearcoat) and lighting,
+// shared by every program. hdBrdf* mirror render/gl/brdfReference.h (C++, double) line by
+// line; the numerical guards are listed in docs/materials.md.
+const char* kLightingGlsl = R"GLSL(
+const float HD_PI = 3.14159265358979;
+const float HD_BIG = 1e30;  // specular values above this are clamped (float range guard)
+struct SurfaceInputs {
+  vec3 baseColor; float alpha; float metallic; float roughness; vec3 normal;
+  float occlusion; vec3 emissive; float alphaCutoff; float ior;
+  float specular; vec3 specularColor;
+  float clearcoat; float clearcoatRoughness; vec3 clearcoatNormal;
+  bool unlit; bool customColor; vec3 color;
+};
+SurfaceInputs hdDefaultSurface(vec3 ng) {
+  SurfaceInputs s;
+  s.baseColor = vec3(1.0); s.alpha = 1.0; s.metallic = 1.0; s.roughness = 1.0; s.normal = ng;
+  s.occlusion = 1.0; s.emissive = vec3(0.0); s.alphaCutoff = 0.5; s.ior = 1.5;
+  s.specular = 1.0; s.specularColor = vec3(1.0);
+  s.clearcoat = 0.0; s.clearcoatRoughness = 0.0; s.clearcoatNormal = ng;
+  s.unlit = false; s.customColor = false; s.color = vec3(0.0);
+  return s;
+}
+uniform int u_lightCount;
+uniform int u_lightType[HD_MAX_LIGHTS];      // 0 directional, 1 point, 2 spot
+uniform vec3 u_lightColor[HD_MAX_LIGHTS];    // linear color * intensity
+uniform vec3 u_lightPosition[HD_MAX_LIGHTS]; // camera-relative world position
+uniform vec3 u_lightDirection[HD_MAX_LIGHTS];// world direction the light travels
+uniform float u_lightRange[HD_MAX_LIGHTS];   // 0 = infinite
+uniform vec2 u_lightCone[HD_MAX_LIGHTS];     // spot: (scale, offset) on cos(angle)
+uniform vec3 u_envSky;      // in the working space
+uniform vec3 u_envGround;
+uniform float u_envIntensity;
+uniform mat3 u_toWorking;   // linear Rec.709 -> working space
+vec4 hdToWorking(vec4 c) { return vec4(u_toWorking * c.rgb, c.a); }
+
+// Default environment: sky over ground; `blur` widens the horizon for rough reflections.
+vec3 hdEnvironment(vec3 dir, float blur) {
+  return u_envIntensity * mix(u_envGround, u_envSky, smoothstep(-blur, blur, dir.y));
+}
+// Cosine-convolved two-color sphere: exact irradiance / pi for a hard horizon.
+vec3 hdEnvironmentIrradiance(vec3 n) {
+  return u_envIntensity * mix(u_envGround, u_envSky, 0.5 + 0.5 * n.y);
+}
+// Analytic fit of the split-sum DFG terms (scale, bias) for GGX (Karis 2014, mobile fit).
+vec2 hdEnvBrdfApprox(float NdotV, float roughness) {
+  const vec4 c0 = vec4(-1.0, -0.0275, -0.572, 0.022);
+  const vec4 c1 = vec4(1.0, 0.0425, 1.04, -0.04);
+  vec4 r = roughness * c0 + c1;
+  float a004 = min(r.x * r.x, exp2(-9.28 * NdotV)) * r.x + r.y;
+  return vec2(-1.04, 1.04) * a004 + r.zw;
+}
+float hdPow5(float x) { float x2 = x * x; return x2 * x2 * x; }
+float hdMax3(vec3 v) { return max(v.x, max(v.y, v.z)); }
+// Trowbridge-Reitz / GGX distribution D = a^2 / (pi ((N.H)^2 (a^2 - 1) + 1)^2), a = roughness^2.
+// Evaluated as (a / f)^2 / pi with f = (1 - x)(1 + x) + x^2 a^2: the same value, but
+// 1 - x^2 is exact near x = 1 and f^2 cannot underflow for tiny a. a = 0 gives D = 0
+// (the delta peak at x = 1 is not a function value).
+float hdBrdfD(float NdotH, float alpha) {
+  float x = clamp(NdotH, 0.0, 1.0);
+  float f = (1.0 - x) * (1.0 + x) + x * x * (alpha * alpha);
+  if (f <= 0.0) return 0.0;
+  float q = alpha / f;
+  return q * q / HD_PI;
+}
+// Height-correlated Smith visibility V = G / (4 N.L N.V) (Appendix B).
+float hdBrdfV(float NdotL, float NdotV, float alpha) {
+  float a2 = alpha * alpha;
+  float gv = NdotL * sqrt(NdotV * NdotV * (1.0 - a2) + a2);
+  float gl = NdotV * sqrt(NdotL * NdotL * (1.0 - a2) + a2);
+  float d = gv + gl;
+  return d > 0.0 ? 0.5 / d : 0.0;
+}
+// The material BRDF f (without N.L): mix(dielectric, metal, metallic) with Schlick Fresnel on
+// V.H; KHR_materials_ior sets the dielectric F0, KHR_materials_specular scales it (weight w,
+// color): dielectric = (1 - w max(Fr)) diffuse + w Fr specular.
+vec3 hdBrdf(float NdotL, float NdotV, float NdotH, float VdotH, vec3 baseColor, float metallic,
+            float roughness, float ior, float specularWeight, vec3 specularColor) {
+  float alpha = roughness * roughness;
+  float spec = min(hdBrdfD(NdotH, alpha) * hdBrdfV(NdotL, NdotV, alpha), HD_BIG);
+  float x = clamp(VdotH, 0.0, 1.0);
+  float t5 = hdPow5(1.0 - x);
+  // 1 - (1 - x)^5 as a polynomial: no cancellation when V.H -> 0 (Fresnel -> 1).
+  float s5 = x * (5.0 - x * (10.0 - x * (10.0 - x * (5.0 - x))));
+  float r = (ior - 1.0) / (ior + 1.0);
+  vec3 f0 = min(vec3(r * r) * specularColor, vec3(1.0));
+  vec3 fr = f0 + (1.0 - f0) * t5;
+  // 1 - w max(Fr) = (1 - w) + w min(1 - Fr), and 1 - Fr = (1 - F0) s5 exactly.
+  vec3 oneMinusFr = (1.0 - f0) * s5;
+  float diffuseWeight = (1.0 - specularWeight) + specularWeight * min(oneMinusFr.x, min(oneMinusFr.y, oneMinusFr.z));
+  vec3 dielectric = diffuseWeight * (baseColor / HD_PI) + specularWeight * fr * spec;
+  vec3 metal = (baseColor + (1.0 - baseColor) * t5) * spec;
+  return mix(dielectric, metal, metallic);
+}
+// KHR_materials_clearcoat layer: Fresnel on N_c.V with F0 = 0.04 (ior 1.5).
+float hdCoatFresnel(float NcdotV) { return 0.04 + 0.96 * hdPow5(1.0 - clamp(NcdotV, 0.0, 1.0)); }
+
+int hdLightCount() { return min(u_lightCount, HD_MAX_LIGHTS); }
+// Direction to light i and its radiance arriving at p (range and cone attenuation applied).
+vec3 hdLightAt(int i, vec3 p, out vec3 l) {
+  float atten = 1.0;
+  if (u_lightType[i] == 0) {
+    l = -u_lightDirection[i];
+  } else {
+    vec3 d = u_lightPosition[i] - p;
+    float dist2 = dot(d, d);
+    if (dist2 <= 0.0) { l = vec3(0.0, 0.0, 1.0); return vec3(0.0); }
+    float dist = sqrt(dist2);
+    l = d / dist;
+    // KHR_lights_punctual range window: clamp(1 - (d/range)^4, 0, 1) / d^2.
+    atten = 1.0 / dist2;
+    if (u_lightRange[i] > 0.0) {
+      float q = dist / u_lightRange[i];
+      atten *= clamp(1.0 - q * q * q * q, 0.0, 1.0);
+    }
+    if (u_lightType[i] == 2) {
+      float cd = dot(u_lightDirection[i], -l);
+      float a = clamp(cd * u_lightCone[i].x + u_lightCone[i].y, 0.0, 1.0);
+      atten *= a * a;
+    }
+  }
+  return u_lightColor[i] * atten;
+}
+vec3 hdSafeNormalize(vec3 v, vec3 fallback) {
+  float len2 = dot(v, v);
+  return len2 > 0.0 ? v * inversesqrt(len2) : fallback;
+}
+vec3 hdShade(SurfaceInputs s, vec3 p) {
+  vec3 n = s.normal;
+  vec3 v = hdSafeNormalize(-p, vec3(0.0, 0.0, 1.0));
+  // N.V < 0 arises only from interpolated or mapped normals; clamped to 0 (Khronos renderer).
+  float NdotV = clamp(dot(n, v), 0.0, 1.0);
+  float roughness = clamp(s.roughness, 0.0, 1.0);
+  float metallic = clamp(s.metallic, 0.0, 1.0);
+  vec3 nc = s.clearcoatNormal;
+  float coatRough = clamp(s.clearcoatRoughness, 0.0, 1.0);
+  float NcdotV = clamp(dot(nc, v), 0.0, 1.0);
+  float coat = clamp(s.clearcoat, 0.0, 1.0) * hdCoatFresnel(NcdotV);
+  vec3 color = vec3(0.0);
+  for (int i = 0; i < hdLightCount(); ++i) {
+    vec3 l;
+    vec3 radiance = hdLightAt(i, p, l);
+    float NdotL = dot(n, l);
+    vec3 h = hdSafeNormalize(l + v, n);
+    vec3 c = vec3(0.0);
+    if (NdotL > 0.0) {
+      c = hdBrdf(NdotL, NdotV, dot(n, h), dot(v, h), s.baseColor, metallic, roughness, s.ior, s.specular,
+                 s.specularColor) * NdotL;
+    }
+    if (coat > 0.0) {
+      float NcdotL = dot(nc, l);
+      float a = coatRough * coatRough;
+      float layer = NcdotL > 0.0 ? min(hdBrdfD(dot(nc, h), a) * hdBrdfV(NcdotL, NcdotV, a), HD_BIG) * NcdotL : 0.0;
+      c = mix(c, vec3(layer), coat);
+    }
+    color += c * radiance;
+  }
+  // Indirect light from the environment (split sum), the same layering; occlusion applies to
+  // it only, as the Khronos Sample Renderer does.
+  vec2 ab = hdEnvBrdfApprox(NdotV, roughness);
+  vec3 r = reflect(-v, n);
+  vec3 prefiltered = hdEnvironment(r, max(roughness, 0.02));
+  float ior = s.ior;
+  float q = (ior - 1.0) / (ior + 1.0);
+  vec3 f0 = min(vec3(q * q) * s.specularColor, vec3(1.0));
+  vec3 specD = f0 * ab.x + ab.y;
+  vec3 dielectric = (1.0 - s.specular * hdMax3(specD)) * s.baseColor * hdEnvironmentIrradiance(n) + s.specular * specD * prefiltered;
+  vec3 metal = (s.baseColor * ab.x + ab.y) * prefiltered;
+  vec3 ambient = mix(dielectric, metal, metallic);
+  if (coat > 0.0) {
+    vec2 abc = hdEnvBrdfApprox(NcdotV, coatRough);
+    ambient = mix(ambient, hdEnvironment(reflect(-v, nc), max(coatRough, 0.02)) * (abc.x + abc.y), coat);
+  }
+  color += ambient * s.occlusion;
+  return color + s.emissive * (1.0 - coat);
+}
+)GLSL";
+
+// Normal mapping. With TANGENT: the interpolated frame, bitangent = cross(N, T) * w (§3.7.2.1).
+// Without it on triangles: a frame from screen-space derivatives of position and UV. Points
+// and lines without TANGENT keep the interpolated normal (no surface to derive a frame from).
+const char* kNormalMapAttributeGlsl = R"GLSL(
+vec3 hdNormalMap(vec3 n, vec2 uv, vec3 tn) {
+  vec3 t = v_tangent.xyz - n * dot(n, v_tangent.xyz);
+  vec3 b = v_bitangent - n * dot(n, v_bitangent);
+  if (dot(t, t) <= 0.0 || dot(b, b) <= 0.0) return n;  // zero-length tangent / w = 0
+  if (!gl_FrontFacing) { t = -t; b = -b; }
+  return hdSafeNormalize(mat3(normalize(t), normalize(b), n) * tn, n);
+}
+)GLSL";
+const char* kNormalMapDerivativeGlsl = R"GLSL(
+vec3 hdNormalMap(vec3 n, vec2 uv, vec3 tn) {
+  vec3 dp1 = dFdx(v_position), dp2 = dFdy(v_position);
+  vec2 duv1 = dFdx(uv), duv2 = dFdy(uv);
+  float det = duv1.x * duv2.y - duv2.x * duv1.y;
+  if (det == 0.0) return n;  // degenerate UVs: no frame
+  vec3 t = (dp1 * duv2.y - dp2 * duv1.y) / det;
+  vec3 b = (dp2 * duv1.x - dp1 * duv2.x) / det;
+  t = t - n * dot(n, t);
+  if (dot(t, t) < 1e-24) return n;
+  t = normalize(t);
+  // The image's up is -dP/dv (glTF's v points down); mirrored UVs flip the bitangent.
+  vec3 bn = cross(n, t) * (dot(cross(n, t), b) > 0.0 ? -1.0 : 1.0);
+  return hdSafeNormalize(mat3(t, bn, n) * tn, n);
+}
+)GLSL";
+const char* kNormalMapNoneGlsl = R"GLSL(
+vec3 hdNormalMap(vec3 n, vec2 uv, vec3 tn) { return n; }
+)GLSL";
+// MaterialX place2d in MaterialX's texture space (v up): pivot, scale (divides), rotate
+// (degrees, counter-clockwise), offset (subtracted); operationorder 0 = SRT, 1 = TRS.
+const char* kPlace2dGlsl = R"GLSL(
+vec2 hdPlace2d(vec2 uv, vec2 pivot, vec2 scale, float rotateDeg, vec2 offset, int order) {
+  vec2 m = vec2(uv.x, 1.0 - uv.y) - pivot;
+  float a = radians(rotateDeg);
+  mat2 rot = mat2(cos(a), sin(a), -sin(a), cos(a));
+  if (order == 0) m = rot * (m / scale) - offset;
+  else m = (rot * (m - offset)) / scale;
+  m += pivot;
+  return vec2(m.x, 1.0 - m.y);
+}
+)GLSL";
+
+std::mutex& ModelMutex() {
+  static std::mutex m;
+  return m;
+}
+std::map<Token, SurfaceModel>& Models() {
+  static std::map<Token, SurfaceModel> models;
+  return models;
+}
+const SurfaceModel* FindModel(const Token& type) {
+  std::lock_guard lock(ModelMutex());
+  auto it = Models().find(type);
+  return it == Models().end() ? nullptr : &it->second;  // entries are never erased
+}
+
 class Emitter {
  public:
   Emitter(const MaterialNetwork& net, const NodeRegistry& reg, const std::function<bool(const PrimPath&)>& avail,
@@ -66,11 +304,15 @@ class Emitter {
     if (t == _net.terminals.end()) return Fail("network has no 'surface' terminal");
     const MaterialNode* surface = Node(t->second.upstreamNode);
     if (!surface) return Fail("surface terminal names a missing node");
-    if (surface->nodeTypeId != NodeTypeTokens().gltf_pbr) {
+    if (surface->nodeTypeId != NodeTypeTokens().gltf_pbr && !FindModel(surface->nodeTypeId)) {
+      std::string supported;
+      for (const Token& m : GetSurfaceModelTypes()) supported += (supported.empty() ? "" : ", ") + m.GetString();
       return Fail("node " + t->second.upstreamNode.GetString() + ": surface type '" + surface->nodeTypeId.GetString() +
-                  "' is not executed by the GL backend (supported: gltf_pbr)");
+                  "' is not executed by the GL backend (supported: " + supported + ")");
     }
+    _out.surfaceType = surface->nodeTypeId;
     if (!Visit(t->second.upstreamNode)) return false;
+    _out.libraries = (_usesPlace2d ? std::string(kPlace2dGlsl) : std::string()) + _modelGlsl;
     _out.signature = _sig.str();
     _out.structureHash = Fnv1a(_out.signature);
     _out.surfaceCode = _code.str();
@@ -177,6 +419,21 @@ class Emitter {
       uv = "HD_ST" + std::to_string(set);
       _out.texcoordSetsRead |= 1u << set;
     }
+    // Texture placement (MaterialX place2d; KHR_texture_transform maps onto it): emitted only
+    // when the node sets or connects a placement input, so plain textures pay nothing.
+    bool placed = false;
+    for (const Token& t : {in.scale, in.rotate, in.offset, in.pivot}) {
+      if (n.parameters.count(t) || n.inputConnections.count(t)) placed = true;
+    }
+    _sig << " " << k << ".placed=" << placed;
+    if (placed) {
+      _usesPlace2d = true;
+      const std::string placedUv = "n" + std::to_string(k) + "_uv";
+      _code << "  vec2 " << placedUv << " = hdPlace2d(" << uv << ", " << In(k, n, def, in.pivot) << ", " << In(k, n, def, in.scale)
+            << ", " << In(k, n, def, in.rotate) << ", " << In(k, n, def, in.offset) << ", "
+            << AsInt(Structural(k, n, def, in.operationorder), 1) << ");\n";
+      uv = placedUv;
+    }
     const std::string sampler2d = "t" + std::to_string(k);
     _out.textures.push_back({sampler2d, tex, sampler});
     _decls << "uniform sampler2D " << sampler2d << ";\n";
@@ -242,7 +499,7 @@ class Emitter {
         const std::string scale = In(k, n, def, in.normal_scale);
         c << "  vec3 " << K << "tn = (" << tex << ").rgb * 2.0 - 1.0;\n";
         c << "  " << K << "tn.xy *= " << scale << ";\n";
-        c << "  vec3 " << K << "out = hdPerturbNormal(HD_NG, v_position, " << _lastUv << ", " << K << "tn);\n";
+        c << "  vec3 " << K << "out = hdNormalMap(HD_NG, " << _lastUv << ", " << K << "tn);\n";
       }
     } else if (type == types.extract_vector3) {
       const int index = AsInt(Structural(k, n, def, in.index), 0);
@@ -258,16 +515,48 @@ class Emitter {
     } else if (type == types.gltf_pbr) {
       _out.alphaMode = AsInt(Structural(k, n, def, in.alpha_mode), 0);
       _out.unlit = AsInt(Structural(k, n, def, in.unlit), 0) != 0;
+      _out.usesColor0 = true;  // glTF: COLOR_0 always multiplies base color
       const std::string normal = In(k, n, def, in.normal);
+      const std::string coatNormal = In(k, n, def, in.clearcoat_normal);
       c << "  s.baseColor = " << In(k, n, def, in.base_color) << ";\n";
       c << "  s.alpha = " << In(k, n, def, in.alpha) << ";\n";
       c << "  s.metallic = " << In(k, n, def, in.metallic) << ";\n";
       c << "  s.roughness = " << In(k, n, def, in.roughness) << ";\n";
-      c << "  s.normal = " << (normal.empty() ? "HD_NG" : "normalize(" + normal + ")") << ";\n";
+      c << "  s.normal = " << (normal.empty() ? "HD_NG" : "hdSafeNormalize(" + normal + ", HD_NG)") << ";\n";
       c << "  s.occlusion = " << In(k, n, def, in.occlusion) << ";\n";
       c << "  s.emissive = " << In(k, n, def, in.emissive) << " * " << In(k, n, def, in.emissive_strength) << ";\n";
       c << "  s.alphaCutoff = " << In(k, n, def, in.alpha_cutoff) << ";\n";
       c << "  s.ior = " << In(k, n, def, in.ior) << ";\n";
+      c << "  s.specular = " << In(k, n, def, in.specular) << ";\n";
+      c << "  s.specularColor = " << In(k, n, def, in.specular_color) << ";\n";
+      // The clearcoat layer costs nothing unless the material has one (structural).
+      const bool coat = n.inputConnections.count(in.clearcoat) ||
+                        (Param(n, in.clearcoat) && ValueGetOr(*Param(n, in.clearcoat), 0.0f) != 0.0f);
+      _sig << " " << k << ".coat=" << coat;
+      if (coat) {
+        c << "  s.clearcoat = " << In(k, n, def, in.clearcoat) << ";\n";
+        c << "  s.clearcoatRoughness = " << In(k, n, def, in.clearcoat_roughness) << ";\n";
+        c << "  s.clearcoatNormal = " << (coatNormal.empty() ? "HD_NG" : "hdSafeNormalize(" + coatNormal + ", HD_NG)") << ";\n";
+      }
+    } else if (const SurfaceModel* model = FindModel(type)) {
+      _out.alphaMode = model->alphaModeInput.IsEmpty() ? 0 : AsInt(Structural(k, n, def, model->alphaModeInput), 0);
+      if (!model->alphaCutoffInput.IsEmpty()) {
+        c << "  s.alphaCutoff = " << In(k, n, def, model->alphaCutoffInput) << ";\n";
+      }
+      _libraries.insert(model->nodeType.GetString());
+      _out.libraries = "";
+      std::string args;
+      for (const NodeInputDef& input : def.inputs) {
+        if (!GlslType(input.type)) {
+          Structural(k, n, def, input.name);
+          continue;
+        }
+        std::string e = In(k, n, def, input.name);
+        if (e.empty()) e = std::string(GlslType(input.type)) + "(0)";
+        args += ", " + e;
+      }
+      c << "  " << model->function << "(s" << args << ");\n";
+      _modelGlsl += model->glsl + "\n";
     } else {
       return Fail("node " + _pathOf[k].GetString() + ": type '" + type.GetString() + "' is not executed by the GL backend");
     }
@@ -287,127 +576,67 @@ class Emitter {
   std::vector<PrimPath> _pathOf;
   std::ostringstream _sig, _code, _decls;
   std::string _lastUv;
+  bool _usesPlace2d = false;
+  std::set<std::string> _libraries;
+  std::string _modelGlsl;
 };
 
-// The glTF 2.0 BRDF (Appendix B) and lighting, shared by every program.
-const char* kLightingGlsl = R"GLSL(
-const float HD_PI = 3.14159265358979;
-struct SurfaceInputs {
-  vec3 baseColor; float alpha; float metallic; float roughness; vec3 normal;
-  float occlusion; vec3 emissive; float alphaCutoff; float ior;
-};
-uniform int u_lightCount;
-uniform int u_lightType[HD_MAX_LIGHTS];      // 0 directional, 1 point, 2 spot
-uniform vec3 u_lightColor[HD_MAX_LIGHTS];    // linear color * intensity
-uniform vec3 u_lightPosition[HD_MAX_LIGHTS]; // camera-relative world position
-uniform vec3 u_lightDirection[HD_MAX_LIGHTS];// world direction the light travels
-uniform float u_lightRange[HD_MAX_LIGHTS];   // 0 = infinite
-uniform vec2 u_lightCone[HD_MAX_LIGHTS];     // spot: (scale, offset) on cos(angle)
-uniform vec3 u_envSky;      // in the working space
-uniform vec3 u_envGround;
-uniform float u_envIntensity;
-uniform mat3 u_toWorking;   // linear Rec.709 -> working space
-vec4 hdToWorking(vec4 c) { return vec4(u_toWorking * c.rgb, c.a); }
-
-// Default environment: sky over ground; `blur` widens the horizon for rough reflections.
-vec3 hdEnvironment(vec3 dir, float blur) {
-  return u_envIntensity * mix(u_envGround, u_envSky, smoothstep(-blur, blur, dir.y));
-}
-// Cosine-convolved two-color sphere: exact irradiance / pi for a hard horizon.
-vec3 hdEnvironmentIrradiance(vec3 n) {
-  return u_envIntensity * mix(u_envGround, u_envSky, 0.5 + 0.5 * n.y);
-}
-// Analytic fit of the split-sum DFG terms (scale, bias) for GGX (Karis 2014, mobile fit).
-vec2 hdEnvBrdfApprox(float NdotV, float roughness) {
-  const vec4 c0 = vec4(-1.0, -0.0275, -0.572, 0.022);
-  const vec4 c1 = vec4(1.0, 0.0425, 1.04, -0.04);
-  vec4 r = roughness * c0 + c1;
-  float a004 = min(r.x * r.x, exp2(-9.28 * NdotV)) * r.x + r.y;
-  return vec2(-1.04, 1.04) * a004 + r.zw;
-}
-// Trowbridge-Reitz / GGX distribution, alpha = roughness^2.
-float hdD(float NdotH, float alpha) {
-  float a2 = alpha * alpha;
-  float f = (NdotH * NdotH) * (a2 - 1.0) + 1.0;
-  return a2 / (HD_PI * f * f);
-}
-// Height-correlated Smith visibility V = G / (4 NdotL NdotV).
-float hdV(float NdotL, float NdotV, float alpha) {
-  float a2 = alpha * alpha;
-  float gv = NdotL * sqrt(NdotV * NdotV * (1.0 - a2) + a2);
-  float gl = NdotV * sqrt(NdotL * NdotL * (1.0 - a2) + a2);
-  float d = gv + gl;
-  return d > 0.0 ? 0.5 / d : 0.0;
-}
-vec3 hdShade(SurfaceInputs s, vec3 p) {
-  vec3 n = s.normal;
-  vec3 v = normalize(-p);
-  float NdotV = max(dot(n, v), 1e-4);
-  // Roughness floor keeps D finite; documented in docs/materials.md.
-  float roughness = clamp(s.roughness, 0.03, 1.0);
-  float alpha = roughness * roughness;
-  float metallic = clamp(s.metallic, 0.0, 1.0);
-  float f0d = pow((s.ior - 1.0) / (s.ior + 1.0), 2.0);
-  vec3 f0 = mix(vec3(f0d), s.baseColor, metallic);
-  vec3 cdiff = mix(s.baseColor, vec3(0.0), metallic);
-  vec3 color = vec3(0.0);
-  for (int i = 0; i < u_lightCount && i < HD_MAX_LIGHTS; ++i) {
-    vec3 l;
-    float atten = 1.0;
-    if (u_lightType[i] == 0) {
-      l = -u_lightDirection[i];
-    } else {
-      vec3 d = u_lightPosition[i] - p;
-      float dist2 = max(dot(d, d), 1e-8);
-      float dist = sqrt(dist2);
-      l = d / dist;
-      // KHR_lights_punctual range window: clamp(1 - (d/range)^4, 0, 1) / d^2.
-      atten = 1.0 / dist2;
-      if (u_lightRange[i] > 0.0) atten *= clamp(1.0 - pow(dist / u_lightRange[i], 4.0), 0.0, 1.0);
-      if (u_lightType[i] == 2) {
-        float cd = dot(u_lightDirection[i], -l);
-        float a = clamp(cd * u_lightCone[i].x + u_lightCone[i].y, 0.0, 1.0);
-        atten *= a * a;
-      }
-    }
-    float NdotL = dot(n, l);
-    if (NdotL <= 0.0) continue;
-    vec3 h = normalize(l + v);
-    float NdotH = max(dot(n, h), 0.0);
-    float VdotH = max(dot(v, h), 0.0);
-    vec3 F = f0 + (1.0 - f0) * pow(1.0 - VdotH, 5.0);
-    vec3 diffuse = (1.0 - F) * cdiff / HD_PI;
-    vec3 specular = F * hdD(NdotH, alpha) * hdV(NdotL, NdotV, alpha);
-    color += (diffuse + specular) * u_lightColor[i] * atten * NdotL;
-  }
-  // Indirect light from the environment; occlusion applies to it only (as the Khronos
-  // Sample Renderer does).
-  vec2 ab = hdEnvBrdfApprox(NdotV, roughness);
-  vec3 r = reflect(-v, n);
-  vec3 ambient = cdiff * hdEnvironmentIrradiance(n) + hdEnvironment(r, max(roughness, 0.02)) * (f0 * ab.x + ab.y);
-  color += ambient * s.occlusion;
-  return color + s.emissive;
-}
-// Normal mapping without tangent attributes: a tangent frame from screen-space derivatives
-// of position and UV, bitangent = cross(N, T) as glTF defines it.
-vec3 hdPerturbNormal(vec3 n, vec3 p, vec2 uv, vec3 tn) {
-  vec3 dp1 = dFdx(p), dp2 = dFdy(p);
-  vec2 duv1 = dFdx(uv), duv2 = dFdy(uv);
-  float det = duv1.x * duv2.y - duv2.x * duv1.y;
-  vec3 t = (dp1 * duv2.y - dp2 * duv1.y) * (det == 0.0 ? 0.0 : 1.0 / det);
-  t = t - n * dot(n, t);
-  float len = length(t);
-  if (len < 1e-12) return n;
-  t /= len;
-  vec3 b = cross(n, t);
-  return normalize(mat3(t, b, n) * tn);
-}
-)GLSL";
 
 }  // namespace
 
+const char* LightingGlsl() { return kLightingGlsl; }
+
 std::uint32_t PrimFeatures::Bits() const {
-  return (hasNormals ? 1u : 0u) | (hasColor0 ? 2u : 0u) | (doubleSided ? 4u : 0u) | ((texcoordSets & 0xFu) << 4);
+  return (hasNormals ? 1u : 0u) | (hasColor0 ? 2u : 0u) | (doubleSided ? 4u : 0u) | ((texcoordSets & 0xFu) << 4) |
+         (hasTangents ? 1u << 8 : 0u) | (std::uint32_t(kind) << 9);
+}
+
+PrimFeatures EffectiveFeatures(const CompiledNetwork& net, const PrimFeatures& prim) {
+  PrimFeatures f;
+  f.kind = prim.kind;
+  f.hasNormals = prim.hasNormals;
+  // glTF §3.7.2.1: without NORMAL, flat normals are used and TANGENT is ignored.
+  f.hasTangents = prim.hasTangents && prim.hasNormals && net.usesNormalMap;
+  f.texcoordSets = UsedTexcoordSets(net, prim);
+  f.hasColor0 = prim.hasColor0 && net.usesColor0;
+  f.doubleSided = prim.kind == PrimitiveKind::Triangles && prim.doubleSided;
+  return f;
+}
+
+ProgramKey MakeProgramKey(const CompiledNetwork& net, const PrimFeatures& prim) {
+  return {net.structureHash, EffectiveFeatures(net, prim).Bits()};
+}
+
+std::string DescribeProgramKey(const CompiledNetwork& net, const PrimFeatures& prim) {
+  const PrimFeatures f = EffectiveFeatures(net, prim);
+  char hash[20];
+  std::snprintf(hash, sizeof hash, "%08llx", static_cast<unsigned long long>(net.structureHash & 0xffffffffull));
+  std::string d = net.surfaceType.GetString() + "#" + hash;
+  d += f.kind == PrimitiveKind::Triangles ? " tri" : f.kind == PrimitiveKind::Lines ? " lines" : " points";
+  for (int s = 0; s < 4; ++s) {
+    if (f.texcoordSets & (1u << s)) d += " uv" + std::to_string(s);
+  }
+  if (!net.textures.empty()) d += " textures:" + std::to_string(net.textures.size());
+  if (f.hasNormals) d += " normals";
+  if (f.hasTangents) d += " tangents";
+  else if (net.usesNormalMap) d += f.kind == PrimitiveKind::Triangles ? " derivativeFrame" : " noNormalMap";
+  if (f.hasColor0) d += " color0";
+  if (f.doubleSided) d += " doubleSided";
+  d += net.alphaMode == 1 ? " mask" : net.alphaMode == 2 ? " blend" : " opaque";
+  if (net.unlit || (f.kind != PrimitiveKind::Triangles && !f.hasNormals)) d += " unlit";
+  return d;
+}
+
+void RegisterSurfaceModel(SurfaceModel model) {
+  std::lock_guard lock(ModelMutex());
+  Models()[model.nodeType] = std::move(model);
+}
+
+std::vector<Token> GetSurfaceModelTypes() {
+  std::vector<Token> out = {NodeTypeTokens().gltf_pbr};
+  std::lock_guard lock(ModelMutex());
+  for (const auto& [t, m] : Models()) out.push_back(t);
+  return out;
 }
 
 CompiledNetwork CompileNetwork(const MaterialNetwork& net, const NodeRegistry& registry,
@@ -431,15 +660,20 @@ std::uint32_t UsedTexcoordSets(const CompiledNetwork& net, const PrimFeatures& p
   return net.texcoordSetsRead & prim.texcoordSets;
 }
 
-ShaderSources GenerateShaders(const CompiledNetwork& net, const PrimFeatures& prim) {
-  const std::uint32_t sets = UsedTexcoordSets(net, prim);
-  // COLOR_0 multiplies base color per the spec whenever the primitive has it.
+ShaderSources GenerateShaders(const CompiledNetwork& net, const PrimFeatures& primIn) {
+  const PrimFeatures prim = EffectiveFeatures(net, primIn);
+  const std::uint32_t sets = prim.texcoordSets;
   const bool color0 = prim.hasColor0;
+  const bool tangents = prim.hasTangents;
+  const bool triangles = prim.kind == PrimitiveKind::Triangles;
+  // Points and lines without NORMAL are drawn unlit, in their color (glTF §3.7.2.1).
+  const bool unlit = net.unlit || (!triangles && !prim.hasNormals);
   std::ostringstream vs, fs;
   vs << "#version 410 core\n"
      << "layout(location = 0) in vec3 a_position;\n"
      << (prim.hasNormals ? "layout(location = 1) in vec3 a_normal;\n" : "")
-     << (color0 ? "layout(location = 2) in vec4 a_color0;\n" : "");
+     << (color0 ? "layout(location = 2) in vec4 a_color0;\n" : "")
+     << (tangents ? "layout(location = 7) in vec4 a_tangent;\n" : "");
   for (int s = 0; s < 4; ++s) {
     if (sets & (1u << s)) vs << "layout(location = " << 3 + s << ") in vec2 a_st" << s << ";\n";
   }
@@ -448,14 +682,22 @@ ShaderSources GenerateShaders(const CompiledNetwork& net, const PrimFeatures& pr
      << "uniform mat3 u_normalMatrix;\n"
      << "uniform mat4 u_viewRotationProjection;\n"
      << "out vec3 v_position;\n"
-     << (prim.hasNormals ? "out vec3 v_normal;\n" : "") << (color0 ? "out vec4 v_color0;\n" : "");
+     << (prim.hasNormals ? "out vec3 v_normal;\n" : "") << (color0 ? "out vec4 v_color0;\n" : "")
+     << (tangents ? "out vec3 v_tangent;\nout vec3 v_bitangent;\n" : "");
   for (int s = 0; s < 4; ++s) {
     if (sets & (1u << s)) vs << "out vec2 v_st" << s << ";\n";
   }
   vs << "void main() {\n"
      << "  vec4 p = u_modelRelative * vec4(a_position, 1.0);\n"
      << "  v_position = p.xyz;\n"
-     << (prim.hasNormals ? "  v_normal = u_normalMatrix * a_normal;\n" : "") << (color0 ? "  v_color0 = vec4(u_toWorking * a_color0.rgb, a_color0.a);\n" : "");
+     << (prim.hasNormals ? "  v_normal = u_normalMatrix * a_normal;\n" : "")
+     << (color0 ? "  v_color0 = vec4(u_toWorking * a_color0.rgb, a_color0.a);\n" : "");
+  if (tangents) {
+    // Tangent and bitangent are directions on the surface: transformed by the model matrix
+    // (the bitangent built in object space, so mirrored transforms keep the frame right).
+    vs << "  v_tangent = mat3(u_modelRelative) * a_tangent.xyz;\n"
+       << "  v_bitangent = mat3(u_modelRelative) * (cross(a_normal, a_tangent.xyz) * a_tangent.w);\n";
+  }
   for (int s = 0; s < 4; ++s) {
     if (sets & (1u << s)) vs << "  v_st" << s << " = a_st" << s << ";\n";
   }
@@ -466,7 +708,8 @@ ShaderSources GenerateShaders(const CompiledNetwork& net, const PrimFeatures& pr
   const std::string body = split == std::string::npos ? net.surfaceCode : net.surfaceCode.substr(split + 1);
   fs << "#version 410 core\n#define HD_MAX_LIGHTS " << kMaxLights << "\n"
      << "in vec3 v_position;\n"
-     << (prim.hasNormals ? "in vec3 v_normal;\n" : "") << (color0 ? "in vec4 v_color0;\n" : "");
+     << (prim.hasNormals ? "in vec3 v_normal;\n" : "") << (color0 ? "in vec4 v_color0;\n" : "")
+     << (tangents ? "in vec3 v_tangent;\nin vec3 v_bitangent;\n" : "");
   for (int s = 0; s < 4; ++s) {
     if (sets & (1u << s)) fs << "in vec2 v_st" << s << ";\n#define HD_ST" << s << " v_st" << s << "\n";
     else fs << "#define HD_ST" << s << " vec2(0.0)\n";
@@ -476,20 +719,23 @@ ShaderSources GenerateShaders(const CompiledNetwork& net, const PrimFeatures& pr
      << "layout(location = 1) out vec4 o_normal;\n"
      << "layout(location = 2) out int o_primId;\n"
      << "uniform int u_primId;\n"
-     << kLightingGlsl << decls << "void main() {\n";
+     << kLightingGlsl
+     << (!net.usesNormalMap ? "" : tangents ? kNormalMapAttributeGlsl : triangles ? kNormalMapDerivativeGlsl : kNormalMapNoneGlsl)
+     << net.libraries << decls << "void main() {\n";
   // Geometric normal: interpolated, or flat from derivatives when NORMAL is absent (§3.7.2.1);
   // back faces of double-sided materials flip it (§3.9.6).
-  if (prim.hasNormals) fs << "  vec3 hdNg = normalize(v_normal);\n";
-  else fs << "  vec3 hdNg = normalize(cross(dFdx(v_position), dFdy(v_position)));\n";
+  if (prim.hasNormals) fs << "  vec3 hdNg = hdSafeNormalize(v_normal, vec3(0.0, 0.0, 1.0));\n";
+  else if (triangles) fs << "  vec3 hdNg = hdSafeNormalize(cross(dFdx(v_position), dFdy(v_position)), vec3(0.0, 0.0, 1.0));\n";
+  else fs << "  vec3 hdNg = hdSafeNormalize(-v_position, vec3(0.0, 0.0, 1.0));\n";
   if (prim.doubleSided) fs << "  if (!gl_FrontFacing) hdNg = -hdNg;\n";
   fs << "#define HD_NG hdNg\n"
-     << "  SurfaceInputs s;\n"
+     << "  SurfaceInputs s = hdDefaultSurface(hdNg);\n"
      << body;
   if (color0) fs << "  s.baseColor *= v_color0.rgb;\n  s.alpha *= v_color0.a;\n";
   if (net.alphaMode == 1) fs << "  if (s.alpha < s.alphaCutoff) discard;\n  s.alpha = 1.0;\n";
   else if (net.alphaMode == 0) fs << "  s.alpha = 1.0;\n";
-  if (net.unlit) fs << "  vec3 c = s.baseColor;\n";
-  else fs << "  vec3 c = hdShade(s, v_position);\n";
+  if (unlit) fs << "  vec3 c = s.baseColor;\n";
+  else fs << "  vec3 c = s.customColor ? s.color : s.unlit ? s.baseColor : hdShade(s, v_position);\n";
   if (net.alphaMode == 2) fs << "  o_color = vec4(c * s.alpha, s.alpha);  // premultiplied\n";
   else fs << "  o_color = vec4(c, 1.0);\n";
   fs << "  o_normal = vec4(s.normal, 1.0);\n  o_primId = u_primId;\n}\n";

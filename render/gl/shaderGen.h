@@ -45,9 +45,12 @@ struct CompiledNetwork {
   std::vector<TextureSlot> textures;
   std::uint32_t texcoordSetsRead = 0;  ///< bit n: reads TEXCOORD_n
   bool readsVertexColor = false;
-  bool usesNormalMap = false;
+  bool usesNormalMap = false;         ///< a normal map is sampled (tangents matter)
+  bool usesColor0 = false;             ///< COLOR_0 is read (gltf_pbr always multiplies it)
   int alphaMode = 0;                   ///< 0 OPAQUE, 1 MASK, 2 BLEND
   bool unlit = false;
+  Token surfaceType;                   ///< node type of the surface terminal
+  std::string libraries;               ///< GLSL of the surface models the network uses
   std::string surfaceCode;             ///< GLSL statements filling `SurfaceInputs s`
 };
 
@@ -56,16 +59,27 @@ struct CompiledNetwork {
 CompiledNetwork CompileNetwork(const MaterialNetwork& net, const NodeRegistry& registry,
                                const std::function<bool(const PrimPath&)>& textureAvailable);
 
+/// How a primitive is rasterized (glTF modes: triangles, lines, points).
+enum class PrimitiveKind { Triangles = 0, Lines = 1, Points = 2 };
+
 /// Per-primitive features that change the program.
 struct PrimFeatures {
   bool hasNormals = false;
+  bool hasTangents = false;        ///< TANGENT (xyz + handedness w)
   std::uint32_t texcoordSets = 0;  ///< bit n: TEXCOORD_n present
   bool hasColor0 = false;
   bool doubleSided = false;
+  PrimitiveKind kind = PrimitiveKind::Triangles;
   std::uint32_t Bits() const;
 };
 
-/// Small hashable key: programs are cached and shared by key.
+/// The features of `prim` the program actually uses with `net`: texcoord sets the network
+/// reads, tangents only under a normal map, COLOR_0 only when the network reads it, culling
+/// only for triangles. Everything else is neither uploaded nor part of the program key.
+PrimFeatures EffectiveFeatures(const CompiledNetwork& net, const PrimFeatures& prim);
+
+/// Small hashable feature key: programs are cached and shared by key. Built from the
+/// network's structure signature and EffectiveFeatures(...).Bits().
 struct ProgramKey {
   std::uint64_t structureHash = 0;
   std::uint32_t primBits = 0;
@@ -78,12 +92,39 @@ struct ProgramKeyHash {
 /// Which TEXCOORD sets a program reads: what the network reads that the prim has.
 std::uint32_t UsedTexcoordSets(const CompiledNetwork& net, const PrimFeatures& prim);
 
+ProgramKey MakeProgramKey(const CompiledNetwork& net, const PrimFeatures& prim);
+/// Readable form of a key, e.g. "gltf_pbr#1a2b3c4d tri uv0 color0 tangents doubleSided".
+std::string DescribeProgramKey(const CompiledNetwork& net, const PrimFeatures& prim);
+
+/// A material model executed by the GL backend besides gltf_pbr (see docs/materials.md).
+/// Its surface node must be defined in the node registry the delegate validates with.
+/// `glsl` defines `void <function>(inout SurfaceInputs s, <inputs>)`, where <inputs> are the
+/// node's inputs in definition order that have a GLSL type (bool, int, float, vec2-4, mat3);
+/// string/filename/token inputs are not passed. The function fills `s` (base color, alpha,
+/// metallic, roughness, normal, occlusion, emissive, ...) and is lit by the glTF BRDF, or sets
+/// `s.unlit = true` / writes `s.color` with `s.customColor = true` to light it itself
+/// (hdLightCount(), hdLightAt() and hdEnvironmentIrradiance() are available).
+struct SurfaceModel {
+  Token nodeType;
+  std::string function;
+  std::string glsl;
+  Token alphaModeInput;  ///< optional integer input: 0 OPAQUE, 1 MASK, 2 BLEND
+  Token alphaCutoffInput;
+};
+/// Registers (or replaces) a model process-wide; thread safe. Programs compiled afterwards use it.
+void RegisterSurfaceModel(SurfaceModel model);
+std::vector<Token> GetSurfaceModelTypes();  ///< gltf_pbr and every registered model
+
 struct ShaderSources {
   std::string vertex;
   std::string fragment;
 };
 /// Complete GLSL 4.10 core sources for one (network, primitive) pair.
 ShaderSources GenerateShaders(const CompiledNetwork& net, const PrimFeatures& prim);
+
+/// The shared GLSL lighting library (SurfaceInputs, hdBrdf, hdShade, lights, environment);
+/// it expects `#define HD_MAX_LIGHTS` first. Used by the BRDF stress test as-is.
+const char* LightingGlsl();
 
 /// Maximum punctual lights per draw (uniform arrays).
 inline constexpr int kMaxLights = 8;

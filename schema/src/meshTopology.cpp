@@ -108,4 +108,31 @@ bool MeshTopology::operator==(const MeshTopology& o) const {
          subdivTags.cornerIndices == o.subdivTags.cornerIndices && subdivTags.cornerWeights == o.subdivTags.cornerWeights;
 }
 
+std::vector<std::uint32_t> BasisCurvesTopology::LineSegments(std::size_t pointCount) const {
+  std::vector<std::uint32_t> out;
+  auto at = [&](std::size_t i) -> std::int64_t {
+    if (curveIndices.empty()) return std::int64_t(i);
+    return i < curveIndices.size() ? curveIndices[i] : -1;
+  };
+  auto add = [&](std::int64_t a, std::int64_t b) {
+    if (a >= 0 && b >= 0 && std::size_t(a) < pointCount && std::size_t(b) < pointCount) {
+      out.push_back(std::uint32_t(a));
+      out.push_back(std::uint32_t(b));
+    }
+  };
+  std::size_t start = 0;
+  for (int count : curveVertexCounts) {
+    if (count < 0) break;
+    const std::size_t n = std::size_t(count);
+    if (wrap == Wrap::Segmented) {
+      for (std::size_t k = 0; k + 1 < n; k += 2) add(at(start + k), at(start + k + 1));
+    } else {
+      for (std::size_t k = 0; k + 1 < n; ++k) add(at(start + k), at(start + k + 1));
+      if (wrap == Wrap::Periodic && n > 2) add(at(start + n - 1), at(start));
+    }
+    start += n;
+  }
+  return out;
+}
+
 }  // namespace hdgltf

@@ -411,16 +411,30 @@ std::string NodeRegistry::GetBuiltinDirectory() {
   return HDGLTF_NODEDEFS_BUILD_DIR;
 }
 
-const NodeRegistry& NodeRegistry::GetBuiltin() {
-  static const NodeRegistry* reg = [] {
+namespace {
+NodeRegistry* BuiltinRegistry();
+}
+
+const NodeRegistry& NodeRegistry::GetBuiltin() { return *BuiltinRegistry(); }
+
+Expected<void> NodeRegistry::RegisterBuiltin(NodeDefinition def) {
+  static std::mutex m;
+  std::lock_guard lock(m);
+  return BuiltinRegistry()->Register(std::move(def));
+}
+
+namespace {
+NodeRegistry* BuiltinRegistry() {
+  static NodeRegistry* reg = [] {
     auto* r = new NodeRegistry();
-    if (auto ok = r->LoadDirectory(GetBuiltinDirectory()); !ok) {
+    if (auto ok = r->LoadDirectory(NodeRegistry::GetBuiltinDirectory()); !ok) {
       // The shipped definitions are part of the installation; without them nothing validates.
       std::fprintf(stderr, "hdgltf: %s\n", ok.error().ToString().c_str());
     }
     return r;
   }();
-  return *reg;
+  return reg;
 }
+}  // namespace
 
 }  // namespace hdgltf

@@ -19,6 +19,7 @@ void Range3d::Extend(const Range3d& r) {
 SceneDelegate::~SceneDelegate() = default;
 MeshTopology SceneDelegate::GetMeshTopology(const PrimPath&) { return {}; }
 SubdivTags SceneDelegate::GetSubdivTags(const PrimPath&) { return {}; }
+BasisCurvesTopology SceneDelegate::GetBasisCurvesTopology(const PrimPath&) { return {}; }
 Range3d SceneDelegate::GetExtent(const PrimPath&) { return {}; }
 glm::dmat4 SceneDelegate::GetTransform(const PrimPath&) { return glm::dmat4(1.0); }
 bool SceneDelegate::GetVisible(const PrimPath&) { return true; }

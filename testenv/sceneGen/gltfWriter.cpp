@@ -255,7 +255,11 @@ int GltfWriter::AddGeometry(const MeshData& m) {
     attrs["TEXCOORD_0"] = AddAccessor(AddBufferView(m.uvs.data(), m.uvs.size() * 8, kArrayBuffer), kFloat, m.uvs.size(), "VEC2");
   if (!m.colors.empty())
     attrs["COLOR_0"] = AddAccessor(AddBufferView(m.colors.data(), m.colors.size() * 16, kArrayBuffer), kFloat, m.colors.size(), "VEC4");
-  json prim = {{"attributes", attrs}, {"mode", 4}};
+  if (!m.tangents.empty())
+    attrs["TANGENT"] = AddAccessor(AddBufferView(m.tangents.data(), m.tangents.size() * 16, kArrayBuffer), kFloat, m.tangents.size(), "VEC4");
+  if (!m.uvs1.empty())
+    attrs["TEXCOORD_1"] = AddAccessor(AddBufferView(m.uvs1.data(), m.uvs1.size() * 8, kArrayBuffer), kFloat, m.uvs1.size(), "VEC2");
+  json prim = {{"attributes", attrs}, {"mode", m.mode}};
   if (!m.indices.empty())
     prim["indices"] = AddAccessor(AddBufferView(m.indices.data(), m.indices.size() * 4, kElementArrayBuffer), kUInt32, m.indices.size(), "SCALAR");
   _geometries.push_back(prim);

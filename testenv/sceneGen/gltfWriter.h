@@ -25,7 +25,10 @@ struct MeshData {
   std::vector<glm::vec3> normals;     ///< may be empty
   std::vector<glm::vec2> uvs;         ///< may be empty
   std::vector<glm::vec4> colors;      ///< may be empty (COLOR_0)
+  std::vector<glm::vec4> tangents;    ///< may be empty (TANGENT, w = handedness)
+  std::vector<glm::vec2> uvs1;        ///< may be empty (TEXCOORD_1)
   std::vector<std::uint32_t> indices; ///< may be empty (non-indexed)
+  int mode = 4;                       ///< glTF primitive mode (0 points, 1 lines, ..., 4 triangles)
 };
 
 MeshData MakeUvSphere(int segments, int rings, float radius);

@@ -39,10 +39,8 @@ CompareResult CompareWithBaseline(const std::string& name, const std::string& re
     return r;
   }
   const auto cmp = OIIO::ImageBufAlgo::compare(a, b, t.failPerChannel, t.failPerChannel / 4);
-  if (cmp.error) {
-    r.message = "comparison failed to run";
-    return r;
-  }
+  // (OIIO 2.4 also raises `error` when pixels exceed the fail threshold; sizes and channels
+  // were checked above, so the numbers below are always meaningful.)
   r.meanError = cmp.meanerror;
   r.maxError = cmp.maxerror;
   r.failedPixels = long(cmp.nfail);

@@ -8,6 +8,7 @@
 #include "gltfSceneDelegate.h"
 #include "gltfWriter.h"
 #include "hdgltf/schema/engine.h"
+#include "hdgltf/schema/nodeRegistry.h"
 #include "hdgltf/schema/tokens.h"
 
 using namespace hdgltf;
@@ -96,4 +97,36 @@ TEST(IncrementalSync, NothingChangedMeansNothingSynced) {
   const auto b = f.Frame();
   EXPECT_EQ(f.engine.GetLastSyncCount(), 0u);
   EXPECT_EQ(a, b);
+}
+
+// A further material model registered through the public API (node definition + GLSL), with
+// no change to the core: networks using it render with its code.
+TEST(IncrementalSync, RegisteredMaterialModelRendersAfterANetworkEdit) {
+  NodeDefinition def;
+  def.id = Token("test_emitter_surface");
+  def.context = Token("surface");
+  def.inputs.push_back({Token("glow"), NodeValueType::Color3, glm::vec3(0.25f, 0.5f, 0.75f), {}, {}, {}, {}, ""});
+  def.outputs.push_back({Token("out"), NodeValueType::SurfaceShader});
+  if (!NodeRegistry::GetBuiltin().Find(def.id)) ASSERT_TRUE(NodeRegistry::RegisterBuiltin(def));
+  gl::RegisterSurfaceModel({def.id, "testEmitter",
+                            "void testEmitter(inout SurfaceInputs s, vec3 glow) { s.customColor = true; s.color = glow; }", {}, {}});
+  Fixture f;
+  ASSERT_TRUE(f.Init());
+  f.Frame();
+  const auto materials = f.index->GetSprimIds(PrimTypeTokens().material);
+  ASSERT_FALSE(materials.empty());
+  for (const PrimPath& m : materials) {
+    MaterialNetwork net;
+    const PrimPath s = m.AppendChild("emitter");
+    net.nodes[s].nodeTypeId = def.id;
+    net.terminals[MaterialTerminalTokens().surface] = {s, NodeInputTokens().out};
+    ASSERT_TRUE(f.scene.SetMaterialNetwork(m, net));
+  }
+  const std::vector<float> px = f.Frame();
+  EXPECT_EQ(ValueGetOr(f.renderer.GetRenderStats().at("errors"), std::string()), "");
+  std::size_t glowing = 0;
+  for (std::size_t p = 0; p < px.size(); p += 4) {
+    if (std::abs(px[p] - 0.25f) < 1e-5f && std::abs(px[p + 1] - 0.5f) < 1e-5f && std::abs(px[p + 2] - 0.75f) < 1e-5f) ++glowing;
+  }
+  EXPECT_GT(glowing, px.size() / 4 / 4);  // spheres and ground: a good part of the frame
 }

@@ -142,3 +142,147 @@ TEST(ShaderGen, PrimitiveFeaturesChangeTheKeyBits) {
   EXPECT_NE(GenerateShaders(net, ds).fragment.find("gl_FrontFacing"), std::string::npos);
   EXPECT_EQ(GenerateShaders(net, a).fragment.find("gl_FrontFacing"), std::string::npos);
 }
+
+// --- Every feature key a realistic set of glTF materials produces validates with glslang ---
+
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "gltfSceneDelegate.h"
+#include "gltfWriter.h"
+
+namespace {
+
+// One quad per material, loaded through the glTF delegate: the networks the translator makes.
+std::vector<MaterialNetwork> TranslatedNetworks() {
+  using nlohmann::json;
+  scenegen::GltfWriter w;
+  scenegen::Rgba8Image px;
+  px.width = px.height = 2;
+  px.pixels.assign(16, 200);
+  const int tex = w.AddTexture(w.AddImage(px, "px"));
+  const json t = {{"index", tex}};
+  const json xf = {{"index", tex}, {"texCoord", 0}, {"extensions", {{"KHR_texture_transform", {{"offset", {0.1, 0.2}}, {"rotation", 0.3}, {"texCoord", 1}}}}}};
+  const std::vector<json> materials = {
+      json::object(),
+      {{"pbrMetallicRoughness", {{"baseColorTexture", t}}}},
+      {{"pbrMetallicRoughness", {{"baseColorTexture", xf}, {"metallicRoughnessTexture", t}}}, {"normalTexture", t}},
+      {{"normalTexture", t}, {"occlusionTexture", t}, {"emissiveTexture", t}, {"alphaMode", "MASK"}},
+      {{"alphaMode", "BLEND"}, {"doubleSided", true}},
+      {{"extensions", {{"KHR_materials_unlit", json::object()}}}},
+      {{"extensions", {{"KHR_materials_clearcoat", {{"clearcoatFactor", 1.0}, {"clearcoatTexture", t}, {"clearcoatRoughnessTexture", t}, {"clearcoatNormalTexture", t}}}}}},
+      {{"extensions", {{"KHR_materials_specular", {{"specularTexture", t}, {"specularColorTexture", t}}}, {"KHR_materials_ior", {{"ior", 1.33}}}}}},
+      {{"emissiveFactor", {1, 1, 1}}, {"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", 4.0}}}}}},
+  };
+  const int geo = w.AddGeometry(scenegen::MakePlane(1.0f, 1.0f));
+  for (const json& m : materials) w.AddRootNode({{"mesh", w.AddMesh(geo, w.AddMaterial(m))}});
+  SceneSource src;
+  src.path = "materials.glb";
+  src.bytes = std::make_shared<std::vector<std::uint8_t>>(w.ToGlb());
+  gltf::GltfSceneDelegate scene;
+  EXPECT_TRUE(scene.Load(src, {}));
+  std::vector<MaterialNetwork> nets;
+  for (std::size_t i = 0; i < materials.size(); ++i) {
+    nets.push_back(scene.GetMaterialResource(scene.GetMaterialId(PrimPath::Parse("/Scene/node" + std::to_string(i) + "/prim0").value())));
+  }
+  return nets;
+}
+
+}  // namespace
+
+TEST(ShaderGen, EveryFeatureKeyValidatesWithGlslang) {
+  if (!HaveValidator()) GTEST_SKIP() << "glslangValidator not installed (testenv/setup.sh installs glslang-tools)";
+  const std::vector<MaterialNetwork> nets = TranslatedNetworks();
+  ASSERT_EQ(nets.size(), 9u);
+  std::set<std::pair<std::uint64_t, std::uint32_t>> keys;
+  const std::string dir = (std::filesystem::temp_directory_path() / ("hdgltf_glsl_" + std::to_string(::getpid()))).string();
+  std::filesystem::create_directories(dir);
+  std::vector<std::string> files;
+  std::vector<std::string> descriptions;
+  for (const MaterialNetwork& net : nets) {
+    const CompiledNetwork c = CompileNetwork(net, NodeRegistry::GetBuiltin(), AllTextures);
+    ASSERT_TRUE(c.valid) << (c.errors.empty() ? "" : c.errors[0]);
+    for (int kind = 0; kind < 3; ++kind) {
+      for (int bits = 0; bits < 32; ++bits) {
+        PrimFeatures f;
+        f.kind = PrimitiveKind(kind);
+        f.hasNormals = bits & 1;
+        f.hasTangents = bits & 2;
+        f.hasColor0 = bits & 4;
+        f.doubleSided = bits & 8;
+        f.texcoordSets = (bits & 16) ? 3u : 1u;
+        const ProgramKey key = MakeProgramKey(c, f);
+        if (!keys.insert({key.structureHash, key.primBits}).second) continue;
+        const ShaderSources src = GenerateShaders(c, f);
+        const std::string stem = dir + "/k" + std::to_string(keys.size());
+        std::ofstream(stem + ".vert") << src.vertex;
+        std::ofstream(stem + ".frag") << src.fragment;
+        files.push_back(stem + ".vert");
+        files.push_back(stem + ".frag");
+        descriptions.push_back(DescribeProgramKey(c, f));
+      }
+    }
+  }
+  // Effective features collapse what a program does not use: far fewer keys than combinations.
+  EXPECT_LT(keys.size(), nets.size() * 96);
+  EXPECT_GT(keys.size(), 30u);
+  std::string cmd = "glslangValidator";
+  for (const auto& f : files) cmd += " " + f;
+  const std::string log = dir + "/log.txt";
+  const int rc = std::system((cmd + " > " + log + " 2>&1").c_str());
+  std::ifstream in(log);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_EQ(rc, 0) << text.substr(0, 4000);
+  std::printf("validated %zu feature keys (%zu shaders), e.g. '%s'\n", keys.size(), files.size(), descriptions.back().c_str());
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ShaderGen, TangentsAndUvSetsOnlyWhereTheNetworkUsesThem) {
+  PrimFeatures all;
+  all.hasNormals = all.hasTangents = all.hasColor0 = true;
+  all.texcoordSets = 0xF;
+  const auto plain = CompileNetwork(Surface(), NodeRegistry::GetBuiltin(), AllTextures);
+  const PrimFeatures e = EffectiveFeatures(plain, all);
+  EXPECT_FALSE(e.hasTangents);
+  EXPECT_EQ(e.texcoordSets, 0u);
+  EXPECT_TRUE(e.hasColor0);  // gltf_pbr always multiplies COLOR_0
+  const std::string vs = GenerateShaders(plain, all).vertex;
+  EXPECT_EQ(vs.find("a_tangent"), std::string::npos);
+  EXPECT_EQ(vs.find("a_st"), std::string::npos);
+  MaterialNetwork mapped = Surface();
+  mapped.nodes[P("/M/n")].nodeTypeId = Token("gltf_normalmap");
+  mapped.nodes[P("/M/n")].parameters[Token("file")] = P("/Textures/n");
+  mapped.nodes[P("/M/n")].parameters[Token("uvindex")] = 2;
+  mapped.nodes[P("/M/surface")].inputConnections[Token("normal")] = {{P("/M/n"), Token("out")}};
+  const auto nm = CompileNetwork(mapped, NodeRegistry::GetBuiltin(), AllTextures);
+  ASSERT_TRUE(nm.valid);
+  EXPECT_TRUE(EffectiveFeatures(nm, all).hasTangents);
+  EXPECT_EQ(EffectiveFeatures(nm, all).texcoordSets, 4u);
+  PrimFeatures noNormals = all;
+  noNormals.hasNormals = false;  // glTF: TANGENT is ignored without NORMAL
+  EXPECT_FALSE(EffectiveFeatures(nm, noNormals).hasTangents);
+  EXPECT_NE(GenerateShaders(nm, all).vertex.find("a_tangent"), std::string::npos);
+  EXPECT_NE(GenerateShaders(nm, noNormals).fragment.find("dFdx(uv)"), std::string::npos);
+}
+
+TEST(ShaderGen, RegisteredSurfaceModelCompiles) {
+  NodeRegistry reg = NodeRegistry::GetBuiltin();
+  NodeDefinition def;
+  def.id = Token("test_flat_surface");
+  def.context = Token("surface");
+  def.inputs.push_back({Token("tint"), NodeValueType::Color3, glm::vec3(1.0f, 0.0f, 0.5f), {}, {}, {}, {}, ""});
+  def.inputs.push_back({Token("label"), NodeValueType::String, std::string("x"), {}, {}, {}, {}, ""});
+  def.outputs.push_back({Token("out"), NodeValueType::SurfaceShader});
+  ASSERT_TRUE(reg.Register(def));
+  MaterialNetwork net;
+  net.nodes[P("/M/s")].nodeTypeId = def.id;
+  net.terminals[Token("surface")] = {P("/M/s"), Token("out")};
+  EXPECT_FALSE(CompileNetwork(net, reg, AllTextures).valid);  // not executable until registered
+  RegisterSurfaceModel({def.id, "testFlat", "void testFlat(inout SurfaceInputs s, vec3 tint) { s.customColor = true; s.color = tint; }", {}, {}});
+  const auto c = CompileNetwork(net, reg, AllTextures);
+  ASSERT_TRUE(c.valid) << (c.errors.empty() ? "" : c.errors[0]);
+  const ShaderSources src = GenerateShaders(c, PrimFeatures{});
+  EXPECT_NE(src.fragment.find("testFlat(s, u0_tint)"), std::string::npos);
+  if (HaveValidator()) EXPECT_EQ(Validate(src.fragment, "frag"), "");
+}

@@ -46,4 +46,15 @@ struct HDGLTF_API MeshTopology {
   bool operator==(const MeshTopology& o) const;
 };
 
+/// Linear curves (Hydra's HdBasisCurvesTopology with type linear): glTF LINES are
+/// "segmented" (pairs), LINE_STRIP "nonperiodic", LINE_LOOP "periodic" (closed).
+struct HDGLTF_API BasisCurvesTopology {
+  enum class Wrap { Segmented, Nonperiodic, Periodic };
+  Wrap wrap = Wrap::Nonperiodic;
+  std::vector<int> curveVertexCounts;  ///< vertices per curve (segmented: 2 each)
+  std::vector<int> curveIndices;       ///< into the points; empty = 0, 1, 2, ...
+  /// Index pairs of every segment (GL_LINES); indices >= pointCount are dropped.
+  std::vector<std::uint32_t> LineSegments(std::size_t pointCount) const;
+};
+
 }  // namespace hdgltf

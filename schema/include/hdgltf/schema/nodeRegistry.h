@@ -74,6 +74,9 @@ class HDGLTF_API NodeRegistry {
   /// The registry of the definitions shipped with hdgltf (loaded once, from the directory
   /// compiled in at build time or from $HDGLTF_NODEDEFS when set). Thread safe.
   static const NodeRegistry& GetBuiltin();
+  /// Adds a definition to the builtin registry (a plugin's material model). Call it at
+  /// startup, before scenes are loaded or rendered: it is not safe against concurrent Find.
+  static Expected<void> RegisterBuiltin(NodeDefinition def);
   /// Where the shipped node definitions are looked up.
   static std::string GetBuiltinDirectory();
 

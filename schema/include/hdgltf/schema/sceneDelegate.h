@@ -71,6 +71,8 @@ class HDGLTF_API SceneDelegate {
   // --- Rprim queries -----------------------------------------------------------------
   virtual MeshTopology GetMeshTopology(const PrimPath& id);
   virtual SubdivTags GetSubdivTags(const PrimPath& id);
+  /// Topology of a basisCurves rprim (linear curves).
+  virtual BasisCurvesTopology GetBasisCurvesTopology(const PrimPath& id);
   virtual Range3d GetExtent(const PrimPath& id);
   virtual glm::dmat4 GetTransform(const PrimPath& id);
   virtual bool GetVisible(const PrimPath& id);

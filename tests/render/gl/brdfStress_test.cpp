@@ -1,0 +1,225 @@
+// Numerical stress test of the GLSL BRDF (shaderGen.cpp hdBrdf) through the real GL path:
+// a full-screen pass evaluates it for > 10^6 combinations of N.V, N.L, V.H, roughness and
+// metallic (exact 0 and 1 and values within 1e-7 of them included) into an RGBA32F target,
+// which is compared with the double-precision reference (render/gl/brdfReference.h).
+//   * No NaN or Inf anywhere.
+//   * Max relative error <= 1e-3 where the function is well conditioned: the reference
+//     changes by <= 1e-4 (relative) when any input moves by one float ulp (so float inputs can
+//     carry the value) and the value lies in [1e-30, 1e30] (float can represent it).
+// The worst points are printed (docs/materials.md quotes this report).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <vector>
+
+#include <epoxy/gl.h>
+
+#include "brdfReference.h"
+#include "eglContext.h"
+#include "glShader.h"
+#include "shaderGen.h"
+
+using namespace hdgltf;
+using namespace hdgltf::gl;
+
+namespace {
+
+const std::vector<float> kAngles = {0.0f,  1e-7f, 2e-7f, 1e-4f, 1e-3f, 0.01f, 0.05f, 0.1f,  0.2f,       0.25f,      0.3f,  0.4f,
+                                    0.5f,  0.6f,  0.7f,  0.8f,  0.9f,  0.95f, 0.99f, 0.999f, 1.0f - 1e-4f, 1.0f - 2e-7f, 1.0f - 1e-7f, 1.0f};
+const std::vector<float> kRoughness = {0.0f, 1e-7f, 1e-3f, 0.01f, 0.03f, 0.05f, 0.1f, 0.25f, 0.5f, 0.75f, 0.9f, 1.0f - 1e-7f, 1.0f};
+const std::vector<float> kMetallic = {0.0f, 1e-7f, 0.3f, 0.7f, 1.0f - 1e-7f, 1.0f};
+const std::array<double, 3> kBase = {0.9, 0.5, 0.1};
+
+// N.H of the configuration with these N.L, N.V, V.H (H = (L + V) / |L + V|, |L + V| = 2 V.H),
+// clamped to [0, 1]; the same expression in GLSL and C++ (float inputs, each precision).
+template <typename T>
+T DerivedNdotH(T NdotL, T NdotV, T VdotH) {
+  if (VdotH <= T(0)) return T(0);
+  return std::min(T(1), (NdotL + NdotV) / (T(2) * VdotH));
+}
+
+struct Combo {
+  float nl, nv, vh, r, m;
+};
+Combo Decode(std::size_t i) {
+  const std::size_t na = kAngles.size();
+  Combo c;
+  c.nv = kAngles[i % na];
+  i /= na;
+  c.nl = kAngles[i % na];
+  i /= na;
+  c.vh = kAngles[i % na];
+  i /= na;
+  c.r = kRoughness[i % kRoughness.size()];
+  i /= kRoughness.size();
+  c.m = kMetallic[i];
+  return c;
+}
+std::size_t ComboCount() { return kAngles.size() * kAngles.size() * kAngles.size() * kRoughness.size() * kMetallic.size(); }
+
+std::array<double, 3> Reference(double nl, double nv, double nh, double vh, double r, double m) {
+  reference::BrdfInputs in;
+  in.NdotL = nl;
+  in.NdotV = nv;
+  in.NdotH = nh;
+  in.VdotH = vh;
+  in.roughness = r;
+  in.metallic = m;
+  in.baseColor = kBase;
+  return reference::Brdf(in);
+}
+
+std::string FragmentSource() {
+  std::string s = "#version 410 core\n#define HD_MAX_LIGHTS 8\n";
+  s += LightingGlsl();
+  s += R"GLSL(
+uniform float u_angles[ANGLES];
+uniform float u_rough[ROUGH];
+uniform float u_metal[METAL];
+uniform int u_width;
+uniform int u_count;
+layout(location = 0) out vec4 o_color;
+float derivedNdotH(float nl, float nv, float vh) {
+  if (vh <= 0.0) return 0.0;
+  return min(1.0, (nl + nv) / (2.0 * vh));
+}
+void main() {
+  int i = int(gl_FragCoord.y) * u_width + int(gl_FragCoord.x);
+  if (i >= u_count) { o_color = vec4(0.0); return; }
+  int nv = i % ANGLES; i /= ANGLES;
+  int nl = i % ANGLES; i /= ANGLES;
+  int vh = i % ANGLES; i /= ANGLES;
+  int r = i % ROUGH; i /= ROUGH;
+  int m = i;
+  float NdotV = u_angles[nv], NdotL = u_angles[nl], VdotH = u_angles[vh];
+  vec3 f = hdBrdf(NdotL, NdotV, derivedNdotH(NdotL, NdotV, VdotH), VdotH, vec3(0.9, 0.5, 0.1), u_metal[m],
+                  u_rough[r], 1.5, 1.0, vec3(1.0));
+  o_color = vec4(f, 1.0);
+}
+)GLSL";
+  auto replace = [&](const std::string& key, std::size_t v) {
+    for (std::size_t p; (p = s.find(key)) != std::string::npos;) s.replace(p, key.size(), std::to_string(v));
+  };
+  replace("ANGLES", kAngles.size());
+  replace("ROUGH", kRoughness.size());
+  replace("METAL", kMetallic.size());
+  return s;
+}
+
+}  // namespace
+
+TEST(BrdfStress, GlslMatchesDoubleReferenceOverAMillionCombinations) {
+  EglContext ctx;
+  auto ok = ctx.Create();
+  ASSERT_TRUE(ok) << ok.error().ToString();
+  const std::size_t count = ComboCount();
+  ASSERT_GE(count, 1000000u);
+  const int width = 1024, height = int((count + width - 1) / width);
+
+  const std::string vs = R"GLSL(#version 410 core
+void main() {
+  vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2) * 2.0 - 1.0;
+  gl_Position = vec4(p, 0.0, 1.0);
+}
+)GLSL";
+  std::string log;
+  const GLuint program = LinkProgram(vs, FragmentSource(), log);
+  ASSERT_NE(program, 0u) << log;
+  GLuint tex = 0, fbo = 0, vao = 0;
+  glGenTextures(1, &tex);
+  glBindTexture(GL_TEXTURE_2D, tex);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, width, height, 0, GL_RGBA, GL_FLOAT, nullptr);
+  glGenFramebuffers(1, &fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, tex, 0);
+  ASSERT_EQ(glCheckFramebufferStatus(GL_FRAMEBUFFER), GLenum(GL_FRAMEBUFFER_COMPLETE));
+  glGenVertexArrays(1, &vao);
+  glBindVertexArray(vao);
+  glViewport(0, 0, width, height);
+  glUseProgram(program);
+  glUniform1fv(glGetUniformLocation(program, "u_angles"), GLsizei(kAngles.size()), kAngles.data());
+  glUniform1fv(glGetUniformLocation(program, "u_rough"), GLsizei(kRoughness.size()), kRoughness.data());
+  glUniform1fv(glGetUniformLocation(program, "u_metal"), GLsizei(kMetallic.size()), kMetallic.data());
+  glUniform1i(glGetUniformLocation(program, "u_width"), width);
+  glUniform1i(glGetUniformLocation(program, "u_count"), int(count));
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  std::vector<float> pixels(std::size_t(width) * height * 4);
+  glReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, pixels.data());
+  glDeleteVertexArrays(1, &vao);
+  glDeleteFramebuffers(1, &fbo);
+  glDeleteTextures(1, &tex);
+  glDeleteProgram(program);
+
+  std::size_t nonFinite = 0, compared = 0, illConditioned = 0, outOfRange = 0, undefinedRef = 0;
+  struct Worst {
+    double rel;
+    Combo c;
+    double gpu, ref;
+    int channel;
+  };
+  std::vector<Worst> worst;
+  for (std::size_t i = 0; i < count; ++i) {
+    const Combo c = Decode(i);
+    const float nhF = DerivedNdotH(c.nl, c.nv, c.vh);
+    const auto ref = Reference(c.nl, c.nv, DerivedNdotH<double>(c.nl, c.nv, c.vh), c.vh, c.r, c.m);
+    // Conditioning: one-ulp moves of every input (N.H included: the GPU rounds it too).
+    double sensitivity = 0.0;
+    const float base[5] = {c.nl, c.nv, nhF, c.vh, c.r};
+    for (int k = 0; k < 6; ++k) {
+      for (float dir : {-1.0f, 1.0f}) {
+        float v[6] = {base[0], base[1], base[2], base[3], base[4], c.m};
+        v[k] = std::clamp(std::nextafter(v[k], dir * 2.0f), 0.0f, 1.0f);
+        const auto moved = Reference(v[0], v[1], k == 2 ? double(v[2]) : DerivedNdotH<double>(v[0], v[1], v[3]), v[3], v[4], v[5]);
+        for (int ch = 0; ch < 3; ++ch) {
+          const double d = std::abs(moved[ch] - ref[ch]) / std::max(std::abs(ref[ch]), 1e-300);
+          sensitivity = std::max(sensitivity, std::isfinite(d) ? d : 1e300);
+        }
+      }
+    }
+    for (int ch = 0; ch < 3; ++ch) {
+      const double g = pixels[i * 4 + ch];
+      if (!std::isfinite(g)) {
+        ++nonFinite;
+        continue;
+      }
+      const double r = ref[ch];
+      if (!std::isfinite(r)) {
+        ++undefinedRef;
+        continue;
+      }
+      if (std::abs(r) > 1e30 || (r != 0.0 && std::abs(r) < 1e-30)) {
+        ++outOfRange;
+        continue;
+      }
+      if (sensitivity > 1e-4) {
+        ++illConditioned;
+        continue;
+      }
+      ++compared;
+      const double rel = r == 0.0 ? std::abs(g) : std::abs(g - r) / std::abs(r);
+      worst.push_back({rel, c, g, r, ch});
+      std::push_heap(worst.begin(), worst.end(), [](const Worst& a, const Worst& b) { return a.rel > b.rel; });
+      if (worst.size() > 8) {
+        std::pop_heap(worst.begin(), worst.end(), [](const Worst& a, const Worst& b) { return a.rel > b.rel; });
+        worst.pop_back();
+      }
+    }
+  }
+  std::sort(worst.begin(), worst.end(), [](const Worst& a, const Worst& b) { return a.rel > b.rel; });
+  std::printf("BRDF stress: %zu combinations x 3 channels; NaN/Inf %zu; compared %zu; ill-conditioned %zu; "
+              "outside float range %zu; undefined in the reference %zu\n",
+              count, nonFinite, compared, illConditioned, outOfRange, undefinedRef);
+  std::printf("worst relative errors (well-conditioned points):\n");
+  for (const Worst& w : worst) {
+    std::printf("  rel %.3e  N.L=%.9g N.V=%.9g V.H=%.9g roughness=%.9g metallic=%.9g ch%d gpu=%.9g ref=%.9g\n", w.rel,
+                w.c.nl, w.c.nv, w.c.vh, w.c.r, w.c.m, w.channel, w.gpu, w.ref);
+  }
+  EXPECT_EQ(nonFinite, 0u);
+  ASSERT_FALSE(worst.empty());
+  EXPECT_LE(worst.front().rel, 1e-3);
+  // Most of the domain must be well conditioned, or the bound says little.
+  EXPECT_GT(compared, count * 3 / 2);
+}
