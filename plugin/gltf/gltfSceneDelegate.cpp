@@ -598,6 +598,7 @@ Value GltfSceneDelegate::Get(const PrimPath& id, const Token& key) {
     if (key != tt.image) return {};
     // Decode on first request, once, whichever thread asks first.
     std::call_once(tex.once, [&] {
+      ++_imagesDecoded;
       const tinygltf::Image& img = _model->images[tex.imageIndex];
       const std::string ptr = "/images/" + std::to_string(tex.imageIndex);
       static const std::vector<std::uint8_t> kNone;

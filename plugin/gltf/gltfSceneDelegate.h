@@ -9,6 +9,7 @@
 // Images are decoded (OpenImageIO) lazily, the first time a texture bprim asks, once each.
 // Thread safety: after Populate, all Get* methods are safe to call concurrently.
 // Edits (SetMaterialParameter, SetNodeTransform, SetVisible) mark only the affected prims dirty.
+#include <atomic>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -56,6 +57,8 @@ class GltfSceneDelegate : public SceneDelegate {
   // --- Scripted edits (call between renders, on the thread that drives the engine) ------
   /// Sets a parameter of a node in a material network; marks the material DirtyParams.
   Expected<void> SetMaterialParameter(const PrimPath& nodePath, const Token& input, const Value& value);
+  /// How many texture images were decoded so far (each at most once, only when asked for).
+  int GetImagesDecoded() const { return _imagesDecoded.load(); }
   /// Replaces a material's whole network (any registered material model); marks DirtyResource.
   Expected<void> SetMaterialNetwork(const PrimPath& materialId, MaterialNetwork network);
   /// Replaces a glTF node's local transform; marks the rprims/cameras/lights under it.
@@ -101,6 +104,7 @@ class GltfSceneDelegate : public SceneDelegate {
   std::map<std::string, std::shared_ptr<PrimitiveArrays>> _primitiveCache;  // by accessor set
   std::vector<Diagnostic> _diagnostics;
   mutable std::mutex _diagMutex;
+  std::atomic<int> _imagesDecoded{0};
 };
 
 }  // namespace hdgltf::gltf

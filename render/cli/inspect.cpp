@@ -17,6 +17,7 @@
 #include "hdgltf/schema/pluginRegistry.h"
 #include "hdgltf/schema/renderIndex.h"
 #include "hdgltf/schema/tokens.h"
+#include "programKeys.h"
 #include "recordingDelegate.h"
 
 namespace hdgltf::cli {
@@ -86,6 +87,10 @@ Inspection Inspect(const std::string& path) {
     materials.push_back({{"id", id.GetString()}, {"nodes", net.nodes.size()},
                          {"valid", NodeRegistry::GetBuiltin().Validate(net).empty()}});
   }
+  // Programs the GL delegate would compile: one per distinct feature key.
+  const gl::SceneProgramKeys keys = gl::CollectProgramKeys(**scene, index, NodeRegistry::GetBuiltin());
+  json programs = json::array();
+  for (const auto& [key, entry] : keys.keys) programs.push_back({{"key", entry.first}, {"rprims", entry.second}});
   r.info = {{"file", path},
             {"sceneDelegate", type->typeName.GetString()},
             {"meshes", index.GetRprimIds().size()},
@@ -94,6 +99,8 @@ Inspection Inspect(const std::string& path) {
             {"vertices", vertices},
             {"materials", materials},
             {"texturesToDecode", textures},
+            {"programs", programs},
+            {"rprimsWithInvalidMaterials", keys.invalidMaterials},
             {"cameras", cameras},
             {"lights", index.GetSprimIds(t.light).size()}};
   return r;
@@ -155,6 +162,10 @@ int RunInfo(const std::string& input, bool asJson) {
               i["texturesToDecode"].size(), i["cameras"].size(), i["lights"].get<std::size_t>());
   for (const auto& tex : i["texturesToDecode"]) {
     std::printf("    %s (%s)\n", tex["id"].get<std::string>().c_str(), tex["colorSpace"].get<std::string>().c_str());
+  }
+  std::printf("  programs (distinct feature keys) %zu\n", i["programs"].size());
+  for (const auto& p : i["programs"]) {
+    std::printf("    %s  (%d rprims)\n", p["key"].get<std::string>().c_str(), p["rprims"].get<int>());
   }
   for (const Diagnostic& d : r.diagnostics) std::printf("  %s\n", d.ToString().c_str());
   return 0;

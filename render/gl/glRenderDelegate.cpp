@@ -269,6 +269,7 @@ std::map<std::string, Value> GlRenderDelegate::GetRenderStats() const {
           {"texturesUploaded", int(_texturesUploaded)},
           {"meshesUploaded", int(_meshesUploaded)},
           {"drawCalls", int(_drawCalls)},
+          {"textureBinds", int(_textureBinds)},
           {"context", _context.Describe()},
           {"workingSpace", _workingSpace},
           {"displayPrograms", int(_displayTransform.GetProgramCount())},

@@ -150,6 +150,7 @@ class GlRenderDelegate : public RenderDelegate {
   GLuint SamplerFor(const SamplerState& s);
   GlProgram& BackgroundProgram();
   void CountDraw() { ++_drawCalls; }
+  void CountTextureBind() { ++_textureBinds; }
   /// Records an error once (shown by hosts through GetRenderStats()["errors"]).
   void ReportError(const std::string& message) {
     if (std::find(_errors.begin(), _errors.end(), message) == _errors.end()) _errors.push_back(message);
@@ -195,7 +196,7 @@ class GlRenderDelegate : public RenderDelegate {
   std::map<std::string, color::GpuShaderProgram> _displayPrograms;  // by working|display|view
   GlDisplayTransform _displayTransform;
   std::map<Token, std::optional<color::CpuTransform>> _textureConversions;
-  std::uint64_t _programsCompiled = 0, _texturesUploaded = 0, _meshesUploaded = 0, _drawCalls = 0;
+  std::uint64_t _programsCompiled = 0, _texturesUploaded = 0, _meshesUploaded = 0, _drawCalls = 0, _textureBinds = 0;
 };
 
 }  // namespace hdgltf::gl

@@ -214,6 +214,7 @@ void GlRenderPass::DrawScene(const RenderPassState& state, bool colorPass) {
       glBindTexture(GL_TEXTURE_2D, tex ? tex->_texture.Get() : 0);
       glBindSampler(GLuint(i), _delegate.SamplerFor(slots[i].sampler));
       glUniform1i(program->Location(slots[i].glslName), GLint(i));
+      _delegate.CountTextureBind();
     }
     // Culling: back faces unless double-sided; mirrored transforms flip the front face.
     // Points and lines are 1 pixel wide and never culled.

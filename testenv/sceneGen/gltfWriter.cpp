@@ -555,4 +555,92 @@ GltfWriter BuildPunctualLightsScene() {
   return w;
 }
 
+GltfWriter BuildMaterialSheetScene() {
+  using json = nlohmann::json;
+  GltfWriter w;
+  auto image = [](int size, auto texel) {
+    Rgba8Image img;
+    img.width = img.height = size;
+    for (int y = 0; y < size; ++y) {
+      for (int x = 0; x < size; ++x) {
+        const glm::u8vec4 c = texel((x + 0.5) / size, (y + 0.5) / size);
+        img.pixels.insert(img.pixels.end(), {c.r, c.g, c.b, c.a});
+      }
+    }
+    return img;
+  };
+  auto byte = [](double v) { return std::uint8_t(std::lround(std::clamp(v, 0.0, 1.0) * 255.0)); };
+  const int checker = w.AddTexture(w.AddImage(MakeChecker(128, 8, {235, 200, 60, 255}, {40, 90, 200, 255}), "checker"));
+  // metallicRoughness: roughness (G) rises with u, metallic (B) in horizontal bands.
+  const int mr = w.AddTexture(w.AddImage(image(128, [&](double u, double v) {
+    return glm::u8vec4(0, byte(0.1 + 0.8 * u), (int(v * 6) % 2) ? 255 : 0, 255);
+  }), "metal_rough"));
+  // Normal map of dimples: height h = sin(12 pi u) sin(6 pi v); tangent-space normal with +y = up (-v).
+  const int bumps = w.AddTexture(w.AddImage(image(128, [&](double u, double v) {
+    const double k = 0.35, dhdu = 12 * kPi * std::cos(12 * kPi * u) * std::sin(6 * kPi * v),
+                 dhdv = 6 * kPi * std::sin(12 * kPi * u) * std::cos(6 * kPi * v);
+    glm::dvec3 n(-k * dhdu / 12.0, k * dhdv / 6.0, 1.0);
+    n = glm::normalize(n);
+    return glm::u8vec4(byte(n.x * 0.5 + 0.5), byte(n.y * 0.5 + 0.5), byte(n.z * 0.5 + 0.5), 255);
+  }), "bumps"));
+  const int stripes = w.AddTexture(w.AddImage(image(64, [&](double u, double) {
+    return glm::u8vec4((int(u * 10) % 2) ? 255 : 40, 255, 255, 255);
+  }), "occlusion"));
+  const int glow = w.AddTexture(w.AddImage(image(128, [&](double u, double v) {
+    const bool on = (int(u * 16) + int(v * 8)) % 4 == 0;
+    return on ? glm::u8vec4(255, 140, 30, 255) : glm::u8vec4(0, 0, 0, 255);
+  }), "glow"));
+  const int holes = w.AddTexture(w.AddImage(image(128, [&](double u, double v) {
+    const double du = std::fmod(u * 8, 1.0) - 0.5, dv = std::fmod(v * 6, 1.0) - 0.5;
+    return glm::u8vec4(220, 60, 50, du * du + dv * dv < 0.12 ? 0 : 255);
+  }), "holes"));
+  auto tex = [](int i) { return json{{"index", i}}; };
+  auto pbr = [](json p, json extra = json::object()) {
+    extra["pbrMetallicRoughness"] = std::move(p);
+    return extra;
+  };
+  auto ext = [](const char* name, json body, json extra = json::object()) {
+    extra["extensions"][name] = std::move(body);
+    return extra;
+  };
+  const json red = {0.75, 0.12, 0.08, 1.0};
+  std::vector<json> materials = {
+      json::object(),
+      pbr({{"baseColorTexture", tex(checker)}, {"metallicFactor", 0.0}, {"roughnessFactor", 0.5}}),
+      pbr({{"baseColorFactor", {1.0, 0.77, 0.34, 1.0}}, {"metallicFactor", 1.0}, {"roughnessFactor", 0.3}}),
+      pbr({{"baseColorFactor", {0.9, 0.9, 0.9, 1.0}}, {"metallicRoughnessTexture", tex(mr)}}),
+      pbr({{"baseColorFactor", {0.8, 0.8, 0.8, 1.0}}, {"metallicFactor", 0.0}, {"roughnessFactor", 0.35}}, {{"normalTexture", {{"index", bumps}, {"scale", 1.0}}}}),
+      pbr({{"baseColorFactor", {0.85, 0.85, 0.85, 1.0}}, {"metallicFactor", 0.0}}, {{"occlusionTexture", {{"index", stripes}, {"strength", 1.0}}}}),
+      ext("KHR_materials_emissive_strength", {{"emissiveStrength", 3.0}},
+          pbr({{"baseColorFactor", {0.1, 0.1, 0.1, 1.0}}, {"metallicFactor", 0.0}}, {{"emissiveTexture", tex(glow)}, {"emissiveFactor", {1.0, 1.0, 1.0}}})),
+      pbr({{"metallicFactor", 0.0}, {"roughnessFactor", 0.5}}),  // COLOR_0 on its geometry
+      pbr({{"baseColorTexture", tex(holes)}, {"metallicFactor", 0.0}}, {{"alphaMode", "MASK"}, {"alphaCutoff", 0.5}, {"doubleSided", true}}),
+      pbr({{"baseColorFactor", {0.2, 0.6, 0.9, 0.35}}, {"metallicFactor", 0.0}, {"roughnessFactor", 0.2}}, {{"alphaMode", "BLEND"}}),
+      ext("KHR_materials_unlit", json::object(), pbr({{"baseColorTexture", tex(checker)}})),
+      pbr({{"baseColorTexture", {{"index", checker}, {"extensions", {{"KHR_texture_transform", {{"offset", {0.0, 0.25}}, {"rotation", 0.6}, {"scale", {3.0, 1.5}}}}}}}}, {"metallicFactor", 0.0}}),
+      ext("KHR_materials_ior", {{"ior", 2.4}}, pbr({{"baseColorFactor", red}, {"metallicFactor", 0.0}, {"roughnessFactor", 0.25}})),
+      ext("KHR_materials_specular", {{"specularFactor", 0.0}}, pbr({{"baseColorFactor", red}, {"metallicFactor", 0.0}, {"roughnessFactor", 0.25}})),
+      ext("KHR_materials_specular", {{"specularColorFactor", {4.0, 0.5, 4.0}}}, pbr({{"baseColorFactor", {0.1, 0.1, 0.1, 1.0}}, {"metallicFactor", 0.0}, {"roughnessFactor", 0.25}})),
+      ext("KHR_materials_clearcoat", {{"clearcoatFactor", 1.0}, {"clearcoatRoughnessFactor", 0.03}},
+          pbr({{"baseColorFactor", red}, {"metallicFactor", 0.0}, {"roughnessFactor", 0.7}})),
+  };
+  MeshData sphere = MakeUvSphere(48, 24, 0.42f);
+  MeshData colored = sphere;
+  for (const auto& n : colored.normals) colored.colors.push_back({0.5f + 0.5f * n.x, 0.5f + 0.5f * n.y, 0.5f + 0.5f * n.z, 1.0f});
+  const int geo = w.AddGeometry(sphere), geoColored = w.AddGeometry(colored);
+  for (std::size_t i = 0; i < materials.size(); ++i) {
+    const int col = int(i % 4), row = int(i / 4);
+    w.AddRootNode({{"name", "sphere" + std::to_string(i)},
+                   {"mesh", w.AddMesh(i == 7 ? geoColored : geo, w.AddMaterial(materials[i]), "sphere" + std::to_string(i))},
+                   {"translation", {(col - 1.5) * 1.0, (1.5 - row) * 1.0, 0.0}}});
+  }
+  w.Json()["extensionsUsed"] = {"KHR_materials_emissive_strength", "KHR_materials_unlit", "KHR_texture_transform", "KHR_materials_ior",
+                                "KHR_materials_specular", "KHR_materials_clearcoat"};
+  const int cam = w.AddCamera({{"type", "perspective"}, {"perspective", {{"yfov", 0.62}, {"aspectRatio", 1.0}, {"znear", 0.1}, {"zfar", 50.0}}}});
+  w.AddRootNode({{"name", "camera"}, {"camera", cam}, {"translation", {0.0, 0.0, 7.0}}});
+  const int light = w.AddLight({{"type", "directional"}, {"intensity", 2.5}});
+  w.AddRootNode({{"name", "key"}, {"extensions", {{"KHR_lights_punctual", {{"light", light}}}}}, {"rotation", {-0.28, -0.28, 0.0, 0.92}}});
+  return w;
+}
+
 }  // namespace hdgltf::scenegen

@@ -123,4 +123,11 @@ GltfWriter BuildPunctualLightsScene();
 /// edges creased (sharpness 10), beside an uncreased copy.
 GltfWriter BuildSubdivisionScene(int level, bool adaptive = false);
 
+/// The material test sheet (docs/materials.md): a 4 x 4 grid of spheres, one glTF material
+/// feature each (row by row from the top left): default material, base color texture,
+/// metallic gold, metallicRoughness texture; normal map, occlusion, emissive x strength,
+/// COLOR_0; MASK, BLEND, unlit, KHR_texture_transform; KHR_materials_ior 2.4,
+/// KHR_materials_specular 0, specular color, KHR_materials_clearcoat.
+GltfWriter BuildMaterialSheetScene();
+
 }  // namespace hdgltf::scenegen

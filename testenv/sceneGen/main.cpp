@@ -1,5 +1,5 @@
 // hdgltf_scenegen: writes the project's generated test scenes.
-// Usage: hdgltf_scenegen (demo|quad|hierarchy|subdiv) OUT.(glb|gltf)
+// Usage: hdgltf_scenegen (demo|quad|hierarchy|subdiv|materials) OUT.(glb|gltf)
 #include <cstdio>
 #include <string>
 
@@ -8,15 +8,16 @@
 int main(int argc, char** argv) {
   using namespace hdgltf::scenegen;
   if (argc != 3) {
-    std::fprintf(stderr, "usage: hdgltf_scenegen (demo|quad|hierarchy|subdiv) OUT.(glb|gltf)\n");
+    std::fprintf(stderr, "usage: hdgltf_scenegen (demo|quad|hierarchy|subdiv|materials) OUT.(glb|gltf)\n");
     return 2;
   }
   const std::string which = argv[1];
   GltfWriter w = which == "demo" ? BuildDemoScene()
                  : which == "quad" ? BuildTexturedQuadScene()
                  : which == "hierarchy" ? BuildHierarchyScene()
-                 : which == "subdiv" ? BuildSubdivisionScene(2) : GltfWriter();
-  if (which != "demo" && which != "quad" && which != "hierarchy" && which != "subdiv") {
+                 : which == "subdiv" ? BuildSubdivisionScene(2)
+                 : which == "materials" ? BuildMaterialSheetScene() : GltfWriter();
+  if (which != "demo" && which != "quad" && which != "hierarchy" && which != "subdiv" && which != "materials") {
     std::fprintf(stderr, "hdgltf_scenegen: unknown scene '%s'\n", which.c_str());
     return 2;
   }

@@ -7,6 +7,8 @@
 #include "../support/imageCompare.h"
 #include "gltfWriter.h"
 #include "host.h"
+#include "hdgltf/schema/nodeRegistry.h"
+#include "programKeys.h"
 #include "../support/renderHelpers.h"
 #include "imageOutput.h"
 
@@ -150,6 +152,48 @@ TEST(RenderCorpus, DamagedHelmetRendersWithAllTexturesAndMatchesBaseline) {
   const std::string path = (fs::path(test::ArtifactsDir()) / "corpus_damaged_helmet.png").string();
   ASSERT_TRUE(io::WriteImage(path, frame->width, frame->height, {DisplayLayer(*frame)}, {}, frame->workingSpace));
   ExpectMatchesBaseline("corpus_damaged_helmet", path);
+}
+
+// Every Blender round-trip scene renders, and the GL delegate compiles no more programs than
+// the scene has distinct feature keys (computed on the CPU from the same index).
+TEST(RenderCorpus, BlenderIoCompilesNoMoreProgramsThanFeatureKeys) {
+  const fs::path dir = fs::path(HDGLTF_CORPUS_DIR) / "blender-io";
+  if (!fs::is_directory(dir)) GTEST_SKIP() << "corpus not found at " << dir;
+  std::vector<fs::path> files;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (e.path().extension() == ".gltf" || e.path().extension() == ".glb") files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  ASSERT_GT(files.size(), 50u);
+  int totalPrograms = 0, totalKeys = 0, rendered = 0;
+  for (const fs::path& f : files) {
+    SCOPED_TRACE(f.string());
+    SceneSource src;
+    src.path = f.string();
+    cli::Host host(BuildRegistry());
+    if (!host.Open(src, {})) continue;  // deliberately empty/broken scenes are covered elsewhere
+    ASSERT_TRUE(host.CreateRenderer());
+    const gl::SceneProgramKeys keys = gl::CollectProgramKeys(*host.GetSceneDelegate(), *host.GetRenderIndex(), NodeRegistry::GetBuiltin());
+    cli::RenderOptions o = Small(48, 48);
+    o.msaa = 1;
+    o.displayColor = false;
+    auto frame = host.Render(o);
+    ASSERT_TRUE(frame) << frame.error().ToString();
+    const int programs = ValueGetOr(host.GetRenderDelegate()->GetRenderStats().at("programsCompiled"), -1);
+    EXPECT_LE(programs, int(keys.keys.size()));
+    EXPECT_EQ(ValueGetOr(host.GetRenderDelegate()->GetRenderStats().at("errors"), std::string()), "");
+    totalPrograms += programs;
+    totalKeys += int(keys.keys.size());
+    ++rendered;
+  }
+  std::printf("blender-io: %d scenes rendered, %d programs compiled for %d distinct feature keys\n", rendered, totalPrograms, totalKeys);
+  EXPECT_GT(rendered, 50);
+}
+
+// The material test sheet of docs/materials.md (one glTF material feature per sphere).
+TEST(Render, MaterialSheetMatchesBaseline) {
+  ExpectMatchesBaseline("material_sheet",
+                        RenderToPng(FromWriter(scenegen::BuildMaterialSheetScene(), "sheet"), "material_sheet", Small(240, 240)));
 }
 
 // Subdivision through the whole path: glTF extras -> topology -> OpenSubdiv -> GL.

@@ -23,10 +23,10 @@ struct Fixture {
   Engine engine;
   PrimPath buffer = PrimPath::Parse("/Render/color").value();
 
-  bool Init() {
+  bool Init(const scenegen::GltfWriter& writer = scenegen::BuildDemoScene(), const char* camera = "/Scene/camera/camera") {
     SceneSource src;
     src.path = "demo.glb";
-    src.bytes = std::make_shared<std::vector<std::uint8_t>>(scenegen::BuildDemoScene().ToGlb());
+    src.bytes = std::make_shared<std::vector<std::uint8_t>>(writer.ToGlb());
     if (!scene.Load(src, {})) return false;
     if (auto ok = renderer.Initialize(); !ok) {
       ADD_FAILURE() << ok.error().ToString();
@@ -39,7 +39,7 @@ struct Fixture {
     auto* rb = dynamic_cast<RenderBuffer*>(index->GetBprim(PrimTypeTokens().renderBuffer, buffer));
     rb->Allocate(64, 36, AovFormat::Float32x4, false);
     RenderTask::Params p;
-    p.cameraId = PrimPath::Parse("/Scene/camera/camera").value();
+    p.cameraId = PrimPath::Parse(camera).value();
     p.viewport = {0, 0, 64, 36};
     p.aovBindings = {{AovTokens().color, buffer, nullptr, {}}};
     task = std::make_unique<RenderTask>(p);
@@ -129,4 +129,24 @@ TEST(IncrementalSync, RegisteredMaterialModelRendersAfterANetworkEdit) {
     if (std::abs(px[p] - 0.25f) < 1e-5f && std::abs(px[p + 1] - 0.5f) < 1e-5f && std::abs(px[p + 2] - 0.75f) < 1e-5f) ++glowing;
   }
   EXPECT_GT(glowing, px.size() / 4 / 4);  // spheres and ground: a good part of the frame
+}
+
+// A scene without textures decodes, uploads and binds none; a textured one decodes each image
+// once, however many frames are drawn.
+TEST(IncrementalSync, UntexturedSceneDecodesAndBindsNoTextures) {
+  Fixture plain;
+  ASSERT_TRUE(plain.Init(scenegen::BuildDoubleSidedScene()));
+  plain.Frame();
+  plain.Frame();
+  EXPECT_EQ(plain.scene.GetImagesDecoded(), 0);
+  EXPECT_EQ(plain.Stat("texturesUploaded"), 0);
+  EXPECT_EQ(plain.Stat("textureBinds"), 0);
+  EXPECT_GT(plain.Stat("drawCalls"), 0);
+  Fixture textured;
+  ASSERT_TRUE(textured.Init());
+  textured.Frame();
+  textured.Frame();
+  EXPECT_EQ(textured.scene.GetImagesDecoded(), 1);  // the demo's one checker image
+  EXPECT_EQ(textured.Stat("texturesUploaded"), 1);
+  EXPECT_GT(textured.Stat("textureBinds"), 0);
 }
