@@ -11,6 +11,7 @@ packages=(
   libepoxy-dev libegl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
   glslang-tools
+  python3-dev python3-numpy pybind11-dev
 )
 
 missing=()

@@ -286,6 +286,7 @@ void GltfSceneDelegate::TranslateNode(int nodeIndex, const PrimPath& parentPath,
     }
   }
   node->path = path;
+  _nodePaths[path] = nodeIndex;
   node->local = LocalTransform(n);
   node->world = parentWorld * node->local;
   node->visible = parentVisible;
@@ -555,6 +556,7 @@ glm::dmat4 GltfSceneDelegate::GetTransform(const PrimPath& id) {
   if (auto it = _meshes.find(id); it != _meshes.end()) return _nodes[it->second->nodeIndex]->world;
   if (auto it = _cameras.find(id); it != _cameras.end()) return _nodes[it->second]->world;
   if (auto it = _lights.find(id); it != _lights.end()) return _nodes[it->second]->world;
+  if (auto it = _nodePaths.find(id); it != _nodePaths.end() && _nodes[it->second]) return _nodes[it->second]->world;
   return glm::dmat4(1.0);
 }
 

@@ -98,6 +98,7 @@ class GltfSceneDelegate : public SceneDelegate {
   std::map<PrimPath, MaterialNetwork> _materials;
   std::map<int, PrimPath> _materialPaths;
   std::map<PrimPath, std::unique_ptr<Texture>> _textures;
+  std::map<PrimPath, int> _nodePaths;  // every scene node (Xform) -> glTF node index
   std::map<PrimPath, int> _cameras;  // -> glTF node index
   std::map<PrimPath, int> _lights;   // -> glTF node index
   std::vector<std::unique_ptr<Node>> _nodes;  // per glTF node index, scene nodes only

@@ -14,7 +14,12 @@ add_library(hdgltf_host STATIC host.cpp)
 target_include_directories(hdgltf_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hdgltf_host PUBLIC hdgltf::schema PRIVATE hdgltf_color hdgltf_warnings)
 
+# Conversion to USD ASCII / MaterialX / JSON (used by the CLI, the Python module and tests).
+add_library(hdgltf_convert STATIC convert.cpp)
+target_include_directories(hdgltf_convert PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hdgltf_convert PUBLIC hdgltf::schema PRIVATE PkgConfig::OIIO nlohmann_json::nlohmann_json hdgltf_warnings)
+
 add_executable(hdgltf main.cpp bench.cpp inspect.cpp ${demo_cpp})
-target_link_libraries(hdgltf PRIVATE hdgltf_host hdgltf_io hdgltf_osd_core hdgltf_shadergen hdgltf_scenegen PkgConfig::OIIO CLI11::CLI11 nlohmann_json::nlohmann_json hdgltf_warnings)
+target_link_libraries(hdgltf PRIVATE hdgltf_convert hdgltf_host hdgltf_io hdgltf_osd_core hdgltf_shadergen hdgltf_scenegen PkgConfig::OIIO CLI11::CLI11 nlohmann_json::nlohmann_json hdgltf_warnings)
 install(TARGETS hdgltf RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 add_dependencies(hdgltf hdGltf hdGl)

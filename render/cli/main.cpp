@@ -11,6 +11,7 @@
 
 #include "hdgltf/schema/tokens.h"
 #include "bench.h"
+#include "convert.h"
 #include "inspect.h"
 #include "host.h"
 #include "imageOutput.h"
@@ -171,6 +172,11 @@ int main(int argc, char** argv) {
   render->add_option("--working-space", options.workingSpace, "rendering color space, e.g. lin_rec709 or acescg (default: the config's scene_linear)");
   render->add_flag("-q,--quiet", quiet, "print nothing on success");
 
+  // convert
+  auto* convert = app.add_subcommand("convert", "Write a scene as USD ASCII (.usda), MaterialX (.mtlx) or a JSON dump (.json); textures go to <OUT stem>_textures/");
+  std::string convertInput, convertOutput;
+  convert->add_option("input", convertInput, "scene file (.gltf/.glb)")->required();
+  convert->add_option("output", convertOutput, "OUT.usda | OUT.mtlx | OUT.json")->required();
   // info, validate
   auto* info = app.add_subcommand("info", "What a scene holds and what rendering it needs (no rendering)");
   std::string infoInput;
@@ -217,6 +223,7 @@ int main(int argc, char** argv) {
   }
   if (*bench) return cli::RunBench(benchOptions);
   if (*info) return cli::RunInfo(infoInput, infoJson);
+  if (*convert) return cli::RunConvert(convertInput, convertOutput);
   if (*validate) return cli::RunValidate(validateInputs, validateJson, validateJobs);
   return kExitUsage;
 }

@@ -191,6 +191,10 @@ Expected<void> NodeRegistry::LoadFile(const std::string& path) {
     def.id = Token(jn["id"].get<std::string>());
     def.context = Token(jn.value("context", std::string()));
     def.doc = jn.value("doc", std::string());
+    if (jn.contains("mtlx") && jn["mtlx"].is_object()) {
+      def.mtlxCategory = jn["mtlx"].value("category", std::string());
+      def.mtlxType = jn["mtlx"].value("type", std::string());
+    }
     def.sourceFile = path;
     for (const char* part : {"inputs", "outputs"}) {
       if (!jn.contains(part)) continue;

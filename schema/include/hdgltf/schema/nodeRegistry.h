@@ -50,6 +50,8 @@ struct HDGLTF_API NodeDefinition {
   std::vector<NodeInputDef> inputs;
   std::vector<NodeOutputDef> outputs;
   std::string sourceFile;
+  std::string mtlxCategory;  ///< MaterialX node category ("gltf_image"); empty: not a MaterialX node
+  std::string mtlxType;      ///< MaterialX output type ("color3", "multioutput", ...)
   const NodeInputDef* FindInput(const Token& name) const;
   const NodeOutputDef* FindOutput(const Token& name) const;
 };

@@ -74,6 +74,8 @@ class HDGLTF_API SceneDelegate {
   /// Topology of a basisCurves rprim (linear curves).
   virtual BasisCurvesTopology GetBasisCurvesTopology(const PrimPath& id);
   virtual Range3d GetExtent(const PrimPath& id);
+  /// Object-to-world of a prim; also answers for the transform-only ancestors of prims
+  /// (glTF nodes: Xforms), so a writer can rebuild the hierarchy with local transforms.
   virtual glm::dmat4 GetTransform(const PrimPath& id);
   virtual bool GetVisible(const PrimPath& id);
   virtual bool GetDoubleSided(const PrimPath& id);

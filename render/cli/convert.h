@@ -1,0 +1,30 @@
+#pragma once
+// hdgltf convert: a loaded scene (any scene delegate, read through the schema interfaces
+// only) written as USD ASCII (.usda, UsdGeom + UsdShade UsdPreviewSurface + UsdLux), as a
+// MaterialX document of its material networks (.mtlx, the gltf_pbr nodes), or as a JSON dump
+// of the render index and networks (.json). Textures are written beside the output
+// (<stem>_textures/). Whatever cannot be represented is reported, never dropped silently.
+// The mapping is documented in docs/materials.md ("Conversion to USD and MaterialX").
+#include <string>
+#include <vector>
+
+#include "hdgltf/schema/renderIndex.h"
+#include "hdgltf/schema/result.h"
+#include "hdgltf/schema/sceneDelegate.h"
+
+namespace hdgltf::cli {
+
+struct ConversionReport {
+  std::vector<std::string> warnings;  ///< one line each: what was not representable, and where
+  std::vector<std::string> files;     ///< every file written (the output first)
+};
+
+/// Writes `output` (format by extension) from a populated index of `scene`.
+Expected<ConversionReport> ConvertScene(SceneDelegate& scene, const RenderIndex& index, const std::string& output);
+
+/// The `hdgltf convert IN OUT` command: loads IN through the plugin registry. Exit codes:
+/// 0 written (warnings on stderr), 1 the input failed to load or the output failed to write,
+/// 2 usage error (unknown output extension).
+int RunConvert(const std::string& input, const std::string& output);
+
+}  // namespace hdgltf::cli
