@@ -63,6 +63,16 @@ target_link_libraries(hdgltf_osd INTERFACE ${OSD_CPU_LIBRARY})
 find_package(CLI11 REQUIRED)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+# Python module: Debian's interpreter (/usr/bin/python3, with python3-numpy), never a pyenv
+# shim that may come first on PATH.
+option(HDGLTF_PYTHON "Build the hdgltf Python module (pybind11)" ON)
+if(HDGLTF_PYTHON)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter for the hdgltf module")
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG REQUIRED)
+endif()
 
 include(cmake/HdgltfPlugin.cmake)
 

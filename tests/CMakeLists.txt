@@ -59,3 +59,19 @@ set_tests_properties(install.findPackage PROPERTIES LABELS "install")
 add_test(NAME bench.subdivisionSmoke COMMAND hdgltf bench subdivision --max-level 2 --repeats 1
   --plot ${PROJECT_BINARY_DIR}/test-artifacts/bench_subdivision.png)
 set_tests_properties(bench.subdivisionSmoke PROPERTIES LABELS bench PASS_REGULAR_EXPRESSION "valence-40 dome \\(CC\\) \\| adaptive \\| 2")
+
+# The Python module: every example of docs/python.md runs with Debian's /usr/bin/python3.
+if(HDGLTF_PYTHON)
+  add_test(NAME python.docExamples COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/run_doc_examples.sh
+    ${PROJECT_SOURCE_DIR}/docs/python.md $<TARGET_FILE_DIR:hdgltf_python>)
+  set_tests_properties(python.docExamples PROPERTIES LABELS "python;render")
+endif()
+
+# A batch validate over the whole third-party corpus ends with a failure summary and exit 1
+# (the corpus holds deliberately broken files); skipped when the corpus is absent.
+add_test(NAME corpus.validateBatch COMMAND bash -c
+  "corpus='${PROJECT_SOURCE_DIR}/../shared/corpus'; if [ ! -d \"$corpus\" ]; then echo 'corpus absent: skipped'; exit 0; fi; \
+   '$<TARGET_FILE:hdgltf>' validate \"$corpus\" -j 2 > '${PROJECT_BINARY_DIR}/test-artifacts/corpus_validate.log' 2>/dev/null; rc=$?; \
+   tail -n 40 '${PROJECT_BINARY_DIR}/test-artifacts/corpus_validate.log'; \
+   [ $rc -eq 1 ] && grep -Eq '^[0-9]+ files, [0-9]+ valid, [1-9][0-9]* invalid' '${PROJECT_BINARY_DIR}/test-artifacts/corpus_validate.log'")
+set_tests_properties(corpus.validateBatch PROPERTIES LABELS "corpus;cli")

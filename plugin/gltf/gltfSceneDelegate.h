@@ -56,15 +56,15 @@ class GltfSceneDelegate : public SceneDelegate {
 
   // --- Scripted edits (call between renders, on the thread that drives the engine) ------
   /// Sets a parameter of a node in a material network; marks the material DirtyParams.
-  Expected<void> SetMaterialParameter(const PrimPath& nodePath, const Token& input, const Value& value);
+  Expected<void> SetMaterialParameter(const PrimPath& nodePath, const Token& input, const Value& value) override;
   /// How many texture images were decoded so far (each at most once, only when asked for).
   int GetImagesDecoded() const { return _imagesDecoded.load(); }
   /// Replaces a material's whole network (any registered material model); marks DirtyResource.
-  Expected<void> SetMaterialNetwork(const PrimPath& materialId, MaterialNetwork network);
+  Expected<void> SetMaterialNetwork(const PrimPath& materialId, MaterialNetwork network) override;
   /// Replaces a glTF node's local transform; marks the rprims/cameras/lights under it.
-  Expected<void> SetNodeLocalTransform(const std::string& nodeName, const glm::dmat4& local);
+  Expected<void> SetNodeLocalTransform(const std::string& nodeName, const glm::dmat4& local) override;
   /// Shows or hides a glTF node and its descendants; marks their rprims DirtyVisibility.
-  Expected<void> SetNodeVisible(const std::string& nodeName, bool visible);
+  Expected<void> SetNodeVisible(const std::string& nodeName, bool visible) override;
 
   /// How many images have been decoded so far (laziness tests, statistics).
   std::size_t GetDecodedImageCount() const;

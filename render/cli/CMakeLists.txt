@@ -15,7 +15,7 @@ target_include_directories(hdgltf_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hdgltf_host PUBLIC hdgltf::schema PRIVATE hdgltf_color hdgltf_warnings)
 
 # Conversion to USD ASCII / MaterialX / JSON (used by the CLI, the Python module and tests).
-add_library(hdgltf_convert STATIC convert.cpp)
+add_library(hdgltf_convert STATIC convert.cpp batch.cpp)
 target_include_directories(hdgltf_convert PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hdgltf_convert PUBLIC hdgltf::schema PRIVATE PkgConfig::OIIO nlohmann_json::nlohmann_json hdgltf_warnings)
 

@@ -18,6 +18,7 @@
 #include "hdgltf/schema/nodeRegistry.h"
 #include "hdgltf/schema/pluginRegistry.h"
 #include "hdgltf/schema/tokens.h"
+#include "batch.h"
 #include "recordingDelegate.h"
 
 namespace hdgltf::cli {
@@ -909,43 +910,84 @@ Expected<ConversionReport> ConvertScene(SceneDelegate& scene, const RenderIndex&
   return report;
 }
 
-int RunConvert(const std::string& input, const std::string& output) {
-  const std::string ext = fs::path(output).extension().string();
-  if (ext != ".usda" && ext != ".mtlx" && ext != ".json") {
-    std::cerr << "hdgltf: " << output << ": unknown output format '" << ext << "' (use .usda, .mtlx or .json)\n";
-    return 2;
-  }
+namespace {
+// Loads and converts one file; returns "" or a one-line error. Warnings are appended.
+std::string ConvertOne(const std::string& input, const std::string& output, std::vector<std::string>& messages) {
   PluginRegistry& reg = PluginRegistry::GetInstance();
   auto type = reg.FindSceneDelegateForExtension(fs::path(input).extension().string());
   if (!type) {
     Error e = type.error();
     e.file = input;
-    std::cerr << "hdgltf: " << e.ToString() << "\n";
-    return 1;
+    return e.ToString();
   }
   auto scene = reg.CreateSceneDelegate(type->typeName);
-  if (!scene) {
-    std::cerr << "hdgltf: " << scene.error().ToString() << "\n";
-    return 1;
-  }
+  if (!scene) return scene.error().ToString();
   SceneSource src;
   src.path = input;
-  if (auto ok = (*scene)->Load(src, {}); !ok) {
-    std::cerr << "hdgltf: " << ok.error().ToString() << "\n";
-    return 1;
-  }
+  if (auto ok = (*scene)->Load(src, {}); !ok) return ok.error().ToString();
   RecordingRenderDelegate rd;
   RenderIndex index(rd);
   (*scene)->Populate(index);
   auto report = ConvertScene(**scene, index, output);
-  for (const Diagnostic& d : (*scene)->GetDiagnostics()) std::cerr << "hdgltf: " << d.ToString() << "\n";
-  if (!report) {
-    std::cerr << "hdgltf: " << report.error().ToString() << "\n";
+  for (const Diagnostic& d : (*scene)->GetDiagnostics()) messages.push_back(d.ToString());
+  if (!report) return report.error().ToString();
+  for (const std::string& w : report->warnings) messages.push_back("warning: " + w);
+  messages.push_back("wrote " + output + " (" + std::to_string(report->files.size()) + " files, " +
+                     std::to_string(report->warnings.size()) + " warnings)");
+  return {};
+}
+bool KnownFormat(const std::string& ext) { return ext == ".usda" || ext == ".mtlx" || ext == ".json"; }
+}  // namespace
+
+int RunConvert(const std::string& input, const std::string& output) {
+  const std::string ext = fs::path(output).extension().string();
+  if (!KnownFormat(ext)) {
+    std::cerr << "hdgltf: " << output << ": unknown output format '" << ext << "' (use .usda, .mtlx or .json)\n";
+    return 2;
+  }
+  std::vector<std::string> messages;
+  const std::string error = ConvertOne(input, output, messages);
+  for (const std::string& m : messages) std::cerr << "hdgltf: " << m << "\n";
+  if (!error.empty()) {
+    std::cerr << "hdgltf: " << error << "\n";
     return 1;
   }
-  for (const std::string& w : report->warnings) std::cerr << "hdgltf: warning: " << w << "\n";
-  std::fprintf(stderr, "hdgltf: wrote %s (%zu files, %zu warnings)\n", output.c_str(), report->files.size(), report->warnings.size());
   return 0;
+}
+
+int RunConvertBatch(const std::vector<std::string>& inputs, const std::string& outDir, const std::string& format, int jobs) {
+  if (!KnownFormat("." + format)) {
+    std::cerr << "hdgltf: unknown format '" << format << "' (usda, mtlx, json)\n";
+    return 2;
+  }
+  std::vector<std::string> missing;
+  const std::vector<std::string> files = ExpandInputs(inputs, missing);
+  std::error_code ec;
+  fs::create_directories(outDir, ec);
+  if (ec) {
+    std::cerr << "hdgltf: " << outDir << ": " << ec.message() << "\n";
+    return 1;
+  }
+  // Outputs named by stem; repeated stems get the input's index to stay distinct.
+  std::vector<std::string> outputs(files.size());
+  std::map<std::string, int> stems;
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    std::string stem = fs::path(files[i]).stem().string();
+    if (stems[stem]++) stem += "_" + std::to_string(i);
+    outputs[i] = (fs::path(outDir) / (stem + "." + format)).string();
+  }
+  const std::vector<std::string> errors = RunBatch(files, jobs, false, [&](std::size_t k) {
+    std::vector<std::string> messages;
+    return ConvertOne(files[k], outputs[k], messages);
+  });
+  std::size_t failed = missing.size();
+  for (const std::string& e : errors) failed += !e.empty();
+  std::printf("%zu files, %zu converted, %zu failed\n", files.size() + missing.size(), files.size() + missing.size() - failed, failed);
+  for (const std::string& e : errors) {
+    if (!e.empty()) std::printf("  %s\n", e.c_str());
+  }
+  for (const std::string& m : missing) std::printf("  %s: no such file\n", m.c_str());
+  return failed ? 1 : 0;
 }
 
 }  // namespace hdgltf::cli

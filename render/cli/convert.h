@@ -27,4 +27,8 @@ Expected<ConversionReport> ConvertScene(SceneDelegate& scene, const RenderIndex&
 /// 2 usage error (unknown output extension).
 int RunConvert(const std::string& input, const std::string& output);
 
+/// Batch: every input (files, directories, globs) to `outDir`/<stem>.<format> on `jobs`
+/// threads; progress on stderr; a failure summary at the end. Exit 0 when all converted.
+int RunConvertBatch(const std::vector<std::string>& inputs, const std::string& outDir, const std::string& format, int jobs);
+
 }  // namespace hdgltf::cli

@@ -17,6 +17,7 @@
 #include "hdgltf/schema/pluginRegistry.h"
 #include "hdgltf/schema/renderIndex.h"
 #include "hdgltf/schema/tokens.h"
+#include "batch.h"
 #include "programKeys.h"
 #include "recordingDelegate.h"
 
@@ -116,28 +117,6 @@ json DiagnosticsJson(const std::vector<Diagnostic>& ds) {
   return out;
 }
 
-std::vector<std::string> Expand(const std::vector<std::string>& inputs, std::vector<std::string>& missing) {
-  std::vector<std::string> files;
-  for (const std::string& in : inputs) {
-    std::error_code ec;
-    if (fs::is_directory(in, ec)) {
-      std::vector<std::string> found;
-      for (auto it = fs::recursive_directory_iterator(in, fs::directory_options::skip_permission_denied, ec);
-           it != fs::recursive_directory_iterator(); it.increment(ec)) {
-        const std::string ext = it->path().extension().string();
-        if (it->is_regular_file(ec) && (ext == ".gltf" || ext == ".glb")) found.push_back(it->path().string());
-      }
-      std::sort(found.begin(), found.end());
-      files.insert(files.end(), found.begin(), found.end());
-    } else if (fs::exists(in, ec)) {
-      files.push_back(in);
-    } else {
-      missing.push_back(in);
-    }
-  }
-  return files;
-}
-
 }  // namespace
 
 int RunInfo(const std::string& input, bool asJson) {
@@ -173,26 +152,12 @@ int RunInfo(const std::string& input, bool asJson) {
 
 int RunValidate(const std::vector<std::string>& inputs, bool asJson, int jobs) {
   std::vector<std::string> missing;
-  const std::vector<std::string> files = Expand(inputs, missing);
+  const std::vector<std::string> files = ExpandInputs(inputs, missing);
   std::vector<Inspection> results(files.size());
-  std::atomic<std::size_t> next{0}, done{0};
-  std::mutex printMutex;
-  const bool progress = !asJson;
-  auto worker = [&] {
-    for (std::size_t k = next++; k < files.size(); k = next++) {
-      results[k] = Inspect(files[k]);
-      const std::size_t n = ++done;
-      if (progress) {
-        std::lock_guard lock(printMutex);
-        const bool ok = !results[k].error;
-        std::printf("[%zu/%zu] %s: %s\n", n, files.size(), files[k].c_str(), ok ? "valid" : "INVALID");
-        std::fflush(stdout);
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int j = 0; j < std::max(1, jobs); ++j) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
+  RunBatch(files, jobs, asJson, [&](std::size_t k) {
+    results[k] = Inspect(files[k]);
+    return results[k].error ? results[k].error->ToString() : std::string();
+  });
 
   std::size_t invalid = missing.size();
   json report = json::array();

@@ -174,9 +174,14 @@ int main(int argc, char** argv) {
 
   // convert
   auto* convert = app.add_subcommand("convert", "Write a scene as USD ASCII (.usda), MaterialX (.mtlx) or a JSON dump (.json); textures go to <OUT stem>_textures/");
-  std::string convertInput, convertOutput;
-  convert->add_option("input", convertInput, "scene file (.gltf/.glb)")->required();
-  convert->add_option("output", convertOutput, "OUT.usda | OUT.mtlx | OUT.json")->required();
+  std::vector<std::string> convertArgs;
+  std::string convertOutDir, convertFormat = "usda";
+  int convertJobs = 1;
+  convert->add_option("args", convertArgs, "INPUT OUT.(usda|mtlx|json), or with --out-dir: INPUTS... (files, directories, globs)")
+      ->required();
+  convert->add_option("--out-dir", convertOutDir, "batch mode: write <stem>.<format> for every input into this directory");
+  convert->add_option("--format", convertFormat, "batch mode output format")->check(CLI::IsMember({"usda", "mtlx", "json"}))->capture_default_str();
+  convert->add_option("-j,--jobs", convertJobs, "parallel jobs (batch mode)")->capture_default_str()->check(CLI::Range(1, 64));
   // info, validate
   auto* info = app.add_subcommand("info", "What a scene holds and what rendering it needs (no rendering)");
   std::string infoInput;
@@ -223,7 +228,14 @@ int main(int argc, char** argv) {
   }
   if (*bench) return cli::RunBench(benchOptions);
   if (*info) return cli::RunInfo(infoInput, infoJson);
-  if (*convert) return cli::RunConvert(convertInput, convertOutput);
+  if (*convert) {
+    if (!convertOutDir.empty()) return cli::RunConvertBatch(convertArgs, convertOutDir, convertFormat, convertJobs);
+    if (convertArgs.size() != 2) {
+      std::cerr << "hdgltf: convert takes INPUT OUTPUT (or INPUTS... --out-dir DIR)\n";
+      return 2;
+    }
+    return cli::RunConvert(convertArgs[0], convertArgs[1]);
+  }
   if (*validate) return cli::RunValidate(validateInputs, validateJson, validateJobs);
   return kExitUsage;
 }

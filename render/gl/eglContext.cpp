@@ -2,12 +2,32 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <map>
+#include <mutex>
 #include <vector>
 
 #include <epoxy/egl.h>
 #include <epoxy/gl.h>
 
 namespace hdgltf::gl {
+
+namespace {
+// EGL displays are process-wide and eglTerminate invalidates every context on one, so
+// several contexts (several render delegates, e.g. Python scenes) share a display by count.
+std::mutex& DisplayMutex() {
+  static std::mutex m;
+  return m;
+}
+std::map<void*, int>& DisplayUsers() {
+  static std::map<void*, int> users;
+  return users;
+}
+// Failed attempts must not terminate a display another context is using.
+void TerminateIfUnused(EGLDisplay d) {
+  std::lock_guard lock(DisplayMutex());
+  if (!DisplayUsers().count(d)) eglTerminate(d);
+}
+}  // namespace
 namespace {
 
 bool HasExtension(const char* list, const char* ext) {
@@ -59,11 +79,20 @@ std::vector<Candidate> Displays() {
 
 }  // namespace
 
+
 EglContext::~EglContext() {
-  if (_display) {
-    eglMakeCurrent(_display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-    if (_context) eglDestroyContext(_display, _context);
+  if (!_display) return;
+  // Another delegate's context may be current on this thread: keep it current.
+  const EGLContext current = eglGetCurrentContext();
+  const EGLDisplay currentDisplay = eglGetCurrentDisplay();
+  if (current == _context) eglMakeCurrent(_display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+  if (_context) eglDestroyContext(_display, _context);
+  std::lock_guard lock(DisplayMutex());
+  if (--DisplayUsers()[_display] <= 0) {
+    DisplayUsers().erase(_display);
     eglTerminate(_display);
+  } else if (current != EGL_NO_CONTEXT && current != _context) {
+    eglMakeCurrent(currentDisplay, EGL_NO_SURFACE, EGL_NO_SURFACE, current);
   }
 }
 
@@ -78,7 +107,7 @@ Expected<void> EglContext::Create() {
     const char* exts = eglQueryString(c.display, EGL_EXTENSIONS);
     if (!HasExtension(exts, "EGL_KHR_surfaceless_context") || !eglBindAPI(EGL_OPENGL_API)) {
       tried += " " + c.name + ": no surfaceless desktop GL;";
-      eglTerminate(c.display);
+      TerminateIfUnused(c.display);
       continue;
     }
     const EGLint configAttribs[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
@@ -88,7 +117,7 @@ Expected<void> EglContext::Create() {
     if (!eglChooseConfig(c.display, configAttribs, &config, 1, &numConfigs) || numConfigs < 1) {
       if (!noConfig) {
         tried += " " + c.name + ": no OpenGL config;";
-        eglTerminate(c.display);
+        TerminateIfUnused(c.display);
         continue;
       }
       config = nullptr;  // EGL_NO_CONFIG_KHR
@@ -103,17 +132,21 @@ Expected<void> EglContext::Create() {
     }
     if (ctx == EGL_NO_CONTEXT) {
       tried += " " + c.name + ": no GL 4.1+ core context;";
-      eglTerminate(c.display);
+      TerminateIfUnused(c.display);
       continue;
     }
     if (!eglMakeCurrent(c.display, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx)) {
       tried += " " + c.name + ": eglMakeCurrent failed;";
       eglDestroyContext(c.display, ctx);
-      eglTerminate(c.display);
+      TerminateIfUnused(c.display);
       continue;
     }
     _display = c.display;
     _context = ctx;
+    {
+      std::lock_guard lock(DisplayMutex());
+      ++DisplayUsers()[_display];
+    }
     _description = c.name + ": " + reinterpret_cast<const char*>(glGetString(GL_VENDOR)) + " " +
                    reinterpret_cast<const char*>(glGetString(GL_RENDERER)) + ", OpenGL " +
                    reinterpret_cast<const char*>(glGetString(GL_VERSION));

@@ -37,4 +37,17 @@ PrimPath SceneDelegate::GetInstancerId(const PrimPath&) { return {}; }
 ValueArray<int> SceneDelegate::GetInstanceIndices(const PrimPath&, const PrimPath&) { return {}; }
 glm::dmat4 SceneDelegate::GetInstancerTransform(const PrimPath&) { return glm::dmat4(1.0); }
 
+Expected<void> SceneDelegate::SetMaterialParameter(const PrimPath&, const Token&, const Value&) {
+  return MakeError(ErrorCode::Unsupported, "this scene delegate does not support edits");
+}
+Expected<void> SceneDelegate::SetMaterialNetwork(const PrimPath&, MaterialNetwork) {
+  return MakeError(ErrorCode::Unsupported, "this scene delegate does not support edits");
+}
+Expected<void> SceneDelegate::SetNodeLocalTransform(const std::string&, const glm::dmat4&) {
+  return MakeError(ErrorCode::Unsupported, "this scene delegate does not support edits");
+}
+Expected<void> SceneDelegate::SetNodeVisible(const std::string&, bool) {
+  return MakeError(ErrorCode::Unsupported, "this scene delegate does not support edits");
+}
+
 }  // namespace hdgltf

@@ -51,6 +51,20 @@ mkdir -p "$work/batch/sub"; cp "$work/quad.gltf" "$work/quad.bin" "$work"/quad_*
 check validate_batch bash -c "'$hdgltf' validate '$work/batch' -j 2 > '$work/batch.log'; [ \$? -eq 1 ] && grep -q '2 files, 1 valid, 1 invalid' '$work/batch.log' && grep -q 'badmesh.gltf: /nodes/0/mesh' '$work/batch.log'"
 check validate_json bash -c "'$hdgltf' validate '$work/batch' --json | grep -q '\"invalid\": 1'"
 
+check validate_glob bash -c "'$hdgltf' validate '$work/batch/*.gltf' > '$work/glob.log'; [ \$? -eq 0 ] && grep -q '1 files, 1 valid, 0 invalid' '$work/glob.log'"
+check validate_progress_lines bash -c "'$hdgltf' validate '$work/batch' 2>&1 >/dev/null | grep -q '^\[2/2\]'"
+
+# 5c. convert: USD ASCII / MaterialX / JSON with textures beside the output; batch mode.
+check convert_usda bash -c "'$hdgltf' convert '$work/quad.gltf' '$work/conv/quad.usda' && head -1 '$work/conv/quad.usda' | grep -q '#usda 1.0' && grep -q 'UsdUVTexture' '$work/conv/quad.usda' && ls '$work/conv/quad_textures/' | grep -q png"
+check convert_mtlx bash -c "'$hdgltf' convert '$work/quad.gltf' '$work/conv/quad.mtlx' && grep -q '<gltf_pbr ' '$work/conv/quad.mtlx'"
+check convert_json bash -c "'$hdgltf' convert '$work/quad.gltf' '$work/conv/quad.json' && grep -q '\"rprims\"' '$work/conv/quad.json'"
+check convert_bad_format expect_exit 2 "unknown output format" "$hdgltf" convert "$work/quad.gltf" "$work/conv/quad.obj"
+check convert_bad_input expect_exit 1 "badmesh.gltf: /nodes/0/mesh" "$hdgltf" convert "$work/badmesh.gltf" "$work/conv/bad.usda"
+check convert_batch bash -c "'$hdgltf' convert '$work/batch' --out-dir '$work/conv/batch' --format json -j 2 > '$work/convbatch.log'; [ \$? -eq 1 ] && grep -q '2 files, 1 converted, 1 failed' '$work/convbatch.log' && [ -s '$work/conv/batch/quad.json' ]"
+for sub in render info validate convert bench; do
+  check "help_$sub" bash -c "'$hdgltf' $sub --help | grep -qi usage"
+done
+
 # 6. Color: $OCIO / --ocio-config select another config (a studio-style ACES config works
 #    and changes the output); a missing or broken config is an error, not a fallback.
 studio="$(dirname "$0")/data/studio_aces.ocio"

@@ -20,6 +20,15 @@ cmake --build "$work/host" > "$work/host-build.log"
 "$build/bin/hdgltf_scenegen" quad "$work/quad.glb"
 "$work/host/plugin_host" "$work/quad.glb" "$work/quad.ppm"
 test "$(head -c 2 "$work/quad.ppm")" = "P6"
+# The installed Python module (when built) finds the installed core library and plugins.
+if [ -d "$work/prefix/lib/python3/dist-packages" ]; then
+  PYTHONPATH="$work/prefix/lib/python3/dist-packages" /usr/bin/python3 -c "
+import hdgltf, sys
+s = hdgltf.Scene(sys.argv[1])
+img = s.render(32, 32)
+assert img.shape == (32, 32, 4) and img[..., :3].max() > 0.05
+" "$work/quad.glb"
+fi
 mv "$work/prefix/lib/hdgltf/plugins" "$work/moved_plugins"
 if "$work/host/plugin_host" "$work/quad.glb" "$work/none.ppm" 2> "$work/none.log"; then echo "found plugins without manifests"; exit 1; fi
 grep -q "no scene delegate plugin" "$work/none.log"

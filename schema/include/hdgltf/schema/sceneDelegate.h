@@ -98,6 +98,17 @@ class HDGLTF_API SceneDelegate {
   virtual PrimPath GetInstancerId(const PrimPath& prototypeId);
   virtual ValueArray<int> GetInstanceIndices(const PrimPath& instancerId, const PrimPath& prototypeId);
   virtual glm::dmat4 GetInstancerTransform(const PrimPath& instancerId);
+
+  // --- Scripted edits (hosts, Python) --------------------------------------------------
+  // Each marks only the prims it affects dirty in the index it populated; the next render
+  // re-syncs just those. The defaults return ErrorCode::Unsupported.
+  /// Sets `input` of material network node `nodePath` (a child of the material's path).
+  virtual Expected<void> SetMaterialParameter(const PrimPath& nodePath, const Token& input, const Value& value);
+  /// Replaces a material's whole network.
+  virtual Expected<void> SetMaterialNetwork(const PrimPath& materialId, MaterialNetwork network);
+  /// Sets the local transform of the scene node named `nodeName` (its descendants follow).
+  virtual Expected<void> SetNodeLocalTransform(const std::string& nodeName, const glm::dmat4& local);
+  virtual Expected<void> SetNodeVisible(const std::string& nodeName, bool visible);
 };
 
 }  // namespace hdgltf
