@@ -65,6 +65,11 @@ if(HDGLTF_PYTHON)
   add_test(NAME python.docExamples COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/run_doc_examples.sh
     ${PROJECT_SOURCE_DIR}/docs/python.md $<TARGET_FILE_DIR:hdgltf_python>)
   set_tests_properties(python.docExamples PROPERTIES LABELS "python;render")
+  if(HDGLTF_SANITIZE)
+    # An ASan-built module needs the runtime loaded first; the interpreter itself leaks by design.
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan_lib OUTPUT_STRIP_TRAILING_WHITESPACE)
+    set_tests_properties(python.docExamples PROPERTIES ENVIRONMENT "LD_PRELOAD=${asan_lib};ASAN_OPTIONS=detect_leaks=0")
+  endif()
 endif()
 
 # A batch validate over the whole third-party corpus ends with a failure summary and exit 1

@@ -3,6 +3,6 @@
 add_library(hdgltf_gltf_core STATIC
   accessorReader.cpp materialTranslator.cpp imageDecoder.cpp gltfSceneDelegate.cpp)
 target_include_directories(hdgltf_gltf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hdgltf_gltf_core PUBLIC hdgltf::schema PRIVATE TinyGLTF::TinyGLTF PkgConfig::OIIO TBB::tbb hdgltf_warnings)
+target_link_libraries(hdgltf_gltf_core PUBLIC hdgltf::schema PRIVATE TinyGLTF::TinyGLTF PkgConfig::OIIO TBB::tbb nlohmann_json::nlohmann_json hdgltf_warnings)
 
 hdgltf_add_plugin(NAME hdGltf SOURCES pluginEntry.cpp LINK hdgltf_gltf_core)

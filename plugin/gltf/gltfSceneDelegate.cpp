@@ -3,12 +3,15 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <cctype>
 #include <cstring>
+#include <optional>
 #include <set>
 
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/matrix.hpp>
+#include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
 
 #include "accessorReader.h"
@@ -148,6 +151,64 @@ bool StoreEncodedImage(tinygltf::Image* image, const int index, std::string*, st
   return true;
 }
 
+// Security (docs/architecture.md): a buffer or image URI must be a data: URI or a relative
+// path that stays inside the asset's directory. Checked on the JSON before tinygltf resolves
+// anything, so the error can name the exact pointer.
+std::string PercentDecode(const std::string& s) {
+  std::string out;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] == '%' && i + 2 < s.size() && std::isxdigit(static_cast<unsigned char>(s[i + 1])) &&
+        std::isxdigit(static_cast<unsigned char>(s[i + 2]))) {
+      out += char(std::stoi(s.substr(i + 1, 2), nullptr, 16));
+      i += 2;
+    } else {
+      out += s[i];
+    }
+  }
+  return out;
+}
+std::string UriProblem(const std::string& raw) {
+  if (raw.rfind("data:", 0) == 0) return {};
+  const std::string uri = PercentDecode(raw);
+  const auto colon = uri.find(':'), slash = uri.find('/');
+  if (colon != std::string::npos && (slash == std::string::npos || colon < slash)) return "has a scheme other than data:";
+  if (!uri.empty() && (uri[0] == '/' || uri[0] == '\\')) return "is an absolute path";
+  const fs::path normal = fs::path(uri).lexically_normal();
+  if (!normal.empty() && *normal.begin() == "..") return "leaves the asset's directory";
+  return {};
+}
+std::optional<Error> CheckUris(const std::vector<std::uint8_t>& bytes, bool binary, const std::string& file) {
+  std::string text;
+  if (binary) {
+    // GLB: 12-byte header, then the JSON chunk (length, type 'JSON', data); bounds-checked.
+    if (bytes.size() < 20) return std::nullopt;  // tinygltf reports the truncation
+    std::uint32_t length = 0, type = 0;
+    std::memcpy(&length, bytes.data() + 12, 4);
+    std::memcpy(&type, bytes.data() + 16, 4);
+    if (type != 0x4E4F534Au || length > bytes.size() - 20) return std::nullopt;
+    text.assign(reinterpret_cast<const char*>(bytes.data()) + 20, length);
+  } else {
+    text.assign(bytes.begin(), bytes.end());
+  }
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) return std::nullopt;  // tinygltf reports the syntax error
+  for (const char* array : {"buffers", "images"}) {
+    auto it = j.find(array);
+    if (it == j.end() || !it->is_array()) continue;
+    for (std::size_t i = 0; i < it->size(); ++i) {
+      const auto& e = (*it)[i];
+      if (!e.is_object() || !e.contains("uri") || !e["uri"].is_string()) continue;
+      const std::string uri = e["uri"].get<std::string>();
+      if (const std::string why = UriProblem(uri); !why.empty()) {
+        return MakeError(ErrorCode::FileRead, "refusing URI '" + uri.substr(0, 200) + "': outside the asset's directory (it " + why +
+                         "; only data: URIs and relative paths inside it are read)", file,
+                         "/" + std::string(array) + "/" + std::to_string(i) + "/uri");
+      }
+    }
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 GltfSceneDelegate::GltfSceneDelegate() : _model(std::make_unique<tinygltf::Model>()) {}
@@ -188,6 +249,7 @@ Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoa
   std::string err, warn;
   bool ok = false;
   const bool binary = bytes->size() >= 4 && std::equal(bytes->begin(), bytes->begin() + 4, "glTF");
+  if (auto bad = CheckUris(*bytes, binary, _file)) return *bad;
   try {
     if (binary) {
       ok = loader.LoadBinaryFromMemory(_model.get(), &err, &warn, bytes->data(), unsigned(bytes->size()), _baseDir);

@@ -91,6 +91,7 @@ EglContext::~EglContext() {
   if (--DisplayUsers()[_display] <= 0) {
     DisplayUsers().erase(_display);
     eglTerminate(_display);
+    if (DisplayUsers().empty()) eglReleaseThread();  // frees EGL's per-thread state
   } else if (current != EGL_NO_CONTEXT && current != _context) {
     eglMakeCurrent(currentDisplay, EGL_NO_SURFACE, EGL_NO_SURFACE, current);
   }

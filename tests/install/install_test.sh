@@ -21,7 +21,8 @@ cmake --build "$work/host" > "$work/host-build.log"
 "$work/host/plugin_host" "$work/quad.glb" "$work/quad.ppm"
 test "$(head -c 2 "$work/quad.ppm")" = "P6"
 # The installed Python module (when built) finds the installed core library and plugins.
-if [ -d "$work/prefix/lib/python3/dist-packages" ]; then
+# (Skipped for sanitizer builds: python.docExamples covers the module there.)
+if [ -d "$work/prefix/lib/python3/dist-packages" ] && [ -z "$cxxflags" ]; then
   PYTHONPATH="$work/prefix/lib/python3/dist-packages" /usr/bin/python3 -c "
 import hdgltf, sys
 s = hdgltf.Scene(sys.argv[1])

@@ -362,3 +362,40 @@ TEST(GltfSceneDelegate, BadSubdivisionExtrasWarnAndFallBack) {
   EXPECT_EQ(l->scene->GetDisplayStyle(P("/Scene/tri/prim0")).refineLevel, 8);
   EXPECT_EQ(l->scene->GetMeshTopology(P("/Scene/tri/prim0")).faceVertexCounts, std::vector<int>{3});
 }
+
+TEST(GltfSceneDelegate, AbsoluteParentAndSchemeUrisAreRefused) {
+  const fs::path dir = TempDir("uris");
+  fs::create_directories(dir / "a" / "b");
+  for (const char* uri : {"../../etc/passwd", "/etc/passwd", "../../../../../../../../etc/passwd", "file:///etc/passwd"}) {
+    SCOPED_TRACE(uri);
+    std::ofstream(dir / "a" / "b" / "x.gltf") << TriangleGltf([&](json& j) { j["buffers"][0]["uri"] = uri; });
+    GltfSceneDelegate d;
+    SceneSource src;
+    src.path = (dir / "a" / "b" / "x.gltf").string();
+    auto ok = d.Load(src, {});
+    ASSERT_FALSE(ok);  // never reads /etc/passwd
+    EXPECT_NE(ok.error().ToString().find("x.gltf"), std::string::npos) << ok.error().ToString();
+    const std::string msg = ok.error().message;
+    EXPECT_TRUE(msg.find("outside the asset's directory") != std::string::npos || msg.find("cannot read") != std::string::npos ||
+                msg.find("File read error") != std::string::npos)
+        << msg;
+  }
+}
+
+TEST(GltfSceneDelegate, EditOfOneOfAHundredMaterialsResyncsOnlyThatMaterial) {
+  scenegen::GltfWriter w;
+  const int geo = w.AddGeometry(scenegen::MakePlane(1.0f, 1.0f));
+  for (int i = 0; i < 100; ++i) {
+    const int mat = w.AddMaterial({{"name", "m" + std::to_string(i)}, {"pbrMetallicRoughness", {{"roughnessFactor", i / 100.0}}}});
+    const int mesh = w.AddMesh(geo, mat);
+    for (int k = 0; k < 2; ++k) w.AddRootNode({{"name", "n" + std::to_string(i) + "_" + std::to_string(k)}, {"mesh", mesh}});
+  }
+  auto l = Load(FromWriter(w, "hundred"));
+  ASSERT_TRUE(l);
+  EXPECT_EQ(l->index->GetSprimIds(Token("material")).size(), 100u);
+  EXPECT_EQ(l->index->SyncAll(), 300u);  // 200 rprims + 100 materials
+  l->renderDelegate.log.events.clear();
+  ASSERT_TRUE(l->scene->SetMaterialParameter(P("/Materials/m57_57/surface"), Token("roughness"), 0.25f));
+  EXPECT_EQ(l->index->SyncAll(), 1u);
+  EXPECT_EQ(l->renderDelegate.log.events, std::vector<std::string>{"sprim:/Materials/m57_57"});
+}
