@@ -23,6 +23,7 @@ endif()
 option(HDGLTF_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ${_hdgltf_werror_default})
 option(HDGLTF_BUILD_TESTS "Build the test suite" ON)
 option(HDGLTF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HDGLTF_FUZZ "Build the libFuzzer targets (clang only; tests/fuzz)" OFF)
 
 include(GNUInstallDirs)
 # Build tree mirrors the install tree, so plugins are found the same way in both.
@@ -34,8 +35,16 @@ set(HDGLTF_PLUGIN_BUILD_DIR ${PROJECT_BINARY_DIR}/${HDGLTF_PLUGIN_SUBDIR})
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR};$ORIGIN/../../..")
 
 add_library(hdgltf_warnings INTERFACE)
-target_compile_options(hdgltf_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local
-  $<$<BOOL:${HDGLTF_WARNINGS_AS_ERRORS}>:-Werror>)
+target_compile_options(hdgltf_warnings INTERFACE -Wall -Wextra -Wpedantic
+  $<$<CXX_COMPILER_ID:GNU>:-Wshadow=local> $<$<BOOL:${HDGLTF_WARNINGS_AS_ERRORS}>:-Werror>)
+if(HDGLTF_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "HDGLTF_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Coverage instrumentation and sanitizers everywhere; only the fuzz target links libFuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(HDGLTF_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -80,6 +89,10 @@ add_subdirectory(schema)
 add_subdirectory(testenv)
 add_subdirectory(plugin)
 add_subdirectory(render)
+
+if(HDGLTF_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 if(HDGLTF_BUILD_TESTS)
   enable_testing()

@@ -12,6 +12,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
   glslang-tools
   python3-dev python3-numpy pybind11-dev
+  clang libclang-rt-14-dev
 )
 
 missing=()

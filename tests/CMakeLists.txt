@@ -67,8 +67,11 @@ if(HDGLTF_PYTHON)
   set_tests_properties(python.docExamples PROPERTIES LABELS "python;render")
   if(HDGLTF_SANITIZE)
     # An ASan-built module needs the runtime loaded first; the interpreter itself leaks by design.
+    # libstdc++ is preloaded too, so ASan's __cxa_throw interceptor resolves (exceptions
+    # cross into Python as RuntimeError).
     execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan_lib OUTPUT_STRIP_TRAILING_WHITESPACE)
-    set_tests_properties(python.docExamples PROPERTIES ENVIRONMENT "LD_PRELOAD=${asan_lib};ASAN_OPTIONS=detect_leaks=0")
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so.6 OUTPUT_VARIABLE stdcxx_lib OUTPUT_STRIP_TRAILING_WHITESPACE)
+    set_tests_properties(python.docExamples PROPERTIES ENVIRONMENT "LD_PRELOAD=${asan_lib}:${stdcxx_lib};ASAN_OPTIONS=detect_leaks=0")
   endif()
 endif()
 
@@ -80,3 +83,9 @@ add_test(NAME corpus.validateBatch COMMAND bash -c
    tail -n 40 '${PROJECT_BINARY_DIR}/test-artifacts/corpus_validate.log'; \
    [ $rc -eq 1 ] && grep -Eq '^[0-9]+ files, [0-9]+ valid, [1-9][0-9]* invalid' '${PROJECT_BINARY_DIR}/test-artifacts/corpus_validate.log'")
 set_tests_properties(corpus.validateBatch PROPERTIES LABELS "corpus;cli")
+
+# Fuzzing: the loader fuzz target, built with clang in its own tree, runs for 60 s on the
+# generated scenes as seeds; any crash, leak, timeout or out-of-memory fails the test.
+add_test(NAME fuzz.loader COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzzer.sh
+  ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/fuzz $<TARGET_FILE:hdgltf_scenegen_tool> 60)
+set_tests_properties(fuzz.loader PROPERTIES LABELS fuzz TIMEOUT 900)

@@ -56,7 +56,14 @@ Expected<std::shared_ptr<const ImageData>> DecodeImage(const std::vector<std::ui
     img->format = ImageData::Format::Float32;
     bytesPerChannel = 4;
   }
-  img->pixels.resize(std::size_t(spec.width) * spec.height * img->channels * bytesPerChannel);
+  // The header is checked before allocating: a small file cannot claim gigabytes.
+  const std::size_t decodedBytes = std::size_t(spec.width) * std::size_t(spec.height) * std::size_t(img->channels) * bytesPerChannel;
+  if (decodedBytes > kMaxDecodedImageBytes) {
+    return MakeError(ErrorCode::ImageIO, "image " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + " would decode to " +
+                                             std::to_string(decodedBytes >> 20) + " MiB (limit " + std::to_string(kMaxDecodedImageBytes >> 20) + " MiB)",
+                     nameHint);
+  }
+  img->pixels.resize(decodedBytes);
   if (!in->read_image(0, 0, 0, img->channels, type, img->pixels.data())) {
     return MakeError(ErrorCode::ImageIO, "cannot decode image: " + in->geterror(), nameHint);
   }

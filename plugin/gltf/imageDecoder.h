@@ -10,6 +10,9 @@
 
 namespace hdgltf::gltf {
 
+/// Largest decoded image accepted (checked from the header, before any allocation).
+inline constexpr std::size_t kMaxDecodedImageBytes = std::size_t(1) << 30;
+
 /// `nameHint` names the image in errors and picks the format by extension when the bytes
 /// do not (".png", ".jpg"). The color space is recorded, never guessed from bit depth.
 /// Pixel dimensions above 16384 or images over 1 GiB are rejected.

@@ -98,7 +98,8 @@ class TextureFiles {
       return rel;
     }
     // Embedded (GLB chunk or data: URI): write the decoded pixels, as stored (no conversion).
-    auto* img = ValueGet<std::shared_ptr<const ImageData>>(_scene.Get(tex, tt.image));
+    const Value decoded = _scene.Get(tex, tt.image);  // keeps the image alive while writing
+    auto* img = ValueGet<std::shared_ptr<const ImageData>>(decoded);
     if (!img || !*img) {
       _report.warnings.push_back(tex.GetString() + ": image could not be decoded; not written");
       return rel;

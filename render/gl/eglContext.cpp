@@ -2,8 +2,6 @@
 
 #include <cstdlib>
 #include <cstring>
-#include <map>
-#include <mutex>
 #include <vector>
 
 #include <epoxy/egl.h>
@@ -11,23 +9,10 @@
 
 namespace hdgltf::gl {
 
-namespace {
-// EGL displays are process-wide and eglTerminate invalidates every context on one, so
-// several contexts (several render delegates, e.g. Python scenes) share a display by count.
-std::mutex& DisplayMutex() {
-  static std::mutex m;
-  return m;
-}
-std::map<void*, int>& DisplayUsers() {
-  static std::map<void*, int> users;
-  return users;
-}
-// Failed attempts must not terminate a display another context is using.
-void TerminateIfUnused(EGLDisplay d) {
-  std::lock_guard lock(DisplayMutex());
-  if (!DisplayUsers().count(d)) eglTerminate(d);
-}
-}  // namespace
+// EGL displays are process-wide: eglTerminate would invalidate every other context on the
+// display (several render delegates, e.g. Python scenes) and unload the driver, whose global
+// state then shows up as leaks. Displays stay initialized for the life of the process; only
+// contexts are created and destroyed.
 namespace {
 
 bool HasExtension(const char* list, const char* ext) {
@@ -82,19 +67,9 @@ std::vector<Candidate> Displays() {
 
 EglContext::~EglContext() {
   if (!_display) return;
-  // Another delegate's context may be current on this thread: keep it current.
-  const EGLContext current = eglGetCurrentContext();
-  const EGLDisplay currentDisplay = eglGetCurrentDisplay();
-  if (current == _context) eglMakeCurrent(_display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+  // Another delegate's context may be current on this thread: leave it current.
+  if (eglGetCurrentContext() == _context) eglMakeCurrent(_display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   if (_context) eglDestroyContext(_display, _context);
-  std::lock_guard lock(DisplayMutex());
-  if (--DisplayUsers()[_display] <= 0) {
-    DisplayUsers().erase(_display);
-    eglTerminate(_display);
-    if (DisplayUsers().empty()) eglReleaseThread();  // frees EGL's per-thread state
-  } else if (current != EGL_NO_CONTEXT && current != _context) {
-    eglMakeCurrent(currentDisplay, EGL_NO_SURFACE, EGL_NO_SURFACE, current);
-  }
 }
 
 Expected<void> EglContext::Create() {
@@ -108,7 +83,6 @@ Expected<void> EglContext::Create() {
     const char* exts = eglQueryString(c.display, EGL_EXTENSIONS);
     if (!HasExtension(exts, "EGL_KHR_surfaceless_context") || !eglBindAPI(EGL_OPENGL_API)) {
       tried += " " + c.name + ": no surfaceless desktop GL;";
-      TerminateIfUnused(c.display);
       continue;
     }
     const EGLint configAttribs[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
@@ -118,7 +92,6 @@ Expected<void> EglContext::Create() {
     if (!eglChooseConfig(c.display, configAttribs, &config, 1, &numConfigs) || numConfigs < 1) {
       if (!noConfig) {
         tried += " " + c.name + ": no OpenGL config;";
-        TerminateIfUnused(c.display);
         continue;
       }
       config = nullptr;  // EGL_NO_CONFIG_KHR
@@ -133,21 +106,15 @@ Expected<void> EglContext::Create() {
     }
     if (ctx == EGL_NO_CONTEXT) {
       tried += " " + c.name + ": no GL 4.1+ core context;";
-      TerminateIfUnused(c.display);
       continue;
     }
     if (!eglMakeCurrent(c.display, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx)) {
       tried += " " + c.name + ": eglMakeCurrent failed;";
       eglDestroyContext(c.display, ctx);
-      TerminateIfUnused(c.display);
       continue;
     }
     _display = c.display;
     _context = ctx;
-    {
-      std::lock_guard lock(DisplayMutex());
-      ++DisplayUsers()[_display];
-    }
     _description = c.name + ": " + reinterpret_cast<const char*>(glGetString(GL_VENDOR)) + " " +
                    reinterpret_cast<const char*>(glGetString(GL_RENDERER)) + ", OpenGL " +
                    reinterpret_cast<const char*>(glGetString(GL_VERSION));
