@@ -97,12 +97,18 @@ void CheckConsistent(const Converted& c) {
           const std::string primPath = target.substr(0, target.find('.'));
           auto it = c.stage->byPath.find(primPath);
           ASSERT_NE(it, c.stage->byPath.end()) << a.name << " -> " << target;
-          if (target.find('.') != std::string::npos) EXPECT_NE(it->second->Find(target.substr(target.find('.') + 1)), nullptr) << target;
-          if (a.name == "material:binding") EXPECT_EQ(it->second->type, "Material");
+          if (target.find('.') != std::string::npos) {
+            EXPECT_NE(it->second->Find(target.substr(target.find('.') + 1)), nullptr) << target;
+          }
+          if (a.name == "material:binding") {
+            EXPECT_EQ(it->second->type, "Material");
+          }
         }
         for (const std::string& asset : a.value.assets) EXPECT_TRUE(fs::exists(c.usda.parent_path() / asset)) << asset;
       }
-      if (p.type == "Xform" && p.Find("xformOp:transform")) EXPECT_EQ(p.Find("xformOp:transform")->value.numbers.size(), 16u);
+      if (p.type == "Xform" && p.Find("xformOp:transform")) {
+        EXPECT_EQ(p.Find("xformOp:transform")->value.numbers.size(), 16u);
+      }
       if (p.type != "Mesh") return;
       ++meshes;
       const UsdaAttribute* pts = p.Find("points");

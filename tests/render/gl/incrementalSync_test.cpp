@@ -107,7 +107,9 @@ TEST(IncrementalSync, RegisteredMaterialModelRendersAfterANetworkEdit) {
   def.context = Token("surface");
   def.inputs.push_back({Token("glow"), NodeValueType::Color3, glm::vec3(0.25f, 0.5f, 0.75f), {}, {}, {}, {}, ""});
   def.outputs.push_back({Token("out"), NodeValueType::SurfaceShader});
-  if (!NodeRegistry::GetBuiltin().Find(def.id)) ASSERT_TRUE(NodeRegistry::RegisterBuiltin(def));
+  if (!NodeRegistry::GetBuiltin().Find(def.id)) {
+    ASSERT_TRUE(NodeRegistry::RegisterBuiltin(def));
+  }
   gl::RegisterSurfaceModel({def.id, "testEmitter",
                             "void testEmitter(inout SurfaceInputs s, vec3 glow) { s.customColor = true; s.color = glow; }", {}, {}});
   Fixture f;

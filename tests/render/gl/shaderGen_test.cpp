@@ -284,5 +284,7 @@ TEST(ShaderGen, RegisteredSurfaceModelCompiles) {
   ASSERT_TRUE(c.valid) << (c.errors.empty() ? "" : c.errors[0]);
   const ShaderSources src = GenerateShaders(c, PrimFeatures{});
   EXPECT_NE(src.fragment.find("testFlat(s, u0_tint)"), std::string::npos);
-  if (HaveValidator()) EXPECT_EQ(Validate(src.fragment, "frag"), "");
+  if (HaveValidator()) {
+    EXPECT_EQ(Validate(src.fragment, "frag"), "");
+  }
 }
