@@ -63,7 +63,7 @@ int LinearToSrgbByte(double v) {
 struct Scene {
   json material = json::object();  ///< may reference textures 0..images.size()-1 (one per image)
   std::vector<sg::Rgba8Image> images;
-  int sampler = 0;                  ///< 0 = linear/repeat, 1 = nearest/clamp
+  int sampler = 0;                  ///< 0 = linear/repeat, 1 = nearest/clamp, 2 = nearest/repeat, 3 = nearest/mirror
   sg::MeshData mesh = FacingQuad();
   json node = json::object();       ///< extra node properties (scale, rotation)
   bool light = true;                ///< a directional light from the upper left
@@ -77,6 +77,8 @@ sg::GltfWriter Build(const Scene& s) {
   for (const auto& img : s.images) {
     const int image = w.AddImage(img, "img" + std::to_string(&img - s.images.data()));
     if (s.sampler == 1) w.AddTexture(image, 9728, 9728, 33071, 33071);
+    else if (s.sampler == 2) w.AddTexture(image, 9728, 9728, 10497, 10497);
+    else if (s.sampler == 3) w.AddTexture(image, 9728, 9728, 33648, 33648);
     else w.AddTexture(image, 9729, 9729, 10497, 10497);  // no mipmaps: constant lookups stay exact
   }
   const int mat = s.withMaterial ? w.AddMaterial(s.material) : -1;
@@ -359,6 +361,50 @@ TEST(Material, TexCoordSelectsTheUvSet) {
   wrong.material = set0.material;
   EXPECT_LT(MeanDiff(Render(set1), Render(set0)), 1e-5);
   EXPECT_GT(MeanDiff(Render(wrong), Render(set0)), kDiffer);
+}
+
+TEST(Material, SamplerWrapModesRepeatClampMirror) {
+  // UVs over [0, 2] with one image, against UVs over [0, 1] with the image the wrap mode
+  // implies laid out explicitly (nearest filtering: texel-exact).
+  const sg::Rgba8Image p = Pattern();
+  auto layout = [&](auto texel) {
+    sg::Rgba8Image img;
+    img.width = img.height = 16;
+    for (int y = 0; y < 16; ++y) {
+      for (int x = 0; x < 16; ++x) {
+        const glm::ivec2 t = texel(x, y);
+        const std::uint8_t* c = &p.pixels[std::size_t(t.y * 8 + t.x) * 4];
+        img.pixels.insert(img.pixels.end(), c, c + 4);
+      }
+    }
+    return img;
+  };
+  const sg::Rgba8Image repeat = layout([](int x, int y) { return glm::ivec2(x % 8, y % 8); });
+  const sg::Rgba8Image clamp = layout([](int x, int y) { return glm::ivec2(std::min(x, 7), std::min(y, 7)); });
+  const sg::Rgba8Image mirror = layout([](int x, int y) { return glm::ivec2(x < 8 ? x : 15 - x, y < 8 ? y : 15 - y); });
+  struct Case {
+    int sampler;
+    const sg::Rgba8Image* expected;
+  };
+  std::vector<Image> wrapped;
+  for (const Case& c : {Case{2, &repeat}, Case{1, &clamp}, Case{3, &mirror}}) {
+    SCOPED_TRACE("sampler " + std::to_string(c.sampler));
+    Scene twice;
+    twice.images = {p};
+    twice.sampler = c.sampler;
+    twice.light = false;
+    twice.material = Pbr({{"baseColorTexture", TexIndex(0)}, {"metallicFactor", 0.0}}, Ext("KHR_materials_unlit", json::object()));
+    for (auto& uv : twice.mesh.uvs) uv *= 2.0f;
+    Scene laidOut = twice;
+    laidOut.images = {*c.expected};
+    laidOut.sampler = 1;
+    laidOut.mesh = FacingQuad();
+    wrapped.push_back(Render(twice));
+    EXPECT_LT(MeanDiff(wrapped.back(), Render(laidOut)), 2e-3);
+  }
+  EXPECT_GT(MeanDiff(wrapped[0], wrapped[1]), kDiffer);
+  EXPECT_GT(MeanDiff(wrapped[0], wrapped[2]), kDiffer);
+  EXPECT_GT(MeanDiff(wrapped[1], wrapped[2]), kDiffer);
 }
 
 TEST(Material, TextureTransformEqualsTransformedUvs) {
