@@ -543,8 +543,6 @@ class Emitter {
       if (!model->alphaCutoffInput.IsEmpty()) {
         c << "  s.alphaCutoff = " << In(k, n, def, model->alphaCutoffInput) << ";\n";
       }
-      _libraries.insert(model->nodeType.GetString());
-      _out.libraries = "";
       std::string args;
       for (const NodeInputDef& input : def.inputs) {
         if (!GlslType(input.type)) {
@@ -577,7 +575,6 @@ class Emitter {
   std::ostringstream _sig, _code, _decls;
   std::string _lastUv;
   bool _usesPlace2d = false;
-  std::set<std::string> _libraries;
   std::string _modelGlsl;
 };
 
