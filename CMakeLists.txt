@@ -56,6 +56,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(glm REQUIRED)
 find_package(TBB REQUIRED)
 find_package(TinyGLTF REQUIRED)
+find_package(draco REQUIRED)          # KHR_draco_mesh_compression (libdraco-dev)
+find_package(meshoptimizer REQUIRED)  # EXT_meshopt_compression (libmeshoptimizer-dev)
 # Debian's OpenImageIOConfig.cmake points at /usr/include/opencv4 (absent without OpenCV's
 # headers); its pkg-config file is self-contained.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)

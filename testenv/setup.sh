@@ -13,6 +13,7 @@ packages=(
   glslang-tools
   python3-dev python3-numpy pybind11-dev
   clang libclang-rt-14-dev
+  libdraco-dev libmeshoptimizer-dev
 )
 
 missing=()

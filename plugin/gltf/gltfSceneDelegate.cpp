@@ -15,6 +15,9 @@
 #include <tiny_gltf.h>
 
 #include "accessorReader.h"
+#include "compression.h"
+#include "deform.h"
+#include "tangents.h"
 #include "hdgltf/schema/tokens.h"
 #include "imageDecoder.h"
 #include "materialTranslator.h"
@@ -26,6 +29,9 @@ namespace fs = std::filesystem;
 // instance of the same glTF primitive (a mesh used by several nodes has one topology).
 struct GltfSceneDelegate::Mesh {
   int nodeIndex = -1;
+  int meshIndex = -1, primIndex = -1;
+  PrimPath instancerId;  // EXT_mesh_gpu_instancing: the node's instancer
+  bool skinned = false;  // points are posed in world space; the node transform is ignored (§3.7.3.3)
   Token type;  // mesh, basisCurves (lines) or points
   MeshTopology topology;
   BasisCurvesTopology curves;
@@ -39,6 +45,13 @@ struct GltfSceneDelegate::Mesh {
   int primId = 0;
   int refineLevel = 0;  // from extras.subdivision.level (docs/subdivision.md)
   bool adaptive = false;
+};
+
+// EXT_mesh_gpu_instancing on a node: per-instance TRS; the node's world places them all.
+struct GltfSceneDelegate::Instancer {
+  int nodeIndex = -1;
+  ValueArray<glm::vec3> translations, scales;
+  ValueArray<glm::vec4> rotations;
 };
 
 struct GltfSceneDelegate::Texture {
@@ -77,20 +90,9 @@ namespace {
 const std::set<std::string>& SupportedExtensions() {
   static const std::set<std::string> kSupported = {
       "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_unlit", "KHR_mesh_quantization",
-      "KHR_materials_ior", "KHR_materials_specular", "KHR_materials_clearcoat", "KHR_texture_transform"};
+      "KHR_materials_ior", "KHR_materials_specular", "KHR_materials_clearcoat", "KHR_texture_transform",
+      "KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_meshopt_compression", "EXT_mesh_gpu_instancing"};
   return kSupported;
-}
-
-glm::dmat4 LocalTransform(const tinygltf::Node& n) {
-  if (n.matrix.size() == 16) return glm::make_mat4(n.matrix.data());  // column-major (§5.25)
-  glm::dmat4 m(1.0);
-  if (n.translation.size() == 3) m = glm::translate(m, glm::dvec3(n.translation[0], n.translation[1], n.translation[2]));
-  if (n.rotation.size() == 4) {
-    // glTF quaternions are (x, y, z, w); glm::dquat's constructor takes w first.
-    m *= glm::mat4_cast(glm::normalize(glm::dquat(n.rotation[3], n.rotation[0], n.rotation[1], n.rotation[2])));
-  }
-  if (n.scale.size() == 3) m = glm::scale(m, glm::dvec3(n.scale[0], n.scale[1], n.scale[2]));
-  return m;
 }
 
 // Reads files only below `base` (the asset's directory): a glTF must not reach elsewhere.
@@ -177,20 +179,42 @@ std::string UriProblem(const std::string& raw) {
   if (!normal.empty() && *normal.begin() == "..") return "leaves the asset's directory";
   return {};
 }
-std::optional<Error> CheckUris(const std::vector<std::uint8_t>& bytes, bool binary, const std::string& file) {
+// The asset's JSON (and, for GLB, its BIN chunk), parsed once before tinygltf sees it.
+struct Prepass {
+  nlohmann::json json;               // discarded when it does not parse (tinygltf reports why)
+  std::vector<std::uint8_t> glbBin;  // GLB BIN chunk
+  bool hasBin = false;
+};
+Prepass ParseForPrepass(const std::vector<std::uint8_t>& bytes, bool binary) {
+  Prepass p;
   std::string text;
   if (binary) {
     // GLB: 12-byte header, then the JSON chunk (length, type 'JSON', data); bounds-checked.
-    if (bytes.size() < 20) return std::nullopt;  // tinygltf reports the truncation
+    p.json = nlohmann::json::value_t::discarded;
+    if (bytes.size() < 20) return p;  // tinygltf reports the truncation
     std::uint32_t length = 0, type = 0;
     std::memcpy(&length, bytes.data() + 12, 4);
     std::memcpy(&type, bytes.data() + 16, 4);
-    if (type != 0x4E4F534Au || length > bytes.size() - 20) return std::nullopt;
+    if (type != 0x4E4F534Au || length > bytes.size() - 20) return p;
     text.assign(reinterpret_cast<const char*>(bytes.data()) + 20, length);
+    const std::size_t binAt = 20 + std::size_t(length);
+    if (binAt + 8 <= bytes.size()) {
+      std::uint32_t binLength = 0, binType = 0;
+      std::memcpy(&binLength, bytes.data() + binAt, 4);
+      std::memcpy(&binType, bytes.data() + binAt + 4, 4);
+      if (binType == 0x004E4942u && binLength <= bytes.size() - binAt - 8) {
+        p.glbBin.assign(bytes.begin() + std::ptrdiff_t(binAt + 8), bytes.begin() + std::ptrdiff_t(binAt + 8 + binLength));
+        p.hasBin = true;
+      }
+    }
   } else {
     text.assign(bytes.begin(), bytes.end());
   }
-  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  p.json = nlohmann::json::parse(text, nullptr, false);
+  return p;
+}
+
+std::optional<Error> CheckUris(const nlohmann::json& j, const std::string& file) {
   if (j.is_discarded() || !j.is_object()) return std::nullopt;  // tinygltf reports the syntax error
   for (const char* array : {"buffers", "images"}) {
     auto it = j.find(array);
@@ -248,8 +272,28 @@ Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoa
   loader.SetImageLoader(&StoreEncodedImage, &sink);
   std::string err, warn;
   bool ok = false;
-  const bool binary = bytes->size() >= 4 && std::equal(bytes->begin(), bytes->begin() + 4, "glTF");
-  if (auto bad = CheckUris(*bytes, binary, _file)) return *bad;
+  bool binary = bytes->size() >= 4 && std::equal(bytes->begin(), bytes->begin() + 4, "glTF");
+  Prepass prepass = ParseForPrepass(*bytes, binary);
+  if (auto bad = CheckUris(prepass.json, _file)) return *bad;
+  // Draco / meshopt: decoded into a plain GLB first (compression.h); tinygltf loads that.
+  std::vector<std::uint8_t> expanded;
+  if (prepass.json.is_object() && UsesGeometryCompression(prepass.json)) {
+    BufferFileReader readFile = [&](const std::string& uri, const std::string& pointer) -> Expected<std::vector<std::uint8_t>> {
+      std::vector<unsigned char> data;
+      std::string why;
+      if (guard.base.empty() || !GuardedRead(&data, &why, (fs::path(_baseDir) / PercentDecode(uri)).string(), &guard)) {
+        return MakeError(ErrorCode::FileRead, why.empty() ? "cannot read '" + uri + "'" : why, _file, pointer);
+      }
+      return std::vector<std::uint8_t>(data.begin(), data.end());
+    };
+    auto r = ExpandGeometryCompression(std::move(prepass.json), prepass.hasBin ? &prepass.glbBin : nullptr, _file, readFile);
+    if (!r) return r.error();
+    expanded = std::move(*r);
+    bytes = &expanded;
+    binary = true;
+    fileBytes = {};
+  }
+  prepass = {};
   try {
     if (binary) {
       ok = loader.LoadBinaryFromMemory(_model.get(), &err, &warn, bytes->data(), unsigned(bytes->size()), _baseDir);
@@ -297,6 +341,13 @@ Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoa
   }
   if (_sceneIndex >= sceneCount) return MakeError(ErrorCode::InvalidGltf, "default scene does not exist", _file, "/scene");
 
+  // Animation (--time): sampled into the nodes' TRS and weights before anything reads them.
+  if (options.time >= 0.0) {
+    auto applied = ApplyAnimations(*_model, options.time, _file);
+    if (!applied) return applied.error();
+    _animationChannelsApplied = *applied;
+  }
+
   _materialTranslator = CreateMetallicRoughnessTranslator(_file);
   _refineLevelOverride = options.refineLevel > 8 ? 8 : options.refineLevel;
   _nodes.resize(_model->nodes.size());
@@ -318,9 +369,156 @@ Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoa
   for (const auto& d : _diagnostics) {
     if (d.severity == Severity::Error) return MakeError(ErrorCode::InvalidGltf, d.message, d.file, d.jsonPointer);
   }
+  if (auto posed = PoseDeformedMeshes(); !posed) return posed.error();
+  GenerateMissingTangents();
   // Prim ids in path order: deterministic across runs.
   int id = 0;
   for (auto& [path, mesh] : _meshes) mesh->primId = id++;
+  return {};
+}
+
+void GltfSceneDelegate::TranslateInstancer(int nodeIndex, const PrimPath& nodePath, const tinygltf::Value& ext,
+                                           std::size_t firstRprim) {
+  const std::string ptr = "/nodes/" + std::to_string(nodeIndex) + "/extensions/EXT_mesh_gpu_instancing/attributes";
+  auto inst = std::make_unique<Instancer>();
+  inst->nodeIndex = nodeIndex;
+  const tinygltf::Value& attrs = ext.Get("attributes");
+  std::size_t count = 0;
+  bool first = true;
+  auto read = [&](const char* name, int comps, auto& out) -> bool {
+    if (!attrs.IsObject() || !attrs.Has(name)) return true;
+    const tinygltf::Value& a = attrs.Get(name);
+    auto values = ReadAccessorFloats(*_model, a.IsInt() ? a.GetNumberAsInt() : -1, comps, _file);
+    if (!values) {
+      std::lock_guard lock(_diagMutex);
+      _diagnostics.push_back({Severity::Error, values.error().message, _file, ptr + "/" + name});
+      return false;
+    }
+    using T = std::decay_t<decltype(out[0])>;
+    const std::size_t n = values->size() / std::size_t(comps);
+    if (!first && n != count) {
+      std::lock_guard lock(_diagMutex);
+      _diagnostics.push_back({Severity::Error, "instance attribute counts differ", _file, ptr + "/" + name});
+      return false;
+    }
+    first = false;
+    count = n;
+    std::vector<T> v(n);
+    std::memcpy(v.data(), values->data(), n * sizeof(T));
+    out = ValueArray<T>(std::move(v));
+    return true;
+  };
+  if (!read("TRANSLATION", 3, inst->translations) || !read("ROTATION", 4, inst->rotations) || !read("SCALE", 3, inst->scales)) return;
+  if (first) {
+    Warn("EXT_mesh_gpu_instancing without attributes; drawn once", ptr);
+    return;
+  }
+  const PrimPath id = nodePath.AppendChild("instancer");
+  Node& node = *_nodes[nodeIndex];
+  for (std::size_t r = firstRprim; r < node.rprims.size(); ++r) _meshes[node.rprims[r]]->instancerId = id;
+  _instancers[id] = std::move(inst);
+}
+
+namespace {
+// UV set a material's normal map reads (KHR_texture_transform may override texCoord); -1 = none.
+int NormalMapUvSet(const tinygltf::Model& model, int materialIndex) {
+  if (materialIndex < 0 || std::size_t(materialIndex) >= model.materials.size()) return -1;
+  const tinygltf::Material& mat = model.materials[materialIndex];
+  auto setOf = [](int texCoord, const tinygltf::ExtensionMap& ext) {
+    if (auto it = ext.find("KHR_texture_transform"); it != ext.end() && it->second.Has("texCoord") && it->second.Get("texCoord").IsInt()) {
+      return it->second.Get("texCoord").GetNumberAsInt();
+    }
+    return texCoord;
+  };
+  if (mat.normalTexture.index >= 0) return setOf(mat.normalTexture.texCoord, mat.normalTexture.extensions);
+  if (auto it = mat.extensions.find("KHR_materials_clearcoat"); it != mat.extensions.end()) {
+    const tinygltf::Value& n = it->second.Get("clearcoatNormalTexture");
+    if (n.IsObject() && n.Has("index")) return n.Has("texCoord") && n.Get("texCoord").IsInt() ? n.Get("texCoord").GetNumberAsInt() : 0;
+  }
+  return -1;
+}
+}  // namespace
+
+// §3.7.2.1: MikkTSpace tangents for normal-mapped triangle prims that lack TANGENT (and have
+// NORMAL: without it, flat normals are used and tangents are ignored). Nothing else pays.
+void GltfSceneDelegate::GenerateMissingTangents() {
+  struct Result {
+    ValueArray<glm::vec3> points, normals;
+    ValueArray<glm::vec4> tangents, color0;
+    std::vector<ValueArray<glm::vec2>> texcoords;
+    std::vector<int> triangles;
+  };
+  std::map<std::pair<const void*, int>, std::shared_ptr<Result>> done;  // shared arrays -> result
+  for (auto& [path, mp] : _meshes) {
+    Mesh& m = *mp;
+    if (m.type != PrimTypeTokens().mesh || !m.tangents.empty() || m.normals.empty()) continue;
+    const int material = _model->meshes[m.meshIndex].primitives[m.primIndex].material;
+    const int set = NormalMapUvSet(*_model, material);
+    if (set < 0) continue;
+    const auto& counts = m.topology.faceVertexCounts;
+    if (std::any_of(counts.begin(), counts.end(), [](int c) { return c != 3; })) continue;  // polygons: derivative frames
+    const std::string ptr = "/meshes/" + std::to_string(m.meshIndex) + "/primitives/" + std::to_string(m.primIndex) + "/attributes";
+    if (std::size_t(set) >= m.texcoords.size()) {
+      Warn("the normal map reads TEXCOORD_" + std::to_string(set) + ", which the primitive lacks; no tangents generated", ptr);
+      continue;
+    }
+    auto& result = done[{m.points.data(), set}];
+    if (!result) {
+      result = std::make_shared<Result>();
+      GeneratedTangents g = GenerateTangents(m.points.vector(), m.normals.vector(), m.texcoords[set].vector(), m.topology.faceVertexIndices);
+      auto extend = [&](const auto& array) {
+        using T = std::decay_t<decltype(array[0])>;
+        if (g.splitSource.empty() || array.empty()) return array;
+        std::vector<T> v = array.vector();
+        for (std::uint32_t src : g.splitSource) v.push_back(array[src]);
+        return ValueArray<T>(std::move(v));
+      };
+      result->points = extend(m.points);
+      result->normals = extend(m.normals);
+      result->color0 = extend(m.color0);
+      for (const auto& st : m.texcoords) result->texcoords.push_back(extend(st));
+      result->tangents = ValueArray<glm::vec4>(std::move(g.tangents));
+      result->triangles = std::move(g.triangles);
+      _tangentsGenerated += 1;
+      _tangentVerticesSplit += int(g.splitSource.size());
+    }
+    m.points = result->points;
+    m.normals = result->normals;
+    m.color0 = result->color0;
+    m.texcoords = result->texcoords;
+    m.tangents = result->tangents;
+    m.topology.faceVertexIndices = result->triangles;
+  }
+}
+
+// Morph targets and skins (deform.h): per rprim, since weights and skins belong to nodes.
+Expected<void> GltfSceneDelegate::PoseDeformedMeshes() {
+  std::vector<glm::dmat4> globals;
+  for (auto& [path, m] : _meshes) {
+    const tinygltf::Node& node = _model->nodes[m->nodeIndex];
+    const tinygltf::Primitive& prim = _model->meshes[m->meshIndex].primitives[m->primIndex];
+    const bool skinned = node.skin >= 0 && prim.attributes.count("JOINTS_0") && prim.attributes.count("WEIGHTS_0");
+    const std::vector<double> weights = MorphWeights(*_model, m->nodeIndex);
+    const bool morphed = !prim.targets.empty() && std::any_of(weights.begin(), weights.end(), [](double w) { return w != 0.0; });
+    if (!skinned && !morphed) continue;
+    DeformArrays d{m->points.vector(), m->normals.vector(), m->tangents.vector()};
+    if (morphed) {
+      if (auto r = ApplyMorphTargets(*_model, m->meshIndex, m->primIndex, weights, d, _file); !r) return r.error();
+      ++_morphedPrims;
+    }
+    if (skinned) {
+      if (globals.empty()) globals = ComputeGlobalTransforms(*_model);
+      if (auto r = ApplySkin(*_model, m->nodeIndex, m->meshIndex, m->primIndex, globals, d, _file); !r) return r.error();
+      m->skinned = true;
+      m->topology.orientation = Orientation::RightHanded;
+      ++_skinnedPrims;
+    }
+    m->extent = Range3d();
+    for (const auto& v : d.points) m->extent.Extend(glm::dvec3(v));
+    m->points = ValueArray<glm::vec3>(std::move(d.points));
+    if (!d.normals.empty()) m->normals = ValueArray<glm::vec3>(std::move(d.normals));
+    if (!d.tangents.empty()) m->tangents = ValueArray<glm::vec4>(std::move(d.tangents));
+  }
   return {};
 }
 
@@ -349,7 +547,7 @@ void GltfSceneDelegate::TranslateNode(int nodeIndex, const PrimPath& parentPath,
   }
   node->path = path;
   _nodePaths[path] = nodeIndex;
-  node->local = LocalTransform(n);
+  node->local = NodeLocalTransform(n);
   node->world = parentWorld * node->local;
   node->visible = parentVisible;
   Node* raw = node.get();
@@ -360,7 +558,11 @@ void GltfSceneDelegate::TranslateNode(int nodeIndex, const PrimPath& parentPath,
       std::lock_guard lock(_diagMutex);
       _diagnostics.push_back({Severity::Error, "mesh " + std::to_string(n.mesh) + " does not exist", _file, ptr + "/mesh"});
     } else {
+      const std::size_t before = raw->rprims.size();
       TranslatePrimitives(nodeIndex, path, raw->world);
+      if (auto it = n.extensions.find("EXT_mesh_gpu_instancing"); it != n.extensions.end()) {
+        TranslateInstancer(nodeIndex, path, it->second, before);
+      }
     }
   }
   if (n.camera >= 0) {
@@ -526,6 +728,8 @@ void GltfSceneDelegate::TranslatePrimitives(int nodeIndex, const PrimPath& nodeP
     }
     auto m = std::make_unique<Mesh>();
     m->nodeIndex = nodeIndex;
+    m->meshIndex = meshIndex;
+    m->primIndex = int(p);
     m->topology = arrays->topology;
     m->topology.orientation = mirrored ? Orientation::LeftHanded : Orientation::RightHanded;
     m->type = arrays->type;
@@ -615,7 +819,11 @@ Range3d GltfSceneDelegate::GetExtent(const PrimPath& id) {
 }
 
 glm::dmat4 GltfSceneDelegate::GetTransform(const PrimPath& id) {
-  if (auto it = _meshes.find(id); it != _meshes.end()) return _nodes[it->second->nodeIndex]->world;
+  if (auto it = _meshes.find(id); it != _meshes.end()) {
+    // Skinned points are in world space; instanced prims are placed by their instancer.
+    const Mesh& m = *it->second;
+    return m.skinned || !m.instancerId.IsEmpty() ? glm::dmat4(1.0) : _nodes[m.nodeIndex]->world;
+  }
   if (auto it = _cameras.find(id); it != _cameras.end()) return _nodes[it->second]->world;
   if (auto it = _lights.find(id); it != _lights.end()) return _nodes[it->second]->world;
   if (auto it = _nodePaths.find(id); it != _nodePaths.end() && _nodes[it->second]) return _nodes[it->second]->world;
@@ -649,6 +857,12 @@ Value GltfSceneDelegate::Get(const PrimPath& id, const Token& key) {
     for (std::size_t s = 0; s < 4 && s < m.texcoords.size(); ++s) {
       if (key == sets[s]) return m.texcoords[s];
     }
+    return {};
+  }
+  if (auto it = _instancers.find(id); it != _instancers.end()) {
+    if (key == pv.instanceTranslations) return it->second->translations.empty() ? Value() : Value(it->second->translations);
+    if (key == pv.instanceRotations) return it->second->rotations.empty() ? Value() : Value(it->second->rotations);
+    if (key == pv.instanceScales) return it->second->scales.empty() ? Value() : Value(it->second->scales);
     return {};
   }
   if (auto it = _textures.find(id); it != _textures.end()) {
@@ -813,6 +1027,22 @@ SubdivTags GltfSceneDelegate::GetSubdivTags(const PrimPath& id) {
   return it == _meshes.end() ? SubdivTags() : it->second->topology.subdivTags;
 }
 
+PrimPath GltfSceneDelegate::GetInstancerId(const PrimPath& prototypeId) {
+  auto it = _meshes.find(prototypeId);
+  return it == _meshes.end() ? PrimPath() : it->second->instancerId;
+}
+
+glm::dmat4 GltfSceneDelegate::GetInstancerTransform(const PrimPath& instancerId) {
+  auto it = _instancers.find(instancerId);
+  return it == _instancers.end() ? glm::dmat4(1.0) : _nodes[it->second->nodeIndex]->world;
+}
+
+std::vector<PrimPath> GltfSceneDelegate::GetInstancerIds() const {
+  std::vector<PrimPath> out;
+  for (const auto& [path, inst] : _instancers) out.push_back(path);
+  return out;
+}
+
 PrimPath GltfSceneDelegate::GetMaterialId(const PrimPath& rprimId) {
   auto it = _meshes.find(rprimId);
   return it == _meshes.end() ? PrimPath() : it->second->materialId;
@@ -917,7 +1147,11 @@ void GltfSceneDelegate::UpdateWorldTransforms(int nodeIndex, const glm::dmat4& p
     auto& tracker = _index->GetChangeTracker();
     DirtyBits bits = RprimDirtyBits::DirtyTransform;
     if (wasVisible != n.visible) bits |= RprimDirtyBits::DirtyVisibility;
-    for (const PrimPath& r : n.rprims) tracker.MarkRprimDirty(r, bits);
+    for (const PrimPath& r : n.rprims) {
+      // An instanced prim is placed by its instancer, whose transform is this node's.
+      const bool instanced = !_meshes[r]->instancerId.IsEmpty();
+      tracker.MarkRprimDirty(r, instanced ? bits | RprimDirtyBits::DirtyInstancer : bits);
+    }
     if (!n.camera.IsEmpty()) tracker.MarkSprimDirty(n.camera, CameraDirtyBits::DirtyTransform);
     if (!n.light.IsEmpty()) tracker.MarkSprimDirty(n.light, LightDirtyBits::DirtyTransform);
   }

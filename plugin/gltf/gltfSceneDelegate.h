@@ -22,6 +22,7 @@
 
 namespace tinygltf {
 class Model;
+class Value;
 }
 
 namespace hdgltf::gltf {
@@ -47,6 +48,10 @@ class GltfSceneDelegate : public SceneDelegate {
   Value Get(const PrimPath& id, const Token& key) override;
   PrimvarDescriptorVector GetPrimvarDescriptors(const PrimPath& id, Interpolation interpolation) override;
   PrimPath GetMaterialId(const PrimPath& rprimId) override;
+  PrimPath GetInstancerId(const PrimPath& prototypeId) override;
+  glm::dmat4 GetInstancerTransform(const PrimPath& instancerId) override;
+  /// Instancer prims (EXT_mesh_gpu_instancing), one per instanced node: <nodePath>/instancer.
+  std::vector<PrimPath> GetInstancerIds() const;
   DisplayStyle GetDisplayStyle(const PrimPath& id) override;
   SubdivTags GetSubdivTags(const PrimPath& id) override;
   int GetPrimId(const PrimPath& rprimId) override;
@@ -66,12 +71,21 @@ class GltfSceneDelegate : public SceneDelegate {
   /// Shows or hides a glTF node and its descendants; marks their rprims DirtyVisibility.
   Expected<void> SetNodeVisible(const std::string& nodeName, bool visible) override;
 
+  /// Posing statistics of the last Load: animation channels sampled, prims morphed / skinned.
+  int GetAnimationChannelsApplied() const { return _animationChannelsApplied; }
+  int GetMorphedPrimCount() const { return _morphedPrims; }
+  int GetSkinnedPrimCount() const { return _skinnedPrims; }
+  /// MikkTSpace tangent sets generated (normal-mapped prims without TANGENT), and the
+  /// vertices split because their faces' UVs have opposite orientation.
+  int GetGeneratedTangentSetCount() const { return _tangentsGenerated; }
+  int GetTangentSplitVertexCount() const { return _tangentVerticesSplit; }
   /// How many images have been decoded so far (laziness tests, statistics).
   std::size_t GetDecodedImageCount() const;
   /// Prim ids of the scene's glTF cameras in glTF camera-index order of first use.
   std::vector<PrimPath> GetCameraIds() const;
 
   struct Mesh;
+  struct Instancer;
   struct Texture;
   struct Node;
   struct PrimitiveArrays;
@@ -83,6 +97,9 @@ class GltfSceneDelegate : public SceneDelegate {
   void TranslatePrimitives(int nodeIndex, const PrimPath& nodePath, const glm::dmat4& world);
   PrimPath MaterialPathFor(int materialIndex);
   void UpdateWorldTransforms(int nodeIndex, const glm::dmat4& parentWorld, bool parentVisible);
+  Expected<void> PoseDeformedMeshes();
+  void GenerateMissingTangents();
+  void TranslateInstancer(int nodeIndex, const PrimPath& nodePath, const tinygltf::Value& ext, std::size_t firstRprim);
   void ApplySubdivisionExtras(int nodeIndex, int meshIndex, const std::string& pointer, Mesh& mesh);
 
   std::unique_ptr<tinygltf::Model> _model;
@@ -98,6 +115,7 @@ class GltfSceneDelegate : public SceneDelegate {
   std::map<PrimPath, MaterialNetwork> _materials;
   std::map<int, PrimPath> _materialPaths;
   std::map<PrimPath, std::unique_ptr<Texture>> _textures;
+  std::map<PrimPath, std::unique_ptr<Instancer>> _instancers;
   std::map<PrimPath, int> _nodePaths;  // every scene node (Xform) -> glTF node index
   std::map<PrimPath, int> _cameras;  // -> glTF node index
   std::map<PrimPath, int> _lights;   // -> glTF node index
@@ -106,6 +124,8 @@ class GltfSceneDelegate : public SceneDelegate {
   std::vector<Diagnostic> _diagnostics;
   mutable std::mutex _diagMutex;
   std::atomic<int> _imagesDecoded{0};
+  int _animationChannelsApplied = 0, _morphedPrims = 0, _skinnedPrims = 0;
+  int _tangentsGenerated = 0, _tangentVerticesSplit = 0;
 };
 
 }  // namespace hdgltf::gltf

@@ -111,6 +111,17 @@ class MetallicRoughnessTranslator : public MaterialTranslator {
         node.parameters[in.vaddressmode] = AddressMode(s.wrapT);
         node.parameters[in.filtertype] =
             std::string(s.magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST ? "closest" : "linear");
+        // minFilter: nearest/linear within a level, and how (whether) mip levels are used.
+        // Undefined (-1) reads as LINEAR_MIPMAP_LINEAR, the common viewer choice.
+        const int minf = s.minFilter;
+        const bool minNearest = minf == TINYGLTF_TEXTURE_FILTER_NEAREST || minf == TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_NEAREST ||
+                                minf == TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_LINEAR;
+        const char* mip = minf == TINYGLTF_TEXTURE_FILTER_NEAREST || minf == TINYGLTF_TEXTURE_FILTER_LINEAR ? "none"
+                          : minf == TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_NEAREST || minf == TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_NEAREST
+                              ? "closest"
+                              : "linear";
+        node.parameters[in.minfilter] = std::string(minNearest ? "closest" : "linear");
+        node.parameters[in.mipfilter] = std::string(mip);
       }
       const std::string setName = "st" + std::to_string(texCoord);
       if (std::find(net.primvars.begin(), net.primvars.end(), Token(setName)) == net.primvars.end()) {

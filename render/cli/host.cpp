@@ -54,11 +54,14 @@ Range3d Host::ComputeWorldBounds() const {
     if (!_scene->GetVisible(id)) continue;
     const Range3d local = _scene->GetExtent(id);
     if (local.IsEmpty()) continue;
-    const glm::dmat4 m = _scene->GetTransform(id);
-    for (int c = 0; c < 8; ++c) {
-      const glm::dvec3 p((c & 1) ? local.max.x : local.min.x, (c & 2) ? local.max.y : local.min.y,
-                         (c & 4) ? local.max.z : local.min.z);
-      bounds.Extend(glm::dvec3(m * glm::dvec4(p, 1.0)));
+    std::vector<glm::dmat4> placements = ComputeInstanceTransforms(*_scene, id);
+    if (placements.empty()) placements.push_back(_scene->GetTransform(id));
+    for (const glm::dmat4& m : placements) {
+      for (int c = 0; c < 8; ++c) {
+        const glm::dvec3 p((c & 1) ? local.max.x : local.min.x, (c & 2) ? local.max.y : local.min.y,
+                           (c & 4) ? local.max.z : local.min.z);
+        bounds.Extend(glm::dvec3(m * glm::dvec4(p, 1.0)));
+      }
     }
   }
   return bounds;

@@ -2,6 +2,7 @@
 // 2 usage error. Errors go to stderr, one line each, naming the file and JSON pointer.
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -48,8 +49,8 @@ void PrintDiagnostics(const SceneDelegate& scene) {
   for (const Diagnostic& d : scene.GetDiagnostics()) std::cerr << "hdgltf: " << d.ToString() << "\n";
 }
 
-int RunRender(const std::string& input, const std::string& output, cli::RenderOptions options, int sceneIndex,
-              int refineLevel, const std::string& orbit, const std::string& target, bool quiet) {
+int RunRender(const std::string& input, const std::string& output, cli::RenderOptions options, const std::string& scene,
+              double time, int refineLevel, const std::string& orbit, const std::string& target, bool quiet) {
   const auto start = std::chrono::steady_clock::now();
   auto parse3 = [](const std::string& s, glm::dvec3& out) {
     return std::sscanf(s.c_str(), "%lf,%lf,%lf", &out.x, &out.y, &out.z) == 3;
@@ -80,7 +81,14 @@ int RunRender(const std::string& input, const std::string& output, cli::RenderOp
   if (ext == ".png") options.aovs = {"color"};
   cli::Host host(PluginRegistry::GetInstance());
   SceneLoadOptions load;
-  load.sceneIndex = sceneIndex;
+  // --scene: an index when it is a number, else a scene name.
+  if (!scene.empty()) {
+    char* end = nullptr;
+    const long index = std::strtol(scene.c_str(), &end, 10);
+    if (end && *end == '\0' && index >= 0) load.sceneIndex = int(index);
+    else load.sceneName = scene;
+  }
+  load.time = time;
   options.refineLevel = refineLevel;  // the render setting, as Hydra applies refineLevel
   if (auto ok = host.Open(SourceFor(input), load); !ok) return Fail(ok.error());
   if (auto ok = host.CreateRenderer(); !ok) return Fail(ok.error());
@@ -148,7 +156,8 @@ int main(int argc, char** argv) {
   auto* render = app.add_subcommand("render", "Render a glTF file (or the embedded demo scene) to PNG or EXR");
   std::string input, output;
   cli::RenderOptions options;
-  int sceneIndex = -1;
+  std::string sceneArg;
+  double animationTime = -1.0;
   std::string orbit, target, aovList = "color";
   bool quiet = false;
   render->add_option("input", input, "scene file (.gltf/.glb); omit for the embedded demo scene");
@@ -162,7 +171,9 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(CLI::Range(1.0, 179.0));
   render->add_option("--aov", aovList, "comma-separated AOVs: color,depth,normal,primId (EXR holds all)")->capture_default_str();
   render->add_option("--msaa", options.msaa, "MSAA samples (1 = off)")->capture_default_str()->check(CLI::Range(1, 16));
-  render->add_option("--scene", sceneIndex, "glTF scene index (default: the asset's default scene)");
+  render->add_option("--scene", sceneArg, "glTF scene by index or name (default: the asset's default scene)");
+  render->add_option("--time", animationTime, "pose at this animation time in seconds: every animation is sampled, "
+                     "skins and morph targets follow (default: the pose the nodes author)")->check(CLI::Range(0.0, 1e9));
   int refineLevel = -1;
   render->add_option("--refine-level", refineLevel, "subdivision level 0..8 for every mesh with a subdivision scheme")
       ->check(CLI::Range(0, 8));
@@ -224,7 +235,7 @@ int main(int argc, char** argv) {
       std::cerr << "hdgltf: --camera and --orbit exclude each other\n";
       return kExitUsage;
     }
-    return RunRender(input, output, options, sceneIndex, refineLevel, orbit, target, quiet);
+    return RunRender(input, output, options, sceneArg, animationTime, refineLevel, orbit, target, quiet);
   }
   if (*bench) return cli::RunBench(benchOptions);
   if (*info) return cli::RunInfo(infoInput, infoJson);

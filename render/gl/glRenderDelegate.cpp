@@ -46,7 +46,7 @@ DirtyBits GlMesh::GetInitialDirtyBitsMask() const {
   using B = RprimDirtyBits;
   return B::InitRepr | B::DirtyPoints | B::DirtyTopology | B::DirtyNormals | B::DirtyPrimvar | B::DirtyTransform |
          B::DirtyVisibility | B::DirtyMaterialId | B::DirtyDoubleSided | B::DirtyExtent | B::DirtyPrimID | B::DirtyCullStyle |
-         B::DirtyDisplayStyle | B::DirtySubdivTags;
+         B::DirtyDisplayStyle | B::DirtySubdivTags | B::DirtyInstancer | B::DirtyInstanceIndex;
 }
 
 void GlMesh::Sync(SceneDelegate* delegate, RenderParam* renderParam, DirtyBits* dirtyBits) {
@@ -91,6 +91,7 @@ void GlMesh::Sync(SceneDelegate* delegate, RenderParam* renderParam, DirtyBits* 
     _geometryDirty = true;
   }
   if (bits & B::DirtyTransform) _transform = delegate->GetTransform(id);
+  if (bits & (B::DirtyTransform | B::DirtyInstancer | B::DirtyInstanceIndex)) _instances = ComputeInstanceTransforms(*delegate, id);
   if (bits & B::DirtyExtent) _extent = delegate->GetExtent(id);
   if (bits & B::DirtyVisibility) _visible = delegate->GetVisible(id);
   if (bits & (B::DirtyDoubleSided | B::DirtyCullStyle)) _doubleSided = delegate->GetDoubleSided(id);
@@ -557,7 +558,11 @@ GLuint GlRenderDelegate::SamplerFor(const SamplerState& s) {
   };
   glSamplerParameteri(name, GL_TEXTURE_WRAP_S, wrap(s.wrapS));
   glSamplerParameteri(name, GL_TEXTURE_WRAP_T, wrap(s.wrapT));
-  glSamplerParameteri(name, GL_TEXTURE_MIN_FILTER, s.nearest ? GL_NEAREST : GL_LINEAR_MIPMAP_LINEAR);
+  using Mip = SamplerState::Mip;
+  const GLint minFilter = s.mip == Mip::None      ? (s.minNearest ? GL_NEAREST : GL_LINEAR)
+                          : s.mip == Mip::Nearest ? (s.minNearest ? GL_NEAREST_MIPMAP_NEAREST : GL_LINEAR_MIPMAP_NEAREST)
+                                                  : (s.minNearest ? GL_NEAREST_MIPMAP_LINEAR : GL_LINEAR_MIPMAP_LINEAR);
+  glSamplerParameteri(name, GL_TEXTURE_MIN_FILTER, minFilter);
   glSamplerParameteri(name, GL_TEXTURE_MAG_FILTER, s.nearest ? GL_NEAREST : GL_LINEAR);
   _samplers.emplace_back(s, SamplerHandle(name));
   return name;

@@ -79,6 +79,7 @@ class GlMesh : public Rprim {
   ValueArray<glm::vec2> _st[4];
   ValueArray<glm::vec4> _color0;
   glm::dmat4 _transform{1.0};
+  std::vector<glm::dmat4> _instances;  // world transform per instance; empty = not instanced
   Range3d _extent;
   bool _visible = true;
   bool _doubleSided = false;

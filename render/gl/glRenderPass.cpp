@@ -162,10 +162,13 @@ void GlRenderPass::DrawScene(const RenderPassState& state, bool colorPass) {
     lights.push_back({0, toWorking * glm::vec3(2.5f), glm::vec3(0.0f), glm::normalize(glm::vec3(-0.4f, -0.8f, -0.45f)), 0.0f, {1, 0}});
   }
 
+  // One draw per rprim, or per instance of an instanced rprim (each sorted on its own).
   struct Draw {
     GlMesh* mesh;
     const GlMaterial* material;
     double depth;
+    const glm::dmat4* transform;
+    bool leftHanded;
   };
   std::vector<Draw> opaque, blended;
   for (const PrimPath& id : _index.GetRprimIds()) {
@@ -174,22 +177,49 @@ void GlRenderPass::DrawScene(const RenderPassState& state, bool colorPass) {
     auto* mat = dynamic_cast<GlMaterial*>(_index.GetSprim(types.material, m->_materialId));
     const GlMaterial* material = mat && mat->_compiled.valid ? mat : &_delegate.FallbackMaterial();
     const glm::dvec3 center = m->_extent.IsEmpty() ? glm::dvec3(0.0) : (m->_extent.min + m->_extent.max) * 0.5;
-    const glm::dvec4 viewPos = state.viewMatrix * m->_transform * glm::dvec4(center, 1.0);
-    Draw d{m, material, viewPos.z};
-    (material->_compiled.alphaMode == 2 ? blended : opaque).push_back(d);
+    auto add = [&](const glm::dmat4& xf, bool leftHanded) {
+      const glm::dvec4 viewPos = state.viewMatrix * xf * glm::dvec4(center, 1.0);
+      Draw d{m, material, viewPos.z, &xf, leftHanded};
+      (material->_compiled.alphaMode == 2 ? blended : opaque).push_back(d);
+    };
+    if (m->_instances.empty()) {
+      add(m->_transform, m->_leftHanded);
+    } else {
+      // The topology's orientation covers the node; a mirroring instance flips it again.
+      const bool protoMirrored = glm::determinant(glm::dmat3(m->_transform)) < 0.0;
+      for (const glm::dmat4& xf : m->_instances) {
+        const bool mirrored = glm::determinant(glm::dmat3(xf)) < 0.0;
+        add(xf, m->_leftHanded != (mirrored != protoMirrored));
+      }
+    }
   }
   // Back to front: most negative view z first; ties by path keep the order deterministic.
   std::stable_sort(blended.begin(), blended.end(), [](const Draw& a, const Draw& b) { return a.depth < b.depth; });
 
+  const GlMesh* lastMesh = nullptr;
+  const GlProgram* lastProgram = nullptr;
+  const GlMaterial* lastMaterial = nullptr;
+  GLenum lastMode = GL_TRIANGLES;
   auto drawOne = [&](const Draw& d) {
     GlProgram* program = _delegate.ProgramFor(*d.material, *d.mesh);
     if (!program || !program->program) return;
     glUseProgram(program->program.Get());
-    const glm::dmat4 modelRel = toRelative * d.mesh->_transform;
+    const glm::dmat4 modelRel = toRelative * *d.transform;
     const glm::mat4 modelRelF = ToFloat(modelRel);
     const glm::mat3 normalMatrix = glm::mat3(glm::transpose(glm::inverse(glm::dmat3(modelRel))));
     glUniformMatrix4fv(program->Location("u_modelRelative"), 1, GL_FALSE, glm::value_ptr(modelRelF));
     glUniformMatrix3fv(program->Location("u_normalMatrix"), 1, GL_FALSE, glm::value_ptr(normalMatrix));
+    // Consecutive draws of one mesh (its instances) share everything but the matrices.
+    const bool sameAsLast = d.mesh == lastMesh && program == lastProgram && d.material == lastMaterial;
+    lastMesh = d.mesh;
+    lastProgram = program;
+    lastMaterial = d.material;
+    if (sameAsLast) {
+      glFrontFace(d.leftHanded ? GL_CW : GL_CCW);
+      glDrawElements(lastMode, d.mesh->_indexCount, GL_UNSIGNED_INT, nullptr);
+      _delegate.CountDraw();
+      return;
+    }
     glUniformMatrix4fv(program->Location("u_viewRotationProjection"), 1, GL_FALSE, glm::value_ptr(viewRotProj));
     glUniform1i(program->Location("u_primId"), d.mesh->_primId);
     glUniform1i(program->Location("u_lightCount"), int(lights.size()));
@@ -221,13 +251,14 @@ void GlRenderPass::DrawScene(const RenderPassState& state, bool colorPass) {
     const bool triangles = d.mesh->_kind == PrimitiveKind::Triangles;
     if (d.mesh->_doubleSided || !triangles) glDisable(GL_CULL_FACE);
     else glEnable(GL_CULL_FACE);
-    glFrontFace(d.mesh->_leftHanded ? GL_CW : GL_CCW);
+    glFrontFace(d.leftHanded ? GL_CW : GL_CCW);
     glBindVertexArray(d.mesh->_vao.Get());
     const GLenum mode = triangles ? GL_TRIANGLES : d.mesh->_kind == PrimitiveKind::Lines ? GL_LINES : GL_POINTS;
     if (!triangles) {
       glLineWidth(1.0f);
       glPointSize(1.0f);
     }
+    lastMode = mode;
     glDrawElements(mode, d.mesh->_indexCount, GL_UNSIGNED_INT, nullptr);
     _delegate.CountDraw();
   };
@@ -243,6 +274,7 @@ void GlRenderPass::DrawScene(const RenderPassState& state, bool colorPass) {
     glBlendFunci(0, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);  // premultiplied "over"
     glColorMaski(1, GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
     glColorMaski(2, GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    lastMesh = nullptr;
     for (const Draw& d : blended) drawOne(d);
     glColorMaski(1, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     glColorMaski(2, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);

@@ -410,6 +410,11 @@ class Emitter {
     sampler.wrapS = ParseWrap(AsString(Structural(k, n, def, in.uaddressmode)));
     sampler.wrapT = ParseWrap(AsString(Structural(k, n, def, in.vaddressmode)));
     sampler.nearest = AsString(Structural(k, n, def, in.filtertype)) == "closest";
+    if (def.FindInput(in.minfilter)) sampler.minNearest = AsString(Structural(k, n, def, in.minfilter)) == "closest";
+    if (def.FindInput(in.mipfilter)) {
+      const std::string mip = AsString(Structural(k, n, def, in.mipfilter));
+      sampler.mip = mip == "none" ? SamplerState::Mip::None : mip == "closest" ? SamplerState::Mip::Nearest : SamplerState::Mip::Linear;
+    }
     std::string uv = In(k, n, def, in.texcoord);
     if (uv.empty()) {
       if (set < 0 || set > 3) {

@@ -19,8 +19,12 @@ namespace hdgltf::gl {
 struct SamplerState {
   enum class Wrap { Periodic, Clamp, Mirror, Constant };
   Wrap wrapS = Wrap::Periodic, wrapT = Wrap::Periodic;
-  bool nearest = false;
-  bool operator==(const SamplerState& o) const { return wrapS == o.wrapS && wrapT == o.wrapT && nearest == o.nearest; }
+  bool nearest = false;     ///< magnification: closest texel
+  bool minNearest = false;  ///< minification within a level: closest texel
+  enum class Mip { None, Nearest, Linear } mip = Mip::Linear;
+  bool operator==(const SamplerState& o) const {
+    return wrapS == o.wrapS && wrapT == o.wrapT && nearest == o.nearest && minNearest == o.minNearest && mip == o.mip;
+  }
 };
 
 /// A compiled network: GLSL for the surface inputs plus what the draw must bind.

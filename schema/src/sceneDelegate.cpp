@@ -1,6 +1,12 @@
 #include "hdgltf/schema/sceneDelegate.h"
 
+#include <algorithm>
+
 #include <glm/common.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+#include "hdgltf/schema/tokens.h"
 
 namespace hdgltf {
 
@@ -48,6 +54,39 @@ Expected<void> SceneDelegate::SetNodeLocalTransform(const std::string&, const gl
 }
 Expected<void> SceneDelegate::SetNodeVisible(const std::string&, bool) {
   return MakeError(ErrorCode::Unsupported, "this scene delegate does not support edits");
+}
+
+std::vector<glm::dmat4> ComputeInstanceTransforms(SceneDelegate& delegate, const PrimPath& rprimId) {
+  const PrimPath instancer = delegate.GetInstancerId(rprimId);
+  if (instancer.IsEmpty()) return {};
+  const auto& pv = PrimvarTokens();
+  const auto t = ValueGetOr(delegate.Get(instancer, pv.instanceTranslations), ValueArray<glm::vec3>());
+  const auto r = ValueGetOr(delegate.Get(instancer, pv.instanceRotations), ValueArray<glm::vec4>());
+  const auto s = ValueGetOr(delegate.Get(instancer, pv.instanceScales), ValueArray<glm::vec3>());
+  const std::size_t count = std::max({t.size(), r.size(), s.size()});
+  ValueArray<int> indices = delegate.GetInstanceIndices(instancer, rprimId);
+  std::vector<int> all;
+  if (indices.empty()) {
+    all.resize(count);
+    for (std::size_t i = 0; i < count; ++i) all[i] = int(i);
+    indices = ValueArray<int>(std::move(all));
+  }
+  const glm::dmat4 base = delegate.GetInstancerTransform(instancer);
+  const glm::dmat4 proto = delegate.GetTransform(rprimId);
+  std::vector<glm::dmat4> out;
+  out.reserve(indices.size());
+  for (int i : indices) {
+    if (i < 0 || std::size_t(i) >= count) continue;
+    glm::dmat4 m(1.0);
+    if (std::size_t(i) < t.size()) m = glm::translate(m, glm::dvec3(t[std::size_t(i)]));
+    if (std::size_t(i) < r.size()) {
+      const glm::vec4 q = r[std::size_t(i)];
+      m *= glm::mat4_cast(glm::normalize(glm::dquat(q.w, q.x, q.y, q.z)));
+    }
+    if (std::size_t(i) < s.size()) m = glm::scale(m, glm::dvec3(s[std::size_t(i)]));
+    out.push_back(base * m * proto);
+  }
+  return out;
 }
 
 }  // namespace hdgltf

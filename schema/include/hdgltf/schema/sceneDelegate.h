@@ -53,7 +53,7 @@ struct SceneSource {
 struct SceneLoadOptions {
   int sceneIndex = -1;        ///< -1: the asset's default scene
   std::string sceneName;      ///< when set, selects the scene by name
-  double time = 0.0;          ///< animation time in seconds
+  double time = -1.0;         ///< animation time in seconds; < 0: the pose the nodes author (no animation)
   int refineLevel = -1;       ///< 0..8: overrides the refine level of every subdivided mesh
 };
 
@@ -95,7 +95,12 @@ class HDGLTF_API SceneDelegate {
   virtual Value GetLightParamValue(const PrimPath& lightId, const Token& key);
 
   // --- Instancing ---------------------------------------------------------------------
+  // An instanced rprim names its instancer; the instancer's primvars (Get with
+  // instanceTranslations vec3, instanceRotations vec4 quaternion xyzw, instanceScales vec3)
+  // place each instance, and its transform places them all (Hydra's HdInstancer contract).
+  // Instance i draws at GetInstancerTransform * T_i * R_i * S_i * GetTransform(rprim).
   virtual PrimPath GetInstancerId(const PrimPath& prototypeId);
+  /// Which instances of the instancer draw this prototype; empty = all of them.
   virtual ValueArray<int> GetInstanceIndices(const PrimPath& instancerId, const PrimPath& prototypeId);
   virtual glm::dmat4 GetInstancerTransform(const PrimPath& instancerId);
 
@@ -110,5 +115,9 @@ class HDGLTF_API SceneDelegate {
   virtual Expected<void> SetNodeLocalTransform(const std::string& nodeName, const glm::dmat4& local);
   virtual Expected<void> SetNodeVisible(const std::string& nodeName, bool visible);
 };
+
+/// World transforms of every instance of `rprimId` per the instancing contract above;
+/// empty when the prim has no instancer (draw it once with GetTransform).
+HDGLTF_API std::vector<glm::dmat4> ComputeInstanceTransforms(SceneDelegate& delegate, const PrimPath& rprimId);
 
 }  // namespace hdgltf
