@@ -16,10 +16,10 @@ add_executable(hdgltf_unit_tests
   schema/token_test.cpp schema/primPath_test.cpp schema/value_test.cpp schema/meshTopology_test.cpp
   schema/nodeRegistry_test.cpp schema/changeTracker_test.cpp schema/renderIndex_test.cpp schema/engine_test.cpp
   schema/pluginRegistry_test.cpp
-  plugin/gltf/accessorReader_test.cpp plugin/gltf/gltfSceneDelegate_test.cpp
+  plugin/gltf/accessorReader_test.cpp plugin/gltf/gltfSceneDelegate_test.cpp plugin/gltf/coverage_test.cpp
   render/gl/shaderGen_test.cpp render/color/colorConfig_test.cpp render/osd/subdivision_test.cpp)
 target_link_libraries(hdgltf_unit_tests PRIVATE hdgltf::schema hdgltf_gltf_core hdgltf_gl_core hdgltf_color hdgltf_osd_core hdgltf_scenegen
-  TinyGLTF::TinyGLTF PkgConfig::OIIO GTest::gtest_main hdgltf_warnings)
+  TinyGLTF::TinyGLTF PkgConfig::OIIO draco::draco meshoptimizer::meshoptimizer GTest::gtest_main hdgltf_warnings)
 target_compile_definitions(hdgltf_unit_tests PRIVATE
   HDGLTF_TEST_PLUGIN_GOOD_PATH="$<TARGET_FILE:hdgltf_test_plugin_good>"
   HDGLTF_TEST_PLUGIN_BADVERSION_PATH="$<TARGET_FILE:hdgltf_test_plugin_badversion>"
@@ -34,11 +34,11 @@ target_compile_definitions(hdgltf_test_support PRIVATE
   HDGLTF_TEST_ARTIFACTS_DIR="${PROJECT_BINARY_DIR}/test-artifacts")
 
 add_executable(hdgltf_render_tests render/render_test.cpp render/gl/incrementalSync_test.cpp render/color_test.cpp
-  render/gl/brdfStress_test.cpp render/material_test.cpp render/convert_test.cpp support/usdaReader.cpp)
+  render/gl/brdfStress_test.cpp render/material_test.cpp render/convert_test.cpp render/corpus_test.cpp support/usdaReader.cpp)
 target_link_libraries(hdgltf_render_tests PRIVATE hdgltf_convert hdgltf_host hdgltf_io hdgltf_color hdgltf_gl_core hdgltf_gltf_core hdgltf_scenegen
   hdgltf_test_support GTest::gtest_main hdgltf_warnings)
 target_compile_definitions(hdgltf_render_tests PRIVATE HDGLTF_PLUGIN_BUILD_DIR="${HDGLTF_PLUGIN_BUILD_DIR}"
-  HDGLTF_CORPUS_DIR="${PROJECT_SOURCE_DIR}/../shared/corpus")
+  HDGLTF_CORPUS_DIR="${PROJECT_SOURCE_DIR}/../shared/corpus" HDGLTF_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_dependencies(hdgltf_render_tests hdGltf hdGl)
 gtest_discover_tests(hdgltf_render_tests TEST_FILTER "-RenderCorpus.*:ConvertCorpus.*" PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(hdgltf_render_tests TEST_FILTER "RenderCorpus.*:ConvertCorpus.*" PROPERTIES LABELS "corpus;render" DISCOVERY_TIMEOUT 60)

@@ -400,7 +400,8 @@ std::vector<std::uint8_t> MakeGlb(const std::string& jsonText, const std::vector
   std::string text = jsonText;
   while (text.size() % 4) text += ' ';
   const bool withBin = !bin.empty();
-  const std::uint32_t total = std::uint32_t(12 + 8 + text.size() + (withBin ? 8 + bin.size() : 0));
+  const std::size_t binPadded = (bin.size() + 3) / 4 * 4;  // chunks end on 4-byte boundaries
+  const std::uint32_t total = std::uint32_t(12 + 8 + text.size() + (withBin ? 8 + binPadded : 0));
   std::vector<std::uint8_t> out;
   out.reserve(total);
   auto u32 = [&](std::uint32_t v) {
@@ -413,9 +414,10 @@ std::vector<std::uint8_t> MakeGlb(const std::string& jsonText, const std::vector
   u32(0x4E4F534Au);  // "JSON"
   out.insert(out.end(), text.begin(), text.end());
   if (withBin) {
-    u32(std::uint32_t(bin.size()));
+    u32(std::uint32_t(binPadded));
     u32(0x004E4942u);  // "BIN\0"
     out.insert(out.end(), bin.begin(), bin.end());
+    out.resize(out.size() + (binPadded - bin.size()), 0);
   }
   return out;
 }

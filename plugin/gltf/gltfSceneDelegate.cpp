@@ -17,6 +17,7 @@
 #include "accessorReader.h"
 #include "compression.h"
 #include "deform.h"
+#include "prepass.h"
 #include "tangents.h"
 #include "hdgltf/schema/tokens.h"
 #include "imageDecoder.h"
@@ -91,7 +92,8 @@ const std::set<std::string>& SupportedExtensions() {
   static const std::set<std::string> kSupported = {
       "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_unlit", "KHR_mesh_quantization",
       "KHR_materials_ior", "KHR_materials_specular", "KHR_materials_clearcoat", "KHR_texture_transform",
-      "KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_meshopt_compression", "EXT_mesh_gpu_instancing"};
+      "KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_meshopt_compression", "EXT_mesh_gpu_instancing",
+      "KHR_node_visibility"};
   return kSupported;
 }
 
@@ -153,86 +155,6 @@ bool StoreEncodedImage(tinygltf::Image* image, const int index, std::string*, st
   return true;
 }
 
-// Security (docs/architecture.md): a buffer or image URI must be a data: URI or a relative
-// path that stays inside the asset's directory. Checked on the JSON before tinygltf resolves
-// anything, so the error can name the exact pointer.
-std::string PercentDecode(const std::string& s) {
-  std::string out;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s[i] == '%' && i + 2 < s.size() && std::isxdigit(static_cast<unsigned char>(s[i + 1])) &&
-        std::isxdigit(static_cast<unsigned char>(s[i + 2]))) {
-      out += char(std::stoi(s.substr(i + 1, 2), nullptr, 16));
-      i += 2;
-    } else {
-      out += s[i];
-    }
-  }
-  return out;
-}
-std::string UriProblem(const std::string& raw) {
-  if (raw.rfind("data:", 0) == 0) return {};
-  const std::string uri = PercentDecode(raw);
-  const auto colon = uri.find(':'), slash = uri.find('/');
-  if (colon != std::string::npos && (slash == std::string::npos || colon < slash)) return "has a scheme other than data:";
-  if (!uri.empty() && (uri[0] == '/' || uri[0] == '\\')) return "is an absolute path";
-  const fs::path normal = fs::path(uri).lexically_normal();
-  if (!normal.empty() && *normal.begin() == "..") return "leaves the asset's directory";
-  return {};
-}
-// The asset's JSON (and, for GLB, its BIN chunk), parsed once before tinygltf sees it.
-struct Prepass {
-  nlohmann::json json;               // discarded when it does not parse (tinygltf reports why)
-  std::vector<std::uint8_t> glbBin;  // GLB BIN chunk
-  bool hasBin = false;
-};
-Prepass ParseForPrepass(const std::vector<std::uint8_t>& bytes, bool binary) {
-  Prepass p;
-  std::string text;
-  if (binary) {
-    // GLB: 12-byte header, then the JSON chunk (length, type 'JSON', data); bounds-checked.
-    p.json = nlohmann::json::value_t::discarded;
-    if (bytes.size() < 20) return p;  // tinygltf reports the truncation
-    std::uint32_t length = 0, type = 0;
-    std::memcpy(&length, bytes.data() + 12, 4);
-    std::memcpy(&type, bytes.data() + 16, 4);
-    if (type != 0x4E4F534Au || length > bytes.size() - 20) return p;
-    text.assign(reinterpret_cast<const char*>(bytes.data()) + 20, length);
-    const std::size_t binAt = 20 + std::size_t(length);
-    if (binAt + 8 <= bytes.size()) {
-      std::uint32_t binLength = 0, binType = 0;
-      std::memcpy(&binLength, bytes.data() + binAt, 4);
-      std::memcpy(&binType, bytes.data() + binAt + 4, 4);
-      if (binType == 0x004E4942u && binLength <= bytes.size() - binAt - 8) {
-        p.glbBin.assign(bytes.begin() + std::ptrdiff_t(binAt + 8), bytes.begin() + std::ptrdiff_t(binAt + 8 + binLength));
-        p.hasBin = true;
-      }
-    }
-  } else {
-    text.assign(bytes.begin(), bytes.end());
-  }
-  p.json = nlohmann::json::parse(text, nullptr, false);
-  return p;
-}
-
-std::optional<Error> CheckUris(const nlohmann::json& j, const std::string& file) {
-  if (j.is_discarded() || !j.is_object()) return std::nullopt;  // tinygltf reports the syntax error
-  for (const char* array : {"buffers", "images"}) {
-    auto it = j.find(array);
-    if (it == j.end() || !it->is_array()) continue;
-    for (std::size_t i = 0; i < it->size(); ++i) {
-      const auto& e = (*it)[i];
-      if (!e.is_object() || !e.contains("uri") || !e["uri"].is_string()) continue;
-      const std::string uri = e["uri"].get<std::string>();
-      if (const std::string why = UriProblem(uri); !why.empty()) {
-        return MakeError(ErrorCode::FileRead, "refusing URI '" + uri.substr(0, 200) + "': outside the asset's directory (it " + why +
-                         "; only data: URIs and relative paths inside it are read)", file,
-                         "/" + std::string(array) + "/" + std::to_string(i) + "/uri");
-      }
-    }
-  }
-  return std::nullopt;
-}
-
 }  // namespace
 
 GltfSceneDelegate::GltfSceneDelegate() : _model(std::make_unique<tinygltf::Model>()) {}
@@ -273,7 +195,9 @@ Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoa
   std::string err, warn;
   bool ok = false;
   bool binary = bytes->size() >= 4 && std::equal(bytes->begin(), bytes->begin() + 4, "glTF");
-  Prepass prepass = ParseForPrepass(*bytes, binary);
+  auto parsed = ParseForPrepass(*bytes, binary, _file);
+  if (!parsed) return parsed.error();
+  Prepass prepass = std::move(*parsed);
   if (auto bad = CheckUris(prepass.json, _file)) return *bad;
   // Draco / meshopt: decoded into a plain GLB first (compression.h); tinygltf loads that.
   std::vector<std::uint8_t> expanded;
@@ -286,13 +210,15 @@ Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoa
       }
       return std::vector<std::uint8_t>(data.begin(), data.end());
     };
-    auto r = ExpandGeometryCompression(std::move(prepass.json), prepass.hasBin ? &prepass.glbBin : nullptr, _file, readFile);
+    auto r = ExpandGeometryCompression(prepass.json, prepass.hasBin ? &prepass.glbBin : nullptr, _file, readFile);
     if (!r) return r.error();
     expanded = std::move(*r);
     bytes = &expanded;
     binary = true;
     fileBytes = {};
   }
+  // Kept only to point tinygltf's errors at JSON pointers; the BIN copy goes now.
+  nlohmann::json json = std::move(prepass.json);
   prepass = {};
   try {
     if (binary) {
@@ -308,7 +234,8 @@ Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoa
   if (!ok) {
     std::string msg = err.empty() ? "cannot parse glTF" : err;
     if (auto nl = msg.find('\n'); nl != std::string::npos) msg = msg.substr(0, nl);
-    return MakeError(ErrorCode::InvalidGltf, msg, _file);
+    if (json.is_discarded() && !msg.empty()) msg = "not valid JSON: " + msg;
+    return MakeError(ErrorCode::InvalidGltf, msg, _file, PointerForTinygltfError(msg, json));
   }
   if (!warn.empty()) Warn(warn.substr(0, warn.find('\n')), "");
 
@@ -549,7 +476,12 @@ void GltfSceneDelegate::TranslateNode(int nodeIndex, const PrimPath& parentPath,
   _nodePaths[path] = nodeIndex;
   node->local = NodeLocalTransform(n);
   node->world = parentWorld * node->local;
-  node->visible = parentVisible;
+  // KHR_node_visibility: a hidden node hides its subtree.
+  if (auto it = n.extensions.find("KHR_node_visibility"); it != n.extensions.end() && it->second.Has("visible") &&
+                                                        it->second.Get("visible").IsBool()) {
+    node->visibleSelf = it->second.Get("visible").Get<bool>();
+  }
+  node->visible = parentVisible && node->visibleSelf;
   Node* raw = node.get();
   _nodes[nodeIndex] = std::move(node);
 

@@ -164,7 +164,11 @@ int RunValidate(const std::vector<std::string>& inputs, bool asJson, int jobs) {
   for (const Inspection& r : results) {
     invalid += r.error.has_value();
     json entry = {{"file", r.file}, {"valid", !r.error.has_value()}, {"diagnostics", DiagnosticsJson(r.diagnostics)}};
-    if (r.error) entry["error"] = r.error->ToString();
+    if (r.error) {
+      entry["error"] = r.error->ToString();
+      entry["message"] = r.error->message;
+      entry["pointer"] = r.error->jsonPointer;
+    }
     report.push_back(entry);
   }
   for (const std::string& m : missing) report.push_back({{"file", m}, {"valid", false}, {"error", m + ": no such file"}});

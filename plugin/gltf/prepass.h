@@ -1,0 +1,35 @@
+#pragma once
+// What the loader checks on the raw asset before tinygltf parses it: the GLB container
+// (header and chunk lengths, §4.4), buffer/image URIs (security: data: or relative inside the
+// asset's directory), and, when tinygltf fails, the JSON pointer its message refers to.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "hdgltf/schema/result.h"
+
+namespace hdgltf::gltf {
+
+/// The asset's JSON (and, for GLB, its BIN chunk), parsed once before tinygltf sees it.
+struct Prepass {
+  nlohmann::json json = nlohmann::json::value_t::discarded;  // discarded: does not parse
+  std::vector<std::uint8_t> glbBin;                          // the GLB BIN chunk
+  bool hasBin = false;
+};
+
+/// Splits and checks a GLB (`binary`) or parses a .gltf; GLB structure errors are fatal.
+Expected<Prepass> ParseForPrepass(const std::vector<std::uint8_t>& bytes, bool binary, const std::string& file);
+
+/// Refuses buffer/image URIs that leave the asset's directory (absolute, "..", schemes).
+std::optional<Error> CheckUris(const nlohmann::json& gltf, const std::string& file);
+
+std::string PercentDecode(const std::string& s);
+
+/// The JSON pointer a tinygltf error message is about ("accessor[3] ..." -> /accessors/3,
+/// a missing file -> the buffer or image whose uri names it); "" when it cannot tell.
+std::string PointerForTinygltfError(const std::string& message, const nlohmann::json& gltf);
+
+}  // namespace hdgltf::gltf
