@@ -1,6 +1,7 @@
 #include "gltfSceneDelegate.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <cctype>
@@ -142,22 +143,38 @@ bool GuardedWrite(std::string* err, const std::string&, const std::vector<unsign
 }
 
 // tinygltf image callback: keep the encoded bytes; decoding happens later, only if used.
+// Images inside a buffer (GLB, bufferView) are kept as views of it, not copied.
 struct ImageSink {
-  std::vector<std::vector<std::uint8_t>>* images;
+  std::vector<GltfSceneDelegate::EncodedImage>* images;
+  const tinygltf::Model* model;
 };
 bool StoreEncodedImage(tinygltf::Image* image, const int index, std::string*, std::string*, int, int,
                        const unsigned char* bytes, int size, void* user) {
   auto* sink = static_cast<ImageSink*>(user);
   if (index < 0) return false;
   if (std::size_t(index) >= sink->images->size()) sink->images->resize(std::size_t(index) + 1);
-  (*sink->images)[std::size_t(index)].assign(bytes, bytes + std::max(size, 0));
+  auto& e = (*sink->images)[std::size_t(index)];
+  const std::size_t n = std::size_t(std::max(size, 0));
+  e = {};
+  for (const tinygltf::Buffer& b : sink->model->buffers) {
+    if (!b.data.empty() && bytes >= b.data.data() && bytes + n <= b.data.data() + b.data.size()) {
+      e.data = bytes;
+      e.size = n;
+      break;
+    }
+  }
+  if (!e.data) {
+    e.owned.assign(bytes, bytes + n);
+    e.data = e.owned.data();
+    e.size = n;
+  }
   image->as_is = true;
   return true;
 }
 
 }  // namespace
 
-GltfSceneDelegate::GltfSceneDelegate() : _model(std::make_unique<tinygltf::Model>()) {}
+GltfSceneDelegate::GltfSceneDelegate() : _model(std::make_shared<tinygltf::Model>()) {}
 GltfSceneDelegate::~GltfSceneDelegate() = default;
 
 void GltfSceneDelegate::Warn(const std::string& message, const std::string& pointer) {
@@ -190,7 +207,7 @@ Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoa
 
   tinygltf::TinyGLTF loader;
   loader.SetFsCallbacks({&GuardedFileExists, &GuardedExpand, &GuardedRead, &GuardedWrite, &guard});
-  ImageSink sink{&_encodedImages};
+  ImageSink sink{&_encodedImages, _model.get()};
   loader.SetImageLoader(&StoreEncodedImage, &sink);
   std::string err, warn;
   bool ok = false;
@@ -231,6 +248,10 @@ Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoa
     ok = false;
     err = e.what();
   }
+  // tinygltf holds its own copy of every buffer now: the file's bytes go (peak memory).
+  std::vector<std::uint8_t>().swap(fileBytes);
+  std::vector<std::uint8_t>().swap(expanded);
+  bytes = nullptr;
   if (!ok) {
     std::string msg = err.empty() ? "cannot parse glTF" : err;
     if (auto nl = msg.find('\n'); nl != std::string::npos) msg = msg.substr(0, nl);
@@ -475,6 +496,19 @@ void GltfSceneDelegate::TranslateNode(int nodeIndex, const PrimPath& parentPath,
   node->path = path;
   _nodePaths[path] = nodeIndex;
   node->local = NodeLocalTransform(n);
+  // JSON numbers are finite, but their products need not be: a transform (local, or the
+  // world transform composed with the parents) that is not finite is an error.
+  auto finite = [](const glm::dmat4& m) {
+    for (int c = 0; c < 16; ++c) {
+      if (!std::isfinite(m[c / 4][c % 4])) return false;
+    }
+    return true;
+  };
+  if (!finite(node->local) || !finite(parentWorld * node->local)) {
+    std::lock_guard lock(_diagMutex);
+    _diagnostics.push_back({Severity::Error, "node transform is not finite (it overflows double precision)", _file, ptr});
+    node->local = glm::dmat4(1.0);
+  }
   node->world = parentWorld * node->local;
   // KHR_node_visibility: a hidden node hides its subtree.
   if (auto it = n.extensions.find("KHR_node_visibility"); it != n.extensions.end() && it->second.Has("visible") &&
@@ -529,6 +563,34 @@ void GltfSceneDelegate::TranslateNode(int nodeIndex, const PrimPath& parentPath,
   stack.pop_back();
 }
 
+// An attribute as T[count]: a view of the parsed buffer when the accessor is tightly packed
+// float data (no copy), else converted by the accessor reader (normalized ints, strides, sparse).
+template <class T>
+Expected<ValueArray<T>> GltfSceneDelegate::ReadAttribute(int accessor, int components) {
+  const tinygltf::Model& m = *_model;
+  if (accessor >= 0 && std::size_t(accessor) < m.accessors.size()) {
+    const tinygltf::Accessor& a = m.accessors[accessor];
+    if (a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT && !a.sparse.isSparse && a.bufferView >= 0 &&
+        std::size_t(a.bufferView) < m.bufferViews.size() && AccessorComponents(a.type) == components) {
+      const tinygltf::BufferView& v = m.bufferViews[a.bufferView];
+      const std::uint64_t offset = std::uint64_t(v.byteOffset) + a.byteOffset;
+      const std::uint64_t bytes = std::uint64_t(a.count) * sizeof(T);
+      if (v.buffer >= 0 && std::size_t(v.buffer) < m.buffers.size() && (v.byteStride == 0 || v.byteStride == sizeof(T)) &&
+          offset % alignof(float) == 0 && a.byteOffset + bytes <= v.byteLength &&
+          std::uint64_t(v.byteOffset) + v.byteLength <= m.buffers[v.buffer].data.size()) {
+        const auto* data = reinterpret_cast<const T*>(m.buffers[v.buffer].data.data() + offset);
+        ++_zeroCopyArrays;
+        return ValueArray<T>(std::shared_ptr<const void>(_model, data), data, a.count);
+      }
+    }
+  }
+  auto values = ReadAccessorFloats(m, accessor, components, _file);
+  if (!values) return values.error();
+  std::vector<T> out(values->size() / std::size_t(components));
+  std::memcpy(out.data(), values->data(), out.size() * sizeof(T));
+  return ValueArray<T>(std::move(out));
+}
+
 void GltfSceneDelegate::TranslatePrimitives(int nodeIndex, const PrimPath& nodePath, const glm::dmat4& world) {
   const int meshIndex = _model->nodes[nodeIndex].mesh;
   const tinygltf::Mesh& mesh = _model->meshes[meshIndex];
@@ -558,38 +620,37 @@ void GltfSceneDelegate::TranslatePrimitives(int nodeIndex, const PrimPath& nodeP
     std::shared_ptr<PrimitiveArrays> arrays = cache[cacheKey];
     if (!arrays) {
       arrays = std::make_shared<PrimitiveArrays>();
-      auto positions = ReadAccessorFloats(*_model, pos->second, 3, _file);
+      auto positions = ReadAttribute<glm::vec3>(pos->second, 3);
       if (!positions) return fail(positions.error());
-      const std::size_t vertexCount = positions->size() / 3;
-      std::vector<glm::vec3> pts(vertexCount);
-      std::memcpy(pts.data(), positions->data(), vertexCount * sizeof(glm::vec3));
-      for (const auto& v : pts) arrays->extent.Extend(glm::dvec3(v));
-      arrays->points = ValueArray<glm::vec3>(std::move(pts));
+      const std::size_t vertexCount = positions->size();
+      for (std::size_t v = 0; v < vertexCount; ++v) {
+        const glm::vec3& p3 = (*positions)[v];
+        if (!std::isfinite(p3.x) || !std::isfinite(p3.y) || !std::isfinite(p3.z)) {
+          return fail(MakeError(ErrorCode::InvalidValue, "POSITION " + std::to_string(v) + " is not finite (NaN or Inf)", _file,
+                                "/accessors/" + std::to_string(pos->second)));
+        }
+        arrays->extent.Extend(glm::dvec3(p3));
+      }
+      arrays->points = std::move(*positions);
       if (auto it = prim.attributes.find("NORMAL"); it != prim.attributes.end()) {
-        auto normals = ReadAccessorFloats(*_model, it->second, 3, _file);
+        auto normals = ReadAttribute<glm::vec3>(it->second, 3);
         if (!normals) return fail(normals.error());
-        if (normals->size() / 3 != vertexCount) return fail(MakeError(ErrorCode::InvalidGltf, "NORMAL count differs from POSITION", _file, ptr + "/attributes/NORMAL"));
-        std::vector<glm::vec3> nrm(vertexCount);
-        std::memcpy(nrm.data(), normals->data(), vertexCount * sizeof(glm::vec3));
-        arrays->normals = ValueArray<glm::vec3>(std::move(nrm));
+        if (normals->size() != vertexCount) return fail(MakeError(ErrorCode::InvalidGltf, "NORMAL count differs from POSITION", _file, ptr + "/attributes/NORMAL"));
+        arrays->normals = std::move(*normals);
       }
       if (auto it = prim.attributes.find("TANGENT"); it != prim.attributes.end()) {
-        auto t = ReadAccessorFloats(*_model, it->second, 4, _file);
+        auto t = ReadAttribute<glm::vec4>(it->second, 4);
         if (!t) return fail(t.error());
-        if (t->size() / 4 != vertexCount) return fail(MakeError(ErrorCode::InvalidGltf, "TANGENT count differs from POSITION", _file, ptr + "/attributes/TANGENT"));
-        std::vector<glm::vec4> tan(vertexCount);
-        std::memcpy(tan.data(), t->data(), vertexCount * sizeof(glm::vec4));
-        arrays->tangents = ValueArray<glm::vec4>(std::move(tan));
+        if (t->size() != vertexCount) return fail(MakeError(ErrorCode::InvalidGltf, "TANGENT count differs from POSITION", _file, ptr + "/attributes/TANGENT"));
+        arrays->tangents = std::move(*t);
       }
       for (int set = 0; set < 4; ++set) {
         auto it = prim.attributes.find("TEXCOORD_" + std::to_string(set));
         if (it == prim.attributes.end()) break;
-        auto uv = ReadAccessorFloats(*_model, it->second, 2, _file);
+        auto uv = ReadAttribute<glm::vec2>(it->second, 2);
         if (!uv) return fail(uv.error());
-        if (uv->size() / 2 != vertexCount) return fail(MakeError(ErrorCode::InvalidGltf, "TEXCOORD count differs from POSITION", _file, ptr + "/attributes/TEXCOORD_" + std::to_string(set)));
-        std::vector<glm::vec2> st(vertexCount);
-        std::memcpy(st.data(), uv->data(), vertexCount * sizeof(glm::vec2));
-        arrays->texcoords.push_back(ValueArray<glm::vec2>(std::move(st)));
+        if (uv->size() != vertexCount) return fail(MakeError(ErrorCode::InvalidGltf, "TEXCOORD count differs from POSITION", _file, ptr + "/attributes/TEXCOORD_" + std::to_string(set)));
+        arrays->texcoords.push_back(std::move(*uv));
       }
       if (auto it = prim.attributes.find("COLOR_0"); it != prim.attributes.end()) {
         auto c = ReadAccessorFloats(*_model, it->second, 0, _file);
@@ -811,9 +872,9 @@ Value GltfSceneDelegate::Get(const PrimPath& id, const Token& key) {
       ++_imagesDecoded;
       const tinygltf::Image& img = _model->images[tex.imageIndex];
       const std::string ptr = "/images/" + std::to_string(tex.imageIndex);
-      static const std::vector<std::uint8_t> kNone;
-      const auto& bytes = std::size_t(tex.imageIndex) < _encodedImages.size() ? _encodedImages[tex.imageIndex] : kNone;
-      auto decoded = DecodeImage(bytes, img.uri.empty() || img.uri.rfind("data:", 0) == 0 ? img.name : img.uri, img.mimeType,
+      static const EncodedImage kNone;
+      const EncodedImage& bytes = std::size_t(tex.imageIndex) < _encodedImages.size() ? _encodedImages[tex.imageIndex] : kNone;
+      auto decoded = DecodeImage(bytes.data, bytes.size, img.uri.empty() || img.uri.rfind("data:", 0) == 0 ? img.name : img.uri, img.mimeType,
                                  tex.colorSpace);
       if (!decoded) {
         Warn(decoded.error().message + "; the texture reads as its fallback", ptr);

@@ -79,6 +79,8 @@ class GltfSceneDelegate : public SceneDelegate {
   /// vertices split because their faces' UVs have opposite orientation.
   int GetGeneratedTangentSetCount() const { return _tangentsGenerated; }
   int GetTangentSplitVertexCount() const { return _tangentVerticesSplit; }
+  /// Vertex arrays handed out as views of the parsed buffers (no copy).
+  int GetZeroCopyArrayCount() const { return _zeroCopyArrays; }
   /// How many images have been decoded so far (laziness tests, statistics).
   std::size_t GetDecodedImageCount() const;
   /// Prim ids of the scene's glTF cameras in glTF camera-index order of first use.
@@ -86,6 +88,12 @@ class GltfSceneDelegate : public SceneDelegate {
 
   struct Mesh;
   struct Instancer;
+  /// Encoded bytes of one glTF image (owned, or a view of a parsed buffer).
+  struct EncodedImage {
+    std::vector<std::uint8_t> owned;     // external files and data: URIs
+    const std::uint8_t* data = nullptr;  // owned.data(), or a view into a GLB/.bin buffer
+    std::size_t size = 0;
+  };
   struct Texture;
   struct Node;
   struct PrimitiveArrays;
@@ -98,11 +106,13 @@ class GltfSceneDelegate : public SceneDelegate {
   PrimPath MaterialPathFor(int materialIndex);
   void UpdateWorldTransforms(int nodeIndex, const glm::dmat4& parentWorld, bool parentVisible);
   Expected<void> PoseDeformedMeshes();
+  template <class T>
+  Expected<ValueArray<T>> ReadAttribute(int accessor, int components);
   void GenerateMissingTangents();
   void TranslateInstancer(int nodeIndex, const PrimPath& nodePath, const tinygltf::Value& ext, std::size_t firstRprim);
   void ApplySubdivisionExtras(int nodeIndex, int meshIndex, const std::string& pointer, Mesh& mesh);
 
-  std::unique_ptr<tinygltf::Model> _model;
+  std::shared_ptr<tinygltf::Model> _model;  // shared: zero-copy arrays view its buffers
   std::unique_ptr<MaterialTranslator> _materialTranslator;
   std::string _file;
   std::string _baseDir;
@@ -110,7 +120,7 @@ class GltfSceneDelegate : public SceneDelegate {
   int _refineLevelOverride = -1;
   RenderIndex* _index = nullptr;  // held weakly, set by Populate
 
-  std::vector<std::vector<std::uint8_t>> _encodedImages;  // raw file bytes per glTF image
+  std::vector<EncodedImage> _encodedImages;  // encoded bytes per glTF image, decoded lazily
   std::map<PrimPath, std::unique_ptr<Mesh>> _meshes;
   std::map<PrimPath, MaterialNetwork> _materials;
   std::map<int, PrimPath> _materialPaths;
@@ -126,6 +136,7 @@ class GltfSceneDelegate : public SceneDelegate {
   std::atomic<int> _imagesDecoded{0};
   int _animationChannelsApplied = 0, _morphedPrims = 0, _skinnedPrims = 0;
   int _tangentsGenerated = 0, _tangentVerticesSplit = 0;
+  int _zeroCopyArrays = 0;
 };
 
 }  // namespace hdgltf::gltf

@@ -7,16 +7,16 @@
 
 namespace hdgltf::gltf {
 
-Expected<std::shared_ptr<const ImageData>> DecodeImage(const std::vector<std::uint8_t>& bytes, const std::string& nameHint,
+Expected<std::shared_ptr<const ImageData>> DecodeImage(const std::uint8_t* bytes, std::size_t size, const std::string& nameHint,
                                                        const std::string& mimeType, const Token& colorSpace) {
-  if (bytes.empty()) return MakeError(ErrorCode::ImageIO, "image has no data", nameHint);
+  if (!bytes || size == 0) return MakeError(ErrorCode::ImageIO, "image has no data", nameHint);
   // OpenImageIO picks the reader by file name; glTF images are PNG or JPEG by mime type.
   std::string ext = ".png";
-  if (mimeType == "image/jpeg" || (bytes.size() > 2 && bytes[0] == 0xFF && bytes[1] == 0xD8)) ext = ".jpg";
+  if (mimeType == "image/jpeg" || (size > 2 && bytes[0] == 0xFF && bytes[1] == 0xD8)) ext = ".jpg";
   else if (mimeType == "image/webp") ext = ".webp";
-  else if (bytes.size() > 4 && bytes[0] == 0x76 && bytes[1] == 0x2F && bytes[2] == 0x31 && bytes[3] == 0x01) ext = ".exr";
-  else if (bytes.size() > 2 && bytes[0] == '#' && bytes[1] == '?') ext = ".hdr";
-  OIIO::Filesystem::IOMemReader reader(bytes.data(), bytes.size());
+  else if (size > 4 && bytes[0] == 0x76 && bytes[1] == 0x2F && bytes[2] == 0x31 && bytes[3] == 0x01) ext = ".exr";
+  else if (size > 2 && bytes[0] == '#' && bytes[1] == '?') ext = ".hdr";
+  OIIO::Filesystem::IOMemReader reader(const_cast<std::uint8_t*>(bytes), size);
   // glTF images carry straight (unassociated) alpha; OpenImageIO would premultiply PNGs.
   OIIO::ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);

@@ -16,7 +16,7 @@ inline constexpr std::size_t kMaxDecodedImageBytes = std::size_t(1) << 30;
 /// `nameHint` names the image in errors and picks the format by extension when the bytes
 /// do not (".png", ".jpg"). The color space is recorded, never guessed from bit depth.
 /// Pixel dimensions above 16384 or images over 1 GiB are rejected.
-Expected<std::shared_ptr<const ImageData>> DecodeImage(const std::vector<std::uint8_t>& bytes, const std::string& nameHint,
+Expected<std::shared_ptr<const ImageData>> DecodeImage(const std::uint8_t* bytes, std::size_t size, const std::string& nameHint,
                                                        const std::string& mimeType, const Token& colorSpace);
 
 }  // namespace hdgltf::gltf

@@ -846,3 +846,68 @@ TEST(GltfCoverage, GeneratedTangentsFollowCurvedSurfaces) {
   }
   EXPECT_GT(checked, 100);
 }
+
+TEST(GltfCoverage, NonFiniteValuesAndLyingGlbLengthsAreErrors) {
+  {
+    Asset a;
+    const int pos = a.Positions({{0, 0, 0}, {1, std::nanf(""), 0}, {0, 1, 0}});
+    a.Node({{"name", "nan"}, {"mesh", a.Mesh({{"attributes", {{"POSITION", pos}}}})}});
+    GltfSceneDelegate d;
+    auto err = d.Load(a.Source(), {});
+    ASSERT_FALSE(err);
+    EXPECT_EQ(err.error().jsonPointer, "/accessors/0");
+    EXPECT_NE(err.error().message.find("not finite"), std::string::npos);
+  }
+  {
+    // JSON has no Inf, but transforms can overflow when composed: 1e200 * 1e200.
+    Asset b;
+    const int mb = b.Mesh({{"attributes", {{"POSITION", b.Positions(kTriangle)}}}});
+    b.Node({{"name", "big"}, {"scale", {1e200, 1e200, 1e200}}, {"children", {1}}});
+    b.Node({{"name", "bigger"}, {"mesh", mb}, {"scale", {1e200, 1.0, 1.0}}}, false);
+    GltfSceneDelegate inf;
+    auto err = inf.Load(b.Source(), {});
+    ASSERT_FALSE(err);
+    EXPECT_EQ(err.error().jsonPointer, "/nodes/1") << err.error().ToString();
+    EXPECT_NE(err.error().message.find("not finite"), std::string::npos);
+  }
+  {
+    Asset a;
+    a.Node({{"name", "tri"}, {"mesh", a.Mesh({{"attributes", {{"POSITION", a.Positions(kTriangle)}}}})}});
+    SceneSource src = a.Source();
+    std::vector<std::uint8_t> bytes = *src.bytes;
+    const std::uint32_t jsonLength = *reinterpret_cast<const std::uint32_t*>(bytes.data() + 12);
+    // BIN chunk claims more bytes than the file has.
+    const std::size_t binHeader = 20 + jsonLength;
+    const std::uint32_t lie = 1u << 30;
+    std::memcpy(bytes.data() + binHeader, &lie, 4);
+    src.bytes = std::make_shared<std::vector<std::uint8_t>>(bytes);
+    GltfSceneDelegate d;
+    auto err = d.Load(src, {});
+    ASSERT_FALSE(err);
+    EXPECT_NE(err.error().message.find("invalid GLB container: chunk 1 length"), std::string::npos) << err.error().ToString();
+    // Total length in the header disagrees with the file.
+    bytes = *a.Source().bytes;
+    const std::uint32_t total = std::uint32_t(bytes.size() + 100);
+    std::memcpy(bytes.data() + 8, &total, 4);
+    src.bytes = std::make_shared<std::vector<std::uint8_t>>(bytes);
+    GltfSceneDelegate d2;
+    auto err2 = d2.Load(src, {});
+    ASSERT_FALSE(err2);
+    EXPECT_NE(err2.error().message.find("header says"), std::string::npos) << err2.error().ToString();
+  }
+}
+
+TEST(GltfCoverage, TightlyPackedFloatAttributesAreViewsNotCopies) {
+  Asset a;
+  const int pos = a.Positions(kTriangle);
+  const int uv8 = a.Acc(std::vector<std::uint8_t>{0, 0, 255, 0, 0, 255, 0, 0}, 5121, "VEC2", 3, true);
+  a.Node({{"name", "v"}, {"mesh", a.Mesh({{"attributes", {{"POSITION", pos}, {"TEXCOORD_0", uv8}}}})}});
+  auto d = LoadAsset(a);
+  ASSERT_TRUE(d);
+  EXPECT_EQ(d->GetZeroCopyArrayCount(), 1);  // POSITION; the normalized bytes are converted
+  EXPECT_EQ(Array<glm::vec3>(*d, P("/Scene/v/prim0"), PrimvarTokens().points), kTriangle);
+  // The view keeps the parsed buffer alive after the delegate is gone.
+  const auto points = ValueGetOr(d->Get(P("/Scene/v/prim0"), PrimvarTokens().points), ValueArray<glm::vec3>());
+  d.reset();
+  EXPECT_EQ(points[2], kTriangle[2]);
+}

@@ -16,7 +16,7 @@ class SceneDelegate;
 class RenderDelegate;
 
 /// Bump whenever SceneDelegate, RenderDelegate, prim or PluginApi layouts change.
-inline constexpr std::uint32_t kPluginInterfaceVersion = 1;
+inline constexpr std::uint32_t kPluginInterfaceVersion = 2;  // 2: ValueArray views, instancing, posing
 inline constexpr const char* kPluginEntryPointName = "HdGltfGetPluginApi";
 
 struct PluginApi {

@@ -4,6 +4,7 @@
 // Units and spaces are those of the key that produced the value (documented per key).
 //   Value v = glm::vec3(1, 0, 0);  if (auto* c = v.Get<glm::vec3>()) { ... }
 #include <cstdint>
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <variant>
@@ -25,19 +26,32 @@ template <class T>
 class ValueArray {
  public:
   ValueArray() = default;
-  explicit ValueArray(std::vector<T> data)
-      : _data(std::make_shared<const std::vector<T>>(std::move(data))) {}
-  std::size_t size() const { return _data ? _data->size() : 0; }
-  bool empty() const { return size() == 0; }
-  const T* data() const { return _data ? _data->data() : nullptr; }
-  const T& operator[](std::size_t i) const { return (*_data)[i]; }
-  const T* begin() const { return data(); }
-  const T* end() const { return data() + size(); }
-  const std::vector<T>& vector() const { static const std::vector<T> kEmpty; return _data ? *_data : kEmpty; }
-  bool operator==(const ValueArray& o) const { return _data == o._data || vector() == o.vector(); }
+  explicit ValueArray(std::vector<T> data) {
+    auto owned = std::make_shared<const std::vector<T>>(std::move(data));
+    _data = owned->data();
+    _size = owned->size();
+    _owner = std::move(owned);
+  }
+  /// A view of `size` elements at `data` with no copy; `owner` keeps the memory alive
+  /// (e.g. a scene delegate's parsed buffer when an accessor's layout matches T).
+  ValueArray(std::shared_ptr<const void> owner, const T* data, std::size_t size)
+      : _owner(std::move(owner)), _data(size ? data : nullptr), _size(data ? size : 0) {}
+  std::size_t size() const { return _size; }
+  bool empty() const { return _size == 0; }
+  const T* data() const { return _data; }
+  const T& operator[](std::size_t i) const { return _data[i]; }
+  const T* begin() const { return _data; }
+  const T* end() const { return _data + _size; }
+  /// A copy of the elements.
+  std::vector<T> vector() const { return std::vector<T>(begin(), end()); }
+  bool operator==(const ValueArray& o) const {
+    return (_data == o._data && _size == o._size) || (_size == o._size && std::equal(begin(), end(), o.begin()));
+  }
 
  private:
-  std::shared_ptr<const std::vector<T>> _data;
+  std::shared_ptr<const void> _owner;
+  const T* _data = nullptr;
+  std::size_t _size = 0;
 };
 
 /// Decoded pixels handed from a scene delegate to a render delegate (texture bprims).
