@@ -87,7 +87,7 @@ class Expander {
   Expander(json& gltf, const std::vector<std::uint8_t>* glbBin, const std::string& file, const BufferFileReader& read)
       : _j(gltf), _glbBin(glbBin), _file(file), _read(read) {}
 
-  Expected<std::vector<std::uint8_t>> Run() {
+  Expected<ExpandedAsset> Run() {
     // The output BIN starts with the GLB's own BIN chunk when buffer 0 is that chunk.
     json& buffers = _j["buffers"];
     if (!buffers.is_array()) buffers = json::array();
@@ -105,7 +105,7 @@ class Expander {
       }
       *it = kept;
     }
-    return MakeGlb(_j.dump(), _bin);
+    return ExpandedAsset{std::move(_j), std::move(_bin)};
   }
 
  private:
@@ -390,8 +390,8 @@ bool UsesGeometryCompression(const json& gltf) {
          ListContains(gltf, "extensionsRequired", kMeshoptExt) || ListContains(gltf, "extensionsRequired", kMeshoptKhr);
 }
 
-Expected<std::vector<std::uint8_t>> ExpandGeometryCompression(json gltf, const std::vector<std::uint8_t>* glbBin,
-                                                              const std::string& file, const BufferFileReader& readFile) {
+Expected<ExpandedAsset> ExpandGeometryCompression(json gltf, const std::vector<std::uint8_t>* glbBin,
+                                                  const std::string& file, const BufferFileReader& readFile) {
   Expander e(gltf, glbBin, file, readFile);
   return e.Run();
 }

@@ -25,10 +25,16 @@ using BufferFileReader = std::function<Expected<std::vector<std::uint8_t>>(const
 /// True when the asset uses a compression extension this pass expands.
 bool UsesGeometryCompression(const nlohmann::json& gltf);
 
+/// The rewritten asset: JSON whose buffer 0 (no uri) is `bin`.
+struct ExpandedAsset {
+  nlohmann::json json;
+  std::vector<std::uint8_t> bin;
+};
+
 /// Expands compressed geometry of `gltf` (the parsed JSON; `glbBin` is the GLB BIN chunk or
-/// null). Returns the rewritten asset as GLB bytes, or an error naming file and pointer.
-Expected<std::vector<std::uint8_t>> ExpandGeometryCompression(nlohmann::json gltf, const std::vector<std::uint8_t>* glbBin,
-                                                              const std::string& file, const BufferFileReader& readFile);
+/// null). Returns the rewritten asset, or an error naming file and pointer.
+Expected<ExpandedAsset> ExpandGeometryCompression(nlohmann::json gltf, const std::vector<std::uint8_t>* glbBin,
+                                                  const std::string& file, const BufferFileReader& readFile);
 
 /// Builds GLB bytes from JSON text and a BIN chunk (the chunk is omitted when empty).
 std::vector<std::uint8_t> MakeGlb(const std::string& json, const std::vector<std::uint8_t>& bin);

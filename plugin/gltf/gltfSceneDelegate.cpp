@@ -13,6 +13,7 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/matrix.hpp>
 #include <nlohmann/json.hpp>
+#include <tbb/parallel_for.h>
 #include <tiny_gltf.h>
 
 #include "accessorReader.h"
@@ -35,7 +36,13 @@ struct GltfSceneDelegate::Mesh {
   PrimPath instancerId;  // EXT_mesh_gpu_instancing: the node's instancer
   bool skinned = false;  // points are posed in world space; the node transform is ignored (§3.7.3.3)
   Token type;  // mesh, basisCurves (lines) or points
-  MeshTopology topology;
+  // Shared with every instance of the glTF primitive until one needs its own (copy on write).
+  std::shared_ptr<const MeshTopology> topology = std::make_shared<MeshTopology>();
+  Orientation orientation = Orientation::RightHanded;
+  MeshTopology& MutableTopology() {
+    if (topology.use_count() != 1) topology = std::make_shared<MeshTopology>(*topology);
+    return const_cast<MeshTopology&>(*topology);
+  }
   BasisCurvesTopology curves;
   ValueArray<glm::vec3> points, normals;
   ValueArray<glm::vec4> tangents;
@@ -78,7 +85,7 @@ struct GltfSceneDelegate::Node {
 // Shared arrays of one glTF primitive, converted once.
 struct GltfSceneDelegate::PrimitiveArrays {
   Token type;
-  MeshTopology topology;  // orientation set per instance
+  std::shared_ptr<MeshTopology> topology = std::make_shared<MeshTopology>();  // orientation set per instance
   BasisCurvesTopology curves;
   ValueArray<glm::vec3> points, normals;
   ValueArray<glm::vec4> tangents;
@@ -101,10 +108,21 @@ const std::set<std::string>& SupportedExtensions() {
 // Reads files only below `base` (the asset's directory): a glTF must not reach elsewhere.
 struct FsGuard {
   std::string base;
+  std::vector<std::uint8_t>* glbBin = nullptr;  // the GLB's BIN chunk, read as kGlbBinName
 };
+
+// The file name buffer 0 of a GLB is given so tinygltf takes the BIN chunk through the file
+// callbacks (ReadWholeFile's vector is swapped in, not copied).
+constexpr const char* kGlbBinName = "hdgltf-glb-bin-chunk.bin";
+bool IsGlbBin(const FsGuard& g, const std::string& path) {
+  const std::string name = kGlbBinName;
+  return g.glbBin && path.size() >= name.size() && path.compare(path.size() - name.size(), name.size(), name) == 0 &&
+         (path.size() == name.size() || path[path.size() - name.size() - 1] == '/');
+}
 
 bool GuardedFileExists(const std::string& path, void* user) {
   auto* g = static_cast<FsGuard*>(user);
+  if (IsGlbBin(*g, path)) return true;
   if (g->base.empty()) return false;
   std::error_code ec;
   return fs::is_regular_file(path, ec);
@@ -114,6 +132,11 @@ std::string GuardedExpand(const std::string& path, void*) { return path; }
 
 bool GuardedRead(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
   auto* g = static_cast<FsGuard*>(user);
+  if (IsGlbBin(*g, path)) {
+    out->swap(*g->glbBin);
+    g->glbBin = nullptr;  // read once
+    return true;
+  }
   std::error_code ec;
   const fs::path canon = fs::weakly_canonical(path, ec);
   const std::string c = canon.string();
@@ -189,35 +212,47 @@ std::vector<Diagnostic> GltfSceneDelegate::GetDiagnostics() const {
 
 Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoadOptions& options) {
   _file = source.path;
-  std::vector<std::uint8_t> fileBytes;
-  const std::vector<std::uint8_t>* bytes = source.bytes.get();
   FsGuard guard;
   std::error_code ec;
-  if (!bytes) {
+  // The asset's JSON and GLB BIN chunk. A GLB on disk is never read whole: its JSON chunk
+  // and its BIN chunk are read into their own buffers, and the BIN buffer is handed to
+  // tinygltf as buffer 0 without a copy (see kGlbBinName).
+  Prepass prepass;
+  std::string text;  // the .gltf's JSON text as tinygltf parses it
+  bool binary = false;
+  if (!source.bytes) {
     if (!fs::is_regular_file(source.path, ec)) return MakeError(ErrorCode::FileNotFound, "no such file", _file);
-    std::ifstream f(source.path, std::ios::binary);
-    fileBytes.assign(std::istreambuf_iterator<char>(f), {});
-    if (!f && !f.eof()) return MakeError(ErrorCode::FileRead, "cannot read file", _file);
-    bytes = &fileBytes;
+    std::ifstream f(source.path, std::ios::binary | std::ios::ate);
+    const std::streamoff size = f ? std::streamoff(f.tellg()) : -1;
+    if (size < 0) return MakeError(ErrorCode::FileRead, "cannot read file", _file);
+    if (size > (std::streamoff(1) << 32)) return MakeError(ErrorCode::FileRead, "file is larger than 4 GiB", _file);
+    char magic[4] = {};
+    f.seekg(0);
+    binary = size >= 4 && f.read(magic, 4) && std::equal(magic, magic + 4, "glTF");
+    if (binary) {
+      auto parsed = ReadGlbFile(source.path, std::uint64_t(size), _file);
+      if (!parsed) return parsed.error();
+      prepass = std::move(*parsed);
+    } else {
+      text.resize(std::size_t(size));
+      f.seekg(0);
+      if (!f.read(text.data(), size)) return MakeError(ErrorCode::FileRead, "cannot read file", _file);
+      prepass.json = nlohmann::json::parse(text, nullptr, false);
+    }
     _baseDir = fs::weakly_canonical(fs::absolute(source.path).parent_path(), ec).string();
-  } else if (!source.baseDirectory.empty()) {
-    _baseDir = fs::weakly_canonical(source.baseDirectory, ec).string();
+  } else {
+    const std::vector<std::uint8_t>& bytes = *source.bytes;
+    binary = bytes.size() >= 4 && std::equal(bytes.begin(), bytes.begin() + 4, "glTF");
+    auto parsed = ParseForPrepass(bytes, binary, _file);
+    if (!parsed) return parsed.error();
+    prepass = std::move(*parsed);
+    if (!binary) text.assign(bytes.begin(), bytes.end());
+    if (!source.baseDirectory.empty()) _baseDir = fs::weakly_canonical(source.baseDirectory, ec).string();
   }
   guard.base = _baseDir.empty() ? std::string() : (fs::path(_baseDir) / "").string();
-
-  tinygltf::TinyGLTF loader;
-  loader.SetFsCallbacks({&GuardedFileExists, &GuardedExpand, &GuardedRead, &GuardedWrite, &guard});
-  ImageSink sink{&_encodedImages, _model.get()};
-  loader.SetImageLoader(&StoreEncodedImage, &sink);
-  std::string err, warn;
-  bool ok = false;
-  bool binary = bytes->size() >= 4 && std::equal(bytes->begin(), bytes->begin() + 4, "glTF");
-  auto parsed = ParseForPrepass(*bytes, binary, _file);
-  if (!parsed) return parsed.error();
-  Prepass prepass = std::move(*parsed);
   if (auto bad = CheckUris(prepass.json, _file)) return *bad;
-  // Draco / meshopt: decoded into a plain GLB first (compression.h); tinygltf loads that.
-  std::vector<std::uint8_t> expanded;
+
+  // Draco / meshopt: decoded into plain glTF first (compression.h); tinygltf loads that.
   if (prepass.json.is_object() && UsesGeometryCompression(prepass.json)) {
     BufferFileReader readFile = [&](const std::string& uri, const std::string& pointer) -> Expected<std::vector<std::uint8_t>> {
       std::vector<unsigned char> data;
@@ -229,35 +264,51 @@ Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoa
     };
     auto r = ExpandGeometryCompression(prepass.json, prepass.hasBin ? &prepass.glbBin : nullptr, _file, readFile);
     if (!r) return r.error();
-    expanded = std::move(*r);
-    bytes = &expanded;
-    binary = true;
-    fileBytes = {};
+    prepass.json = std::move(r->json);
+    prepass.glbBin = std::move(r->bin);
+    prepass.hasBin = true;
+    binary = true;  // buffer 0 is now the expanded BIN
   }
-  // Kept only to point tinygltf's errors at JSON pointers; the BIN copy goes now.
-  nlohmann::json json = std::move(prepass.json);
-  prepass = {};
-  try {
-    if (binary) {
-      ok = loader.LoadBinaryFromMemory(_model.get(), &err, &warn, bytes->data(), unsigned(bytes->size()), _baseDir);
-    } else {
-      const std::string text(bytes->begin(), bytes->end());
-      ok = loader.LoadASCIIFromString(_model.get(), &err, &warn, text.data(), unsigned(text.size()), _baseDir);
+  // GLB: buffer 0 (no uri) reads the BIN chunk through a virtual file, swapped into
+  // tinygltf's buffer; the JSON is handed over as text.
+  if (binary && prepass.json.is_object()) {
+    auto& buffers = prepass.json["buffers"];
+    if (buffers.is_array() && !buffers.empty() && buffers[0].is_object() && !buffers[0].contains("uri")) {
+      if (!prepass.hasBin) return MakeError(ErrorCode::InvalidGltf, "buffer 0 has no uri and the GLB has no BIN chunk", _file, "/buffers/0");
+      const auto length = buffers[0].value("byteLength", std::int64_t(-1));
+      if (length < 0 || std::uint64_t(length) > prepass.glbBin.size()) {
+        return MakeError(ErrorCode::InvalidGltf, "byteLength " + std::to_string(length) + " exceeds the BIN chunk's " +
+                         std::to_string(prepass.glbBin.size()) + " bytes", _file, "/buffers/0/byteLength");
+      }
+      prepass.glbBin.resize(std::size_t(length));  // the chunk may carry up to 3 padding bytes
+      buffers[0]["uri"] = kGlbBinName;
+      guard.glbBin = &prepass.glbBin;
     }
+    text = prepass.json.dump();
+  }
+  if (binary && !prepass.json.is_object()) return MakeError(ErrorCode::InvalidGltf, "the GLB's JSON chunk is not a JSON object", _file);
+
+  tinygltf::TinyGLTF loader;
+  loader.SetFsCallbacks({&GuardedFileExists, &GuardedExpand, &GuardedRead, &GuardedWrite, &guard});
+  ImageSink sink{&_encodedImages, _model.get()};
+  loader.SetImageLoader(&StoreEncodedImage, &sink);
+  std::string err, warn;
+  bool ok = false;
+  try {
+    ok = loader.LoadASCIIFromString(_model.get(), &err, &warn, text.data(), unsigned(text.size()), _baseDir);
   } catch (const std::exception& e) {
     ok = false;
     err = e.what();
   }
-  // tinygltf holds its own copy of every buffer now: the file's bytes go (peak memory).
-  std::vector<std::uint8_t>().swap(fileBytes);
-  std::vector<std::uint8_t>().swap(expanded);
-  bytes = nullptr;
+  std::string().swap(text);
+  std::vector<std::uint8_t>().swap(prepass.glbBin);  // moved into the model (or unused)
   if (!ok) {
     std::string msg = err.empty() ? "cannot parse glTF" : err;
     if (auto nl = msg.find('\n'); nl != std::string::npos) msg = msg.substr(0, nl);
-    if (json.is_discarded() && !msg.empty()) msg = "not valid JSON: " + msg;
-    return MakeError(ErrorCode::InvalidGltf, msg, _file, PointerForTinygltfError(msg, json));
+    if (prepass.json.is_discarded() && !msg.empty()) msg = "not valid JSON: " + msg;
+    return MakeError(ErrorCode::InvalidGltf, msg, _file, PointerForTinygltfError(msg, prepass.json));
   }
+  prepass = {};
   if (!warn.empty()) Warn(warn.substr(0, warn.find('\n')), "");
 
   // Extensions (§3.12): required ones we lack are fatal, optional ones are ignored with a note.
@@ -319,6 +370,7 @@ Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoa
   }
   if (auto posed = PoseDeformedMeshes(); !posed) return posed.error();
   GenerateMissingTangents();
+  _primitiveCache.clear();  // only needed while translating; the meshes hold what they share
   // Prim ids in path order: deterministic across runs.
   int id = 0;
   for (auto& [path, mesh] : _meshes) mesh->primId = id++;
@@ -396,14 +448,22 @@ void GltfSceneDelegate::GenerateMissingTangents() {
     std::vector<ValueArray<glm::vec2>> texcoords;
     std::vector<int> triangles;
   };
+  // Which prims need tangents, and the distinct arrays they share (computed once each).
   std::map<std::pair<const void*, int>, std::shared_ptr<Result>> done;  // shared arrays -> result
+  std::vector<std::pair<Mesh*, std::shared_ptr<Result>>> users;
+  struct Job {
+    Mesh* mesh;  // first user of a distinct array set
+    int set;     // the UV set the normal map reads
+    Result* result;
+  };
+  std::vector<Job> jobs;
   for (auto& [path, mp] : _meshes) {
     Mesh& m = *mp;
     if (m.type != PrimTypeTokens().mesh || !m.tangents.empty() || m.normals.empty()) continue;
     const int material = _model->meshes[m.meshIndex].primitives[m.primIndex].material;
     const int set = NormalMapUvSet(*_model, material);
     if (set < 0) continue;
-    const auto& counts = m.topology.faceVertexCounts;
+    const auto& counts = m.topology->faceVertexCounts;
     if (std::any_of(counts.begin(), counts.end(), [](int c) { return c != 3; })) continue;  // polygons: derivative frames
     const std::string ptr = "/meshes/" + std::to_string(m.meshIndex) + "/primitives/" + std::to_string(m.primIndex) + "/attributes";
     if (std::size_t(set) >= m.texcoords.size()) {
@@ -413,29 +473,43 @@ void GltfSceneDelegate::GenerateMissingTangents() {
     auto& result = done[{m.points.data(), set}];
     if (!result) {
       result = std::make_shared<Result>();
-      GeneratedTangents g = GenerateTangents(m.points.vector(), m.normals.vector(), m.texcoords[set].vector(), m.topology.faceVertexIndices);
-      auto extend = [&](const auto& array) {
-        using T = std::decay_t<decltype(array[0])>;
-        if (g.splitSource.empty() || array.empty()) return array;
-        std::vector<T> v = array.vector();
-        for (std::uint32_t src : g.splitSource) v.push_back(array[src]);
-        return ValueArray<T>(std::move(v));
-      };
-      result->points = extend(m.points);
-      result->normals = extend(m.normals);
-      result->color0 = extend(m.color0);
-      for (const auto& st : m.texcoords) result->texcoords.push_back(extend(st));
-      result->tangents = ValueArray<glm::vec4>(std::move(g.tangents));
-      result->triangles = std::move(g.triangles);
-      _tangentsGenerated += 1;
-      _tangentVerticesSplit += int(g.splitSource.size());
+      jobs.push_back({&m, set, result.get()});
     }
+    users.push_back({&m, result});
+  }
+  // Distinct primitives in parallel (TBB).
+  std::vector<int> splits(jobs.size(), 0);
+  tbb::parallel_for(std::size_t(0), jobs.size(), [&](std::size_t j) {
+    const Mesh& m = *jobs[j].mesh;
+    const int set = jobs[j].set;
+    GeneratedTangents g = GenerateTangents(m.points.size(), m.points.data(), m.normals.data(), m.texcoords[std::size_t(set)].data(),
+                                           m.topology->faceVertexIndices);
+    auto extend = [&](const auto& array) {
+      using T = std::decay_t<decltype(array[0])>;
+      if (g.splitSource.empty() || array.empty()) return array;
+      std::vector<T> v(array.begin(), array.end());
+      for (std::uint32_t src : g.splitSource) v.push_back(array[src]);
+      return ValueArray<T>(std::move(v));
+    };
+    Result& r = *jobs[j].result;
+    r.points = extend(m.points);
+    r.normals = extend(m.normals);
+    r.color0 = extend(m.color0);
+    for (const auto& st : m.texcoords) r.texcoords.push_back(extend(st));
+    r.tangents = ValueArray<glm::vec4>(std::move(g.tangents));
+    r.triangles = std::move(g.triangles);
+    splits[j] = int(g.splitSource.size());
+  });
+  _tangentsGenerated += int(jobs.size());
+  for (int n : splits) _tangentVerticesSplit += n;
+  for (auto& [mp, result] : users) {
+    Mesh& m = *mp;
     m.points = result->points;
     m.normals = result->normals;
     m.color0 = result->color0;
     m.texcoords = result->texcoords;
     m.tangents = result->tangents;
-    m.topology.faceVertexIndices = result->triangles;
+    if (m.topology->faceVertexIndices != result->triangles) m.MutableTopology().faceVertexIndices = result->triangles;
   }
 }
 
@@ -458,7 +532,7 @@ Expected<void> GltfSceneDelegate::PoseDeformedMeshes() {
       if (globals.empty()) globals = ComputeGlobalTransforms(*_model);
       if (auto r = ApplySkin(*_model, m->nodeIndex, m->meshIndex, m->primIndex, globals, d, _file); !r) return r.error();
       m->skinned = true;
-      m->topology.orientation = Orientation::RightHanded;
+      m->orientation = Orientation::RightHanded;
       ++_skinnedPrims;
     }
     m->extent = Range3d();
@@ -715,8 +789,8 @@ void GltfSceneDelegate::TranslatePrimitives(int nodeIndex, const PrimPath& nodeP
       } else {
         for (std::size_t i = 2; i < idx.size(); ++i) tris.insert(tris.end(), {int(idx[0]), int(idx[i - 1]), int(idx[i])});
       }
-      arrays->topology.faceVertexIndices = std::move(tris);
-      arrays->topology.faceVertexCounts.assign(arrays->topology.faceVertexIndices.size() / 3, 3);
+      arrays->topology->faceVertexIndices = std::move(tris);
+      arrays->topology->faceVertexCounts.assign(arrays->topology->faceVertexIndices.size() / 3, 3);
       cache[cacheKey] = arrays;
     }
     auto m = std::make_unique<Mesh>();
@@ -724,7 +798,7 @@ void GltfSceneDelegate::TranslatePrimitives(int nodeIndex, const PrimPath& nodeP
     m->meshIndex = meshIndex;
     m->primIndex = int(p);
     m->topology = arrays->topology;
-    m->topology.orientation = mirrored ? Orientation::LeftHanded : Orientation::RightHanded;
+    m->orientation = mirrored ? Orientation::LeftHanded : Orientation::RightHanded;
     m->type = arrays->type;
     m->curves = arrays->curves;
     m->points = arrays->points;
@@ -798,7 +872,10 @@ void GltfSceneDelegate::Populate(RenderIndex& index) {
 
 MeshTopology GltfSceneDelegate::GetMeshTopology(const PrimPath& id) {
   auto it = _meshes.find(id);
-  return it == _meshes.end() ? MeshTopology() : it->second->topology;
+  if (it == _meshes.end()) return MeshTopology();
+  MeshTopology t = *it->second->topology;
+  t.orientation = it->second->orientation;
+  return t;
 }
 
 BasisCurvesTopology GltfSceneDelegate::GetBasisCurvesTopology(const PrimPath& id) {
@@ -923,7 +1000,7 @@ void GltfSceneDelegate::ApplySubdivisionExtras(int nodeIndex, int meshIndex, con
   }
   if (!sub) return;
   (void)pointer;
-  MeshTopology& t = mesh.topology;
+  MeshTopology& t = mesh.MutableTopology();
   const std::string scheme = sub->Get("scheme").IsString() ? sub->Get("scheme").Get<std::string>() : "catmullClark";
   if (scheme == "catmullClark") t.scheme = SubdivisionScheme::CatmullClark;
   else if (scheme == "loop") t.scheme = SubdivisionScheme::Loop;
@@ -1009,7 +1086,7 @@ void GltfSceneDelegate::ApplySubdivisionExtras(int nodeIndex, int meshIndex, con
 DisplayStyle GltfSceneDelegate::GetDisplayStyle(const PrimPath& id) {
   DisplayStyle s;
   auto it = _meshes.find(id);
-  if (it == _meshes.end() || it->second->topology.scheme == SubdivisionScheme::None) return s;
+  if (it == _meshes.end() || it->second->topology->scheme == SubdivisionScheme::None) return s;
   s.refineLevel = _refineLevelOverride >= 0 ? _refineLevelOverride : it->second->refineLevel;
   s.adaptiveRefinement = it->second->adaptive;
   return s;
@@ -1017,7 +1094,7 @@ DisplayStyle GltfSceneDelegate::GetDisplayStyle(const PrimPath& id) {
 
 SubdivTags GltfSceneDelegate::GetSubdivTags(const PrimPath& id) {
   auto it = _meshes.find(id);
-  return it == _meshes.end() ? SubdivTags() : it->second->topology.subdivTags;
+  return it == _meshes.end() ? SubdivTags() : it->second->topology->subdivTags;
 }
 
 PrimPath GltfSceneDelegate::GetInstancerId(const PrimPath& prototypeId) {

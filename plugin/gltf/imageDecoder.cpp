@@ -1,11 +1,86 @@
 #include "imageDecoder.h"
 
+#include <condition_variable>
+#include <mutex>
+#include <optional>
+
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include "hdgltf/schema/tokens.h"
 
 namespace hdgltf::gltf {
+namespace {
+
+// Decodes run in parallel (TBB, one per texture bprim), but their transient memory is
+// bounded: each decode reserves its estimated footprint (twice the output: the pixels and
+// the reader's working copy, measured with OpenImageIO's JPEG reader; three times for a
+// progressive JPEG, whose whole-image coefficient buffers libjpeg allocates as it opens)
+// and waits while the decodes in flight hold more than kDecodeBudget, unless none is in
+// flight. Small images decode many at a time; 2048^2 ones one at a time (docs/benchmarks.md).
+constexpr std::size_t kDecodeBudget = std::size_t(32) << 20;
+struct DecodeBudget {
+  std::mutex mutex;
+  std::condition_variable freed;
+  std::size_t inFlight = 0;
+};
+DecodeBudget& Budget() {
+  static DecodeBudget b;
+  return b;
+}
+class Reservation {
+ public:
+  explicit Reservation(std::size_t bytes) : _bytes(bytes) {
+    DecodeBudget& b = Budget();
+    std::unique_lock lock(b.mutex);
+    b.freed.wait(lock, [&] { return b.inFlight == 0 || b.inFlight + _bytes <= kDecodeBudget; });
+    b.inFlight += _bytes;
+  }
+  ~Reservation() {
+    DecodeBudget& b = Budget();
+    {
+      std::lock_guard lock(b.mutex);
+      b.inFlight -= _bytes;
+    }
+    b.freed.notify_all();
+  }
+  Reservation(const Reservation&) = delete;
+  Reservation& operator=(const Reservation&) = delete;
+
+ private:
+  std::size_t _bytes;
+};
+
+// Size of a JPEG's frame when it is progressive (SOF2, or arithmetic SOF6/10/14): libjpeg then
+// allocates whole-image coefficient buffers when decoding starts, inside ImageInput::open.
+struct ProgressiveJpeg {
+  bool progressive = false;
+  std::size_t width = 0, height = 0, components = 0;
+};
+ProgressiveJpeg ProbeProgressiveJpeg(const std::uint8_t* b, std::size_t n) {
+  ProgressiveJpeg p;
+  if (n < 4 || b[0] != 0xFF || b[1] != 0xD8) return p;
+  std::size_t i = 2;
+  while (i + 4 <= n) {
+    if (b[i] != 0xFF) return p;
+    const std::uint8_t marker = b[i + 1];
+    const std::size_t length = (std::size_t(b[i + 2]) << 8) | b[i + 3];
+    if (marker == 0xC2 || marker == 0xC6 || marker == 0xCA || marker == 0xCE) {
+      if (i + 10 > n) return p;
+      p.progressive = true;
+      p.height = (std::size_t(b[i + 5]) << 8) | b[i + 6];
+      p.width = (std::size_t(b[i + 7]) << 8) | b[i + 8];
+      p.components = b[i + 9];
+      return p;
+    }
+    if (marker == 0xC0 || marker == 0xC1 || marker == 0xC3 || marker == 0xDA) return p;
+    i += 2 + length;
+  }
+  return p;
+}
+
+}  // namespace
+
 
 Expected<std::shared_ptr<const ImageData>> DecodeImage(const std::uint8_t* bytes, std::size_t size, const std::string& nameHint,
                                                        const std::string& mimeType, const Token& colorSpace) {
@@ -16,6 +91,13 @@ Expected<std::shared_ptr<const ImageData>> DecodeImage(const std::uint8_t* bytes
   else if (mimeType == "image/webp") ext = ".webp";
   else if (size > 4 && bytes[0] == 0x76 && bytes[1] == 0x2F && bytes[2] == 0x31 && bytes[3] == 0x01) ext = ".exr";
   else if (size > 2 && bytes[0] == '#' && bytes[1] == '?') ext = ".hdr";
+  // A progressive JPEG's coefficient buffers (2 bytes per sample) and output are reserved
+  // before opening it, since libjpeg allocates them as decoding starts.
+  const ProgressiveJpeg pj = ProbeProgressiveJpeg(bytes, size);
+  std::optional<Reservation> early;
+  if (pj.progressive && pj.width * pj.height * pj.components <= kMaxDecodedImageBytes) {
+    early.emplace(pj.width * pj.height * pj.components * 3);
+  }
   OIIO::Filesystem::IOMemReader reader(const_cast<std::uint8_t*>(bytes), size);
   // glTF images carry straight (unassociated) alpha; OpenImageIO would premultiply PNGs.
   OIIO::ImageSpec config;
@@ -63,6 +145,8 @@ Expected<std::shared_ptr<const ImageData>> DecodeImage(const std::uint8_t* bytes
                                              std::to_string(decodedBytes >> 20) + " MiB (limit " + std::to_string(kMaxDecodedImageBytes >> 20) + " MiB)",
                      nameHint);
   }
+  std::optional<Reservation> reservation;
+  if (!early) reservation.emplace(decodedBytes * 2);
   img->pixels.resize(decodedBytes);
   if (!in->read_image(0, 0, 0, img->channels, type, img->pixels.data())) {
     return MakeError(ErrorCode::ImageIO, "cannot decode image: " + in->geterror(), nameHint);

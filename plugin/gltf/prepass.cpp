@@ -3,61 +3,87 @@
 #include <cctype>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <functional>
 #include <regex>
 
 namespace hdgltf::gltf {
 namespace fs = std::filesystem;
 
 namespace {
-std::uint32_t U32(const std::vector<std::uint8_t>& b, std::size_t at) {
-  std::uint32_t v = 0;
-  std::memcpy(&v, b.data() + at, 4);
-  return v;
-}
 Error GlbError(const std::string& message, const std::string& file) {
   return MakeError(ErrorCode::InvalidGltf, "invalid GLB container: " + message, file);
 }
 }  // namespace
 
-Expected<Prepass> ParseForPrepass(const std::vector<std::uint8_t>& bytes, bool binary, const std::string& file) {
+namespace {
+using ReadAt = std::function<bool(std::uint64_t offset, std::size_t size, std::uint8_t* out)>;
+
+// §4.4: 12-byte header (magic, version 2, total length), then chunks of (length, type,
+// data), each 4-byte aligned: JSON first, then optionally BIN; unknown chunks are skipped.
+// Only the JSON and BIN chunks are read, each into its own buffer.
+Expected<Prepass> SplitGlb(std::uint64_t fileSize, const ReadAt& read, const std::string& file) {
   Prepass p;
-  std::string text;
-  if (binary) {
-    // §4.4: 12-byte header (magic, version 2, total length), then chunks of (length, type,
-    // data), each 4-byte aligned: JSON first, then optionally BIN; unknown chunks are skipped.
-    if (bytes.size() < 12) return GlbError("shorter than its 12-byte header", file);
-    if (U32(bytes, 4) != 2) return GlbError("version " + std::to_string(U32(bytes, 4)) + " is not 2", file);
-    if (U32(bytes, 8) != bytes.size()) {
-      return GlbError("header says " + std::to_string(U32(bytes, 8)) + " bytes, the file has " + std::to_string(bytes.size()), file);
+  std::uint8_t head[20];
+  if (fileSize < 12 || !read(0, 12, head)) return GlbError("shorter than its 12-byte header", file);
+  std::uint32_t version = 0, total = 0;
+  std::memcpy(&version, head + 4, 4);
+  std::memcpy(&total, head + 8, 4);
+  if (version != 2) return GlbError("version " + std::to_string(version) + " is not 2", file);
+  if (total != fileSize) return GlbError("header says " + std::to_string(total) + " bytes, the file has " + std::to_string(fileSize), file);
+  if (fileSize < 20 || !read(12, 8, head + 12)) return GlbError("no JSON chunk", file);
+  std::uint32_t jsonLength = 0, jsonType = 0;
+  std::memcpy(&jsonLength, head + 12, 4);
+  std::memcpy(&jsonType, head + 16, 4);
+  if (jsonType != 0x4E4F534Au) return GlbError("the first chunk is not JSON", file);
+  if (jsonLength == 0) return GlbError("the JSON chunk is empty", file);
+  if (jsonLength > fileSize - 20) return GlbError("JSON chunk length " + std::to_string(jsonLength) + " runs past the end of the file", file);
+  if (jsonLength % 4 != 0) return GlbError("JSON chunk length " + std::to_string(jsonLength) + " is not a multiple of 4", file);
+  std::string text(jsonLength, '\0');
+  if (!read(20, jsonLength, reinterpret_cast<std::uint8_t*>(text.data()))) return GlbError("cannot read the JSON chunk", file);
+  std::uint64_t at = 20 + std::uint64_t(jsonLength);
+  for (int chunk = 1; at < fileSize; ++chunk) {
+    std::uint8_t ch[8];
+    if (fileSize - at < 8 || !read(at, 8, ch)) return GlbError("truncated chunk header at byte " + std::to_string(at), file);
+    std::uint32_t length = 0, type = 0;
+    std::memcpy(&length, ch, 4);
+    std::memcpy(&type, ch + 4, 4);
+    if (length > fileSize - at - 8) {
+      return GlbError("chunk " + std::to_string(chunk) + " length " + std::to_string(length) + " runs past the end of the file", file);
     }
-    if (bytes.size() < 20) return GlbError("no JSON chunk", file);
-    const std::uint32_t jsonLength = U32(bytes, 12);
-    if (U32(bytes, 16) != 0x4E4F534Au) return GlbError("the first chunk is not JSON", file);
-    if (jsonLength == 0) return GlbError("the JSON chunk is empty", file);
-    if (jsonLength > bytes.size() - 20) {
-      return GlbError("JSON chunk length " + std::to_string(jsonLength) + " runs past the end of the file", file);
+    if (length % 4 != 0) return GlbError("chunk " + std::to_string(chunk) + " length " + std::to_string(length) + " is not a multiple of 4", file);
+    if (type == 0x004E4942u && chunk == 1) {
+      p.glbBin.resize(length);
+      if (length && !read(at + 8, length, p.glbBin.data())) return GlbError("cannot read the BIN chunk", file);
+      p.hasBin = true;
     }
-    if (jsonLength % 4 != 0) return GlbError("JSON chunk length " + std::to_string(jsonLength) + " is not a multiple of 4", file);
-    text.assign(reinterpret_cast<const char*>(bytes.data()) + 20, jsonLength);
-    std::size_t at = 20 + std::size_t(jsonLength);
-    for (int chunk = 1; at < bytes.size(); ++chunk) {
-      if (bytes.size() - at < 8) return GlbError("truncated chunk header at byte " + std::to_string(at), file);
-      const std::uint32_t length = U32(bytes, at), type = U32(bytes, at + 4);
-      if (length > bytes.size() - at - 8) {
-        return GlbError("chunk " + std::to_string(chunk) + " length " + std::to_string(length) + " runs past the end of the file", file);
-      }
-      if (length % 4 != 0) return GlbError("chunk " + std::to_string(chunk) + " length " + std::to_string(length) + " is not a multiple of 4", file);
-      if (type == 0x004E4942u && chunk == 1) {
-        p.glbBin.assign(bytes.begin() + std::ptrdiff_t(at + 8), bytes.begin() + std::ptrdiff_t(at + 8 + length));
-        p.hasBin = true;
-      }
-      at += 8 + std::size_t(length);
-    }
-  } else {
-    text.assign(bytes.begin(), bytes.end());
+    at += 8 + std::uint64_t(length);
   }
   p.json = nlohmann::json::parse(text, nullptr, false);
   return p;
+}
+}  // namespace
+
+Expected<Prepass> ParseForPrepass(const std::vector<std::uint8_t>& bytes, bool binary, const std::string& file) {
+  if (binary) {
+    return SplitGlb(bytes.size(), [&](std::uint64_t offset, std::size_t size, std::uint8_t* out) {
+      if (offset + size > bytes.size()) return false;
+      std::memcpy(out, bytes.data() + offset, size);
+      return true;
+    }, file);
+  }
+  Prepass p;
+  p.json = nlohmann::json::parse(bytes.begin(), bytes.end(), nullptr, false);
+  return p;
+}
+
+Expected<Prepass> ReadGlbFile(const std::string& path, std::uint64_t fileSize, const std::string& file) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return MakeError(ErrorCode::FileRead, "cannot read file", file);
+  return SplitGlb(fileSize, [&](std::uint64_t offset, std::size_t size, std::uint8_t* out) {
+    f.seekg(std::streamoff(offset));
+    return bool(f.read(reinterpret_cast<char*>(out), std::streamsize(size)));
+  }, file);
 }
 
 std::string PointerForTinygltfError(const std::string& message, const nlohmann::json& j) {

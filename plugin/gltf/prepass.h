@@ -23,6 +23,10 @@ struct Prepass {
 /// Splits and checks a GLB (`binary`) or parses a .gltf; GLB structure errors are fatal.
 Expected<Prepass> ParseForPrepass(const std::vector<std::uint8_t>& bytes, bool binary, const std::string& file);
 
+/// The same for a GLB file on disk, reading only its JSON chunk and its BIN chunk (straight
+/// into Prepass::glbBin: the file is never held twice).
+Expected<Prepass> ReadGlbFile(const std::string& path, std::uint64_t fileSize, const std::string& file);
+
 /// Refuses buffer/image URIs that leave the asset's directory (absolute, "..", schemes).
 std::optional<Error> CheckUris(const nlohmann::json& gltf, const std::string& file);
 

@@ -28,9 +28,8 @@ struct Group {
 
 }  // namespace
 
-GeneratedTangents GenerateTangents(const std::vector<glm::vec3>& positions, const std::vector<glm::vec3>& normals,
-                                   const std::vector<glm::vec2>& uvs, const std::vector<int>& triangles) {
-  const std::size_t vertexCount = positions.size();
+GeneratedTangents GenerateTangents(std::size_t vertexCount, const glm::vec3* positions, const glm::vec3* normals,
+                                   const glm::vec2* uvs, const std::vector<int>& triangles) {
   const std::size_t faceCount = triangles.size() / 3;
   GeneratedTangents out;
   out.triangles = triangles;

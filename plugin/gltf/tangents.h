@@ -29,8 +29,9 @@ struct GeneratedTangents {
   std::vector<int> triangles;             ///< the triangle indices, remapped to the copies
 };
 
-/// `triangles` holds three vertex indices per face (all < positions.size()).
-GeneratedTangents GenerateTangents(const std::vector<glm::vec3>& positions, const std::vector<glm::vec3>& normals,
-                                   const std::vector<glm::vec2>& uvs, const std::vector<int>& triangles);
+/// `vertexCount` positions, normals and UVs; `triangles` holds three vertex indices per face
+/// (all < vertexCount).
+GeneratedTangents GenerateTangents(std::size_t vertexCount, const glm::vec3* positions, const glm::vec3* normals,
+                                   const glm::vec2* uvs, const std::vector<int>& triangles);
 
 }  // namespace hdgltf::gltf

@@ -185,8 +185,9 @@ void Plot(const std::vector<Row>& allRows, const std::string& path) {
 }  // namespace
 
 int RunBench(const BenchOptions& o) {
+  if (o.what == "load" || o.what == "load-one") return RunLoadBench(o);
   if (o.what != "subdivision") {
-    std::fprintf(stderr, "hdgltf: bench: unknown sweep '%s' (subdivision)\n", o.what.c_str());
+    std::fprintf(stderr, "hdgltf: bench: unknown sweep '%s' (subdivision, load)\n", o.what.c_str());
     return 2;
   }
   std::vector<Case> cases = {{"smooth cube (CC)", FromPoly(scenegen::MakeQuadCube(8, 1.0f))},

@@ -15,5 +15,7 @@ struct BenchOptions {
 
 /// Returns a process exit code (0 ok, 1 failure).
 int RunBench(const BenchOptions& options);
+/// `bench load`: load/translate phases and peak memory (loadBench.cpp).
+int RunLoadBench(const BenchOptions& options);
 
 }  // namespace hdgltf::cli

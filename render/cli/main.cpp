@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <malloc.h>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -148,6 +149,10 @@ int RunRender(const std::string& input, const std::string& output, cli::RenderOp
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Scene buffers and decoded images are large and short-lived: serve every allocation of
+  // 1 MiB or more with its own mapping, returned to the system when freed (glibc's dynamic
+  // threshold would otherwise keep freed image-sized blocks resident in the heap).
+  mallopt(M_MMAP_THRESHOLD, 1 << 20);
   CLI::App app{"hdgltf: a Hydra-style glTF 2.0 pipeline (scene delegate -> render index -> OpenGL)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "hdgltf 0.1.0");
@@ -208,12 +213,12 @@ int main(int argc, char** argv) {
   validate->add_option("-j,--jobs", validateJobs, "parallel jobs")->capture_default_str()->check(CLI::Range(1, 64));
 
   // bench
-  auto* bench = app.add_subcommand("bench", "Time-versus-error sweeps (subdivision: levels, uniform vs adaptive)");
+  auto* bench = app.add_subcommand("bench", "Benchmarks: subdivision (time vs error over levels, uniform vs adaptive); load (load/translate phases and peak memory)");
   cli::BenchOptions benchOptions;
-  bench->add_option("what", benchOptions.what, "the sweep to run")->capture_default_str();
+  bench->add_option("what", benchOptions.what, "the sweep to run: subdivision or load")->capture_default_str();
   bench->add_option("--max-level", benchOptions.maxLevel, "highest refinement level")->capture_default_str()->check(CLI::Range(1, 8));
   bench->add_option("--repeats", benchOptions.repeats, "runs per measurement (the median is reported)")->capture_default_str()->check(CLI::Range(1, 1000));
-  bench->add_option("--input", benchOptions.input, "also sweep this asset's largest mesh (Loop)");
+  bench->add_option("--input", benchOptions.input, "subdivision: also sweep this asset's largest mesh (Loop); load: measure this asset and 1..64 copies of it");
   bench->add_option("--plot", benchOptions.plot, "write the time/error plot to this PNG");
   bench->add_option("--table", benchOptions.table, "write the markdown table to this file");
 

@@ -643,4 +643,42 @@ GltfWriter BuildMaterialSheetScene() {
   return w;
 }
 
+GltfWriter BuildLargeScene(int meshes, int materials, int textures, int segments) {
+  GltfWriter w;
+  // Textures: noisy color gradients (PNG compresses them about as well as real albedo maps).
+  std::vector<int> tex;
+  for (int t = 0; t < textures; ++t) {
+    Rgba8Image img;
+    img.width = img.height = 512;
+    img.pixels.resize(512u * 512u * 4u);
+    std::uint32_t h = 2166136261u ^ std::uint32_t(t);
+    for (int y = 0; y < 512; ++y) {
+      for (int x = 0; x < 512; ++x) {
+        h = (h ^ std::uint32_t(x * 31 + y)) * 16777619u;
+        std::uint8_t* p = &img.pixels[(std::size_t(y) * 512 + std::size_t(x)) * 4];
+        p[0] = std::uint8_t((x / 2 + t * 5) & 255);
+        p[1] = std::uint8_t((y / 2 + (h & 15)) & 255);
+        p[2] = std::uint8_t(((x + y) / 4 + (h >> 28)) & 255);
+        p[3] = 255;
+      }
+    }
+    tex.push_back(w.AddTexture(w.AddImage(img, "large" + std::to_string(t))));
+  }
+  std::vector<int> mats;
+  for (int m = 0; m < materials; ++m) {
+    mats.push_back(w.AddMaterial({{"name", "large" + std::to_string(m)},
+                                  {"pbrMetallicRoughness", {{"baseColorTexture", {{"index", tex[std::size_t(m) % tex.size()]}}},
+                                                            {"metallicFactor", double(m % 10) / 9.0},
+                                                            {"roughnessFactor", 0.2 + 0.6 * double(m % 7) / 6.0}}}}));
+  }
+  const int side = int(std::ceil(std::sqrt(double(meshes))));
+  for (int i = 0; i < meshes; ++i) {
+    // Every mesh is its own geometry (no sharing), slightly different so none is a copy.
+    MeshData sphere = MakeUvSphere(segments, segments + 1, 0.4f + 0.05f * float(i % 5));
+    const int mesh = w.AddMesh(w.AddGeometry(sphere), mats[std::size_t(i) % mats.size()], "m" + std::to_string(i));
+    w.AddRootNode({{"name", "n" + std::to_string(i)}, {"mesh", mesh}, {"translation", {double(i % side), 0.0, double(i / side)}}});
+  }
+  return w;
+}
+
 }  // namespace hdgltf::scenegen

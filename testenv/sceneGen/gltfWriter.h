@@ -130,4 +130,9 @@ GltfWriter BuildSubdivisionScene(int level, bool adaptive = false);
 /// KHR_materials_specular 0, specular color, KHR_materials_clearcoat.
 GltfWriter BuildMaterialSheetScene();
 
+/// The loader benchmark's large scene: `meshes` UV spheres of segments x (segments + 1) rings
+/// (2 * segments^2 triangles each; the defaults give 1,024,000 triangles), every one its own
+/// geometry, `materials` materials over `textures` distinct 512 x 512 PNG base color textures.
+GltfWriter BuildLargeScene(int meshes = 500, int materials = 100, int textures = 50, int segments = 32);
+
 }  // namespace hdgltf::scenegen

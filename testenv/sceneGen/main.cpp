@@ -1,5 +1,5 @@
 // hdgltf_scenegen: writes the project's generated test scenes.
-// Usage: hdgltf_scenegen (demo|quad|hierarchy|subdiv|materials) OUT.(glb|gltf)
+// Usage: hdgltf_scenegen (demo|quad|hierarchy|subdiv|materials|large) OUT.(glb|gltf)
 #include <cstdio>
 #include <string>
 
@@ -8,7 +8,7 @@
 int main(int argc, char** argv) {
   using namespace hdgltf::scenegen;
   if (argc != 3) {
-    std::fprintf(stderr, "usage: hdgltf_scenegen (demo|quad|hierarchy|subdiv|materials) OUT.(glb|gltf)\n");
+    std::fprintf(stderr, "usage: hdgltf_scenegen (demo|quad|hierarchy|subdiv|materials|large) OUT.(glb|gltf)\n");
     return 2;
   }
   const std::string which = argv[1];
@@ -16,8 +16,9 @@ int main(int argc, char** argv) {
                  : which == "quad" ? BuildTexturedQuadScene()
                  : which == "hierarchy" ? BuildHierarchyScene()
                  : which == "subdiv" ? BuildSubdivisionScene(2)
-                 : which == "materials" ? BuildMaterialSheetScene() : GltfWriter();
-  if (which != "demo" && which != "quad" && which != "hierarchy" && which != "subdiv" && which != "materials") {
+                 : which == "materials" ? BuildMaterialSheetScene()
+                 : which == "large" ? BuildLargeScene() : GltfWriter();
+  if (which != "demo" && which != "quad" && which != "hierarchy" && which != "subdiv" && which != "materials" && which != "large") {
     std::fprintf(stderr, "hdgltf_scenegen: unknown scene '%s'\n", which.c_str());
     return 2;
   }
