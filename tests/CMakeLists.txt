@@ -89,3 +89,9 @@ set_tests_properties(corpus.validateBatch PROPERTIES LABELS "corpus;cli")
 add_test(NAME fuzz.loader COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzzer.sh
   ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/fuzz $<TARGET_FILE:hdgltf_scenegen_tool> 60)
 set_tests_properties(fuzz.loader PROPERTIES LABELS fuzz TIMEOUT 900)
+
+# The unit suite under AddressSanitizer + UndefinedBehaviorSanitizer (the asan preset's
+# settings), built in its own tree so every test run, CI included, runs it.
+add_test(NAME sanitize.unitSuite COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sanitize/run_unit_asan.sh
+  ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/asan-unit)
+set_tests_properties(sanitize.unitSuite PROPERTIES LABELS sanitize TIMEOUT 1800)

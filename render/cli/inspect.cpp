@@ -5,12 +5,18 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <thread>
 
+#include <set>
+#include <cstring>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "hdgltf/schema/nodeRegistry.h"
@@ -63,13 +69,46 @@ Inspection Inspect(const std::string& path) {
   r.diagnostics = (*scene)->GetDiagnostics();
   const auto& t = PrimTypeTokens();
   std::size_t triangles = 0, vertices = 0, subdivided = 0;
-  json meshes = json::array();
+  json primitives = {{"mesh", 0}, {"basisCurves", 0}, {"points", 0}};
+  std::set<PrimPath> instancers;
+  std::size_t instances = 0;
   for (const PrimPath& id : index.GetRprimIds()) {
     const MeshTopology topo = (*scene)->GetMeshTopology(id);
     const auto pts = ValueGetOr((*scene)->Get(id, PrimvarTokens().points), ValueArray<glm::vec3>());
     triangles += topo.Triangulate().size() / 3;
     vertices += pts.size();
     subdivided += topo.scheme != SubdivisionScheme::None;
+    const std::string kind = index.GetRprimType(id).GetString();
+    primitives[kind] = primitives.value(kind, 0) + 1;
+    if (const PrimPath inst = (*scene)->GetInstancerId(id); !inst.IsEmpty()) {
+      instancers.insert(inst);
+      instances += ComputeInstanceTransforms(**scene, id).size();
+    }
+  }
+  // The asset's declared extensions (read from its JSON: the generic interface has none).
+  json extensionsUsed = json::array(), extensionsRequired = json::array();
+  {
+    std::ifstream f(path, std::ios::binary);
+    std::string head(20, '\0');
+    f.read(head.data(), 20);
+    std::string text;
+    if (f.gcount() == 20 && head.compare(0, 4, "glTF") == 0) {
+      std::uint32_t length = 0;
+      std::memcpy(&length, head.data() + 12, 4);
+      if (length < (1u << 28)) {
+        text.resize(length);
+        f.read(text.data(), length);
+      }
+    } else {
+      f.clear();
+      f.seekg(0);
+      text.assign(std::istreambuf_iterator<char>(f), {});
+    }
+    const json j = json::parse(text, nullptr, false);
+    if (j.is_object()) {
+      extensionsUsed = j.value("extensionsUsed", json::array());
+      extensionsRequired = j.value("extensionsRequired", json::array());
+    }
   }
   json textures = json::array();
   for (const PrimPath& id : index.GetBprimIds(t.texture)) {
@@ -95,6 +134,11 @@ Inspection Inspect(const std::string& path) {
   r.info = {{"file", path},
             {"sceneDelegate", type->typeName.GetString()},
             {"meshes", index.GetRprimIds().size()},
+            {"primitives", primitives},
+            {"instancers", instancers.size()},
+            {"instances", instances},
+            {"extensionsUsed", extensionsUsed},
+            {"extensionsRequired", extensionsRequired},
             {"subdividedMeshes", subdivided},
             {"triangles", triangles},
             {"vertices", vertices},
@@ -137,6 +181,9 @@ int RunInfo(const std::string& input, bool asJson) {
   std::printf("%s (%s)\n", input.c_str(), i["sceneDelegate"].get<std::string>().c_str());
   std::printf("  meshes %zu (%zu subdivided), %zu triangles, %zu vertices\n", i["meshes"].get<std::size_t>(),
               i["subdividedMeshes"].get<std::size_t>(), i["triangles"].get<std::size_t>(), i["vertices"].get<std::size_t>());
+  std::printf("  primitives: mesh %d, basisCurves %d, points %d; instancers %zu (%zu instances)\n",
+              i["primitives"]["mesh"].get<int>(), i["primitives"]["basisCurves"].get<int>(), i["primitives"]["points"].get<int>(),
+              i["instancers"].get<std::size_t>(), i["instances"].get<std::size_t>());
   std::printf("  materials %zu, textures to decode %zu, cameras %zu, lights %zu\n", i["materials"].size(),
               i["texturesToDecode"].size(), i["cameras"].size(), i["lights"].get<std::size_t>());
   for (const auto& tex : i["texturesToDecode"]) {
