@@ -860,10 +860,44 @@ PrimPath GltfSceneDelegate::MaterialPathFor(int materialIndex) {
   return path;
 }
 
+// Texture bprims a material's network reads (its nodes' `file` inputs).
+std::set<PrimPath> GltfSceneDelegate::TexturesOf(const PrimPath& material) const {
+  std::set<PrimPath> out;
+  auto it = _materials.find(material);
+  if (it == _materials.end()) return out;
+  for (const auto& [nodePath, node] : it->second.nodes) {
+    for (const auto& [input, value] : node.parameters) {
+      if (auto* p = ValueGet<PrimPath>(value); p && _textures.count(*p)) out.insert(*p);
+    }
+  }
+  return out;
+}
+
+// Only the textures of materials bound to visible prims enter the index (and so are ever
+// decoded); a prim made visible later brings its textures in and re-syncs its material.
+void GltfSceneDelegate::InsertVisibleTextures(bool markMaterials) {
+  if (!_index) return;
+  std::set<PrimPath> materials;
+  for (const auto& [path, mesh] : _meshes) {
+    if (_nodes[mesh->nodeIndex]->visible) materials.insert(mesh->materialId);
+  }
+  for (const PrimPath& material : materials) {
+    bool added = false;
+    for (const PrimPath& tex : TexturesOf(material)) {
+      if (_insertedTextures.insert(tex).second) {
+        _index->InsertBprim(PrimTypeTokens().texture, this, tex);
+        added = true;
+      }
+    }
+    if (added && markMaterials) _index->GetChangeTracker().MarkSprimDirty(material, MaterialDirtyBits::DirtyResource);
+  }
+}
+
 void GltfSceneDelegate::Populate(RenderIndex& index) {
   _index = &index;
   const auto& t = PrimTypeTokens();
-  for (const auto& [path, tex] : _textures) index.InsertBprim(t.texture, this, path);
+  _insertedTextures.clear();
+  InsertVisibleTextures(false);
   for (const auto& [path, net] : _materials) index.InsertSprim(t.material, this, path);
   for (const auto& [path, node] : _cameras) index.InsertSprim(t.camera, this, path);
   for (const auto& [path, node] : _lights) index.InsertSprim(t.light, this, path);
@@ -1273,6 +1307,7 @@ Expected<void> GltfSceneDelegate::SetNodeVisible(const std::string& nodeName, bo
       if (child >= 0 && std::size_t(child) < _nodes.size() && _nodes[child]) stack.push_back(child);
     }
   }
+  if (visible) InsertVisibleTextures(true);
   return {};
 }
 

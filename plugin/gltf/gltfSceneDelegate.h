@@ -5,7 +5,8 @@
 //   rprims  "mesh"    <nodePath>/prim<k>       one per triangle primitive instance
 //   sprims  "material" /Materials/<name>       one per glTF material used (+ a default)
 //           "camera"  <nodePath>/camera        "light" <nodePath>/light
-//   bprims  "texture" /Textures/image<i>_<cs>  one per (image, color space) a material uses
+//   bprims  "texture" /Textures/image<i>_<cs>  one per (image, color space) a material of a
+//                                              visible prim uses (hidden prims bring theirs when shown)
 // Images are decoded (OpenImageIO) lazily, the first time a texture bprim asks, once each.
 // Thread safety: after Populate, all Get* methods are safe to call concurrently.
 // Edits (SetMaterialParameter, SetNodeTransform, SetVisible) mark only the affected prims dirty.
@@ -13,6 +14,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -106,6 +108,8 @@ class GltfSceneDelegate : public SceneDelegate {
   PrimPath MaterialPathFor(int materialIndex);
   void UpdateWorldTransforms(int nodeIndex, const glm::dmat4& parentWorld, bool parentVisible);
   Expected<void> PoseDeformedMeshes();
+  std::set<PrimPath> TexturesOf(const PrimPath& material) const;
+  void InsertVisibleTextures(bool markMaterials);
   template <class T>
   Expected<ValueArray<T>> ReadAttribute(int accessor, int components);
   void GenerateMissingTangents();
@@ -126,6 +130,7 @@ class GltfSceneDelegate : public SceneDelegate {
   std::map<int, PrimPath> _materialPaths;
   std::map<PrimPath, std::unique_ptr<Texture>> _textures;
   std::map<PrimPath, std::unique_ptr<Instancer>> _instancers;
+  std::set<PrimPath> _insertedTextures;  // texture bprims in the index (visible prims' materials)
   std::map<PrimPath, int> _nodePaths;  // every scene node (Xform) -> glTF node index
   std::map<PrimPath, int> _cameras;  // -> glTF node index
   std::map<PrimPath, int> _lights;   // -> glTF node index

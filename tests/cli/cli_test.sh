@@ -42,6 +42,11 @@ check usage_error expect_exit 2 "" "$hdgltf" render --width -5 -o "$work/x.png"
 printf '{"asset":{"version":"2.0"},"scenes":[{"nodes":[0]}],"nodes":[{"mesh":3}]}' > "$work/badmesh.gltf"
 check bad_gltf expect_exit 1 "badmesh.gltf: /nodes/0/mesh" "$hdgltf" render "$work/badmesh.gltf" -o "$work/x.png"
 check unknown_camera expect_exit 1 "no camera 'nope'" "$hdgltf" render --camera nope -o "$work/x.png"
+# Scenes by index or name; --time poses animations (the demo has none: same image).
+check scene_index bash -c "'$hdgltf' render --scene 0 -o '$work/s0.png' --width 64 --height 48 -q && cmp '$work/s0.png' '$work/a.png'"
+check scene_name expect_exit 1 "no scene named 'nope'" "$hdgltf" render --scene nope -o "$work/x.png"
+check time_static bash -c "'$hdgltf' render --time 0.5 -o '$work/t.png' --width 64 --height 48 -q && cmp '$work/t.png' '$work/a.png'"
+check time_negative expect_exit 2 "" "$hdgltf" render --time -1 -o "$work/x.png"
 
 # 5b. info and validate read scenes without rendering; a batch never stops at a bad file.
 check info_json bash -c "'$hdgltf' info '$work/quad.gltf' --json | grep -q '\"texturesToDecode\"' && '$hdgltf' info '$work/quad.gltf' --json | grep -q 'srgb_texture'"

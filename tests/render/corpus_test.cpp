@@ -133,3 +133,32 @@ TEST(RenderCorpus, DracoAndMeshoptBoxesDecodeToTheSameCube) {
     EXPECT_NEAR(extents[i].max.y, extents[0].max.y, 1e-3);
   }
 }
+
+// EXT_mesh_gpu_instancing: every instance is drawn, at its own place.
+TEST(RenderCorpus, GpuInstancingDrawsEveryInstance) {
+  const fs::path file = fs::path(HDGLTF_CORPUS_DIR) / "blender-io" / "24_gpu_instancing" / "24_gpu_instancing.gltf";
+  if (!fs::exists(file)) GTEST_SKIP() << "corpus not found at " << HDGLTF_CORPUS_DIR;
+  cli::Host host(test::BuildRegistry());
+  SceneSource src;
+  src.path = file.string();
+  ASSERT_TRUE(host.Open(src, {}));
+  ASSERT_TRUE(host.CreateRenderer());
+  std::size_t instances = 0, plain = 0;
+  for (const PrimPath& id : host.GetRenderIndex()->GetRprimIds()) {
+    const std::size_t n = ComputeInstanceTransforms(*host.GetSceneDelegate(), id).size();
+    if (n) instances += n;
+    else ++plain;
+  }
+  EXPECT_GT(instances, 1000u);
+  cli::RenderOptions opts;
+  opts.width = 64;
+  opts.height = 64;
+  opts.msaa = 1;
+  ASSERT_TRUE(host.Render(opts));
+  const int draws = ValueGetOr(host.GetRenderDelegate()->GetRenderStats().at("drawCalls"), 0);
+  EXPECT_EQ(std::size_t(draws), instances + plain) << "one draw per instance (and per plain prim)";
+  // The instances spread: the world bounds hold all of them, far beyond one prototype.
+  const Range3d world = host.ComputeWorldBounds();
+  const Range3d proto = host.GetSceneDelegate()->GetExtent(host.GetRenderIndex()->GetRprimIds()[0]);
+  EXPECT_GT(glm::length(world.max - world.min), 5.0 * glm::length(proto.max - proto.min));
+}

@@ -399,3 +399,31 @@ TEST(GltfSceneDelegate, EditOfOneOfAHundredMaterialsResyncsOnlyThatMaterial) {
   EXPECT_EQ(l->index->SyncAll(), 1u);
   EXPECT_EQ(l->renderDelegate.log.events, std::vector<std::string>{"sprim:/Materials/m57_57"});
 }
+
+TEST(GltfSceneDelegate, OnlyTexturesOfVisiblePrimsEnterTheIndex) {
+  // Two textured quads; the second node starts hidden (KHR_node_visibility).
+  scenegen::GltfWriter w;
+  w.Json()["extensionsUsed"] = {"KHR_node_visibility"};
+  const int geo = w.AddGeometry(scenegen::MakePlane(1.0f, 1.0f));
+  for (int i = 0; i < 2; ++i) {
+    const int image = w.AddImage(scenegen::MakeChecker(8, 2, {255, 0, 0, 255}, {0, 0, std::uint8_t(255 * i), 255}), "img" + std::to_string(i));
+    const int mat = w.AddMaterial({{"name", "m" + std::to_string(i)}, {"pbrMetallicRoughness", {{"baseColorTexture", {{"index", w.AddTexture(image)}}}}}});
+    json node = {{"name", "quad" + std::to_string(i)}, {"mesh", w.AddMesh(geo, mat)}};
+    if (i == 1) node["extensions"]["KHR_node_visibility"]["visible"] = false;
+    w.AddRootNode(node);
+  }
+  auto l = Load(FromWriter(w, "vis"));
+  ASSERT_TRUE(l);
+  EXPECT_FALSE(l->scene->GetVisible(P("/Scene/quad1/prim0")));
+  EXPECT_EQ(l->index->GetBprimIds(PrimTypeTokens().texture).size(), 1u) << "the hidden quad's texture is not in the index";
+  l->index->SyncAll();
+  l->renderDelegate.log.events.clear();
+  // Showing it brings its texture in and re-syncs its material and the prim only.
+  ASSERT_TRUE(l->scene->SetNodeVisible("quad1", true));
+  EXPECT_EQ(l->index->GetBprimIds(PrimTypeTokens().texture).size(), 2u);
+  l->index->SyncAll();
+  std::vector<std::string> events = l->renderDelegate.log.events;
+  std::sort(events.begin(), events.end());
+  EXPECT_EQ(events, (std::vector<std::string>{"bprim:/Textures/image1_srgb_texture", "rprim:/Scene/quad1/prim0",
+                                               "sprim:/Materials/m1_1"}));
+}
