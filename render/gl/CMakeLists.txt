@@ -1,9 +1,9 @@
 # hdGl: the OpenGL render delegate plugin (EGL headless context, libepoxy for GL entry points).
 # Depends on hdgltf::schema only; never on plugin/.
 # Network -> GLSL and program keys: CPU only (no GL), also used by `hdgltf info`.
-add_library(hdgltf_shadergen STATIC shaderGen.cpp programKeys.cpp)
+add_library(hdgltf_shadergen STATIC shaderGen.cpp programKeys.cpp ibl.cpp)
 target_include_directories(hdgltf_shadergen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hdgltf_shadergen PUBLIC hdgltf::schema PRIVATE hdgltf_warnings)
+target_link_libraries(hdgltf_shadergen PUBLIC hdgltf::schema PRIVATE TBB::tbb hdgltf_warnings)
 
 add_library(hdgltf_gl_core STATIC eglContext.cpp glRenderDelegate.cpp glRenderPass.cpp glDisplayTransform.cpp glShader.cpp)
 target_include_directories(hdgltf_gl_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
