@@ -7,6 +7,7 @@
 #include <pybind11/stl.h>
 
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
 #include "convert.h"
@@ -72,11 +73,16 @@ Value FromPython(const py::handle& h) {
 
 class Scene {
  public:
-  explicit Scene(const std::string& path, int scene) : _host(PluginRegistry::GetInstance()) {
+  Scene(const std::string& path, const py::object& scene, std::optional<double> time) : _host(PluginRegistry::GetInstance()) {
     SceneSource src;
     src.path = path;
     SceneLoadOptions opts;
-    opts.sceneIndex = scene;
+    if (py::isinstance<py::str>(scene)) opts.sceneName = scene.cast<std::string>();
+    else if (!scene.is_none()) opts.sceneIndex = scene.cast<int>();
+    if (time) {
+      if (*time < 0.0) throw std::invalid_argument("time must be >= 0 seconds");
+      opts.time = *time;
+    }
     if (auto ok = _host.Open(src, opts); !ok) Throw(ok.error());
     if (auto ok = _host.CreateRenderer(); !ok) Throw(ok.error());
   }
@@ -234,8 +240,10 @@ PYBIND11_MODULE(hdgltf, m) {
   m.def("write_test_scene", &WriteTestScene, py::arg("name"), py::arg("path"),
         "Writes one of hdgltf's generated scenes (demo, materials, quad, hierarchy, lights) as .glb/.gltf");
   py::class_<Scene>(m, "Scene")
-      .def(py::init<const std::string&, int>(), py::arg("path"), py::arg("scene") = -1,
-           "Opens a .gltf/.glb through the plugin registry (raises RuntimeError naming file and JSON pointer)")
+      .def(py::init<const std::string&, const py::object&, std::optional<double>>(), py::arg("path"), py::arg("scene") = py::none(),
+           py::arg("time") = py::none(),
+           "Opens a .gltf/.glb through the plugin registry (raises RuntimeError naming file and JSON pointer). "
+           "scene: index or name (default: the asset's default scene); time: pose every animation at this time in seconds")
       .def("prims", &Scene::Prims, "Rprims: list of dicts with path, type, material, visible")
       .def("materials", [](const Scene& s) { return s.Ids(PrimTypeTokens().material); })
       .def("cameras", [](const Scene& s) { return s.Ids(PrimTypeTokens().camera); })
