@@ -20,6 +20,7 @@
 #include <meshoptimizer.h>
 #include <nlohmann/json.hpp>
 
+#include "../../support/base64.h"
 #include "../../support/fakeDelegates.h"
 #include "compression.h"
 #include "gltfWriter.h"
@@ -910,4 +911,31 @@ TEST(GltfCoverage, TightlyPackedFloatAttributesAreViewsNotCopies) {
   const auto points = ValueGetOr(d->Get(P("/Scene/v/prim0"), PrimvarTokens().points), ValueArray<glm::vec3>());
   d.reset();
   EXPECT_EQ(points[2], kTriangle[2]);
+}
+
+TEST(GltfCoverage, ImagesInDataUrisDecode) {
+  // A .gltf whose buffer and image are both data: URIs (no file is read).
+  const std::vector<std::uint8_t> png = scenegen::EncodePng(scenegen::MakeChecker(4, 2, {255, 0, 0, 255}, {0, 255, 0, 255}));
+  const auto base64 = test::Base64;
+  Asset a;
+  a.j["images"] = {{{"uri", "data:image/png;base64," + base64(png.data(), png.size())}}};
+  a.j["textures"] = {{{"source", 0}}};
+  a.j["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}};
+  const int pos = a.Positions(kTriangle);
+  const int uv = a.Acc(std::vector<float>{0, 0, 1, 0, 0, 1}, 5126, "VEC2", 3);
+  a.Node({{"name", "t"}, {"mesh", a.Mesh({{"attributes", {{"POSITION", pos}, {"TEXCOORD_0", uv}}}, {"material", 0}})}});
+  a.j["buffers"] = {{{"byteLength", a.bin.size()}, {"uri", "data:application/octet-stream;base64," + base64(a.bin.data(), a.bin.size())}}};
+  const std::string text = a.j.dump();
+  SceneSource src;
+  src.path = "datauri.gltf";
+  src.bytes = std::make_shared<std::vector<std::uint8_t>>(text.begin(), text.end());
+  GltfSceneDelegate d;
+  auto ok = d.Load(src, {});
+  ASSERT_TRUE(ok) << ok.error().ToString();
+  const auto image = ValueGetOr(d.Get(P("/Textures/image0_srgb_texture"), TextureTokens().image), std::shared_ptr<const ImageData>());
+  ASSERT_TRUE(image);
+  EXPECT_EQ(image->width, 4);
+  EXPECT_EQ(image->pixels[0], 255);  // red first cell
+  EXPECT_EQ(image->pixels[1], 0);
+  EXPECT_EQ(Array<glm::vec3>(d, P("/Scene/t/prim0"), PrimvarTokens().points), kTriangle);
 }

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <OpenImageIO/imageio.h>
 
+#include "../../support/base64.h"
 #include "../../support/fakeDelegates.h"
 #include "gltfWriter.h"
 #include "hdgltf/schema/nodeRegistry.h"
@@ -54,17 +55,7 @@ std::unique_ptr<Loaded> Load(const SceneSource& src) {
 // A one-triangle glTF with its buffer in a data URI; `patch` edits the JSON.
 std::string TriangleGltf(const std::function<void(json&)>& patch = {}) {
   const float pos[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
-  std::string bin(reinterpret_cast<const char*>(pos), sizeof pos);
-  static const char* b64 = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string enc;
-  for (std::size_t i = 0; i < bin.size(); i += 3) {
-    const unsigned n = (unsigned char)bin[i] << 16 | (i + 1 < bin.size() ? (unsigned char)bin[i + 1] << 8 : 0) |
-                       (i + 2 < bin.size() ? (unsigned char)bin[i + 2] : 0);
-    enc += b64[(n >> 18) & 63];
-    enc += b64[(n >> 12) & 63];
-    enc += i + 1 < bin.size() ? b64[(n >> 6) & 63] : '=';
-    enc += i + 2 < bin.size() ? b64[n & 63] : '=';
-  }
+  const std::string enc = Base64(reinterpret_cast<const std::uint8_t*>(pos), sizeof pos);
   json j = {{"asset", {{"version", "2.0"}}},
             {"scene", 0},
             {"scenes", {{{"nodes", {0}}}}},
