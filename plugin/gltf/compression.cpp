@@ -396,30 +396,4 @@ Expected<ExpandedAsset> ExpandGeometryCompression(json gltf, const std::vector<s
   return e.Run();
 }
 
-std::vector<std::uint8_t> MakeGlb(const std::string& jsonText, const std::vector<std::uint8_t>& bin) {
-  std::string text = jsonText;
-  while (text.size() % 4) text += ' ';
-  const bool withBin = !bin.empty();
-  const std::size_t binPadded = (bin.size() + 3) / 4 * 4;  // chunks end on 4-byte boundaries
-  const std::uint32_t total = std::uint32_t(12 + 8 + text.size() + (withBin ? 8 + binPadded : 0));
-  std::vector<std::uint8_t> out;
-  out.reserve(total);
-  auto u32 = [&](std::uint32_t v) {
-    for (int i = 0; i < 4; ++i) out.push_back(std::uint8_t(v >> (8 * i)));
-  };
-  u32(0x46546C67u);  // "glTF"
-  u32(2);
-  u32(total);
-  u32(std::uint32_t(text.size()));
-  u32(0x4E4F534Au);  // "JSON"
-  out.insert(out.end(), text.begin(), text.end());
-  if (withBin) {
-    u32(std::uint32_t(binPadded));
-    u32(0x004E4942u);  // "BIN\0"
-    out.insert(out.end(), bin.begin(), bin.end());
-    out.resize(out.size() + (binPadded - bin.size()), 0);
-  }
-  return out;
-}
-
 }  // namespace hdgltf::gltf

@@ -4,9 +4,10 @@
 // The Debian tinygltf is built without Draco and knows nothing of meshopt, so the asset's
 // JSON is rewritten into plain glTF: every compressed bufferView / primitive is decoded
 // into one new binary buffer, accessors point at the decoded data, the compression
-// extensions are removed and unreferenced (fallback) buffers are dropped. The result is a
-// GLB in memory that tinygltf loads like any other; external buffers and images keep
-// their relative URIs. Decoded sizes are bounded before anything is allocated.
+// extensions are removed and unreferenced (fallback) buffers are dropped. The result is the
+// JSON plus its new buffer 0, which the loader hands to tinygltf like a GLB's BIN chunk;
+// external buffers and images keep their relative URIs. Decoded sizes are bounded before
+// anything is allocated.
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -35,9 +36,6 @@ struct ExpandedAsset {
 /// null). Returns the rewritten asset, or an error naming file and pointer.
 Expected<ExpandedAsset> ExpandGeometryCompression(nlohmann::json gltf, const std::vector<std::uint8_t>* glbBin,
                                                   const std::string& file, const BufferFileReader& readFile);
-
-/// Builds GLB bytes from JSON text and a BIN chunk (the chunk is omitted when empty).
-std::vector<std::uint8_t> MakeGlb(const std::string& json, const std::vector<std::uint8_t>& bin);
 
 /// Decoded-size limit of one compressed view, from its compressed size (see compression.cpp).
 std::uint64_t MaxDecodedBytes(std::uint64_t compressedBytes);

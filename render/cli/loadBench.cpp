@@ -66,7 +66,7 @@ std::vector<std::uint8_t> ReadFile(const fs::path& p) {
   return out;
 }
 
-// GLB <-> (JSON, BIN) for building the copies scenes.
+// GLB -> (JSON, BIN) for building the copies scenes (scenegen::MakeGlb joins them again).
 bool SplitGlb(const std::vector<std::uint8_t>& b, json& j, std::vector<std::uint8_t>& bin) {
   if (b.size() < 20) return false;
   std::uint32_t jl = 0;
@@ -76,26 +76,6 @@ bool SplitGlb(const std::vector<std::uint8_t>& b, json& j, std::vector<std::uint
   if (20 + std::size_t(jl) + 8 <= b.size()) bin.assign(b.begin() + 20 + jl + 8, b.end());
   return j.is_object();
 }
-std::vector<std::uint8_t> JoinGlb(const json& j, std::vector<std::uint8_t> bin) {
-  std::string text = j.dump();
-  while (text.size() % 4) text += ' ';
-  while (bin.size() % 4) bin.push_back(0);
-  std::vector<std::uint8_t> out;
-  auto u32 = [&](std::uint32_t v) {
-    for (int i = 0; i < 4; ++i) out.push_back(std::uint8_t(v >> (8 * i)));
-  };
-  u32(0x46546C67u);
-  u32(2);
-  u32(std::uint32_t(28 + text.size() + bin.size()));
-  u32(std::uint32_t(text.size()));
-  u32(0x4E4F534Au);
-  out.insert(out.end(), text.begin(), text.end());
-  u32(std::uint32_t(bin.size()));
-  u32(0x004E4942u);
-  out.insert(out.end(), bin.begin(), bin.end());
-  return out;
-}
-
 // `copies` copies of a GLB's meshes, each with its own accessors and vertex bytes (so the
 // translation work scales), all sharing the images (decoded once), placed side by side.
 Expected<std::vector<std::uint8_t>> MakeCopies(const std::vector<std::uint8_t>& glb, int copies, const std::string& name) {
@@ -165,7 +145,7 @@ Expected<std::vector<std::uint8_t>> MakeCopies(const std::vector<std::uint8_t>& 
     j["scenes"][j.value("scene", 0)]["nodes"].push_back(int(j["nodes"].size()) - 1);
   }
   j["buffers"][0]["byteLength"] = bin.size();
-  return JoinGlb(j, std::move(bin));
+  return scenegen::MakeGlb(j.dump(), std::move(bin));
 }
 
 struct Sample {

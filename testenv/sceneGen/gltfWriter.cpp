@@ -322,14 +322,10 @@ int GltfWriter::AddRootNode(const json& node) {
 
 void GltfWriter::AddChild(int parent, int child) { _json["nodes"][parent]["children"].push_back(child); }
 
-std::vector<std::uint8_t> GltfWriter::ToGlb() const {
-  json j = _json;
-  std::vector<std::uint8_t> bin = _bin;
-  while (bin.size() % 4) bin.push_back(0);
-  if (!bin.empty()) j["buffers"] = json::array({json{{"byteLength", bin.size()}}});
-  for (std::size_t i = 0; i < _images.size(); ++i) j["images"][i]["bufferView"] = _images[i].bufferView;
-  std::string text = j.dump();
+std::vector<std::uint8_t> MakeGlb(const std::string& jsonText, std::vector<std::uint8_t> bin) {
+  std::string text = jsonText;
   while (text.size() % 4) text.push_back(' ');
+  while (bin.size() % 4) bin.push_back(0);  // chunks end on 4-byte boundaries
   std::vector<std::uint8_t> out;
   auto u32 = [&](std::uint32_t v) {
     for (int k = 0; k < 4; ++k) out.push_back(std::uint8_t(v >> (8 * k)));
@@ -347,6 +343,15 @@ std::vector<std::uint8_t> GltfWriter::ToGlb() const {
     out.insert(out.end(), bin.begin(), bin.end());
   }
   return out;
+}
+
+std::vector<std::uint8_t> GltfWriter::ToGlb() const {
+  json j = _json;
+  std::vector<std::uint8_t> bin = _bin;
+  while (bin.size() % 4) bin.push_back(0);
+  if (!bin.empty()) j["buffers"] = json::array({json{{"byteLength", bin.size()}}});
+  for (std::size_t i = 0; i < _images.size(); ++i) j["images"][i]["bufferView"] = _images[i].bufferView;
+  return MakeGlb(j.dump(), std::move(bin));
 }
 
 bool GltfWriter::Write(const std::string& path) const {

@@ -60,6 +60,9 @@ struct Rgba8Image {
   std::vector<std::uint8_t> pixels;
 };
 Rgba8Image MakeChecker(int size, int cells, glm::u8vec4 a, glm::u8vec4 b);
+/// A GLB container from JSON text and a BIN chunk (omitted when empty), both padded to 4 bytes.
+std::vector<std::uint8_t> MakeGlb(const std::string& json, std::vector<std::uint8_t> bin);
+
 /// PNG bytes of the image (OpenImageIO, through a temporary file); empty on failure.
 std::vector<std::uint8_t> EncodePng(const Rgba8Image& image);
 

@@ -22,7 +22,6 @@
 
 #include "../../support/base64.h"
 #include "../../support/fakeDelegates.h"
-#include "compression.h"
 #include "gltfWriter.h"
 
 using namespace hdgltf;
@@ -84,7 +83,7 @@ struct Asset {
     else j["buffers"] = json::array({json{{"byteLength", bin.size()}}});
     SceneSource s;
     s.path = name;
-    s.bytes = std::make_shared<std::vector<std::uint8_t>>(gltf::MakeGlb(j.dump(), bin));
+    s.bytes = std::make_shared<std::vector<std::uint8_t>>(scenegen::MakeGlb(j.dump(), bin));
     return s;
   }
 };
@@ -730,7 +729,7 @@ TEST(GltfCoverage, MeshoptCompressedViewsDecodeExactly) {
   SceneSource src = a.Source();
   // Add the fallback buffer after Source() wrote buffer 0, then rebuild the bytes.
   a.j["buffers"].push_back({{"byteLength", vbytes + ibytes}, {"extensions", {{"EXT_meshopt_compression", {{"fallback", true}}}}}});
-  src.bytes = std::make_shared<std::vector<std::uint8_t>>(gltf::MakeGlb(a.j.dump(), a.bin));
+  src.bytes = std::make_shared<std::vector<std::uint8_t>>(scenegen::MakeGlb(a.j.dump(), a.bin));
   GltfSceneDelegate d;
   auto ok = d.Load(src, {});
   ASSERT_TRUE(ok) << ok.error().ToString();
@@ -748,7 +747,7 @@ TEST(GltfCoverage, MeshoptCompressedViewsDecodeExactly) {
   }
   // A view claiming far more output than its compressed bytes can hold is refused before allocating.
   a.j["bufferViews"][int(views.size()) - 2]["extensions"]["EXT_meshopt_compression"]["count"] = 1u << 30;
-  src.bytes = std::make_shared<std::vector<std::uint8_t>>(gltf::MakeGlb(a.j.dump(), a.bin));
+  src.bytes = std::make_shared<std::vector<std::uint8_t>>(scenegen::MakeGlb(a.j.dump(), a.bin));
   GltfSceneDelegate huge;
   auto err = huge.Load(src, {});
   ASSERT_FALSE(err);
