@@ -10,7 +10,7 @@ add_custom_command(OUTPUT ${demo_cpp}
           -P ${PROJECT_SOURCE_DIR}/cmake/EmbedFile.cmake
   DEPENDS ${demo_glb} ${PROJECT_SOURCE_DIR}/cmake/EmbedFile.cmake COMMENT "Embedding the demo scene")
 
-add_library(hdgltf_host STATIC host.cpp)
+add_library(hdgltf_host STATIC host.cpp renderMetrics.cpp)
 target_include_directories(hdgltf_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hdgltf_host PUBLIC hdgltf::schema PRIVATE hdgltf_color hdgltf_warnings)
 
@@ -19,7 +19,7 @@ add_library(hdgltf_convert STATIC convert.cpp batch.cpp)
 target_include_directories(hdgltf_convert PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hdgltf_convert PUBLIC hdgltf::schema PRIVATE PkgConfig::OIIO nlohmann_json::nlohmann_json hdgltf_warnings)
 
-add_executable(hdgltf main.cpp bench.cpp loadBench.cpp inspect.cpp ${demo_cpp})
+add_executable(hdgltf main.cpp bench.cpp loadBench.cpp renderBench.cpp inspect.cpp ${demo_cpp})
 target_link_libraries(hdgltf PRIVATE hdgltf_convert hdgltf_host hdgltf_io hdgltf_osd_core hdgltf_shadergen hdgltf_scenegen PkgConfig::OIIO CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb hdgltf_warnings)
 install(TARGETS hdgltf RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 add_dependencies(hdgltf hdGltf hdGl)

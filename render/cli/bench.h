@@ -11,11 +11,19 @@ struct BenchOptions {
   std::string input;     ///< an extra asset (its largest mesh, refined with Loop)
   std::string plot;      ///< PNG path for the error plot; empty: none
   std::string table;     ///< markdown path for the table; empty: stdout only
+  // bench render
+  std::string env;       ///< environment for every scene (empty: the default environment)
+  int width = 256, height = 256;
+  int referenceSamples = 1024;
+  bool quick = false;    ///< three knob settings only (default, low, high)
+  bool withGenerated = false;  ///< with --input: also the generated scenes
 };
 
 /// Returns a process exit code (0 ok, 1 failure).
 int RunBench(const BenchOptions& options);
 /// `bench load`: load/translate phases and peak memory (loadBench.cpp).
 int RunLoadBench(const BenchOptions& options);
+/// `bench render`: quality knobs against time and error vs the reference mode (renderBench.cpp).
+int RunRenderBench(const BenchOptions& options);
 
 }  // namespace hdgltf::cli

@@ -41,6 +41,9 @@ Expected<void> Host::CreateRenderer(const std::string& renderDelegateType) {
   if (!type) return type.error();
   auto delegate = _registry.CreateRenderDelegate(type->typeName);
   if (!delegate) return delegate.error();
+  // A second call starts over: prims go before the delegate that made them.
+  _task.reset();
+  _index.reset();
   _renderer = std::move(*delegate);
   if (auto ok = _renderer->Initialize(); !ok) return ok;
   _index = std::make_unique<RenderIndex>(*_renderer);
@@ -100,6 +103,13 @@ Expected<Frame> Host::Render(const RenderOptions& options) {
   _renderer->SetRenderSetting(settings.ocioView, options.view);
   _renderer->SetRenderSetting(settings.workingSpace, options.workingSpace);
   _renderer->SetRenderSetting(settings.refineLevel, options.refineLevel);
+  _renderer->SetRenderSetting(settings.environmentMap, options.environmentMap);
+  _renderer->SetRenderSetting(settings.environmentIntensity, options.environmentIntensity);
+  _renderer->SetRenderSetting(settings.environmentRotation, options.environmentRotation);
+  _renderer->SetRenderSetting(settings.environmentCubeSize, options.environmentCubeSize);
+  _renderer->SetRenderSetting(settings.environmentSamples, options.environmentSamples);
+  _renderer->SetRenderSetting(settings.brdfLutSize, options.brdfLutSize);
+  _renderer->SetRenderSetting(settings.referenceSamples, options.referenceSamples);
 
   // Render buffers, one per requested AOV.
   struct AovSpec {
@@ -174,6 +184,15 @@ Expected<Frame> Host::Render(const RenderOptions& options) {
   if (!_task) _task = std::make_unique<RenderTask>(params);
   else _task->SetParams(params);
   _engine.Execute(*_index, {_task.get()});
+  {
+    // An environment that could not be read fails the render (the delegate reports it).
+    const auto stats = _renderer->GetRenderStats();
+    auto stat = [&](const char* k) { auto it = stats.find(k); return it == stats.end() ? Value() : it->second; };
+    const std::string envError = ValueGetOr(stat("environmentError"), std::string());
+    if (!envError.empty()) return MakeError(ErrorCode::ImageIO, envError);
+    frame.referenceSamples = options.referenceSamples > 0 ? ValueGetOr(stat("referenceSamples"), 0) : 0;
+    frame.referenceNoise = options.referenceSamples > 0 ? ValueGetOr(stat("referenceNoise"), 0.0) : 0.0;
+  }
   frame.workingSpace = color->workingSpace;
   frame.display = color->display;
   frame.view = color->view;

@@ -31,6 +31,14 @@ struct RenderOptions {
   std::string workingSpace;            ///< empty: the config's scene_linear role
   bool displayColor = true;            ///< also produce the display-referred "displayColor" AOV
   int refineLevel = -1;                ///< render setting refineLevel (-1: the scene's levels)
+  // Image-based lighting and quality knobs (render settings of the same names).
+  std::string environmentMap;          ///< equirect .hdr/.exr; empty: the default environment
+  float environmentIntensity = 1.0f;
+  float environmentRotation = 0.0f;    ///< degrees about +Y
+  int environmentCubeSize = 128;
+  int environmentSamples = 64;
+  int brdfLutSize = 64;
+  int referenceSamples = 0;            ///< > 0: the brute-force reference mode
 };
 
 struct Frame {
@@ -44,6 +52,8 @@ struct Frame {
   std::string cameraDescription;
   std::string workingSpace;  ///< color space of the scene-linear color AOV
   std::string display, view; ///< of the displayColor AOV
+  int referenceSamples = 0;   ///< samples per pixel the reference mode took (0: fast path)
+  double referenceNoise = 0;  ///< its estimated noise: RMS standard error of the luminance
 };
 
 class Host {

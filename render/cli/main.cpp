@@ -129,8 +129,18 @@ int RunRender(const std::string& input, const std::string& output, cli::RenderOp
   const std::map<std::string, std::string> metadata = {
       {"hdgltf:camera", frame->cameraDescription},
       {"hdgltf:input", input.empty() ? std::string("<embedded demo>") : input},
-      {"hdgltf:msaa", std::to_string(options.msaa)},
-      {"hdgltf:ocioConfig", options.ocioConfig}};
+      {"hdgltf:msaa", std::to_string(options.referenceSamples > 0 ? 1 : options.msaa)},
+      {"hdgltf:ocioConfig", options.ocioConfig},
+      {"hdgltf:view", frame->view},
+      {"hdgltf:display", frame->display},
+      {"hdgltf:environment", options.environmentMap.empty() ? std::string("<default>") : options.environmentMap},
+      {"hdgltf:environmentIntensity", std::to_string(options.environmentIntensity)},
+      {"hdgltf:environmentRotation", std::to_string(options.environmentRotation)},
+      {"hdgltf:quality", "cube " + std::to_string(options.environmentCubeSize) + ", samples " +
+                             std::to_string(options.environmentSamples) + ", lut " + std::to_string(options.brdfLutSize)},
+      {"hdgltf:reference", options.referenceSamples > 0 ? std::to_string(frame->referenceSamples) + " samples, noise " +
+                                                              std::to_string(frame->referenceNoise)
+                                                        : std::string("off")}};
   if (auto ok = io::WriteImage(output, frame->width, frame->height, layers, metadata, frame->workingSpace); !ok) {
     return Fail(ok.error());
   }
@@ -142,6 +152,10 @@ int RunRender(const std::string& input, const std::string& output, cli::RenderOp
                 output.c_str(), frame->width, frame->height, frame->cameraDescription.c_str(), frame->workingSpace.c_str(),
                 frame->display.c_str(), frame->view.c_str(), seconds, stat("programsCompiled"), stat("texturesUploaded"),
                 stat("drawCalls"));
+    if (options.referenceSamples > 0) {
+      std::printf("hdgltf: reference: %d samples per pixel, estimated noise %.3g (RMS standard error of the linear luminance)\n",
+                  frame->referenceSamples, frame->referenceNoise);
+    }
   }
   return kExitOk;
 }
@@ -186,6 +200,21 @@ int main(int argc, char** argv) {
   render->add_option("--view", options.view, "OCIO view, e.g. Standard, \"Khronos PBR Neutral\", \"ACES 1.0 - SDR Video\", \"Khronos SR Compat\"");
   render->add_option("--ocio-config", options.ocioConfig, "OCIO config file (default: $OCIO, else the shipped config)");
   render->add_option("--working-space", options.workingSpace, "rendering color space, e.g. lin_rec709 or acescg (default: the config's scene_linear)");
+  render->add_option("--env", options.environmentMap, "equirectangular environment image (.hdr/.exr) for image-based lighting "
+                     "(default: a soft sky over a warm ground)")->check(CLI::ExistingFile);
+  render->add_option("--env-intensity", options.environmentIntensity, "environment radiance multiplier")
+      ->capture_default_str()->check(CLI::Range(0.0f, 1e6f));
+  render->add_option("--env-rotation", options.environmentRotation, "environment rotation about +Y in degrees "
+                     "(0 matches the Khronos Sample Renderer's default orientation)")->capture_default_str()->check(CLI::Range(-3600.0f, 3600.0f));
+  render->add_option("--env-cube-size", options.environmentCubeSize, "specular cubemap size (quality knob, power of two)")
+      ->capture_default_str()->check(CLI::IsMember({16, 32, 64, 128, 256, 512, 1024, 2048}));
+  render->add_option("--env-samples", options.environmentSamples, "importance samples per prefiltered texel (quality knob)")
+      ->capture_default_str()->check(CLI::Range(1, 65536));
+  render->add_option("--lut-size", options.brdfLutSize, "split-sum BRDF table size (quality knob)")
+      ->capture_default_str()->check(CLI::Range(8, 1024));
+  render->add_option("--reference", options.referenceSamples, "brute-force reference: Monte Carlo samples per pixel "
+                     "over the environment and lights (no prefiltering, no tables); prints the estimated noise")
+      ->check(CLI::Range(1, 1 << 20));
   render->add_flag("-q,--quiet", quiet, "print nothing on success");
 
   // convert
@@ -213,14 +242,21 @@ int main(int argc, char** argv) {
   validate->add_option("-j,--jobs", validateJobs, "parallel jobs")->capture_default_str()->check(CLI::Range(1, 64));
 
   // bench
-  auto* bench = app.add_subcommand("bench", "Benchmarks: subdivision (time vs error over levels, uniform vs adaptive); load (load/translate phases and peak memory)");
+  auto* bench = app.add_subcommand("bench", "Benchmarks: subdivision (time vs error over levels, uniform vs adaptive); load (load/translate phases and peak memory); render (quality knobs: time vs error against the reference mode)");
   cli::BenchOptions benchOptions;
-  bench->add_option("what", benchOptions.what, "the sweep to run: subdivision or load")->capture_default_str();
+  bench->add_option("what", benchOptions.what, "the sweep to run: subdivision, load or render")->capture_default_str();
   bench->add_option("--max-level", benchOptions.maxLevel, "highest refinement level")->capture_default_str()->check(CLI::Range(1, 8));
   bench->add_option("--repeats", benchOptions.repeats, "runs per measurement (the median is reported)")->capture_default_str()->check(CLI::Range(1, 1000));
   bench->add_option("--input", benchOptions.input, "subdivision: also sweep this asset's largest mesh (Loop); load: measure this asset and 1..64 copies of it");
   bench->add_option("--plot", benchOptions.plot, "write the time/error plot to this PNG");
   bench->add_option("--table", benchOptions.table, "write the markdown table to this file");
+  bench->add_option("--env", benchOptions.env, "render: environment image for every scene (default: the default environment)");
+  bench->add_option("--width", benchOptions.width, "render: image width")->capture_default_str()->check(CLI::Range(8, 4096));
+  bench->add_option("--height", benchOptions.height, "render: image height")->capture_default_str()->check(CLI::Range(8, 4096));
+  bench->add_option("--reference", benchOptions.referenceSamples, "render: reference-mode samples per pixel")
+      ->capture_default_str()->check(CLI::Range(4, 1 << 20));
+  bench->add_flag("--quick", benchOptions.quick, "render: only the default, low and high settings");
+  bench->add_flag("--with-generated", benchOptions.withGenerated, "render: with --input, also the generated scenes");
 
   try {
     app.parse(argc, argv);

@@ -203,6 +203,9 @@ Expected<void> GlRenderDelegate::Initialize() {
   if (_initialized) return {};
   if (auto ok = _context.Create(); !ok) return ok;
   _initialized = true;
+  GLint units = 16;
+  glGetIntegerv(GL_MAX_TEXTURE_IMAGE_UNITS, &units);
+  _environmentUnit = std::max(0, int(units) - GlEnvironment::kUnitCount);
   _fallbackMaterial = std::make_unique<GlMaterial>(PrimPath::AbsoluteRoot().AppendChild("FallbackMaterial"));
   MaterialNetwork net;
   const PrimPath surface = _fallbackMaterial->GetId().AppendChild("surface");
@@ -261,7 +264,14 @@ std::vector<RenderSettingDescriptor> GlRenderDelegate::GetRenderSettingDescripto
           {"Working (rendering) color space (empty: scene_linear)", t.workingSpace, std::string()},
           {"Refine level 0..8 for meshes with a subdivision scheme (-1: the scene's)", t.refineLevel, -1},
           {"Add a default light when the scene has none", t.defaultLighting, true},
-          {"Background (linear RGBA); alpha 0 shows the default environment", t.clearColor, glm::vec4(0.0f)}};
+          {"Background (linear RGBA); alpha 0 shows the environment", t.clearColor, glm::vec4(0.0f)},
+          {"Equirectangular environment image (.hdr/.exr); empty: the default sky over ground", t.environmentMap, std::string()},
+          {"Environment intensity (multiplies its radiance)", t.environmentIntensity, 1.0f},
+          {"Environment rotation about +Y in degrees", t.environmentRotation, 0.0f},
+          {"Specular environment cubemap size (power of two)", t.environmentCubeSize, 128},
+          {"Importance samples per prefiltered environment texel", t.environmentSamples, 64},
+          {"Split-sum BRDF table size", t.brdfLutSize, 64},
+          {"Reference mode: Monte Carlo samples per pixel (0: the fast path)", t.referenceSamples, 0}};
 }
 
 std::map<std::string, Value> GlRenderDelegate::GetRenderStats() const {
@@ -275,6 +285,11 @@ std::map<std::string, Value> GlRenderDelegate::GetRenderStats() const {
           {"workingSpace", _workingSpace},
           {"displayPrograms", int(_displayTransform.GetProgramCount())},
           {"refinerBuilds", int(_subdivision.GetRefinerBuildCount())},
+          {"environmentBuilds", _environment.GetBuildCount()},
+          {"environmentMs", _environment.GetLastPrepareMs()},
+          {"environmentError", _environmentError},
+          {"referenceSamples", _referenceSamplesTaken},
+          {"referenceNoise", _referenceNoise},
           {"errors", [this] {
              std::string all;
              for (const auto& e : _errors) all += e + "\n";
@@ -369,25 +384,24 @@ void GlRenderDelegate::UploadTexture(GlTexture& t) {
   t._texture.Reset(name);
   glBindTexture(GL_TEXTURE_2D, name);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  // Expand to RGBA (1 channel: gray, 2: gray + alpha, 3: alpha 1), so hardware sRGB decode
-  // applies to every 8-bit color image; sRGB is decided by the texture's role, never by bit depth.
-  std::vector<std::uint8_t> rgba8;
-  if (img.format == ImageData::Format::UInt8) {
-    std::vector<std::uint8_t>& rgba = rgba8;
-    rgba.resize(pixels * 4);
-    for (std::size_t p = 0; p < pixels; ++p) {
-      const std::uint8_t* s = &img.pixels[p * img.channels];
-      std::uint8_t* d = &rgba[p * 4];
-      if (img.channels >= 3) {
-        d[0] = s[0]; d[1] = s[1]; d[2] = s[2]; d[3] = img.channels == 4 ? s[3] : 255;
-      } else {
-        d[0] = d[1] = d[2] = s[0]; d[3] = img.channels == 2 ? s[1] : 255;
-      }
-    }
-  }
+  // 8-bit RGB and RGBA upload as they are (GL fills alpha 1 for RGB); 1 and 2 channels expand
+  // to RGBA (gray, gray + alpha) so hardware sRGB decode applies to every 8-bit color image.
+  // sRGB is decided by the texture's role, never by bit depth.
   if (img.format == ImageData::Format::UInt8 && (raw || hardwareSrgb)) {
-    glTexImage2D(GL_TEXTURE_2D, 0, hardwareSrgb ? GL_SRGB8_ALPHA8 : GL_RGBA8, img.width, img.height, 0, GL_RGBA,
-                 GL_UNSIGNED_BYTE, rgba8.data());
+    const GLint internal = hardwareSrgb ? GL_SRGB8_ALPHA8 : GL_RGBA8;
+    if (img.channels >= 3) {
+      glTexImage2D(GL_TEXTURE_2D, 0, internal, img.width, img.height, 0, img.channels == 4 ? GL_RGBA : GL_RGB,
+                   GL_UNSIGNED_BYTE, img.pixels.data());
+    } else {
+      std::vector<std::uint8_t> rgba(pixels * 4);
+      for (std::size_t p = 0; p < pixels; ++p) {
+        const std::uint8_t* s = &img.pixels[p * img.channels];
+        std::uint8_t* d = &rgba[p * 4];
+        d[0] = d[1] = d[2] = s[0];
+        d[3] = img.channels == 2 ? s[1] : 255;
+      }
+      glTexImage2D(GL_TEXTURE_2D, 0, internal, img.width, img.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
+    }
   } else {
     std::vector<float> rgba(pixels * 4);
     for (std::size_t p = 0; p < pixels; ++p) {
@@ -441,6 +455,7 @@ PrimFeatures GlRenderDelegate::FeaturesOf(const GlMesh& m) const {
   f.hasTangents = m._tangents.size() == m._points.size() && !m._tangents.empty();
   f.hasColor0 = m._color0.size() == m._points.size() && !m._color0.empty();
   f.doubleSided = m._doubleSided;
+  f.reference = ReferenceSamples() > 0;
   for (int s = 0; s < 4; ++s) {
     if (m._st[s].size() == m._points.size() && !m._st[s].empty()) f.texcoordSets |= 1u << s;
   }
@@ -584,15 +599,17 @@ void main() {
 in vec2 v_ndc;
 layout(location = 0) out vec4 o_color;
 uniform mat4 u_inverseViewRotationProjection;
-uniform vec3 u_envSky;
-uniform vec3 u_envGround;
+uniform sampler2D u_envEquirect;
 uniform float u_envIntensity;
+uniform mat3 u_envRotation;
 uniform vec4 u_clearColor;
+const float HD_PI = 3.14159265358979;
 void main() {
   if (u_clearColor.a > 0.0) { o_color = u_clearColor; return; }
   vec4 w = u_inverseViewRotationProjection * vec4(v_ndc, 1.0, 1.0);
-  vec3 d = normalize(w.xyz / w.w);
-  o_color = vec4(u_envIntensity * mix(u_envGround, u_envSky, smoothstep(-0.02, 0.02, d.y)), 1.0);
+  vec3 e = u_envRotation * normalize(w.xyz / w.w);
+  vec2 uv = vec2(0.5 + atan(e.z, e.x) / (2.0 * HD_PI), acos(clamp(e.y, -1.0, 1.0)) / HD_PI);
+  o_color = vec4(u_envIntensity * textureLod(u_envEquirect, uv, 0.0).rgb, 1.0);
 }
 )GLSL";
   std::string log;
@@ -602,6 +619,39 @@ void main() {
     _background = std::make_unique<GlProgram>();
   }
   return *_background;
+}
+
+int GlRenderDelegate::ReferenceSamples() const {
+  return std::max(0, ValueGetOr(GetRenderSetting(RenderSettingsTokens().referenceSamples, 0), 0));
+}
+
+Expected<void> GlRenderDelegate::PrepareEnvironment() {
+  const auto& t = RenderSettingsTokens();
+  EnvironmentSettings e;
+  e.file = ValueGetOr(GetRenderSetting(t.environmentMap, std::string()), std::string());
+  e.cubeSize = ValueGetOr(GetRenderSetting(t.environmentCubeSize, e.cubeSize), e.cubeSize);
+  e.samples = ValueGetOr(GetRenderSetting(t.environmentSamples, e.samples), e.samples);
+  e.lutSize = ValueGetOr(GetRenderSetting(t.brdfLutSize, e.lutSize), e.lutSize);
+  e.reference = ReferenceSamples() > 0;
+  auto ok = _environment.Prepare(e, _toWorking);
+  _environmentError = ok ? std::string() : ok.error().ToString();
+  return ok;
+}
+
+void GlRenderDelegate::SetEnvironmentUniforms(GlProgram& p) const {
+  const auto& t = RenderSettingsTokens();
+  const int u = _environmentUnit;
+  glUniform1i(p.Location("u_envSpecular"), u + GlEnvironment::kUnitSpecular);
+  glUniform1i(p.Location("u_envIrradiance"), u + GlEnvironment::kUnitIrradiance);
+  glUniform1i(p.Location("u_brdfLut"), u + GlEnvironment::kUnitLut);
+  glUniform1i(p.Location("u_envEquirect"), u + GlEnvironment::kUnitEquirect);
+  glUniform1i(p.Location("u_envMarginal"), u + GlEnvironment::kUnitMarginal);
+  glUniform1i(p.Location("u_envConditional"), u + GlEnvironment::kUnitConditional);
+  glUniform1f(p.Location("u_envMipCount"), float(_environment.GetSpecularMipCount()));
+  glUniform1f(p.Location("u_envIntensity"), ValueGetOr(GetRenderSetting(t.environmentIntensity, 1.0f), 1.0f));
+  glUniform1f(p.Location("u_envPdfScale"), _environment.GetPdfScale());
+  const glm::mat3 rot = EnvironmentRotation(ValueGetOr(GetRenderSetting(t.environmentRotation, 0.0f), 0.0f));
+  glUniformMatrix3fv(p.Location("u_envRotation"), 1, GL_FALSE, &rot[0][0]);
 }
 
 }  // namespace hdgltf::gl

@@ -17,6 +17,7 @@
 
 #include "colorConfig.h"
 #include "eglContext.h"
+#include "environment.h"
 #include "glDisplayTransform.h"
 #include "glResources.h"
 #include "hdgltf/schema/camera.h"
@@ -150,6 +151,21 @@ class GlRenderDelegate : public RenderDelegate {
   const GlMaterial& FallbackMaterial() const { return *_fallbackMaterial; }
   GLuint SamplerFor(const SamplerState& s);
   GlProgram& BackgroundProgram();
+  /// Builds the environment the settings name (environmentMap, environmentCubeSize,
+  /// environmentSamples, brdfLutSize; referenceSamples > 0 adds the sampling CDFs). Cached.
+  Expected<void> PrepareEnvironment();
+  const GlEnvironment& Environment() const { return _environment; }
+  /// First of GlEnvironment::kUnitCount texture units reserved for the environment (the
+  /// highest units; materials use units from 0).
+  int EnvironmentUnit() const { return _environmentUnit; }
+  /// Sets the environment uniforms (samplers, rotation, intensity, mip count) of `p`.
+  void SetEnvironmentUniforms(GlProgram& p) const;
+  int ReferenceSamples() const;
+  /// The reference mode's last result, reported through GetRenderStats().
+  void SetReferenceResult(int samples, double noise) {
+    _referenceSamplesTaken = samples;
+    _referenceNoise = noise;
+  }
   void CountDraw() { ++_drawCalls; }
   void CountTextureBind() { ++_textureBinds; }
   /// Records an error once (shown by hosts through GetRenderStats()["errors"]).
@@ -187,6 +203,11 @@ class GlRenderDelegate : public RenderDelegate {
   std::unordered_map<ProgramKey, std::unique_ptr<GlProgram>, ProgramKeyHash> _programs;
   std::vector<std::pair<SamplerState, SamplerHandle>> _samplers;
   std::unique_ptr<GlProgram> _background;
+  GlEnvironment _environment;
+  int _environmentUnit = 10;
+  std::string _environmentError;
+  int _referenceSamplesTaken = 0;
+  double _referenceNoise = 0.0;
   std::vector<std::string> _errors;
   std::optional<color::ColorConfig> _colorConfig;
   std::uint64_t _colorSettingsVersion = 0;

@@ -1,9 +1,12 @@
 #include "glRenderPass.h"
 
 #include <algorithm>
+#include <cmath>
+#include <functional>
 
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/matrix.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "hdgltf/schema/tokens.h"
 
@@ -53,11 +56,6 @@ void SetUniform(GlProgram& p, const CompiledNetwork::Uniform& u, const glm::mat3
     default: break;
   }
 }
-
-// Default environment (documented in docs/architecture.md): a soft sky over a warm ground.
-const glm::vec3 kSky(0.62f, 0.72f, 0.90f);
-const glm::vec3 kGround(0.28f, 0.25f, 0.22f);
-constexpr float kEnvIntensity = 0.8f;
 
 }  // namespace
 
@@ -128,7 +126,6 @@ void GlRenderPass::DrawScene(const RenderPassState& state, bool colorPass) {
   const glm::dvec3 eye = state.cameraPosition;
   // Everything shaded is in the working space: light and environment colors move there.
   const glm::mat3 toWorking = _delegate.ToWorking();
-  const glm::vec3 sky = toWorking * kSky, ground = toWorking * kGround;
   glm::dmat4 viewRotation = state.viewMatrix;
   viewRotation[3] = glm::dvec4(0, 0, 0, 1);
   const glm::mat4 viewRotProj = ToFloat(state.projectionMatrix * viewRotation);
@@ -232,9 +229,9 @@ void GlRenderPass::DrawScene(const RenderPassState& state, bool colorPass) {
       glUniform1f(program->Location("u_lightRange" + idx), lights[i].range);
       glUniform2fv(program->Location("u_lightCone" + idx), 1, glm::value_ptr(lights[i].cone));
     }
-    glUniform3fv(program->Location("u_envSky"), 1, glm::value_ptr(sky));
-    glUniform3fv(program->Location("u_envGround"), 1, glm::value_ptr(ground));
-    glUniform1f(program->Location("u_envIntensity"), kEnvIntensity);
+    _delegate.SetEnvironmentUniforms(*program);
+    glUniform1i(program->Location("u_refSamples"), _refSamplesPerFrame);
+    glUniform1i(program->Location("u_refFrame"), _refFrame);
     for (const auto& u : d.material->_compiled.uniforms) SetUniform(*program, u, toWorking);
     glUniformMatrix3fv(program->Location("u_toWorking"), 1, GL_FALSE, glm::value_ptr(toWorking));
     const auto& slots = d.material->_compiled.textures;
@@ -284,8 +281,7 @@ void GlRenderPass::DrawScene(const RenderPassState& state, bool colorPass) {
   glBindVertexArray(0);
 }
 
-void GlRenderPass::DrawBackground(const glm::mat4& invViewRotProj, const glm::vec3& sky, const glm::vec3& ground,
-                                  const glm::vec4& clear) {
+void GlRenderPass::DrawBackground(const glm::mat4& invViewRotProj, const glm::vec4& clear) {
   GlProgram& bg = _delegate.BackgroundProgram();
   if (!bg.program) return;
   // Color attachment 0 only, no depth: the environment seen through each pixel.
@@ -296,9 +292,7 @@ void GlRenderPass::DrawBackground(const glm::mat4& invViewRotProj, const glm::ve
   glDisable(GL_CULL_FACE);
   glUseProgram(bg.program.Get());
   glUniformMatrix4fv(bg.Location("u_inverseViewRotationProjection"), 1, GL_FALSE, glm::value_ptr(invViewRotProj));
-  glUniform3fv(bg.Location("u_envSky"), 1, glm::value_ptr(sky));
-  glUniform3fv(bg.Location("u_envGround"), 1, glm::value_ptr(ground));
-  glUniform1f(bg.Location("u_envIntensity"), kEnvIntensity);
+  _delegate.SetEnvironmentUniforms(bg);
   glUniform4fv(bg.Location("u_clearColor"), 1, glm::value_ptr(clear));
   if (!_emptyVao) {
     GLuint vao = 0;
@@ -320,13 +314,22 @@ void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector&
     }
   }
   if (width <= 0 || height <= 0) return;
-  const int samples = std::clamp(ValueGetOr(_delegate.GetRenderSetting(RenderSettingsTokens().msaaSamples, 1), 1), 1, 16);
+  const int requested = std::clamp(ValueGetOr(_delegate.GetRenderSetting(RenderSettingsTokens().msaaSamples, 1), 1), 1, 16);
+  // The driver's limit (llvmpipe: 4); more would leave the framebuffer incomplete.
+  GLint maxSamples = 1;
+  glGetIntegerv(GL_MAX_SAMPLES, &maxSamples);
+  const int samples = std::min(requested, std::max(1, int(maxSamples)));
+  if (samples < requested) {
+    _delegate.ReportError("MSAA " + std::to_string(requested) + " is more than this GL driver supports; using " + std::to_string(samples));
+  }
   EnsureTargets(width, height, samples, aovs);
   const glm::vec4 clear = ValueGetOr(_delegate.GetRenderSetting(RenderSettingsTokens().clearColor, glm::vec4(0.0f)), glm::vec4(0.0f));
   glm::dmat4 viewRotation = state.viewMatrix;
   viewRotation[3] = glm::dvec4(0, 0, 0, 1);
   const glm::mat4 invViewRotProj = ToFloat(glm::inverse(state.projectionMatrix * viewRotation));
-  const glm::vec3 bgSky = _delegate.ToWorking() * kSky, bgGround = _delegate.ToWorking() * kGround;
+  // The environment (cached across frames until a setting changes), bound to its units.
+  if (auto ok = _delegate.PrepareEnvironment(); !ok) _delegate.ReportError(ok.error().ToString());
+  _delegate.Environment().Bind(_delegate.EnvironmentUnit());
 
   auto clearAndBackground = [&](bool withBackground) {
     const GLenum bufs[3] = {GLenum(_color ? GL_COLOR_ATTACHMENT0 : GL_NONE), GLenum(_normal ? GL_COLOR_ATTACHMENT1 : GL_NONE),
@@ -341,12 +344,12 @@ void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector&
     const float one = 1.0f;
     glClearBufferfv(GL_DEPTH, 0, &one);
     if (withBackground && _color) {
-      DrawBackground(invViewRotProj, bgSky, bgGround, clear);
+      DrawBackground(invViewRotProj, clear);
       glDrawBuffers(3, bufs);
     }
   };
 
-  if (samples > 1 && _msFbo) {
+  if (samples > 1 && _msFbo && _delegate.ReferenceSamples() == 0) {
     // MSAA: color and normal at N samples, then resolved; primId is drawn single-sampled
     // in a second pass (integer ids cannot be averaged).
     glBindFramebuffer(GL_FRAMEBUFFER, _msFbo.Get());
@@ -359,7 +362,7 @@ void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector&
     glClearBufferfv(GL_COLOR, 1, zero);
     glClearBufferfv(GL_DEPTH, 0, &one);
     // Background into the multisampled color, as in the single-sample path.
-    DrawBackground(invViewRotProj, bgSky, bgGround, clear);
+    DrawBackground(invViewRotProj, clear);
     glDrawBuffers(2, bufs);
     DrawScene(state, true);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, _msFbo.Get());
@@ -383,6 +386,8 @@ void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector&
       glClearBufferfv(GL_DEPTH, 0, &one2);
       DrawScene(state, false);
     }
+  } else if (const int total = _delegate.ReferenceSamples(); total > 0 && _color) {
+    RenderReference(state, total, [&] { clearAndBackground(true); });
   } else {
     glBindFramebuffer(GL_FRAMEBUFFER, _fbo.Get());
     clearAndBackground(true);
@@ -404,6 +409,76 @@ void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector&
   }
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   glFinish();
+}
+
+void GlRenderPass::RenderReference(const RenderPassState& state, int totalSamples, const std::function<void()>& clear) {
+  // Frames of `perFrame` samples per pixel, each with the projection jittered inside the
+  // pixel (Halton 2,3), averaged on the CPU in double precision; at least 4 frames, so the
+  // spread of the frame means estimates the noise (standard error of the mean).
+  const int perFrame = std::clamp((totalSamples + 3) / 4, 1, 16);
+  const int frames = (totalSamples + perFrame - 1) / perFrame;
+  const std::size_t n = std::size_t(_width) * _height * 4;
+  std::vector<double> sum(n, 0.0), sumSq(n, 0.0);
+  std::vector<float> px(n);
+  auto halton = [](int i, int base) {
+    double f = 1.0, r = 0.0;
+    for (int k = i; k > 0; k /= base) {
+      f /= base;
+      r += f * (k % base);
+    }
+    return r;
+  };
+  _refSamplesPerFrame = perFrame;
+  int done = 0;
+  double noise = 0.0;
+  glBindFramebuffer(GL_FRAMEBUFFER, _fbo.Get());
+  for (int f = 0; f < frames; ++f) {
+    RenderPassState jittered = state;
+    const double jx = halton(f + 1, 2) - 0.5, jy = halton(f + 1, 3) - 0.5;
+    jittered.projectionMatrix = glm::translate(glm::dmat4(1.0), glm::dvec3(2.0 * jx / _width, 2.0 * jy / _height, 0.0)) *
+                                state.projectionMatrix;
+    _refFrame = f;
+    clear();
+    DrawScene(jittered, true);
+    glReadBuffer(GL_COLOR_ATTACHMENT0);
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    glReadPixels(0, 0, _width, _height, GL_RGBA, GL_FLOAT, px.data());
+    for (std::size_t i = 0; i < n; ++i) {
+      sum[i] += px[i];
+      sumSq[i] += double(px[i]) * px[i];
+    }
+    ++done;
+    if (done < 4) continue;
+    // Noise: RMS over covered pixels of the luminance's standard error; converged when it is
+    // below 0.1 % of the RMS luminance there.
+    double se2 = 0.0, lum2 = 0.0;
+    std::size_t covered = 0;
+    for (std::size_t p = 0; p < n; p += 4) {
+      if (sum[p + 3] <= 0.0) continue;
+      double var = 0.0, mean = 0.0;
+      for (int c = 0; c < 3; ++c) {
+        const double w = c == 0 ? 0.2126 : c == 1 ? 0.7152 : 0.0722;
+        const double m = sum[p + c] / done;
+        const double v = std::max(0.0, sumSq[p + c] / done - m * m) * done / (done - 1);
+        mean += w * m;
+        var += w * w * v;  // channels treated as independent
+      }
+      se2 += var / done;
+      lum2 += mean * mean;
+      ++covered;
+    }
+    noise = covered ? std::sqrt(se2 / double(covered)) : 0.0;
+    const double rmsLum = covered ? std::sqrt(lum2 / double(covered)) : 0.0;
+    if (covered && rmsLum > 0.0 && noise < 1e-3 * rmsLum) break;
+  }
+  // One unjittered frame for depth, normal and primId; the color becomes the mean.
+  _refFrame = frames;
+  clear();
+  DrawScene(state, true);
+  for (std::size_t i = 0; i < n; ++i) px[i] = float(sum[i] / done);
+  glBindTexture(GL_TEXTURE_2D, _color->_texture.Get());
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, _width, _height, GL_RGBA, GL_FLOAT, px.data());
+  _delegate.SetReferenceResult(done * perFrame, noise);
 }
 
 std::unique_ptr<RenderPass> GlRenderDelegate::CreateRenderPass(RenderIndex& index) {

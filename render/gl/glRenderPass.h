@@ -1,4 +1,6 @@
 #pragma once
+#include <functional>
+
 #include "glRenderDelegate.h"
 
 namespace hdgltf::gl {
@@ -15,7 +17,9 @@ class GlRenderPass : public RenderPass {
  private:
   void EnsureTargets(int width, int height, int samples, const AovBindingVector& aovs);
   void DrawScene(const RenderPassState& state, bool colorPass);
-  void DrawBackground(const glm::mat4& invViewRotProj, const glm::vec3& sky, const glm::vec3& ground, const glm::vec4& clear);
+  void DrawBackground(const glm::mat4& invViewRotProj, const glm::vec4& clear);
+  /// Reference mode: `totalSamples` Monte Carlo samples per pixel into the color AOV.
+  void RenderReference(const RenderPassState& state, int totalSamples, const std::function<void()>& clear);
 
   RenderIndex& _index;          // held weakly
   GlRenderDelegate& _delegate;  // held weakly
@@ -30,6 +34,7 @@ class GlRenderPass : public RenderPass {
   GlRenderBuffer* _depth = nullptr;
   GlRenderBuffer* _displayColor = nullptr;
   FramebufferHandle _displayFbo;
+  int _refSamplesPerFrame = 0, _refFrame = 0;  // reference-mode uniforms of the frame drawn
 };
 
 }  // namespace hdgltf::gl

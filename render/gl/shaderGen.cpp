@@ -85,27 +85,25 @@ uniform vec3 u_lightPosition[HD_MAX_LIGHTS]; // camera-relative world position
 uniform vec3 u_lightDirection[HD_MAX_LIGHTS];// world direction the light travels
 uniform float u_lightRange[HD_MAX_LIGHTS];   // 0 = infinite
 uniform vec2 u_lightCone[HD_MAX_LIGHTS];     // spot: (scale, offset) on cos(angle)
-uniform vec3 u_envSky;      // in the working space
-uniform vec3 u_envGround;
-uniform float u_envIntensity;
 uniform mat3 u_toWorking;   // linear Rec.709 -> working space
 vec4 hdToWorking(vec4 c) { return vec4(u_toWorking * c.rgb, c.a); }
 
-// Default environment: sky over ground; `blur` widens the horizon for rough reflections.
-vec3 hdEnvironment(vec3 dir, float blur) {
-  return u_envIntensity * mix(u_envGround, u_envSky, smoothstep(-blur, blur, dir.y));
+// Image-based lighting (render/gl/environment.h): world directions are rotated into the
+// environment's frame; the cubemaps hold working-space radiance; intensity is applied here.
+uniform samplerCube u_envSpecular;   // GGX-prefiltered, mip = roughness * (count - 1)
+uniform samplerCube u_envIrradiance; // cosine-weighted mean radiance (irradiance / pi)
+uniform sampler2D u_brdfLut;         // split-sum (A, B) at (N.V, roughness)
+uniform sampler2D u_envEquirect;     // the source image (background, reference mode)
+uniform float u_envMipCount;
+uniform float u_envIntensity;
+uniform mat3 u_envRotation;
+vec3 hdEnvironment(vec3 dir, float roughness) {
+  return u_envIntensity * textureLod(u_envSpecular, u_envRotation * dir, roughness * (u_envMipCount - 1.0)).rgb;
 }
-// Cosine-convolved two-color sphere: exact irradiance / pi for a hard horizon.
-vec3 hdEnvironmentIrradiance(vec3 n) {
-  return u_envIntensity * mix(u_envGround, u_envSky, 0.5 + 0.5 * n.y);
-}
-// Analytic fit of the split-sum DFG terms (scale, bias) for GGX (Karis 2014, mobile fit).
-vec2 hdEnvBrdfApprox(float NdotV, float roughness) {
-  const vec4 c0 = vec4(-1.0, -0.0275, -0.572, 0.022);
-  const vec4 c1 = vec4(1.0, 0.0425, 1.04, -0.04);
-  vec4 r = roughness * c0 + c1;
-  float a004 = min(r.x * r.x, exp2(-9.28 * NdotV)) * r.x + r.y;
-  return vec2(-1.04, 1.04) * a004 + r.zw;
+vec3 hdEnvironmentIrradiance(vec3 n) { return u_envIntensity * texture(u_envIrradiance, u_envRotation * n).rgb; }
+vec2 hdEnvBrdf(float NdotV, float roughness) { return texture(u_brdfLut, vec2(NdotV, roughness)).rg; }
+vec2 hdEquirectUv(vec3 e) {
+  return vec2(0.5 + atan(e.z, e.x) / (2.0 * HD_PI), acos(clamp(e.y, -1.0, 1.0)) / HD_PI);
 }
 float hdPow5(float x) { float x2 = x * x; return x2 * x2 * x; }
 float hdMax3(vec3 v) { return max(v.x, max(v.y, v.z)); }
@@ -182,54 +180,200 @@ vec3 hdSafeNormalize(vec3 v, vec3 fallback) {
   float len2 = dot(v, v);
   return len2 > 0.0 ? v * inversesqrt(len2) : fallback;
 }
-vec3 hdShade(SurfaceInputs s, vec3 p) {
-  vec3 n = s.normal;
-  vec3 v = hdSafeNormalize(-p, vec3(0.0, 0.0, 1.0));
+// What the surface sends toward v for unit radiance arriving from l: BRDF * N.L, with the
+// clearcoat layer mixed over the base by its Fresnel (`coat`). Shared by the punctual lights,
+// and by the reference mode for every sampled direction.
+struct ShadeFrame {
+  vec3 n, v, nc; float NdotV, NcdotV, roughness, metallic, coatRough, coat;
+};
+ShadeFrame hdShadeFrame(SurfaceInputs s, vec3 p) {
+  ShadeFrame f;
+  f.n = s.normal;
+  f.v = hdSafeNormalize(-p, vec3(0.0, 0.0, 1.0));
   // N.V < 0 arises only from interpolated or mapped normals; clamped to 0 (Khronos renderer).
-  float NdotV = clamp(dot(n, v), 0.0, 1.0);
-  float roughness = clamp(s.roughness, 0.0, 1.0);
-  float metallic = clamp(s.metallic, 0.0, 1.0);
-  vec3 nc = s.clearcoatNormal;
-  float coatRough = clamp(s.clearcoatRoughness, 0.0, 1.0);
-  float NcdotV = clamp(dot(nc, v), 0.0, 1.0);
-  float coat = clamp(s.clearcoat, 0.0, 1.0) * hdCoatFresnel(NcdotV);
+  f.NdotV = clamp(dot(f.n, f.v), 0.0, 1.0);
+  f.roughness = clamp(s.roughness, 0.0, 1.0);
+  f.metallic = clamp(s.metallic, 0.0, 1.0);
+  f.nc = s.clearcoatNormal;
+  f.coatRough = clamp(s.clearcoatRoughness, 0.0, 1.0);
+  f.NcdotV = clamp(dot(f.nc, f.v), 0.0, 1.0);
+  f.coat = clamp(s.clearcoat, 0.0, 1.0) * hdCoatFresnel(f.NcdotV);
+  return f;
+}
+// `minAlpha` keeps mirror lobes finite where the integrand is sampled (reference mode).
+vec3 hdSurfaceResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float minRoughness) {
+  float NdotL = dot(f.n, l);
+  vec3 h = hdSafeNormalize(l + f.v, f.n);
+  vec3 c = vec3(0.0);
+  if (NdotL > 0.0) {
+    c = hdBrdf(NdotL, f.NdotV, dot(f.n, h), dot(f.v, h), s.baseColor, f.metallic, max(f.roughness, minRoughness), s.ior,
+               s.specular, s.specularColor) * NdotL;
+  }
+  if (f.coat > 0.0) {
+    float NcdotL = dot(f.nc, l);
+    float cr = max(f.coatRough, minRoughness);
+    float a = cr * cr;
+    float layer = NcdotL > 0.0 ? min(hdBrdfD(dot(f.nc, h), a) * hdBrdfV(NcdotL, f.NcdotV, a), HD_BIG) * NcdotL : 0.0;
+    c = mix(c, vec3(layer), f.coat);
+  }
+  return c;
+}
+
+#ifdef HD_REFERENCE
+// Reference mode: the environment term integrated by Monte Carlo, with no prefiltering and no
+// table. Each sample pairs one direction drawn from the environment's luminance and one from
+// the BRDF (cosine diffuse, GGX visible normals for the specular and clearcoat lobes),
+// combined with the balance heuristic.
+uniform sampler2D u_envMarginal;     // row CDF (H x 1)
+uniform sampler2D u_envConditional;  // per-row CDFs (W x H)
+uniform float u_envPdfScale;         // 0: black environment, no environment sampling
+uniform int u_refSamples;
+uniform int u_refFrame;
+const float HD_REF_MIN_ROUGHNESS = 0.03;
+uint hdHashU(uint x) {
+  x ^= x >> 16; x *= 0x7feb352du; x ^= x >> 15; x *= 0x846ca68bu; x ^= x >> 16;
+  return x;
+}
+float hdRand(inout uint state) {
+  state = hdHashU(state + 0x9e3779b9u);
+  return float(state >> 8) * (1.0 / 16777216.0);
+}
+int hdCdfSearch(sampler2D cdf, int row, int n, float u) {
+  int lo = 0, hi = n - 1;
+  while (lo < hi) {
+    int mid = (lo + hi) / 2;
+    if (texelFetch(cdf, ivec2(mid, row), 0).r > u) hi = mid; else lo = mid + 1;
+  }
+  return lo;
+}
+vec3 hdEquirectDir(vec2 uv) {
+  float phi = (uv.x - 0.5) * 2.0 * HD_PI, theta = uv.y * HD_PI;
+  return vec3(sin(theta) * cos(phi), cos(theta), sin(theta) * sin(phi));
+}
+// Environment density (solid angle) of world direction l.
+float hdEnvPdf(vec3 l) {
+  if (u_envPdfScale <= 0.0) return 0.0;
+  ivec2 size = textureSize(u_envEquirect, 0);
+  vec3 e = u_envRotation * l;
+  vec2 uv = hdEquirectUv(e);
+  ivec2 t = ivec2(uv * vec2(size));
+  t.x = (t.x % size.x + size.x) % size.x;
+  t.y = clamp(t.y, 0, size.y - 1);
+  float sinRow = sin(HD_PI * (float(t.y) + 0.5) / float(size.y));
+  float sinT = sqrt(max(1.0 - e.y * e.y, 1e-12));
+  float lum = dot(texelFetch(u_envEquirect, t, 0).rgb, vec3(0.2126, 0.7152, 0.0722));
+  return lum * sinRow / sinT * u_envPdfScale;
+}
+// Texels are read unfiltered: the radiance is then piecewise constant like the sampling
+// density, so a lone bright texel is sampled where it shines (bilinear filtering would smear
+// it onto neighbors the density knows nothing of: fireflies).
+vec3 hdEnvRadiance(vec3 l) {
+  ivec2 size = textureSize(u_envEquirect, 0);
+  ivec2 t = ivec2(hdEquirectUv(u_envRotation * l) * vec2(size));
+  t.x = (t.x % size.x + size.x) % size.x;
+  t.y = clamp(t.y, 0, size.y - 1);
+  return u_envIntensity * texelFetch(u_envEquirect, t, 0).rgb;
+}
+// GGX visible-normal sampling (Heitz 2018): the sampled direction's weight f cos / pdf stays
+// bounded at grazing views, where sampling D alone has unbounded variance.
+vec3 hdSampleVndf(vec3 n, vec3 v, float alpha, vec2 xi) {
+  vec3 up = abs(n.y) < 0.999 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0);
+  vec3 t = normalize(cross(up, n)), b = cross(n, t);
+  vec3 ve = vec3(dot(v, t), dot(v, b), max(dot(v, n), 1e-4));
+  vec3 vh = normalize(vec3(alpha * ve.x, alpha * ve.y, ve.z));
+  float lensq = vh.x * vh.x + vh.y * vh.y;
+  vec3 t1 = lensq > 0.0 ? vec3(-vh.y, vh.x, 0.0) * inversesqrt(lensq) : vec3(1.0, 0.0, 0.0);
+  vec3 t2 = cross(vh, t1);
+  float r = sqrt(xi.x), phi = 2.0 * HD_PI * xi.y;
+  float p1 = r * cos(phi), p2 = r * sin(phi);
+  float sh = 0.5 * (1.0 + vh.z);
+  p2 = (1.0 - sh) * sqrt(max(0.0, 1.0 - p1 * p1)) + sh * p2;
+  vec3 nh = p1 * t1 + p2 * t2 + sqrt(max(0.0, 1.0 - p1 * p1 - p2 * p2)) * vh;
+  vec3 he = normalize(vec3(alpha * nh.x, alpha * nh.y, max(nh.z, 0.0)));
+  vec3 h = t * he.x + b * he.y + n * he.z;
+  return reflect(-v, h);
+}
+// Its density of l: G1(v) D(h) / (4 N.V) = D(h) / (2 (N.V + sqrt(a^2 + (1 - a^2) N.V^2))).
+float hdVndfPdf(vec3 n, vec3 v, vec3 l, float alpha) {
+  vec3 h = hdSafeNormalize(l + v, n);
+  if (dot(v, h) <= 0.0 || dot(n, l) <= 0.0) return 0.0;
+  float nv = max(dot(n, v), 1e-4), a2 = alpha * alpha;
+  return hdBrdfD(dot(n, h), alpha) / (2.0 * (nv + sqrt(a2 + (1.0 - a2) * nv * nv)));
+}
+vec3 hdReferenceEnvironment(SurfaceInputs s, ShadeFrame f) {
+  float a = max(f.roughness, HD_REF_MIN_ROUGHNESS); a *= a;
+  float ac = max(f.coatRough, HD_REF_MIN_ROUGHNESS); ac *= ac;
+  // Lobe probabilities: the coat when present, diffuse in proportion to the dielectric part.
+  float pCoat = f.coat > 0.0 ? 0.3 : 0.0;
+  float pDiffuse = (1.0 - pCoat) * 0.5 * (1.0 - f.metallic);
+  float pSpec = 1.0 - pCoat - pDiffuse;
+  uint state = hdHashU(uint(gl_FragCoord.x) * 1973u + uint(gl_FragCoord.y) * 9277u + uint(u_refFrame) * 26699u);
+  vec3 sum = vec3(0.0);
+  for (int i = 0; i < u_refSamples; ++i) {
+    for (int strategy = 0; strategy < 2; ++strategy) {
+      vec3 l;
+      if (strategy == 0) {
+        if (u_envPdfScale <= 0.0) continue;
+        ivec2 size = textureSize(u_envEquirect, 0);
+        int row = hdCdfSearch(u_envMarginal, 0, size.y, hdRand(state));
+        int col = hdCdfSearch(u_envConditional, row, size.x, hdRand(state));
+        vec2 uv = (vec2(col, row) + vec2(hdRand(state), hdRand(state))) / vec2(size);
+        l = transpose(u_envRotation) * hdEquirectDir(uv);
+      } else {
+        float pick = hdRand(state);
+        vec2 xi = vec2(hdRand(state), hdRand(state));
+        if (pick < pDiffuse) {
+          float cosT = sqrt(1.0 - xi.y), sinT = sqrt(xi.y), phi = 2.0 * HD_PI * xi.x;
+          vec3 up = abs(f.n.y) < 0.999 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0);
+          vec3 t = normalize(cross(up, f.n)), b = cross(f.n, t);
+          l = t * (sinT * cos(phi)) + b * (sinT * sin(phi)) + f.n * cosT;
+        } else if (pick < pDiffuse + pSpec) {
+          l = hdSampleVndf(f.n, f.v, a, xi);
+        } else {
+          l = hdSampleVndf(f.nc, f.v, ac, xi);
+        }
+      }
+      float pdfBrdf = pDiffuse * max(dot(f.n, l), 0.0) / HD_PI + pSpec * hdVndfPdf(f.n, f.v, l, a) +
+                      (pCoat > 0.0 ? pCoat * hdVndfPdf(f.nc, f.v, l, ac) : 0.0);
+      float pdf = hdEnvPdf(l) + pdfBrdf;
+      if (!(pdf > 0.0)) continue;
+      vec3 c = hdSurfaceResponse(s, f, l, HD_REF_MIN_ROUGHNESS) * hdEnvRadiance(l) / pdf;
+      if (all(lessThan(abs(c), vec3(HD_BIG)))) sum += c;
+    }
+  }
+  return sum / float(max(u_refSamples, 1));
+}
+#endif
+
+vec3 hdShade(SurfaceInputs s, vec3 p) {
+  ShadeFrame f = hdShadeFrame(s, p);
   vec3 color = vec3(0.0);
   for (int i = 0; i < hdLightCount(); ++i) {
     vec3 l;
     vec3 radiance = hdLightAt(i, p, l);
-    float NdotL = dot(n, l);
-    vec3 h = hdSafeNormalize(l + v, n);
-    vec3 c = vec3(0.0);
-    if (NdotL > 0.0) {
-      c = hdBrdf(NdotL, NdotV, dot(n, h), dot(v, h), s.baseColor, metallic, roughness, s.ior, s.specular,
-                 s.specularColor) * NdotL;
-    }
-    if (coat > 0.0) {
-      float NcdotL = dot(nc, l);
-      float a = coatRough * coatRough;
-      float layer = NcdotL > 0.0 ? min(hdBrdfD(dot(nc, h), a) * hdBrdfV(NcdotL, NcdotV, a), HD_BIG) * NcdotL : 0.0;
-      c = mix(c, vec3(layer), coat);
-    }
-    color += c * radiance;
+    color += hdSurfaceResponse(s, f, l, 0.0) * radiance;
   }
-  // Indirect light from the environment (split sum), the same layering; occlusion applies to
-  // it only, as the Khronos Sample Renderer does.
-  vec2 ab = hdEnvBrdfApprox(NdotV, roughness);
-  vec3 r = reflect(-v, n);
-  vec3 prefiltered = hdEnvironment(r, max(roughness, 0.02));
-  float ior = s.ior;
-  float q = (ior - 1.0) / (ior + 1.0);
+  // Indirect light from the environment; occlusion applies to it only, as the Khronos Sample
+  // Renderer does.
+#ifdef HD_REFERENCE
+  vec3 ambient = hdReferenceEnvironment(s, f);
+#else
+  // Split sum: prefiltered radiance times the tabulated DFG terms, the same layering.
+  vec2 ab = hdEnvBrdf(f.NdotV, f.roughness);
+  vec3 prefiltered = hdEnvironment(reflect(-f.v, f.n), f.roughness);
+  float q = (s.ior - 1.0) / (s.ior + 1.0);
   vec3 f0 = min(vec3(q * q) * s.specularColor, vec3(1.0));
   vec3 specD = f0 * ab.x + ab.y;
-  vec3 dielectric = (1.0 - s.specular * hdMax3(specD)) * s.baseColor * hdEnvironmentIrradiance(n) + s.specular * specD * prefiltered;
+  vec3 dielectric = (1.0 - s.specular * hdMax3(specD)) * s.baseColor * hdEnvironmentIrradiance(f.n) + s.specular * specD * prefiltered;
   vec3 metal = (s.baseColor * ab.x + ab.y) * prefiltered;
-  vec3 ambient = mix(dielectric, metal, metallic);
-  if (coat > 0.0) {
-    vec2 abc = hdEnvBrdfApprox(NcdotV, coatRough);
-    ambient = mix(ambient, hdEnvironment(reflect(-v, nc), max(coatRough, 0.02)) * (abc.x + abc.y), coat);
+  vec3 ambient = mix(dielectric, metal, f.metallic);
+  if (f.coat > 0.0) {
+    vec2 abc = hdEnvBrdf(f.NcdotV, f.coatRough);
+    ambient = mix(ambient, hdEnvironment(reflect(-f.v, f.nc), f.coatRough) * (abc.x + abc.y), f.coat);
   }
+#endif
   color += ambient * s.occlusion;
-  return color + s.emissive * (1.0 - coat);
+  return color + s.emissive * (1.0 - f.coat);
 }
 )GLSL";
 
@@ -590,7 +734,7 @@ const char* LightingGlsl() { return kLightingGlsl; }
 
 std::uint32_t PrimFeatures::Bits() const {
   return (hasNormals ? 1u : 0u) | (hasColor0 ? 2u : 0u) | (doubleSided ? 4u : 0u) | ((texcoordSets & 0xFu) << 4) |
-         (hasTangents ? 1u << 8 : 0u) | (std::uint32_t(kind) << 9);
+         (hasTangents ? 1u << 8 : 0u) | (std::uint32_t(kind) << 9) | (reference ? 1u << 12 : 0u);
 }
 
 PrimFeatures EffectiveFeatures(const CompiledNetwork& net, const PrimFeatures& prim) {
@@ -602,6 +746,7 @@ PrimFeatures EffectiveFeatures(const CompiledNetwork& net, const PrimFeatures& p
   f.texcoordSets = UsedTexcoordSets(net, prim);
   f.hasColor0 = prim.hasColor0 && net.usesColor0;
   f.doubleSided = prim.kind == PrimitiveKind::Triangles && prim.doubleSided;
+  f.reference = prim.reference;
   return f;
 }
 
@@ -624,6 +769,7 @@ std::string DescribeProgramKey(const CompiledNetwork& net, const PrimFeatures& p
   else if (net.usesNormalMap) d += f.kind == PrimitiveKind::Triangles ? " derivativeFrame" : " noNormalMap";
   if (f.hasColor0) d += " color0";
   if (f.doubleSided) d += " doubleSided";
+  if (f.reference) d += " reference";
   d += net.alphaMode == 1 ? " mask" : net.alphaMode == 2 ? " blend" : " opaque";
   if (net.unlit || (f.kind != PrimitiveKind::Triangles && !f.hasNormals)) d += " unlit";
   return d;
@@ -708,7 +854,7 @@ ShaderSources GenerateShaders(const CompiledNetwork& net, const PrimFeatures& pr
   const std::size_t split = net.surfaceCode.find('\x1f');
   const std::string decls = split == std::string::npos ? std::string() : net.surfaceCode.substr(0, split);
   const std::string body = split == std::string::npos ? net.surfaceCode : net.surfaceCode.substr(split + 1);
-  fs << "#version 410 core\n#define HD_MAX_LIGHTS " << kMaxLights << "\n"
+  fs << "#version 410 core\n#define HD_MAX_LIGHTS " << kMaxLights << "\n" << (prim.reference ? "#define HD_REFERENCE\n" : "")
      << "in vec3 v_position;\n"
      << (prim.hasNormals ? "in vec3 v_normal;\n" : "") << (color0 ? "in vec4 v_color0;\n" : "")
      << (tangents ? "in vec3 v_tangent;\nin vec3 v_bitangent;\n" : "");

@@ -74,6 +74,7 @@ struct PrimFeatures {
   bool hasColor0 = false;
   bool doubleSided = false;
   PrimitiveKind kind = PrimitiveKind::Triangles;
+  bool reference = false;          ///< the reference mode's program (Monte Carlo environment)
   std::uint32_t Bits() const;
 };
 

@@ -1,0 +1,357 @@
+#include "environment.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <epoxy/gl.h>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "glShader.h"
+#include "ibl.h"
+#include "imageInput.h"
+
+namespace hdgltf::gl {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kIrradianceSize = 32;
+constexpr int kLowestMipSize = 16;  // the specular chain stops at 16x16 (Khronos renderer: 2^4)
+constexpr int kLutSamples = 256;
+constexpr int kDefaultWidth = 512, kDefaultHeight = 256;
+
+const char* kFullScreenVs = R"GLSL(#version 410 core
+void main() {
+  vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2) * 2.0 - 1.0;
+  gl_Position = vec4(p, 0.0, 1.0);
+}
+)GLSL";
+
+// Direction through texel (s, t) of a cube face, in OpenGL's face layout (spec table 8.19).
+const char* kCubeDirGlsl = R"GLSL(
+const float HD_PI = 3.14159265358979;
+vec3 hdCubeDir(int face, vec2 st) {
+  vec2 c = st * 2.0 - 1.0;
+  if (face == 0) return vec3(1.0, -c.y, -c.x);
+  if (face == 1) return vec3(-1.0, -c.y, c.x);
+  if (face == 2) return vec3(c.x, 1.0, c.y);
+  if (face == 3) return vec3(c.x, -1.0, -c.y);
+  if (face == 4) return vec3(c.x, -c.y, 1.0);
+  return vec3(-c.x, -c.y, -1.0);
+}
+vec2 hdEquirectUv(vec3 e) {
+  return vec2(0.5 + atan(e.z, e.x) / (2.0 * HD_PI), acos(clamp(e.y, -1.0, 1.0)) / HD_PI);
+}
+)GLSL";
+
+const char* kToCubeFs = R"GLSL(
+uniform sampler2D u_equirect;
+uniform int u_face;
+uniform int u_size;
+uniform float u_lod;
+out vec4 o_color;
+void main() {
+  vec3 d = normalize(hdCubeDir(u_face, gl_FragCoord.xy / float(u_size)));
+  o_color = vec4(textureLod(u_equirect, hdEquirectUv(d), u_lod).rgb, 1.0);
+}
+)GLSL";
+
+// Prefiltering. Specular (u_lambertian = 0): the split-sum radiance term with N = V = R,
+// GGX importance samples weighted by N.L. Diffuse (u_lambertian = 1): cosine-weighted mean
+// radiance (irradiance / pi). Each sample reads the source mip whose texel solid angle
+// matches the sample's solid angle 1 / (N pdf), plus one mip of bias.
+const char* kFilterFs = R"GLSL(
+uniform samplerCube u_source;
+uniform int u_face;
+uniform int u_size;
+uniform float u_sourceSize;
+uniform int u_samples;
+uniform float u_roughness;
+uniform int u_lambertian;
+out vec4 o_color;
+float hdRadicalInverse(uint i) { return float(bitfieldReverse(i)) * 2.3283064365386963e-10; }
+void main() {
+  vec3 n = normalize(hdCubeDir(u_face, gl_FragCoord.xy / float(u_size)));
+  vec3 up = abs(n.y) < 0.999 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0);
+  vec3 t = normalize(cross(up, n));
+  vec3 b = cross(n, t);
+  float a = u_roughness * u_roughness;
+  float a2 = a * a;
+  float texelSolidAngle = 4.0 * HD_PI / (6.0 * u_sourceSize * u_sourceSize);
+  vec3 sum = vec3(0.0);
+  float weight = 0.0;
+  for (int i = 0; i < u_samples; ++i) {
+    vec2 xi = vec2((float(i) + 0.5) / float(u_samples), hdRadicalInverse(uint(i)));
+    float phi = 2.0 * HD_PI * xi.x;
+    float cosT, pdf;
+    if (u_lambertian == 1) {
+      cosT = sqrt(1.0 - xi.y);
+      pdf = cosT / HD_PI;
+    } else {
+      cosT = sqrt((1.0 - xi.y) / (1.0 + (a2 - 1.0) * xi.y));
+      float f = (1.0 - cosT) * (1.0 + cosT) + cosT * cosT * a2;
+      pdf = a2 / (HD_PI * f * f) / 4.0;  // D(h) N.H / (4 V.H) with V = N
+    }
+    float sinT = sqrt(max(0.0, 1.0 - cosT * cosT));
+    vec3 h = t * (sinT * cos(phi)) + b * (sinT * sin(phi)) + n * cosT;
+    vec3 l = u_lambertian == 1 ? h : 2.0 * dot(n, h) * h - n;
+    float NdotL = dot(n, l);
+    if (NdotL <= 0.0) continue;
+    // A mirror (roughness 0) reads the source at full resolution.
+    float lod = u_lambertian == 0 && a2 == 0.0
+                    ? 0.0
+                    : 0.5 * log2(max(1.0 / (float(u_samples) * max(pdf, 1e-8)) / texelSolidAngle, 1.0)) + 1.0;
+    vec3 c = textureLod(u_source, l, lod).rgb;
+    float w = u_lambertian == 1 ? 1.0 : NdotL;
+    sum += c * w;
+    weight += w;
+  }
+  o_color = vec4(weight > 0.0 ? sum / weight : vec3(0.0), 1.0);
+}
+)GLSL";
+
+void AllocateCube(TextureHandle& tex, int size, int levels) {
+  GLuint t = 0;
+  glGenTextures(1, &t);
+  tex.Reset(t);
+  glBindTexture(GL_TEXTURE_CUBE_MAP, t);
+  glTexStorage2D(GL_TEXTURE_CUBE_MAP, levels, GL_RGBA16F, size, size);
+  glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, levels > 1 ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAX_LEVEL, levels - 1);
+  for (GLenum w : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R}) glTexParameteri(GL_TEXTURE_CUBE_MAP, w, GL_CLAMP_TO_EDGE);
+}
+
+void Upload2D(TextureHandle& tex, GLenum internal, GLenum format, int w, int h, const float* data, bool mipmaps, bool repeatS) {
+  GLuint t = 0;
+  glGenTextures(1, &t);
+  tex.Reset(t);
+  glBindTexture(GL_TEXTURE_2D, t);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage2D(GL_TEXTURE_2D, 0, GLint(internal), w, h, 0, format, GL_FLOAT, data);
+  if (mipmaps) glGenerateMipmap(GL_TEXTURE_2D);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, mipmaps ? GL_LINEAR_MIPMAP_LINEAR : GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, mipmaps ? GL_LINEAR : GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, repeatS ? GL_REPEAT : GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+}
+
+int Log2Floor(int v) {
+  int l = 0;
+  while ((v >> (l + 1)) > 0) ++l;
+  return l;
+}
+
+}  // namespace
+
+std::vector<float> DefaultEnvironmentImage(int width, int height) {
+  // The sky and ground colors and the 0.8 intensity are those of the analytic default the
+  // renderer used before environments were images; see docs/rendering.md.
+  const float sky[3] = {0.62f, 0.72f, 0.90f}, ground[3] = {0.28f, 0.25f, 0.22f};
+  constexpr float kIntensity = 0.8f, kBlend = 0.02f;
+  std::vector<float> px(std::size_t(width) * height * 3);
+  for (int y = 0; y < height; ++y) {
+    const double dirY = std::cos(kPi * (y + 0.5) / height);
+    const double t = std::clamp((dirY + kBlend) / (2.0 * kBlend), 0.0, 1.0);
+    const double s = t * t * (3.0 - 2.0 * t);
+    for (int x = 0; x < width; ++x) {
+      for (int c = 0; c < 3; ++c) px[(std::size_t(y) * width + x) * 3 + c] = float(kIntensity * (ground[c] + (sky[c] - ground[c]) * s));
+    }
+  }
+  return px;
+}
+
+glm::mat3 EnvironmentRotation(float degrees) {
+  // +90 degrees: rotation 0 agrees with the Khronos Sample Renderer's default orientation.
+  const double a = glm::radians(double(degrees) + 90.0);
+  return glm::mat3(glm::rotate(glm::dmat4(1.0), a, glm::dvec3(0.0, 1.0, 0.0)));
+}
+
+Expected<void> GlEnvironment::EnsurePrograms() {
+  if (_toCube && _filter) return {};
+  std::string log;
+  const std::string head = std::string("#version 410 core\n") + kCubeDirGlsl;
+  const GLuint a = LinkProgram(kFullScreenVs, head + kToCubeFs, log);
+  if (!a) return MakeError(ErrorCode::ShaderCompile, "environment shader: " + log.substr(0, log.find('\n')));
+  _toCube.Reset(a);
+  const GLuint b = LinkProgram(kFullScreenVs, head + kFilterFs, log);
+  if (!b) return MakeError(ErrorCode::ShaderCompile, "environment filter shader: " + log.substr(0, log.find('\n')));
+  _filter.Reset(b);
+  GLuint f = 0, v = 0;
+  glGenFramebuffers(1, &f);
+  _fbo.Reset(f);
+  glGenVertexArrays(1, &v);
+  _vao.Reset(v);
+  return {};
+}
+
+Expected<void> GlEnvironment::Prepare(const EnvironmentSettings& sIn, const glm::mat3& toWorking) {
+  EnvironmentSettings s = sIn;
+  s.cubeSize = 1 << Log2Floor(std::clamp(s.cubeSize, 16, 2048));
+  s.samples = std::clamp(s.samples, 1, 65536);
+  s.lutSize = std::clamp(s.lutSize, 8, 1024);
+  if (_valid && s == _settings && toWorking == _toWorking) {
+    _lastPrepareMs = 0.0;
+    return {};
+  }
+  const auto start = std::chrono::steady_clock::now();
+  if (auto ok = EnsurePrograms(); !ok) return ok;
+  const bool imageChanged = s.file != _loadedFile || toWorking != _toWorking;
+  if (imageChanged) {
+    // Read (or generate) the image, move it to the working space, upload it mipmapped.
+    if (s.file.empty()) {
+      _width = kDefaultWidth;
+      _height = kDefaultHeight;
+      _image = DefaultEnvironmentImage(_width, _height);
+    } else {
+      auto img = io::ReadRgbImage(s.file);
+      if (!img) {
+        _valid = false;
+        return img.error();
+      }
+      _width = img->width;
+      _height = img->height;
+      _image = std::move(img->pixels);
+    }
+    if (toWorking != glm::mat3(1.0f)) {
+      for (std::size_t p = 0; p < _image.size(); p += 3) {
+        const glm::vec3 c = toWorking * glm::vec3(_image[p], _image[p + 1], _image[p + 2]);
+        for (int k = 0; k < 3; ++k) _image[p + k] = std::max(0.0f, c[k]);
+      }
+    }
+    Upload2D(_equirect, GL_RGB32F, GL_RGB, _width, _height, _image.data(), true, true);
+    _loadedFile = s.file;
+    _toWorking = toWorking;
+    _cdfBuilt = false;
+    _valid = false;
+  }
+  if (!_valid || s.cubeSize != _settings.cubeSize || s.samples != _settings.samples) BuildCubes(s.cubeSize, s.samples);
+  if (s.lutSize != _lutSizeBuilt) {
+    const std::vector<glm::vec2> lut = GenerateBrdfLut(s.lutSize, kLutSamples);
+    Upload2D(_lut, GL_RG32F, GL_RG, s.lutSize, s.lutSize, &lut[0].x, false, false);
+    glBindTexture(GL_TEXTURE_2D, _lut.Get());
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    _lutSizeBuilt = s.lutSize;
+  }
+  if (s.reference && !_cdfBuilt) BuildCdf();
+  _settings = s;
+  _valid = true;
+  ++_builds;
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  _lastPrepareMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return {};
+}
+
+void GlEnvironment::BuildCubes(int cubeSize, int samples) {
+  glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_BLEND);
+  glDisable(GL_CULL_FACE);
+  glDepthMask(GL_FALSE);
+  glBindFramebuffer(GL_FRAMEBUFFER, _fbo.Get());
+  const GLenum buf = GL_COLOR_ATTACHMENT0;
+  glDrawBuffers(1, &buf);
+  glBindVertexArray(_vao.Get());
+  auto drawFaces = [&](const TextureHandle& cube, int level, int size, GLuint program) {
+    glViewport(0, 0, size, size);
+    for (int face = 0; face < 6; ++face) {
+      glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + face), cube.Get(), level);
+      glUniform1i(glGetUniformLocation(program, "u_face"), face);
+      glDrawArrays(GL_TRIANGLES, 0, 3);
+    }
+  };
+
+  // 1. The source cubemap: the equirect resampled from the mip whose texels match a cube
+  // texel's solid angle, then a full mip chain.
+  const int sourceLevels = Log2Floor(cubeSize) + 1;
+  AllocateCube(_source, cubeSize, sourceLevels);
+  glUseProgram(_toCube.Get());
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, _equirect.Get());
+  glUniform1i(glGetUniformLocation(_toCube.Get(), "u_equirect"), 0);
+  glUniform1i(glGetUniformLocation(_toCube.Get(), "u_size"), cubeSize);
+  const double cubeTexel = 4.0 * kPi / (6.0 * cubeSize * cubeSize);
+  const double eqTexel = 2.0 * kPi * kPi / (double(_width) * _height);
+  glUniform1f(glGetUniformLocation(_toCube.Get(), "u_lod"), float(std::max(0.0, 0.5 * std::log2(cubeTexel / eqTexel))));
+  drawFaces(_source, 0, cubeSize, _toCube.Get());
+  glBindTexture(GL_TEXTURE_CUBE_MAP, _source.Get());
+  glGenerateMipmap(GL_TEXTURE_CUBE_MAP);
+
+  // 2. Specular: mip m at perceptual roughness m / (mips - 1). 3. Diffuse irradiance.
+  _mipCount = std::max(1, Log2Floor(cubeSize) - Log2Floor(kLowestMipSize) + 1);
+  AllocateCube(_specular, cubeSize, _mipCount);
+  AllocateCube(_irradiance, kIrradianceSize, 1);
+  const GLuint f = _filter.Get();
+  glUseProgram(f);
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_CUBE_MAP, _source.Get());
+  glUniform1i(glGetUniformLocation(f, "u_source"), 0);
+  glUniform1f(glGetUniformLocation(f, "u_sourceSize"), float(cubeSize));
+  for (int m = 0; m < _mipCount; ++m) {
+    const int size = cubeSize >> m;
+    const float roughness = _mipCount > 1 ? float(m) / float(_mipCount - 1) : 1.0f;
+    glUniform1i(glGetUniformLocation(f, "u_size"), size);
+    glUniform1i(glGetUniformLocation(f, "u_lambertian"), 0);
+    // Roughness 0 is a mirror: one sample along N (the pdf is infinite, the lod 0).
+    glUniform1i(glGetUniformLocation(f, "u_samples"), m == 0 ? 1 : samples);
+    glUniform1f(glGetUniformLocation(f, "u_roughness"), roughness);
+    drawFaces(_specular, m, size, f);
+  }
+  glUniform1i(glGetUniformLocation(f, "u_size"), kIrradianceSize);
+  glUniform1i(glGetUniformLocation(f, "u_lambertian"), 1);
+  glUniform1i(glGetUniformLocation(f, "u_samples"), samples);
+  drawFaces(_irradiance, 0, kIrradianceSize, f);
+  glBindVertexArray(0);
+  glDepthMask(GL_TRUE);
+}
+
+void GlEnvironment::BuildCdf() {
+  // Piecewise-constant density over texels, proportional to luminance * sin(theta): the
+  // marginal CDF over rows and one conditional CDF per row (both inclusive, ending at 1).
+  const int w = _width, h = _height;
+  std::vector<float> conditional(std::size_t(w) * h), marginal(h);
+  std::vector<double> rowSum(h, 0.0);
+  double total = 0.0;
+  for (int y = 0; y < h; ++y) {
+    const double sinT = std::sin(kPi * (y + 0.5) / h);
+    double acc = 0.0;
+    for (int x = 0; x < w; ++x) {
+      const float* c = &_image[(std::size_t(y) * w + x) * 3];
+      acc += 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
+      conditional[std::size_t(y) * w + x] = float(acc);
+    }
+    for (int x = 0; x < w; ++x) {
+      float& v = conditional[std::size_t(y) * w + x];
+      v = acc > 0.0 ? float(v / acc) : float(x + 1) / float(w);
+    }
+    rowSum[y] = acc * sinT;
+    total += rowSum[y];
+  }
+  double acc = 0.0;
+  for (int y = 0; y < h; ++y) {
+    acc += rowSum[y];
+    marginal[y] = total > 0.0 ? float(acc / total) : float(y + 1) / float(h);
+  }
+  // pdf(direction) = lum * sin(theta_row) / total * W H / (2 pi^2 sin(theta)).
+  _pdfScale = total > 0.0 ? float(double(w) * h / (2.0 * kPi * kPi * total)) : 0.0f;
+  Upload2D(_marginal, GL_R32F, GL_RED, h, 1, marginal.data(), false, false);
+  Upload2D(_conditional, GL_R32F, GL_RED, w, h, conditional.data(), false, false);
+  _cdfBuilt = true;
+}
+
+void GlEnvironment::Bind(int firstUnit) const {
+  auto bind = [&](int unit, GLenum target, const TextureHandle& t) {
+    glActiveTexture(GLenum(GL_TEXTURE0 + firstUnit + unit));
+    glBindTexture(target, t.Get());
+    glBindSampler(GLuint(firstUnit + unit), 0);
+  };
+  bind(kUnitSpecular, GL_TEXTURE_CUBE_MAP, _specular);
+  bind(kUnitIrradiance, GL_TEXTURE_CUBE_MAP, _irradiance);
+  bind(kUnitLut, GL_TEXTURE_2D, _lut);
+  bind(kUnitEquirect, GL_TEXTURE_2D, _equirect);
+  bind(kUnitMarginal, GL_TEXTURE_2D, _marginal);
+  bind(kUnitConditional, GL_TEXTURE_2D, _conditional);
+}
+
+}  // namespace hdgltf::gl
