@@ -35,7 +35,7 @@ target_compile_definitions(hdgltf_test_support PRIVATE
   HDGLTF_TEST_ARTIFACTS_DIR="${PROJECT_BINARY_DIR}/test-artifacts")
 
 add_executable(hdgltf_render_tests render/render_test.cpp render/gl/incrementalSync_test.cpp render/color_test.cpp
-  render/gl/brdfStress_test.cpp render/material_test.cpp render/convert_test.cpp render/corpus_test.cpp support/usdaReader.cpp)
+  render/gl/brdfStress_test.cpp render/lighting_test.cpp render/material_test.cpp render/convert_test.cpp render/corpus_test.cpp support/usdaReader.cpp)
 target_link_libraries(hdgltf_render_tests PRIVATE hdgltf_convert hdgltf_host hdgltf_io hdgltf_color hdgltf_gl_core hdgltf_gltf_core hdgltf_scenegen
   hdgltf_test_support GTest::gtest_main hdgltf_warnings)
 target_compile_definitions(hdgltf_render_tests PRIVATE HDGLTF_PLUGIN_BUILD_DIR="${HDGLTF_PLUGIN_BUILD_DIR}"
@@ -60,6 +60,10 @@ set_tests_properties(install.findPackage PROPERTIES LABELS "install")
 add_test(NAME bench.subdivisionSmoke COMMAND hdgltf bench subdivision --max-level 2 --repeats 1
   --plot ${PROJECT_BINARY_DIR}/test-artifacts/bench_subdivision.png)
 set_tests_properties(bench.subdivisionSmoke PROPERTIES LABELS bench PASS_REGULAR_EXPRESSION "valence-40 dome \\(CC\\) \\| adaptive \\| 2")
+
+add_test(NAME bench.renderSmoke COMMAND hdgltf bench render --quick --repeats 1 --width 48 --height 48 --reference 16
+  --plot ${PROJECT_BINARY_DIR}/test-artifacts/bench_render.png)
+set_tests_properties(bench.renderSmoke PROPERTIES LABELS bench PASS_REGULAR_EXPRESSION "\\| alpha modes \\| high \\|")
 
 # The Python module: every example of docs/python.md runs with Debian's /usr/bin/python3.
 if(HDGLTF_PYTHON)

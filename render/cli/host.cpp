@@ -98,6 +98,7 @@ Expected<Frame> Host::Render(const RenderOptions& options) {
   if (!color) return color.error();
   const auto& settings = RenderSettingsTokens();
   _renderer->SetRenderSetting(settings.msaaSamples, std::max(1, options.msaa));
+  _renderer->SetRenderSetting(settings.sampleShading, options.sampleShading);
   _renderer->SetRenderSetting(settings.ocioConfig, options.ocioConfig);
   _renderer->SetRenderSetting(settings.ocioDisplay, options.display);
   _renderer->SetRenderSetting(settings.ocioView, options.view);

@@ -25,6 +25,7 @@ struct RenderOptions {
   double yfovDegrees = 45.0;
   std::vector<std::string> aovs{"color"};
   int msaa = 4;
+  bool sampleShading = true;           ///< with MSAA, shade per sample (render setting sampleShading)
   // Color (OpenColorIO): empty strings mean the config's defaults.
   std::string ocioConfig;              ///< empty: $OCIO, else the shipped config
   std::string display, view;

@@ -137,7 +137,8 @@ int RunRender(const std::string& input, const std::string& output, cli::RenderOp
       {"hdgltf:environmentIntensity", std::to_string(options.environmentIntensity)},
       {"hdgltf:environmentRotation", std::to_string(options.environmentRotation)},
       {"hdgltf:quality", "cube " + std::to_string(options.environmentCubeSize) + ", samples " +
-                             std::to_string(options.environmentSamples) + ", lut " + std::to_string(options.brdfLutSize)},
+                             std::to_string(options.environmentSamples) + ", lut " + std::to_string(options.brdfLutSize) +
+                             (options.sampleShading ? ", per-sample shading" : ", per-pixel shading")},
       {"hdgltf:reference", options.referenceSamples > 0 ? std::to_string(frame->referenceSamples) + " samples, noise " +
                                                               std::to_string(frame->referenceNoise)
                                                         : std::string("off")}};
@@ -190,6 +191,9 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(CLI::Range(1.0, 179.0));
   render->add_option("--aov", aovList, "comma-separated AOVs: color,depth,normal,primId (EXR holds all)")->capture_default_str();
   render->add_option("--msaa", options.msaa, "MSAA samples (1 = off)")->capture_default_str()->check(CLI::Range(1, 16));
+  bool pixelShading = false;
+  render->add_flag("--msaa-pixel-shading", pixelShading, "with MSAA, shade once per pixel instead of per sample (faster, "
+                   "less accurate at silhouettes and grazing rims)");
   render->add_option("--scene", sceneArg, "glTF scene by index or name (default: the asset's default scene)");
   render->add_option("--time", animationTime, "pose at this animation time in seconds: every animation is sampled, "
                      "skins and morph targets follow (default: the pose the nodes author)")->check(CLI::Range(0.0, 1e9));
@@ -272,6 +276,7 @@ int main(int argc, char** argv) {
       if (end > start) options.aovs.push_back(aovList.substr(start, end - start));
       start = end + 1;
     }
+    options.sampleShading = !pixelShading;
     if (!orbit.empty() && !options.camera.empty()) {
       std::cerr << "hdgltf: --camera and --orbit exclude each other\n";
       return kExitUsage;

@@ -34,6 +34,7 @@ using Clock = std::chrono::steady_clock;
 struct Knobs {
   std::string name;
   int cube, samples, lut, msaa;
+  bool sampleShading = true;
 };
 
 struct Result {
@@ -70,6 +71,10 @@ std::vector<Knobs> Sweep(bool quick) {
   vary("samples", {8, 16, 32, 64, 128, 256, 1024}, &Knobs::samples);
   vary("lut", {16, 32, 64, 128, 256}, &Knobs::lut);
   vary("msaa", {1, 2, 4}, &Knobs::msaa);
+  Knobs pixel = d;
+  pixel.name = "msaa per-pixel shading";
+  pixel.sampleShading = false;
+  out.push_back(pixel);
   return out;
 }
 
@@ -171,7 +176,7 @@ int RunRenderBench(const BenchOptions& o) {
   };
   if (!o.input.empty()) scenes.push_back({fs::path(o.input).stem().string(), SceneSource{o.input, nullptr, {}}});
   if (o.input.empty() || o.withGenerated) {
-    generated("sphere grid", scenegen::BuildDemoScene());
+    generated("sphere grid", scenegen::BuildSphereGridScene());
     generated("alpha modes", scenegen::BuildAlphaModesScene());
   }
   const std::vector<Knobs> sweep = Sweep(o.quick);
@@ -213,6 +218,7 @@ int RunRenderBench(const BenchOptions& o) {
       fast.environmentSamples = k.samples;
       fast.brdfLutSize = k.lut;
       fast.msaa = k.msaa;
+      fast.sampleShading = k.sampleShading;
       std::vector<double> times, envTimes;
       Expected<Frame> frame = MakeError(ErrorCode::None, "");
       for (int i = 0; i < std::max(1, o.repeats); ++i) {
@@ -237,15 +243,15 @@ int RunRenderBench(const BenchOptions& o) {
       r.ms = times[times.size() / 2];
       r.environmentMs = envTimes[envTimes.size() / 2];
       r.error = CompareFrames(FindAov(*frame, "color")->pixels, FindAov(*frame, "displayColor")->pixels, refColor->pixels,
-                              refDisplay->pixels, refId->pixels);
+                              refDisplay->pixels, refId->pixels, o.width);
       rows.push_back(r);
       std::fprintf(stderr, "hdgltf: bench: %s %s: %.1f ms, %.2f dB\n", scene.name.c_str(), k.name.c_str(), r.ms, r.error.yiqDb);
     }
   }
   fs::remove_all(tmp);
   std::ostringstream t;
-  t << "| scene | knobs | cube | samples | LUT | MSAA | render ms (median) | of which IBL build ms | RMSE (linear) | YIQ dB | Pareto |\n"
-    << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|:-:|\n";
+  t << "| scene | knobs | cube | samples | LUT | MSAA | render ms (median) | of which IBL build ms | RMSE (linear) | YIQ dB | YIQ dB interior | Pareto |\n"
+    << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|:-:|\n";
   for (const Result& r : rows) {
     bool dominated = false;
     for (const Result& q : rows) {
@@ -255,9 +261,9 @@ int RunRenderBench(const BenchOptions& o) {
       }
     }
     char buf[512];
-    std::snprintf(buf, sizeof buf, "| %s | %s | %d | %d | %d | %d | %.1f | %.1f | %.4f | %.2f | %s |\n", r.scene.c_str(),
+    std::snprintf(buf, sizeof buf, "| %s | %s | %d | %d | %d | %d | %.1f | %.1f | %.4f | %.2f | %.2f | %s |\n", r.scene.c_str(),
                   r.knobs.name.c_str(), r.knobs.cube, r.knobs.samples, r.knobs.lut, r.knobs.msaa, r.ms, r.environmentMs,
-                  r.error.rmseLinear, r.error.yiqDb, dominated ? "" : "✓");
+                  r.error.rmseLinear, r.error.yiqDb, r.error.yiqDbInterior, dominated ? "" : "✓");
     t << buf;
   }
   t << "\n" << notes.str();

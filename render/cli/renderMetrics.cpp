@@ -15,15 +15,21 @@ double YiqDelta(const double a[3], const double b[3]) {
 
 FrameError CompareFrames(const std::vector<float>& linearA, const std::vector<float>& displayA,
                          const std::vector<float>& linearB, const std::vector<float>& displayB,
-                         const std::vector<float>& referenceId) {
+                         const std::vector<float>& referenceId, int width) {
   FrameError e;
   const std::size_t pixels = std::min(displayA.size(), displayB.size()) / 4;
   const bool useLinear = linearA.size() >= pixels * 4 && linearB.size() >= pixels * 4;
-  double sumSq = 0.0, sumDelta2 = 0.0, sumAbs = 0.0;
+  double sumSq = 0.0, sumDelta2 = 0.0, sumAbs = 0.0, interiorDelta2 = 0.0;
   auto q8 = [](float v) { return std::round(std::clamp(double(v), 0.0, 1.0) * 255.0); };
+  auto isCovered = [&](std::size_t p) {
+    return referenceId.size() >= pixels ? referenceId[p] >= 0.0f : displayB[p * 4 + 3] > 0.0f;
+  };
+  const std::size_t w = width > 0 ? std::size_t(width) : 0, h = w ? pixels / w : 0;
   for (std::size_t p = 0; p < pixels; ++p) {
-    const bool covered = referenceId.size() >= pixels ? referenceId[p] >= 0.0f : displayB[p * 4 + 3] > 0.0f;
-    if (!covered) continue;
+    if (!isCovered(p)) continue;
+    const std::size_t x = w ? p % w : 0, y = w ? p / w : 0;
+    const bool inner = w && x > 0 && y > 0 && x + 1 < w && y + 1 < h && isCovered(p - 1) && isCovered(p + 1) &&
+                       isCovered(p - w) && isCovered(p + w);
     ++e.covered;
     double a[3], b[3];
     for (int c = 0; c < 3; ++c) {
@@ -39,6 +45,10 @@ FrameError CompareFrames(const std::vector<float>& linearA, const std::vector<fl
     }
     const double delta = YiqDelta(a, b);
     sumDelta2 += delta * delta;
+    if (inner) {
+      interiorDelta2 += delta * delta;
+      ++e.interior;
+    }
   }
   if (e.covered == 0) return e;
   const double n = double(e.covered);
@@ -46,7 +56,9 @@ FrameError CompareFrames(const std::vector<float>& linearA, const std::vector<fl
   e.meanAbs8 = sumAbs / (3.0 * n);
   // An exact match has no finite score: report -100 dB (a delta RMS below 1e-6).
   const double rms = std::sqrt(sumDelta2 / n);
-  e.yiqDb = rms > 0.0 ? std::max(-100.0, 10.0 * std::log10(rms / 35215.0)) : -100.0;
+  auto db = [](double r) { return r > 0.0 ? std::max(-100.0, 10.0 * std::log10(r / 35215.0)) : -100.0; };
+  e.yiqDb = db(rms);
+  e.yiqDbInterior = e.interior ? db(std::sqrt(interiorDelta2 / double(e.interior))) : 0.0;
   return e;
 }
 

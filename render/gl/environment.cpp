@@ -310,6 +310,23 @@ void GlEnvironment::BuildCdf() {
   // Piecewise-constant density over texels, proportional to luminance * sin(theta): the
   // marginal CDF over rows and one conditional CDF per row (both inclusive, ending at 1).
   const int w = _width, h = _height;
+  std::vector<float> lum(std::size_t(w) * h), density(std::size_t(w) * h);
+  for (std::size_t p = 0; p < lum.size(); ++p) {
+    const float* c = &_image[p * 3];
+    lum[p] = 0.2126f * c[0] + 0.7152f * c[1] + 0.0722f * c[2];
+  }
+  // Weight: the 3x3 maximum (x wraps around, y clamps), so any direction where bilinear
+  // filtering gives radiance has a density that covers it.
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      float m = 0.0f;
+      for (int dy = -1; dy <= 1; ++dy) {
+        const int yy = std::clamp(y + dy, 0, h - 1);
+        for (int dx = -1; dx <= 1; ++dx) m = std::max(m, lum[std::size_t(yy) * w + std::size_t((x + dx + w) % w)]);
+      }
+      density[std::size_t(y) * w + x] = m;
+    }
+  }
   std::vector<float> conditional(std::size_t(w) * h), marginal(h);
   std::vector<double> rowSum(h, 0.0);
   double total = 0.0;
@@ -317,8 +334,7 @@ void GlEnvironment::BuildCdf() {
     const double sinT = std::sin(kPi * (y + 0.5) / h);
     double acc = 0.0;
     for (int x = 0; x < w; ++x) {
-      const float* c = &_image[(std::size_t(y) * w + x) * 3];
-      acc += 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
+      acc += density[std::size_t(y) * w + x];
       conditional[std::size_t(y) * w + x] = float(acc);
     }
     for (int x = 0; x < w; ++x) {
@@ -333,10 +349,11 @@ void GlEnvironment::BuildCdf() {
     acc += rowSum[y];
     marginal[y] = total > 0.0 ? float(acc / total) : float(y + 1) / float(h);
   }
-  // pdf(direction) = lum * sin(theta_row) / total * W H / (2 pi^2 sin(theta)).
+  // pdf(direction) = weight * sin(theta_row) / total * W H / (2 pi^2 sin(theta)).
   _pdfScale = total > 0.0 ? float(double(w) * h / (2.0 * kPi * kPi * total)) : 0.0f;
   Upload2D(_marginal, GL_R32F, GL_RED, h, 1, marginal.data(), false, false);
   Upload2D(_conditional, GL_R32F, GL_RED, w, h, conditional.data(), false, false);
+  Upload2D(_density, GL_R32F, GL_RED, w, h, density.data(), false, false);
   _cdfBuilt = true;
 }
 
@@ -352,6 +369,7 @@ void GlEnvironment::Bind(int firstUnit) const {
   bind(kUnitEquirect, GL_TEXTURE_2D, _equirect);
   bind(kUnitMarginal, GL_TEXTURE_2D, _marginal);
   bind(kUnitConditional, GL_TEXTURE_2D, _conditional);
+  bind(kUnitDensity, GL_TEXTURE_2D, _density);
 }
 
 }  // namespace hdgltf::gl

@@ -54,7 +54,7 @@ class GlEnvironment {
  public:
   // Texture units (offsets from the first unit given to Bind).
   static constexpr int kUnitSpecular = 0, kUnitIrradiance = 1, kUnitLut = 2, kUnitEquirect = 3, kUnitMarginal = 4,
-                       kUnitConditional = 5, kUnitCount = 6;
+                       kUnitConditional = 5, kUnitDensity = 6, kUnitCount = 7;
 
   /// Builds what `s` needs, reusing whatever is unchanged (the decoded image, the table).
   /// `toWorking` converts the image (linear Rec.709) into the working space.
@@ -64,7 +64,9 @@ class GlEnvironment {
   void Bind(int firstUnit) const;
 
   int GetSpecularMipCount() const { return _mipCount; }
-  /// W*H / (2 pi^2 * sum of luminance * sin(theta)): pdf = lum * sin(theta_row)/sin(theta) * this.
+  /// W*H / (2 pi^2 * sum of weight * sin(theta)): pdf = weight * sin(theta_row)/sin(theta) * this,
+  /// where a texel's weight is the largest luminance of its 3x3 neighbourhood (the density
+  /// texture), so the bilinearly filtered radiance never exceeds what the density expects.
   float GetPdfScale() const { return _pdfScale; }
   int GetWidth() const { return _width; }
   int GetHeight() const { return _height; }
@@ -89,7 +91,7 @@ class GlEnvironment {
   double _lastPrepareMs = 0.0;
   int _builds = 0;
   bool _cdfBuilt = false;
-  TextureHandle _equirect, _source, _specular, _irradiance, _lut, _marginal, _conditional;
+  TextureHandle _equirect, _source, _specular, _irradiance, _lut, _marginal, _conditional, _density;
   ProgramHandle _toCube, _filter;
   FramebufferHandle _fbo;
   VertexArrayHandle _vao;

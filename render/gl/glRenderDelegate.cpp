@@ -258,6 +258,7 @@ std::unique_ptr<Bprim> GlRenderDelegate::CreateBprim(const Token& typeId, const 
 std::vector<RenderSettingDescriptor> GlRenderDelegate::GetRenderSettingDescriptors() const {
   const auto& t = RenderSettingsTokens();
   return {{"MSAA samples (1 = off)", t.msaaSamples, 1},
+          {"With MSAA, shade every sample (silhouettes and grazing rims averaged like the reference)", t.sampleShading, true},
           {"OCIO config file (empty: $OCIO, else the shipped config)", t.ocioConfig, std::string()},
           {"OCIO display (empty: the config's default)", t.ocioDisplay, std::string()},
           {"OCIO view (empty: the display's default)", t.ocioView, std::string()},
@@ -647,6 +648,7 @@ void GlRenderDelegate::SetEnvironmentUniforms(GlProgram& p) const {
   glUniform1i(p.Location("u_envEquirect"), u + GlEnvironment::kUnitEquirect);
   glUniform1i(p.Location("u_envMarginal"), u + GlEnvironment::kUnitMarginal);
   glUniform1i(p.Location("u_envConditional"), u + GlEnvironment::kUnitConditional);
+  glUniform1i(p.Location("u_envDensity"), u + GlEnvironment::kUnitDensity);
   glUniform1f(p.Location("u_envMipCount"), float(_environment.GetSpecularMipCount()));
   glUniform1f(p.Location("u_envIntensity"), ValueGetOr(GetRenderSetting(t.environmentIntensity, 1.0f), 1.0f));
   glUniform1f(p.Location("u_envPdfScale"), _environment.GetPdfScale());

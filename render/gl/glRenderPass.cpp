@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <functional>
 
 #include <glm/gtc/type_ptr.hpp>
@@ -155,7 +156,11 @@ void GlRenderPass::DrawScene(const RenderPassState& state, bool colorPass) {
     lights.push_back(u);
   }
   const Value defaultLighting = _delegate.GetRenderSetting(RenderSettingsTokens().defaultLighting, true);
-  if (lights.empty() && ValueGetOr(defaultLighting, true)) {
+  // The default key light joins the default environment only: an environment image given
+  // by the user is the whole lighting of a scene without lights (as in the Khronos renderer).
+  const bool userEnvironment =
+      !ValueGetOr(_delegate.GetRenderSetting(RenderSettingsTokens().environmentMap, std::string()), std::string()).empty();
+  if (lights.empty() && ValueGetOr(defaultLighting, true) && !userEnvironment) {
     lights.push_back({0, toWorking * glm::vec3(2.5f), glm::vec3(0.0f), glm::normalize(glm::vec3(-0.4f, -0.8f, -0.45f)), 0.0f, {1, 0}});
   }
 
@@ -364,7 +369,15 @@ void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector&
     // Background into the multisampled color, as in the single-sample path.
     DrawBackground(invViewRotProj, clear);
     glDrawBuffers(2, bufs);
+    // Shading per sample, not per pixel: silhouettes and grazing Fresnel rims, where shading
+    // changes within a pixel, are then averaged like the reference's box filter.
+    const bool perSample = ValueGetOr(_delegate.GetRenderSetting(RenderSettingsTokens().sampleShading, true), true);
+    if (perSample) {
+      glEnable(GL_SAMPLE_SHADING);
+      glMinSampleShading(1.0f);
+    }
     DrawScene(state, true);
+    if (perSample) glDisable(GL_SAMPLE_SHADING);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, _msFbo.Get());
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, _fbo.Get());
     for (int i = 0; i < 2; ++i) {
@@ -412,10 +425,11 @@ void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector&
 }
 
 void GlRenderPass::RenderReference(const RenderPassState& state, int totalSamples, const std::function<void()>& clear) {
-  // Frames of `perFrame` samples per pixel, each with the projection jittered inside the
-  // pixel (Halton 2,3), averaged on the CPU in double precision; at least 4 frames, so the
-  // spread of the frame means estimates the noise (standard error of the mean).
-  const int perFrame = std::clamp((totalSamples + 3) / 4, 1, 16);
+  // Frames of `perFrame` samples per pixel (up to 8, so at least 64 frames when the samples
+  // allow), each with the projection jittered inside the pixel (Halton 2,3): the average is
+  // the pixel's box-filtered value. Accumulated on the CPU in double precision; the spread of
+  // the frame means estimates the noise (standard error of the mean).
+  const int perFrame = std::clamp(totalSamples / 64, 1, 8);
   const int frames = (totalSamples + perFrame - 1) / perFrame;
   const std::size_t n = std::size_t(_width) * _height * 4;
   std::vector<double> sum(n, 0.0), sumSq(n, 0.0);
@@ -430,7 +444,6 @@ void GlRenderPass::RenderReference(const RenderPassState& state, int totalSample
   };
   _refSamplesPerFrame = perFrame;
   int done = 0;
-  double noise = 0.0;
   glBindFramebuffer(GL_FRAMEBUFFER, _fbo.Get());
   for (int f = 0; f < frames; ++f) {
     RenderPassState jittered = state;
@@ -448,29 +461,22 @@ void GlRenderPass::RenderReference(const RenderPassState& state, int totalSample
       sumSq[i] += double(px[i]) * px[i];
     }
     ++done;
-    if (done < 4) continue;
-    // Noise: RMS over covered pixels of the luminance's standard error; converged when it is
-    // below 0.1 % of the RMS luminance there.
-    double se2 = 0.0, lum2 = 0.0;
-    std::size_t covered = 0;
-    for (std::size_t p = 0; p < n; p += 4) {
-      if (sum[p + 3] <= 0.0) continue;
-      double var = 0.0, mean = 0.0;
-      for (int c = 0; c < 3; ++c) {
-        const double w = c == 0 ? 0.2126 : c == 1 ? 0.7152 : 0.0722;
-        const double m = sum[p + c] / done;
-        const double v = std::max(0.0, sumSq[p + c] / done - m * m) * done / (done - 1);
-        mean += w * m;
-        var += w * w * v;  // channels treated as independent
-      }
-      se2 += var / done;
-      lum2 += mean * mean;
-      ++covered;
-    }
-    noise = covered ? std::sqrt(se2 / double(covered)) : 0.0;
-    const double rmsLum = covered ? std::sqrt(lum2 / double(covered)) : 0.0;
-    if (covered && rmsLum > 0.0 && noise < 1e-3 * rmsLum) break;
   }
+  // Noise: RMS over covered pixels (color alpha > 0) of the luminance's standard error.
+  double se2 = 0.0;
+  std::size_t covered = 0;
+  for (std::size_t p = 0; p < n && done > 1; p += 4) {
+    if (sum[p + 3] <= 0.0) continue;
+    double var = 0.0;
+    for (int c = 0; c < 3; ++c) {
+      const double w = c == 0 ? 0.2126 : c == 1 ? 0.7152 : 0.0722;
+      const double m = sum[p + c] / done;
+      var += w * w * std::max(0.0, sumSq[p + c] / done - m * m) * done / (done - 1);  // channels as independent
+    }
+    se2 += var / done;
+    ++covered;
+  }
+  const double noise = covered ? std::sqrt(se2 / double(covered)) : 0.0;
   // One unjittered frame for depth, normal and primId; the color becomes the mean.
   _refFrame = frames;
   clear();

@@ -226,6 +226,7 @@ vec3 hdSurfaceResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float minRoughness
 // combined with the balance heuristic.
 uniform sampler2D u_envMarginal;     // row CDF (H x 1)
 uniform sampler2D u_envConditional;  // per-row CDFs (W x H)
+uniform sampler2D u_envDensity;      // texel weights (3x3 max of the luminance)
 uniform float u_envPdfScale;         // 0: black environment, no environment sampling
 uniform int u_refSamples;
 uniform int u_refFrame;
@@ -261,19 +262,10 @@ float hdEnvPdf(vec3 l) {
   t.y = clamp(t.y, 0, size.y - 1);
   float sinRow = sin(HD_PI * (float(t.y) + 0.5) / float(size.y));
   float sinT = sqrt(max(1.0 - e.y * e.y, 1e-12));
-  float lum = dot(texelFetch(u_envEquirect, t, 0).rgb, vec3(0.2126, 0.7152, 0.0722));
-  return lum * sinRow / sinT * u_envPdfScale;
+  return texelFetch(u_envDensity, t, 0).r * sinRow / sinT * u_envPdfScale;
 }
-// Texels are read unfiltered: the radiance is then piecewise constant like the sampling
-// density, so a lone bright texel is sampled where it shines (bilinear filtering would smear
-// it onto neighbors the density knows nothing of: fireflies).
-vec3 hdEnvRadiance(vec3 l) {
-  ivec2 size = textureSize(u_envEquirect, 0);
-  ivec2 t = ivec2(hdEquirectUv(u_envRotation * l) * vec2(size));
-  t.x = (t.x % size.x + size.x) % size.x;
-  t.y = clamp(t.y, 0, size.y - 1);
-  return u_envIntensity * texelFetch(u_envEquirect, t, 0).rgb;
-}
+// Bilinear, as the fast path reads its cubemaps; the density's 3x3 maximum covers it.
+vec3 hdEnvRadiance(vec3 l) { return u_envIntensity * textureLod(u_envEquirect, hdEquirectUv(u_envRotation * l), 0.0).rgb; }
 // GGX visible-normal sampling (Heitz 2018): the sampled direction's weight f cos / pdf stays
 // bounded at grazing views, where sampling D alone has unbounded variance.
 vec3 hdSampleVndf(vec3 n, vec3 v, float alpha, vec2 xi) {
@@ -301,6 +293,13 @@ float hdVndfPdf(vec3 n, vec3 v, vec3 l, float alpha) {
   return hdBrdfD(dot(n, h), alpha) / (2.0 * (nv + sqrt(a2 + (1.0 - a2) * nv * nv)));
 }
 vec3 hdReferenceEnvironment(SurfaceInputs s, ShadeFrame f) {
+  // A view below the shading normal's horizon (interpolated or mapped normals) is moved onto
+  // it, so sampling, density and BRDF all see one valid view direction.
+  float nv = dot(f.n, f.v);
+  if (nv < 1e-4) {
+    f.v = normalize(f.v + f.n * (1e-4 - nv));
+    f.NdotV = clamp(dot(f.n, f.v), 0.0, 1.0);
+  }
   float a = max(f.roughness, HD_REF_MIN_ROUGHNESS); a *= a;
   float ac = max(f.coatRough, HD_REF_MIN_ROUGHNESS); ac *= ac;
   // Lobe probabilities: the coat when present, diffuse in proportion to the dielectric part.

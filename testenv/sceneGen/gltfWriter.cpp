@@ -560,6 +560,28 @@ GltfWriter BuildPunctualLightsScene() {
   return w;
 }
 
+GltfWriter BuildSphereGridScene() {
+  GltfWriter w;
+  const int sphere = w.AddGeometry(MakeUvSphere(48, 24, 0.4f));
+  for (int row = 0; row < 5; ++row) {
+    for (int col = 0; col < 5; ++col) {
+      nlohmann::json pbr;
+      pbr["baseColorFactor"] = {0.9, 0.9, 0.9, 1.0};
+      pbr["metallicFactor"] = col / 4.0;
+      pbr["roughnessFactor"] = row / 4.0;
+      nlohmann::json material;
+      material["name"] = "m" + std::to_string(col) + "_r" + std::to_string(row);
+      material["pbrMetallicRoughness"] = pbr;
+      nlohmann::json node;
+      node["name"] = "sphere_" + std::to_string(col) + "_" + std::to_string(row);
+      node["mesh"] = w.AddMesh(sphere, w.AddMaterial(material));
+      node["translation"] = {(col - 2) * 1.0, (row - 2) * 1.0, 0.0};
+      w.AddRootNode(node);
+    }
+  }
+  return w;
+}
+
 GltfWriter BuildMaterialSheetScene() {
   using json = nlohmann::json;
   GltfWriter w;

@@ -126,6 +126,11 @@ GltfWriter BuildPunctualLightsScene();
 /// edges creased (sharpness 10), beside an uncreased copy.
 GltfWriter BuildSubdivisionScene(int level, bool adaptive = false);
 
+/// The fidelity sphere grid: 5 x 5 spheres, metallic 0 -> 1 left to right and roughness
+/// 0 -> 1 bottom to top, base color (0.9, 0.9, 0.9); no lights, no ground, no camera (the
+/// renderer frames it), so image-based lighting alone shades it.
+GltfWriter BuildSphereGridScene();
+
 /// The material test sheet (docs/materials.md): a 4 x 4 grid of spheres, one glTF material
 /// feature each (row by row from the top left): default material, base color texture,
 /// metallic gold, metallicRoughness texture; normal map, occlusion, emissive x strength,

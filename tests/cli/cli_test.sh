@@ -83,6 +83,17 @@ check ocio_bad_view expect_exit 1 "has no view 'Nope'" "$hdgltf" render -o "$wor
 check view_changes_output bash -c "'$hdgltf' render -o '$work/aces.png' --view 'ACES 1.0 - SDR Video' --width 64 --height 36 -q && ! cmp -s '$work/default_cfg.png' '$work/aces.png'"
 check exr_colorspace bash -c "'$hdgltf' render -o '$work/cg.exr' --working-space acescg --width 16 --height 16 -q && oiiotool --info -v '$work/cg.exr' | grep -q 'hdgltf:colorSpace: \"acescg\"'"
 
+# Image-based lighting and the reference mode.
+"$scenegen" spheres "$work/spheres.glb" >/dev/null
+oiiotool --pattern constant:color=0.8,0.9,1.0 32x16 3 -d float -o "$work/env.exr" >/dev/null 2>&1
+check env_render bash -c "'$hdgltf' render '$work/spheres.glb' --env '$work/env.exr' --env-intensity 1.5 --env-rotation 30 -o '$work/env.exr.png' --width 48 --height 48 -q && [ -s '$work/env.exr.png' ]"
+check env_missing expect_exit 2 "nope.hdr" "$hdgltf" render --env "$work/nope.hdr" -o "$work/x.png"
+echo "not an image" > "$work/bad.hdr"
+check env_unreadable expect_exit 1 "bad.hdr" "$hdgltf" render --env "$work/bad.hdr" -o "$work/x.png" --width 8 --height 8
+check reference_noise bash -c "'$hdgltf' render '$work/spheres.glb' --reference 16 -o '$work/ref.png' --width 32 --height 32 | grep -q 'estimated noise'"
+check deterministic_reference bash -c "'$hdgltf' render '$work/spheres.glb' --reference 8 -o '$work/r1.png' --width 24 --height 24 -q && '$hdgltf' render '$work/spheres.glb' --reference 8 -o '$work/r2.png' --width 24 --height 24 -q && cmp '$work/r1.png' '$work/r2.png'"
+check exr_metadata bash -c "'$hdgltf' render '$work/spheres.glb' --env '$work/env.exr' -o '$work/meta.exr' --aov color,depth --width 16 --height 16 -q && info=\$(oiiotool --info -v '$work/meta.exr') && echo \"\$info\" | grep -q 'hdgltf:environment' && echo \"\$info\" | grep -q 'hdgltf:camera' && echo \"\$info\" | grep -q 'hdgltf:quality'"
+
 # 7. Plugins are found only through plugInfo.json: a copy of the core library elsewhere
 #    (LD_LIBRARY_PATH wins over the build RPATH) has no install-location plugins.
 mkdir -p "$work/isolated/lib"

@@ -70,7 +70,8 @@ TEST(ShaderGen, DefaultMaterialCompilesToValidGlsl) {
   EXPECT_TRUE(net.textures.empty());
   EXPECT_EQ(net.texcoordSetsRead, 0u);
   const ShaderSources src = GenerateShaders(net, {});
-  EXPECT_EQ(src.fragment.find("sampler2D"), std::string::npos);  // nothing unused is emitted
+  // Nothing unused is emitted: no material sampler (t<k>; the environment's are shared).
+  EXPECT_EQ(src.fragment.find("uniform sampler2D t"), std::string::npos);
   EXPECT_EQ(src.vertex.find("a_st0"), std::string::npos);
   ASSERT_TRUE(HaveValidator()) << "glslangValidator (glslang-tools) is required: run testenv/setup.sh";
   EXPECT_EQ(Validate(src.vertex, "vert"), "");
@@ -113,7 +114,7 @@ TEST(ShaderGen, MissingTexturesFallBackToTheNodeDefault) {
   auto net = CompileNetwork(DeepNetwork(), NodeRegistry::GetBuiltin(), NoTextures);
   ASSERT_TRUE(net.valid);
   EXPECT_TRUE(net.textures.empty());
-  EXPECT_EQ(GenerateShaders(net, {}).fragment.find("texture("), std::string::npos);
+  EXPECT_EQ(GenerateShaders(net, {}).fragment.find("texture(t"), std::string::npos);
 }
 
 TEST(ShaderGen, InvalidNetworksReportWhy) {
