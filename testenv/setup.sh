@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages hdgltf needs to build, test and render headless.
 # Idempotent and non-interactive: packages already present are not touched.
-# Usage: bash testenv/setup.sh        (as root, or with sudo available)
+# Usage: bash testenv/setup.sh             (as root, or with sudo available)
+#        bash testenv/setup.sh --khronos   also chromium and nodejs/npm for the Khronos
+#                                          Sample Renderer cross-check (testenv/khronos/)
 set -euo pipefail
 
 packages=(
@@ -15,6 +17,12 @@ packages=(
   clang libclang-rt-14-dev
   libdraco-dev libmeshoptimizer-dev
 )
+if [ "${1:-}" = "--khronos" ]; then
+  packages+=(chromium)
+  # node and npm may come from elsewhere than Debian (e.g. NodeSource, which bundles npm).
+  command -v node >/dev/null 2>&1 || packages+=(nodejs)
+  command -v npm >/dev/null 2>&1 || packages+=(npm)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -35,13 +35,15 @@ target_compile_definitions(hdgltf_test_support PRIVATE
   HDGLTF_TEST_ARTIFACTS_DIR="${PROJECT_BINARY_DIR}/test-artifacts")
 
 add_executable(hdgltf_render_tests render/render_test.cpp render/gl/incrementalSync_test.cpp render/color_test.cpp
-  render/gl/brdfStress_test.cpp render/lighting_test.cpp render/material_test.cpp render/convert_test.cpp render/corpus_test.cpp support/usdaReader.cpp)
+  render/gl/brdfStress_test.cpp render/lighting_test.cpp render/fidelity_test.cpp render/material_test.cpp render/convert_test.cpp render/corpus_test.cpp support/usdaReader.cpp)
 target_link_libraries(hdgltf_render_tests PRIVATE hdgltf_convert hdgltf_host hdgltf_io hdgltf_color hdgltf_gl_core hdgltf_gltf_core hdgltf_scenegen
   hdgltf_test_support GTest::gtest_main hdgltf_warnings)
 target_compile_definitions(hdgltf_render_tests PRIVATE HDGLTF_PLUGIN_BUILD_DIR="${HDGLTF_PLUGIN_BUILD_DIR}"
-  HDGLTF_CORPUS_DIR="${PROJECT_SOURCE_DIR}/../shared/corpus" HDGLTF_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  HDGLTF_CORPUS_DIR="${PROJECT_SOURCE_DIR}/../shared/corpus" HDGLTF_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  HDGLTF_KHRONOS_BASELINE_DIR="${PROJECT_SOURCE_DIR}/testenv/baselines/khronos")
 add_dependencies(hdgltf_render_tests hdGltf hdGl)
-gtest_discover_tests(hdgltf_render_tests TEST_FILTER "-RenderCorpus.*:ConvertCorpus.*" PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(hdgltf_render_tests TEST_FILTER "-RenderCorpus.*:ConvertCorpus.*:Fidelity.*" PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(hdgltf_render_tests TEST_FILTER "Fidelity.*" PROPERTIES LABELS "fidelity;render" DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(hdgltf_render_tests TEST_FILTER "RenderCorpus.*:ConvertCorpus.*" PROPERTIES LABELS "corpus;render" DISCOVERY_TIMEOUT 60)
 
 # The command line as users run it, plugin discovery included.

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include "hdgltf/schema/engine.h"
 #include "hdgltf/schema/pluginRegistry.h"
@@ -40,6 +41,8 @@ struct RenderOptions {
   int environmentSamples = 64;
   int brdfLutSize = 64;
   int referenceSamples = 0;            ///< > 0: the brute-force reference mode
+  bool iblMultiScatter = false;        ///< the Khronos renderer's IBL energy compensation
+  glm::vec4 background{0.0f};          ///< linear RGBA behind the asset; alpha 0: the environment
 };
 
 struct Frame {

@@ -138,7 +138,8 @@ int RunRender(const std::string& input, const std::string& output, cli::RenderOp
       {"hdgltf:environmentRotation", std::to_string(options.environmentRotation)},
       {"hdgltf:quality", "cube " + std::to_string(options.environmentCubeSize) + ", samples " +
                              std::to_string(options.environmentSamples) + ", lut " + std::to_string(options.brdfLutSize) +
-                             (options.sampleShading ? ", per-sample shading" : ", per-pixel shading")},
+                             (options.sampleShading ? ", per-sample shading" : ", per-pixel shading") +
+                             (options.iblMultiScatter ? ", IBL multiple scattering" : "")},
       {"hdgltf:reference", options.referenceSamples > 0 ? std::to_string(frame->referenceSamples) + " samples, noise " +
                                                               std::to_string(frame->referenceNoise)
                                                         : std::string("off")}};
@@ -219,6 +220,9 @@ int main(int argc, char** argv) {
   render->add_option("--reference", options.referenceSamples, "brute-force reference: Monte Carlo samples per pixel "
                      "over the environment and lights (no prefiltering, no tables); prints the estimated noise")
       ->check(CLI::Range(1, 1 << 20));
+  render->add_flag("--ibl-multiscatter", options.iblMultiScatter, "environment light as the Khronos Sample Renderer "
+                   "computes it: roughness-dependent Fresnel plus multiple-scattering energy (the reference mode "
+                   "integrates the single-scattering glTF BRDF)");
   render->add_flag("-q,--quiet", quiet, "print nothing on success");
 
   // convert

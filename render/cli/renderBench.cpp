@@ -212,6 +212,9 @@ int RunRenderBench(const BenchOptions& o) {
     std::snprintf(line, sizeof line, "- %s: reference %d samples/pixel in %.1f s, estimated noise %.2e (RMS standard error of linear luminance)\n",
                   scene.name.c_str(), reference->referenceSamples, refSeconds, reference->referenceNoise);
     notes << line;
+    // One untimed warm-up at the default knobs: the first render after the reference would
+    // otherwise carry one-time costs (shader caches, page faults) into the first row.
+    if (auto ok = host.CreateRenderer(); !ok || !host.Render(base)) return 1;
     for (const Knobs& k : sweep) {
       RenderOptions fast = base;
       fast.environmentCubeSize = k.cube;

@@ -18,6 +18,10 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr int kIrradianceSize = 32;
 constexpr int kLowestMipSize = 16;  // the specular chain stops at 16x16 (Khronos renderer: 2^4)
 constexpr int kLutSamples = 256;
+// Diffuse irradiance and specular mips from this roughness up are integrated over every
+// texel of a downsampled image (at most this wide) instead of importance-sampled.
+constexpr int kBruteForceWidth = 64;
+constexpr float kBruteForceRoughness = 0.5f;
 constexpr int kDefaultWidth = 512, kDefaultHeight = 256;
 
 const char* kFullScreenVs = R"GLSL(#version 410 core
@@ -68,10 +72,50 @@ uniform float u_sourceSize;
 uniform int u_samples;
 uniform float u_roughness;
 uniform int u_lambertian;
+uniform int u_bruteForce;     // 1: integrate over every texel of u_equirect at u_eqLevel
+uniform sampler2D u_equirect;
+uniform int u_eqLevel;
 out vec4 o_color;
 float hdRadicalInverse(uint i) { return float(bitfieldReverse(i)) * 2.3283064365386963e-10; }
+// Wide lobes (diffuse, rough specular) summed over a downsampled copy of the image, each
+// texel weighted by its solid angle: no sampling pattern, so a small bright source (a sun)
+// counts with its exact energy wherever it is.
+vec3 hdBruteForce(vec3 n, float a2) {
+  ivec2 size = textureSize(u_equirect, u_eqLevel);
+  float dTheta = HD_PI / float(size.y), dPhi = 2.0 * HD_PI / float(size.x);
+  vec3 sum = vec3(0.0);
+  float weight = 0.0;
+  for (int y = 0; y < size.y; ++y) {
+    float theta = (float(y) + 0.5) * dTheta;
+    float sinT = sin(theta), cosT = cos(theta);
+    float dOmega = dTheta * dPhi * sinT;
+    for (int x = 0; x < size.x; ++x) {
+      float phi = (float(x) + 0.5) * dPhi - HD_PI;
+      vec3 l = vec3(sinT * cos(phi), cosT, sinT * sin(phi));
+      float NdotL = dot(n, l);
+      if (NdotL <= 0.0) continue;
+      float w = NdotL * dOmega;
+      if (u_lambertian == 0) {
+        // Split-sum prefilter with V = N: D(h) N.L, h = normalize(l + n).
+        vec3 h = normalize(l + n);
+        float c = dot(n, h);
+        float f = (1.0 - c) * (1.0 + c) + c * c * a2;
+        w *= a2 / (HD_PI * f * f);
+      }
+      sum += texelFetch(u_equirect, ivec2(x, y), u_eqLevel).rgb * w;
+      weight += w;
+    }
+  }
+  // Diffuse: the cosine-weighted mean radiance (irradiance / pi) is sum / pi; specular: the
+  // normalized average.
+  return u_lambertian == 1 ? sum / HD_PI : (weight > 0.0 ? sum / weight : vec3(0.0));
+}
 void main() {
   vec3 n = normalize(hdCubeDir(u_face, gl_FragCoord.xy / float(u_size)));
+  if (u_bruteForce == 1) {
+    o_color = vec4(hdBruteForce(n, pow(u_roughness, 4.0)), 1.0);
+    return;
+  }
   vec3 up = abs(n.y) < 0.999 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0);
   vec3 t = normalize(cross(up, n));
   vec3 b = cross(n, t);
@@ -286,13 +330,22 @@ void GlEnvironment::BuildCubes(int cubeSize, int samples) {
   glUseProgram(f);
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_CUBE_MAP, _source.Get());
+  glActiveTexture(GL_TEXTURE1);
+  glBindTexture(GL_TEXTURE_2D, _equirect.Get());
   glUniform1i(glGetUniformLocation(f, "u_source"), 0);
+  glUniform1i(glGetUniformLocation(f, "u_equirect"), 1);
+  // The brute-force level: the image's mip at most 64 texels wide (5.6 degrees per texel).
+  int eqLevel = 0;
+  while ((_width >> eqLevel) > kBruteForceWidth && (_height >> (eqLevel + 1)) > 0) ++eqLevel;
+  glUniform1i(glGetUniformLocation(f, "u_eqLevel"), eqLevel);
   glUniform1f(glGetUniformLocation(f, "u_sourceSize"), float(cubeSize));
   for (int m = 0; m < _mipCount; ++m) {
     const int size = cubeSize >> m;
     const float roughness = _mipCount > 1 ? float(m) / float(_mipCount - 1) : 1.0f;
     glUniform1i(glGetUniformLocation(f, "u_size"), size);
     glUniform1i(glGetUniformLocation(f, "u_lambertian"), 0);
+    // Lobes wider than the brute-force texels are summed exactly; narrower ones sampled.
+    glUniform1i(glGetUniformLocation(f, "u_bruteForce"), roughness >= kBruteForceRoughness ? 1 : 0);
     // Roughness 0 is a mirror: one sample along N (the pdf is infinite, the lod 0).
     glUniform1i(glGetUniformLocation(f, "u_samples"), m == 0 ? 1 : samples);
     glUniform1f(glGetUniformLocation(f, "u_roughness"), roughness);
@@ -300,6 +353,7 @@ void GlEnvironment::BuildCubes(int cubeSize, int samples) {
   }
   glUniform1i(glGetUniformLocation(f, "u_size"), kIrradianceSize);
   glUniform1i(glGetUniformLocation(f, "u_lambertian"), 1);
+  glUniform1i(glGetUniformLocation(f, "u_bruteForce"), 1);
   glUniform1i(glGetUniformLocation(f, "u_samples"), samples);
   drawFaces(_irradiance, 0, kIrradianceSize, f);
   glBindVertexArray(0);

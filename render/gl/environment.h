@@ -14,10 +14,13 @@
 // - the equirect image (float, mipmapped): background, the reference mode and the cube source;
 // - a source cubemap (cubeSize, full mip chain) resampled from it;
 // - the GGX-prefiltered specular cubemap: mip m holds perceptual roughness m / (mips - 1),
-//   mips run down to 16x16 (as the Khronos renderer's); each texel integrates `samples`
-//   GGX importance samples (Hammersley), each read from the source mip whose texel solid
-//   angle matches the sample's PDF (no fireflies from undersampling a bright texel);
-// - a 32x32 diffuse irradiance cubemap (cosine importance sampling, the same mip selection);
+//   mips run down to 16x16 (as the Khronos renderer's). Below roughness 0.5 each texel
+//   integrates `samples` GGX importance samples (Hammersley), each read from the source mip
+//   whose texel solid angle matches the sample's PDF (no fireflies from undersampling a
+//   bright texel); from 0.5 up, lobes are wide enough to sum D(h) N.L over every texel of
+//   the image downsampled to 64 texels across, exactly, with solid-angle weights;
+// - a 32x32 diffuse irradiance cubemap, summed the same exact way (no sampling pattern, so
+//   a sun counts with its energy wherever it is);
 // - the split-sum BRDF table (GenerateBrdfLut, lutSize x lutSize);
 // - for the reference mode only: the luminance CDFs that importance-sample the environment.
 #include <string>

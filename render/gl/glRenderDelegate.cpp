@@ -272,7 +272,8 @@ std::vector<RenderSettingDescriptor> GlRenderDelegate::GetRenderSettingDescripto
           {"Specular environment cubemap size (power of two)", t.environmentCubeSize, 128},
           {"Importance samples per prefiltered environment texel", t.environmentSamples, 64},
           {"Split-sum BRDF table size", t.brdfLutSize, 64},
-          {"Reference mode: Monte Carlo samples per pixel (0: the fast path)", t.referenceSamples, 0}};
+          {"Reference mode: Monte Carlo samples per pixel (0: the fast path)", t.referenceSamples, 0},
+          {"Environment light with the Khronos Sample Renderer's multiple-scattering compensation", t.iblMultiScatter, false}};
 }
 
 std::map<std::string, Value> GlRenderDelegate::GetRenderStats() const {
@@ -652,6 +653,7 @@ void GlRenderDelegate::SetEnvironmentUniforms(GlProgram& p) const {
   glUniform1f(p.Location("u_envMipCount"), float(_environment.GetSpecularMipCount()));
   glUniform1f(p.Location("u_envIntensity"), ValueGetOr(GetRenderSetting(t.environmentIntensity, 1.0f), 1.0f));
   glUniform1f(p.Location("u_envPdfScale"), _environment.GetPdfScale());
+  glUniform1i(p.Location("u_iblMultiScatter"), ValueGetOr(GetRenderSetting(t.iblMultiScatter, false), false) ? 1 : 0);
   const glm::mat3 rot = EnvironmentRotation(ValueGetOr(GetRenderSetting(t.environmentRotation, 0.0f), 0.0f));
   glUniformMatrix3fv(p.Location("u_envRotation"), 1, GL_FALSE, &rot[0][0]);
 }

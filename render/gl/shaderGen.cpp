@@ -344,6 +344,21 @@ vec3 hdReferenceEnvironment(SurfaceInputs s, ShadeFrame f) {
 }
 #endif
 
+// The environment's Fresnel-weighted specular albedo for F0: the split sum F0 A + B (the
+// glTF BRDF, single scattering), or, with u_iblMultiScatter, the Khronos Sample Renderer's
+// compensated form: a roughness-dependent Fresnel (Fdez-Aguera 2019) plus the energy of
+// multiple scattering between microfacets.
+uniform int u_iblMultiScatter;
+vec3 hdIblFresnel(float NdotV, float roughness, vec3 F0, vec2 ab) {
+  if (u_iblMultiScatter == 0) return F0 * ab.x + ab.y;
+  vec3 Fr = max(vec3(1.0 - roughness), F0) - F0;
+  vec3 kS = F0 + Fr * hdPow5(1.0 - NdotV);
+  vec3 FssEss = kS * ab.x + ab.y;
+  float Ems = 1.0 - (ab.x + ab.y);
+  vec3 Favg = F0 + (1.0 - F0) / 21.0;
+  return FssEss + Ems * FssEss * Favg / (1.0 - Favg * Ems);
+}
+
 vec3 hdShade(SurfaceInputs s, vec3 p) {
   ShadeFrame f = hdShadeFrame(s, p);
   vec3 color = vec3(0.0);
@@ -362,9 +377,9 @@ vec3 hdShade(SurfaceInputs s, vec3 p) {
   vec3 prefiltered = hdEnvironment(reflect(-f.v, f.n), f.roughness);
   float q = (s.ior - 1.0) / (s.ior + 1.0);
   vec3 f0 = min(vec3(q * q) * s.specularColor, vec3(1.0));
-  vec3 specD = f0 * ab.x + ab.y;
+  vec3 specD = hdIblFresnel(f.NdotV, f.roughness, f0, ab);
   vec3 dielectric = (1.0 - s.specular * hdMax3(specD)) * s.baseColor * hdEnvironmentIrradiance(f.n) + s.specular * specD * prefiltered;
-  vec3 metal = (s.baseColor * ab.x + ab.y) * prefiltered;
+  vec3 metal = hdIblFresnel(f.NdotV, f.roughness, s.baseColor, ab) * prefiltered;
   vec3 ambient = mix(dielectric, metal, f.metallic);
   if (f.coat > 0.0) {
     vec2 abc = hdEnvBrdf(f.NcdotV, f.coatRough);

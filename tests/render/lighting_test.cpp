@@ -343,3 +343,17 @@ TEST(Render, GltfCameraByIndexAndByNameAgree) {
   EXPECT_NE(byIndex.Aov("color"), first.Aov("color"));
   EXPECT_EQ(automatic.frame.cameraDescription, first.frame.cameraDescription) << "default: the first glTF camera";
 }
+
+TEST(Lighting, MultipleScatteringCompensationRestoresTheFurnaceEnergyOfRoughMetal) {
+  // A white metal (F0 = 1) at roughness 1 in a unit furnace: single scattering (the glTF BRDF)
+  // loses energy between microfacets; --ibl-multiscatter adds it back to exactly 1.
+  const std::string env = WriteEnvironment("uniform_ms", 64, 32, [](double, double) { return glm::vec3(1.0f); });
+  cli::RenderOptions o = FrontView(64);
+  o.environmentMap = env;
+  const scenegen::GltfWriter metal = SphereScene(Pbr(glm::vec3(1.0f), 1.0, 1.0));
+  const float single = RenderScene(metal, o).Color(32, 32).r;
+  o.iblMultiScatter = true;
+  const float multi = RenderScene(metal, o).Color(32, 32).r;
+  EXPECT_LT(single, 0.9f);
+  EXPECT_NEAR(multi, 1.0f, 0.03f);
+}

@@ -1,0 +1,142 @@
+// Fidelity: our default render against the Khronos glTF Sample Renderer's, stored in
+// testenv/baselines/khronos/ by testenv/khronos/run.sh (the same scene, camera and
+// environment; its output is Khronos PBR Neutral then pow(1/2.2), our "Khronos SR Compat"
+// view). Compared over the pixels the asset covers. ctest label `fidelity`.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <OpenImageIO/imageio.h>
+#include <glm/trigonometric.hpp>
+#include <glm/geometric.hpp>
+#include <nlohmann/json.hpp>
+
+#include "../support/renderHelpers.h"
+#include "gltfWriter.h"
+#include "host.h"
+#include "imageOutput.h"
+#include "renderMetrics.h"
+#include "../support/imageCompare.h"
+
+using namespace hdgltf;
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kCorpus = HDGLTF_CORPUS_DIR;
+const fs::path kKhronos = HDGLTF_KHRONOS_BASELINE_DIR;
+
+struct Scene {
+  const char* name;
+  SceneSource source;
+};
+
+// RGBA floats in [0, 1], top row first; empty on failure.
+std::vector<float> ReadPng(const fs::path& path, int& w, int& h) {
+  auto in = OIIO::ImageInput::open(path.string());
+  if (!in) return {};
+  w = in->spec().width;
+  h = in->spec().height;
+  const int nc = in->spec().nchannels;
+  std::vector<float> px(std::size_t(w) * h * nc);
+  if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::FLOAT, px.data())) return {};
+  std::vector<float> rgba(std::size_t(w) * h * 4, 1.0f);
+  for (std::size_t p = 0; p < std::size_t(w) * h; ++p) {
+    for (int c = 0; c < 3; ++c) rgba[p * 4 + c] = px[p * nc + std::min(c, nc - 1)];
+  }
+  return rgba;
+}
+
+const std::vector<float>& Aov(const cli::Frame& f, const std::string& name) {
+  for (const auto& a : f.aovs) {
+    if (a.name == name) return a.pixels;
+  }
+  static const std::vector<float> none;
+  return none;
+}
+
+void CompareWithKhronos(const std::string& name, const SceneSource& source, bool multiScatter, cli::FrameError& e) {
+  const fs::path env = kCorpus / "gltf-transform/royal_esplanade_1k.hdr";
+  if (!fs::exists(env)) GTEST_SKIP() << "corpus absent: " << env;
+  const fs::path png = kKhronos / (name + ".png"), meta = kKhronos / (name + ".json");
+  ASSERT_TRUE(fs::exists(png) && fs::exists(meta)) << "missing Khronos baseline " << png << " (render it with testenv/khronos/run.sh)";
+  nlohmann::json j;
+  std::ifstream(meta) >> j;
+  const glm::dvec3 eye(j["eye"][0].get<double>(), j["eye"][1].get<double>(), j["eye"][2].get<double>());
+  const glm::dvec3 target(j["target"][0].get<double>(), j["target"][1].get<double>(), j["target"][2].get<double>());
+  // Its camera as a model-viewer orbit: theta from +Z toward +X, phi from +Y.
+  const glm::dvec3 d = eye - target;
+  const double r = glm::length(d);
+  cli::RenderOptions o;
+  o.width = j["width"].get<int>();
+  o.height = j["height"].get<int>();
+  o.orbit = glm::dvec3(glm::degrees(std::atan2(d.x, d.z)), glm::degrees(std::acos(d.y / r)), r);
+  o.target = target;
+  o.yfovDegrees = glm::degrees(j["yfovRadians"].get<double>());
+  o.environmentMap = env.string();
+  o.environmentRotation = float(j["environmentRotation"].get<double>() - 90.0);  // see docs/rendering.md
+  o.view = "Khronos SR Compat";
+  o.aovs = {"color", "primId"};
+  o.background = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);  // as the Khronos render: silhouettes blend with black
+  o.iblMultiScatter = multiScatter;
+  cli::Host host(test::BuildRegistry());
+  ASSERT_TRUE(host.Open(source, {}));
+  ASSERT_TRUE(host.CreateRenderer());
+  auto frame = host.Render(o);
+  ASSERT_TRUE(frame) << frame.error().ToString();
+  int w = 0, h = 0;
+  const std::vector<float> khronos = ReadPng(png, w, h);
+  ASSERT_EQ(w, o.width);
+  ASSERT_EQ(h, o.height);
+  e = cli::CompareFrames({}, Aov(*frame, "displayColor"), {}, khronos, Aov(*frame, "primId"), w);
+  // Artifacts: ours and |ours - Khronos| x 4, for a look at where they differ.
+  {
+    const std::vector<float>& ours = Aov(*frame, "displayColor");
+    std::vector<float> diff(ours.size(), 1.0f);
+    for (std::size_t i = 0; i < ours.size(); ++i) {
+      if (i % 4 != 3) diff[i] = std::min(1.0f, 4.0f * std::abs(ours[i] - khronos[i]));
+    }
+    const std::string stem = (fs::path(test::ArtifactsDir()) / ("fidelity_" + name + (multiScatter ? "_ms" : ""))).string();
+    (void)io::WriteImage(stem + ".png", w, h, {{"displayColor", {"R", "G", "B", "A"}, 4, ours}}, {}, "srgb");
+    (void)io::WriteImage(stem + ".diff.png", w, h, {{"displayColor", {"R", "G", "B", "A"}, 4, diff}}, {}, "srgb");
+  }
+  ASSERT_GT(e.covered, std::size_t(w) * h / 20);
+  std::printf("%s%s vs Khronos Sample Renderer: mean |diff| %.2f/255 over %zu covered pixels, max %.0f/255, YIQ %.1f dB (interior %.1f dB)\n",
+              name.c_str(), multiScatter ? " (--ibl-multiscatter)" : "", e.meanAbs8, e.covered, e.maxAbs8, e.yiqDb,
+              e.yiqDbInterior);
+}
+
+// Both variants: the default (single-scattering glTF BRDF) and --ibl-multiscatter (the
+// Khronos renderer's environment term). The issue's target is 2/255; the bounds are the
+// differences measured when the baselines were made, plus 0.5/255, so a regression (an
+// orientation, color or BRDF change) fails. Why the gap remains: docs/rendering.md#cross-check.
+void Check(const std::string& name, const SceneSource& source, double maxDefault, double maxMultiScatter) {
+  cli::FrameError single, multi;
+  CompareWithKhronos(name, source, false, single);
+  if (::testing::Test::IsSkipped() || ::testing::Test::HasFatalFailure()) return;
+  CompareWithKhronos(name, source, true, multi);
+  EXPECT_LE(single.meanAbs8, maxDefault) << name;
+  EXPECT_LE(multi.meanAbs8, maxMultiScatter) << name << " --ibl-multiscatter";
+}
+
+SceneSource Generated(const scenegen::GltfWriter& w, const std::string& name) { return test::FromWriter(w, name); }
+
+}  // namespace
+
+TEST(Fidelity, DamagedHelmetAgainstTheKhronosSampleRenderer) {
+  const fs::path helmet = kCorpus / "gltf-transform/DamagedHelmet.glb";
+  if (!fs::exists(helmet)) GTEST_SKIP() << "corpus absent: " << helmet;
+  SceneSource s;
+  s.path = helmet.string();
+  Check("damaged_helmet", s, 12.2, 12.8);
+}
+
+TEST(Fidelity, SphereGridAgainstTheKhronosSampleRenderer) {
+  Check("sphere_grid", Generated(scenegen::BuildSphereGridScene(), "sphere_grid"), 14.6, 10.5);
+}
+
+TEST(Fidelity, AlphaModesAgainstTheKhronosSampleRenderer) {
+  Check("alpha_modes", Generated(scenegen::BuildAlphaModesScene(), "alpha_modes"), 4.9, 4.9);
+}
