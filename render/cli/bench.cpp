@@ -1,4 +1,5 @@
 #include "bench.h"
+#include "plotCanvas.h"
 
 #include <algorithm>
 #include <chrono>
@@ -114,11 +115,9 @@ void Plot(const std::vector<Row>& allRows, const std::string& path) {
   for (const Row& r : allRows) {
     if (r.error.meanDistance > 1e-7) rows.push_back(r);
   }
-  const std::string font = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
   const int W = 960, H = 560, L = 90, R = 310, T = 30, B = 70;
-  OIIO::ImageBuf img(OIIO::ImageSpec(W, H, 3, OIIO::TypeDesc::FLOAT));
-  const float white[3] = {1, 1, 1}, gray[3] = {0.82f, 0.82f, 0.82f}, black[3] = {0, 0, 0};
-  OIIO::ImageBufAlgo::fill(img, white);
+  PlotCanvas canvas(W, H);
+  auto& [font, img, gray, black] = canvas;
   double tmin = 1e30, tmax = -1e30, emin = 1e30, emax = -1e30;
   for (const Row& r : rows) {
     if (r.error.meanDistance <= 0 || r.ms <= 0) continue;

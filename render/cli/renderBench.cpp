@@ -18,6 +18,7 @@
 #include <OpenImageIO/imagebufalgo.h>
 
 #include "bench.h"
+#include "plotCanvas.h"
 #include "gltfWriter.h"
 #include "host.h"
 #include "renderMetrics.h"
@@ -91,11 +92,9 @@ Expected<Frame> RenderOnce(Host& host, const RenderOptions& options) {
 }
 
 void Plot(const std::vector<Result>& rows, const std::string& path) {
-  const std::string font = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
   const int W = 960, H = 560, L = 80, R = 250, T = 34, B = 64;
-  OIIO::ImageBuf img(OIIO::ImageSpec(W, H, 3, OIIO::TypeDesc::FLOAT));
-  const float white[3] = {1, 1, 1}, gray[3] = {0.85f, 0.85f, 0.85f}, black[3] = {0, 0, 0};
-  OIIO::ImageBufAlgo::fill(img, white);
+  PlotCanvas canvas(W, H);
+  auto& [font, img, gray, black] = canvas;
   double tmin = 1e30, tmax = -1e30, emin = 1e30, emax = -1e30;
   for (const Result& r : rows) {
     tmin = std::min(tmin, std::log10(r.ms));
