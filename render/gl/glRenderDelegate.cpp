@@ -635,13 +635,16 @@ Expected<void> GlRenderDelegate::PrepareEnvironment() {
   e.samples = ValueGetOr(GetRenderSetting(t.environmentSamples, e.samples), e.samples);
   e.lutSize = ValueGetOr(GetRenderSetting(t.brdfLutSize, e.lutSize), e.lutSize);
   e.reference = ReferenceSamples() > 0;
+  // Per-pass uniform values, resolved once here rather than at every program switch.
+  _envIntensity = ValueGetOr(GetRenderSetting(t.environmentIntensity, 1.0f), 1.0f);
+  _envRotation = EnvironmentRotation(ValueGetOr(GetRenderSetting(t.environmentRotation, 0.0f), 0.0f));
+  _iblMultiScatter = ValueGetOr(GetRenderSetting(t.iblMultiScatter, false), false);
   auto ok = _environment.Prepare(e, _toWorking);
   _environmentError = ok ? std::string() : ok.error().ToString();
   return ok;
 }
 
 void GlRenderDelegate::SetEnvironmentUniforms(GlProgram& p) const {
-  const auto& t = RenderSettingsTokens();
   const int u = _environmentUnit;
   glUniform1i(p.Location("u_envSpecular"), u + GlEnvironment::kUnitSpecular);
   glUniform1i(p.Location("u_envIrradiance"), u + GlEnvironment::kUnitIrradiance);
@@ -651,11 +654,10 @@ void GlRenderDelegate::SetEnvironmentUniforms(GlProgram& p) const {
   glUniform1i(p.Location("u_envConditional"), u + GlEnvironment::kUnitConditional);
   glUniform1i(p.Location("u_envDensity"), u + GlEnvironment::kUnitDensity);
   glUniform1f(p.Location("u_envMipCount"), float(_environment.GetSpecularMipCount()));
-  glUniform1f(p.Location("u_envIntensity"), ValueGetOr(GetRenderSetting(t.environmentIntensity, 1.0f), 1.0f));
+  glUniform1f(p.Location("u_envIntensity"), _envIntensity);
   glUniform1f(p.Location("u_envPdfScale"), _environment.GetPdfScale());
-  glUniform1i(p.Location("u_iblMultiScatter"), ValueGetOr(GetRenderSetting(t.iblMultiScatter, false), false) ? 1 : 0);
-  const glm::mat3 rot = EnvironmentRotation(ValueGetOr(GetRenderSetting(t.environmentRotation, 0.0f), 0.0f));
-  glUniformMatrix3fv(p.Location("u_envRotation"), 1, GL_FALSE, &rot[0][0]);
+  glUniform1i(p.Location("u_iblMultiScatter"), _iblMultiScatter ? 1 : 0);
+  glUniformMatrix3fv(p.Location("u_envRotation"), 1, GL_FALSE, &_envRotation[0][0]);
 }
 
 }  // namespace hdgltf::gl

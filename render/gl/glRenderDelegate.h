@@ -158,7 +158,8 @@ class GlRenderDelegate : public RenderDelegate {
   /// First of GlEnvironment::kUnitCount texture units reserved for the environment (the
   /// highest units; materials use units from 0).
   int EnvironmentUnit() const { return _environmentUnit; }
-  /// Sets the environment uniforms (samplers, rotation, intensity, mip count) of `p`.
+  /// Sets the environment uniforms (samplers, rotation, intensity, mip count) of `p`, as the
+  /// last PrepareEnvironment resolved them.
   void SetEnvironmentUniforms(GlProgram& p) const;
   int ReferenceSamples() const;
   /// The reference mode's last result, reported through GetRenderStats().
@@ -206,6 +207,9 @@ class GlRenderDelegate : public RenderDelegate {
   GlEnvironment _environment;
   int _environmentUnit = 10;
   std::string _environmentError;
+  float _envIntensity = 1.0f;
+  glm::mat3 _envRotation{1.0f};
+  bool _iblMultiScatter = false;
   int _referenceSamplesTaken = 0;
   double _referenceNoise = 0.0;
   std::vector<std::string> _errors;
