@@ -1,5 +1,6 @@
 #include "imageDecoder.h"
 
+#include <algorithm>
 #include <condition_variable>
 #include <mutex>
 #include <optional>
@@ -13,12 +14,16 @@ namespace hdgltf::gltf {
 namespace {
 
 // Decodes run in parallel (TBB, one per texture bprim), but their transient memory is
-// bounded: each decode reserves its estimated footprint (twice the output: the pixels and
-// the reader's working copy, measured with OpenImageIO's JPEG reader; three times for a
-// progressive JPEG, whose whole-image coefficient buffers libjpeg allocates as it opens)
-// and waits while the decodes in flight hold more than kDecodeBudget, unless none is in
-// flight. Small images decode many at a time; 2048^2 ones one at a time (docs/benchmarks.md).
+// bounded: each decode reserves its estimated footprint and waits while the decodes in
+// flight hold more than kDecodeBudget, unless none is in flight. Scanline images (PNG,
+// baseline JPEG) are read in bands of kBandRows rows straight into the output, so the
+// footprint is the output plus a quarter (the readers' row buffers; OpenImageIO's
+// whole-image read_image would add a full working copy). Tiled images are read whole
+// (twice the output); a progressive JPEG reserves three times, for the whole-image
+// coefficient buffers libjpeg allocates as it opens. Two 2048^2 RGB JPEGs fit the budget
+// together (docs/benchmarks.md).
 constexpr std::size_t kDecodeBudget = std::size_t(32) << 20;
+constexpr int kBandRows = 64;
 struct DecodeBudget {
   std::mutex mutex;
   std::condition_variable freed;
@@ -145,12 +150,21 @@ Expected<std::shared_ptr<const ImageData>> DecodeImage(const std::uint8_t* bytes
                                              std::to_string(decodedBytes >> 20) + " MiB (limit " + std::to_string(kMaxDecodedImageBytes >> 20) + " MiB)",
                      nameHint);
   }
+  const bool tiled = spec.tile_width > 0;
   std::optional<Reservation> reservation;
-  if (!early) reservation.emplace(decodedBytes * 2);
+  if (!early) reservation.emplace(tiled ? decodedBytes * 2 : decodedBytes + decodedBytes / 4);
   img->pixels.resize(decodedBytes);
-  if (!in->read_image(0, 0, 0, img->channels, type, img->pixels.data())) {
-    return MakeError(ErrorCode::ImageIO, "cannot decode image: " + in->geterror(), nameHint);
+  bool ok = true;
+  if (tiled) {
+    ok = in->read_image(0, 0, 0, img->channels, type, img->pixels.data());
+  } else {
+    const std::size_t rowBytes = decodedBytes / std::size_t(spec.height);
+    for (int y = 0; ok && y < spec.height; y += kBandRows) {
+      const int end = std::min(spec.height, y + kBandRows);
+      ok = in->read_scanlines(0, 0, spec.y + y, spec.y + end, 0, 0, img->channels, type, img->pixels.data() + rowBytes * std::size_t(y));
+    }
   }
+  if (!ok) return MakeError(ErrorCode::ImageIO, "cannot decode image: " + in->geterror(), nameHint);
   in->close();
   return std::shared_ptr<const ImageData>(std::move(img));
 }
