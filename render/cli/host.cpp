@@ -112,6 +112,7 @@ Expected<Frame> Host::Render(const RenderOptions& options) {
   _renderer->SetRenderSetting(settings.brdfLutSize, options.brdfLutSize);
   _renderer->SetRenderSetting(settings.referenceSamples, options.referenceSamples);
   _renderer->SetRenderSetting(settings.iblMultiScatter, options.iblMultiScatter);
+  _renderer->SetRenderSetting(settings.skipUnsampledTextureLevels, !options.allTextureLevels);
   _renderer->SetRenderSetting(settings.clearColor, options.background);
 
   // Render buffers, one per requested AOV.

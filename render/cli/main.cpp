@@ -150,10 +150,12 @@ int RunRender(const std::string& input, const std::string& output, cli::RenderOp
   if (!quiet) {
     const auto stats = host.GetRenderDelegate()->GetRenderStats();
     auto stat = [&](const char* k) { auto it = stats.find(k); return it == stats.end() ? 0 : ValueGetOr(it->second, 0); };
-    std::printf("hdgltf: wrote %s (%dx%d, camera %s, %s -> %s / %s) in %.3f s; %d programs compiled, %d textures, %d draws\n",
+    auto statD = [&](const char* k) { auto it = stats.find(k); return it == stats.end() ? 0.0 : ValueGetOr(it->second, 0.0); };
+    std::printf("hdgltf: wrote %s (%dx%d, camera %s, %s -> %s / %s) in %.3f s; %d programs compiled, %d textures "
+                "(%.1f MiB, %d finer mip levels not needed), %d draws\n",
                 output.c_str(), frame->width, frame->height, frame->cameraDescription.c_str(), frame->workingSpace.c_str(),
                 frame->display.c_str(), frame->view.c_str(), seconds, stat("programsCompiled"), stat("texturesUploaded"),
-                stat("drawCalls"));
+                statD("textureBytesUploaded") / 1048576.0, stat("textureLevelsSkipped"), stat("drawCalls"));
     if (options.referenceSamples > 0) {
       std::printf("hdgltf: reference: %d samples per pixel, estimated noise %.3g (RMS standard error of the linear luminance)\n",
                   frame->referenceSamples, frame->referenceNoise);
@@ -223,6 +225,8 @@ int main(int argc, char** argv) {
   render->add_flag("--ibl-multiscatter", options.iblMultiScatter, "environment light as the Khronos Sample Renderer "
                    "computes it: roughness-dependent Fresnel plus multiple-scattering energy (the reference mode "
                    "integrates the single-scattering glTF BRDF)");
+  render->add_flag("--all-texture-levels", options.allTextureLevels, "upload every texture mip level, also those finer "
+                   "than the view can sample (by default they stay on the CPU; the image is the same)");
   render->add_flag("-q,--quiet", quiet, "print nothing on success");
 
   // convert

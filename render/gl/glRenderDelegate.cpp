@@ -20,6 +20,34 @@ void GlTexture::Sync(SceneDelegate* delegate, RenderParam*, DirtyBits* dirtyBits
     _image = img ? *img : nullptr;
     _needsUpload = _image != nullptr;
     _available = _image != nullptr;
+    _chain.reset();
+    _uploadedBase = -1;
+    _width = _image ? _image->width : 0;
+    _height = _image ? _image->height : 0;
+    // 8-bit sRGB and raw images get their mip chain here, in parallel with the other
+    // bprims' syncs (other color spaces need the delegate's OCIO conversion first).
+    const auto& cs = ColorSpaceTokens();
+    if (_image && _image->format == ImageData::Format::UInt8 &&
+        (_image->colorSpace.IsEmpty() || _image->colorSpace == cs.raw || _image->colorSpace == cs.srgb_texture)) {
+      const bool srgb = _image->colorSpace == cs.srgb_texture;
+      const std::size_t pixels = std::size_t(_image->width) * _image->height;
+      if (_image->channels >= 3) {
+        _chain = BuildMipChain(_image, _image->pixels.data(), _image->width, _image->height, MipChain::Format::UInt8,
+                               _image->channels, srgb);
+      } else {
+        // Gray and gray + alpha expand to RGBA, so hardware sRGB decode applies to them too.
+        auto rgba = std::make_shared<std::vector<std::uint8_t>>(pixels * 4);
+        for (std::size_t p = 0; p < pixels; ++p) {
+          const std::uint8_t* src = &_image->pixels[p * _image->channels];
+          std::uint8_t* d = &(*rgba)[p * 4];
+          d[0] = d[1] = d[2] = src[0];
+          d[3] = _image->channels == 2 ? src[1] : 255;
+        }
+        const std::uint8_t* base = rgba->data();
+        _chain = BuildMipChain(std::move(rgba), base, _image->width, _image->height, MipChain::Format::UInt8, 4, srgb);
+      }
+      _image.reset();  // the chain holds level 0
+    }
   }
   *dirtyBits = 0;
 }
@@ -273,13 +301,16 @@ std::vector<RenderSettingDescriptor> GlRenderDelegate::GetRenderSettingDescripto
           {"Importance samples per prefiltered environment texel", t.environmentSamples, 64},
           {"Split-sum BRDF table size", t.brdfLutSize, 64},
           {"Reference mode: Monte Carlo samples per pixel (0: the fast path)", t.referenceSamples, 0},
-          {"Environment light with the Khronos Sample Renderer's multiple-scattering compensation", t.iblMultiScatter, false}};
+          {"Environment light with the Khronos Sample Renderer's multiple-scattering compensation", t.iblMultiScatter, false},
+          {"Upload textures only from the finest mip level the view can sample (the image is unchanged)", t.skipUnsampledTextureLevels, true}};
 }
 
 std::map<std::string, Value> GlRenderDelegate::GetRenderStats() const {
   return {{"programsCompiled", int(_programsCompiled)},
           {"programsCached", int(_programs.size())},
           {"texturesUploaded", int(_texturesUploaded)},
+          {"textureBytesUploaded", double(_textureBytesUploaded)},
+          {"textureLevelsSkipped", int(_textureLevelsSkipped)},
           {"meshesUploaded", int(_meshesUploaded)},
           {"drawCalls", int(_drawCalls)},
           {"textureBinds", int(_textureBinds)},
@@ -371,67 +402,76 @@ Expected<std::vector<float>> GlRenderDelegate::ApplyDisplayTransformOnGpu(const 
   return result;
 }
 
-void GlRenderDelegate::UploadTexture(GlTexture& t) {
+void GlRenderDelegate::EnsureMipChain(GlTexture& t) {
+  if (t._chain || !t._image) return;
   const ImageData& img = *t._image;
   const auto& cs = ColorSpaceTokens();
   const bool raw = img.colorSpace.IsEmpty() || img.colorSpace == cs.raw;
-  // Hardware sRGB decode is exact for 8-bit sRGB images; every other color image is
-  // converted to linear Rec.709 with an OCIO CPU processor (cached per color space).
-  const bool hardwareSrgb = img.colorSpace == cs.srgb_texture && img.format == ImageData::Format::UInt8;
-  const color::CpuTransform* toLinear = nullptr;
-  if (!raw && !hardwareSrgb) toLinear = TextureConversion(img.colorSpace, t.GetId());
+  // Every color image that is not 8-bit sRGB is converted to linear Rec.709 with an OCIO CPU
+  // processor (cached per color space); 8-bit sRGB ones decode in hardware (GL_SRGB8_ALPHA8).
+  const color::CpuTransform* toLinear = raw ? nullptr : TextureConversion(img.colorSpace, t.GetId());
   const std::size_t pixels = std::size_t(img.width) * img.height;
+  auto rgba = std::make_shared<std::vector<float>>(pixels * 4);
+  float* out = rgba->data();
+  for (std::size_t p = 0; p < pixels; ++p) {
+    float c[4] = {0, 0, 0, 1};
+    for (int k = 0; k < img.channels; ++k) {
+      if (img.format == ImageData::Format::UInt8) {
+        c[k] = float(img.pixels[p * img.channels + k]) / 255.0f;
+      } else if (img.format == ImageData::Format::UInt16) {
+        std::uint16_t v;
+        std::memcpy(&v, &img.pixels[(p * img.channels + k) * 2], 2);
+        c[k] = float(v) / 65535.0f;
+      } else {
+        std::memcpy(&c[k], &img.pixels[(p * img.channels + k) * 4], 4);
+      }
+    }
+    if (img.channels < 3) {
+      const float a = img.channels == 2 ? c[1] : 1.0f;
+      c[1] = c[2] = c[0];
+      c[3] = a;
+    }
+    for (int k = 0; k < 4; ++k) out[p * 4 + k] = c[k];
+  }
+  if (toLinear) toLinear->Apply(out, pixels, 4);
+  const auto* base = reinterpret_cast<const std::uint8_t*>(out);
+  t._chain = BuildMipChain(std::move(rgba), base, img.width, img.height, MipChain::Format::Float32, 4, false);
+  t._image.reset();
+}
+
+bool GlRenderDelegate::SkipsUnsampledTextureLevels() const {
+  return ValueGetOr(GetRenderSetting(RenderSettingsTokens().skipUnsampledTextureLevels, true), true);
+}
+
+void GlRenderDelegate::UploadTexture(GlTexture& t, int finest) {
+  EnsureMipChain(t);
+  if (!t._chain) return;
+  const MipChain& chain = *t._chain;
+  const int count = int(chain.levels.size());
+  finest = std::clamp(finest, 0, count - 1);
   GLuint name = 0;
   glGenTextures(1, &name);
   t._texture.Reset(name);
   glBindTexture(GL_TEXTURE_2D, name);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  // 8-bit RGB and RGBA upload as they are (GL fills alpha 1 for RGB); 1 and 2 channels expand
-  // to RGBA (gray, gray + alpha) so hardware sRGB decode applies to every 8-bit color image.
-  // sRGB is decided by the texture's role, never by bit depth.
-  if (img.format == ImageData::Format::UInt8 && (raw || hardwareSrgb)) {
-    const GLint internal = hardwareSrgb ? GL_SRGB8_ALPHA8 : GL_RGBA8;
-    if (img.channels >= 3) {
-      glTexImage2D(GL_TEXTURE_2D, 0, internal, img.width, img.height, 0, img.channels == 4 ? GL_RGBA : GL_RGB,
-                   GL_UNSIGNED_BYTE, img.pixels.data());
-    } else {
-      std::vector<std::uint8_t> rgba(pixels * 4);
-      for (std::size_t p = 0; p < pixels; ++p) {
-        const std::uint8_t* s = &img.pixels[p * img.channels];
-        std::uint8_t* d = &rgba[p * 4];
-        d[0] = d[1] = d[2] = s[0];
-        d[3] = img.channels == 2 ? s[1] : 255;
-      }
-      glTexImage2D(GL_TEXTURE_2D, 0, internal, img.width, img.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
-    }
-  } else {
-    std::vector<float> rgba(pixels * 4);
-    for (std::size_t p = 0; p < pixels; ++p) {
-      float c[4] = {0, 0, 0, 1};
-      for (int k = 0; k < img.channels; ++k) {
-        if (img.format == ImageData::Format::UInt8) {
-          c[k] = float(img.pixels[p * img.channels + k]) / 255.0f;
-        } else if (img.format == ImageData::Format::UInt16) {
-          std::uint16_t v;
-          std::memcpy(&v, &img.pixels[(p * img.channels + k) * 2], 2);
-          c[k] = float(v) / 65535.0f;
-        } else {
-          std::memcpy(&c[k], &img.pixels[(p * img.channels + k) * 4], 4);
-        }
-      }
-      if (img.channels < 3) {
-        const float a = img.channels == 2 ? c[1] : 1.0f;
-        c[1] = c[2] = c[0];
-        c[3] = a;
-      }
-      for (int k = 0; k < 4; ++k) rgba[p * 4 + k] = c[k];
-    }
-    if (toLinear) toLinear->Apply(rgba.data(), pixels, 4);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, img.width, img.height, 0, GL_RGBA, GL_FLOAT, rgba.data());
+  // 8-bit RGB and RGBA upload as they are (GL fills alpha 1 for RGB). sRGB is decided by the
+  // texture's role, never by bit depth. Every level comes from the CPU chain (the same box
+  // filter whichever level is the finest uploaded, so skipping levels changes no pixel).
+  const bool u8 = chain.format == MipChain::Format::UInt8;
+  const GLint internal = u8 ? (chain.srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8) : GL_RGBA32F;
+  const GLenum format = chain.channels == 3 ? GL_RGB : GL_RGBA;
+  // Immutable storage for exactly the levels uploaded (one allocation in the driver).
+  const MipChain::Level& top = chain.levels[std::size_t(finest)];
+  glTexStorage2D(GL_TEXTURE_2D, count - finest, GLenum(internal), top.width, top.height);
+  for (int l = finest; l < count; ++l) {
+    const MipChain::Level& level = chain.levels[std::size_t(l)];
+    glTexSubImage2D(GL_TEXTURE_2D, l - finest, 0, 0, level.width, level.height, format, u8 ? GL_UNSIGNED_BYTE : GL_FLOAT, level.data);
+    _textureBytesUploaded += chain.LevelBytes(std::size_t(l));
   }
-  glGenerateMipmap(GL_TEXTURE_2D);
+  _textureLevelsSkipped += std::uint64_t(finest);
   t._needsUpload = false;
-  t._image.reset();  // pixels live on the GPU now
+  t._uploadedBase = finest;
+  if (finest == 0) t._chain.reset();  // everything is on the GPU now
   ++_texturesUploaded;
 }
 
@@ -515,10 +555,7 @@ void GlRenderDelegate::CommitResources(RenderIndex& index) {
     if (std::find(_errors.begin(), _errors.end(), msg) == _errors.end()) _errors.push_back(msg);
   }
   const auto& types = PrimTypeTokens();
-  for (const PrimPath& id : index.GetBprimIds(types.texture)) {
-    auto* t = static_cast<GlTexture*>(index.GetBprim(types.texture, id));
-    if (t && t->_needsUpload) UploadTexture(*t);
-  }
+  // Textures upload in the render pass, from the finest mip level its view samples.
   for (const PrimPath& id : index.GetRprimIds()) {
     auto* m = dynamic_cast<GlMesh*>(index.GetRprim(id));
     if (!m || !m->_visible) continue;  // hidden prims upload nothing until shown

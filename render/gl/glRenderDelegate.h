@@ -20,6 +20,7 @@
 #include "environment.h"
 #include "glDisplayTransform.h"
 #include "glResources.h"
+#include "textureLevels.h"
 #include "hdgltf/schema/camera.h"
 #include "hdgltf/schema/renderDelegate.h"
 #include "hdgltf/schema/renderIndex.h"
@@ -47,9 +48,12 @@ class GlTexture : public Bprim {
   void Sync(SceneDelegate* delegate, RenderParam* param, DirtyBits* dirtyBits) override;
   bool IsAvailable() const { return _available; }
 
-  std::shared_ptr<const ImageData> _image;  // CPU pixels until uploaded
+  std::shared_ptr<const ImageData> _image;  // CPU pixels until the mip chain is built
+  std::optional<MipChain> _chain;           // upload form; kept while finer levels may be needed
+  int _width = 0, _height = 0;              // level 0
   bool _needsUpload = false;
   bool _available = false;  // decoded successfully (stays true after upload)
+  int _uploadedBase = -1;   // finest level on the GPU (its level 0); -1: none uploaded
   TextureHandle _texture;
 };
 
@@ -167,6 +171,11 @@ class GlRenderDelegate : public RenderDelegate {
     _referenceSamplesTaken = samples;
     _referenceNoise = noise;
   }
+  /// Uploads `t` from mip level `finest` down (finer levels stay on the CPU, or are never
+  /// uploaded). Called by the pass with the finest level its view can sample.
+  void UploadTexture(GlTexture& t, int finest);
+  /// Render setting skipUnsampledTextureLevels (default on).
+  bool SkipsUnsampledTextureLevels() const;
   void CountDraw() { ++_drawCalls; }
   void CountTextureBind() { ++_textureBinds; }
   /// Records an error once (shown by hosts through GetRenderStats()["errors"]).
@@ -190,7 +199,9 @@ class GlRenderDelegate : public RenderDelegate {
   Expected<std::vector<float>> ApplyDisplayTransformOnGpu(const std::vector<float>& rgba, int width, int height);
 
  private:
-  void UploadTexture(GlTexture& t);
+  /// The chain in upload form: 8-bit sRGB or raw images as they are (1 and 2 channels
+  /// expanded to RGBA), other images as RGBA float in linear Rec.709.
+  void EnsureMipChain(GlTexture& t);
   /// OCIO CPU conversion of a texture color space to linear Rec.709 (cached); null = none.
   const color::CpuTransform* TextureConversion(const Token& colorSpace, const PrimPath& texture);
   void UploadMesh(GlMesh& m, const GlMaterial& material);
@@ -222,7 +233,7 @@ class GlRenderDelegate : public RenderDelegate {
   std::map<std::string, color::GpuShaderProgram> _displayPrograms;  // by working|display|view
   GlDisplayTransform _displayTransform;
   std::map<Token, std::optional<color::CpuTransform>> _textureConversions;
-  std::uint64_t _programsCompiled = 0, _texturesUploaded = 0, _meshesUploaded = 0, _drawCalls = 0, _textureBinds = 0;
+  std::uint64_t _programsCompiled = 0, _texturesUploaded = 0, _textureBytesUploaded = 0, _textureLevelsSkipped = 0, _meshesUploaded = 0, _drawCalls = 0, _textureBinds = 0;
 };
 
 }  // namespace hdgltf::gl

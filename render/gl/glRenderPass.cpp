@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <functional>
+#include <map>
 
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/matrix.hpp>
@@ -97,13 +98,17 @@ void GlRenderPass::EnsureTargets(int width, int height, int samples, const AovBi
   glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT2, GL_TEXTURE_2D, _primId ? _primId->_texture.Get() : 0, 0);
   glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D,
                          _depth ? _depth->_texture.Get() : _depthFallback.Get(), 0);
-  if (samples > 1 && (sizeChanged || !_msFbo)) {
-    // Multisampled color + normal + depth; resolved into the AOV textures by blits.
+  const bool msNormal = _normal != nullptr;
+  if (samples > 1 && (sizeChanged || !_msFbo || msNormal != _msNormal)) {
+    // Multisampled color (+ normal when that AOV is asked for) + depth; resolved into the
+    // AOV textures by blits.
     GLuint f = 0;
     glGenFramebuffers(1, &f);
     _msFbo.Reset(f);
+    _msColor[1].Reset();
+    _msNormal = msNormal;
     glBindFramebuffer(GL_FRAMEBUFFER, f);
-    for (int i = 0; i < 2; ++i) {
+    for (int i = 0; i < (msNormal ? 2 : 1); ++i) {
       GLuint r = 0;
       glGenRenderbuffers(1, &r);
       _msColor[i].Reset(r);
@@ -117,6 +122,82 @@ void GlRenderPass::EnsureTargets(int width, int height, int samples, const AovBi
     glBindRenderbuffer(GL_RENDERBUFFER, d);
     glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT32F, width, height);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, d);
+  }
+}
+
+std::vector<GlRenderPass::Draw> GlRenderPass::CollectDraws(const RenderPassState& state) const {
+  const auto& types = PrimTypeTokens();
+  std::vector<Draw> draws;
+  for (const PrimPath& id : _index.GetRprimIds()) {
+    auto* m = dynamic_cast<GlMesh*>(_index.GetRprim(id));
+    if (!m || !m->_visible || !m->_vao || m->_indexCount == 0) continue;
+    auto* mat = dynamic_cast<GlMaterial*>(_index.GetSprim(types.material, m->_materialId));
+    const GlMaterial* material = mat && mat->_compiled.valid ? mat : &_delegate.FallbackMaterial();
+    const glm::dvec3 center = m->_extent.IsEmpty() ? glm::dvec3(0.0) : (m->_extent.min + m->_extent.max) * 0.5;
+    auto add = [&](const glm::dmat4& xf, bool leftHanded) {
+      const glm::dvec4 viewPos = state.viewMatrix * xf * glm::dvec4(center, 1.0);
+      draws.push_back({m, material, viewPos.z, &xf, leftHanded});
+    };
+    if (m->_instances.empty()) {
+      add(m->_transform, m->_leftHanded);
+    } else {
+      // The topology's orientation covers the node; a mirroring instance flips it again.
+      const bool protoMirrored = glm::determinant(glm::dmat3(m->_transform)) < 0.0;
+      for (const glm::dmat4& xf : m->_instances) {
+        const bool mirrored = glm::determinant(glm::dmat3(xf)) < 0.0;
+        add(xf, m->_leftHanded != (mirrored != protoMirrored));
+      }
+    }
+  }
+  return draws;
+}
+
+void GlRenderPass::PrepareTextures(const RenderPassState& state, const std::vector<Draw>& draws, int width, int height) {
+  const auto& types = PrimTypeTokens();
+  const bool skip = _delegate.SkipsUnsampledTextureLevels();
+  std::map<GlTexture*, int> finest;  // ordered by address only for the loop below; uploads are independent
+  const glm::dmat4 viewProjection = state.projectionMatrix * state.viewMatrix;
+  for (const Draw& d : draws) {
+    const auto& slots = d.material->_compiled.textures;
+    if (slots.empty()) continue;
+    // The bound depends on the coordinate set, the texture size and its placement scale;
+    // textures of one draw usually share all three.
+    struct Key {
+      int set, w, h;
+      double area, minScale;
+      double lod;
+    };
+    std::vector<Key> computed;
+    for (const auto& slot : slots) {
+      auto* tex = dynamic_cast<GlTexture*>(_index.GetBprim(types.texture, slot.texture));
+      if (!tex || !tex->IsAvailable()) continue;
+      const int levels = MipLevelCount(tex->_width, tex->_height);
+      int level = 0;
+      const GlMesh& m = *d.mesh;
+      const int set = slot.uvSet;
+      // Only plain mipmapped lookups of a triangle mesh's TEXCOORD_n are bounded; anything
+      // else (computed coordinates, no mipmaps, points and lines) keeps every level.
+      if (skip && slot.sampler.mip != SamplerState::Mip::None && set >= 0 && set < 4 && m._kind == PrimitiveKind::Triangles &&
+          m._st[set].size() == m._points.size() && !m._points.empty()) {
+        auto same = [&](const Key& k) {
+          return k.set == set && k.w == tex->_width && k.h == tex->_height && k.area == slot.uvAreaScale && k.minScale == slot.uvMinScale;
+        };
+        auto it = std::find_if(computed.begin(), computed.end(), same);
+        if (it == computed.end()) {
+          const TextureFootprint fp{tex->_width, tex->_height, slot.uvAreaScale, slot.uvMinScale};
+          const double lod = MinLevelOfDetail(m._points.data(), m._st[set].data(), m._points.size(), m._indices.data(),
+                                              m._indices.size(), viewProjection * *d.transform, width, height, fp);
+          computed.push_back({set, tex->_width, tex->_height, slot.uvAreaScale, slot.uvMinScale, lod});
+          it = computed.end() - 1;
+        }
+        level = FinestSampledLevel(it->lod, levels);
+      }
+      auto [it, inserted] = finest.emplace(tex, level);
+      if (!inserted) it->second = std::min(it->second, level);
+    }
+  }
+  for (const auto& [tex, level] : finest) {
+    if (tex->_needsUpload || tex->_uploadedBase < 0 || level < tex->_uploadedBase) _delegate.UploadTexture(*tex, level);
   }
 }
 
@@ -164,37 +245,9 @@ void GlRenderPass::DrawScene(const RenderPassState& state, bool colorPass) {
     lights.push_back({0, toWorking * glm::vec3(2.5f), glm::vec3(0.0f), glm::normalize(glm::vec3(-0.4f, -0.8f, -0.45f)), 0.0f, {1, 0}});
   }
 
-  // One draw per rprim, or per instance of an instanced rprim (each sorted on its own).
-  struct Draw {
-    GlMesh* mesh;
-    const GlMaterial* material;
-    double depth;
-    const glm::dmat4* transform;
-    bool leftHanded;
-  };
+  // Each draw sorted on its own: opaque and mask first, then blend back to front.
   std::vector<Draw> opaque, blended;
-  for (const PrimPath& id : _index.GetRprimIds()) {
-    auto* m = dynamic_cast<GlMesh*>(_index.GetRprim(id));
-    if (!m || !m->_visible || !m->_vao || m->_indexCount == 0) continue;
-    auto* mat = dynamic_cast<GlMaterial*>(_index.GetSprim(types.material, m->_materialId));
-    const GlMaterial* material = mat && mat->_compiled.valid ? mat : &_delegate.FallbackMaterial();
-    const glm::dvec3 center = m->_extent.IsEmpty() ? glm::dvec3(0.0) : (m->_extent.min + m->_extent.max) * 0.5;
-    auto add = [&](const glm::dmat4& xf, bool leftHanded) {
-      const glm::dvec4 viewPos = state.viewMatrix * xf * glm::dvec4(center, 1.0);
-      Draw d{m, material, viewPos.z, &xf, leftHanded};
-      (material->_compiled.alphaMode == 2 ? blended : opaque).push_back(d);
-    };
-    if (m->_instances.empty()) {
-      add(m->_transform, m->_leftHanded);
-    } else {
-      // The topology's orientation covers the node; a mirroring instance flips it again.
-      const bool protoMirrored = glm::determinant(glm::dmat3(m->_transform)) < 0.0;
-      for (const glm::dmat4& xf : m->_instances) {
-        const bool mirrored = glm::determinant(glm::dmat3(xf)) < 0.0;
-        add(xf, m->_leftHanded != (mirrored != protoMirrored));
-      }
-    }
-  }
+  for (const Draw& d : CollectDraws(state)) (d.material->_compiled.alphaMode == 2 ? blended : opaque).push_back(d);
   // Back to front: most negative view z first; ties by path keep the order deterministic.
   std::stable_sort(blended.begin(), blended.end(), [](const Draw& a, const Draw& b) { return a.depth < b.depth; });
 
@@ -328,6 +381,7 @@ void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector&
     _delegate.ReportError("MSAA " + std::to_string(requested) + " is more than this GL driver supports; using " + std::to_string(samples));
   }
   EnsureTargets(width, height, samples, aovs);
+  PrepareTextures(state, CollectDraws(state), width, height);
   const glm::vec4 clear = ValueGetOr(_delegate.GetRenderSetting(RenderSettingsTokens().clearColor, glm::vec4(0.0f)), glm::vec4(0.0f));
   glm::dmat4 viewRotation = state.viewMatrix;
   viewRotation[3] = glm::dvec4(0, 0, 0, 1);
@@ -358,13 +412,13 @@ void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector&
     // MSAA: color and normal at N samples, then resolved; primId is drawn single-sampled
     // in a second pass (integer ids cannot be averaged).
     glBindFramebuffer(GL_FRAMEBUFFER, _msFbo.Get());
-    const GLenum bufs[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+    const GLenum bufs[2] = {GL_COLOR_ATTACHMENT0, GLenum(_msNormal ? GL_COLOR_ATTACHMENT1 : GL_NONE)};
     glDrawBuffers(2, bufs);
     glViewport(0, 0, width, height);
     const float zero[4] = {0, 0, 0, 0};
     const float one = 1.0f;
     glClearBufferfv(GL_COLOR, 0, zero);
-    glClearBufferfv(GL_COLOR, 1, zero);
+    if (_msNormal) glClearBufferfv(GL_COLOR, 1, zero);
     glClearBufferfv(GL_DEPTH, 0, &one);
     // Background into the multisampled color, as in the single-sample path.
     DrawBackground(invViewRotProj, clear);

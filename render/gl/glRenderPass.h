@@ -1,5 +1,6 @@
 #pragma once
 #include <functional>
+#include <vector>
 
 #include "glRenderDelegate.h"
 
@@ -15,6 +16,19 @@ class GlRenderPass : public RenderPass {
   void Execute(const RenderPassState& state, const AovBindingVector& aovs) override;
 
  private:
+  // One draw per rprim, or per instance of an instanced rprim.
+  struct Draw {
+    GlMesh* mesh;
+    const GlMaterial* material;
+    double depth;  // view-space z of the prim's bounds center
+    const glm::dmat4* transform;
+    bool leftHanded;
+  };
+  std::vector<Draw> CollectDraws(const RenderPassState& state) const;
+  /// Uploads the textures the draws bind, each from the finest mip level this view can
+  /// sample (render setting skipUnsampledTextureLevels), or again from a finer level when
+  /// the view has come closer since the last upload.
+  void PrepareTextures(const RenderPassState& state, const std::vector<Draw>& draws, int width, int height);
   void EnsureTargets(int width, int height, int samples, const AovBindingVector& aovs);
   void DrawScene(const RenderPassState& state, bool colorPass);
   void DrawBackground(const glm::mat4& invViewRotProj, const glm::vec4& clear);
@@ -25,6 +39,7 @@ class GlRenderPass : public RenderPass {
   GlRenderDelegate& _delegate;  // held weakly
   FramebufferHandle _fbo, _msFbo;
   RenderbufferHandle _msColor[2], _msDepth;
+  bool _msNormal = false;  // the multisampled normal target exists (the normal AOV is asked for)
   TextureHandle _depthFallback;
   VertexArrayHandle _emptyVao;  // full-screen passes draw without attributes
   int _width = 0, _height = 0, _samples = 0;

@@ -1,5 +1,6 @@
 #include "shaderGen.h"
 
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <mutex>
@@ -574,7 +575,10 @@ class Emitter {
       sampler.mip = mip == "none" ? SamplerState::Mip::None : mip == "closest" ? SamplerState::Mip::Nearest : SamplerState::Mip::Linear;
     }
     std::string uv = In(k, n, def, in.texcoord);
+    int uvSet = -1;
+    double uvAreaScale = 1.0, uvMinScale = 1.0;
     if (uv.empty()) {
+      uvSet = set;
       if (set < 0 || set > 3) {
         _out.errors.push_back("node " + _pathOf[k].GetString() + ": uvindex " + std::to_string(set) + " is outside 0..3");
         return {};
@@ -591,6 +595,17 @@ class Emitter {
     _sig << " " << k << ".placed=" << placed;
     if (placed) {
       _usesPlace2d = true;
+      // The finest sampled mip level follows the coordinate's scale (docs/rendering.md).
+      if (n.inputConnections.count(in.scale)) {
+        uvSet = -1;
+      } else if (auto it = n.parameters.find(in.scale); it != n.parameters.end()) {
+        if (auto* v = ValueGet<glm::vec2>(it->second)) {
+          uvAreaScale = std::abs(double(v->x) * double(v->y));
+          uvMinScale = std::min(std::abs(double(v->x)), std::abs(double(v->y)));
+        } else {
+          uvSet = -1;
+        }
+      }
       const std::string placedUv = "n" + std::to_string(k) + "_uv";
       _code << "  vec2 " << placedUv << " = hdPlace2d(" << uv << ", " << In(k, n, def, in.pivot) << ", " << In(k, n, def, in.scale)
             << ", " << In(k, n, def, in.rotate) << ", " << In(k, n, def, in.offset) << ", "
@@ -598,7 +613,7 @@ class Emitter {
       uv = placedUv;
     }
     const std::string sampler2d = "t" + std::to_string(k);
-    _out.textures.push_back({sampler2d, tex, sampler});
+    _out.textures.push_back({sampler2d, tex, sampler, uvSet, uvAreaScale, uvMinScale});
     _decls << "uniform sampler2D " << sampler2d << ";\n";
     _lastUv = uv;
     // Color textures arrive in linear Rec.709 (hardware sRGB decode or CPU conversion) and

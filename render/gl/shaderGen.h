@@ -45,6 +45,9 @@ struct CompiledNetwork {
     std::string glslName;
     PrimPath texture;
     SamplerState sampler;
+    int uvSet = -1;            ///< TEXCOORD_n it is sampled with; -1: a computed coordinate
+    double uvAreaScale = 1.0;  ///< area factor of its placement (|scale.x * scale.y|)
+    double uvMinScale = 1.0;   ///< min(|scale.x|, |scale.y|) of its placement
   };
   std::vector<TextureSlot> textures;
   std::uint32_t texcoordSetsRead = 0;  ///< bit n: reads TEXCOORD_n

@@ -94,6 +94,7 @@ check reference_noise bash -c "'$hdgltf' render '$work/spheres.glb' --reference 
 check deterministic_reference bash -c "'$hdgltf' render '$work/spheres.glb' --reference 8 -o '$work/r1.png' --width 24 --height 24 -q && '$hdgltf' render '$work/spheres.glb' --reference 8 -o '$work/r2.png' --width 24 --height 24 -q && cmp '$work/r1.png' '$work/r2.png'"
 check ibl_multiscatter bash -c "'$hdgltf' render '$work/spheres.glb' --ibl-multiscatter -o '$work/ms.exr' --width 16 --height 16 -q && oiiotool --info -v '$work/ms.exr' | grep -q 'IBL multiple scattering'"
 check exr_metadata bash -c "'$hdgltf' render '$work/spheres.glb' --env '$work/env.exr' -o '$work/meta.exr' --aov color,depth --width 16 --height 16 -q && info=\$(oiiotool --info -v '$work/meta.exr') && echo \"\$info\" | grep -q 'hdgltf:environment' && echo \"\$info\" | grep -q 'hdgltf:camera' && echo \"\$info\" | grep -q 'hdgltf:quality'"
+check texture_levels bash -c "'$scenegen' materials '$work/levels.glb' >/dev/null && out=\$('$hdgltf' render '$work/levels.glb' -o '$work/levels.png' --width 64 --height 64) && '$hdgltf' render '$work/levels.glb' -o '$work/levels_all.png' --width 64 --height 64 --all-texture-levels -q && cmp '$work/levels.png' '$work/levels_all.png' && echo \"\$out\" | grep -Eq '[1-9][0-9]* finer mip levels not needed'"
 
 # 7. Plugins are found only through plugInfo.json: a copy of the core library elsewhere
 #    (LD_LIBRARY_PATH wins over the build RPATH) has no install-location plugins.

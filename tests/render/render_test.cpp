@@ -2,6 +2,8 @@
 // plugin registry (as the hdgltf host does) and compared with baselines in testenv/.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "../support/imageCompare.h"
@@ -119,6 +121,28 @@ TEST(Render, AovsHoldDepthNormalAndPrimId) {
   EXPECT_NEAR(f->aovs[2].pixels[center * 3 + 2], 1.0f, 1e-3);  // normal faces +Z (the camera)
   EXPECT_EQ(f->aovs[3].pixels[center], 0.0f);           // the only prim
   EXPECT_EQ(f->aovs[3].pixels[corner], -1.0f);          // nothing
+}
+
+// Under MSAA the normal AOV is resolved from its own multisampled target, which exists only
+// while the normal AOV is asked for (the same pass, asked without it and then with it again).
+TEST(Render, MsaaNormalAovComesAndGoesWithTheRequest) {
+  cli::Host host(BuildRegistry());
+  ASSERT_TRUE(host.Open(FromWriter(scenegen::BuildTexturedQuadScene(), "quad"), {}));
+  ASSERT_TRUE(host.CreateRenderer());
+  cli::RenderOptions o = Small(64, 64);
+  o.msaa = 4;
+  o.displayColor = false;
+  const std::size_t center = 32 * 64 + 32;
+  for (const bool withNormal : {true, false, true}) {
+    o.aovs = withNormal ? std::vector<std::string>{"color", "normal"} : std::vector<std::string>{"color"};
+    auto f = host.Render(o);
+    ASSERT_TRUE(f) << f.error().ToString();
+    ASSERT_EQ(f->aovs.size(), withNormal ? 2u : 1u);
+    EXPECT_GT(f->aovs[0].pixels[center * 4 + 0], 0.0f);  // the lit quad
+    if (withNormal) {
+      EXPECT_NEAR(f->aovs[1].pixels[center * 3 + 2], 1.0f, 1e-3);  // faces +Z (the camera)
+    }
+  }
 }
 
 TEST(Render, IdenticalMaterialsShareOneProgram) {
@@ -261,4 +285,85 @@ TEST(Render, DoubleSidedMatchesBaseline) {
 TEST(Render, PunctualLightsMatchBaseline) {
   ExpectMatchesBaseline("punctual_lights",
                         RenderToPng(FromWriter(scenegen::BuildPunctualLightsScene(), "lights"), "punctual_lights", Small(200, 120)));
+}
+
+// Texture levels finer than the view can sample are not uploaded, and the image does not change.
+namespace {
+
+// A 1024^2 mipmapped checker (plus a wrapped copy through a 4x texture transform) on the quad.
+scenegen::GltfWriter BigTextureQuad() {
+  scenegen::GltfWriter w;
+  const int img = w.AddImage(scenegen::MakeChecker(1024, 64, {230, 200, 40, 255}, {30, 60, 200, 255}), "checker");
+  const int tex = w.AddTexture(img);  // LINEAR / LINEAR_MIPMAP_LINEAR
+  nlohmann::json pbr;
+  pbr["baseColorTexture"]["index"] = tex;
+  pbr["metallicRoughnessTexture"]["index"] = tex;
+  pbr["metallicRoughnessTexture"]["extensions"]["KHR_texture_transform"]["scale"] = {4.0, 4.0};
+  pbr["metallicFactor"] = 0.5;
+  pbr["roughnessFactor"] = 0.6;
+  nlohmann::json material;
+  material["name"] = "checker";
+  material["pbrMetallicRoughness"] = pbr;
+  const int mat = w.AddMaterial(material);
+  w.Json()["extensionsUsed"] = {"KHR_texture_transform"};
+  const int mesh = w.AddMesh(w.AddGeometry(scenegen::MakePlane(2.0f, 1.0f)), mat, "quad");
+  w.AddRootNode({{"name", "quad"}, {"mesh", mesh}, {"rotation", {0.7071068, 0.0, 0.0, 0.7071068}}});
+  const int cam = w.AddCamera({{"type", "perspective"}, {"perspective", {{"yfov", 0.9}, {"znear", 0.1}}}});
+  w.AddRootNode({{"name", "camera"}, {"camera", cam}, {"translation", {0.0, 0.0, 2.6}}});
+  return w;
+}
+
+struct LevelRender {
+  std::vector<float> pixels;
+  int skipped = -1;
+  double bytes = 0;
+};
+
+LevelRender RenderLevels(cli::Host& host, int size, bool allLevels) {
+  cli::RenderOptions o = Small(size, size);
+  o.allTextureLevels = allLevels;
+  auto f = host.Render(o);
+  EXPECT_TRUE(f) << (f ? "" : f.error().ToString());
+  if (!f) return {};
+  const auto stats = host.GetRenderDelegate()->GetRenderStats();
+  return {f->aovs[0].pixels, ValueGetOr(stats.at("textureLevelsSkipped"), -1), ValueGetOr(stats.at("textureBytesUploaded"), 0.0)};
+}
+
+float MaxAbsDifference(const std::vector<float>& a, const std::vector<float>& b) {
+  if (a.size() != b.size() || a.empty()) return 1e30f;
+  float d = 0.0f;
+  for (std::size_t i = 0; i < a.size(); ++i) d = std::max(d, std::abs(a[i] - b[i]));
+  return d;
+}
+
+LevelRender RenderLevelsFresh(int size, bool allLevels) {
+  cli::Host host(BuildRegistry());
+  EXPECT_TRUE(host.Open(FromWriter(BigTextureQuad(), "bigtex"), {}));
+  EXPECT_TRUE(host.CreateRenderer());
+  return RenderLevels(host, size, allLevels);
+}
+
+}  // namespace
+
+TEST(Render, UnsampledTextureLevelsAreNotUploadedAndChangeNoPixel) {
+  const LevelRender skipped = RenderLevelsFresh(48, false), all = RenderLevelsFresh(48, true);
+  ASSERT_FALSE(skipped.pixels.empty());
+  // 1024 texels over ~40 pixels: levels 0..3 are never read (the 4x-scaled slot less so).
+  EXPECT_GE(skipped.skipped, 2);
+  EXPECT_EQ(all.skipped, 0);
+  EXPECT_LT(skipped.bytes * 8, all.bytes);
+  // The same texels are read: what differs is float rounding in the driver's level-of-detail
+  // arithmetic (last-bit differences; measured 6e-8).
+  EXPECT_LE(MaxAbsDifference(skipped.pixels, all.pixels), 1e-6f);
+}
+
+TEST(Render, ACloserViewUploadsTheFinerLevelsItNeeds) {
+  cli::Host host(BuildRegistry());
+  ASSERT_TRUE(host.Open(FromWriter(BigTextureQuad(), "bigtex"), {}));
+  ASSERT_TRUE(host.CreateRenderer());
+  const LevelRender small = RenderLevels(host, 32, false);
+  const LevelRender large = RenderLevels(host, 512, false);  // same camera, 16x the pixels
+  ASSERT_FALSE(large.pixels.empty());
+  EXPECT_GT(large.bytes, small.bytes);  // the texture went up again from a finer level
+  EXPECT_LE(MaxAbsDifference(large.pixels, RenderLevelsFresh(512, true).pixels), 1e-6f);
 }
