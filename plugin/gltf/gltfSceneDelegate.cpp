@@ -198,7 +198,11 @@ bool StoreEncodedImage(tinygltf::Image* image, const int index, std::string*, st
 }  // namespace
 
 GltfSceneDelegate::GltfSceneDelegate() : _model(std::make_shared<tinygltf::Model>()) {}
-GltfSceneDelegate::~GltfSceneDelegate() = default;
+GltfSceneDelegate::~GltfSceneDelegate() { FinishPrefetch(); }
+
+void GltfSceneDelegate::FinishPrefetch() const {
+  if (_prefetch) _prefetch->wait();
+}
 
 void GltfSceneDelegate::Warn(const std::string& message, const std::string& pointer) {
   std::lock_guard lock(_diagMutex);
@@ -374,6 +378,7 @@ Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoa
   // Prim ids in path order: deterministic across runs.
   int id = 0;
   for (auto& [path, mesh] : _meshes) mesh->primId = id++;
+  if (options.prefetchImages) StartImagePrefetch();
   return {};
 }
 
@@ -873,6 +878,34 @@ std::set<PrimPath> GltfSceneDelegate::TexturesOf(const PrimPath& material) const
   return out;
 }
 
+std::set<PrimPath> GltfSceneDelegate::VisibleTextures() const {
+  std::set<PrimPath> materials, out;
+  for (const auto& [path, mesh] : _meshes) {
+    if (_nodes[mesh->nodeIndex]->visible) materials.insert(mesh->materialId);
+  }
+  for (const PrimPath& material : materials) {
+    for (const PrimPath& tex : TexturesOf(material)) out.insert(tex);
+  }
+  return out;
+}
+
+void GltfSceneDelegate::StartImagePrefetch() {
+  std::vector<std::pair<std::size_t, PrimPath>> order;
+  for (const PrimPath& tex : VisibleTextures()) {
+    const int image = _textures.at(tex)->imageIndex;
+    const std::size_t bytes = image >= 0 && std::size_t(image) < _encodedImages.size() ? _encodedImages[image].size : 0;
+    order.push_back({bytes, tex});
+  }
+  if (order.empty()) return;
+  // Largest first: a big (often progressive) JPEG decodes while the host creates its context.
+  std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  _prefetch = std::make_unique<tbb::task_group>();
+  for (const auto& [bytes, tex] : order) {
+    const PrimPath id = tex;
+    _prefetch->run([this, id] { (void)Get(id, TextureTokens().image); });  // the same once-only decode Sync uses
+  }
+}
+
 // Only the textures of materials bound to visible prims enter the index (and so are ever
 // decoded); a prim made visible later brings its textures in and re-syncs its material.
 void GltfSceneDelegate::InsertVisibleTextures(bool markMaterials) {
@@ -1207,6 +1240,7 @@ Value GltfSceneDelegate::GetLightParamValue(const PrimPath& lightId, const Token
 }
 
 std::size_t GltfSceneDelegate::GetDecodedImageCount() const {
+  FinishPrefetch();  // edits and counts never race the background decodes
   std::size_t n = 0;
   for (const auto& [path, tex] : _textures) n += tex->image ? 1 : 0;
   return n;
@@ -1224,6 +1258,7 @@ std::vector<PrimPath> GltfSceneDelegate::GetCameraIds() const {
 // --- Edits ------------------------------------------------------------------------------
 
 Expected<void> GltfSceneDelegate::SetMaterialParameter(const PrimPath& nodePath, const Token& input, const Value& value) {
+  FinishPrefetch();  // edits and counts never race the background decodes
   const PrimPath material = nodePath.GetParent();
   auto it = _materials.find(material);
   if (it == _materials.end() || !it->second.nodes.count(nodePath)) {
@@ -1235,6 +1270,7 @@ Expected<void> GltfSceneDelegate::SetMaterialParameter(const PrimPath& nodePath,
 }
 
 Expected<void> GltfSceneDelegate::SetMaterialNetwork(const PrimPath& materialId, MaterialNetwork network) {
+  FinishPrefetch();  // edits and counts never race the background decodes
   auto it = _materials.find(materialId);
   if (it == _materials.end()) return MakeError(ErrorCode::InvalidValue, "no material " + materialId.GetString(), _file);
   it->second = std::move(network);
@@ -1275,6 +1311,7 @@ int FindNode(const tinygltf::Model& model, const std::vector<std::unique_ptr<Glt
 }  // namespace
 
 Expected<void> GltfSceneDelegate::SetNodeLocalTransform(const std::string& nodeName, const glm::dmat4& local) {
+  FinishPrefetch();  // edits and counts never race the background decodes
   const int i = FindNode(*_model, _nodes, nodeName);
   if (i < 0) return MakeError(ErrorCode::InvalidValue, "no node named '" + nodeName + "' in the scene", _file);
   _nodes[i]->local = local;
@@ -1286,6 +1323,7 @@ Expected<void> GltfSceneDelegate::SetNodeLocalTransform(const std::string& nodeN
 }
 
 Expected<void> GltfSceneDelegate::SetNodeVisible(const std::string& nodeName, bool visible) {
+  FinishPrefetch();  // edits and counts never race the background decodes
   const int i = FindNode(*_model, _nodes, nodeName);
   if (i < 0) return MakeError(ErrorCode::InvalidValue, "no node named '" + nodeName + "' in the scene", _file);
   _nodes[i]->visibleSelf = visible;

@@ -19,6 +19,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include <tbb/task_group.h>
+
 #include "hdgltf/schema/renderIndex.h"
 #include "hdgltf/schema/sceneDelegate.h"
 
@@ -109,6 +111,12 @@ class GltfSceneDelegate : public SceneDelegate {
   void UpdateWorldTransforms(int nodeIndex, const glm::dmat4& parentWorld, bool parentVisible);
   Expected<void> PoseDeformedMeshes();
   std::set<PrimPath> TexturesOf(const PrimPath& material) const;
+  /// Textures of the materials bound to visible prims (what Populate inserts).
+  std::set<PrimPath> VisibleTextures() const;
+  /// Decodes VisibleTextures() in the background, largest encoded image first.
+  void StartImagePrefetch();
+  /// Waits for the background decodes (before edits, counts and destruction).
+  void FinishPrefetch() const;
   void InsertVisibleTextures(bool markMaterials);
   template <class T>
   Expected<ValueArray<T>> ReadAttribute(int accessor, int components);
@@ -139,6 +147,7 @@ class GltfSceneDelegate : public SceneDelegate {
   std::vector<Diagnostic> _diagnostics;
   mutable std::mutex _diagMutex;
   std::atomic<int> _imagesDecoded{0};
+  std::unique_ptr<tbb::task_group> _prefetch;  // background decodes started by Load; waited for on destruction
   int _animationChannelsApplied = 0, _morphedPrims = 0, _skinnedPrims = 0;
   int _tangentsGenerated = 0, _tangentVerticesSplit = 0;
   int _zeroCopyArrays = 0;

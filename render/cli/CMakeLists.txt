@@ -19,7 +19,14 @@ add_library(hdgltf_convert STATIC convert.cpp batch.cpp)
 target_include_directories(hdgltf_convert PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hdgltf_convert PUBLIC hdgltf::schema PRIVATE PkgConfig::OIIO nlohmann_json::nlohmann_json hdgltf_warnings)
 
-add_executable(hdgltf main.cpp bench.cpp loadBench.cpp renderBench.cpp inspect.cpp ${demo_cpp})
-target_link_libraries(hdgltf PRIVATE hdgltf_convert hdgltf_host hdgltf_io hdgltf_osd_core hdgltf_shadergen hdgltf_scenegen PkgConfig::OIIO CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb hdgltf_warnings)
-install(TARGETS hdgltf RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-add_dependencies(hdgltf hdGltf hdGl)
+# The program: bin/hdgltf-core. Users run bin/hdgltf, a launcher that sets one glibc malloc
+# tunable (transparent huge pages) before the program's libraries load (launcher.cpp).
+add_executable(hdgltf_core main.cpp bench.cpp loadBench.cpp renderBench.cpp inspect.cpp ${demo_cpp})
+set_target_properties(hdgltf_core PROPERTIES OUTPUT_NAME hdgltf-core)
+target_link_libraries(hdgltf_core PRIVATE hdgltf_convert hdgltf_host hdgltf_io hdgltf_osd_core hdgltf_shadergen hdgltf_scenegen PkgConfig::OIIO CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb hdgltf_warnings)
+add_dependencies(hdgltf_core hdGltf hdGl)
+
+add_executable(hdgltf launcher.cpp)
+target_link_libraries(hdgltf PRIVATE hdgltf_warnings)
+add_dependencies(hdgltf hdgltf_core)
+install(TARGETS hdgltf hdgltf_core RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

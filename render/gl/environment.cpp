@@ -229,6 +229,34 @@ Expected<void> GlEnvironment::EnsurePrograms() {
   return {};
 }
 
+GlEnvironment::LoadedImage GlEnvironment::LoadImage(const std::string& file) {
+  LoadedImage out;
+  auto img = io::ReadRgbImage(file);
+  if (!img) {
+    out.status = img.error();
+    return out;
+  }
+  out.width = img->width;
+  out.height = img->height;
+  out.pixels = std::move(img->pixels);
+  return out;
+}
+
+void GlEnvironment::Prefetch(const EnvironmentSettings& sIn) {
+  const int lutSize = std::clamp(sIn.lutSize, 8, 1024);
+  const bool needImage = !sIn.file.empty() && sIn.file != _loadedFile;
+  const bool needLut = lutSize != _lutSizeBuilt;
+  if (!needImage && !needLut) return;
+  if (_pending && _pending->file == sIn.file && _pending->lutSize == lutSize) return;  // already on its way
+  _pending.reset();
+  Pending p;
+  p.file = sIn.file;
+  p.lutSize = lutSize;
+  if (needImage) p.image = std::async(std::launch::async, [file = sIn.file] { return LoadImage(file); });
+  if (needLut) p.lut = std::async(std::launch::async, [lutSize] { return GenerateBrdfLut(lutSize, kLutSamples); });
+  _pending = std::move(p);
+}
+
 Expected<void> GlEnvironment::Prepare(const EnvironmentSettings& sIn, const glm::mat3& toWorking) {
   EnvironmentSettings s = sIn;
   s.cubeSize = 1 << Log2Floor(std::clamp(s.cubeSize, 16, 2048));
@@ -248,14 +276,19 @@ Expected<void> GlEnvironment::Prepare(const EnvironmentSettings& sIn, const glm:
       _height = kDefaultHeight;
       _image = DefaultEnvironmentImage(_width, _height);
     } else {
-      auto img = io::ReadRgbImage(s.file);
-      if (!img) {
-        _valid = false;
-        return img.error();
+      LoadedImage img;
+      if (_pending && _pending->file == s.file && _pending->image.valid()) {
+        img = _pending->image.get();
+      } else {
+        img = LoadImage(s.file);
       }
-      _width = img->width;
-      _height = img->height;
-      _image = std::move(img->pixels);
+      if (!img.status) {
+        _valid = false;
+        return img.status.error();
+      }
+      _width = img.width;
+      _height = img.height;
+      _image = std::move(img.pixels);
     }
     if (toWorking != glm::mat3(1.0f)) {
       for (std::size_t p = 0; p < _image.size(); p += 3) {
@@ -271,7 +304,9 @@ Expected<void> GlEnvironment::Prepare(const EnvironmentSettings& sIn, const glm:
   }
   if (!_valid || s.cubeSize != _settings.cubeSize || s.samples != _settings.samples) BuildCubes(s.cubeSize, s.samples);
   if (s.lutSize != _lutSizeBuilt) {
-    const std::vector<glm::vec2> lut = GenerateBrdfLut(s.lutSize, kLutSamples);
+    const std::vector<glm::vec2> lut = _pending && _pending->lutSize == s.lutSize && _pending->lut.valid()
+                                           ? _pending->lut.get()
+                                           : GenerateBrdfLut(s.lutSize, kLutSamples);
     Upload2D(_lut, GL_RG32F, GL_RG, s.lutSize, s.lutSize, &lut[0].x, false, false);
     glBindTexture(GL_TEXTURE_2D, _lut.Get());
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
@@ -279,6 +314,7 @@ Expected<void> GlEnvironment::Prepare(const EnvironmentSettings& sIn, const glm:
     _lutSizeBuilt = s.lutSize;
   }
   if (s.reference && !_cdfBuilt) BuildCdf();
+  _pending.reset();  // unused results (other settings won) are dropped; futures join here
   _settings = s;
   _valid = true;
   ++_builds;

@@ -23,10 +23,13 @@
 //   a sun counts with its energy wherever it is);
 // - the split-sum BRDF table (GenerateBrdfLut, lutSize x lutSize);
 // - for the reference mode only: the luminance CDFs that importance-sample the environment.
+#include <future>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <glm/mat3x3.hpp>
+#include <glm/vec2.hpp>
 
 #include "glResources.h"
 #include "hdgltf/schema/result.h"
@@ -63,6 +66,9 @@ class GlEnvironment {
   /// `toWorking` converts the image (linear Rec.709) into the working space.
   /// Errors: unreadable or oversized image file, shader compile failure.
   Expected<void> Prepare(const EnvironmentSettings& s, const glm::mat3& toWorking);
+  /// Starts the CPU part of a later Prepare(s) in the background: reading the image file and
+  /// generating the BRDF table (no GL). Prepare takes the results when they match.
+  void Prefetch(const EnvironmentSettings& s);
   /// Binds the textures to units firstUnit + kUnit*.
   void Bind(int firstUnit) const;
 
@@ -88,6 +94,19 @@ class GlEnvironment {
   std::string _loadedFile = "\x01";  // what _image holds
   int _width = 0, _height = 0;
   std::vector<float> _image;  // RGB, working space
+  struct LoadedImage {
+    Expected<void> status;
+    int width = 0, height = 0;
+    std::vector<float> pixels;
+  };
+  struct Pending {
+    std::string file;
+    int lutSize = 0;
+    std::future<LoadedImage> image;              // invalid when the file is empty or loaded
+    std::future<std::vector<glm::vec2>> lut;     // invalid when the table is built
+  };
+  std::optional<Pending> _pending;
+  static LoadedImage LoadImage(const std::string& file);
   int _lutSizeBuilt = 0;
   int _mipCount = 1;
   float _pdfScale = 0.0f;

@@ -554,6 +554,9 @@ void GlRenderDelegate::CommitResources(RenderIndex& index) {
     const std::string msg = ok.error().ToString();
     if (std::find(_errors.begin(), _errors.end(), msg) == _errors.end()) _errors.push_back(msg);
   }
+  // The environment's file read and BRDF table run on other threads while the meshes,
+  // programs and textures upload here and in the pass (PrepareEnvironment takes them).
+  _environment.Prefetch(CurrentEnvironmentSettings());
   const auto& types = PrimTypeTokens();
   // Textures upload in the render pass, from the finest mip level its view samples.
   for (const PrimPath& id : index.GetRprimIds()) {
@@ -664,7 +667,7 @@ int GlRenderDelegate::ReferenceSamples() const {
   return std::max(0, ValueGetOr(GetRenderSetting(RenderSettingsTokens().referenceSamples, 0), 0));
 }
 
-Expected<void> GlRenderDelegate::PrepareEnvironment() {
+EnvironmentSettings GlRenderDelegate::CurrentEnvironmentSettings() const {
   const auto& t = RenderSettingsTokens();
   EnvironmentSettings e;
   e.file = ValueGetOr(GetRenderSetting(t.environmentMap, std::string()), std::string());
@@ -672,6 +675,12 @@ Expected<void> GlRenderDelegate::PrepareEnvironment() {
   e.samples = ValueGetOr(GetRenderSetting(t.environmentSamples, e.samples), e.samples);
   e.lutSize = ValueGetOr(GetRenderSetting(t.brdfLutSize, e.lutSize), e.lutSize);
   e.reference = ReferenceSamples() > 0;
+  return e;
+}
+
+Expected<void> GlRenderDelegate::PrepareEnvironment() {
+  const auto& t = RenderSettingsTokens();
+  const EnvironmentSettings e = CurrentEnvironmentSettings();
   // Per-pass uniform values, resolved once here rather than at every program switch.
   _envIntensity = ValueGetOr(GetRenderSetting(t.environmentIntensity, 1.0f), 1.0f);
   _envRotation = EnvironmentRotation(ValueGetOr(GetRenderSetting(t.environmentRotation, 0.0f), 0.0f));

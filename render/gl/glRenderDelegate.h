@@ -158,6 +158,8 @@ class GlRenderDelegate : public RenderDelegate {
   /// Builds the environment the settings name (environmentMap, environmentCubeSize,
   /// environmentSamples, brdfLutSize; referenceSamples > 0 adds the sampling CDFs). Cached.
   Expected<void> PrepareEnvironment();
+  /// The environment settings the render settings name now.
+  EnvironmentSettings CurrentEnvironmentSettings() const;
   const GlEnvironment& Environment() const { return _environment; }
   /// First of GlEnvironment::kUnitCount texture units reserved for the environment (the
   /// highest units; materials use units from 0).

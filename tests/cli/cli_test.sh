@@ -96,6 +96,18 @@ check ibl_multiscatter bash -c "'$hdgltf' render '$work/spheres.glb' --ibl-multi
 check exr_metadata bash -c "'$hdgltf' render '$work/spheres.glb' --env '$work/env.exr' -o '$work/meta.exr' --aov color,depth --width 16 --height 16 -q && info=\$(oiiotool --info -v '$work/meta.exr') && echo \"\$info\" | grep -q 'hdgltf:environment' && echo \"\$info\" | grep -q 'hdgltf:camera' && echo \"\$info\" | grep -q 'hdgltf:quality'"
 check texture_levels bash -c "'$scenegen' materials '$work/levels.glb' >/dev/null && out=\$('$hdgltf' render '$work/levels.glb' -o '$work/levels.png' --width 64 --height 64) && '$hdgltf' render '$work/levels.glb' -o '$work/levels_all.png' --width 64 --height 64 --all-texture-levels -q && cmp '$work/levels.png' '$work/levels_all.png' && echo \"\$out\" | grep -Eq '[1-9][0-9]* finer mip levels not needed'"
 
+# The launcher (bin/hdgltf) runs bin/hdgltf-core with glibc's huge-page malloc tunable,
+# keeping the user's tunables; a stand-in core script shows what it receives.
+mkdir -p "$work/launch" && cp "$hdgltf" "$work/launch/hdgltf"
+printf '#!/bin/sh\necho "$GLIBC_TUNABLES|$*"\n' > "$work/launch/hdgltf-core" && chmod +x "$work/launch/hdgltf-core"
+check launcher_sets_tunable bash -c "[ \"\$(env -u GLIBC_TUNABLES '$work/launch/hdgltf' render -o x.png)\" = 'glibc.malloc.hugetlb=1|render -o x.png' ]"
+check launcher_appends_tunable bash -c "[ \"\$(GLIBC_TUNABLES=glibc.malloc.arena_max=2 '$work/launch/hdgltf')\" = 'glibc.malloc.arena_max=2:glibc.malloc.hugetlb=1|' ]"
+check launcher_keeps_user_choice bash -c "[ \"\$(GLIBC_TUNABLES=glibc.malloc.hugetlb=0 '$work/launch/hdgltf')\" = 'glibc.malloc.hugetlb=0|' ]"
+check launcher_opt_out bash -c "[ \"\$(env -u GLIBC_TUNABLES HDGLTF_HUGEPAGES=0 '$work/launch/hdgltf')\" = '|' ]"
+rm "$work/launch/hdgltf-core"
+check launcher_missing_core expect_exit 1 "cannot run" "$work/launch/hdgltf" --version
+check launcher_same_image bash -c "'$hdgltf' render -o '$work/thp.png' --width 48 --height 32 -q && HDGLTF_HUGEPAGES=0 '$hdgltf' render -o '$work/nothp.png' --width 48 --height 32 -q && cmp '$work/thp.png' '$work/nothp.png'"
+
 # 7. Plugins are found only through plugInfo.json: a copy of the core library elsewhere
 #    (LD_LIBRARY_PATH wins over the build RPATH) has no install-location plugins.
 mkdir -p "$work/isolated/lib"

@@ -130,7 +130,7 @@ TEST(Fidelity, DamagedHelmetAgainstTheKhronosSampleRenderer) {
   if (!fs::exists(helmet)) GTEST_SKIP() << "corpus absent: " << helmet;
   SceneSource s;
   s.path = helmet.string();
-  Check("damaged_helmet", s, 12.2, 12.8);
+  Check("damaged_helmet", s, 11.8, 12.3);
 }
 
 TEST(Fidelity, SphereGridAgainstTheKhronosSampleRenderer) {

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -42,9 +43,9 @@ struct Loaded {
   std::unique_ptr<RenderIndex> index;
 };
 
-std::unique_ptr<Loaded> Load(const SceneSource& src) {
+std::unique_ptr<Loaded> Load(const SceneSource& src, const SceneLoadOptions& options = {}) {
   auto l = std::make_unique<Loaded>();
-  auto ok = l->scene->Load(src, {});
+  auto ok = l->scene->Load(src, options);
   EXPECT_TRUE(ok) << (ok ? "" : ok.error().ToString());
   if (!ok) return nullptr;
   l->index = std::make_unique<RenderIndex>(l->renderDelegate);
@@ -145,7 +146,9 @@ TEST(GltfSceneDelegate, PrimitiveWithoutMaterialGetsTheSpecDefault) {
 }
 
 TEST(GltfSceneDelegate, ImagesAreDecodedOnlyWhenAsked) {
-  auto l = Load(FromWriter(scenegen::BuildTexturedQuadScene(), "quad"));
+  SceneLoadOptions lazy;
+  lazy.prefetchImages = false;
+  auto l = Load(FromWriter(scenegen::BuildTexturedQuadScene(), "quad"), lazy);
   ASSERT_TRUE(l);
   EXPECT_EQ(l->scene->GetDecodedImageCount(), 0u);
   const auto textures = l->index->GetBprimIds(PrimTypeTokens().texture);
@@ -159,6 +162,41 @@ TEST(GltfSceneDelegate, ImagesAreDecodedOnlyWhenAsked) {
   EXPECT_EQ(l->scene->GetDecodedImageCount(), 1u);
   l->scene->Get(textures[0], TextureTokens().image);
   EXPECT_EQ(l->scene->GetDecodedImageCount(), 1u);  // decoded once
+}
+
+// By default the images visible prims need decode in the background from the end of Load;
+// a sync asking for them meanwhile gets the same, once-decoded image. Hidden prims' images
+// are not prefetched.
+TEST(GltfSceneDelegate, PrefetchDecodesTheVisiblePrimsImagesOnce) {
+  scenegen::GltfWriter w = scenegen::BuildTexturedQuadScene();
+  auto l = Load(FromWriter(w, "quad"));
+  ASSERT_TRUE(l);
+  const auto textures = l->index->GetBprimIds(PrimTypeTokens().texture);
+  ASSERT_EQ(textures.size(), 1u);
+  std::vector<std::shared_ptr<const ImageData>> seen(4);
+  std::vector<std::thread> threads;
+  for (auto& s : seen) {
+    threads.emplace_back([&] {
+      const Value v = l->scene->Get(textures[0], TextureTokens().image);
+      if (auto* img = ValueGet<std::shared_ptr<const ImageData>>(v)) s = *img;
+    });
+  }
+  for (auto& t : threads) t.join();
+  for (const auto& s : seen) EXPECT_EQ(s, seen[0]);
+  ASSERT_TRUE(seen[0]);
+  EXPECT_EQ(l->scene->GetImagesDecoded(), 1);
+  EXPECT_EQ(l->scene->GetDecodedImageCount(), 1u);
+  // The same quad hidden (KHR_node_visibility): nothing to prefetch, nothing decoded.
+  w.Json()["nodes"][0]["extensions"]["KHR_node_visibility"]["visible"] = false;
+  w.Json()["extensionsUsed"] = {"KHR_node_visibility"};
+  auto hidden = Load(FromWriter(w, "hidden"));
+  ASSERT_TRUE(hidden);
+  EXPECT_EQ(hidden->scene->GetDecodedImageCount(), 0u);
+  // Destroying the delegate right after Load waits for its decodes (no use after free).
+  for (int i = 0; i < 3; ++i) {
+    GltfSceneDelegate d;
+    ASSERT_TRUE(d.Load(FromWriter(scenegen::BuildDemoScene(), "demo"), {}));
+  }
 }
 
 TEST(GltfSceneDelegate, MaterialEditMarksOnlyThatMaterial) {

@@ -55,6 +55,10 @@ struct SceneLoadOptions {
   std::string sceneName;      ///< when set, selects the scene by name
   double time = -1.0;         ///< animation time in seconds; < 0: the pose the nodes author (no animation)
   int refineLevel = -1;       ///< 0..8: overrides the refine level of every subdivided mesh
+  /// Start decoding, in the background, the images the visible prims' materials read as soon
+  /// as the scene is loaded (a renderer's Sync then finds them decoded or waits for them),
+  /// so decoding overlaps with what the host does next (creating the GL context).
+  bool prefetchImages = true;
 };
 
 class HDGLTF_API SceneDelegate {
