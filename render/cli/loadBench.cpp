@@ -207,11 +207,8 @@ Expected<Sample> MeasureOnce(const fs::path& path) {
     if (!scene) return scene.error();
     SceneSource src;
     src.path = path.string();
-    // Phases measured one after the other: no background decode during the load.
-    SceneLoadOptions phases;
-    phases.prefetchImages = false;
     const auto t0 = Clock::now();
-    if (auto ok = (*scene)->Load(src, phases); !ok) return ok.error();
+    if (auto ok = (*scene)->Load(src, {}); !ok) return ok.error();  // no prefetch: phases one after the other
     const auto t1 = Clock::now();
     RecordingRenderDelegate rd;
     RenderIndex index(rd);

@@ -90,6 +90,7 @@ int RunRender(const std::string& input, const std::string& output, cli::RenderOp
     else load.sceneName = scene;
   }
   load.time = time;
+  load.prefetchImages = true;  // a render follows: decode while the GL context is created
   options.refineLevel = refineLevel;  // the render setting, as Hydra applies refineLevel
   if (auto ok = host.Open(SourceFor(input), load); !ok) return Fail(ok.error());
   if (auto ok = host.CreateRenderer(); !ok) return Fail(ok.error());

@@ -146,9 +146,7 @@ TEST(GltfSceneDelegate, PrimitiveWithoutMaterialGetsTheSpecDefault) {
 }
 
 TEST(GltfSceneDelegate, ImagesAreDecodedOnlyWhenAsked) {
-  SceneLoadOptions lazy;
-  lazy.prefetchImages = false;
-  auto l = Load(FromWriter(scenegen::BuildTexturedQuadScene(), "quad"), lazy);
+  auto l = Load(FromWriter(scenegen::BuildTexturedQuadScene(), "quad"));  // no prefetch by default
   ASSERT_TRUE(l);
   EXPECT_EQ(l->scene->GetDecodedImageCount(), 0u);
   const auto textures = l->index->GetBprimIds(PrimTypeTokens().texture);
@@ -164,12 +162,14 @@ TEST(GltfSceneDelegate, ImagesAreDecodedOnlyWhenAsked) {
   EXPECT_EQ(l->scene->GetDecodedImageCount(), 1u);  // decoded once
 }
 
-// By default the images visible prims need decode in the background from the end of Load;
-// a sync asking for them meanwhile gets the same, once-decoded image. Hidden prims' images
-// are not prefetched.
+// With prefetchImages the images visible prims need decode in the background from the end
+// of Load; a sync asking for them meanwhile gets the same, once-decoded image. Hidden prims'
+// images are not prefetched.
 TEST(GltfSceneDelegate, PrefetchDecodesTheVisiblePrimsImagesOnce) {
   scenegen::GltfWriter w = scenegen::BuildTexturedQuadScene();
-  auto l = Load(FromWriter(w, "quad"));
+  SceneLoadOptions prefetch;
+  prefetch.prefetchImages = true;
+  auto l = Load(FromWriter(w, "quad"), prefetch);
   ASSERT_TRUE(l);
   const auto textures = l->index->GetBprimIds(PrimTypeTokens().texture);
   ASSERT_EQ(textures.size(), 1u);
@@ -189,13 +189,13 @@ TEST(GltfSceneDelegate, PrefetchDecodesTheVisiblePrimsImagesOnce) {
   // The same quad hidden (KHR_node_visibility): nothing to prefetch, nothing decoded.
   w.Json()["nodes"][0]["extensions"]["KHR_node_visibility"]["visible"] = false;
   w.Json()["extensionsUsed"] = {"KHR_node_visibility"};
-  auto hidden = Load(FromWriter(w, "hidden"));
+  auto hidden = Load(FromWriter(w, "hidden"), prefetch);
   ASSERT_TRUE(hidden);
   EXPECT_EQ(hidden->scene->GetDecodedImageCount(), 0u);
   // Destroying the delegate right after Load waits for its decodes (no use after free).
   for (int i = 0; i < 3; ++i) {
     GltfSceneDelegate d;
-    ASSERT_TRUE(d.Load(FromWriter(scenegen::BuildDemoScene(), "demo"), {}));
+    ASSERT_TRUE(d.Load(FromWriter(scenegen::BuildDemoScene(), "demo"), prefetch));
   }
 }
 

@@ -57,8 +57,9 @@ struct SceneLoadOptions {
   int refineLevel = -1;       ///< 0..8: overrides the refine level of every subdivided mesh
   /// Start decoding, in the background, the images the visible prims' materials read as soon
   /// as the scene is loaded (a renderer's Sync then finds them decoded or waits for them),
-  /// so decoding overlaps with what the host does next (creating the GL context).
-  bool prefetchImages = true;
+  /// so decoding overlaps with what the host does next (creating the GL context). For hosts
+  /// that render next (`hdgltf render` sets it); off, images decode only when asked for.
+  bool prefetchImages = false;
 };
 
 class HDGLTF_API SceneDelegate {
