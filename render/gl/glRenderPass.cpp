@@ -175,9 +175,11 @@ void GlRenderPass::PrepareTextures(const RenderPassState& state, const std::vect
       int level = 0;
       const GlMesh& m = *d.mesh;
       const int set = slot.uvSet;
+      // Already on the GPU from level 0: no view can need more, nothing to bound.
+      const bool complete = !tex->_needsUpload && tex->_uploadedBase == 0;
       // Only plain mipmapped lookups of a triangle mesh's TEXCOORD_n are bounded; anything
       // else (computed coordinates, no mipmaps, points and lines) keeps every level.
-      if (skip && slot.sampler.mip != SamplerState::Mip::None && set >= 0 && set < 4 && m._kind == PrimitiveKind::Triangles &&
+      if (!complete && skip && slot.sampler.mip != SamplerState::Mip::None && set >= 0 && set < 4 && m._kind == PrimitiveKind::Triangles &&
           m._st[set].size() == m._points.size() && !m._points.empty()) {
         auto same = [&](const Key& k) {
           return k.set == set && k.w == tex->_width && k.h == tex->_height && k.area == slot.uvAreaScale && k.minScale == slot.uvMinScale;
@@ -247,7 +249,7 @@ void GlRenderPass::DrawScene(const RenderPassState& state, bool colorPass) {
 
   // Each draw sorted on its own: opaque and mask first, then blend back to front.
   std::vector<Draw> opaque, blended;
-  for (const Draw& d : CollectDraws(state)) (d.material->_compiled.alphaMode == 2 ? blended : opaque).push_back(d);
+  for (const Draw& d : _draws) (d.material->_compiled.alphaMode == 2 ? blended : opaque).push_back(d);
   // Back to front: most negative view z first; ties by path keep the order deterministic.
   std::stable_sort(blended.begin(), blended.end(), [](const Draw& a, const Draw& b) { return a.depth < b.depth; });
 
@@ -381,7 +383,10 @@ void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector&
     _delegate.ReportError("MSAA " + std::to_string(requested) + " is more than this GL driver supports; using " + std::to_string(samples));
   }
   EnsureTargets(width, height, samples, aovs);
-  PrepareTextures(state, CollectDraws(state), width, height);
+  // Collected once per Execute: the MSAA id pass and the reference frames (their jitter
+  // moves only the projection) draw the same list.
+  _draws = CollectDraws(state);
+  PrepareTextures(state, _draws, width, height);
   const glm::vec4 clear = ValueGetOr(_delegate.GetRenderSetting(RenderSettingsTokens().clearColor, glm::vec4(0.0f)), glm::vec4(0.0f));
   glm::dmat4 viewRotation = state.viewMatrix;
   viewRotation[3] = glm::dvec4(0, 0, 0, 1);

@@ -49,6 +49,7 @@ class GlRenderPass : public RenderPass {
   GlRenderBuffer* _depth = nullptr;
   GlRenderBuffer* _displayColor = nullptr;
   FramebufferHandle _displayFbo;
+  std::vector<Draw> _draws;  // this Execute's draws (CollectDraws)
   int _refSamplesPerFrame = 0, _refFrame = 0;  // reference-mode uniforms of the frame drawn
 };
 
