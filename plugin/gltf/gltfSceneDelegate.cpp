@@ -1349,4 +1349,40 @@ Expected<void> GltfSceneDelegate::SetNodeVisible(const std::string& nodeName, bo
   return {};
 }
 
+Expected<void> GltfSceneDelegate::SetImage(const std::string& image, std::vector<std::uint8_t> encoded) {
+  FinishPrefetch();  // no decode of the old bytes is in flight while they are replaced
+  int index = -1;
+  for (std::size_t i = 0; i < _model->images.size() && index < 0; ++i) {
+    if (!image.empty() && _model->images[i].name == image) index = int(i);
+  }
+  if (index < 0 && !image.empty() && image.size() < 10 &&
+      std::all_of(image.begin(), image.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+    const int i = std::stoi(image);
+    if (std::size_t(i) < _model->images.size()) index = i;
+  }
+  if (index < 0) return MakeError(ErrorCode::InvalidValue, "no image named '" + image + "' in the scene", _file);
+  tinygltf::Image& img = _model->images[index];
+  const std::string ptr = "/images/" + std::to_string(index);
+  if (auto ok = ProbeImage(encoded.data(), encoded.size(), image, img.mimeType); !ok) {
+    return MakeError(ErrorCode::ImageIO, ok.error().message + " (replacement for " + ptr + ")", _file, ptr);
+  }
+  if (_encodedImages.size() < _model->images.size()) _encodedImages.resize(_model->images.size());
+  EncodedImage& e = _encodedImages[index];
+  e.owned = std::move(encoded);
+  e.data = e.owned.data();
+  e.size = e.owned.size();
+  // The bytes no longer come from a file: no source path, and the format is sniffed again.
+  img.uri.clear();
+  img.mimeType.clear();
+  for (auto& [path, tex] : _textures) {
+    if (tex->imageIndex != index) continue;
+    auto fresh = std::make_unique<Texture>();
+    fresh->imageIndex = index;
+    fresh->colorSpace = tex->colorSpace;
+    tex = std::move(fresh);
+    if (_index && _insertedTextures.count(path)) _index->GetChangeTracker().MarkBprimDirty(path, BprimDirtyBits::DirtyTexture);
+  }
+  return {};
+}
+
 }  // namespace hdgltf::gltf

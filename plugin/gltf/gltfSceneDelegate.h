@@ -74,6 +74,10 @@ class GltfSceneDelegate : public SceneDelegate {
   Expected<void> SetNodeLocalTransform(const std::string& nodeName, const glm::dmat4& local) override;
   /// Shows or hides a glTF node and its descendants; marks their rprims DirtyVisibility.
   Expected<void> SetNodeVisible(const std::string& nodeName, bool visible) override;
+  /// Replaces a glTF image's encoded bytes (checked from the header now, decoded when next
+  /// asked for); marks DirtyTexture on the texture bprims that read it. Materials keep their
+  /// programs: the texture prim paths do not change.
+  Expected<void> SetImage(const std::string& image, std::vector<std::uint8_t> encoded) override;
 
   /// Posing statistics of the last Load: animation channels sampled, prims morphed / skinned.
   int GetAnimationChannelsApplied() const { return _animationChannelsApplied; }

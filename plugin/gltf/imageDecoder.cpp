@@ -86,9 +86,9 @@ ProgressiveJpeg ProbeProgressiveJpeg(const std::uint8_t* b, std::size_t n) {
 
 }  // namespace
 
-
-Expected<std::shared_ptr<const ImageData>> DecodeImage(const std::uint8_t* bytes, std::size_t size, const std::string& nameHint,
-                                                       const std::string& mimeType, const Token& colorSpace) {
+// Opens the image and checks its header; reads the pixels unless `headerOnly`.
+static Expected<std::shared_ptr<const ImageData>> Decode(const std::uint8_t* bytes, std::size_t size, const std::string& nameHint,
+                                                  const std::string& mimeType, const Token& colorSpace, bool headerOnly) {
   if (!bytes || size == 0) return MakeError(ErrorCode::ImageIO, "image has no data", nameHint);
   // OpenImageIO picks the reader by file name; glTF images are PNG or JPEG by mime type.
   std::string ext = ".png";
@@ -150,6 +150,7 @@ Expected<std::shared_ptr<const ImageData>> DecodeImage(const std::uint8_t* bytes
                                              std::to_string(decodedBytes >> 20) + " MiB (limit " + std::to_string(kMaxDecodedImageBytes >> 20) + " MiB)",
                      nameHint);
   }
+  if (headerOnly) return std::shared_ptr<const ImageData>(std::move(img));
   const bool tiled = spec.tile_width > 0;
   std::optional<Reservation> reservation;
   if (!early) reservation.emplace(tiled ? decodedBytes * 2 : decodedBytes + decodedBytes / 4);
@@ -167,6 +168,17 @@ Expected<std::shared_ptr<const ImageData>> DecodeImage(const std::uint8_t* bytes
   if (!ok) return MakeError(ErrorCode::ImageIO, "cannot decode image: " + in->geterror(), nameHint);
   in->close();
   return std::shared_ptr<const ImageData>(std::move(img));
+}
+
+Expected<std::shared_ptr<const ImageData>> DecodeImage(const std::uint8_t* bytes, std::size_t size, const std::string& nameHint,
+                                                       const std::string& mimeType, const Token& colorSpace) {
+  return Decode(bytes, size, nameHint, mimeType, colorSpace, false);
+}
+
+Expected<void> ProbeImage(const std::uint8_t* bytes, std::size_t size, const std::string& nameHint, const std::string& mimeType) {
+  auto header = Decode(bytes, size, nameHint, mimeType, Token(), true);
+  if (!header) return header.error();
+  return {};
 }
 
 }  // namespace hdgltf::gltf

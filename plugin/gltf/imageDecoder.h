@@ -19,4 +19,7 @@ inline constexpr std::size_t kMaxDecodedImageBytes = std::size_t(1) << 30;
 Expected<std::shared_ptr<const ImageData>> DecodeImage(const std::uint8_t* bytes, std::size_t size, const std::string& nameHint,
                                                        const std::string& mimeType, const Token& colorSpace);
 
+/// Checks that the bytes open as an image within the same limits, reading only the header.
+Expected<void> ProbeImage(const std::uint8_t* bytes, std::size_t size, const std::string& nameHint, const std::string& mimeType);
+
 }  // namespace hdgltf::gltf

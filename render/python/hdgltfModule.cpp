@@ -158,6 +158,11 @@ class Scene {
   void SetVisible(const std::string& node, bool visible) {
     if (auto ok = _host.GetSceneDelegate()->SetNodeVisible(node, visible); !ok) Throw(ok.error());
   }
+  void SetImage(const std::string& image, const py::bytes& encoded) {
+    const std::string_view b = encoded;
+    std::vector<std::uint8_t> bytes(b.begin(), b.end());
+    if (auto ok = _host.GetSceneDelegate()->SetImage(image, std::move(bytes)); !ok) Throw(ok.error());
+  }
 
   cli::Frame RenderFrame(int width, int height, const std::string& camera, int msaa, const std::string& view) {
     cli::RenderOptions o;
@@ -204,6 +209,9 @@ class Scene {
     for (const PrimPath& id : index.GetRprimIds()) out[py::str(id.GetString())] = index.GetRprim(id)->GetSyncCount();
     for (const PrimPath& id : index.GetSprimIds(PrimTypeTokens().material)) {
       out[py::str(id.GetString())] = index.GetSprim(PrimTypeTokens().material, id)->GetSyncCount();
+    }
+    for (const PrimPath& id : index.GetBprimIds(PrimTypeTokens().texture)) {
+      out[py::str(id.GetString())] = index.GetBprim(PrimTypeTokens().texture, id)->GetSyncCount();
     }
     return out;
   }
@@ -256,13 +264,15 @@ PYBIND11_MODULE(hdgltf, m) {
       .def("set_material_input", &Scene::SetMaterialInput, py::arg("node"), py::arg("input"), py::arg("value"))
       .def("set_transform", &Scene::SetTransform, py::arg("node"), py::arg("matrix"), "Local transform of a glTF node, by name")
       .def("set_visible", &Scene::SetVisible, py::arg("node"), py::arg("visible"))
+      .def("set_image", &Scene::SetImage, py::arg("image"), py::arg("data"),
+           "Replaces a glTF image (by name or index) with encoded bytes (PNG, JPEG, ...)")
       .def("render", &Scene::Render, py::arg("width") = 960, py::arg("height") = 540, py::arg("aov") = "displayColor",
            py::arg("camera") = "", py::arg("msaa") = 4, py::arg("view") = "",
            "Renders; returns (height, width, 4) float32: 'displayColor' (display-referred) or 'color' (scene-linear)")
       .def("render_to_file", &Scene::RenderToFile, py::arg("path"), py::arg("width") = 960, py::arg("height") = 540,
            py::arg("camera") = "", py::arg("msaa") = 4, py::arg("view") = "")
       .def("convert", &Scene::Convert, py::arg("output"), "Writes .usda / .mtlx / .json; returns the warnings")
-      .def("sync_counts", &Scene::SyncCounts, "How many times each rprim and material was synced")
+      .def("sync_counts", &Scene::SyncCounts, "How many times each rprim, material and texture was synced")
       .def("stats", &Scene::Stats)
       .def("diagnostics", &Scene::Diagnostics);
 }

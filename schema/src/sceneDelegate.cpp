@@ -55,6 +55,9 @@ Expected<void> SceneDelegate::SetNodeLocalTransform(const std::string&, const gl
 Expected<void> SceneDelegate::SetNodeVisible(const std::string&, bool) {
   return MakeError(ErrorCode::Unsupported, "this scene delegate does not support edits");
 }
+Expected<void> SceneDelegate::SetImage(const std::string&, std::vector<std::uint8_t>) {
+  return MakeError(ErrorCode::Unsupported, "this scene delegate does not support edits");
+}
 
 std::vector<glm::dmat4> ComputeInstanceTransforms(SceneDelegate& delegate, const PrimPath& rprimId) {
   const PrimPath instancer = delegate.GetInstancerId(rprimId);

@@ -318,6 +318,18 @@ TEST(GltfSceneDelegate, NodeCycleIsAnError) {
   EXPECT_EQ(e.jsonPointer, "/nodes/0");
 }
 
+TEST(GltfSceneDelegate, NodeWithTwoParentsIsAnError) {
+  // No cycle: nodes 1 and 2 both list node 0 as a child (the hierarchy must be a forest).
+  Error e = LoadError(TriangleGltf([](json& j) {
+    j["nodes"].push_back({{"children", {0}}});
+    j["nodes"].push_back({{"children", {0}}});
+    j["scenes"][0]["nodes"] = {1, 2};
+  }));
+  EXPECT_EQ(e.code, ErrorCode::InvalidGltf);
+  EXPECT_EQ(e.jsonPointer, "/nodes/0");
+  EXPECT_NE(e.ToString().find("test.gltf"), std::string::npos) << e.ToString();
+}
+
 TEST(GltfSceneDelegate, LinearFloatImagesKeepTheirDeclaredColorSpace) {
   // A base color texture stored as a float EXR that declares linear: honored (lin_rec709);
   // the same role in an 8-bit PNG stays sRGB whatever the file says.
@@ -427,6 +439,45 @@ TEST(GltfSceneDelegate, EditOfOneOfAHundredMaterialsResyncsOnlyThatMaterial) {
   ASSERT_TRUE(l->scene->SetMaterialParameter(P("/Materials/m57_57/surface"), Token("roughness"), 0.25f));
   EXPECT_EQ(l->index->SyncAll(), 1u);
   EXPECT_EQ(l->renderDelegate.log.events, std::vector<std::string>{"sprim:/Materials/m57_57"});
+}
+
+TEST(GltfSceneDelegate, ImageEditMarksOnlyTheTexturesThatReadIt) {
+  scenegen::GltfWriter w;
+  const int geo = w.AddGeometry(scenegen::MakePlane(1.0f, 1.0f));
+  for (int i = 0; i < 2; ++i) {
+    const int image = w.AddImage(scenegen::MakeChecker(8, 2, {255, 0, 0, 255}, {0, 0, std::uint8_t(255 * i), 255}), "img" + std::to_string(i));
+    const int mat = w.AddMaterial({{"name", "m" + std::to_string(i)}, {"pbrMetallicRoughness", {{"baseColorTexture", {{"index", w.AddTexture(image)}}}}}});
+    w.AddRootNode({{"name", "quad" + std::to_string(i)}, {"mesh", w.AddMesh(geo, mat)}});
+  }
+  auto l = Load(FromWriter(w, "images"));
+  ASSERT_TRUE(l);
+  l->index->SyncAll();
+  const PrimPath tex1 = P("/Textures/image1_srgb_texture");
+  const Value oldValue = l->scene->Get(tex1, TextureTokens().image);
+  const auto* old = ValueGet<std::shared_ptr<const ImageData>>(oldValue);
+  ASSERT_TRUE(old && *old);
+  EXPECT_EQ((*old)->width, 8);
+  l->renderDelegate.log.events.clear();
+  // By index ("1") as well as by name; the new image is 4x4 green.
+  const auto png = scenegen::EncodePng(scenegen::MakeChecker(4, 1, {0, 255, 0, 255}, {0, 255, 0, 255}));
+  ASSERT_TRUE(l->scene->SetImage("1", png));
+  EXPECT_EQ(l->index->SyncAll(), 1u);
+  EXPECT_EQ(l->renderDelegate.log.events, std::vector<std::string>{"bprim:" + tex1.GetString()});
+  const Value nowValue = l->scene->Get(tex1, TextureTokens().image);
+  const auto* now = ValueGet<std::shared_ptr<const ImageData>>(nowValue);
+  ASSERT_TRUE(now && *now);
+  EXPECT_EQ((*now)->width, 4);
+  EXPECT_EQ((*now)->pixels[1], 255);
+  EXPECT_EQ(ValueGetOr(l->scene->Get(tex1, TextureTokens().sourcePath), std::string("x")), "");
+  // Bad edits change nothing and say why, naming the image.
+  const auto unknown = l->scene->SetImage("nope", png);
+  ASSERT_FALSE(unknown);
+  EXPECT_NE(unknown.error().message.find("no image named 'nope'"), std::string::npos);
+  const std::vector<std::uint8_t> garbage(64, 0x42);
+  const auto bad = l->scene->SetImage("img0", garbage);
+  ASSERT_FALSE(bad);
+  EXPECT_EQ(bad.error().jsonPointer, "/images/0");
+  EXPECT_EQ(l->index->SyncAll(), 0u);
 }
 
 TEST(GltfSceneDelegate, OnlyTexturesOfVisiblePrimsEnterTheIndex) {

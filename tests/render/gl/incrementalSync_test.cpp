@@ -152,3 +152,32 @@ TEST(IncrementalSync, UntexturedSceneDecodesAndBindsNoTextures) {
   EXPECT_EQ(textured.Stat("texturesUploaded"), 1);
   EXPECT_GT(textured.Stat("textureBinds"), 0);
 }
+
+// An image edit re-syncs the one texture prim that reads it and re-uploads that texture only;
+// geometry and programs stay, and the frame shows the new image.
+TEST(IncrementalSync, ImageEditResyncsOnlyItsTexture) {
+  Fixture f;
+  ASSERT_TRUE(f.Init(scenegen::BuildTexturedQuadScene()));
+  const auto before = f.Frame();
+  const int meshes = f.Stat("meshesUploaded"), programs = f.Stat("programsCompiled"), textures = f.Stat("texturesUploaded");
+  EXPECT_EQ(textures, 1);
+  const auto green = scenegen::EncodePng(scenegen::MakeChecker(16, 2, {20, 200, 20, 255}, {20, 200, 20, 255}));
+  ASSERT_FALSE(green.empty());
+  ASSERT_TRUE(f.scene.SetImage("checker", green));
+  const auto after = f.Frame();
+  EXPECT_EQ(f.engine.GetLastSyncCount(), 1u);
+  const auto tex = f.index->GetBprimIds(PrimTypeTokens().texture);
+  ASSERT_EQ(tex.size(), 1u);
+  EXPECT_EQ(f.index->GetBprim(PrimTypeTokens().texture, tex[0])->GetSyncCount(), 2u);
+  EXPECT_EQ(f.Stat("meshesUploaded"), meshes);
+  EXPECT_EQ(f.Stat("programsCompiled"), programs);
+  EXPECT_EQ(f.Stat("texturesUploaded"), textures + 1);
+  EXPECT_EQ(f.scene.GetImagesDecoded(), 2);  // the old image and its replacement, once each
+  // The quad covers the centre: checker red or blue before, green after.
+  const std::size_t centre = (18 * 64 + 32) * 4;
+  EXPECT_LT(before[centre + 1], std::max(before[centre], before[centre + 2]));
+  EXPECT_GT(after[centre + 1], 2.0f * std::max(after[centre], after[centre + 2]));
+  // A third frame syncs nothing.
+  f.Frame();
+  EXPECT_EQ(f.engine.GetLastSyncCount(), 0u);
+}

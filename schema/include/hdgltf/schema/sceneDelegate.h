@@ -119,6 +119,9 @@ class HDGLTF_API SceneDelegate {
   /// Sets the local transform of the scene node named `nodeName` (its descendants follow).
   virtual Expected<void> SetNodeLocalTransform(const std::string& nodeName, const glm::dmat4& local);
   virtual Expected<void> SetNodeVisible(const std::string& nodeName, bool visible);
+  /// Replaces the encoded bytes (PNG, JPEG, ...) of the image named `image` (its name, or
+  /// its index in decimal); the texture prims that read it re-sync, nothing else.
+  virtual Expected<void> SetImage(const std::string& image, std::vector<std::uint8_t> encoded);
 };
 
 /// World transforms of every instance of `rprimId` per the instancing contract above;
