@@ -7,6 +7,9 @@
 #include <OpenImageIO/imageio.h>
 
 namespace hdgltf::io {
+namespace {
+constexpr int kPngCompressionLevel = 1;
+}  // namespace
 
 Expected<void> WriteImage(const std::string& path, int width, int height, const std::vector<ImageLayer>& layers,
                           const std::map<std::string, std::string>& metadata, const std::string& colorSpace) {
@@ -19,17 +22,20 @@ Expected<void> WriteImage(const std::string& path, int width, int height, const 
     const std::size_t pixels = std::size_t(width) * height;
     if (ext == ".png") {
       const ImageLayer& color = layers.front();
-      std::vector<float> rgba(pixels * 4, 1.0f);
+      // Quantized straight from the layer (missing channels read 1).
+      std::vector<std::uint8_t> bytes(pixels * 4, 255);
+      const int channels = std::min(color.channels, 4);
       for (std::size_t p = 0; p < pixels; ++p) {
-        for (int c = 0; c < std::min(color.channels, 4); ++c) rgba[p * 4 + c] = color.pixels[p * color.channels + c];
-      }
-      std::vector<std::uint8_t> bytes(pixels * 4);
-      for (std::size_t i = 0; i < bytes.size(); ++i) {
-        bytes[i] = std::uint8_t(std::lround(std::clamp(rgba[i], 0.0f, 1.0f) * 255.0f));
+        for (int c = 0; c < channels; ++c) {
+          bytes[p * 4 + c] = std::uint8_t(std::lround(std::clamp(color.pixels[p * color.channels + c], 0.0f, 1.0f) * 255.0f));
+        }
       }
       OIIO::ImageSpec spec(width, height, 4, OIIO::TypeDesc::UINT8);
       spec.attribute("oiio:ColorSpace", "sRGB");
       spec.attribute("Software", "hdgltf");
+      // zlib level 1: test images favour write speed (a quarter of level 6's time at 512x512,
+      // files about a fifth larger; docs/benchmarks.md). The pixels are the same either way.
+      spec.attribute("png:compressionLevel", kPngCompressionLevel);
       if (!out->open(path, spec) || !out->write_image(OIIO::TypeDesc::UINT8, bytes.data()) || !out->close()) {
         return MakeError(ErrorCode::ImageIO, "cannot write PNG: " + out->geterror(), path);
       }
