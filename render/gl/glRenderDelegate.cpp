@@ -17,39 +17,45 @@ void GlTexture::Sync(SceneDelegate* delegate, RenderParam*, DirtyBits* dirtyBits
   if (delegate && (*dirtyBits & BprimDirtyBits::DirtyTexture)) {
     const Value v = delegate->Get(GetId(), TextureTokens().image);  // decodes on first use
     auto* img = ValueGet<std::shared_ptr<const ImageData>>(v);
-    _image = img ? *img : nullptr;
-    _needsUpload = _image != nullptr;
-    _available = _image != nullptr;
-    _chain.reset();
+    _source = img ? *img : nullptr;
+    _needsUpload = _source != nullptr;
+    _available = _source != nullptr;
     _uploadedBase = -1;
-    _width = _image ? _image->width : 0;
-    _height = _image ? _image->height : 0;
-    // 8-bit sRGB and raw images get their mip chain here, in parallel with the other
-    // bprims' syncs (other color spaces need the delegate's OCIO conversion first).
-    const auto& cs = ColorSpaceTokens();
-    if (_image && _image->format == ImageData::Format::UInt8 &&
-        (_image->colorSpace.IsEmpty() || _image->colorSpace == cs.raw || _image->colorSpace == cs.srgb_texture)) {
-      const bool srgb = _image->colorSpace == cs.srgb_texture;
-      const std::size_t pixels = std::size_t(_image->width) * _image->height;
-      if (_image->channels >= 3) {
-        _chain = BuildMipChain(_image, _image->pixels.data(), _image->width, _image->height, MipChain::Format::UInt8,
-                               _image->channels, srgb);
-      } else {
-        // Gray and gray + alpha expand to RGBA, so hardware sRGB decode applies to them too.
-        auto rgba = std::make_shared<std::vector<std::uint8_t>>(pixels * 4);
-        for (std::size_t p = 0; p < pixels; ++p) {
-          const std::uint8_t* src = &_image->pixels[p * _image->channels];
-          std::uint8_t* d = &(*rgba)[p * 4];
-          d[0] = d[1] = d[2] = src[0];
-          d[3] = _image->channels == 2 ? src[1] : 255;
-        }
-        const std::uint8_t* base = rgba->data();
-        _chain = BuildMipChain(std::move(rgba), base, _image->width, _image->height, MipChain::Format::UInt8, 4, srgb);
-      }
-      _image.reset();  // the chain holds level 0
-    }
+    _uploadedChannels = 0;
+    _width = _source ? _source->width : 0;
+    _height = _source ? _source->height : 0;
+    BuildChain();
   }
   *dirtyBits = 0;
+}
+
+void GlTexture::BuildChain() {
+  _chain.reset();
+  _image = _source;
+  // 8-bit sRGB and raw images get their mip chain here, in parallel with the other bprims'
+  // syncs (other color spaces need the delegate's OCIO conversion first: EnsureMipChain).
+  const auto& cs = ColorSpaceTokens();
+  if (!_image || _image->format != ImageData::Format::UInt8 ||
+      !(_image->colorSpace.IsEmpty() || _image->colorSpace == cs.raw || _image->colorSpace == cs.srgb_texture)) {
+    return;
+  }
+  const bool srgb = _image->colorSpace == cs.srgb_texture;
+  const std::size_t pixels = std::size_t(_image->width) * _image->height;
+  if (_image->channels >= 3) {
+    _chain = BuildMipChain(_image, _image->pixels.data(), _image->width, _image->height, MipChain::Format::UInt8, _image->channels, srgb);
+  } else {
+    // Gray and gray + alpha expand to RGBA, so hardware sRGB decode applies to them too.
+    auto rgba = std::make_shared<std::vector<std::uint8_t>>(pixels * 4);
+    for (std::size_t p = 0; p < pixels; ++p) {
+      const std::uint8_t* src = &_image->pixels[p * _image->channels];
+      std::uint8_t* d = &(*rgba)[p * 4];
+      d[0] = d[1] = d[2] = src[0];
+      d[3] = _image->channels == 2 ? src[1] : 255;
+    }
+    const std::uint8_t* base = rgba->data();
+    _chain = BuildMipChain(std::move(rgba), base, _image->width, _image->height, MipChain::Format::UInt8, 4, srgb);
+  }
+  _image.reset();  // the chain holds level 0
 }
 
 void GlMaterial::SetNetwork(const MaterialNetwork& net, const GlRenderParam& param) {
@@ -302,7 +308,8 @@ std::vector<RenderSettingDescriptor> GlRenderDelegate::GetRenderSettingDescripto
           {"Split-sum BRDF table size", t.brdfLutSize, 64},
           {"Reference mode: Monte Carlo samples per pixel (0: the fast path)", t.referenceSamples, 0},
           {"Environment light with the Khronos Sample Renderer's multiple-scattering compensation", t.iblMultiScatter, false},
-          {"Upload textures only from the finest mip level the view can sample (the image is unchanged)", t.skipUnsampledTextureLevels, true}};
+          {"Upload textures only from the finest mip level the view can sample (the image is unchanged)", t.skipUnsampledTextureLevels, true},
+          {"Store raw textures read in one or two channels as R/RG (the image is unchanged)", t.packTextureChannels, true}};
 }
 
 std::map<std::string, Value> GlRenderDelegate::GetRenderStats() const {
@@ -311,6 +318,7 @@ std::map<std::string, Value> GlRenderDelegate::GetRenderStats() const {
           {"texturesUploaded", int(_texturesUploaded)},
           {"textureBytesUploaded", double(_textureBytesUploaded)},
           {"textureLevelsSkipped", int(_textureLevelsSkipped)},
+          {"texturesPacked", int(_texturesPacked)},
           {"meshesUploaded", int(_meshesUploaded)},
           {"drawCalls", int(_drawCalls)},
           {"textureBinds", int(_textureBinds)},
@@ -443,7 +451,12 @@ bool GlRenderDelegate::SkipsUnsampledTextureLevels() const {
   return ValueGetOr(GetRenderSetting(RenderSettingsTokens().skipUnsampledTextureLevels, true), true);
 }
 
-void GlRenderDelegate::UploadTexture(GlTexture& t, int finest) {
+bool GlRenderDelegate::PacksTextureChannels() const {
+  return ValueGetOr(GetRenderSetting(RenderSettingsTokens().packTextureChannels, true), true);
+}
+
+void GlRenderDelegate::UploadTexture(GlTexture& t, int finest, std::uint8_t channels) {
+  if (!t._chain && !t._image) t.BuildChain();  // released after an earlier complete upload
   EnsureMipChain(t);
   if (!t._chain) return;
   const MipChain& chain = *t._chain;
@@ -454,24 +467,73 @@ void GlRenderDelegate::UploadTexture(GlTexture& t, int finest) {
   t._texture.Reset(name);
   glBindTexture(GL_TEXTURE_2D, name);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  // 8-bit RGB and RGBA upload as they are (GL fills alpha 1 for RGB). sRGB is decided by the
-  // texture's role, never by bit depth. Every level comes from the CPU chain (the same box
-  // filter whichever level is the finest uploaded, so skipping levels changes no pixel).
   const bool u8 = chain.format == MipChain::Format::UInt8;
-  const GLint internal = u8 ? (chain.srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8) : GL_RGBA32F;
-  const GLenum format = chain.channels == 3 ? GL_RGB : GL_RGBA;
-  // Immutable storage for exactly the levels uploaded (one allocation in the driver).
+  const std::size_t elem = u8 ? 1 : 4;
+  const GLenum type = u8 ? GL_UNSIGNED_BYTE : GL_FLOAT;
+  // Channels the draws read and the chain stores (a missing alpha reads 1 without storage).
+  std::uint8_t stored = 0;
+  for (int c = 0; c < chain.channels; ++c) stored |= std::uint8_t(1u << c);
+  const std::uint8_t wanted = std::uint8_t(channels & stored);
+  int packed[4] = {0, 1, 2, 3};  // chain channel of each stored texture channel
+  int k = 0;
+  for (int c = 0; c < 4; ++c) {
+    if (wanted & (1u << c)) packed[k++] = c;
+  }
+  // A raw texture read in one or two channels (occlusion: R; metallic-roughness: G, B) is
+  // stored as R or RG and swizzled back; sRGB color textures keep RGB(A) for hardware decode.
+  const bool pack = PacksTextureChannels() && !chain.srgb && k >= 1 && k <= 2;
+  GLint internal;
+  GLenum format;
+  if (pack) {
+    internal = u8 ? (k == 1 ? GL_R8 : GL_RG8) : (k == 1 ? GL_R32F : GL_RG32F);
+    format = k == 1 ? GL_RED : GL_RG;
+  } else {
+    // 8-bit RGB and RGBA upload as they are (GL fills alpha 1 for RGB). sRGB is decided by
+    // the texture's role, never by bit depth.
+    internal = u8 ? (chain.srgb ? GL_SRGB8_ALPHA8 : GL_RGBA8) : GL_RGBA32F;
+    format = chain.channels == 3 ? GL_RGB : GL_RGBA;
+  }
+  // Every level comes from the CPU chain (the same box filter whichever level is the finest
+  // uploaded, so skipping levels changes no pixel). Immutable storage for exactly the levels
+  // uploaded (one allocation in the driver).
   const MipChain::Level& top = chain.levels[std::size_t(finest)];
   glTexStorage2D(GL_TEXTURE_2D, count - finest, GLenum(internal), top.width, top.height);
+  std::vector<std::uint8_t> band;  // packed rows, reused level to level
   for (int l = finest; l < count; ++l) {
     const MipChain::Level& level = chain.levels[std::size_t(l)];
-    glTexSubImage2D(GL_TEXTURE_2D, l - finest, 0, 0, level.width, level.height, format, u8 ? GL_UNSIGNED_BYTE : GL_FLOAT, level.data);
-    _textureBytesUploaded += chain.LevelBytes(std::size_t(l));
+    if (!pack) {
+      glTexSubImage2D(GL_TEXTURE_2D, l - finest, 0, 0, level.width, level.height, format, type, level.data);
+      _textureBytesUploaded += chain.LevelBytes(std::size_t(l));
+      continue;
+    }
+    const std::size_t texel = chain.BytesPerTexel(), out = elem * std::size_t(k);
+    const int rows = std::max(1, int((std::size_t(1) << 18) / (out * std::size_t(level.width))));  // ~256 KiB per band
+    band.resize(std::size_t(std::min(rows, level.height)) * std::size_t(level.width) * out);
+    for (int y = 0; y < level.height; y += rows) {
+      const int n = std::min(rows, level.height - y);
+      const std::uint8_t* src = level.data + std::size_t(y) * std::size_t(level.width) * texel;
+      const std::size_t texels = std::size_t(n) * std::size_t(level.width);
+      for (std::size_t i = 0; i < texels; ++i) {
+        for (int j = 0; j < k; ++j) std::memcpy(&band[i * out + std::size_t(j) * elem], src + i * texel + std::size_t(packed[j]) * elem, elem);
+      }
+      glTexSubImage2D(GL_TEXTURE_2D, l - finest, 0, y, level.width, n, format, type, band.data());
+    }
+    _textureBytesUploaded += std::size_t(level.width) * std::size_t(level.height) * out;
   }
+  // The sampler sees the channels where the shader reads them: each wanted one from its
+  // packed slot, the others as 0 (alpha 1). Unpacked textures keep the identity swizzle.
+  GLint swizzle[4] = {GL_RED, GL_GREEN, GL_BLUE, GL_ALPHA};
+  if (pack) {
+    for (int c = 0; c < 4; ++c) swizzle[c] = c == 3 ? GL_ONE : GL_ZERO;
+    for (int j = 0; j < k; ++j) swizzle[packed[j]] = j == 0 ? GL_RED : GL_GREEN;
+  }
+  glTexParameteriv(GL_TEXTURE_2D, GL_TEXTURE_SWIZZLE_RGBA, swizzle);
   _textureLevelsSkipped += std::uint64_t(finest);
   t._needsUpload = false;
   t._uploadedBase = finest;
-  if (finest == 0) t._chain.reset();  // everything is on the GPU now
+  t._uploadedChannels = pack ? std::uint8_t(wanted | (stored ^ 0xF)) : 0xF;
+  _texturesPacked += pack ? 1 : 0;
+  if (finest == 0) t._chain.reset();  // everything is on the GPU now (BuildChain makes it again if needed)
   ++_texturesUploaded;
 }
 

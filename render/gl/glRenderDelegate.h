@@ -48,12 +48,17 @@ class GlTexture : public Bprim {
   void Sync(SceneDelegate* delegate, RenderParam* param, DirtyBits* dirtyBits) override;
   bool IsAvailable() const { return _available; }
 
-  std::shared_ptr<const ImageData> _image;  // CPU pixels until the mip chain is built
-  std::optional<MipChain> _chain;           // upload form; kept while finer levels may be needed
+  /// (Re)builds the 8-bit sRGB/raw mip chain from _source (other formats: EnsureMipChain).
+  void BuildChain();
+
+  std::shared_ptr<const ImageData> _source;  // the decoded image (shared with the scene delegate)
+  std::shared_ptr<const ImageData> _image;   // CPU pixels until the mip chain is built
+  std::optional<MipChain> _chain;            // upload form; kept while finer levels may be needed
   int _width = 0, _height = 0;              // level 0
   bool _needsUpload = false;
   bool _available = false;  // decoded successfully (stays true after upload)
   int _uploadedBase = -1;   // finest level on the GPU (its level 0); -1: none uploaded
+  std::uint8_t _uploadedChannels = 0;  // channels (bit c = R, G, B, A) the GPU copy holds
   TextureHandle _texture;
 };
 
@@ -175,9 +180,13 @@ class GlRenderDelegate : public RenderDelegate {
   }
   /// Uploads `t` from mip level `finest` down (finer levels stay on the CPU, or are never
   /// uploaded). Called by the pass with the finest level its view can sample.
-  void UploadTexture(GlTexture& t, int finest);
+  /// Uploads levels finest..n. `channels` (bit c: R, G, B, A) are those the draws read: a
+  /// raw texture read in one or two channels is stored as R/RG, swizzled back in the sampler.
+  void UploadTexture(GlTexture& t, int finest, std::uint8_t channels = 0xF);
   /// Render setting skipUnsampledTextureLevels (default on).
   bool SkipsUnsampledTextureLevels() const;
+  /// Render setting packTextureChannels (default on).
+  bool PacksTextureChannels() const;
   void CountDraw() { ++_drawCalls; }
   void CountTextureBind() { ++_textureBinds; }
   /// Records an error once (shown by hosts through GetRenderStats()["errors"]).
@@ -235,7 +244,7 @@ class GlRenderDelegate : public RenderDelegate {
   std::map<std::string, color::GpuShaderProgram> _displayPrograms;  // by working|display|view
   GlDisplayTransform _displayTransform;
   std::map<Token, std::optional<color::CpuTransform>> _textureConversions;
-  std::uint64_t _programsCompiled = 0, _texturesUploaded = 0, _textureBytesUploaded = 0, _textureLevelsSkipped = 0, _meshesUploaded = 0, _drawCalls = 0, _textureBinds = 0;
+  std::uint64_t _programsCompiled = 0, _texturesUploaded = 0, _textureBytesUploaded = 0, _textureLevelsSkipped = 0, _texturesPacked = 0, _meshesUploaded = 0, _drawCalls = 0, _textureBinds = 0;
 };
 
 }  // namespace hdgltf::gl

@@ -156,6 +156,7 @@ void GlRenderPass::PrepareTextures(const RenderPassState& state, const std::vect
   const auto& types = PrimTypeTokens();
   const bool skip = _delegate.SkipsUnsampledTextureLevels();
   std::map<GlTexture*, int> finest;  // ordered by address only for the loop below; uploads are independent
+  std::map<GlTexture*, std::uint8_t> channels;  // union of the channels the draws read
   const glm::dmat4 viewProjection = state.projectionMatrix * state.viewMatrix;
   for (const Draw& d : draws) {
     const auto& slots = d.material->_compiled.textures;
@@ -196,10 +197,15 @@ void GlRenderPass::PrepareTextures(const RenderPassState& state, const std::vect
       }
       auto [it, inserted] = finest.emplace(tex, level);
       if (!inserted) it->second = std::min(it->second, level);
+      channels[tex] |= slot.channels;
     }
   }
   for (const auto& [tex, level] : finest) {
-    if (tex->_needsUpload || tex->_uploadedBase < 0 || level < tex->_uploadedBase) _delegate.UploadTexture(*tex, level);
+    const std::uint8_t read = channels[tex];
+    // A new view may need finer levels, an edited material more channels: upload again.
+    if (tex->_needsUpload || tex->_uploadedBase < 0 || level < tex->_uploadedBase || (read & ~tex->_uploadedChannels)) {
+      _delegate.UploadTexture(*tex, std::min(level, tex->_uploadedBase < 0 ? level : tex->_uploadedBase), read);
+    }
   }
 }
 

@@ -623,6 +623,29 @@ class Emitter {
     return isColor ? "hdToWorking(" + lookup + ")" : lookup;
   }
 
+  // Channels of image node k's lookup that the network reads: one for a float image; for a
+  // vector3/color3 image whose every consumer is an extract_vector3, just the extracted
+  // components (glTF metallic-roughness reads G and B); otherwise RGB, or RGBA for color4.
+  std::uint8_t ChannelsRead(int k, const Token& type, int channel) const {
+    const auto& types = NodeTypeTokens();
+    if (type == types.gltf_image_float) return std::uint8_t(1u << (channel >= 1 && channel <= 3 ? channel : 0));
+    if (type == types.gltf_image_color4) return 0xF;
+    std::uint8_t mask = 0;
+    for (const auto& [path, node] : _net.nodes) {
+      for (const auto& [input, connections] : node.inputConnections) {
+        for (const MaterialConnection& c : connections) {
+          if (c.upstreamNode != _pathOf[k]) continue;
+          if (node.nodeTypeId != types.extract_vector3) return 0x7;
+          auto it = node.parameters.find(NodeInputTokens().index);
+          const int index = it == node.parameters.end() ? -1 : AsInt(it->second, -1);
+          if (index < 0 || index > 2) return 0x7;  // unset or unreadable: assume all three
+          mask |= std::uint8_t(1u << index);
+        }
+      }
+    }
+    return mask ? mask : 0x7;
+  }
+
   bool EmitNode(int k, const MaterialNode& n, const NodeDefinition& def) {
     const auto& types = NodeTypeTokens();
     const auto& in = NodeInputTokens();
@@ -665,6 +688,7 @@ class Emitter {
         swz = ".rgb";
         glslOut = "vec3";
       }
+      if (!tex.empty()) _out.textures.back().channels = ChannelsRead(k, type, AsInt(Structural(k, n, def, in.channel), -1));
       c << "  " << glslOut << " " << K << "out = " << (tex.empty() ? fallback : "(" + tex + ")" + swz);
       if (!factor.empty()) c << " * " << factor;
       c << ";\n";
@@ -674,6 +698,7 @@ class Emitter {
         c << "  vec3 " << K << "out = HD_NG;\n";  // no map: the geometric normal
       } else {
         _out.usesNormalMap = true;
+        _out.textures.back().channels = 0x7;  // xyz
         const std::string scale = In(k, n, def, in.normal_scale);
         c << "  vec3 " << K << "tn = (" << tex << ").rgb * 2.0 - 1.0;\n";
         c << "  " << K << "tn.xy *= " << scale << ";\n";

@@ -48,6 +48,7 @@ struct CompiledNetwork {
     int uvSet = -1;            ///< TEXCOORD_n it is sampled with; -1: a computed coordinate
     double uvAreaScale = 1.0;  ///< area factor of its placement (|scale.x * scale.y|)
     double uvMinScale = 1.0;   ///< min(|scale.x|, |scale.y|) of its placement
+    std::uint8_t channels = 0xF;  ///< bit c: the network reads channel c (R, G, B, A) of the lookup
   };
   std::vector<TextureSlot> textures;
   std::uint32_t texcoordSetsRead = 0;  ///< bit n: reads TEXCOORD_n

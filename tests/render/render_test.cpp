@@ -10,6 +10,8 @@
 #include "gltfWriter.h"
 #include "host.h"
 #include "hdgltf/schema/nodeRegistry.h"
+#include "hdgltf/schema/renderIndex.h"
+#include "hdgltf/schema/tokens.h"
 #include "programKeys.h"
 #include "../support/renderHelpers.h"
 #include "imageOutput.h"
@@ -366,4 +368,79 @@ TEST(Render, ACloserViewUploadsTheFinerLevelsItNeeds) {
   ASSERT_FALSE(large.pixels.empty());
   EXPECT_GT(large.bytes, small.bytes);  // the texture went up again from a finer level
   EXPECT_LE(MaxAbsDifference(large.pixels, RenderLevelsFresh(512, true).pixels), 1e-6f);
+}
+
+// Raw textures read in one or two channels are stored as R/RG and swizzled back: the image
+// does not change, fewer bytes go up, and an edit that reads another channel uploads again.
+namespace {
+
+scenegen::GltfWriter PackedChannelsQuad() {
+  scenegen::GltfWriter w;
+  // Every channel differs, so a channel read from the wrong slot shows.
+  const int occlusion = w.AddImage(scenegen::MakeChecker(64, 4, {200, 40, 120, 255}, {90, 160, 30, 255}), "occlusion");
+  const int mr = w.AddImage(scenegen::MakeChecker(64, 8, {250, 60, 20, 255}, {10, 200, 230, 255}), "metalRough");
+  const int base = w.AddImage(scenegen::MakeChecker(64, 2, {230, 200, 40, 255}, {30, 60, 200, 255}), "base");
+  nlohmann::json pbr;
+  pbr["baseColorTexture"]["index"] = w.AddTexture(base);
+  pbr["metallicRoughnessTexture"]["index"] = w.AddTexture(mr);
+  nlohmann::json material;
+  material["name"] = "packed";
+  material["pbrMetallicRoughness"] = pbr;
+  material["occlusionTexture"]["index"] = w.AddTexture(occlusion);
+  const int mat = w.AddMaterial(material);
+  const int mesh = w.AddMesh(w.AddGeometry(scenegen::MakePlane(2.0f, 1.0f)), mat, "quad");
+  w.AddRootNode({{"name", "quad"}, {"mesh", mesh}, {"rotation", {0.7071068, 0.0, 0.0, 0.7071068}}});
+  const int cam = w.AddCamera({{"type", "perspective"}, {"perspective", {{"yfov", 0.9}, {"znear", 0.1}}}});
+  w.AddRootNode({{"name", "camera"}, {"camera", cam}, {"translation", {0.0, 0.0, 2.6}}});
+  return w;
+}
+
+struct PackedRender {
+  std::vector<float> pixels;
+  int packed = -1, uploads = -1;
+  double bytes = 0;
+};
+
+PackedRender RenderPacked(cli::Host& host, bool pack) {
+  host.GetRenderDelegate()->SetRenderSetting(RenderSettingsTokens().packTextureChannels, pack);
+  auto f = host.Render(Small(96, 96));
+  EXPECT_TRUE(f) << (f ? "" : f.error().ToString());
+  if (!f) return {};
+  const auto stats = host.GetRenderDelegate()->GetRenderStats();
+  return {f->aovs[0].pixels, ValueGetOr(stats.at("texturesPacked"), -1), ValueGetOr(stats.at("texturesUploaded"), -1),
+          ValueGetOr(stats.at("textureBytesUploaded"), 0.0)};
+}
+
+// The occlusion image node of the quad's material.
+PrimPath OcclusionNode(cli::Host& host) {
+  const auto materials = host.GetRenderIndex()->GetSprimIds(PrimTypeTokens().material);
+  EXPECT_EQ(materials.size(), 1u);
+  return materials.empty() ? PrimPath() : materials[0].AppendChild("occlusion_texture");
+}
+
+}  // namespace
+
+TEST(Render, PackedTextureChannelsChangeNoPixel) {
+  PackedRender packed, full;
+  cli::Host a(BuildRegistry()), b(BuildRegistry());
+  ASSERT_TRUE(a.Open(FromWriter(PackedChannelsQuad(), "packed"), {}));
+  ASSERT_TRUE(a.CreateRenderer());
+  ASSERT_TRUE(b.Open(FromWriter(PackedChannelsQuad(), "packed"), {}));
+  ASSERT_TRUE(b.CreateRenderer());
+  packed = RenderPacked(a, true);
+  full = RenderPacked(b, false);
+  ASSERT_FALSE(packed.pixels.empty());
+  EXPECT_EQ(packed.packed, 2);  // occlusion (R) and metallic-roughness (G, B); base color stays sRGB RGB
+  EXPECT_EQ(full.packed, 0);
+  EXPECT_LT(packed.bytes, full.bytes);
+  EXPECT_EQ(MaxAbsDifference(packed.pixels, full.pixels), 0.0f);
+
+  // Occlusion read from G instead of R: the texture goes up again with that channel.
+  const int uploads = packed.uploads;
+  ASSERT_TRUE(a.GetSceneDelegate()->SetMaterialParameter(OcclusionNode(a), Token("channel"), 1));
+  ASSERT_TRUE(b.GetSceneDelegate()->SetMaterialParameter(OcclusionNode(b), Token("channel"), 1));
+  const PackedRender packedG = RenderPacked(a, true), fullG = RenderPacked(b, false);
+  EXPECT_EQ(packedG.uploads, uploads + 1);
+  EXPECT_GT(MaxAbsDifference(packedG.pixels, packed.pixels), 0.01f);  // the edit shows
+  EXPECT_EQ(MaxAbsDifference(packedG.pixels, fullG.pixels), 0.0f);
 }
