@@ -111,6 +111,7 @@ Expected<Frame> Host::Render(const RenderOptions& options) {
   _renderer->SetRenderSetting(settings.environmentSamples, options.environmentSamples);
   _renderer->SetRenderSetting(settings.brdfLutSize, options.brdfLutSize);
   _renderer->SetRenderSetting(settings.referenceSamples, options.referenceSamples);
+  _renderer->SetRenderSetting(settings.referenceNoiseTarget, options.referenceNoiseTarget);
   _renderer->SetRenderSetting(settings.iblMultiScatter, options.iblMultiScatter);
   _renderer->SetRenderSetting(settings.skipUnsampledTextureLevels, !options.allTextureLevels);
   _renderer->SetRenderSetting(settings.clearColor, options.background);
@@ -196,6 +197,7 @@ Expected<Frame> Host::Render(const RenderOptions& options) {
     if (!envError.empty()) return MakeError(ErrorCode::ImageIO, envError);
     frame.referenceSamples = options.referenceSamples > 0 ? ValueGetOr(stat("referenceSamples"), 0) : 0;
     frame.referenceNoise = options.referenceSamples > 0 ? ValueGetOr(stat("referenceNoise"), 0.0) : 0.0;
+    frame.referenceRelativeNoise = options.referenceSamples > 0 ? ValueGetOr(stat("referenceRelativeNoise"), 0.0) : 0.0;
   }
   frame.workingSpace = color->workingSpace;
   frame.display = color->display;

@@ -41,6 +41,7 @@ struct RenderOptions {
   int environmentSamples = 64;
   int brdfLutSize = 64;
   int referenceSamples = 0;            ///< > 0: the brute-force reference mode
+  float referenceNoiseTarget = 0.0f;   ///< > 0: stop the reference once its relative noise is this low
   bool iblMultiScatter = false;        ///< the Khronos renderer's IBL energy compensation
   bool allTextureLevels = false;       ///< upload every mip level, also those the view cannot sample
   glm::vec4 background{0.0f};          ///< linear RGBA behind the asset; alpha 0: the environment
@@ -59,6 +60,7 @@ struct Frame {
   std::string display, view; ///< of the displayColor AOV
   int referenceSamples = 0;   ///< samples per pixel the reference mode took (0: fast path)
   double referenceNoise = 0;  ///< its estimated noise: RMS standard error of the luminance
+  double referenceRelativeNoise = 0;  ///< the same over the covered pixels' mean luminance
 };
 
 class Host {

@@ -142,7 +142,11 @@ int RunRender(const std::string& input, const std::string& output, cli::RenderOp
                              (options.sampleShading ? ", per-sample shading" : ", per-pixel shading") +
                              (options.iblMultiScatter ? ", IBL multiple scattering" : "")},
       {"hdgltf:reference", options.referenceSamples > 0 ? std::to_string(frame->referenceSamples) + " samples, noise " +
-                                                              std::to_string(frame->referenceNoise)
+                                                              std::to_string(frame->referenceNoise) + " (relative " +
+                                                              std::to_string(frame->referenceRelativeNoise) + ")" +
+                                                              (options.referenceNoiseTarget > 0.0f
+                                                                   ? ", target " + std::to_string(options.referenceNoiseTarget)
+                                                                   : std::string())
                                                         : std::string("off")}};
   if (auto ok = io::WriteImage(output, frame->width, frame->height, layers, metadata, frame->workingSpace); !ok) {
     return Fail(ok.error());
@@ -158,8 +162,12 @@ int RunRender(const std::string& input, const std::string& output, cli::RenderOp
                 frame->display.c_str(), frame->view.c_str(), seconds, stat("programsCompiled"), stat("texturesUploaded"),
                 statD("textureBytesUploaded") / 1048576.0, stat("texturesPacked"), stat("textureLevelsSkipped"), stat("drawCalls"));
     if (options.referenceSamples > 0) {
-      std::printf("hdgltf: reference: %d samples per pixel, estimated noise %.3g (RMS standard error of the linear luminance)\n",
-                  frame->referenceSamples, frame->referenceNoise);
+      std::printf("hdgltf: reference: %d samples per pixel, estimated noise %.3g (RMS standard error of the linear luminance, "
+                  "%.3g of its mean)%s\n",
+                  frame->referenceSamples, frame->referenceNoise, frame->referenceRelativeNoise,
+                  options.referenceNoiseTarget <= 0.0f                                      ? ""
+                  : frame->referenceRelativeNoise <= double(options.referenceNoiseTarget) ? "; noise target met"
+                                                                                           : "; noise target not met within --reference samples");
     }
   }
   return kExitOk;
@@ -223,6 +231,9 @@ int main(int argc, char** argv) {
   render->add_option("--reference", options.referenceSamples, "brute-force reference: Monte Carlo samples per pixel "
                      "over the environment and lights (no prefiltering, no tables); prints the estimated noise")
       ->check(CLI::Range(1, 1 << 20));
+  render->add_option("--reference-noise", options.referenceNoiseTarget, "with --reference: stop sampling once the "
+                     "estimated noise relative to the mean luminance is at most this (e.g. 0.01); --reference is then the maximum")
+      ->needs("--reference")->check(CLI::Range(1e-6f, 1.0f));
   render->add_flag("--ibl-multiscatter", options.iblMultiScatter, "environment light as the Khronos Sample Renderer "
                    "computes it: roughness-dependent Fresnel plus multiple-scattering energy (the reference mode "
                    "integrates the single-scattering glTF BRDF)");

@@ -307,6 +307,7 @@ std::vector<RenderSettingDescriptor> GlRenderDelegate::GetRenderSettingDescripto
           {"Importance samples per prefiltered environment texel", t.environmentSamples, 64},
           {"Split-sum BRDF table size", t.brdfLutSize, 64},
           {"Reference mode: Monte Carlo samples per pixel (0: the fast path)", t.referenceSamples, 0},
+          {"Reference mode: stop once the estimated noise, relative to the mean luminance, is at most this (0: take every sample)", t.referenceNoiseTarget, 0.0f},
           {"Environment light with the Khronos Sample Renderer's multiple-scattering compensation", t.iblMultiScatter, false},
           {"Upload textures only from the finest mip level the view can sample (the image is unchanged)", t.skipUnsampledTextureLevels, true},
           {"Store raw textures read in one or two channels as R/RG (the image is unchanged)", t.packTextureChannels, true}};
@@ -331,6 +332,7 @@ std::map<std::string, Value> GlRenderDelegate::GetRenderStats() const {
           {"environmentError", _environmentError},
           {"referenceSamples", _referenceSamplesTaken},
           {"referenceNoise", _referenceNoise},
+          {"referenceRelativeNoise", _referenceRelativeNoise},
           {"errors", [this] {
              std::string all;
              for (const auto& e : _errors) all += e + "\n";

@@ -174,9 +174,10 @@ class GlRenderDelegate : public RenderDelegate {
   void SetEnvironmentUniforms(GlProgram& p) const;
   int ReferenceSamples() const;
   /// The reference mode's last result, reported through GetRenderStats().
-  void SetReferenceResult(int samples, double noise) {
+  void SetReferenceResult(int samples, double noise, double relativeNoise) {
     _referenceSamplesTaken = samples;
     _referenceNoise = noise;
+    _referenceRelativeNoise = relativeNoise;
   }
   /// Uploads `t` from mip level `finest` down (finer levels stay on the CPU, or are never
   /// uploaded). Called by the pass with the finest level its view can sample.
@@ -234,6 +235,7 @@ class GlRenderDelegate : public RenderDelegate {
   bool _iblMultiScatter = false;
   int _referenceSamplesTaken = 0;
   double _referenceNoise = 0.0;
+  double _referenceRelativeNoise = 0.0;
   std::vector<std::string> _errors;
   std::optional<color::ColorConfig> _colorConfig;
   std::uint64_t _colorSettingsVersion = 0;

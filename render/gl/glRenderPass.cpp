@@ -508,7 +508,31 @@ void GlRenderPass::RenderReference(const RenderPassState& state, int totalSample
     return r;
   };
   _refSamplesPerFrame = perFrame;
+  // Noise: RMS over covered pixels (color alpha > 0) of the luminance's standard error, and
+  // that relative to the covered pixels' mean luminance.
   int done = 0;
+  auto estimate = [&](double& relative) {
+    double se2 = 0.0, luminance = 0.0;
+    std::size_t covered = 0;
+    for (std::size_t p = 0; p < n && done > 1; p += 4) {
+      if (sum[p + 3] <= 0.0) continue;
+      double var = 0.0;
+      for (int c = 0; c < 3; ++c) {
+        const double w = c == 0 ? 0.2126 : c == 1 ? 0.7152 : 0.0722;
+        const double m = sum[p + c] / done;
+        var += w * w * std::max(0.0, sumSq[p + c] / done - m * m) * done / (done - 1);  // channels as independent
+        luminance += w * m;
+      }
+      se2 += var / done;
+      ++covered;
+    }
+    const double noise = covered ? std::sqrt(se2 / double(covered)) : 0.0;
+    relative = covered && luminance > 0.0 ? noise / (luminance / double(covered)) : 0.0;
+    return noise;
+  };
+  // With a noise target the frames stop once it is met, checked every 8 frames from the 16th
+  // (the samples asked for stay the maximum). Deterministic: the estimate is.
+  const float target = ValueGetOr(_delegate.GetRenderSetting(RenderSettingsTokens().referenceNoiseTarget, 0.0f), 0.0f);
   glBindFramebuffer(GL_FRAMEBUFFER, _fbo.Get());
   for (int f = 0; f < frames; ++f) {
     RenderPassState jittered = state;
@@ -526,22 +550,14 @@ void GlRenderPass::RenderReference(const RenderPassState& state, int totalSample
       sumSq[i] += double(px[i]) * px[i];
     }
     ++done;
-  }
-  // Noise: RMS over covered pixels (color alpha > 0) of the luminance's standard error.
-  double se2 = 0.0;
-  std::size_t covered = 0;
-  for (std::size_t p = 0; p < n && done > 1; p += 4) {
-    if (sum[p + 3] <= 0.0) continue;
-    double var = 0.0;
-    for (int c = 0; c < 3; ++c) {
-      const double w = c == 0 ? 0.2126 : c == 1 ? 0.7152 : 0.0722;
-      const double m = sum[p + c] / done;
-      var += w * w * std::max(0.0, sumSq[p + c] / done - m * m) * done / (done - 1);  // channels as independent
+    if (target > 0.0f && done >= 16 && done % 8 == 0 && done < frames) {
+      double relative = 0.0;
+      estimate(relative);
+      if (relative <= double(target)) break;
     }
-    se2 += var / done;
-    ++covered;
   }
-  const double noise = covered ? std::sqrt(se2 / double(covered)) : 0.0;
+  double relative = 0.0;
+  const double noise = estimate(relative);
   // One unjittered frame for depth, normal and primId; the color becomes the mean.
   _refFrame = frames;
   clear();
@@ -549,7 +565,7 @@ void GlRenderPass::RenderReference(const RenderPassState& state, int totalSample
   for (std::size_t i = 0; i < n; ++i) px[i] = float(sum[i] / done);
   glBindTexture(GL_TEXTURE_2D, _color->_texture.Get());
   glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, _width, _height, GL_RGBA, GL_FLOAT, px.data());
-  _delegate.SetReferenceResult(done * perFrame, noise);
+  _delegate.SetReferenceResult(done * perFrame, noise, relative);
 }
 
 std::unique_ptr<RenderPass> GlRenderDelegate::CreateRenderPass(RenderIndex& index) {

@@ -678,8 +678,9 @@ class Emitter {
       const std::string factor = hasFactor ? In(k, n, def, in.factor) : std::string();
       std::string swz;
       const char* glslOut = "float";
+      int ch = -1;
       if (type == types.gltf_image_float) {
-        const int ch = AsInt(Structural(k, n, def, in.channel), -1);
+        ch = AsInt(Structural(k, n, def, in.channel), -1);
         swz = ch == 1 ? ".g" : ch == 2 ? ".b" : ch == 3 ? ".a" : ".r";
       } else if (type == types.gltf_image_color4) {
         swz = "";
@@ -688,7 +689,7 @@ class Emitter {
         swz = ".rgb";
         glslOut = "vec3";
       }
-      if (!tex.empty()) _out.textures.back().channels = ChannelsRead(k, type, AsInt(Structural(k, n, def, in.channel), -1));
+      if (!tex.empty()) _out.textures.back().channels = ChannelsRead(k, type, ch);
       c << "  " << glslOut << " " << K << "out = " << (tex.empty() ? fallback : "(" + tex + ")" + swz);
       if (!factor.empty()) c << " * " << factor;
       c << ";\n";

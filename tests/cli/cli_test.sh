@@ -91,6 +91,8 @@ check env_missing expect_exit 2 "nope.hdr" "$hdgltf" render --env "$work/nope.hd
 echo "not an image" > "$work/bad.hdr"
 check env_unreadable expect_exit 1 "bad.hdr" "$hdgltf" render --env "$work/bad.hdr" -o "$work/x.png" --width 8 --height 8
 check reference_noise bash -c "'$hdgltf' render '$work/spheres.glb' --reference 16 -o '$work/ref.png' --width 32 --height 32 | grep -q 'estimated noise'"
+check reference_noise_target bash -c "'$hdgltf' render '$work/spheres.glb' --reference 2048 --reference-noise 0.2 -o '$work/refn.png' --width 24 --height 24 | grep -q 'noise target met'"
+check reference_noise_needs_reference bash -c "! '$hdgltf' render '$work/spheres.glb' --reference-noise 0.2 -o '$work/refn2.png' 2>/dev/null"
 check deterministic_reference bash -c "'$hdgltf' render '$work/spheres.glb' --reference 8 -o '$work/r1.png' --width 24 --height 24 -q && '$hdgltf' render '$work/spheres.glb' --reference 8 -o '$work/r2.png' --width 24 --height 24 -q && cmp '$work/r1.png' '$work/r2.png'"
 check ibl_multiscatter bash -c "'$hdgltf' render '$work/spheres.glb' --ibl-multiscatter -o '$work/ms.exr' --width 16 --height 16 -q && oiiotool --info -v '$work/ms.exr' | grep -q 'IBL multiple scattering'"
 check exr_metadata bash -c "'$hdgltf' render '$work/spheres.glb' --env '$work/env.exr' -o '$work/meta.exr' --aov color,depth --width 16 --height 16 -q && info=\$(oiiotool --info -v '$work/meta.exr') && echo \"\$info\" | grep -q 'hdgltf:environment' && echo \"\$info\" | grep -q 'hdgltf:camera' && echo \"\$info\" | grep -q 'hdgltf:quality'"

@@ -271,6 +271,27 @@ TEST(Lighting, ReferenceModeIsDeterministicAndItsNoiseFallsWithSamples) {
   EXPECT_LT(ratio, 4.5);
 }
 
+TEST(Lighting, ReferenceModeStopsOnceItsNoiseTargetIsMet) {
+  cli::RenderOptions o = Options(32, 32);
+  o.referenceSamples = 4096;  // the most it may take
+  o.referenceNoiseTarget = 0.08f;
+  const Rendered loose = RenderScene(scenegen::BuildSphereGridScene(), o);
+  EXPECT_GT(loose.frame.referenceSamples, 0);
+  EXPECT_LT(loose.frame.referenceSamples, 4096) << "the target stops it early";
+  EXPECT_LE(loose.frame.referenceRelativeNoise, 0.08);
+  o.referenceNoiseTarget = 0.04f;
+  const Rendered tight = RenderScene(scenegen::BuildSphereGridScene(), o);
+  EXPECT_GT(tight.frame.referenceSamples, loose.frame.referenceSamples);
+  EXPECT_LE(tight.frame.referenceRelativeNoise, 0.04);
+  EXPECT_LT(tight.frame.referenceRelativeNoise, loose.frame.referenceRelativeNoise);
+  // Where it stops is deterministic too.
+  const Rendered again = RenderScene(scenegen::BuildSphereGridScene(), o);
+  EXPECT_EQ(again.frame.referenceSamples, tight.frame.referenceSamples);
+  EXPECT_EQ(again.Aov("color"), tight.Aov("color"));
+  std::printf("noise target 0.08: %d samples (relative noise %.4f); 0.04: %d samples (%.4f)\n", loose.frame.referenceSamples,
+              loose.frame.referenceRelativeNoise, tight.frame.referenceSamples, tight.frame.referenceRelativeNoise);
+}
+
 TEST(Render, MsaaResolvesPartiallyCoveredPixels) {
   // An unlit white sphere on black: without MSAA every pixel is 0 or 1; with 4 samples the
   // silhouette has coverage fractions in between.
