@@ -207,8 +207,11 @@ vec3 hdSurfaceResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float minRoughness
   vec3 h = hdSafeNormalize(l + f.v, f.n);
   vec3 c = vec3(0.0);
   if (NdotL > 0.0) {
-    c = hdBrdf(NdotL, f.NdotV, dot(f.n, h), dot(f.v, h), s.baseColor, f.metallic, max(f.roughness, minRoughness), s.ior,
-               s.specular, s.specularColor) * NdotL;
+    // chi+(H.V) (Appendix B): microfacets facing away from the view reflect nothing; the
+    // reference's visible-normal sampling never draws them either.
+    float VdotH = dot(f.v, h);
+    c = hdBrdf(NdotL, f.NdotV, VdotH > 0.0 ? dot(f.n, h) : 0.0, VdotH, s.baseColor, f.metallic, max(f.roughness, minRoughness),
+               s.ior, s.specular, s.specularColor) * NdotL;
   }
   if (f.coat > 0.0) {
     float NcdotL = dot(f.nc, l);

@@ -41,10 +41,10 @@ struct Rendered {
   float Id(int x, int y) const { return Aov("primId")[std::size_t(y) * frame.width + x]; }
 };
 
-Rendered RenderScene(const scenegen::GltfWriter& w, cli::RenderOptions o) {
+Rendered RenderScene(const SceneSource& source, cli::RenderOptions o) {
   cli::Host host(BuildRegistry());
   Rendered r;
-  auto ok = host.Open(FromWriter(w, "scene"), {});
+  auto ok = host.Open(source, {});
   EXPECT_TRUE(ok) << (ok ? "" : ok.error().ToString());
   if (!ok || !host.CreateRenderer()) return r;
   if (o.aovs == std::vector<std::string>{"color"}) o.aovs = {"color", "primId"};
@@ -53,6 +53,7 @@ Rendered RenderScene(const scenegen::GltfWriter& w, cli::RenderOptions o) {
   if (frame) r.frame = std::move(*frame);
   return r;
 }
+Rendered RenderScene(const scenegen::GltfWriter& w, cli::RenderOptions o) { return RenderScene(FromWriter(w, "scene"), std::move(o)); }
 
 cli::RenderOptions Options(int w, int h) {
   cli::RenderOptions o;
@@ -180,6 +181,49 @@ TEST(Lighting, WhiteFurnaceSphereUnderAUniformEnvironment) {
   // IBL off: intensity 0 leaves black (no lights in the scene).
   o.environmentIntensity = 0.0f;
   EXPECT_EQ(RenderScene(SphereScene(Pbr(glm::vec3(1.0f), 0.0, 1.0)), o).Color(32, 32), glm::vec3(0.0f));
+}
+
+// A passive surface in a unit furnace reflects at most unit radiance, also a mirror-smooth
+// metal seen at grazing angles, where the reference's sample weights are the most extreme.
+TEST(Lighting, ReferenceModeReflectsNoMoreThanTheFurnaceRadiance) {
+  const std::string env = WriteEnvironment("uniform", 64, 32, [](double, double) { return glm::vec3(1.0f); });
+  cli::RenderOptions o = Options(64, 64);
+  o.environmentMap = env;
+  o.referenceSamples = 64;
+  // A mirror-smooth white metal plane seen at grazing angles (1 to 6 degrees).
+  scenegen::GltfWriter w = SphereScene(Pbr(glm::vec3(1.0f), 1.0, 0.0));
+  w.Json()["nodes"][0]["mesh"] = w.AddMesh(w.AddGeometry(scenegen::MakePlane(60.0f, 1.0f)), 0);
+  o.orbit = glm::dvec3(0.0, 87.0, 4.0);
+  o.target = glm::dvec3(0.0);
+  o.yfovDegrees = 20.0;
+  const Rendered r = RenderScene(w, o);
+  const std::vector<float>& c = r.Aov("color");
+  float brightest = 0.0f;
+  for (std::size_t i = 0; i < c.size(); i += 4) brightest = std::max({brightest, c[i], c[i + 1], c[i + 2]});
+  EXPECT_GT(brightest, 0.5f);
+  EXPECT_LT(brightest, 1.25f) << "Monte Carlo noise allows a little over 1, never a firefly";
+  EXPECT_LT(r.frame.referenceNoise, 0.05);
+}
+
+// The same bound on DamagedHelmet (normal-mapped, partly mirror-smooth metal). Without the
+// BRDF's chi+(H.V) (microfacets facing away from the view reflect nothing, and the visible-
+// normal sampling never draws them, so no density balanced their weight) this render had
+// pixels of ~1e6 in a unit furnace. Emission adds at most 1.
+TEST(Lighting, ReferenceModeHasNoFirefliesOnDamagedHelmet) {
+  const std::filesystem::path helmet = std::filesystem::path(HDGLTF_CORPUS_DIR) / "gltf-transform/DamagedHelmet.glb";
+  if (!std::filesystem::exists(helmet)) GTEST_SKIP() << "corpus absent: " << helmet;
+  cli::RenderOptions o = Options(256, 256);
+  o.camera.clear();
+  o.environmentMap = WriteEnvironment("uniform_helmet", 64, 32, [](double, double) { return glm::vec3(1.0f); });
+  o.referenceSamples = 512;
+  SceneSource src;
+  src.path = helmet.string();
+  const Rendered r = RenderScene(src, o);
+  const std::vector<float>& c = r.Aov("color");
+  float brightest = 0.0f;
+  for (std::size_t i = 0; i < c.size(); i += 4) brightest = std::max({brightest, c[i], c[i + 1], c[i + 2]});
+  EXPECT_GT(brightest, 0.5f);
+  EXPECT_LT(brightest, 2.5f);
 }
 
 TEST(Lighting, EnvironmentRotationTurnsTheEnvironment) {
