@@ -1,6 +1,7 @@
 #pragma once
 // `hdgltf bench`: time-versus-error sweeps, printed as a markdown table and plotted to PNG.
 #include <string>
+#include <vector>
 
 namespace hdgltf::cli {
 
@@ -17,6 +18,13 @@ struct BenchOptions {
   int referenceSamples = 1024;
   bool quick = false;    ///< three knob settings only (default, low, high)
   bool withGenerated = false;  ///< with --input: also the generated scenes
+  // bench render --exact (exactBench.cpp)
+  bool exact = false;
+  std::vector<std::string> exactEnvs;       ///< captured HDRIs, besides the synthetic set
+  std::vector<std::string> exactMaterials;  ///< material names to keep (empty: all)
+  bool exactRealOnly = false;               ///< skip the synthetic environments
+  int exactSize = 128, exactStride = 4, exactReference = 0;
+  int exactCubeSize = 128, exactSamples = 64;
 };
 
 /// Returns a process exit code (0 ok, 1 failure).
@@ -25,5 +33,7 @@ int RunBench(const BenchOptions& options);
 int RunLoadBench(const BenchOptions& options);
 /// `bench render`: quality knobs against time and error vs the reference mode (renderBench.cpp).
 int RunRenderBench(const BenchOptions& options);
+/// `bench render --exact`: the fast path against the exact integral (exactBench.cpp).
+int RunExactBench(const BenchOptions& options);
 
 }  // namespace hdgltf::cli

@@ -281,6 +281,15 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(CLI::Range(4, 1 << 20));
   bench->add_flag("--quick", benchOptions.quick, "render: only the default, low and high settings");
   bench->add_flag("--with-generated", benchOptions.withGenerated, "render: with --input, also the generated scenes");
+  bench->add_flag("--exact", benchOptions.exact, "render: the fast path against the exact integral on spheres (docs/rendering.md#exact-integral)");
+  bench->add_option("--exact-env", benchOptions.exactEnvs, "render --exact: captured HDRIs to add to the synthetic environments (repeatable)");
+  bench->add_option("--exact-material", benchOptions.exactMaterials, "render --exact: only these materials (e.g. \"metal r0.30\"; repeatable)");
+  bench->add_flag("--exact-real-only", benchOptions.exactRealOnly, "render --exact: skip the synthetic environments");
+  bench->add_option("--exact-size", benchOptions.exactSize, "render --exact: image size")->capture_default_str()->check(CLI::Range(16, 1024));
+  bench->add_option("--exact-stride", benchOptions.exactStride, "render --exact: compare every Nth pixel in x and y")->capture_default_str()->check(CLI::Range(1, 64));
+  bench->add_option("--exact-reference", benchOptions.exactReference, "render --exact: also the reference mode at N samples per pixel (0: no)")->capture_default_str()->check(CLI::Range(0, 65536));
+  bench->add_option("--exact-cube-size", benchOptions.exactCubeSize, "render --exact: the fast path's --env-cube-size")->capture_default_str()->check(CLI::Range(16, 2048));
+  bench->add_option("--exact-samples", benchOptions.exactSamples, "render --exact: the fast path's --env-samples")->capture_default_str()->check(CLI::Range(1, 65536));
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,205 @@
+#include "exactIntegral.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
+
+#include "brdfReference.h"
+
+namespace hdgltf::gl::exact {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Direction (image frame) at (u, theta): the inverse of u = 0.5 + atan2(e.z, e.x) / (2 pi),
+// v = theta / pi.
+glm::dvec3 ImageDir(double u, double theta) {
+  const double phi = (u - 0.5) * 2.0 * kPi;
+  return {std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi)};
+}
+
+// f(l, v) (n.l) per material for one direction, added to sum[k] times `energy`.
+void Accumulate(const std::vector<Material>& materials, const glm::dvec3& n, const glm::dvec3& v,
+                const glm::dvec3& l, const glm::dvec3& energy, glm::dvec3* sum) {
+  const double NdotL = glm::dot(n, l);
+  if (NdotL <= 0.0) return;
+  const glm::dvec3 h = glm::normalize(l + v);
+  reference::BrdfInputs in;
+  in.NdotL = NdotL;
+  in.NdotV = glm::dot(n, v);
+  in.NdotH = std::clamp(glm::dot(n, h), 0.0, 1.0);
+  in.VdotH = std::clamp(glm::dot(v, h), 0.0, 1.0);
+  for (std::size_t k = 0; k < materials.size(); ++k) {
+    const Material& m = materials[k];
+    in.baseColor = m.baseColor;
+    in.metallic = m.metallic;
+    in.roughness = m.roughness;
+    in.ior = m.ior;
+    in.specularWeight = m.specularWeight;
+    std::array<double, 3> f;
+    if (m.roughness <= 0.0) {
+      // Mirror: only the dielectric's diffuse part is a function; the delta peak is added
+      // by the caller.
+      const double t5 = std::pow(1.0 - in.VdotH, 5.0);
+      const double r = (m.ior - 1.0) / (m.ior + 1.0);
+      double maxFr = 0.0;
+      for (int c = 0; c < 3; ++c) maxFr = std::max(maxFr, std::min(r * r, 1.0) + (1.0 - std::min(r * r, 1.0)) * t5);
+      for (int c = 0; c < 3; ++c) f[c] = (1.0 - m.metallic) * (1.0 - m.specularWeight * maxFr) * m.baseColor[c] / kPi;
+    } else {
+      f = reference::Brdf(in);
+    }
+    for (int c = 0; c < 3; ++c) sum[k][c] += f[c] * NdotL * energy[c];
+  }
+}
+
+}  // namespace
+
+EquirectImage MakeUniformEnvironment(int width, int height, glm::vec3 radiance) {
+  EquirectImage img{width, height, std::vector<float>(std::size_t(width) * height * 3)};
+  for (std::size_t p = 0; p < img.rgb.size(); p += 3) {
+    for (int c = 0; c < 3; ++c) img.rgb[p + c] = radiance[c];
+  }
+  return img;
+}
+
+EquirectImage MakeGradientEnvironment(int width, int height, glm::vec3 zenith, glm::vec3 nadir) {
+  EquirectImage img{width, height, std::vector<float>(std::size_t(width) * height * 3)};
+  for (int y = 0; y < height; ++y) {
+    const double t = 0.5 * (1.0 + std::cos(kPi * (y + 0.5) / height));  // 1 at +Y
+    for (int x = 0; x < width; ++x) {
+      for (int c = 0; c < 3; ++c) img.rgb[(std::size_t(y) * width + x) * 3 + c] = float(nadir[c] + (zenith[c] - nadir[c]) * t);
+    }
+  }
+  return img;
+}
+
+EquirectImage MakeSunEnvironment(int width, int height, glm::vec3 background, double thetaDegrees, double u, int size,
+                                 glm::vec3 radiance) {
+  EquirectImage img = MakeUniformEnvironment(width, height, background);
+  const int cy = int(std::floor(thetaDegrees / 180.0 * height)), cx = int(std::floor(u * width));
+  for (int dy = 0; dy < size; ++dy) {
+    const int y = std::clamp(cy - size / 2 + dy, 0, height - 1);
+    for (int dx = 0; dx < size; ++dx) {
+      const int x = ((cx - size / 2 + dx) % width + width) % width;
+      for (int c = 0; c < 3; ++c) img.rgb[(std::size_t(y) * width + x) * 3 + c] = radiance[c];
+    }
+  }
+  return img;
+}
+
+glm::dmat3 WorldToImage(double degrees) {
+  const double a = (degrees + 90.0) * kPi / 180.0;
+  const double c = std::cos(a), s = std::sin(a);
+  // Rotation about +Y by a (column-major, as glm::rotate builds it).
+  return glm::dmat3(glm::dvec3(c, 0.0, -s), glm::dvec3(0.0, 1.0, 0.0), glm::dvec3(s, 0.0, c));
+}
+
+double TexelSolidAngle(int y, int width, int height) {
+  return 2.0 * kPi / width * (std::cos(kPi * y / height) - std::cos(kPi * (y + 1) / height));
+}
+
+ExactIntegrator::ExactIntegrator(const EquirectImage& image, const glm::dmat3& worldToImage, double intensity)
+    : _worldToImage(worldToImage), _imageToWorld(glm::transpose(worldToImage)), _width(image.width), _height(image.height) {
+  _radiance.resize(std::size_t(_width) * _height);
+  for (int y = 0; y < _height; ++y) {
+    const double theta = kPi * (y + 0.5) / _height;
+    const double omega = TexelSolidAngle(y, _width, _height);
+    const double halfSize = 0.5 * std::max(kPi / _height, std::sin(theta) * 2.0 * kPi / _width);
+    for (int x = 0; x < _width; ++x) {
+      const float* c = &image.rgb[(std::size_t(y) * _width + x) * 3];
+      const glm::dvec3 L = intensity * glm::dvec3(c[0], c[1], c[2]);
+      _radiance[std::size_t(y) * _width + x] = L;
+      if (L.x <= 0.0 && L.y <= 0.0 && L.z <= 0.0) continue;
+      _texels.push_back({_imageToWorld * ImageDir((x + 0.5) / _width, theta), L * omega, halfSize, x, y});
+    }
+  }
+}
+
+glm::dvec3 ExactIntegrator::Lookup(const glm::dvec3& d) const {
+  const glm::dvec3 e = _worldToImage * d;
+  const double u = 0.5 + std::atan2(e.z, e.x) / (2.0 * kPi);
+  const double v = std::acos(std::clamp(e.y, -1.0, 1.0)) / kPi;
+  // Bilinear between texel centres, wrapping in u and clamped in v (the renderer's sampler
+  // for the image, GL_REPEAT / GL_CLAMP_TO_EDGE).
+  const double fx = u * _width - 0.5, fy = std::clamp(v * _height - 0.5, 0.0, _height - 1.0);
+  const int x0 = int(std::floor(fx)), y0 = std::min(int(std::floor(fy)), _height - 1);
+  const double wx = fx - x0, wy = fy - y0;
+  const int y1 = std::min(y0 + 1, _height - 1);
+  auto at = [&](int x, int y) { return _radiance[std::size_t(y) * _width + std::size_t(((x % _width) + _width) % _width)]; };
+  return (at(x0, y0) * (1.0 - wx) + at(x0 + 1, y0) * wx) * (1.0 - wy) + (at(x0, y1) * (1.0 - wx) + at(x0 + 1, y1) * wx) * wy;
+}
+
+std::vector<glm::dvec3> ExactIntegrator::Radiance(const std::vector<Material>& materials, const glm::dvec3& n,
+                                                  const glm::dvec3& v) const {
+  std::vector<glm::dvec3> sum(materials.size(), glm::dvec3(0.0));
+  const double NdotV = glm::dot(n, v);
+  if (NdotV <= 0.0) return sum;
+  const glm::dvec3 r = 2.0 * NdotV * n - v;
+  // The narrowest lobe among the materials (GGX, in l-space about 2 alpha wide; stretched by
+  // about 1 / N.V at grazing angles): texels near r that are wide against it are subdivided.
+  double alphaMin = 1e30;
+  bool anyMirror = false;
+  for (const Material& m : materials) {
+    if (m.roughness <= 0.0) anyMirror = true;
+    else alphaMin = std::min(alphaMin, m.roughness * m.roughness);
+  }
+  const double lobe = 2.0 * alphaMin;
+  const double window = 16.0 * lobe / std::max(NdotV, 0.2);
+  for (const Texel& t : _texels) {
+    int s = 1;
+    if (alphaMin < 1e29 && 2.0 * t.halfSize * 3.0 > lobe) {
+      const double angle = std::acos(std::clamp(glm::dot(t.dir, r), -1.0, 1.0));
+      if (angle < window + 2.0 * t.halfSize) s = std::clamp(int(std::ceil(16.0 * t.halfSize / lobe)), 2, 32);
+    }
+    if (s == 1) {
+      Accumulate(materials, n, v, t.dir, t.energy, sum.data());
+      continue;
+    }
+    // Sub-grid: s x s cells in (u, theta), each with its own solid angle and centre.
+    const double theta0 = kPi * t.y / _height, dTheta = kPi / _height / s;
+    const glm::dvec3 L = _radiance[std::size_t(t.y) * _width + t.x];
+    for (int j = 0; j < s; ++j) {
+      const double ta = theta0 + j * dTheta, tb = ta + dTheta;
+      const double omega = 2.0 * kPi / _width / s * (std::cos(ta) - std::cos(tb));
+      for (int i = 0; i < s; ++i) {
+        const double u = (t.x + (i + 0.5) / s) / _width;
+        Accumulate(materials, n, v, _imageToWorld * ImageDir(u, ta + 0.5 * dTheta), L * omega, sum.data());
+      }
+    }
+  }
+  // Mirrors: the delta lobe reflects the texel r falls in, weighted by Fresnel at N.V.
+  if (anyMirror) {
+    const glm::dvec3 Lr = Lookup(r);
+    const double t5 = std::pow(1.0 - NdotV, 5.0);
+    for (std::size_t k = 0; k < materials.size(); ++k) {
+      const Material& m = materials[k];
+      if (m.roughness > 0.0) continue;
+      const double q = (m.ior - 1.0) / (m.ior + 1.0);
+      for (int c = 0; c < 3; ++c) {
+        const double f0 = std::min(q * q, 1.0);
+        const double dielectric = m.specularWeight * (f0 + (1.0 - f0) * t5);
+        const double metal = m.baseColor[c] + (1.0 - m.baseColor[c]) * t5;
+        sum[k][c] += (dielectric * (1.0 - m.metallic) + metal * m.metallic) * Lr[c];
+      }
+    }
+  }
+  return sum;
+}
+
+bool SphereView::Pixel(int x, int y, glm::dvec3& n, glm::dvec3& v) const {
+  const double t = std::tan(0.5 * yfov);
+  const double aspect = double(width) / double(height);
+  const glm::dvec3 d = glm::normalize(glm::dvec3((2.0 * (x + 0.5) / width - 1.0) * t * aspect,
+                                                 (1.0 - 2.0 * (y + 0.5) / height) * t, -1.0));
+  const glm::dvec3 o(0.0, 0.0, distance);
+  const double b = glm::dot(o, d), c = glm::dot(o, o) - 1.0;
+  const double disc = b * b - c;
+  if (disc < 0.0) return false;
+  n = glm::normalize(o + (-b - std::sqrt(disc)) * d);
+  v = -d;
+  return true;
+}
+
+}  // namespace hdgltf::gl::exact

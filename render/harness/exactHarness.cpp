@@ -1,0 +1,265 @@
+#include "exactHarness.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+#include <unistd.h>
+
+#include <glm/geometric.hpp>
+#include <tbb/parallel_for.h>
+
+#include "colorConfig.h"
+#include "gltfWriter.h"
+#include "host.h"
+#include "imageInput.h"
+#include "imageOutput.h"
+
+namespace hdgltf::harness {
+namespace {
+
+namespace fs = std::filesystem;
+using gl::exact::Material;
+
+constexpr double kRotation = -90.0;  // the renderer then reads the image unrotated
+
+double Luminance(const glm::dvec3& c) { return 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z; }
+
+nlohmann::json MaterialJson(const Material& m) {
+  nlohmann::json j;
+  j["name"] = m.name;
+  j["pbrMetallicRoughness"] = {{"baseColorFactor", {m.baseColor[0], m.baseColor[1], m.baseColor[2], 1.0}},
+                               {"metallicFactor", m.metallic},
+                               {"roughnessFactor", m.roughness}};
+  if (m.specularWeight != 1.0) j["extensions"]["KHR_materials_specular"] = {{"specularFactor", m.specularWeight}};
+  if (m.ior != 1.5) j["extensions"]["KHR_materials_ior"] = {{"ior", m.ior}};
+  return j;
+}
+
+scenegen::GltfWriter SphereScene(const Material& m, double distance, double yfov) {
+  scenegen::GltfWriter w;
+  const int geo = w.AddGeometry(scenegen::MakeUvSphere(192, 96, 1.0f));
+  w.AddRootNode({{"name", "sphere"}, {"mesh", w.AddMesh(geo, w.AddMaterial(MaterialJson(m)), "sphere")}});
+  const int cam = w.AddCamera({{"type", "perspective"}, {"perspective", {{"yfov", yfov}, {"znear", 0.1}, {"zfar", 20.0}, {"aspectRatio", 1.0}}}});
+  w.AddRootNode({{"name", "camera"}, {"camera", cam}, {"translation", {0.0, 0.0, distance}}});
+  auto& used = w.Json()["extensionsUsed"];
+  if (m.specularWeight != 1.0) used.push_back("KHR_materials_specular");
+  if (m.ior != 1.5) used.push_back("KHR_materials_ior");
+  return w;
+}
+
+ErrorStats Compare(const std::vector<glm::dvec3>& fast, const std::vector<glm::dvec3>& exact,
+                   const color::CpuTransform& compat, const color::CpuTransform& standard) {
+  ErrorStats s;
+  const std::size_t n = fast.size();
+  if (n == 0) return s;
+  double sumF = 0, sumE = 0;
+  std::vector<double> rel(n);
+  double madC = 0, madS = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double yf = Luminance(fast[i]), ye = Luminance(exact[i]);
+    sumF += yf;
+    sumE += ye;
+    rel[i] = std::abs(yf - ye) / std::max(ye, 1e-12);
+    for (int view = 0; view < 2; ++view) {
+      const color::CpuTransform& t = view == 0 ? compat : standard;
+      const glm::vec3 df = t.Apply(glm::vec3(fast[i])), de = t.Apply(glm::vec3(exact[i]));
+      double d = 0;
+      for (int c = 0; c < 3; ++c) d += std::abs(double(std::clamp(df[c], 0.0f, 1.0f)) - std::clamp(de[c], 0.0f, 1.0f));
+      (view == 0 ? madC : madS) += d / 3.0;
+    }
+  }
+  s.meanRatio = sumE > 0 ? sumF / sumE : 0;
+  double relSum = 0;
+  for (double r : rel) relSum += r;
+  s.relMean = relSum / n;
+  std::sort(rel.begin(), rel.end());
+  s.relMedian = rel[n / 2];
+  s.relP99 = rel[std::min(n - 1, std::size_t(0.99 * n))];
+  s.madCompat = madC / n * 255.0;
+  s.madStandard = madS / n * 255.0;
+  return s;
+}
+
+}  // namespace
+
+Expected<HarnessEnvironment> LoadHarnessEnvironment(const std::string& name, const std::string& file) {
+  auto img = io::ReadRgbImage(file);
+  if (!img) return img.error();
+  HarnessEnvironment e;
+  e.name = name;
+  e.file = file;
+  e.image = {img->width, img->height, std::move(img->pixels)};
+  e.real = true;
+  return e;
+}
+
+std::vector<HarnessEnvironment> SyntheticEnvironments(int width, int height) {
+  using namespace gl::exact;
+  std::vector<HarnessEnvironment> out;
+  out.push_back({"uniform", {}, MakeUniformEnvironment(width, height, glm::vec3(1.0f)), false});
+  out.push_back({"gradient", {}, MakeGradientEnvironment(width, height, glm::vec3(1.6f, 1.8f, 2.2f), glm::vec3(0.1f, 0.08f, 0.06f)), false});
+  // Suns on a dim sky: near the zenith, mid elevation, near the horizon; 1 to 40 texels across.
+  // The total sun power is held near that of royal_esplanade's (about 60 % of the energy).
+  const struct { const char* name; double theta; int size; } suns[] = {
+      {"sun zenith 1px", 10.0, 1}, {"sun zenith 3px", 10.0, 3}, {"sun mid 3px", 45.0, 3}, {"sun mid 10px", 45.0, 10},
+      {"sun horizon 3px", 80.0, 3}, {"sun mid 40px", 45.0, 40}};
+  for (const auto& s : suns) {
+    const double omega = TexelSolidAngle(int(s.theta / 180.0 * height), width, height) * s.size * s.size;
+    const float radiance = float(2.0 * 4.0 * 3.14159265358979 * 0.2 / omega * 0.25);
+    out.push_back({s.name, {}, MakeSunEnvironment(width, height, glm::vec3(0.2f, 0.25f, 0.3f), s.theta, 0.25, s.size, glm::vec3(radiance)), false});
+  }
+  return out;
+}
+
+std::vector<Material> HarnessMaterials() {
+  std::vector<Material> m;
+  Material lambert;
+  lambert.name = "lambert";
+  lambert.specularWeight = 0.0;
+  m.push_back(lambert);
+  for (double r : {0.0, 0.05, 0.1, 0.3, 0.6, 0.8, 1.0}) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "dielectric r%.2f", r);
+    Material d;
+    d.name = buf;
+    d.baseColor = {0.8, 0.8, 0.8};
+    d.roughness = r;
+    m.push_back(d);
+  }
+  for (double r : {0.0, 0.05, 0.1, 0.3, 0.6, 0.8, 1.0}) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "metal r%.2f", r);
+    Material d;
+    d.name = buf;
+    d.metallic = 1.0;
+    d.roughness = r;
+    m.push_back(d);
+  }
+  Material gold;
+  gold.name = "gold r0.30";
+  gold.baseColor = {1.0, 0.766, 0.336};
+  gold.metallic = 1.0;
+  gold.roughness = 0.3;
+  m.push_back(gold);
+  return m;
+}
+
+struct ExactHarness::State {
+  HarnessOptions options;
+  fs::path tmp;
+  color::CpuTransform compat, standard;
+  gl::exact::SphereView view;
+  std::vector<std::pair<int, int>> pixels;  // the compared lattice
+  std::vector<glm::dvec3> normals, views;
+  ~State() {
+    std::error_code ec;
+    if (!tmp.empty()) fs::remove_all(tmp, ec);
+  }
+};
+
+ExactHarness::ExactHarness() = default;
+ExactHarness::~ExactHarness() = default;
+
+Expected<void> ExactHarness::Init(const HarnessOptions& options) {
+  _s = std::make_unique<State>();
+  _s->options = options;
+  auto cfg = color::ColorConfig::Load("");
+  if (!cfg) return cfg.error();
+  const std::string linear = color::FindLinearRec709(*cfg);
+  auto compat = cfg->GetDisplayTransformCpu(linear, "sRGB", "Khronos SR Compat");
+  if (!compat) return compat.error();
+  auto standard = cfg->GetDisplayTransformCpu(linear, "sRGB", "Standard");
+  if (!standard) return standard.error();
+  _s->compat = *compat;
+  _s->standard = *standard;
+  _s->view.width = _s->view.height = options.size;
+  const int stride = std::max(1, options.stride);
+  for (int y = stride / 2; y < options.size; y += stride) {
+    for (int x = stride / 2; x < options.size; x += stride) {
+      glm::dvec3 n, v;
+      if (!_s->view.Pixel(x, y, n, v) || glm::dot(n, v) <= options.minNdotV) continue;
+      _s->pixels.push_back({x, y});
+      _s->normals.push_back(n);
+      _s->views.push_back(v);
+    }
+  }
+  _s->tmp = fs::temp_directory_path() / ("hdgltf-exact-" + std::to_string(::getpid()));
+  fs::create_directories(_s->tmp);
+  return {};
+}
+
+Expected<std::vector<CaseResult>> ExactHarness::Run(const HarnessEnvironment& env, const std::vector<Material>& materials) {
+  State& s = *_s;
+  // The file the renderer reads: synthetic environments are written as float EXR.
+  std::string file = env.file;
+  if (file.empty()) {
+    file = (s.tmp / "env.exr").string();
+    io::ImageLayer layer{"color", {"R", "G", "B"}, 3, env.image.rgb};
+    if (auto ok = io::WriteImage(file, env.image.width, env.image.height, {layer}, {}, ""); !ok) return ok.error();
+  }
+  // The exact answers, every material per pixel in one pass over the texels.
+  const gl::exact::ExactIntegrator exact(env.image, gl::exact::WorldToImage(kRotation), 1.0);
+  std::vector<std::vector<glm::dvec3>> exactPx(s.pixels.size());
+  tbb::parallel_for(std::size_t(0), s.pixels.size(), [&](std::size_t i) {
+    exactPx[i] = exact.Radiance(materials, s.normals[i], s.views[i]);
+  });
+
+  std::vector<CaseResult> out;
+  for (std::size_t k = 0; k < materials.size(); ++k) {
+    const fs::path glb = s.tmp / "sphere.glb";
+    if (!SphereScene(materials[k], s.view.distance, s.view.yfov).Write(glb.string())) {
+      return MakeError(ErrorCode::ImageIO, glb.string() + ": cannot write the harness scene");
+    }
+    cli::RenderOptions ro;
+    ro.width = ro.height = s.options.size;
+    ro.msaa = 1;
+    ro.aovs = {"color"};
+    ro.displayColor = false;
+    ro.environmentMap = file;
+    ro.environmentRotation = float(kRotation);
+    ro.environmentCubeSize = s.options.cubeSize;
+    ro.environmentSamples = s.options.samples;
+    CaseResult r;
+    r.environment = env.name;
+    r.material = materials[k].name;
+    r.real = env.real;
+    r.pixels = int(s.pixels.size());
+    std::vector<glm::dvec3> exactK(s.pixels.size());
+    for (std::size_t i = 0; i < s.pixels.size(); ++i) exactK[i] = exactPx[i][k];
+    for (int pass = 0; pass < (s.options.referenceSamples > 0 ? 2 : 1); ++pass) {
+      cli::Host host(s.options.registry ? *s.options.registry : PluginRegistry::GetInstance());
+      if (auto ok = host.Open(SceneSource{glb.string(), nullptr, {}}, {}); !ok) return ok.error();
+      if (auto ok = host.CreateRenderer(); !ok) return ok.error();
+      cli::RenderOptions o = ro;
+      if (pass == 1) o.referenceSamples = s.options.referenceSamples;
+      const auto t0 = std::chrono::steady_clock::now();
+      auto frame = host.Render(o);
+      if (!frame) return frame.error();
+      if (pass == 0) r.renderMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      const cli::Frame::Aov* color = nullptr;
+      for (const auto& a : frame->aovs) {
+        if (a.name == "color") color = &a;
+      }
+      if (!color) return MakeError(ErrorCode::Unsupported, "harness: no color AOV");
+      std::vector<glm::dvec3> px(s.pixels.size());
+      for (std::size_t i = 0; i < s.pixels.size(); ++i) {
+        const float* c = &color->pixels[(std::size_t(s.pixels[i].second) * s.options.size + s.pixels[i].first) * color->channels];
+        px[i] = glm::dvec3(c[0], c[1], c[2]);
+      }
+      const ErrorStats e = Compare(px, exactK, s.compat, s.standard);
+      if (pass == 0) {
+        r.fast = e;
+      } else {
+        r.reference = e;
+        r.hasReference = true;
+        r.referenceSamples = frame->referenceSamples;
+      }
+    }
+    out.push_back(r);
+  }
+  return out;
+}
+
+}  // namespace hdgltf::harness

@@ -1,0 +1,81 @@
+#pragma once
+// The exact-integral harness: renders a unit sphere of one material under an environment
+// with the GL fast path (and optionally the reference mode) and compares its pixels with the
+// exact integral (render/gl/exactIntegral.h) at the same pixel centres. Used by
+// `hdgltf bench render --exact` and by tests/render/exactIbl_test.cpp.
+//   ExactHarness harness;
+//   if (auto ok = harness.Init({}); !ok) ...;
+//   auto env = LoadHarnessEnvironment("royal", "royal_esplanade_1k.hdr");
+//   auto rows = harness.Run(*env, HarnessMaterials());
+//
+// Scene (docs/rendering.md#exact-integral): a 192 x 96 UV sphere of radius 1 at the origin, a
+// perspective camera on +Z at 3.2 (yfov 0.7 rad), size x size pixels, one sample per pixel,
+// the environment at rotation -90 degrees (the image read unrotated). Compared: interior
+// pixels (exact n.v > minNdotV) on a stride x stride lattice.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "exactIntegral.h"
+#include "hdgltf/schema/pluginRegistry.h"
+#include "hdgltf/schema/result.h"
+
+namespace hdgltf::harness {
+
+struct HarnessEnvironment {
+  std::string name;
+  std::string file;            ///< what the renderer reads (a synthetic one is written to a temp EXR)
+  gl::exact::EquirectImage image;  ///< the same pixels, for the exact integral
+  bool real = false;           ///< a captured HDRI (the 1 % / 1/255 targets apply)
+};
+
+/// Reads an HDRI with the renderer's own reader.
+Expected<HarnessEnvironment> LoadHarnessEnvironment(const std::string& name, const std::string& file);
+/// The synthetic set: uniform, vertical gradient, suns at three elevations and four sizes.
+std::vector<HarnessEnvironment> SyntheticEnvironments(int width = 256, int height = 128);
+
+/// The material set: Lambert; dielectric (base 0.8) and metal (base 1) at roughness 0, 0.05,
+/// 0.1, 0.3, 0.6, 0.8, 1; gold (colored F0) at 0.3.
+std::vector<gl::exact::Material> HarnessMaterials();
+
+struct ErrorStats {
+  double meanRatio = 0;      ///< mean fast luminance / mean exact luminance
+  double relMean = 0, relMedian = 0, relP99 = 0;  ///< per-pixel |dY| / Y_exact
+  double madCompat = 0;      ///< mean |display difference| x 255, "Khronos SR Compat" view
+  double madStandard = 0;    ///< the same in the "Standard" view
+};
+
+struct CaseResult {
+  std::string environment, material;
+  bool real = false;
+  int pixels = 0;
+  double renderMs = 0;
+  ErrorStats fast;
+  bool hasReference = false;
+  ErrorStats reference;
+  int referenceSamples = 0;
+};
+
+struct HarnessOptions {
+  int size = 128;
+  int stride = 4;
+  double minNdotV = 0.3;
+  int referenceSamples = 0;  ///< > 0: also render the reference mode at this many samples
+  int cubeSize = 128, samples = 64;  ///< the fast path's environment knobs
+  PluginRegistry* registry = nullptr;  ///< held weakly; null: PluginRegistry::GetInstance()
+};
+
+class ExactHarness {
+ public:
+  ExactHarness();
+  ~ExactHarness();
+  Expected<void> Init(const HarnessOptions& options);
+  /// Every material under `env`; one pass of the exact integral serves all materials.
+  Expected<std::vector<CaseResult>> Run(const HarnessEnvironment& env, const std::vector<gl::exact::Material>& materials);
+
+ private:
+  struct State;
+  std::unique_ptr<State> _s;
+};
+
+}  // namespace hdgltf::harness
