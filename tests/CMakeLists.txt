@@ -17,7 +17,7 @@ add_executable(hdgltf_unit_tests
   schema/nodeRegistry_test.cpp schema/changeTracker_test.cpp schema/renderIndex_test.cpp schema/engine_test.cpp
   schema/pluginRegistry_test.cpp
   plugin/gltf/accessorReader_test.cpp plugin/gltf/gltfSceneDelegate_test.cpp plugin/gltf/coverage_test.cpp
-  render/gl/shaderGen_test.cpp render/gl/ibl_test.cpp render/gl/textureLevels_test.cpp render/color/colorConfig_test.cpp render/osd/subdivision_test.cpp)
+  render/gl/shaderGen_test.cpp render/gl/ibl_test.cpp render/gl/exactIntegral_test.cpp render/gl/textureLevels_test.cpp render/color/colorConfig_test.cpp render/osd/subdivision_test.cpp)
 target_link_libraries(hdgltf_unit_tests PRIVATE hdgltf::schema hdgltf_gltf_core hdgltf_gl_core hdgltf_shadergen hdgltf_color hdgltf_osd_core hdgltf_scenegen
   TinyGLTF::TinyGLTF PkgConfig::OIIO draco::draco meshoptimizer::meshoptimizer GTest::gtest_main hdgltf_warnings)
 target_compile_definitions(hdgltf_unit_tests PRIVATE
@@ -35,8 +35,8 @@ target_compile_definitions(hdgltf_test_support PRIVATE
   HDGLTF_TEST_ARTIFACTS_DIR="${PROJECT_BINARY_DIR}/test-artifacts")
 
 add_executable(hdgltf_render_tests render/render_test.cpp render/gl/incrementalSync_test.cpp render/color_test.cpp
-  render/gl/brdfStress_test.cpp render/lighting_test.cpp render/fidelity_test.cpp render/material_test.cpp render/convert_test.cpp render/corpus_test.cpp support/usdaReader.cpp)
-target_link_libraries(hdgltf_render_tests PRIVATE hdgltf_convert hdgltf_host hdgltf_io hdgltf_color hdgltf_gl_core hdgltf_gltf_core hdgltf_scenegen
+  render/gl/brdfStress_test.cpp render/lighting_test.cpp render/exactIbl_test.cpp render/fidelity_test.cpp render/material_test.cpp render/convert_test.cpp render/corpus_test.cpp support/usdaReader.cpp)
+target_link_libraries(hdgltf_render_tests PRIVATE hdgltf_convert hdgltf_harness hdgltf_host hdgltf_io hdgltf_color hdgltf_gl_core hdgltf_gltf_core hdgltf_scenegen
   hdgltf_test_support GTest::gtest_main hdgltf_warnings)
 target_compile_definitions(hdgltf_render_tests PRIVATE HDGLTF_PLUGIN_BUILD_DIR="${HDGLTF_PLUGIN_BUILD_DIR}"
   HDGLTF_CORPUS_DIR="${PROJECT_SOURCE_DIR}/../shared/corpus" HDGLTF_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"

@@ -8,6 +8,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "glShader.h"
+#include "environmentCube.h"
 #include "ibl.h"
 #include "imageInput.h"
 
@@ -15,13 +16,15 @@ namespace hdgltf::gl {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr int kIrradianceSize = 32;
-constexpr int kLowestMipSize = 16;  // the specular chain stops at 16x16 (Khronos renderer: 2^4)
-constexpr int kLutSamples = 256;
-// Diffuse irradiance and specular mips from this roughness up are integrated over every
-// texel of a downsampled image (at most this wide) instead of importance-sampled.
-constexpr int kBruteForceWidth = 64;
-constexpr float kBruteForceRoughness = 0.5f;
+constexpr int kIrradianceSize = 16;
+constexpr int kLowestMipSize = 16;  // the glossy chain stops at 16x16
+constexpr int kRoughSize = 16, kRoughLayers = 6;
+// 512 visible-normal samples: within 0.2 % of a converged table (ibl.cpp).
+constexpr int kLutSamples = 512;
+// Diffuse irradiance and specular mips from this roughness up are summed over every coarse
+// cell of the environment (kPatchesX x kPatchesY, energy-exact) instead of importance-sampled.
+constexpr int kPatchesX = 64, kPatchesY = 32;
+constexpr int kMaxLights = GlEnvironment::kMaxLights;
 constexpr int kDefaultWidth = 512, kDefaultHeight = 256;
 
 const char* kFullScreenVs = R"GLSL(#version 410 core
@@ -48,18 +51,6 @@ vec2 hdEquirectUv(vec3 e) {
 }
 )GLSL";
 
-const char* kToCubeFs = R"GLSL(
-uniform sampler2D u_equirect;
-uniform int u_face;
-uniform int u_size;
-uniform float u_lod;
-out vec4 o_color;
-void main() {
-  vec3 d = normalize(hdCubeDir(u_face, gl_FragCoord.xy / float(u_size)));
-  o_color = vec4(textureLod(u_equirect, hdEquirectUv(d), u_lod).rgb, 1.0);
-}
-)GLSL";
-
 // Prefiltering. Specular (u_lambertian = 0): the split-sum radiance term with N = V = R,
 // GGX importance samples weighted by N.L. Diffuse (u_lambertian = 1): cosine-weighted mean
 // radiance (irradiance / pi). Each sample reads the source mip whose texel solid angle
@@ -72,48 +63,27 @@ uniform float u_sourceSize;
 uniform int u_samples;
 uniform float u_roughness;
 uniform int u_lambertian;
-uniform int u_bruteForce;     // 1: integrate over every texel of u_equirect at u_eqLevel
-uniform sampler2D u_equirect;
-uniform int u_eqLevel;
+uniform int u_bruteForce;     // 1: irradiance summed over every cell of the environment (u_patch*)
+uniform sampler2D u_patchEnergy;  // rgb: radiance x solid angle of a coarse cell, a: its solid angle
+uniform sampler2D u_patchDir;     // xyz: the cell's luminance centroid
 out vec4 o_color;
 float hdRadicalInverse(uint i) { return float(bitfieldReverse(i)) * 2.3283064365386963e-10; }
-// Wide lobes (diffuse, rough specular) summed over a downsampled copy of the image, each
-// texel weighted by its solid angle: no sampling pattern, so a small bright source (a sun)
-// counts with its exact energy wherever it is.
-vec3 hdBruteForce(vec3 n, float a2) {
-  ivec2 size = textureSize(u_equirect, u_eqLevel);
-  float dTheta = HD_PI / float(size.y), dPhi = 2.0 * HD_PI / float(size.x);
+// Irradiance / pi: the cosine-weighted sum of every cell's energy at its centroid.
+vec3 hdBruteForce(vec3 n) {
+  ivec2 size = textureSize(u_patchEnergy, 0);
   vec3 sum = vec3(0.0);
-  float weight = 0.0;
   for (int y = 0; y < size.y; ++y) {
-    float theta = (float(y) + 0.5) * dTheta;
-    float sinT = sin(theta), cosT = cos(theta);
-    float dOmega = dTheta * dPhi * sinT;
     for (int x = 0; x < size.x; ++x) {
-      float phi = (float(x) + 0.5) * dPhi - HD_PI;
-      vec3 l = vec3(sinT * cos(phi), cosT, sinT * sin(phi));
-      float NdotL = dot(n, l);
-      if (NdotL <= 0.0) continue;
-      float w = NdotL * dOmega;
-      if (u_lambertian == 0) {
-        // Split-sum prefilter with V = N: D(h) N.L, h = normalize(l + n).
-        vec3 h = normalize(l + n);
-        float c = dot(n, h);
-        float f = (1.0 - c) * (1.0 + c) + c * c * a2;
-        w *= a2 / (HD_PI * f * f);
-      }
-      sum += texelFetch(u_equirect, ivec2(x, y), u_eqLevel).rgb * w;
-      weight += w;
+      float NdotL = dot(n, texelFetch(u_patchDir, ivec2(x, y), 0).xyz);
+      if (NdotL > 0.0) sum += texelFetch(u_patchEnergy, ivec2(x, y), 0).rgb * NdotL;
     }
   }
-  // Diffuse: the cosine-weighted mean radiance (irradiance / pi) is sum / pi; specular: the
-  // normalized average.
-  return u_lambertian == 1 ? sum / HD_PI : (weight > 0.0 ? sum / weight : vec3(0.0));
+  return sum / HD_PI;
 }
 void main() {
   vec3 n = normalize(hdCubeDir(u_face, gl_FragCoord.xy / float(u_size)));
   if (u_bruteForce == 1) {
-    o_color = vec4(hdBruteForce(n, pow(u_roughness, 4.0)), 1.0);
+    o_color = vec4(hdBruteForce(n), 1.0);
     return;
   }
   vec3 up = abs(n.y) < 0.999 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0);
@@ -205,6 +175,24 @@ std::vector<float> DefaultEnvironmentImage(int width, int height) {
   return px;
 }
 
+EnvironmentData ComputeEnvironmentData(std::vector<float> rgb, int width, int height, int cubeSize) {
+  EnvironmentData d;
+  d.lights = ExtractEnvironmentLights(rgb, width, height, kMaxLights);
+  d.cube = ResampleEquirectToCube(rgb.data(), width, height, cubeSize);
+  d.patches = EnvironmentPatches(rgb.data(), width, height, kPatchesX, kPatchesY);
+  return d;
+}
+
+void ToWorkingSpace(EnvironmentData& d, const glm::mat3& m) {
+  for (EnvironmentLight& l : d.lights) l.energy = glm::max(m * l.energy, glm::vec3(0.0f));
+  for (auto& level : d.cube.levels) {
+    for (auto& face : level) {
+      for (glm::vec4& t : face) t = glm::vec4(glm::max(m * glm::vec3(t), glm::vec3(0.0f)), t.a);
+    }
+  }
+  for (EnvironmentPatch& p : d.patches) p.energy = glm::vec4(glm::max(m * glm::vec3(p.energy), glm::vec3(0.0f)), p.energy.a);
+}
+
 glm::mat3 EnvironmentRotation(float degrees) {
   // +90 degrees: rotation 0 agrees with the Khronos Sample Renderer's default orientation.
   const double a = glm::radians(double(degrees) + 90.0);
@@ -212,12 +200,9 @@ glm::mat3 EnvironmentRotation(float degrees) {
 }
 
 Expected<void> GlEnvironment::EnsurePrograms() {
-  if (_toCube && _filter) return {};
+  if (_filter) return {};
   std::string log;
   const std::string head = std::string("#version 410 core\n") + kCubeDirGlsl;
-  const GLuint a = LinkProgram(kFullScreenVs, head + kToCubeFs, log);
-  if (!a) return MakeError(ErrorCode::ShaderCompile, "environment shader: " + log.substr(0, log.find('\n')));
-  _toCube.Reset(a);
   const GLuint b = LinkProgram(kFullScreenVs, head + kFilterFs, log);
   if (!b) return MakeError(ErrorCode::ShaderCompile, "environment filter shader: " + log.substr(0, log.find('\n')));
   _filter.Reset(b);
@@ -229,7 +214,7 @@ Expected<void> GlEnvironment::EnsurePrograms() {
   return {};
 }
 
-GlEnvironment::LoadedImage GlEnvironment::LoadImage(const std::string& file) {
+GlEnvironment::LoadedImage GlEnvironment::LoadImage(const std::string& file, int cubeSize) {
   LoadedImage out;
   auto img = io::ReadRgbImage(file);
   if (!img) {
@@ -239,6 +224,10 @@ GlEnvironment::LoadedImage GlEnvironment::LoadImage(const std::string& file) {
   out.width = img->width;
   out.height = img->height;
   out.pixels = std::move(img->pixels);
+  if (cubeSize > 0) {
+    out.data = ComputeEnvironmentData(out.pixels, out.width, out.height, cubeSize);
+    out.dataCubeSize = cubeSize;
+  }
   return out;
 }
 
@@ -252,7 +241,8 @@ void GlEnvironment::Prefetch(const EnvironmentSettings& sIn) {
   Pending p;
   p.file = sIn.file;
   p.lutSize = lutSize;
-  if (needImage) p.image = std::async(std::launch::async, [file = sIn.file] { return LoadImage(file); });
+  const int cubeSize = 1 << Log2Floor(std::clamp(sIn.cubeSize, 16, 2048));
+  if (needImage) p.image = std::async(std::launch::async, [file = sIn.file, cubeSize] { return LoadImage(file, cubeSize); });
   if (needLut) p.lut = std::async(std::launch::async, [lutSize] { return GenerateBrdfLut(lutSize, kLutSamples); });
   _pending = std::move(p);
 }
@@ -269,6 +259,7 @@ Expected<void> GlEnvironment::Prepare(const EnvironmentSettings& sIn, const glm:
   const auto start = std::chrono::steady_clock::now();
   if (auto ok = EnsurePrograms(); !ok) return ok;
   const bool imageChanged = s.file != _loadedFile || toWorking != _toWorking;
+  bool pendingData = false;
   if (imageChanged) {
     // Read (or generate) the image, move it to the working space, upload it mipmapped.
     if (s.file.empty()) {
@@ -280,7 +271,7 @@ Expected<void> GlEnvironment::Prepare(const EnvironmentSettings& sIn, const glm:
       if (_pending && _pending->file == s.file && _pending->image.valid()) {
         img = _pending->image.get();
       } else {
-        img = LoadImage(s.file);
+        img = LoadImage(s.file, 0);
       }
       if (!img.status) {
         _valid = false;
@@ -289,6 +280,13 @@ Expected<void> GlEnvironment::Prepare(const EnvironmentSettings& sIn, const glm:
       _width = img.width;
       _height = img.height;
       _image = std::move(img.pixels);
+      if (img.dataCubeSize == s.cubeSize) {
+        // Built in the background from the file's radiance; moved to the working space here
+        // (every part of it is linear in the radiance).
+        _data = std::move(img.data);
+        if (toWorking != glm::mat3(1.0f)) ToWorkingSpace(_data, toWorking);
+        pendingData = true;
+      }
     }
     if (toWorking != glm::mat3(1.0f)) {
       for (std::size_t p = 0; p < _image.size(); p += 3) {
@@ -297,17 +295,23 @@ Expected<void> GlEnvironment::Prepare(const EnvironmentSettings& sIn, const glm:
       }
     }
     Upload2D(_equirect, GL_RGB32F, GL_RGB, _width, _height, _image.data(), true, true);
+    _dataCubeSize = pendingData ? s.cubeSize : 0;
     _loadedFile = s.file;
     _toWorking = toWorking;
     _cdfBuilt = false;
     _valid = false;
   }
+  if (_dataCubeSize != s.cubeSize) {
+    _data = ComputeEnvironmentData(_image, _width, _height, s.cubeSize);
+    _dataCubeSize = s.cubeSize;
+    _valid = false;
+  }
   if (!_valid || s.cubeSize != _settings.cubeSize || s.samples != _settings.samples) BuildCubes(s.cubeSize, s.samples);
   if (s.lutSize != _lutSizeBuilt) {
-    const std::vector<glm::vec2> lut = _pending && _pending->lutSize == s.lutSize && _pending->lut.valid()
+    const std::vector<glm::vec3> lut = _pending && _pending->lutSize == s.lutSize && _pending->lut.valid()
                                            ? _pending->lut.get()
                                            : GenerateBrdfLut(s.lutSize, kLutSamples);
-    Upload2D(_lut, GL_RG32F, GL_RG, s.lutSize, s.lutSize, &lut[0].x, false, false);
+    Upload2D(_lut, GL_RGB32F, GL_RGB, s.lutSize, s.lutSize, &lut[0].x, false, false);
     glBindTexture(GL_TEXTURE_2D, _lut.Get());
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
@@ -342,50 +346,77 @@ void GlEnvironment::BuildCubes(int cubeSize, int samples) {
     }
   };
 
-  // 1. The source cubemap: the equirect resampled from the mip whose texels match a cube
-  // texel's solid angle, then a full mip chain.
-  const int sourceLevels = Log2Floor(cubeSize) + 1;
+  // 1. The source cubemap, energy-exact and with solid-angle-weighted mips, from the image
+  // less its lights (built on the CPU: ComputeData).
+  const int sourceLevels = int(_data.cube.levels.size());
   AllocateCube(_source, cubeSize, sourceLevels);
-  glUseProgram(_toCube.Get());
-  glActiveTexture(GL_TEXTURE0);
-  glBindTexture(GL_TEXTURE_2D, _equirect.Get());
-  glUniform1i(glGetUniformLocation(_toCube.Get(), "u_equirect"), 0);
-  glUniform1i(glGetUniformLocation(_toCube.Get(), "u_size"), cubeSize);
-  const double cubeTexel = 4.0 * kPi / (6.0 * cubeSize * cubeSize);
-  const double eqTexel = 2.0 * kPi * kPi / (double(_width) * _height);
-  glUniform1f(glGetUniformLocation(_toCube.Get(), "u_lod"), float(std::max(0.0, 0.5 * std::log2(cubeTexel / eqTexel))));
-  drawFaces(_source, 0, cubeSize, _toCube.Get());
-  glBindTexture(GL_TEXTURE_CUBE_MAP, _source.Get());
-  glGenerateMipmap(GL_TEXTURE_CUBE_MAP);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  for (int m = 0; m < sourceLevels; ++m) {
+    for (int face = 0; face < 6; ++face) {
+      glTexSubImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + face), m, 0, 0, cubeSize >> m, cubeSize >> m, GL_RGBA, GL_FLOAT,
+                      _data.cube.levels[std::size_t(m)][std::size_t(face)].data());
+    }
+  }
+  // The coarse cells the wide lobes are summed over.
+  std::vector<glm::vec4> energy, dirs;
+  for (const EnvironmentPatch& p : _data.patches) {
+    energy.push_back(p.energy);
+    dirs.push_back(p.direction);
+  }
+  Upload2D(_patchEnergy, GL_RGBA32F, GL_RGBA, kPatchesX, kPatchesY, &energy[0].x, false, false);
+  Upload2D(_patchDir, GL_RGBA32F, GL_RGBA, kPatchesX, kPatchesY, &dirs[0].x, false, false);
 
-  // 2. Specular: mip m at perceptual roughness m / (mips - 1). 3. Diffuse irradiance.
-  _mipCount = std::max(1, Log2Floor(cubeSize) - Log2Floor(kLowestMipSize) + 1);
-  AllocateCube(_specular, cubeSize, _mipCount);
+  // 2. Specular, from the environment less its lights (the mirror reads the image itself):
+  // the glossy chain, mip m of size cubeSize / 2^(m+1) at the GGX alpha whose lobe spans
+  // about a texel, (pi / 2) / size, from alpha(cubeSize / 2) up to kGlossyEndRoughness; then
+  // the rough layers, kRoughLayers cubes of kRoughSize at roughness kGlossyEndRoughness .. 1.
+  const int chainSize = std::max(cubeSize / 2, kLowestMipSize);
+  _glossyAlphas.clear();
+  for (int size = chainSize; size >= kLowestMipSize; size /= 2) _glossyAlphas.push_back(float(0.5 * kPi / size));
+  _mipCount = int(_glossyAlphas.size());
+  AllocateCube(_specular, chainSize, _mipCount);
+  {
+    GLuint t = 0;
+    glGenTextures(1, &t);
+    _rough.Reset(t);
+    glBindTexture(GL_TEXTURE_CUBE_MAP_ARRAY, t);
+    glTexStorage3D(GL_TEXTURE_CUBE_MAP_ARRAY, 1, GL_RGBA16F, kRoughSize, kRoughSize, 6 * kRoughLayers);
+    glTexParameteri(GL_TEXTURE_CUBE_MAP_ARRAY, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_CUBE_MAP_ARRAY, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    for (GLenum w : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R}) glTexParameteri(GL_TEXTURE_CUBE_MAP_ARRAY, w, GL_CLAMP_TO_EDGE);
+  }
   AllocateCube(_irradiance, kIrradianceSize, 1);
   const GLuint f = _filter.Get();
   glUseProgram(f);
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_CUBE_MAP, _source.Get());
   glActiveTexture(GL_TEXTURE1);
-  glBindTexture(GL_TEXTURE_2D, _equirect.Get());
+  glBindTexture(GL_TEXTURE_2D, _patchEnergy.Get());
+  glActiveTexture(GL_TEXTURE2);
+  glBindTexture(GL_TEXTURE_2D, _patchDir.Get());
   glUniform1i(glGetUniformLocation(f, "u_source"), 0);
-  glUniform1i(glGetUniformLocation(f, "u_equirect"), 1);
-  // The brute-force level: the image's mip at most 64 texels wide (5.6 degrees per texel).
-  int eqLevel = 0;
-  while ((_width >> eqLevel) > kBruteForceWidth && (_height >> (eqLevel + 1)) > 0) ++eqLevel;
-  glUniform1i(glGetUniformLocation(f, "u_eqLevel"), eqLevel);
+  glUniform1i(glGetUniformLocation(f, "u_patchEnergy"), 1);
+  glUniform1i(glGetUniformLocation(f, "u_patchDir"), 2);
   glUniform1f(glGetUniformLocation(f, "u_sourceSize"), float(cubeSize));
+  glUniform1i(glGetUniformLocation(f, "u_lambertian"), 0);
+  glUniform1i(glGetUniformLocation(f, "u_bruteForce"), 0);
+  glUniform1i(glGetUniformLocation(f, "u_samples"), samples);
   for (int m = 0; m < _mipCount; ++m) {
-    const int size = cubeSize >> m;
-    const float roughness = _mipCount > 1 ? float(m) / float(_mipCount - 1) : 1.0f;
+    const int size = chainSize >> m;
     glUniform1i(glGetUniformLocation(f, "u_size"), size);
-    glUniform1i(glGetUniformLocation(f, "u_lambertian"), 0);
-    // Lobes wider than the brute-force texels are summed exactly; narrower ones sampled.
-    glUniform1i(glGetUniformLocation(f, "u_bruteForce"), roughness >= kBruteForceRoughness ? 1 : 0);
-    // Roughness 0 is a mirror: one sample along N (the pdf is infinite, the lod 0).
-    glUniform1i(glGetUniformLocation(f, "u_samples"), m == 0 ? 1 : samples);
-    glUniform1f(glGetUniformLocation(f, "u_roughness"), roughness);
+    glUniform1f(glGetUniformLocation(f, "u_roughness"), std::sqrt(_glossyAlphas[std::size_t(m)]));
     drawFaces(_specular, m, size, f);
+  }
+  glViewport(0, 0, kRoughSize, kRoughSize);
+  glUniform1i(glGetUniformLocation(f, "u_size"), kRoughSize);
+  _roughStart = std::sqrt(_glossyAlphas.back());
+  for (int layer = 0; layer < kRoughLayers; ++layer) {
+    glUniform1f(glGetUniformLocation(f, "u_roughness"), _roughStart + (1.0f - _roughStart) * float(layer) / float(kRoughLayers - 1));
+    for (int face = 0; face < 6; ++face) {
+      glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, _rough.Get(), 0, layer * 6 + face);
+      glUniform1i(glGetUniformLocation(f, "u_face"), face);
+      glDrawArrays(GL_TRIANGLES, 0, 3);
+    }
   }
   glUniform1i(glGetUniformLocation(f, "u_size"), kIrradianceSize);
   glUniform1i(glGetUniformLocation(f, "u_lambertian"), 1);
@@ -447,6 +478,8 @@ void GlEnvironment::BuildCdf() {
   _cdfBuilt = true;
 }
 
+int GlEnvironment::GetRoughLayers() const { return kRoughLayers; }
+
 void GlEnvironment::Bind(int firstUnit) const {
   auto bind = [&](int unit, GLenum target, const TextureHandle& t) {
     glActiveTexture(GLenum(GL_TEXTURE0 + firstUnit + unit));
@@ -454,6 +487,7 @@ void GlEnvironment::Bind(int firstUnit) const {
     glBindSampler(GLuint(firstUnit + unit), 0);
   };
   bind(kUnitSpecular, GL_TEXTURE_CUBE_MAP, _specular);
+  bind(kUnitRough, GL_TEXTURE_CUBE_MAP_ARRAY, _rough);
   bind(kUnitIrradiance, GL_TEXTURE_CUBE_MAP, _irradiance);
   bind(kUnitLut, GL_TEXTURE_2D, _lut);
   bind(kUnitEquirect, GL_TEXTURE_2D, _equirect);

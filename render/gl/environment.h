@@ -10,18 +10,20 @@
 // Renderer's default of 90), giving e; the image is looked up at
 //   u = 0.5 + atan2(e.z, e.x) / (2 pi),  v = acos(e.y) / pi  (v = 0 is the image's top row).
 //
-// What is built (only what the render uses):
-// - the equirect image (float, mipmapped): background, the reference mode and the cube source;
-// - a source cubemap (cubeSize, full mip chain) resampled from it;
-// - the GGX-prefiltered specular cubemap: mip m holds perceptual roughness m / (mips - 1),
-//   mips run down to 16x16 (as the Khronos renderer's). Below roughness 0.5 each texel
-//   integrates `samples` GGX importance samples (Hammersley), each read from the source mip
-//   whose texel solid angle matches the sample's PDF (no fireflies from undersampling a
-//   bright texel); from 0.5 up, lobes are wide enough to sum D(h) N.L over every texel of
-//   the image downsampled to 64 texels across, exactly, with solid-angle weights;
-// - a 32x32 diffuse irradiance cubemap, summed the same exact way (no sampling pattern, so
-//   a sun counts with its energy wherever it is);
-// - the split-sum BRDF table (GenerateBrdfLut, lutSize x lutSize);
+// What is built (only what the render uses; docs/rendering.md#image-based-lighting):
+// - the equirect image (float, mipmapped): background, mirrors (roughness 0 reads it
+//   directly, blended into the glossy chain up to its first level) and the reference mode;
+// - on the CPU (ComputeEnvironmentData, in the background from Prefetch): the environment's
+//   lights, its brightest blocks (a sun), taken out of the image and shaded per pixel with
+//   the exact BRDF; from what remains, an energy-exact source cube (cubeSize, full mip chain)
+//   and 64 x 32 coarse cells with their energies and centroids;
+// - the glossy chain: mip m of size max(cubeSize / 2, 16) / 2^m, down to 16 x 16, prefiltered with GGX
+//   importance samples (Hammersley, `samples` per texel, each read from the source mip that
+//   matches its solid angle) at the alpha whose lobe spans about one of its texels;
+// - the rough layers: a cube-map array, 6 layers of 16 x 16 from the chain's last roughness
+//   to 1, prefiltered the same way;
+// - a 16 x 16 diffuse irradiance cubemap summed exactly over the coarse cells;
+// - the split-sum BRDF table with the diffuse Fresnel term (GenerateBrdfLut, lutSize^2);
 // - for the reference mode only: the luminance CDFs that importance-sample the environment.
 #include <future>
 #include <optional>
@@ -30,7 +32,9 @@
 
 #include <glm/mat3x3.hpp>
 #include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
 
+#include "environmentCube.h"
 #include "glResources.h"
 #include "hdgltf/schema/result.h"
 
@@ -38,7 +42,7 @@ namespace hdgltf::gl {
 
 struct EnvironmentSettings {
   std::string file;     ///< .hdr/.exr (any image OIIO reads); empty: the default environment
-  int cubeSize = 128;   ///< base size of the specular cubemap (power of two, 16..2048)
+  int cubeSize = 128;   ///< source cube size (power of two, 16..2048); the glossy chain starts at half
   int samples = 64;     ///< importance samples per prefiltered texel (specular and diffuse)
   int lutSize = 64;     ///< BRDF table size (its samples: 256 per entry)
   bool reference = false;  ///< also build the sampling CDFs for the reference mode
@@ -52,6 +56,18 @@ struct EnvironmentSettings {
 /// (linear Rec.709; the horizon blends over +-0.02 in the direction's y), as an equirect image.
 std::vector<float> DefaultEnvironmentImage(int width, int height);
 
+/// What the GPU resources are built from, on the CPU: the lights taken out of the image
+/// (ExtractEnvironmentLights), and from what remains the energy-exact source cube and the
+/// coarse cells the wide lobes are summed over.
+struct EnvironmentData {
+  std::vector<EnvironmentLight> lights;
+  CubeLevels cube;
+  std::vector<EnvironmentPatch> patches;
+};
+EnvironmentData ComputeEnvironmentData(std::vector<float> rgb, int width, int height, int cubeSize);
+/// Applies a linear color conversion (linear Rec.709 -> working space) to every radiance in `d`.
+void ToWorkingSpace(EnvironmentData& d, const glm::mat3& toWorking);
+
 /// Environment rotation about +Y (degrees) as the matrix taking world directions to the
 /// image's frame (see the orientation note above).
 glm::mat3 EnvironmentRotation(float degrees);
@@ -60,7 +76,7 @@ class GlEnvironment {
  public:
   // Texture units (offsets from the first unit given to Bind).
   static constexpr int kUnitSpecular = 0, kUnitIrradiance = 1, kUnitLut = 2, kUnitEquirect = 3, kUnitMarginal = 4,
-                       kUnitConditional = 5, kUnitDensity = 6, kUnitCount = 7;
+                       kUnitConditional = 5, kUnitDensity = 6, kUnitRough = 7, kUnitCount = 8;
 
   /// Builds what `s` needs, reusing whatever is unchanged (the decoded image, the table).
   /// `toWorking` converts the image (linear Rec.709) into the working space.
@@ -72,7 +88,14 @@ class GlEnvironment {
   /// Binds the textures to units firstUnit + kUnit*.
   void Bind(int firstUnit) const;
 
+  static constexpr int kMaxLights = 16;
   int GetSpecularMipCount() const { return _mipCount; }
+  /// GGX alpha of each mip of the glossy chain (increasing); the rough layers run from
+  /// roughness sqrt(last) to 1 in GetRoughLayers() steps.
+  const std::vector<float>& GetGlossyAlphas() const { return _glossyAlphas; }
+  int GetRoughLayers() const;
+  /// The environment's lights (image frame, working space; intensity not applied).
+  const std::vector<EnvironmentLight>& GetLights() const { return _data.lights; }
   /// W*H / (2 pi^2 * sum of weight * sin(theta)): pdf = weight * sin(theta_row)/sin(theta) * this,
   /// where a texel's weight is the largest luminance of its 3x3 neighbourhood (the density
   /// texture), so the bilinearly filtered radiance never exceeds what the density expects.
@@ -98,23 +121,30 @@ class GlEnvironment {
     Expected<void> status;
     int width = 0, height = 0;
     std::vector<float> pixels;
+    EnvironmentData data;   // built for dataCubeSize (0: not built)
+    int dataCubeSize = 0;
   };
   struct Pending {
     std::string file;
     int lutSize = 0;
     std::future<LoadedImage> image;              // invalid when the file is empty or loaded
-    std::future<std::vector<glm::vec2>> lut;     // invalid when the table is built
+    std::future<std::vector<glm::vec3>> lut;     // invalid when the table is built
   };
   std::optional<Pending> _pending;
-  static LoadedImage LoadImage(const std::string& file);
+  /// Reads `file`; with cubeSize > 0 also builds its EnvironmentData (in linear Rec.709).
+  static LoadedImage LoadImage(const std::string& file, int cubeSize);
   int _lutSizeBuilt = 0;
   int _mipCount = 1;
+  std::vector<float> _glossyAlphas{1.0f};
+  float _roughStart = 1.0f;
   float _pdfScale = 0.0f;
   double _lastPrepareMs = 0.0;
   int _builds = 0;
   bool _cdfBuilt = false;
-  TextureHandle _equirect, _source, _specular, _irradiance, _lut, _marginal, _conditional, _density;
-  ProgramHandle _toCube, _filter;
+  EnvironmentData _data;
+  int _dataCubeSize = 0;  // what _data was built for (0: not built)
+  TextureHandle _equirect, _source, _specular, _irradiance, _lut, _marginal, _conditional, _density, _patchEnergy, _patchDir, _rough;
+  ProgramHandle _filter;
   FramebufferHandle _fbo;
   VertexArrayHandle _vao;
 };

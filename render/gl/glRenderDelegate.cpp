@@ -751,6 +751,15 @@ Expected<void> GlRenderDelegate::PrepareEnvironment() {
   _iblMultiScatter = ValueGetOr(GetRenderSetting(t.iblMultiScatter, false), false);
   auto ok = _environment.Prepare(e, _toWorking);
   _environmentError = ok ? std::string() : ok.error().ToString();
+  // Lights: image frame -> world (the rotation's transpose), intensity applied.
+  _envLightDir.clear();
+  _envLightEnergy.clear();
+  _envLightSpread.clear();
+  for (const EnvironmentLight& l : _environment.GetLights()) {
+    _envLightDir.push_back(glm::transpose(_envRotation) * l.direction);
+    _envLightEnergy.push_back(l.energy * _envIntensity);
+    _envLightSpread.push_back(l.spreadAlpha);
+  }
   return ok;
 }
 
@@ -763,11 +772,25 @@ void GlRenderDelegate::SetEnvironmentUniforms(GlProgram& p) const {
   glUniform1i(p.Location("u_envMarginal"), u + GlEnvironment::kUnitMarginal);
   glUniform1i(p.Location("u_envConditional"), u + GlEnvironment::kUnitConditional);
   glUniform1i(p.Location("u_envDensity"), u + GlEnvironment::kUnitDensity);
-  glUniform1f(p.Location("u_envMipCount"), float(_environment.GetSpecularMipCount()));
+  glUniform1i(p.Location("u_envRough"), u + GlEnvironment::kUnitRough);
+
+  const auto& alphas = _environment.GetGlossyAlphas();
+  glUniform1i(p.Location("u_envGlossyLevels"), std::min(int(alphas.size()), 8));
+  glUniform1fv(p.Location("u_envGlossyAlpha"), std::min(int(alphas.size()), 8), alphas.data());
+  glUniform1i(p.Location("u_envRoughLayers"), _environment.GetRoughLayers());
   glUniform1f(p.Location("u_envIntensity"), _envIntensity);
   glUniform1f(p.Location("u_envPdfScale"), _environment.GetPdfScale());
   glUniform1i(p.Location("u_iblMultiScatter"), _iblMultiScatter ? 1 : 0);
   glUniformMatrix3fv(p.Location("u_envRotation"), 1, GL_FALSE, &_envRotation[0][0]);
+  // The environment's lights in world space, intensity applied.
+  const auto& lights = _environment.GetLights();
+  const int count = std::min(int(lights.size()), GlEnvironment::kMaxLights);
+  glUniform1i(p.Location("u_envLightCount"), count);
+  if (count > 0) {
+    glUniform3fv(p.Location("u_envLightDir"), count, &_envLightDir[0].x);
+    glUniform3fv(p.Location("u_envLightEnergy"), count, &_envLightEnergy[0].x);
+    glUniform1fv(p.Location("u_envLightSpread"), count, _envLightSpread.data());
+  }
 }
 
 }  // namespace hdgltf::gl

@@ -232,6 +232,8 @@ class GlRenderDelegate : public RenderDelegate {
   std::string _environmentError;
   float _envIntensity = 1.0f;
   glm::mat3 _envRotation{1.0f};
+  std::vector<glm::vec3> _envLightDir, _envLightEnergy;  // world, per pass (PrepareEnvironment)
+  std::vector<float> _envLightSpread;
   bool _iblMultiScatter = false;
   int _referenceSamplesTaken = 0;
   double _referenceNoise = 0.0;

@@ -8,14 +8,22 @@
 #include <vector>
 
 #include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
 
 namespace hdgltf::gl {
 
 /// (A, B) at one point, with `samples` importance samples (N.V and roughness in [0, 1]).
 glm::dvec2 IntegrateBrdfLut(double NdotV, double roughness, int samples);
 
-/// A size x size table, row-major; column x is N.V = (x + 0.5) / size, row y is roughness
-/// (y + 0.5) / size (row 0 smooth, as the Khronos table's first row). Rows in parallel (TBB).
-std::vector<glm::vec2> GenerateBrdfLut(int size, int samples);
+/// T(N.V) = (1/pi) integral of (1 - V.H)^5 (n.l) dl, h = normalize(l + v): the Fresnel
+/// weight the glTF dielectric takes from its diffuse lobe, (1 - w max Fr(V.H)), averaged
+/// over a cosine-weighted hemisphere (independent of roughness), with `samples` samples.
+double IntegrateDiffuseFresnel(double NdotV, int samples);
+
+/// (A, B, T) in a size x size table (size >= 2), row-major; column x is N.V = x / (size - 1), row y is
+/// roughness y / (size - 1) (row 0 smooth), so the end points roughness 1 and N.V 1 are
+/// entries, not extrapolated; a lookup of (N.V, roughness) reads texture coordinate
+/// (value (size - 1) + 0.5) / size. Rows in parallel (TBB).
+std::vector<glm::vec3> GenerateBrdfLut(int size, int samples);
 
 }  // namespace hdgltf::gl

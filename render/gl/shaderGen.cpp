@@ -91,20 +91,69 @@ vec4 hdToWorking(vec4 c) { return vec4(u_toWorking * c.rgb, c.a); }
 
 // Image-based lighting (render/gl/environment.h): world directions are rotated into the
 // environment's frame; the cubemaps hold working-space radiance; intensity is applied here.
-uniform samplerCube u_envSpecular;   // GGX-prefiltered, mip = roughness * (count - 1)
+uniform samplerCube u_envSpecular;   // glossy chain: mip m prefiltered at alpha u_envGlossyAlpha[m]
+uniform samplerCubeArray u_envRough; // rough layers: roughness sqrt(last glossy alpha) .. 1
 uniform samplerCube u_envIrradiance; // cosine-weighted mean radiance (irradiance / pi)
-uniform sampler2D u_brdfLut;         // split-sum (A, B) at (N.V, roughness)
-uniform sampler2D u_envEquirect;     // the source image (background, reference mode)
-uniform float u_envMipCount;
+uniform sampler2D u_brdfLut;         // split-sum (A, B) and diffuse Fresnel T at (N.V, roughness)
+uniform sampler2D u_envEquirect;     // the source image (background, mirrors, reference mode)
+uniform int u_envGlossyLevels;
+uniform float u_envGlossyAlpha[8];
+uniform int u_envRoughLayers;
 uniform float u_envIntensity;
 uniform mat3 u_envRotation;
-vec3 hdEnvironment(vec3 dir, float roughness) {
-  return u_envIntensity * textureLod(u_envSpecular, u_envRotation * dir, roughness * (u_envMipCount - 1.0)).rgb;
+// How much of a lobe of this roughness comes from the prefiltered maps (which hold the
+// environment less its lights) rather than from the image itself (a mirror): linear in alpha
+// up to the first glossy level. The environment lights' specular part is weighted the same.
+float hdEnvPrefilteredWeight(float roughness) {
+  return clamp(roughness * roughness / u_envGlossyAlpha[0], 0.0, 1.0);
 }
-vec3 hdEnvironmentIrradiance(vec3 n) { return u_envIntensity * texture(u_envIrradiance, u_envRotation * n).rgb; }
-vec2 hdEnvBrdf(float NdotV, float roughness) { return texture(u_brdfLut, vec2(NdotV, roughness)).rg; }
 vec2 hdEquirectUv(vec3 e) {
   return vec2(0.5 + atan(e.z, e.x) / (2.0 * HD_PI), acos(clamp(e.y, -1.0, 1.0)) / HD_PI);
+}
+vec3 hdEnvironment(vec3 dir, float roughness) {
+  vec3 e = u_envRotation * dir;
+  float a = roughness * roughness;
+  float last = u_envGlossyAlpha[u_envGlossyLevels - 1];
+  vec3 prefiltered;
+  if (a >= last) {
+    // Rough layers, linear in roughness.
+    float start = sqrt(last);
+    float fl = clamp((roughness - start) / max(1.0 - start, 1e-6), 0.0, 1.0) * float(u_envRoughLayers - 1);
+    float l0 = min(floor(fl), float(u_envRoughLayers - 2));
+    prefiltered = mix(textureLod(u_envRough, vec4(e, l0), 0.0).rgb, textureLod(u_envRough, vec4(e, l0 + 1.0), 0.0).rgb, fl - l0);
+  } else {
+    // Glossy chain, linear in alpha between its levels.
+    float lod = 0.0;
+    for (int i = 0; i + 1 < u_envGlossyLevels; ++i) {
+      if (a > u_envGlossyAlpha[i]) lod = float(i) + clamp((a - u_envGlossyAlpha[i]) / (u_envGlossyAlpha[i + 1] - u_envGlossyAlpha[i]), 0.0, 1.0);
+    }
+    prefiltered = textureLod(u_envSpecular, e, lod).rgb;
+  }
+  float t = hdEnvPrefilteredWeight(roughness);
+  vec3 mirror = t < 1.0 ? textureLod(u_envEquirect, hdEquirectUv(e), 0.0).rgb : vec3(0.0);
+  return u_envIntensity * mix(mirror, prefiltered, t);
+}
+// The environment's brightest regions (a sun), taken out of the maps above and shaded per
+// pixel with the exact BRDF, each lobe widened by the region's angular spread.
+const int HD_MAX_ENV_LIGHTS = 16;
+uniform int u_envLightCount;
+uniform vec3 u_envLightDir[HD_MAX_ENV_LIGHTS];     // world, unit
+uniform vec3 u_envLightEnergy[HD_MAX_ENV_LIGHTS];  // radiance x solid angle, intensity applied
+uniform float u_envLightSpread[HD_MAX_ENV_LIGHTS]; // GGX alpha its angular spread adds
+vec3 hdEnvironmentIrradiance(vec3 n) { return u_envIntensity * texture(u_envIrradiance, u_envRotation * n).rgb; }
+// The table's entries sit at N.V, roughness = i / (size - 1) (ibl.h).
+// (A, B, T): the split-sum scale and bias, and the dielectric diffuse lobe's mean Fresnel loss.
+vec3 hdEnvBrdf(float NdotV, float roughness) {
+  vec2 size = vec2(textureSize(u_brdfLut, 0));
+  return texture(u_brdfLut, (vec2(NdotV, roughness) * (size - 1.0) + 0.5) / size).rgb;
+}
+// Where the prefiltered map is read for a lobe of this roughness: a rough lobe's energy
+// leans from the mirror direction R toward N (Lagarde and de Rousiers 2014, the dominant
+// direction), which the N = V = R prefilter does not see.
+vec3 hdSpecularDirection(vec3 n, vec3 v, float roughness) {
+  vec3 r = reflect(-v, n);
+  float a = roughness * roughness;
+  return normalize(mix(n, r, (1.0 - a) * (sqrt(1.0 - a) + a)));
 }
 float hdPow5(float x) { float x2 = x * x; return x2 * x2 * x; }
 float hdMax3(vec3 v) { return max(v.x, max(v.y, v.z)); }
@@ -201,8 +250,14 @@ ShadeFrame hdShadeFrame(SurfaceInputs s, vec3 p) {
   f.coat = clamp(s.clearcoat, 0.0, 1.0) * hdCoatFresnel(f.NcdotV);
   return f;
 }
-// `minAlpha` keeps mirror lobes finite where the integrand is sampled (reference mode).
-vec3 hdSurfaceResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float minRoughness) {
+// `minRoughness` keeps mirror lobes finite where the integrand is sampled (reference mode);
+// `spread` widens every lobe for a light of that angular spread (alpha' = sqrt(alpha^2 +
+// spread^2), environment lights).
+float hdSpreadRoughness(float roughness, float minRoughness, float spread) {
+  float a = roughness * roughness;
+  return max(spread > 0.0 ? sqrt(sqrt(a * a + spread * spread)) : roughness, minRoughness);
+}
+vec3 hdSurfaceResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float minRoughness, float spread) {
   float NdotL = dot(f.n, l);
   vec3 h = hdSafeNormalize(l + f.v, f.n);
   vec3 c = vec3(0.0);
@@ -210,17 +265,34 @@ vec3 hdSurfaceResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float minRoughness
     // chi+(H.V) (Appendix B): microfacets facing away from the view reflect nothing; the
     // reference's visible-normal sampling never draws them either.
     float VdotH = dot(f.v, h);
-    c = hdBrdf(NdotL, f.NdotV, VdotH > 0.0 ? dot(f.n, h) : 0.0, VdotH, s.baseColor, f.metallic, max(f.roughness, minRoughness),
+    c = hdBrdf(NdotL, f.NdotV, VdotH > 0.0 ? dot(f.n, h) : 0.0, VdotH, s.baseColor, f.metallic, hdSpreadRoughness(f.roughness, minRoughness, spread),
                s.ior, s.specular, s.specularColor) * NdotL;
   }
   if (f.coat > 0.0) {
     float NcdotL = dot(f.nc, l);
-    float cr = max(f.coatRough, minRoughness);
+    float cr = hdSpreadRoughness(f.coatRough, minRoughness, spread);
     float a = cr * cr;
     float layer = NcdotL > 0.0 ? min(hdBrdfD(dot(f.nc, h), a) * hdBrdfV(NcdotL, f.NcdotV, a), HD_BIG) * NcdotL : 0.0;
     c = mix(c, vec3(layer), f.coat);
   }
   return c;
+}
+
+// An environment light's response with its specular part weighted by `specularWeight` (the
+// diffuse part, the dielectric's (1 - w max Fr(V.H)) base / pi under the coat, always whole).
+vec3 hdEnvLightResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float spread, float specularWeight) {
+  vec3 full = hdSurfaceResponse(s, f, l, 0.0, spread);
+  if (specularWeight >= 1.0) return full;
+  float NdotL = dot(f.n, l);
+  if (NdotL <= 0.0) return full * specularWeight;
+  vec3 h = hdSafeNormalize(l + f.v, f.n);
+  float x = clamp(dot(f.v, h), 0.0, 1.0);
+  float s5 = x * (5.0 - x * (10.0 - x * (10.0 - x * (5.0 - x))));
+  float r = (s.ior - 1.0) / (s.ior + 1.0);
+  vec3 oneMinusFr = (1.0 - min(vec3(r * r) * s.specularColor, vec3(1.0))) * s5;
+  float dw = (1.0 - s.specular) + s.specular * min(oneMinusFr.x, min(oneMinusFr.y, oneMinusFr.z));
+  vec3 diffuse = (1.0 - f.metallic) * dw * s.baseColor / HD_PI * NdotL * (1.0 - f.coat);
+  return diffuse + (full - diffuse) * specularWeight;
 }
 
 #ifdef HD_REFERENCE
@@ -296,6 +368,7 @@ float hdVndfPdf(vec3 n, vec3 v, vec3 l, float alpha) {
   float nv = max(dot(n, v), 1e-4), a2 = alpha * alpha;
   return hdBrdfD(dot(n, h), alpha) / (2.0 * (nv + sqrt(a2 + (1.0 - a2) * nv * nv)));
 }
+
 vec3 hdReferenceEnvironment(SurfaceInputs s, ShadeFrame f) {
   // A view below the shading normal's horizon (interpolated or mapped normals) is moved onto
   // it, so sampling, density and BRDF all see one valid view direction.
@@ -340,7 +413,7 @@ vec3 hdReferenceEnvironment(SurfaceInputs s, ShadeFrame f) {
                       (pCoat > 0.0 ? pCoat * hdVndfPdf(f.nc, f.v, l, ac) : 0.0);
       float pdf = hdEnvPdf(l) + pdfBrdf;
       if (!(pdf > 0.0)) continue;
-      vec3 c = hdSurfaceResponse(s, f, l, HD_REF_MIN_ROUGHNESS) * hdEnvRadiance(l) / pdf;
+      vec3 c = hdSurfaceResponse(s, f, l, HD_REF_MIN_ROUGHNESS, 0.0) * hdEnvRadiance(l) / pdf;
       if (all(lessThan(abs(c), vec3(HD_BIG)))) sum += c;
     }
   }
@@ -369,7 +442,7 @@ vec3 hdShade(SurfaceInputs s, vec3 p) {
   for (int i = 0; i < hdLightCount(); ++i) {
     vec3 l;
     vec3 radiance = hdLightAt(i, p, l);
-    color += hdSurfaceResponse(s, f, l, 0.0) * radiance;
+    color += hdSurfaceResponse(s, f, l, 0.0, 0.0) * radiance;
   }
   // Indirect light from the environment; occlusion applies to it only, as the Khronos Sample
   // Renderer does.
@@ -377,17 +450,28 @@ vec3 hdShade(SurfaceInputs s, vec3 p) {
   vec3 ambient = hdReferenceEnvironment(s, f);
 #else
   // Split sum: prefiltered radiance times the tabulated DFG terms, the same layering.
-  vec2 ab = hdEnvBrdf(f.NdotV, f.roughness);
-  vec3 prefiltered = hdEnvironment(reflect(-f.v, f.n), f.roughness);
+  vec3 abt = hdEnvBrdf(f.NdotV, f.roughness);
+  vec2 ab = abt.xy;
+  vec3 prefiltered = hdEnvironment(hdSpecularDirection(f.n, f.v, f.roughness), f.roughness);
   float q = (s.ior - 1.0) / (s.ior + 1.0);
   vec3 f0 = min(vec3(q * q) * s.specularColor, vec3(1.0));
   vec3 specD = hdIblFresnel(f.NdotV, f.roughness, f0, ab);
-  vec3 dielectric = (1.0 - s.specular * hdMax3(specD)) * s.baseColor * hdEnvironmentIrradiance(f.n) + s.specular * specD * prefiltered;
+  // The diffuse lobe keeps 1 - w max Fr(V.H) of each direction's light (Appendix B); over a
+  // cosine-weighted hemisphere that is 1 - w (F0 + (1 - F0) T) with F0 the largest channel.
+  // The Khronos-compatible mode keeps that renderer's 1 - w max(F0 A + B).
+  float f0max = hdMax3(f0);
+  float diffuseWeight = u_iblMultiScatter == 0 ? 1.0 - s.specular * (f0max + (1.0 - f0max) * abt.z) : 1.0 - s.specular * hdMax3(specD);
+  vec3 dielectric = diffuseWeight * s.baseColor * hdEnvironmentIrradiance(f.n) + s.specular * specD * prefiltered;
   vec3 metal = hdIblFresnel(f.NdotV, f.roughness, s.baseColor, ab) * prefiltered;
   vec3 ambient = mix(dielectric, metal, f.metallic);
   if (f.coat > 0.0) {
-    vec2 abc = hdEnvBrdf(f.NcdotV, f.coatRough);
-    ambient = mix(ambient, hdEnvironment(reflect(-f.v, f.nc), f.coatRough) * (abc.x + abc.y), f.coat);
+    vec2 abc = hdEnvBrdf(f.NcdotV, f.coatRough).xy;
+    ambient = mix(ambient, hdEnvironment(hdSpecularDirection(f.nc, f.v, f.coatRough), f.coatRough) * (abc.x + abc.y), f.coat);
+  }
+  // The lights' specular part counts where the maps, not the image, carry the lobe.
+  float lightSpecular = hdEnvPrefilteredWeight(f.roughness);
+  for (int i = 0; i < min(u_envLightCount, HD_MAX_ENV_LIGHTS); ++i) {
+    ambient += hdEnvLightResponse(s, f, u_envLightDir[i], u_envLightSpread[i], lightSpecular) * u_envLightEnergy[i];
   }
 #endif
   color += ambient * s.occlusion;

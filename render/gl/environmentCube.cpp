@@ -1,0 +1,278 @@
+#include "environmentCube.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include <glm/geometric.hpp>
+#include <tbb/combinable.h>
+#include <tbb/parallel_for.h>
+
+namespace hdgltf::gl {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Face and face coordinates c in [-1, 1]^2 of direction d (the inverse of CubeFaceDirection).
+int FaceOf(const glm::dvec3& d, double& cx, double& cy) {
+  const double ax = std::abs(d.x), ay = std::abs(d.y), az = std::abs(d.z);
+  if (ax >= ay && ax >= az) {
+    cy = -d.y / ax;
+    cx = d.x > 0 ? -d.z / ax : d.z / ax;
+    return d.x > 0 ? 0 : 1;
+  }
+  if (ay >= az) {
+    cx = d.x / ay;
+    cy = d.y > 0 ? d.z / ay : -d.z / ay;
+    return d.y > 0 ? 2 : 3;
+  }
+  cy = -d.y / az;
+  cx = d.z > 0 ? d.x / az : -d.x / az;
+  return d.z > 0 ? 4 : 5;
+}
+
+double AreaElement(double x, double y) { return std::atan2(x * y, std::sqrt(x * x + y * y + 1.0)); }
+
+}  // namespace
+
+glm::dvec3 CubeFaceDirection(int face, double s, double t) {
+  const double cx = s * 2.0 - 1.0, cy = t * 2.0 - 1.0;
+  switch (face) {
+    case 0: return {1.0, -cy, -cx};
+    case 1: return {-1.0, -cy, cx};
+    case 2: return {cx, 1.0, cy};
+    case 3: return {cx, -1.0, -cy};
+    case 4: return {cx, -cy, 1.0};
+    default: return {-cx, -cy, -1.0};
+  }
+}
+
+double CubeTexelSolidAngle(int i, int j, int size) {
+  const double x0 = 2.0 * i / size - 1.0, x1 = 2.0 * (i + 1) / size - 1.0;
+  const double y0 = 2.0 * j / size - 1.0, y1 = 2.0 * (j + 1) / size - 1.0;
+  return AreaElement(x1, y1) - AreaElement(x0, y1) - AreaElement(x1, y0) + AreaElement(x0, y0);
+}
+
+CubeLevels ResampleEquirectToCube(const float* rgb, int width, int height, int size) {
+  // Sub-cells at most half the smallest cube texel's angular size (0.94 / size radians, at
+  // the face corners), so that the tent-weighted coverage of every cube texel is smooth;
+  // each sub-cell's energy goes to the four nearest texel centres (bilinear weights), and
+  // each texel's radiance is its weighted energy over its weighted coverage (a uniform
+  // image stays uniform, a sun keeps its energy).
+  const double maxCell = 0.5 * 0.94 / size;
+  const std::size_t faceTexels = std::size_t(size) * size;
+  struct Acc {
+    std::vector<glm::vec4> sum;  // rgb * omega * w, omega * w (float: about 1e-7 relative)
+  };
+  // Per sub-column count: cos and sin of each sub-column's azimuth (a few distinct counts).
+  std::vector<std::vector<glm::dvec2>> trig(64);
+  auto trigFor = [&](int sP) -> const std::vector<glm::dvec2>& {
+    std::vector<glm::dvec2>& t = trig[std::size_t(sP)];
+    if (t.empty()) {
+      t.resize(std::size_t(width) * sP);
+      for (int x = 0; x < width; ++x) {
+        for (int i = 0; i < sP; ++i) {
+          const double phi = ((x + (i + 0.5) / sP) / width - 0.5) * 2.0 * kPi;
+          t[std::size_t(x) * sP + i] = {std::cos(phi), std::sin(phi)};
+        }
+      }
+    }
+    return t;
+  };
+  std::vector<int> rowSub(static_cast<std::size_t>(height));
+  for (int y = 0; y < height; ++y) {
+    const double sinMid = std::sin(kPi * (y + 0.5) / height);
+    rowSub[std::size_t(y)] = std::clamp(int(std::ceil(sinMid * 2.0 * kPi / width / maxCell)), 1, 63);
+    trigFor(rowSub[std::size_t(y)]);
+  }
+  tbb::combinable<Acc> acc([&] { return Acc{std::vector<glm::vec4>(6 * faceTexels, glm::vec4(0.0f))}; });
+  tbb::parallel_for(0, height, [&](int y) {
+    Acc& a = acc.local();
+    const double theta0 = kPi * y / height, dTheta = kPi / height;
+    const int sT = std::max(1, int(std::ceil(dTheta / maxCell)));
+    const int sP = rowSub[std::size_t(y)];
+    const std::vector<glm::dvec2>& t = trig[std::size_t(sP)];
+    for (int j = 0; j < sT; ++j) {
+      const double ta = theta0 + dTheta * j / sT, tb = theta0 + dTheta * (j + 1) / sT;
+      const double th = 0.5 * (ta + tb);
+      const float omega = float(2.0 * kPi / width / sP * (std::cos(ta) - std::cos(tb)));
+      const double st = std::sin(th), ct = std::cos(th);
+      for (int x = 0; x < width; ++x) {
+        const float* c = &rgb[(std::size_t(y) * width + x) * 3];
+        const glm::vec4 L(c[0], c[1], c[2], 1.0f);
+        for (int i = 0; i < sP; ++i) {
+          const glm::dvec2 cs = t[std::size_t(x) * sP + i];
+          const glm::dvec3 d(st * cs.x, ct, st * cs.y);
+          double cx, cy;
+          const int face = FaceOf(d, cx, cy);
+          const double fx = (cx + 1.0) * 0.5 * size - 0.5, fy = (cy + 1.0) * 0.5 * size - 0.5;
+          const int i0 = int(std::floor(fx)), j0 = int(std::floor(fy));
+          const float wx = float(fx - i0), wy = float(fy - j0);
+          const int ia = std::max(i0, 0), ib = std::min(i0 + 1, size - 1);
+          const int ja = std::max(j0, 0), jb = std::min(j0 + 1, size - 1);
+          glm::vec4* f = &a.sum[face * faceTexels];
+          f[std::size_t(ja) * size + ia] += L * ((1.0f - wx) * (1.0f - wy) * omega);
+          f[std::size_t(ja) * size + ib] += L * (wx * (1.0f - wy) * omega);
+          f[std::size_t(jb) * size + ia] += L * ((1.0f - wx) * wy * omega);
+          f[std::size_t(jb) * size + ib] += L * (wx * wy * omega);
+        }
+      }
+    }
+  });
+  std::vector<glm::dvec4> total(6 * faceTexels, glm::dvec4(0.0));
+  acc.combine_each([&](const Acc& a) {
+    for (std::size_t k = 0; k < total.size(); ++k) total[k] += glm::dvec4(a.sum[k]);
+  });
+
+  CubeLevels out;
+  out.size = size;
+  int levels = 1;
+  while ((size >> levels) > 0) ++levels;
+  out.levels.resize(levels);
+  out.coverage.resize(levels);
+  // Level 0, then each level from its children weighted by their coverage: the radiance
+  // times coverage summed over a level is the image's energy at every level.
+  std::vector<std::vector<glm::dvec3>> radiance(6, std::vector<glm::dvec3>(faceTexels));
+  std::vector<std::vector<double>> coverage(6, std::vector<double>(faceTexels));
+  for (int f = 0; f < 6; ++f) {
+    for (std::size_t k = 0; k < faceTexels; ++k) {
+      const glm::dvec4& t = total[f * faceTexels + k];
+      radiance[f][k] = t.w > 0.0 ? glm::dvec3(t) / t.w : glm::dvec3(0.0);
+      coverage[f][k] = t.w;
+    }
+  }
+  for (int m = 0; m < levels; ++m) {
+    const int s = size >> m;
+    out.levels[m].assign(6, std::vector<glm::vec4>(std::size_t(s) * s));
+    out.coverage[m].assign(6, std::vector<float>(std::size_t(s) * s));
+    for (int f = 0; f < 6; ++f) {
+      for (std::size_t k = 0; k < std::size_t(s) * s; ++k) {
+        out.levels[m][f][k] = glm::vec4(glm::vec3(radiance[f][k]), 1.0f);
+        out.coverage[m][f][k] = float(coverage[f][k]);
+      }
+    }
+    if (m + 1 == levels) break;
+    const int h = s / 2;
+    std::vector<std::vector<glm::dvec3>> next(6, std::vector<glm::dvec3>(std::size_t(h) * h));
+    std::vector<std::vector<double>> nextCoverage(6, std::vector<double>(std::size_t(h) * h));
+    for (int f = 0; f < 6; ++f) {
+      for (int j = 0; j < h; ++j) {
+        for (int i = 0; i < h; ++i) {
+          glm::dvec3 e(0.0);
+          double w = 0.0;
+          for (int k = 0; k < 4; ++k) {
+            const std::size_t c = std::size_t(2 * j + (k >> 1)) * s + std::size_t(2 * i + (k & 1));
+            e += radiance[f][c] * coverage[f][c];
+            w += coverage[f][c];
+          }
+          next[f][std::size_t(j) * h + i] = w > 0.0 ? e / w : glm::dvec3(0.0);
+          nextCoverage[f][std::size_t(j) * h + i] = w;
+        }
+      }
+    }
+    radiance = std::move(next);
+    coverage = std::move(nextCoverage);
+  }
+  return out;
+}
+
+std::vector<EnvironmentPatch> EnvironmentPatches(const float* rgb, int width, int height, int cellsX, int cellsY) {
+  // Texel (x, y) belongs to cell (x cellsX / width, y cellsY / height).
+  std::vector<glm::dvec3> energy(std::size_t(cellsX) * cellsY, glm::dvec3(0.0)), centroid(energy.size(), glm::dvec3(0.0));
+  std::vector<double> omega(energy.size(), 0.0);
+  for (int y = 0; y < height; ++y) {
+    const double theta = kPi * (y + 0.5) / height;
+    const double o = 2.0 * kPi / width * (std::cos(kPi * y / height) - std::cos(kPi * (y + 1) / height));
+    const int cy = int(std::int64_t(y) * cellsY / height);
+    for (int x = 0; x < width; ++x) {
+      const float* c = &rgb[(std::size_t(y) * width + x) * 3];
+      const glm::dvec3 e = glm::dvec3(c[0], c[1], c[2]) * o;
+      const double phi = ((x + 0.5) / width - 0.5) * 2.0 * kPi;
+      const std::size_t k = std::size_t(cy) * cellsX + std::size_t(std::int64_t(x) * cellsX / width);
+      energy[k] += e;
+      omega[k] += o;
+      centroid[k] += (0.2126 * e.x + 0.7152 * e.y + 0.0722 * e.z) *
+                     glm::dvec3(std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi));
+    }
+  }
+  std::vector<EnvironmentPatch> out(energy.size());
+  for (int cy = 0; cy < cellsY; ++cy) {
+    for (int cx = 0; cx < cellsX; ++cx) {
+      const std::size_t k = std::size_t(cy) * cellsX + cx;
+      glm::dvec3 d = centroid[k];
+      if (!(glm::dot(d, d) > 0.0)) {
+        const double theta = kPi * (cy + 0.5) / cellsY, phi = ((cx + 0.5) / cellsX - 0.5) * 2.0 * kPi;
+        d = {std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi)};
+      }
+      out[k].energy = glm::vec4(glm::vec3(energy[k]), float(omega[k]));
+      out[k].direction = glm::vec4(glm::vec3(glm::normalize(d)), 0.0f);
+    }
+  }
+  return out;
+}
+
+std::vector<EnvironmentLight> ExtractEnvironmentLights(std::vector<float>& rgb, int width, int height, int maxLights,
+                                                       double contrast) {
+  std::vector<EnvironmentLight> lights;
+  if (maxLights <= 0 || width <= 0 || height <= 0) return lights;
+  int block = 1;
+  while (width / (block * 2) >= 256 && height % (block * 2) == 0 && width % (block * 2) == 0) block *= 2;
+  const int bx = width / block, by = height / block;
+  auto luminance = [&](std::size_t p) { return 0.2126 * rgb[p * 3] + 0.7152 * rgb[p * 3 + 1] + 0.0722 * rgb[p * 3 + 2]; };
+  auto omegaRow = [&](int y) { return 2.0 * kPi / width * (std::cos(kPi * y / height) - std::cos(kPi * (y + 1) / height)); };
+  // Each block's luminous energy and solid angle; the image's mean luminance.
+  std::vector<double> energy(std::size_t(bx) * by, 0.0), omega(std::size_t(bx) * by, 0.0);
+  double total = 0.0;
+  for (int y = 0; y < height; ++y) {
+    const double o = omegaRow(y);
+    for (int x = 0; x < width; ++x) {
+      const double e = luminance(std::size_t(y) * width + x) * o;
+      const std::size_t b = std::size_t(y / block) * bx + x / block;
+      energy[b] += e;
+      omega[b] += o;
+      total += e;
+    }
+  }
+  const double mean = total / (4.0 * kPi);
+  if (!(mean > 0.0)) return lights;
+  std::vector<std::size_t> order;
+  for (std::size_t b = 0; b < energy.size(); ++b) {
+    if (energy[b] > contrast * mean * omega[b]) order.push_back(b);
+  }
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return energy[a] > energy[b]; });
+  if (int(order.size()) > maxLights) order.resize(std::size_t(maxLights));
+  for (std::size_t b : order) {
+    const int x0 = int(b % bx) * block, y0 = int(b / bx) * block;
+    glm::dvec3 e(0.0), c(0.0);
+    double wsum = 0.0;
+    struct T { glm::dvec3 d; double w, o; };
+    std::vector<T> texels;
+    for (int y = y0; y < y0 + block; ++y) {
+      const double theta = kPi * (y + 0.5) / height, o = omegaRow(y);
+      for (int x = x0; x < x0 + block; ++x) {
+        const std::size_t p = std::size_t(y) * width + x;
+        const double phi = ((x + 0.5) / width - 0.5) * 2.0 * kPi;
+        const glm::dvec3 d(std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi));
+        const double w = luminance(p) * o;
+        e += glm::dvec3(rgb[p * 3], rgb[p * 3 + 1], rgb[p * 3 + 2]) * o;
+        c += w * d;
+        wsum += w;
+        texels.push_back({d, w, o});
+        for (int k = 0; k < 3; ++k) rgb[p * 3 + k] = 0.0f;
+      }
+    }
+    const glm::dvec3 dir = glm::normalize(c);
+    // Angular variance about the centroid, each texel a uniform square (variance omega / 6).
+    double var = 0.0;
+    for (const T& t : texels) var += t.w * (glm::dot(t.d - dir, t.d - dir) + t.o / 6.0);
+    var /= wsum;
+    EnvironmentLight l;
+    l.direction = glm::vec3(dir);
+    l.energy = glm::vec3(e);
+    l.spreadAlpha = float(0.5 * std::sqrt(var));
+    lights.push_back(l);
+  }
+  return lights;
+}
+
+}  // namespace hdgltf::gl

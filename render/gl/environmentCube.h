@@ -1,0 +1,70 @@
+#pragma once
+// Energy-exact resampling of an equirectangular environment on the CPU (no GL):
+// - a cubemap built by splatting: each equirect texel is split into sub-cells no larger than
+//   half a cube texel, each carrying its radiance x solid angle. A sun smaller than a cube texel
+//   keeps its energy (a point-sampled resampling hits it in 0, 1 or several texels);
+//   sub-cells go to the four nearest texel centres with bilinear (tent) weights and each
+//   texel holds its weighted energy over its weighted coverage, so a uniform image stays
+//   uniform;
+// - the cube's mip chain, each texel the coverage-weighted mean of its four children.
+// A texel's coverage is its tent-weighted solid angle, the integral of its bilinear
+// footprint (within 11 % of its own solid angle, at the face corners): what the GPU's bilinear lookup of the
+// cube integrates to, so radiance x coverage summed over any level is the image's energy;
+// - a coarse list of environment "patches" for exact sums: each coarse equirect cell's
+//   radiance x solid angle and its energy-weighted centroid direction.
+// Directions are in the image frame (environment.h); faces in OpenGL's layout (+X, -X, +Y,
+// -Y, +Z, -Z), texel (i, j) of a face at st = ((i + 0.5) / size, (j + 0.5) / size), row j
+// first in memory, as glTexSubImage2D takes it.
+#include <vector>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+namespace hdgltf::gl {
+
+/// Direction through st of a face (the same mapping as the GLSL hdCubeDir), not normalized.
+glm::dvec3 CubeFaceDirection(int face, double s, double t);
+/// Exact solid angle of texel (i, j) of a size x size face.
+double CubeTexelSolidAngle(int i, int j, int size);
+
+struct CubeLevels {
+  int size = 0;  ///< level 0 edge
+  /// levels[m][face] holds (size >> m)^2 RGBA texels (A = 1), row-major.
+  std::vector<std::vector<std::vector<glm::vec4>>> levels;
+  /// coverage[m][face]: each texel's coverage (steradians), same layout.
+  std::vector<std::vector<std::vector<float>>> coverage;
+};
+
+/// The energy-exact cube of `rgb` (width x height equirect, image frame) with every mip level
+/// down to 1 x 1. Work: O(texels x sub-cells); rows in parallel.
+CubeLevels ResampleEquirectToCube(const float* rgb, int width, int height, int size);
+
+/// One coarse cell of the environment: radiance x solid angle (RGB) and the unit direction
+/// of its luminance-weighted centroid (the cell centre where it is black).
+struct EnvironmentPatch {
+  glm::vec4 energy;     ///< rgb; a: the cell's solid angle
+  glm::vec4 direction;  ///< xyz, w unused
+};
+/// cellsX x cellsY patches (row-major, top first); texel (x, y) falls in cell
+/// (x cellsX / width, y cellsY / height).
+std::vector<EnvironmentPatch> EnvironmentPatches(const float* rgb, int width, int height, int cellsX, int cellsY);
+
+/// A small bright region of the environment shaded per pixel with the exact BRDF instead of
+/// through the prefiltered maps (a sun, a lamp): image-frame unit direction of its
+/// luminance centroid, radiance x solid angle, and the GGX alpha its angular spread adds to a
+/// lobe (alpha' = sqrt(alpha^2 + spread^2): half its RMS angular radius, a texel at least).
+struct EnvironmentLight {
+  glm::vec3 direction{0.0f, 1.0f, 0.0f};
+  glm::vec3 energy{0.0f};
+  float spreadAlpha = 0.0f;
+};
+
+/// Takes the brightest regions out of `rgb` (width x height equirect): the image is cut into
+/// blocks about 1.4 degrees across; of the blocks whose mean radiance is over `contrast`
+/// times the image's mean (luminance), the `maxLights` with the most energy become lights and
+/// their texels are set to 0 in `rgb`, so that lights + what remains is the whole image.
+std::vector<EnvironmentLight> ExtractEnvironmentLights(std::vector<float>& rgb, int width, int height, int maxLights,
+                                                       double contrast = 16.0);
+
+}  // namespace hdgltf::gl

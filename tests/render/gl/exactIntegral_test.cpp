@@ -1,0 +1,168 @@
+// The exact-integral evaluator (render/gl/exactIntegral.h) checked against closed forms and
+// converged integrals, and the energy-exact environment resampling (environmentCube.h): the
+// ground truth of the IBL accuracy tests has to be right before it judges anything.
+#include "exactIntegral.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include "environmentCube.h"
+#include "ibl.h"
+
+using namespace hdgltf;
+using namespace hdgltf::gl;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+glm::dvec3 ViewAt(double NdotV) { return {std::sqrt(1.0 - NdotV * NdotV), 0.0, NdotV}; }
+
+double EquirectEnergy(const exact::EquirectImage& img, int channel) {
+  double e = 0.0;
+  for (int y = 0; y < img.height; ++y) {
+    for (int x = 0; x < img.width; ++x) e += img.rgb[(std::size_t(y) * img.width + x) * 3 + channel] * exact::TexelSolidAngle(y, img.width, img.height);
+  }
+  return e;
+}
+
+// The energy a bilinear lookup of the level integrates to: radiance x coverage.
+double CubeEnergy(const CubeLevels& c, int level, int channel) {
+  double e = 0.0;
+  for (std::size_t f = 0; f < 6; ++f) {
+    const auto& texels = c.levels[std::size_t(level)][f];
+    for (std::size_t k = 0; k < texels.size(); ++k) e += double(texels[k][channel]) * c.coverage[std::size_t(level)][f][k];
+  }
+  return e;
+}
+
+}  // namespace
+
+TEST(ExactIntegral, TexelSolidAnglesCoverTheSphere) {
+  double sum = 0.0;
+  for (int y = 0; y < 64; ++y) sum += 128 * exact::TexelSolidAngle(y, 128, 64);
+  EXPECT_NEAR(sum, 4.0 * kPi, 1e-9);
+  double cube = 0.0;
+  for (int j = 0; j < 16; ++j) {
+    for (int i = 0; i < 16; ++i) cube += 6 * CubeTexelSolidAngle(i, j, 16);
+  }
+  EXPECT_NEAR(cube, 4.0 * kPi, 1e-9);
+}
+
+TEST(ExactIntegral, UniformFurnaceGivesTheDirectionalAlbedo) {
+  // Under unit radiance the outgoing radiance is the BRDF's directional albedo: 1 for a white
+  // Lambert surface, A + B of the converged split-sum integral for a white metal (F = 1).
+  const exact::ExactIntegrator furnace(exact::MakeUniformEnvironment(512, 256, glm::vec3(1.0f)), exact::WorldToImage(-90.0));
+  const glm::dvec3 n(0.0, 0.0, 1.0);
+  exact::Material lambert;
+  lambert.specularWeight = 0.0;
+  EXPECT_NEAR(furnace.Radiance(lambert, n, ViewAt(0.6)).x, 1.0, 2e-4);
+  for (double r : {0.05, 0.3, 1.0}) {
+    for (double mu : {0.3, 0.7, 1.0}) {
+      exact::Material metal;
+      metal.metallic = 1.0;
+      metal.roughness = r;
+      const glm::dvec2 ab = IntegrateBrdfLut(mu, r, 1 << 16);
+      EXPECT_NEAR(furnace.Radiance(metal, n, ViewAt(mu)).x, ab.x + ab.y, 3e-3 * (ab.x + ab.y)) << "roughness " << r << ", N.V " << mu;
+    }
+  }
+}
+
+TEST(ExactIntegral, MirrorReflectsTheRadianceInTheReflectionDirection) {
+  const exact::EquirectImage g = exact::MakeGradientEnvironment(256, 128, glm::vec3(2.0f), glm::vec3(0.0f));
+  const exact::ExactIntegrator exact(g, exact::WorldToImage(-90.0));
+  exact::Material mirror;
+  mirror.metallic = 1.0;
+  mirror.roughness = 0.0;
+  const glm::dvec3 n = glm::normalize(glm::dvec3(0.0, 1.0, 1.0)), v(0.0, 0.0, 1.0);
+  const glm::dvec3 r = 2.0 * glm::dot(n, v) * n - v;  // straight up: the gradient's top, 2
+  EXPECT_NEAR(exact.Radiance(mirror, n, v).x, exact.Lookup(r).x, 1e-12);
+  EXPECT_NEAR(exact.Lookup(r).x, 2.0, 0.02);
+}
+
+TEST(ExactIntegral, WorldToImageMatchesTheRendererOrientation) {
+  // The renderer's EnvironmentRotation turns world directions about +Y by (degrees + 90):
+  // -90 reads the image unrotated, 0 takes world +X to the image's -Z.
+  const glm::dmat3 id = exact::WorldToImage(-90.0);
+  EXPECT_NEAR(glm::length(id * glm::dvec3(1, 2, 3) - glm::dvec3(1, 2, 3)), 0.0, 1e-12);
+  const glm::dvec3 e = exact::WorldToImage(0.0) * glm::dvec3(1.0, 0.0, 0.0);
+  EXPECT_NEAR(e.x, 0.0, 1e-12);
+  EXPECT_NEAR(e.z, -1.0, 1e-12);
+}
+
+TEST(EnvironmentCube, ResamplingKeepsEnergyAndUniformity) {
+  // A uniform image gives a uniform cube; a one-texel sun keeps its energy at every level
+  // wherever it falls (a point-sampled resampling hits it in 0, 1 or several texels).
+  const exact::EquirectImage u = exact::MakeUniformEnvironment(256, 128, glm::vec3(0.5f));
+  const CubeLevels uc = ResampleEquirectToCube(u.rgb.data(), u.width, u.height, 32);
+  for (const auto& level : uc.levels) {
+    for (const auto& face : level) {
+      for (const glm::vec4& t : face) ASSERT_NEAR(t.r, 0.5f, 1e-5f);
+    }
+  }
+  // Coverage is a solid angle: all of it is the sphere, each texel's close to its own (11 %
+  // more at the face corners, where the bilinear footprint folds back into the face).
+  double sphere = 0.0;
+  for (std::size_t f = 0; f < 6; ++f) {
+    for (int j = 0; j < 32; ++j) {
+      for (int i = 0; i < 32; ++i) {
+        const double c = uc.coverage[0][f][std::size_t(j) * 32 + i];
+        sphere += c;
+        ASSERT_NEAR(c / CubeTexelSolidAngle(i, j, 32), 1.0, 0.15) << "face " << f << " texel " << i << ", " << j;
+      }
+    }
+  }
+  EXPECT_NEAR(sphere, 4.0 * kPi, 1e-3);
+  for (double theta : {3.0, 23.0, 45.0, 88.0, 170.0}) {
+    for (double x : {0.13, 0.5, 0.77}) {
+      const exact::EquirectImage sun = exact::MakeSunEnvironment(512, 256, glm::vec3(0.0f), theta, x, 1, glm::vec3(1000.0f));
+      const double e = EquirectEnergy(sun, 0);
+      const CubeLevels c = ResampleEquirectToCube(sun.rgb.data(), sun.width, sun.height, 64);
+      for (int level : {0, 3, 6}) {
+        EXPECT_NEAR(CubeEnergy(c, level, 0) / e, 1.0, 1e-4) << "sun at " << theta << " degrees, u " << x << ", level " << level;
+      }
+    }
+  }
+}
+
+TEST(EnvironmentCube, LightsAndWhatRemainsAreTheWholeImage) {
+  exact::EquirectImage img = exact::MakeSunEnvironment(1024, 512, glm::vec3(0.3f, 0.4f, 0.5f), 23.0, 0.3, 6, glm::vec3(40000.0f, 30000.0f, 20000.0f));
+  const double total = EquirectEnergy(img, 0);
+  std::vector<EnvironmentLight> lights = ExtractEnvironmentLights(img.rgb, img.width, img.height, 16);
+  ASSERT_FALSE(lights.empty());
+  double lightEnergy = 0.0;
+  for (const EnvironmentLight& l : lights) {
+    lightEnergy += l.energy.r;
+    // Every light sits on the sun (23 degrees from +Y) and is narrow.
+    EXPECT_NEAR(std::acos(double(l.direction.y)) * 180.0 / kPi, 23.0, 1.5);
+    EXPECT_GT(l.spreadAlpha, 0.0f);
+    EXPECT_LT(l.spreadAlpha, 0.02f);
+  }
+  EXPECT_NEAR((lightEnergy + EquirectEnergy(img, 0)) / total, 1.0, 1e-5);
+  // The whole sun went into lights: nothing brighter than the sky remains.
+  float brightest = 0.0f;
+  for (std::size_t p = 0; p < img.rgb.size(); p += 3) brightest = std::max(brightest, img.rgb[p]);
+  EXPECT_LE(brightest, 0.3f + 1e-6f);
+  // A uniform sky has no light to take out.
+  exact::EquirectImage flat = exact::MakeUniformEnvironment(256, 128, glm::vec3(1.0f));
+  EXPECT_TRUE(ExtractEnvironmentLights(flat.rgb, flat.width, flat.height, 16).empty());
+}
+
+TEST(EnvironmentCube, PatchesKeepEnergyAtTheirCentroids) {
+  const exact::EquirectImage sun = exact::MakeSunEnvironment(512, 256, glm::vec3(0.0f), 40.0, 0.6, 2, glm::vec3(500.0f));
+  const std::vector<EnvironmentPatch> p = EnvironmentPatches(sun.rgb.data(), sun.width, sun.height, 64, 32);
+  double e = 0.0, omega = 0.0;
+  glm::dvec3 dir(0.0);
+  for (const EnvironmentPatch& q : p) {
+    e += q.energy.r;
+    omega += q.energy.a;
+    if (q.energy.r > 0.0f) dir = glm::dvec3(q.direction);
+  }
+  EXPECT_NEAR(e / EquirectEnergy(sun, 0), 1.0, 1e-5);
+  EXPECT_NEAR(omega, 4.0 * kPi, 1e-4);
+  EXPECT_NEAR(std::acos(dir.y) * 180.0 / kPi, 40.0, 0.5);  // the centroid, not the cell centre
+}
