@@ -114,35 +114,25 @@ std::vector<HarnessEnvironment> SyntheticEnvironments(int width, int height) {
 }
 
 std::vector<Material> HarnessMaterials() {
+  auto make = [](const char* kind, std::array<double, 3> base, double metallic, double roughness) {
+    char name[64];
+    std::snprintf(name, sizeof name, "%s r%.2f", kind, roughness);
+    Material m;
+    m.name = name;
+    m.baseColor = base;
+    m.metallic = metallic;
+    m.roughness = roughness;
+    return m;
+  };
   std::vector<Material> m;
   Material lambert;
   lambert.name = "lambert";
   lambert.specularWeight = 0.0;
   m.push_back(lambert);
-  for (double r : {0.0, 0.05, 0.1, 0.3, 0.6, 0.8, 1.0}) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "dielectric r%.2f", r);
-    Material d;
-    d.name = buf;
-    d.baseColor = {0.8, 0.8, 0.8};
-    d.roughness = r;
-    m.push_back(d);
-  }
-  for (double r : {0.0, 0.05, 0.1, 0.3, 0.6, 0.8, 1.0}) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "metal r%.2f", r);
-    Material d;
-    d.name = buf;
-    d.metallic = 1.0;
-    d.roughness = r;
-    m.push_back(d);
-  }
-  Material gold;
-  gold.name = "gold r0.30";
-  gold.baseColor = {1.0, 0.766, 0.336};
-  gold.metallic = 1.0;
-  gold.roughness = 0.3;
-  m.push_back(gold);
+  const double roughness[] = {0.0, 0.05, 0.1, 0.3, 0.6, 0.8, 1.0};
+  for (double r : roughness) m.push_back(make("dielectric", {0.8, 0.8, 0.8}, 0.0, r));
+  for (double r : roughness) m.push_back(make("metal", {1.0, 1.0, 1.0}, 1.0, r));
+  m.push_back(make("gold", {1.0, 0.766, 0.336}, 1.0, 0.3));
   return m;
 }
 
