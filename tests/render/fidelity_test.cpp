@@ -109,9 +109,12 @@ void CompareWithKhronos(const std::string& name, const SceneSource& source, bool
 }
 
 // Both variants: the default (single-scattering glTF BRDF) and --ibl-multiscatter (the
-// Khronos renderer's environment term). The target is 2/255; the bounds are the
-// differences measured when the baselines were made, plus 0.5/255, so a regression (an
-// orientation, color or BRDF change) fails. Why the gap remains: docs/rendering.md#cross-check.
+// Khronos renderer's environment term). The bounds are the differences measured at c175ce3
+// (the energy-exact environment, which moved the fast path toward the exact integral and
+// the sphere grid and alpha quads away from the Khronos renderer: 14.05 -> 15.38 and
+// 4.38 -> 5.58/255; DamagedHelmet 11.27 -> 10.28), plus 0.5/255, so a regression (an
+// orientation, color or BRDF change) fails. The truth is the exact integral
+// (exactIbl_test.cpp); why the gap remains: docs/rendering.md#cross-check.
 void Check(const std::string& name, const SceneSource& source, double maxDefault, double maxMultiScatter) {
   cli::FrameError single, multi;
   CompareWithKhronos(name, source, false, single);
@@ -130,13 +133,13 @@ TEST(Fidelity, DamagedHelmetAgainstTheKhronosSampleRenderer) {
   if (!fs::exists(helmet)) GTEST_SKIP() << "corpus absent: " << helmet;
   SceneSource s;
   s.path = helmet.string();
-  Check("damaged_helmet", s, 11.8, 12.3);
+  Check("damaged_helmet", s, 10.8, 10.8);
 }
 
 TEST(Fidelity, SphereGridAgainstTheKhronosSampleRenderer) {
-  Check("sphere_grid", Generated(scenegen::BuildSphereGridScene(), "sphere_grid"), 14.6, 10.5);
+  Check("sphere_grid", Generated(scenegen::BuildSphereGridScene(), "sphere_grid"), 15.9, 10.1);
 }
 
 TEST(Fidelity, AlphaModesAgainstTheKhronosSampleRenderer) {
-  Check("alpha_modes", Generated(scenegen::BuildAlphaModesScene(), "alpha_modes"), 4.9, 4.9);
+  Check("alpha_modes", Generated(scenegen::BuildAlphaModesScene(), "alpha_modes"), 6.1, 5.6);
 }
