@@ -21,8 +21,8 @@ constexpr int kLowestMipSize = 16;  // the glossy chain stops at 16x16
 constexpr int kRoughSize = 16, kRoughLayers = 6;
 // 512 visible-normal samples: within 0.2 % of a converged table (ibl.cpp).
 constexpr int kLutSamples = 512;
-// Diffuse irradiance and specular mips from this roughness up are summed over every coarse
-// cell of the environment (kPatchesX x kPatchesY, energy-exact) instead of importance-sampled.
+// Diffuse irradiance is summed over every coarse cell of the environment (kPatchesX x
+// kPatchesY, energy-exact, at their centroids) instead of importance-sampled.
 constexpr int kPatchesX = 64, kPatchesY = 32;
 constexpr int kMaxLights = GlEnvironment::kMaxLights;
 constexpr int kDefaultWidth = 512, kDefaultHeight = 256;
