@@ -1,7 +1,7 @@
 #pragma once
 // The glTF 2.0 BRDF (Appendix B, with KHR_materials_ior and KHR_materials_specular) in
 // double precision, written straight from the specification's formulas with no numerical
-// guards: the reference the GLSL implementation (shaderGen.cpp, hdBrdf) is measured against.
+// guards: the reference the GLSL implementation (lightingGlsl.cpp, hdBrdf) is measured against.
 // Returns f (per color channel) without the N.L factor; NaN/Inf where the math is undefined
 // (e.g. roughness 0 at N.H = 1, the delta peak).
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Numerical stress test of the GLSL BRDF (shaderGen.cpp hdBrdf) through the real GL path:
+// Numerical stress test of the GLSL BRDF (lightingGlsl.cpp hdBrdf) through the real GL path:
 // a full-screen pass evaluates it for > 10^6 combinations of N.V, N.L, V.H, roughness and
 // metallic (exact 0 and 1 and values within 1e-7 of them included) into an RGBA32F target,
 // which is compared with the double-precision reference (render/gl/brdfReference.h).

@@ -1,0 +1,435 @@
+// The lighting GLSL shared by every program (shaderGen.h, LightingGlsl): the glTF BRDF,
+// punctual lights, image-based lighting (the split sum, environment lights) and the
+// reference mode's Monte Carlo integrator.
+#include "shaderGen.h"
+
+namespace hdgltf::gl {
+namespace {
+
+// The glTF 2.0 BRDF (Appendix B, with KHR_materials_ior/specular/clearcoat) and lighting,
+// shared by every program. hdBrdf* mirror render/gl/brdfReference.h (C++, double) line by
+// line; the numerical guards are listed in docs/materials.md.
+const char* const kLightingGlsl = R"GLSL(
+const float HD_PI = 3.14159265358979;
+const float HD_BIG = 1e30;  // specular values above this are clamped (float range guard)
+struct SurfaceInputs {
+  vec3 baseColor; float alpha; float metallic; float roughness; vec3 normal;
+  float occlusion; vec3 emissive; float alphaCutoff; float ior;
+  float specular; vec3 specularColor;
+  float clearcoat; float clearcoatRoughness; vec3 clearcoatNormal;
+  bool unlit; bool customColor; vec3 color;
+};
+SurfaceInputs hdDefaultSurface(vec3 ng) {
+  SurfaceInputs s;
+  s.baseColor = vec3(1.0); s.alpha = 1.0; s.metallic = 1.0; s.roughness = 1.0; s.normal = ng;
+  s.occlusion = 1.0; s.emissive = vec3(0.0); s.alphaCutoff = 0.5; s.ior = 1.5;
+  s.specular = 1.0; s.specularColor = vec3(1.0);
+  s.clearcoat = 0.0; s.clearcoatRoughness = 0.0; s.clearcoatNormal = ng;
+  s.unlit = false; s.customColor = false; s.color = vec3(0.0);
+  return s;
+}
+uniform int u_lightCount;
+uniform int u_lightType[HD_MAX_LIGHTS];      // 0 directional, 1 point, 2 spot
+uniform vec3 u_lightColor[HD_MAX_LIGHTS];    // linear color * intensity
+uniform vec3 u_lightPosition[HD_MAX_LIGHTS]; // camera-relative world position
+uniform vec3 u_lightDirection[HD_MAX_LIGHTS];// world direction the light travels
+uniform float u_lightRange[HD_MAX_LIGHTS];   // 0 = infinite
+uniform vec2 u_lightCone[HD_MAX_LIGHTS];     // spot: (scale, offset) on cos(angle)
+uniform mat3 u_toWorking;   // linear Rec.709 -> working space
+vec4 hdToWorking(vec4 c) { return vec4(u_toWorking * c.rgb, c.a); }
+
+// Image-based lighting (render/gl/environment.h): world directions are rotated into the
+// environment's frame; the cubemaps hold working-space radiance; intensity is applied here.
+uniform samplerCube u_envSpecular;   // glossy chain: mip m prefiltered at alpha u_envGlossyAlpha[m]
+uniform samplerCubeArray u_envRough; // rough layers: roughness sqrt(last glossy alpha) .. 1
+uniform samplerCube u_envIrradiance; // cosine-weighted mean radiance (irradiance / pi)
+uniform sampler2D u_brdfLut;         // split-sum (A, B) and diffuse Fresnel T at (N.V, roughness)
+uniform sampler2D u_envEquirect;     // the source image (background, mirrors, reference mode)
+uniform int u_envGlossyLevels;
+uniform float u_envGlossyAlpha[8];
+uniform int u_envRoughLayers;
+uniform float u_envIntensity;
+uniform mat3 u_envRotation;
+// How much of a lobe of this roughness comes from the prefiltered maps (which hold the
+// environment less its lights) rather than from the image itself (a mirror): linear in alpha
+// up to the first glossy level. The environment lights' specular part is weighted the same.
+float hdEnvPrefilteredWeight(float roughness) {
+  return clamp(roughness * roughness / u_envGlossyAlpha[0], 0.0, 1.0);
+}
+vec2 hdEquirectUv(vec3 e) {
+  return vec2(0.5 + atan(e.z, e.x) / (2.0 * HD_PI), acos(clamp(e.y, -1.0, 1.0)) / HD_PI);
+}
+vec3 hdEnvironment(vec3 dir, float roughness) {
+  vec3 e = u_envRotation * dir;
+  float a = roughness * roughness;
+  float last = u_envGlossyAlpha[u_envGlossyLevels - 1];
+  vec3 prefiltered;
+  if (a >= last) {
+    // Rough layers, linear in roughness.
+    float start = sqrt(last);
+    float fl = clamp((roughness - start) / max(1.0 - start, 1e-6), 0.0, 1.0) * float(u_envRoughLayers - 1);
+    float l0 = min(floor(fl), float(u_envRoughLayers - 2));
+    prefiltered = mix(textureLod(u_envRough, vec4(e, l0), 0.0).rgb, textureLod(u_envRough, vec4(e, l0 + 1.0), 0.0).rgb, fl - l0);
+  } else {
+    // Glossy chain, linear in alpha between its levels.
+    float lod = 0.0;
+    for (int i = 0; i + 1 < u_envGlossyLevels; ++i) {
+      if (a > u_envGlossyAlpha[i]) lod = float(i) + clamp((a - u_envGlossyAlpha[i]) / (u_envGlossyAlpha[i + 1] - u_envGlossyAlpha[i]), 0.0, 1.0);
+    }
+    prefiltered = textureLod(u_envSpecular, e, lod).rgb;
+  }
+  float t = hdEnvPrefilteredWeight(roughness);
+  vec3 mirror = t < 1.0 ? textureLod(u_envEquirect, hdEquirectUv(e), 0.0).rgb : vec3(0.0);
+  return u_envIntensity * mix(mirror, prefiltered, t);
+}
+// The environment's brightest regions (a sun), taken out of the maps above and shaded per
+// pixel with the exact BRDF, each lobe widened by the region's angular spread.
+const int HD_MAX_ENV_LIGHTS = 16;
+uniform int u_envLightCount;
+uniform vec3 u_envLightDir[HD_MAX_ENV_LIGHTS];     // world, unit
+uniform vec3 u_envLightEnergy[HD_MAX_ENV_LIGHTS];  // radiance x solid angle, intensity applied
+uniform float u_envLightSpread[HD_MAX_ENV_LIGHTS]; // GGX alpha its angular spread adds
+vec3 hdEnvironmentIrradiance(vec3 n) { return u_envIntensity * texture(u_envIrradiance, u_envRotation * n).rgb; }
+// The table's entries sit at N.V, roughness = i / (size - 1) (ibl.h).
+// (A, B, T): the split-sum scale and bias, and the dielectric diffuse lobe's mean Fresnel loss.
+vec3 hdEnvBrdf(float NdotV, float roughness) {
+  vec2 size = vec2(textureSize(u_brdfLut, 0));
+  return texture(u_brdfLut, (vec2(NdotV, roughness) * (size - 1.0) + 0.5) / size).rgb;
+}
+// Where the prefiltered map is read for a lobe of this roughness: a rough lobe's energy
+// leans from the mirror direction R toward N (Lagarde and de Rousiers 2014, the dominant
+// direction), which the N = V = R prefilter does not see.
+vec3 hdSpecularDirection(vec3 n, vec3 v, float roughness) {
+  vec3 r = reflect(-v, n);
+  float a = roughness * roughness;
+  return normalize(mix(n, r, (1.0 - a) * (sqrt(1.0 - a) + a)));
+}
+float hdPow5(float x) { float x2 = x * x; return x2 * x2 * x; }
+float hdMax3(vec3 v) { return max(v.x, max(v.y, v.z)); }
+// Trowbridge-Reitz / GGX distribution D = a^2 / (pi ((N.H)^2 (a^2 - 1) + 1)^2), a = roughness^2.
+// Evaluated as (a / f)^2 / pi with f = (1 - x)(1 + x) + x^2 a^2: the same value, but
+// 1 - x^2 is exact near x = 1 and f^2 cannot underflow for tiny a. a = 0 gives D = 0
+// (the delta peak at x = 1 is not a function value).
+float hdBrdfD(float NdotH, float alpha) {
+  float x = clamp(NdotH, 0.0, 1.0);
+  float f = (1.0 - x) * (1.0 + x) + x * x * (alpha * alpha);
+  if (f <= 0.0) return 0.0;
+  float q = alpha / f;
+  return q * q / HD_PI;
+}
+// Height-correlated Smith visibility V = G / (4 N.L N.V) (Appendix B).
+float hdBrdfV(float NdotL, float NdotV, float alpha) {
+  float a2 = alpha * alpha;
+  float gv = NdotL * sqrt(NdotV * NdotV * (1.0 - a2) + a2);
+  float gl = NdotV * sqrt(NdotL * NdotL * (1.0 - a2) + a2);
+  float d = gv + gl;
+  return d > 0.0 ? 0.5 / d : 0.0;
+}
+// The material BRDF f (without N.L): mix(dielectric, metal, metallic) with Schlick Fresnel on
+// V.H; KHR_materials_ior sets the dielectric F0, KHR_materials_specular scales it (weight w,
+// color): dielectric = (1 - w max(Fr)) diffuse + w Fr specular.
+vec3 hdBrdf(float NdotL, float NdotV, float NdotH, float VdotH, vec3 baseColor, float metallic,
+            float roughness, float ior, float specularWeight, vec3 specularColor) {
+  float alpha = roughness * roughness;
+  float spec = min(hdBrdfD(NdotH, alpha) * hdBrdfV(NdotL, NdotV, alpha), HD_BIG);
+  float x = clamp(VdotH, 0.0, 1.0);
+  float t5 = hdPow5(1.0 - x);
+  // 1 - (1 - x)^5 as a polynomial: no cancellation when V.H -> 0 (Fresnel -> 1).
+  float s5 = x * (5.0 - x * (10.0 - x * (10.0 - x * (5.0 - x))));
+  float r = (ior - 1.0) / (ior + 1.0);
+  vec3 f0 = min(vec3(r * r) * specularColor, vec3(1.0));
+  vec3 fr = f0 + (1.0 - f0) * t5;
+  // 1 - w max(Fr) = (1 - w) + w min(1 - Fr), and 1 - Fr = (1 - F0) s5 exactly.
+  vec3 oneMinusFr = (1.0 - f0) * s5;
+  float diffuseWeight = (1.0 - specularWeight) + specularWeight * min(oneMinusFr.x, min(oneMinusFr.y, oneMinusFr.z));
+  vec3 dielectric = diffuseWeight * (baseColor / HD_PI) + specularWeight * fr * spec;
+  vec3 metal = (baseColor + (1.0 - baseColor) * t5) * spec;
+  return mix(dielectric, metal, metallic);
+}
+// KHR_materials_clearcoat layer: Fresnel on N_c.V with F0 = 0.04 (ior 1.5).
+float hdCoatFresnel(float NcdotV) { return 0.04 + 0.96 * hdPow5(1.0 - clamp(NcdotV, 0.0, 1.0)); }
+
+int hdLightCount() { return min(u_lightCount, HD_MAX_LIGHTS); }
+// Direction to light i and its radiance arriving at p (range and cone attenuation applied).
+vec3 hdLightAt(int i, vec3 p, out vec3 l) {
+  float atten = 1.0;
+  if (u_lightType[i] == 0) {
+    l = -u_lightDirection[i];
+  } else {
+    vec3 d = u_lightPosition[i] - p;
+    float dist2 = dot(d, d);
+    if (dist2 <= 0.0) { l = vec3(0.0, 0.0, 1.0); return vec3(0.0); }
+    float dist = sqrt(dist2);
+    l = d / dist;
+    // KHR_lights_punctual range window: clamp(1 - (d/range)^4, 0, 1) / d^2.
+    atten = 1.0 / dist2;
+    if (u_lightRange[i] > 0.0) {
+      float q = dist / u_lightRange[i];
+      atten *= clamp(1.0 - q * q * q * q, 0.0, 1.0);
+    }
+    if (u_lightType[i] == 2) {
+      float cd = dot(u_lightDirection[i], -l);
+      float a = clamp(cd * u_lightCone[i].x + u_lightCone[i].y, 0.0, 1.0);
+      atten *= a * a;
+    }
+  }
+  return u_lightColor[i] * atten;
+}
+vec3 hdSafeNormalize(vec3 v, vec3 fallback) {
+  float len2 = dot(v, v);
+  return len2 > 0.0 ? v * inversesqrt(len2) : fallback;
+}
+// What the surface sends toward v for unit radiance arriving from l: BRDF * N.L, with the
+// clearcoat layer mixed over the base by its Fresnel (`coat`). Shared by the punctual lights,
+// and by the reference mode for every sampled direction.
+struct ShadeFrame {
+  vec3 n, v, nc; float NdotV, NcdotV, roughness, metallic, coatRough, coat;
+};
+ShadeFrame hdShadeFrame(SurfaceInputs s, vec3 p) {
+  ShadeFrame f;
+  f.n = s.normal;
+  f.v = hdSafeNormalize(-p, vec3(0.0, 0.0, 1.0));
+  // N.V < 0 arises only from interpolated or mapped normals; clamped to 0 (Khronos renderer).
+  f.NdotV = clamp(dot(f.n, f.v), 0.0, 1.0);
+  f.roughness = clamp(s.roughness, 0.0, 1.0);
+  f.metallic = clamp(s.metallic, 0.0, 1.0);
+  f.nc = s.clearcoatNormal;
+  f.coatRough = clamp(s.clearcoatRoughness, 0.0, 1.0);
+  f.NcdotV = clamp(dot(f.nc, f.v), 0.0, 1.0);
+  f.coat = clamp(s.clearcoat, 0.0, 1.0) * hdCoatFresnel(f.NcdotV);
+  return f;
+}
+// `minRoughness` keeps mirror lobes finite where the integrand is sampled (reference mode);
+// `spread` widens every lobe for a light of that angular spread (alpha' = sqrt(alpha^2 +
+// spread^2), environment lights).
+float hdSpreadRoughness(float roughness, float minRoughness, float spread) {
+  float a = roughness * roughness;
+  return max(spread > 0.0 ? sqrt(sqrt(a * a + spread * spread)) : roughness, minRoughness);
+}
+vec3 hdSurfaceResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float minRoughness, float spread) {
+  float NdotL = dot(f.n, l);
+  vec3 h = hdSafeNormalize(l + f.v, f.n);
+  vec3 c = vec3(0.0);
+  if (NdotL > 0.0) {
+    // chi+(H.V) (Appendix B): microfacets facing away from the view reflect nothing; the
+    // reference's visible-normal sampling never draws them either.
+    float VdotH = dot(f.v, h);
+    c = hdBrdf(NdotL, f.NdotV, VdotH > 0.0 ? dot(f.n, h) : 0.0, VdotH, s.baseColor, f.metallic, hdSpreadRoughness(f.roughness, minRoughness, spread),
+               s.ior, s.specular, s.specularColor) * NdotL;
+  }
+  if (f.coat > 0.0) {
+    float NcdotL = dot(f.nc, l);
+    float cr = hdSpreadRoughness(f.coatRough, minRoughness, spread);
+    float a = cr * cr;
+    float layer = NcdotL > 0.0 ? min(hdBrdfD(dot(f.nc, h), a) * hdBrdfV(NcdotL, f.NcdotV, a), HD_BIG) * NcdotL : 0.0;
+    c = mix(c, vec3(layer), f.coat);
+  }
+  return c;
+}
+
+// An environment light's response with its specular part weighted by `specularWeight` (the
+// diffuse part, the dielectric's (1 - w max Fr(V.H)) base / pi under the coat, always whole).
+vec3 hdEnvLightResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float spread, float specularWeight) {
+  vec3 full = hdSurfaceResponse(s, f, l, 0.0, spread);
+  if (specularWeight >= 1.0) return full;
+  float NdotL = dot(f.n, l);
+  if (NdotL <= 0.0) return full * specularWeight;
+  vec3 h = hdSafeNormalize(l + f.v, f.n);
+  float x = clamp(dot(f.v, h), 0.0, 1.0);
+  float s5 = x * (5.0 - x * (10.0 - x * (10.0 - x * (5.0 - x))));
+  float r = (s.ior - 1.0) / (s.ior + 1.0);
+  vec3 oneMinusFr = (1.0 - min(vec3(r * r) * s.specularColor, vec3(1.0))) * s5;
+  float dw = (1.0 - s.specular) + s.specular * min(oneMinusFr.x, min(oneMinusFr.y, oneMinusFr.z));
+  vec3 diffuse = (1.0 - f.metallic) * dw * s.baseColor / HD_PI * NdotL * (1.0 - f.coat);
+  return diffuse + (full - diffuse) * specularWeight;
+}
+
+#ifdef HD_REFERENCE
+// Reference mode: the environment term integrated by Monte Carlo, with no prefiltering and no
+// table. Each sample pairs one direction drawn from the environment's luminance and one from
+// the BRDF (cosine diffuse, GGX visible normals for the specular and clearcoat lobes),
+// combined with the balance heuristic.
+uniform sampler2D u_envMarginal;     // row CDF (H x 1)
+uniform sampler2D u_envConditional;  // per-row CDFs (W x H)
+uniform sampler2D u_envDensity;      // texel weights (3x3 max of the luminance)
+uniform float u_envPdfScale;         // 0: black environment, no environment sampling
+uniform int u_refSamples;
+uniform int u_refFrame;
+const float HD_REF_MIN_ROUGHNESS = 0.03;
+uint hdHashU(uint x) {
+  x ^= x >> 16; x *= 0x7feb352du; x ^= x >> 15; x *= 0x846ca68bu; x ^= x >> 16;
+  return x;
+}
+float hdRand(inout uint state) {
+  state = hdHashU(state + 0x9e3779b9u);
+  return float(state >> 8) * (1.0 / 16777216.0);
+}
+int hdCdfSearch(sampler2D cdf, int row, int n, float u) {
+  int lo = 0, hi = n - 1;
+  while (lo < hi) {
+    int mid = (lo + hi) / 2;
+    if (texelFetch(cdf, ivec2(mid, row), 0).r > u) hi = mid; else lo = mid + 1;
+  }
+  return lo;
+}
+vec3 hdEquirectDir(vec2 uv) {
+  float phi = (uv.x - 0.5) * 2.0 * HD_PI, theta = uv.y * HD_PI;
+  return vec3(sin(theta) * cos(phi), cos(theta), sin(theta) * sin(phi));
+}
+// Environment density (solid angle) of world direction l.
+float hdEnvPdf(vec3 l) {
+  if (u_envPdfScale <= 0.0) return 0.0;
+  ivec2 size = textureSize(u_envEquirect, 0);
+  vec3 e = u_envRotation * l;
+  vec2 uv = hdEquirectUv(e);
+  ivec2 t = ivec2(uv * vec2(size));
+  t.x = (t.x % size.x + size.x) % size.x;
+  t.y = clamp(t.y, 0, size.y - 1);
+  float sinRow = sin(HD_PI * (float(t.y) + 0.5) / float(size.y));
+  float sinT = sqrt(max(1.0 - e.y * e.y, 1e-12));
+  return texelFetch(u_envDensity, t, 0).r * sinRow / sinT * u_envPdfScale;
+}
+// Bilinear, as the fast path reads its cubemaps; the density's 3x3 maximum covers it.
+vec3 hdEnvRadiance(vec3 l) { return u_envIntensity * textureLod(u_envEquirect, hdEquirectUv(u_envRotation * l), 0.0).rgb; }
+// GGX visible-normal sampling (Heitz 2018): the sampled direction's weight f cos / pdf stays
+// bounded at grazing views, where sampling D alone has unbounded variance.
+vec3 hdSampleVndf(vec3 n, vec3 v, float alpha, vec2 xi) {
+  vec3 up = abs(n.y) < 0.999 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0);
+  vec3 t = normalize(cross(up, n)), b = cross(n, t);
+  vec3 ve = vec3(dot(v, t), dot(v, b), max(dot(v, n), 1e-4));
+  vec3 vh = normalize(vec3(alpha * ve.x, alpha * ve.y, ve.z));
+  float lensq = vh.x * vh.x + vh.y * vh.y;
+  vec3 t1 = lensq > 0.0 ? vec3(-vh.y, vh.x, 0.0) * inversesqrt(lensq) : vec3(1.0, 0.0, 0.0);
+  vec3 t2 = cross(vh, t1);
+  float r = sqrt(xi.x), phi = 2.0 * HD_PI * xi.y;
+  float p1 = r * cos(phi), p2 = r * sin(phi);
+  float sh = 0.5 * (1.0 + vh.z);
+  p2 = (1.0 - sh) * sqrt(max(0.0, 1.0 - p1 * p1)) + sh * p2;
+  vec3 nh = p1 * t1 + p2 * t2 + sqrt(max(0.0, 1.0 - p1 * p1 - p2 * p2)) * vh;
+  vec3 he = normalize(vec3(alpha * nh.x, alpha * nh.y, max(nh.z, 0.0)));
+  vec3 h = t * he.x + b * he.y + n * he.z;
+  return reflect(-v, h);
+}
+// Its density of l: G1(v) D(h) / (4 N.V) = D(h) / (2 (N.V + sqrt(a^2 + (1 - a^2) N.V^2))).
+float hdVndfPdf(vec3 n, vec3 v, vec3 l, float alpha) {
+  vec3 h = hdSafeNormalize(l + v, n);
+  if (dot(v, h) <= 0.0 || dot(n, l) <= 0.0) return 0.0;
+  float nv = max(dot(n, v), 1e-4), a2 = alpha * alpha;
+  return hdBrdfD(dot(n, h), alpha) / (2.0 * (nv + sqrt(a2 + (1.0 - a2) * nv * nv)));
+}
+
+vec3 hdReferenceEnvironment(SurfaceInputs s, ShadeFrame f) {
+  // A view below the shading normal's horizon (interpolated or mapped normals) is moved onto
+  // it, so sampling, density and BRDF all see one valid view direction.
+  float nv = dot(f.n, f.v);
+  if (nv < 1e-4) {
+    f.v = normalize(f.v + f.n * (1e-4 - nv));
+    f.NdotV = clamp(dot(f.n, f.v), 0.0, 1.0);
+  }
+  float a = max(f.roughness, HD_REF_MIN_ROUGHNESS); a *= a;
+  float ac = max(f.coatRough, HD_REF_MIN_ROUGHNESS); ac *= ac;
+  // Lobe probabilities: the coat when present, diffuse in proportion to the dielectric part.
+  float pCoat = f.coat > 0.0 ? 0.3 : 0.0;
+  float pDiffuse = (1.0 - pCoat) * 0.5 * (1.0 - f.metallic);
+  float pSpec = 1.0 - pCoat - pDiffuse;
+  uint state = hdHashU(uint(gl_FragCoord.x) * 1973u + uint(gl_FragCoord.y) * 9277u + uint(u_refFrame) * 26699u);
+  vec3 sum = vec3(0.0);
+  for (int i = 0; i < u_refSamples; ++i) {
+    for (int strategy = 0; strategy < 2; ++strategy) {
+      vec3 l;
+      if (strategy == 0) {
+        if (u_envPdfScale <= 0.0) continue;
+        ivec2 size = textureSize(u_envEquirect, 0);
+        int row = hdCdfSearch(u_envMarginal, 0, size.y, hdRand(state));
+        int col = hdCdfSearch(u_envConditional, row, size.x, hdRand(state));
+        vec2 uv = (vec2(col, row) + vec2(hdRand(state), hdRand(state))) / vec2(size);
+        l = transpose(u_envRotation) * hdEquirectDir(uv);
+      } else {
+        float pick = hdRand(state);
+        vec2 xi = vec2(hdRand(state), hdRand(state));
+        if (pick < pDiffuse) {
+          float cosT = sqrt(1.0 - xi.y), sinT = sqrt(xi.y), phi = 2.0 * HD_PI * xi.x;
+          vec3 up = abs(f.n.y) < 0.999 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0);
+          vec3 t = normalize(cross(up, f.n)), b = cross(f.n, t);
+          l = t * (sinT * cos(phi)) + b * (sinT * sin(phi)) + f.n * cosT;
+        } else if (pick < pDiffuse + pSpec) {
+          l = hdSampleVndf(f.n, f.v, a, xi);
+        } else {
+          l = hdSampleVndf(f.nc, f.v, ac, xi);
+        }
+      }
+      float pdfBrdf = pDiffuse * max(dot(f.n, l), 0.0) / HD_PI + pSpec * hdVndfPdf(f.n, f.v, l, a) +
+                      (pCoat > 0.0 ? pCoat * hdVndfPdf(f.nc, f.v, l, ac) : 0.0);
+      float pdf = hdEnvPdf(l) + pdfBrdf;
+      if (!(pdf > 0.0)) continue;
+      vec3 c = hdSurfaceResponse(s, f, l, HD_REF_MIN_ROUGHNESS, 0.0) * hdEnvRadiance(l) / pdf;
+      if (all(lessThan(abs(c), vec3(HD_BIG)))) sum += c;
+    }
+  }
+  return sum / float(max(u_refSamples, 1));
+}
+#endif
+
+// The environment's Fresnel-weighted specular albedo for F0: the split sum F0 A + B (the
+// glTF BRDF, single scattering), or, with u_iblMultiScatter, the Khronos Sample Renderer's
+// compensated form: a roughness-dependent Fresnel (Fdez-Aguera 2019) plus the energy of
+// multiple scattering between microfacets.
+uniform int u_iblMultiScatter;
+vec3 hdIblFresnel(float NdotV, float roughness, vec3 F0, vec2 ab) {
+  if (u_iblMultiScatter == 0) return F0 * ab.x + ab.y;
+  vec3 Fr = max(vec3(1.0 - roughness), F0) - F0;
+  vec3 kS = F0 + Fr * hdPow5(1.0 - NdotV);
+  vec3 FssEss = kS * ab.x + ab.y;
+  float Ems = 1.0 - (ab.x + ab.y);
+  vec3 Favg = F0 + (1.0 - F0) / 21.0;
+  return FssEss + Ems * FssEss * Favg / (1.0 - Favg * Ems);
+}
+
+vec3 hdShade(SurfaceInputs s, vec3 p) {
+  ShadeFrame f = hdShadeFrame(s, p);
+  vec3 color = vec3(0.0);
+  for (int i = 0; i < hdLightCount(); ++i) {
+    vec3 l;
+    vec3 radiance = hdLightAt(i, p, l);
+    color += hdSurfaceResponse(s, f, l, 0.0, 0.0) * radiance;
+  }
+  // Indirect light from the environment; occlusion applies to it only, as the Khronos Sample
+  // Renderer does.
+#ifdef HD_REFERENCE
+  vec3 ambient = hdReferenceEnvironment(s, f);
+#else
+  // Split sum: prefiltered radiance times the tabulated DFG terms, the same layering.
+  vec3 abt = hdEnvBrdf(f.NdotV, f.roughness);
+  vec2 ab = abt.xy;
+  vec3 prefiltered = hdEnvironment(hdSpecularDirection(f.n, f.v, f.roughness), f.roughness);
+  float q = (s.ior - 1.0) / (s.ior + 1.0);
+  vec3 f0 = min(vec3(q * q) * s.specularColor, vec3(1.0));
+  vec3 specD = hdIblFresnel(f.NdotV, f.roughness, f0, ab);
+  // The diffuse lobe keeps 1 - w max Fr(V.H) of each direction's light (Appendix B); over a
+  // cosine-weighted hemisphere that is 1 - w (F0 + (1 - F0) T) with F0 the largest channel.
+  // The Khronos-compatible mode keeps that renderer's 1 - w max(F0 A + B).
+  float f0max = hdMax3(f0);
+  float diffuseWeight = u_iblMultiScatter == 0 ? 1.0 - s.specular * (f0max + (1.0 - f0max) * abt.z) : 1.0 - s.specular * hdMax3(specD);
+  vec3 dielectric = diffuseWeight * s.baseColor * hdEnvironmentIrradiance(f.n) + s.specular * specD * prefiltered;
+  vec3 metal = hdIblFresnel(f.NdotV, f.roughness, s.baseColor, ab) * prefiltered;
+  vec3 ambient = mix(dielectric, metal, f.metallic);
+  if (f.coat > 0.0) {
+    vec2 abc = hdEnvBrdf(f.NcdotV, f.coatRough).xy;
+    ambient = mix(ambient, hdEnvironment(hdSpecularDirection(f.nc, f.v, f.coatRough), f.coatRough) * (abc.x + abc.y), f.coat);
+  }
+  // The lights' specular part counts where the maps, not the image, carry the lobe.
+  float lightSpecular = hdEnvPrefilteredWeight(f.roughness);
+  for (int i = 0; i < min(u_envLightCount, HD_MAX_ENV_LIGHTS); ++i) {
+    ambient += hdEnvLightResponse(s, f, u_envLightDir[i], u_envLightSpread[i], lightSpecular) * u_envLightEnergy[i];
+  }
+#endif
+  color += ambient * s.occlusion;
+  return color + s.emissive * (1.0 - f.coat);
+}
+)GLSL";
+
+}  // namespace
+
+const char* LightingGlsl() { return kLightingGlsl; }
+
+}  // namespace hdgltf::gl
