@@ -103,7 +103,7 @@ std::vector<PrimPath> ChangeTracker::GetDirtyPrims(PrimKind kind) const {
   for (const auto& [id, e] : MapFor(kind)) {
     if (e.bits & ~ignore) out.push_back(id);
   }
-  std::sort(out.begin(), out.end());
+  PrimPath::Sort(out);
   return out;
 }
 

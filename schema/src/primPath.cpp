@@ -1,27 +1,47 @@
 #include "hdgltf/schema/primPath.h"
 
-#include <map>
+#include <algorithm>
+#include <atomic>
+#include <cassert>
 #include <mutex>
 #include <ostream>
 #include <shared_mutex>
+#include <unordered_map>
+#include <unordered_set>
+#include <vector>
 
 namespace hdgltf {
 
+// One interned path: its parent, its last element and a skip link to an ancestor higher
+// up (at SkipDepth(depth)), which makes ancestor queries O(log depth) instead of O(depth).
 struct PrimPath::Node {
   const Node* parent = nullptr;
+  const Node* skip = nullptr;
   Token name;
-  std::string text;
   std::size_t depth = 0;
+  mutable std::atomic<const std::string*> text{nullptr};  // built on demand, never freed
 };
 
 namespace {
 
+struct Key {
+  const void* parent;
+  const void* name;
+  bool operator==(const Key& o) const { return parent == o.parent && name == o.name; }
+};
+struct KeyHash {
+  std::size_t operator()(const Key& k) const noexcept {
+    const auto a = reinterpret_cast<std::uintptr_t>(k.parent), b = reinterpret_cast<std::uintptr_t>(k.name);
+    return std::hash<std::uintptr_t>()(a * 0x9E3779B97F4A7C15ull ^ (b + 0x632BE59BD9B4E019ull + (a << 6) + (a >> 2)));
+  }
+};
+
 struct PathTable {
   std::shared_mutex mutex;
-  // Keyed by (parent, name); std::map nodes never move, so Node addresses are stable.
-  std::map<std::pair<const void*, const void*>, PrimPath::Node> nodes;
+  // Elements of an unordered_map keep their addresses across rehashing: Node* is stable.
+  std::unordered_map<Key, PrimPath::Node, KeyHash> nodes;
   PrimPath::Node root;
-  PathTable() { root.text = "/"; }
+  PathTable() { root.text.store(new std::string("/")); }
 };
 
 PathTable& Table() {
@@ -29,9 +49,36 @@ PathTable& Table() {
   return *table;
 }
 
+// Skip depths of a deterministic skip list over the ancestor chain: an even depth skips to
+// itself with its lowest set bit cleared, an odd one to just above the depth its
+// predecessor's skip would reach. Together with the walk below, any ancestor is reached in
+// O(log depth) steps (the skip-list scheme of Myers' "An applicative random-access stack").
+std::size_t ClearLowestBit(std::size_t n) { return n & (n - 1); }
+std::size_t SkipDepth(std::size_t depth) {
+  if (depth < 2) return 0;
+  return (depth & 1) ? ClearLowestBit(ClearLowestBit(depth - 1)) + 1 : ClearLowestBit(depth);
+}
+
+// The ancestor of n at `target` (<= n->depth).
+const PrimPath::Node* AncestorAt(const PrimPath::Node* n, std::size_t target) {
+  while (n && n->depth > target) {
+    const std::size_t skip = SkipDepth(n->depth), skipOfParent = SkipDepth(n->depth - 1);
+    // Take the skip unless it overshoots, or the parent's skip gets further without overshooting.
+    const bool take = n->skip && (skip == target || (skip > target && !(skipOfParent + 2 < skip && skipOfParent >= target)));
+    n = take ? n->skip : n->parent;
+  }
+  return n;
+}
+
 }  // namespace
 
 PrimPath PrimPath::AbsoluteRoot() { return PrimPath(&Table().root); }
+
+std::size_t PrimPath::InternedCount() {
+  PathTable& t = Table();
+  std::shared_lock lock(t.mutex);
+  return t.nodes.size() + 1;
+}
 
 bool PrimPath::IsValidName(std::string_view name) {
   if (name.empty()) return false;
@@ -82,7 +129,7 @@ Expected<PrimPath> PrimPath::Parse(std::string_view text) {
 PrimPath PrimPath::AppendChild(const Token& name) const {
   assert(_node && IsValidName(name.GetString()));
   PathTable& t = Table();
-  const auto key = std::make_pair(static_cast<const void*>(_node), static_cast<const void*>(&name.GetString()));
+  const Key key{_node, &name.GetString()};
   {
     std::shared_lock lock(t.mutex);
     auto it = t.nodes.find(key);
@@ -95,21 +142,54 @@ PrimPath PrimPath::AppendChild(const Token& name) const {
     n.parent = _node;
     n.name = name;
     n.depth = _node->depth + 1;
-    n.text = (_node->parent == nullptr ? std::string("/") : _node->text + "/") + name.GetString();
+    n.skip = AncestorAt(_node, SkipDepth(n.depth));
   }
   return PrimPath(&it->second);
 }
 
 PrimPath PrimPath::GetParent() const { return _node ? PrimPath(_node->parent) : PrimPath(); }
 
+PrimPath PrimPath::GetAncestor(std::size_t elementCount) const {
+  if (!_node || elementCount > _node->depth) return PrimPath();
+  return PrimPath(AncestorAt(_node, elementCount));
+}
+
 const Token& PrimPath::GetName() const {
   static const Token kEmpty;
   return _node ? _node->name : kEmpty;
 }
 
+void PrimPath::AppendString(std::string& out) const {
+  if (!_node) return;
+  if (const std::string* cached = _node->text.load(std::memory_order_acquire)) {
+    out += *cached;
+    return;
+  }
+  std::vector<const Node*> chain;
+  std::size_t length = 0;
+  for (const Node* n = _node; n && n->parent; n = n->parent) {
+    chain.push_back(n);
+    length += 1 + n->name.GetString().size();
+  }
+  out.reserve(out.size() + length);
+  for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+    out += '/';
+    out += (*it)->name.GetString();
+  }
+}
+
 const std::string& PrimPath::GetString() const {
   static const std::string kEmpty;
-  return _node ? _node->text : kEmpty;
+  if (!_node) return kEmpty;
+  if (const std::string* cached = _node->text.load(std::memory_order_acquire)) return *cached;
+  auto* built = new std::string();
+  AppendString(*built);
+  const std::string* expected = nullptr;
+  if (!_node->text.compare_exchange_strong(expected, built, std::memory_order_acq_rel)) {
+    delete built;  // another thread built it first
+    return *expected;
+  }
+  return *built;
 }
 
 std::size_t PrimPath::GetElementCount() const { return _node ? _node->depth : 0; }
@@ -118,11 +198,82 @@ bool PrimPath::IsRoot() const { return _node && _node->parent == nullptr; }
 
 bool PrimPath::HasPrefix(const PrimPath& prefix) const {
   if (!_node || !prefix._node || prefix._node->depth > _node->depth) return false;
-  const Node* n = _node;
-  while (n && n->depth > prefix._node->depth) n = n->parent;
-  return n == prefix._node;
+  return AncestorAt(_node, prefix._node->depth) == prefix._node;
 }
 
-std::ostream& operator<<(std::ostream& os, const PrimPath& p) { return os << p.GetString(); }
+int PrimPath::Compare(const PrimPath& a, const PrimPath& b) {
+  const Node* x = a._node;
+  const Node* y = b._node;
+  if (x == y) return 0;
+  if (!x) return -1;  // the empty path sorts first, as its empty string does
+  if (!y) return 1;
+  // '/' sorts below every name character, so the string order is the element-wise order
+  // with an ancestor before its descendants.
+  if (x->depth > y->depth) {
+    x = AncestorAt(x, y->depth);
+    if (x == y) return 1;
+  } else if (y->depth > x->depth) {
+    y = AncestorAt(y, x->depth);
+    if (x == y) return -1;
+  }
+  // Same depth, different nodes: climb to the children of the common ancestor.
+  while (x->parent != y->parent) {
+    if (x->skip != y->skip) {
+      x = x->skip;
+      y = y->skip;
+    } else {
+      x = x->parent;
+      y = y->parent;
+    }
+  }
+  return x->name.GetString() < y->name.GetString() ? -1 : 1;
+}
+
+void PrimPath::Sort(std::vector<PrimPath>& paths) {
+  // Shallow paths compare in a few steps: a plain sort is fastest.
+  std::size_t deepest = 0;
+  for (const PrimPath& p : paths) deepest = std::max(deepest, p.GetElementCount());
+  if (paths.size() < 256 || deepest <= 48) {
+    std::sort(paths.begin(), paths.end());
+    return;
+  }
+  // The union of the paths' ancestor chains as a tree (each chain stops at the first node
+  // already linked), numbered in depth-first order with children by name: that order is
+  // operator<'s. Then the paths are sorted by their numbers.
+  std::unordered_map<const Node*, std::vector<const Node*>> children;
+  std::unordered_set<const Node*> linked;
+  const Node* root = &Table().root;
+  for (const PrimPath& p : paths) {
+    for (const Node* n = p._node; n && n->parent; n = n->parent) {
+      if (!linked.insert(n).second) break;
+      children[n->parent].push_back(n);
+    }
+  }
+  std::unordered_map<const Node*, std::size_t> rank;
+  rank.reserve(linked.size() + 1);
+  std::vector<const Node*> stack{root};
+  std::size_t next = 1;  // 0: the empty path
+  while (!stack.empty()) {
+    const Node* n = stack.back();
+    stack.pop_back();
+    rank[n] = next++;
+    auto it = children.find(n);
+    if (it == children.end()) continue;
+    std::vector<const Node*>& kids = it->second;
+    std::sort(kids.begin(), kids.end(), [](const Node* a, const Node* b) { return a->name.GetString() > b->name.GetString(); });
+    stack.insert(stack.end(), kids.begin(), kids.end());  // reversed: the smallest name pops first
+  }
+  std::vector<std::pair<std::size_t, PrimPath>> keyed;
+  keyed.reserve(paths.size());
+  for (const PrimPath& p : paths) keyed.push_back({p._node ? rank.at(p._node) : 0, p});
+  std::sort(keyed.begin(), keyed.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (std::size_t i = 0; i < paths.size(); ++i) paths[i] = keyed[i].second;
+}
+
+std::ostream& operator<<(std::ostream& os, const PrimPath& p) {
+  std::string s;
+  p.AppendString(s);
+  return os << s;
+}
 
 }  // namespace hdgltf

@@ -16,6 +16,11 @@ bool RenderIndex::InsertRprim(const Token& typeId, SceneDelegate* delegate, cons
   if (!prim) return false;
   _tracker.PrimInserted(PrimKind::Rprim, id, prim->GetInitialDirtyBitsMask());
   _rprims[id] = Entry<Rprim>{typeId, delegate, std::move(prim)};
+  std::lock_guard lock(_idsMutex);
+  if (_rprimIdsValid) {
+    if (_rprimIdsSorted && !_rprimIds.empty() && !(_rprimIds.back() < id)) _rprimIdsSorted = false;
+    _rprimIds.push_back(id);
+  }
   return true;
 }
 
@@ -38,7 +43,7 @@ bool RenderIndex::InsertBprim(const Token& typeId, SceneDelegate* delegate, cons
 }
 
 template <class P>
-static void RemoveFrom(std::map<PrimPath, P>& m, const PrimPath& id, ChangeTracker& tracker, PrimKind kind,
+static void RemoveFrom(std::unordered_map<PrimPath, P>& m, const PrimPath& id, ChangeTracker& tracker, PrimKind kind,
                        RenderParam* param) {
   auto it = m.find(id);
   if (it == m.end()) return;
@@ -48,6 +53,10 @@ static void RemoveFrom(std::map<PrimPath, P>& m, const PrimPath& id, ChangeTrack
 }
 
 void RenderIndex::RemoveRprim(const PrimPath& id) {
+  {
+    std::lock_guard lock(_idsMutex);
+    _rprimIdsValid = false;
+  }
   RemoveFrom(_rprims, id, _tracker, PrimKind::Rprim, _renderDelegate.GetRenderParam());
 }
 void RenderIndex::RemoveSprim(const PrimPath& id) {
@@ -69,6 +78,10 @@ void RenderIndex::Clear() {
   _rprims.clear();
   _sprims.clear();
   _bprims.clear();
+  std::lock_guard lock(_idsMutex);
+  _rprimIds.clear();
+  _rprimIdsValid = true;
+  _rprimIdsSorted = true;
 }
 
 Rprim* RenderIndex::GetRprim(const PrimPath& id) const {
@@ -92,10 +105,19 @@ Token RenderIndex::GetRprimType(const PrimPath& id) const {
 }
 
 std::vector<PrimPath> RenderIndex::GetRprimIds() const {
-  std::vector<PrimPath> ids;
-  ids.reserve(_rprims.size());
-  for (const auto& [id, e] : _rprims) ids.push_back(id);
-  return ids;  // std::map order is path order
+  std::lock_guard lock(_idsMutex);
+  if (!_rprimIdsValid) {
+    _rprimIds.clear();
+    _rprimIds.reserve(_rprims.size());
+    for (const auto& [id, e] : _rprims) _rprimIds.push_back(id);
+    _rprimIdsValid = true;
+    _rprimIdsSorted = false;
+  }
+  if (!_rprimIdsSorted) {
+    PrimPath::Sort(_rprimIds);
+    _rprimIdsSorted = true;
+  }
+  return _rprimIds;
 }
 
 std::vector<PrimPath> RenderIndex::GetSprimIds(const Token& typeId) const {
@@ -103,6 +125,7 @@ std::vector<PrimPath> RenderIndex::GetSprimIds(const Token& typeId) const {
   for (const auto& [id, e] : _sprims) {
     if (e.typeId == typeId) ids.push_back(id);
   }
+  PrimPath::Sort(ids);
   return ids;
 }
 
@@ -111,6 +134,7 @@ std::vector<PrimPath> RenderIndex::GetBprimIds(const Token& typeId) const {
   for (const auto& [id, e] : _bprims) {
     if (e.typeId == typeId) ids.push_back(id);
   }
+  PrimPath::Sort(ids);
   return ids;
 }
 
@@ -122,19 +146,20 @@ SceneDelegate* RenderIndex::GetSceneDelegateFor(const PrimPath& id) const {
 }
 
 template <class P>
-std::size_t RenderIndex::SyncGroup(PrimKind kind, std::map<PrimPath, Entry<P>>& prims) {
+std::size_t RenderIndex::SyncGroup(PrimKind kind, std::unordered_map<PrimPath, Entry<P>>& prims) {
   // Collect serially (the tracker is not thread safe), sync in parallel, clean serially.
   struct Work {
     Entry<P>* entry;
     PrimPath id;
     DirtyBits bits;
   };
+  // Any order: prims sync independently (in parallel), so no sorted dirty list is needed.
   std::vector<Work> work;
-  for (const PrimPath& id : _tracker.GetDirtyPrims(kind)) {
-    auto it = prims.find(id);
-    if (it == prims.end()) continue;
+  const DirtyBits ignore = kind == PrimKind::Rprim ? DirtyBits(RprimDirtyBits::Varying) : DirtyBits(0);
+  for (auto& [id, entry] : prims) {
     // Varying is the tracker's own hint; prims see only what changed.
-    work.push_back({&it->second, id, _tracker.GetDirtyBits(kind, id) & ~(kind == PrimKind::Rprim ? DirtyBits(RprimDirtyBits::Varying) : DirtyBits(0))});
+    const DirtyBits bits = _tracker.GetDirtyBits(kind, id) & ~ignore;
+    if (bits) work.push_back({&entry, id, bits});
   }
   RenderParam* param = _renderDelegate.GetRenderParam();
   tbb::parallel_for(std::size_t(0), work.size(), [&](std::size_t i) {

@@ -1,5 +1,8 @@
 #include "hdgltf/schema/primPath.h"
 
+#include <string>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 using hdgltf::PrimPath;
@@ -54,4 +57,53 @@ TEST(PrimPath, EmptyPathIsNotRoot) {
   EXPECT_FALSE(e.IsRoot());
   EXPECT_EQ(e.GetString(), "");
   EXPECT_TRUE(PrimPath::AbsoluteRoot().GetParent().IsEmpty());
+}
+
+TEST(PrimPath, OrderIsTheStringOrder) {
+  // Names chosen so that element order and character order could disagree ('/' vs '_').
+  std::vector<std::string> texts = {"/a", "/a/b", "/a_b", "/ab", "/a/b/c", "/a/b_c", "/a/bc", "/b", "/A", "/a0/x", "/a/b/c/d/e",
+                                    "/a/b/c/d/f", "/a/c/c/d/e", "/_", "/a/b/a", "/a/a/z"};
+  std::vector<PrimPath> paths;
+  for (const auto& t : texts) paths.push_back(PrimPath::Parse(t).value());
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    for (std::size_t j = 0; j < paths.size(); ++j) {
+      EXPECT_EQ(paths[i] < paths[j], texts[i] < texts[j]) << texts[i] << " vs " << texts[j];
+    }
+  }
+  EXPECT_FALSE(PrimPath() < PrimPath());
+  EXPECT_TRUE(PrimPath() < PrimPath::AbsoluteRoot());
+}
+
+TEST(PrimPath, DeepPathsShareTheirPrefixes) {
+  // A 200,000-element chain: each path adds one interned node, whatever its depth, and
+  // ancestor queries and comparisons do not walk the chain.
+  const std::size_t before = PrimPath::InternedCount();
+  constexpr std::size_t kDepth = 200000;
+  std::vector<PrimPath> chain;
+  chain.reserve(kDepth);
+  PrimPath p = PrimPath::AbsoluteRoot().AppendChild("deep");
+  for (std::size_t i = 0; i < kDepth; ++i) {
+    p = p.AppendChild(i % 2 ? "x" : "y");
+    chain.push_back(p);
+  }
+  EXPECT_EQ(PrimPath::InternedCount() - before, kDepth + 1);
+  EXPECT_EQ(chain.back().GetElementCount(), kDepth + 1);
+  EXPECT_TRUE(chain.back().HasPrefix(chain[17]));
+  EXPECT_FALSE(chain[17].HasPrefix(chain.back()));
+  EXPECT_EQ(chain.back().GetAncestor(18), chain[16]);
+  // Two parallel deep chains differing at the top: the order is decided by the first element.
+  PrimPath q = PrimPath::AbsoluteRoot().AppendChild("deeq");
+  for (std::size_t i = 0; i < kDepth; ++i) q = q.AppendChild(i % 2 ? "x" : "y");
+  EXPECT_TRUE(chain.back() < q);
+  EXPECT_FALSE(q < chain.back());
+  EXPECT_TRUE(chain[1000] < chain[1001]);  // an ancestor first
+  // A million comparisons between far-apart depths stay fast (a walk would be 10^11 steps).
+  int less = 0;
+  for (int k = 0; k < 1000000; ++k) less += chain[std::size_t(k) % 1000] < chain[kDepth - 1 - std::size_t(k) % 1000];
+  EXPECT_EQ(less, 1000000);
+  // The string form is built on demand, and is the usual one.
+  std::string s;
+  chain[2].AppendString(s);
+  EXPECT_EQ(s, "/deep/y/x/y");
+  EXPECT_EQ(chain[2].GetString(), "/deep/y/x/y");
 }

@@ -6,8 +6,9 @@
 //   sceneDelegate->Populate(index);           // Insert* calls
 //   index.SyncAll();
 #include <functional>
-#include <map>
 #include <memory>
+#include <mutex>
+#include <unordered_map>
 #include <vector>
 
 #include "hdgltf/schema/changeTracker.h"
@@ -64,13 +65,21 @@ class HDGLTF_API RenderIndex {
     std::unique_ptr<P> prim;
   };
   template <class P>
-  std::size_t SyncGroup(PrimKind kind, std::map<PrimPath, Entry<P>>& prims);
+  std::size_t SyncGroup(PrimKind kind, std::unordered_map<PrimPath, Entry<P>>& prims);
 
   RenderDelegate& _renderDelegate;  // held weakly
   ChangeTracker _tracker;
-  std::map<PrimPath, Entry<Rprim>> _rprims;
-  std::map<PrimPath, Entry<Sprim>> _sprims;
-  std::map<PrimPath, Entry<Bprim>> _bprims;
+  // Hashed by path identity (O(1) lookups at any depth); sorted id lists are built with
+  // PrimPath::Sort, the rprims' cached until the next insert or remove.
+  std::unordered_map<PrimPath, Entry<Rprim>> _rprims;
+  std::unordered_map<PrimPath, Entry<Sprim>> _sprims;
+  std::unordered_map<PrimPath, Entry<Bprim>> _bprims;
+  // Rprim ids in insertion order; sorted lazily. A scene delegate that inserts in path
+  // order (ours do) never pays for a sort.
+  mutable std::mutex _idsMutex;
+  mutable std::vector<PrimPath> _rprimIds;
+  mutable bool _rprimIdsValid = true;   // false after a removal: rebuilt from the map
+  mutable bool _rprimIdsSorted = true;
   std::uint64_t _settingsVersion = 0;
 };
 
