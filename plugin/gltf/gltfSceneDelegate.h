@@ -108,11 +108,14 @@ class GltfSceneDelegate : public SceneDelegate {
 
  private:
   void Warn(const std::string& message, const std::string& pointer);
-  void TranslateNode(int nodeIndex, const PrimPath& parentPath, const glm::dmat4& parentWorld, bool parentVisible,
-                     std::vector<int>& stack);
+  /// Translates the scene's node forest below `root` (iterative; any depth).
+  void TranslateHierarchy(const std::vector<int>& roots, const PrimPath& root);
+  /// One node under its (already translated) parent; false when it was reached before.
+  bool TranslateNode(int nodeIndex, int parentIndex, const PrimPath& root);
   void TranslatePrimitives(int nodeIndex, const PrimPath& nodePath, const glm::dmat4& world);
   PrimPath MaterialPathFor(int materialIndex);
-  void UpdateWorldTransforms(int nodeIndex, const glm::dmat4& parentWorld, bool parentVisible);
+  /// Recomputes world transforms and visibility below `nodeIndex` (iterative).
+  void UpdateWorldTransforms(int nodeIndex);
   Expected<void> PoseDeformedMeshes();
   std::set<PrimPath> TexturesOf(const PrimPath& material) const;
   /// Textures of the materials bound to visible prims (what Populate inserts).
@@ -137,17 +140,19 @@ class GltfSceneDelegate : public SceneDelegate {
   RenderIndex* _index = nullptr;  // held weakly, set by Populate
 
   std::vector<EncodedImage> _encodedImages;  // encoded bytes per glTF image, decoded lazily
-  std::map<PrimPath, std::unique_ptr<Mesh>> _meshes;
+  std::unordered_map<PrimPath, std::unique_ptr<Mesh>> _meshes;  // O(1) at any depth
+  std::vector<PrimPath> _meshOrder;  // _meshes' ids in path order (deterministic walks)
   std::map<PrimPath, MaterialNetwork> _materials;
   std::map<int, PrimPath> _materialPaths;
   std::map<PrimPath, std::unique_ptr<Texture>> _textures;
   std::map<PrimPath, std::unique_ptr<Instancer>> _instancers;
   std::set<PrimPath> _insertedTextures;  // texture bprims in the index (visible prims' materials)
-  std::map<PrimPath, int> _nodePaths;  // every scene node (Xform) -> glTF node index
+  std::unordered_map<PrimPath, int> _nodePaths;  // every scene node (Xform) -> glTF node index
   std::map<PrimPath, int> _cameras;  // -> glTF node index
   std::map<PrimPath, int> _lights;   // -> glTF node index
   std::vector<std::unique_ptr<Node>> _nodes;  // per glTF node index, scene nodes only
   std::map<std::string, std::shared_ptr<PrimitiveArrays>> _primitiveCache;  // by accessor set
+  std::map<std::pair<int, int>, std::shared_ptr<PrimitiveArrays>> _primitiveByIndex;  // by (mesh, primitive)
   std::vector<Diagnostic> _diagnostics;
   mutable std::mutex _diagMutex;
   std::atomic<int> _imagesDecoded{0};
