@@ -1,11 +1,14 @@
 // hdgltf_scenegen: writes the project's generated test scenes.
 // Usage: hdgltf_scenegen (demo|quad|hierarchy|subdiv|materials|spheres|alpha|large) OUT.(glb|gltf)
+//        hdgltf_scenegen (flat|chain|tree) NODES OUT.gltf     (scaleScene.h: large-scene benchmarks)
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <map>
 #include <string>
 
 #include "gltfWriter.h"
+#include "scaleScene.h"
 
 int main(int argc, char** argv) {
   using namespace hdgltf::scenegen;
@@ -18,9 +21,19 @@ int main(int argc, char** argv) {
       {"spheres", BuildSphereGridScene},
       {"alpha", BuildAlphaModesScene},
       {"large", [] { return BuildLargeScene(); }}};
+  ScaleSceneSpec spec;
+  if (argc == 4 && ParseHierarchy(argv[1], spec.hierarchy)) {
+    spec.nodes = std::atoll(argv[2]);
+    if (spec.nodes < 1 || !WriteScaleScene(spec, argv[3])) {
+      std::fprintf(stderr, "hdgltf_scenegen: %s: cannot write (NODES must be >= 1)\n", argv[3]);
+      return 1;
+    }
+    return 0;
+  }
   auto it = argc == 3 ? scenes.find(argv[1]) : scenes.end();
   if (it == scenes.end()) {
-    std::fprintf(stderr, "usage: hdgltf_scenegen (demo|quad|hierarchy|subdiv|materials|spheres|alpha|large) OUT.(glb|gltf)\n");
+    std::fprintf(stderr, "usage: hdgltf_scenegen (demo|quad|hierarchy|subdiv|materials|spheres|alpha|large) OUT.(glb|gltf)\n"
+                         "       hdgltf_scenegen (flat|chain|tree) NODES OUT.gltf\n");
     return 2;
   }
   if (!it->second().Write(argv[2])) {
