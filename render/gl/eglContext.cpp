@@ -125,7 +125,9 @@ Expected<void> EglContext::Create() {
 }
 
 bool EglContext::MakeCurrent() {
-  return _display && eglMakeCurrent(_display, EGL_NO_SURFACE, EGL_NO_SURFACE, _context);
+  if (!_display) return false;
+  if (eglGetCurrentContext() == _context) return true;  // cheap when already current
+  return eglMakeCurrent(_display, EGL_NO_SURFACE, EGL_NO_SURFACE, _context);
 }
 
 }  // namespace hdgltf::gl

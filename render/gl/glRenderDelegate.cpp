@@ -72,8 +72,17 @@ void GlMaterial::Sync(SceneDelegate* delegate, RenderParam* param, DirtyBits* di
   // (signature) makes a new GL program, so a value edit re-uploads uniforms only.
   if (delegate && (*dirtyBits & (MaterialDirtyBits::DirtyParams | MaterialDirtyBits::DirtyResource))) {
     SetNetwork(delegate->GetMaterialResource(GetId()), *static_cast<GlRenderParam*>(param));
+    static_cast<GlRenderParam*>(param)->MarkDrawChanged();  // alpha mode and validity select the draw lists
   }
   *dirtyBits = 0;
+}
+
+// GL objects die with their prim: on the delegate's context, whichever is current now.
+void GlMesh::Finalize(RenderParam* param) {
+  if (auto* p = static_cast<GlRenderParam*>(param); p && p->makeCurrent) p->makeCurrent();
+}
+void GlTexture::Finalize(RenderParam* param) {
+  if (auto* p = static_cast<GlRenderParam*>(param); p && p->makeCurrent) p->makeCurrent();
 }
 
 DirtyBits GlMesh::GetInitialDirtyBitsMask() const {
@@ -169,6 +178,13 @@ void GlMesh::Sync(SceneDelegate* delegate, RenderParam* renderParam, DirtyBits* 
   }
   // Drop primitives whose indices point past the points (a delegate bug must not make the
   // GPU read out of bounds).
+  // Cached draw lists: a plain prim's transform rewrites its instance records only;
+  // anything else (or an instanced prim's transforms, whose count may change) rebuilds them.
+  if (auto* gp = static_cast<GlRenderParam*>(renderParam)) {
+    const bool instanced = !_instances.empty() || (bits & (B::DirtyInstancer | B::DirtyInstanceIndex));
+    if ((bits & ~DirtyBits(B::DirtyTransform)) || _geometryDirty || instanced) gp->MarkDrawChanged();
+    else if (bits & B::DirtyTransform) gp->MarkMoved(this);
+  }
   if (_geometryDirty) {
     const std::size_t n = _points.size();
     const std::size_t per = _kind == PrimitiveKind::Triangles ? 3 : _kind == PrimitiveKind::Lines ? 2 : 1;
@@ -237,6 +253,7 @@ Expected<void> GlRenderDelegate::Initialize() {
   if (_initialized) return {};
   if (auto ok = _context.Create(); !ok) return ok;
   _initialized = true;
+  _param.makeCurrent = [this] { _context.MakeCurrent(); };
   GLint units = 16;
   glGetIntegerv(GL_MAX_TEXTURE_IMAGE_UNITS, &units);
   _environmentUnit = std::max(0, int(units) - GlEnvironment::kUnitCount);
@@ -264,9 +281,9 @@ std::vector<Token> GlRenderDelegate::GetSupportedBprimTypes() const {
 
 std::unique_ptr<Rprim> GlRenderDelegate::CreateRprim(const Token& typeId, const PrimPath& id) {
   const auto& t = PrimTypeTokens();
-  if (typeId == t.mesh) return std::make_unique<GlMesh>(id, PrimitiveKind::Triangles);
-  if (typeId == t.basisCurves) return std::make_unique<GlMesh>(id, PrimitiveKind::Lines);
-  if (typeId == t.points) return std::make_unique<GlMesh>(id, PrimitiveKind::Points);
+  if (typeId == t.mesh) return std::make_unique<GlMesh>(id, PrimitiveKind::Triangles, &_param);
+  if (typeId == t.basisCurves) return std::make_unique<GlMesh>(id, PrimitiveKind::Lines, &_param);
+  if (typeId == t.points) return std::make_unique<GlMesh>(id, PrimitiveKind::Points, &_param);
   return nullptr;
 }
 
@@ -310,8 +327,13 @@ std::vector<RenderSettingDescriptor> GlRenderDelegate::GetRenderSettingDescripto
           {"Reference mode: stop once the estimated noise, relative to the mean luminance, is at most this (0: take every sample)", t.referenceNoiseTarget, 0.0f},
           {"Environment light with the Khronos Sample Renderer's multiple-scattering compensation", t.iblMultiScatter, false},
           {"Upload textures only from the finest mip level the view can sample (the image is unchanged)", t.skipUnsampledTextureLevels, true},
-          {"Store raw textures read in one or two channels as R/RG (the image is unchanged)", t.packTextureChannels, true}};
+          {"Store raw textures read in one or two channels as R/RG (the image is unchanged)", t.packTextureChannels, true},
+          {"Draw opaque and mask prims that share geometry and material as instanced batches (the image is unchanged)", Token("drawBatching"), true},
+          {"Skip prims and batches whose bounds lie outside the view frustum (the image is unchanged)", Token("frustumCulling"), true}};
 }
+
+bool GlRenderDelegate::BatchesDraws() const { return ValueGetOr(GetRenderSetting(Token("drawBatching"), true), true); }
+bool GlRenderDelegate::CullsToFrustum() const { return ValueGetOr(GetRenderSetting(Token("frustumCulling"), true), true); }
 
 std::map<std::string, Value> GlRenderDelegate::GetRenderStats() const {
   return {{"programsCompiled", int(_programsCompiled)},
@@ -322,6 +344,13 @@ std::map<std::string, Value> GlRenderDelegate::GetRenderStats() const {
           {"texturesPacked", int(_texturesPacked)},
           {"meshesUploaded", int(_meshesUploaded)},
           {"drawCalls", int(_drawCalls)},
+          {"instancesDrawn", double(_instancesDrawn)},
+          {"instancesCulled", double(_instancesCulled)},
+          {"batchesBuilt", double(_batchesBuilt)},
+          {"batchBuilds", int(_batchBuilds)},
+          {"instancesUpdated", double(_instancesUpdated)},
+          {"geometriesShared", double(_geometriesShared)},
+          {"geometriesLive", int(_geometries.LiveCount())},
           {"textureBinds", int(_textureBinds)},
           {"context", _context.Describe()},
           {"workingSpace", _workingSpace},
@@ -570,45 +599,24 @@ PrimFeatures GlRenderDelegate::FeaturesOf(const GlMesh& m) const {
 
 void GlRenderDelegate::UploadMesh(GlMesh& m, const GlMaterial& material) {
   // Upload only what the material reads (texcoord sets, tangents under a normal map, COLOR_0
-  // when the model reads it) plus positions and normals.
+  // when the model reads it) plus positions and normals; identical content is shared.
   const PrimFeatures f = EffectiveFeatures(material._compiled, FeaturesOf(m));
-  if (!m._geometryDirty && f.Bits() == m._uploadedBits && m._vao) return;
-  if (!m._vao) {
-    GLuint vao = 0;
-    glGenVertexArrays(1, &vao);
-    m._vao.Reset(vao);
-  }
-  glBindVertexArray(m._vao.Get());
-  auto upload = [](BufferHandle& buf, GLenum target, const void* data, std::size_t bytes) {
-    if (!buf) {
-      GLuint b = 0;
-      glGenBuffers(1, &b);
-      buf.Reset(b);
-    }
-    glBindBuffer(target, buf.Get());
-    glBufferData(target, GLsizeiptr(bytes), data, GL_STATIC_DRAW);
-  };
-  auto attrib = [&](BufferHandle& buf, GLuint location, int comps, const void* data, std::size_t count, bool enable) {
-    if (!enable) {
-      glDisableVertexAttribArray(location);
-      buf.Reset();
-      return;
-    }
-    upload(buf, GL_ARRAY_BUFFER, data, count * comps * sizeof(float));
-    glEnableVertexAttribArray(location);
-    glVertexAttribPointer(location, comps, GL_FLOAT, GL_FALSE, 0, nullptr);
-  };
-  attrib(m._positions, 0, 3, m._points.data(), m._points.size(), true);
-  attrib(m._normalsBuffer, 1, 3, m._normals.data(), m._normals.size(), f.hasNormals);
-  attrib(m._color0Buffer, 2, 4, m._color0.data(), m._color0.size(), f.hasColor0);
-  for (int s = 0; s < 4; ++s) attrib(m._stBuffers[s], 3 + s, 2, m._st[s].data(), m._st[s].size(), f.texcoordSets & (1u << s));
-  attrib(m._tangentBuffer, 7, 4, m._tangents.data(), m._tangents.size(), f.hasTangents);
-  upload(m._indexBuffer, GL_ELEMENT_ARRAY_BUFFER, m._indices.data(), m._indices.size() * 4);
-  m._indexCount = GLsizei(m._indices.size());
+  if (!m._geometryDirty && f.Bits() == m._uploadedBits && m._geometry) return;
+  GeometrySource src;
+  src.kind = m._kind;
+  src.points = m._points;
+  src.normals = m._normals;
+  src.tangents = m._tangents;
+  src.color0 = m._color0;
+  for (int k = 0; k < 4; ++k) src.st[k] = m._st[k];
+  src.indices = &m._indices;
+  src.features = f;
+  bool uploaded = false;
+  m._geometry = _geometries.Acquire(src, uploaded);
+  if (uploaded) ++_meshesUploaded;
+  else ++_geometriesShared;
   m._uploadedBits = f.Bits();
   m._geometryDirty = false;
-  glBindVertexArray(0);
-  ++_meshesUploaded;
 }
 
 void GlRenderDelegate::CommitResources(RenderIndex& index) {
@@ -622,6 +630,16 @@ void GlRenderDelegate::CommitResources(RenderIndex& index) {
   // programs and textures upload here and in the pass (PrepareEnvironment takes them).
   _environment.Prefetch(CurrentEnvironmentSettings());
   const auto& types = PrimTypeTokens();
+  // Nothing but transforms changed since the last commit: no geometry or program to make.
+  const std::uint64_t version = _param.drawVersion.load();
+  if (version == _committedVersion) return;
+  _committedVersion = version;
+  {
+    // The passes rebuild their draw lists for the new version: the transform log restarts.
+    std::lock_guard lock(_param.movedMutex);
+    _param.movedBase += _param.moved.size();
+    _param.moved.clear();
+  }
   // Textures upload in the render pass, from the finest mip level its view samples.
   for (const PrimPath& id : index.GetRprimIds()) {
     auto* m = dynamic_cast<GlMesh*>(index.GetRprim(id));
@@ -632,6 +650,7 @@ void GlRenderDelegate::CommitResources(RenderIndex& index) {
     UploadMesh(*m, material);
     ProgramFor(material, *m);  // compile now, not mid-pass
   }
+  _geometries.Purge();
 }
 
 namespace {

@@ -6,7 +6,10 @@
 // Programs are cached by ProgramKey (network structure + primitive features) and shared.
 //   GlRenderDelegate d; if (auto ok = d.Initialize(); !ok) ...;
 #include <algorithm>
+#include <atomic>
+#include <functional>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <memory>
 #include <string>
@@ -19,6 +22,7 @@
 #include "eglContext.h"
 #include "environment.h"
 #include "glDisplayTransform.h"
+#include "glGeometry.h"
 #include "glResources.h"
 #include "textureLevels.h"
 #include "hdgltf/schema/camera.h"
@@ -32,6 +36,7 @@ namespace hdgltf::gl {
 
 class GlTexture;
 class GlMaterial;
+class GlMesh;
 
 /// Shared state the delegate's prims see during Sync (read-only there).
 struct GlRenderParam : RenderParam {
@@ -39,6 +44,22 @@ struct GlRenderParam : RenderParam {
   const NodeRegistry* registry = nullptr;
   osd::SubdivisionCache* subdivision = nullptr;  // shared refiners and stencils
   const RenderDelegate* delegate = nullptr;      // for render settings (read-only in Sync)
+  // What the render passes' cached draw lists and batches depend on. drawVersion changes
+  // with anything but a plain prim's transform (membership, geometry, material, visibility,
+  // prims created or destroyed); transform-only changes are logged in `moved` (a pass
+  // rewrites those instances only). Sync runs in parallel: both are thread safe.
+  std::atomic<std::uint64_t> drawVersion{1};
+  std::mutex movedMutex;
+  std::vector<GlMesh*> moved;     // since the last trim (CommitResources after a version change)
+  std::uint64_t movedBase = 0;    // sequence number of moved[0]
+  void MarkDrawChanged() { drawVersion.fetch_add(1, std::memory_order_relaxed); }
+  /// Makes the delegate's context current (prims free GL objects in Finalize and their
+  /// destructors, while another delegate's context may be current).
+  std::function<void()> makeCurrent;
+  void MarkMoved(GlMesh* m) {
+    std::lock_guard lock(movedMutex);
+    moved.push_back(m);
+  }
 };
 
 class GlTexture : public Bprim {
@@ -46,6 +67,7 @@ class GlTexture : public Bprim {
   using Bprim::Bprim;
   DirtyBits GetInitialDirtyBitsMask() const override { return BprimDirtyBits::AllDirty; }
   void Sync(SceneDelegate* delegate, RenderParam* param, DirtyBits* dirtyBits) override;
+  void Finalize(RenderParam* param) override;
   bool IsAvailable() const { return _available; }
 
   /// (Re)builds the 8-bit sRGB/raw mip chain from _source (other formats: EnsureMipChain).
@@ -77,7 +99,13 @@ class GlMaterial : public Sprim {
 /// Meshes, linear basisCurves (glTF lines) and points: one prim class, three draw modes.
 class GlMesh : public Rprim {
  public:
-  GlMesh(PrimPath id, PrimitiveKind kind) : Rprim(id), _kind(kind) {}
+  GlMesh(PrimPath id, PrimitiveKind kind, GlRenderParam* param) : Rprim(id), _kind(kind), _param(param) {
+    if (_param) _param->MarkDrawChanged();
+  }
+  ~GlMesh() override {
+    if (_param) _param->MarkDrawChanged();  // passes drop their pointers to this prim
+  }
+  void Finalize(RenderParam* param) override;
   DirtyBits GetInitialDirtyBitsMask() const override;
   void Sync(SceneDelegate* delegate, RenderParam* param, DirtyBits* dirtyBits) override;
 
@@ -103,11 +131,10 @@ class GlMesh : public Rprim {
   int _refineLevel = 0;
   bool _adaptive = false;
   std::string _refineWarning;
-  // GPU state.
-  VertexArrayHandle _vao;
-  BufferHandle _positions, _normalsBuffer, _tangentBuffer, _color0Buffer, _stBuffers[4], _indexBuffer;
+  // GPU state: shared with every prim of identical content (glGeometry.h).
+  std::shared_ptr<GlGeometry> _geometry;
   std::uint32_t _uploadedBits = ~0u;  // EffectiveFeatures bits of the last upload
-  GLsizei _indexCount = 0;
+  GlRenderParam* _param = nullptr;    // held weakly (the delegate's)
 };
 
 class GlRenderBuffer : public RenderBuffer {
@@ -188,7 +215,18 @@ class GlRenderDelegate : public RenderDelegate {
   bool SkipsUnsampledTextureLevels() const;
   /// Render setting packTextureChannels (default on).
   bool PacksTextureChannels() const;
-  void CountDraw() { ++_drawCalls; }
+  void CountDraw(std::size_t instances = 1) {
+    ++_drawCalls;
+    _instancesDrawn += instances;
+  }
+  void CountCulled(std::size_t instances) { _instancesCulled += instances; }
+  void CountBatchesBuilt(std::size_t batches) { _batchesBuilt += batches, ++_batchBuilds; }
+  void CountInstancesUpdated(std::size_t n) { _instancesUpdated += n; }
+  /// Render setting drawBatching (default on): instanced batches for opaque and mask draws.
+  bool BatchesDraws() const;
+  /// Render setting frustumCulling (default on).
+  bool CullsToFrustum() const;
+  GlRenderParam& Param() { return _param; }
   void CountTextureBind() { ++_textureBinds; }
   /// Records an error once (shown by hosts through GetRenderStats()["errors"]).
   void ReportError(const std::string& message) {
@@ -248,6 +286,9 @@ class GlRenderDelegate : public RenderDelegate {
   std::map<std::string, color::GpuShaderProgram> _displayPrograms;  // by working|display|view
   GlDisplayTransform _displayTransform;
   std::map<Token, std::optional<color::CpuTransform>> _textureConversions;
+  GlGeometryCache _geometries;
+  std::uint64_t _committedVersion = 0;  // _param.drawVersion at the last full commit
+  std::uint64_t _geometriesShared = 0, _instancesDrawn = 0, _instancesCulled = 0, _batchesBuilt = 0, _batchBuilds = 0, _instancesUpdated = 0;
   std::uint64_t _programsCompiled = 0, _texturesUploaded = 0, _textureBytesUploaded = 0, _textureLevelsSkipped = 0, _texturesPacked = 0, _meshesUploaded = 0, _drawCalls = 0, _textureBinds = 0;
 };
 

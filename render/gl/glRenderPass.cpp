@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <functional>
+#include <cstddef>
 #include <map>
 
 #include <glm/gtc/type_ptr.hpp>
@@ -125,31 +126,76 @@ void GlRenderPass::EnsureTargets(int width, int height, int samples, const AovBi
   }
 }
 
-std::vector<GlRenderPass::Draw> GlRenderPass::CollectDraws(const RenderPassState& state) const {
+std::vector<GlRenderPass::Draw> GlRenderPass::CollectDraws() const {
   const auto& types = PrimTypeTokens();
   std::vector<Draw> draws;
   for (const PrimPath& id : _index.GetRprimIds()) {
     auto* m = dynamic_cast<GlMesh*>(_index.GetRprim(id));
-    if (!m || !m->_visible || !m->_vao || m->_indexCount == 0) continue;
+    if (!m || !m->_visible || !m->_geometry || m->_geometry->indexCount == 0) continue;
     auto* mat = dynamic_cast<GlMaterial*>(_index.GetSprim(types.material, m->_materialId));
     const GlMaterial* material = mat && mat->_compiled.valid ? mat : &_delegate.FallbackMaterial();
-    const glm::dvec3 center = m->_extent.IsEmpty() ? glm::dvec3(0.0) : (m->_extent.min + m->_extent.max) * 0.5;
-    auto add = [&](const glm::dmat4& xf, bool leftHanded) {
-      const glm::dvec4 viewPos = state.viewMatrix * xf * glm::dvec4(center, 1.0);
-      draws.push_back({m, material, viewPos.z, &xf, leftHanded});
-    };
     if (m->_instances.empty()) {
-      add(m->_transform, m->_leftHanded);
+      draws.push_back({m, material, 0.0, &m->_transform, m->_leftHanded});
     } else {
       // The topology's orientation covers the node; a mirroring instance flips it again.
       const bool protoMirrored = glm::determinant(glm::dmat3(m->_transform)) < 0.0;
       for (const glm::dmat4& xf : m->_instances) {
         const bool mirrored = glm::determinant(glm::dmat3(xf)) < 0.0;
-        add(xf, m->_leftHanded != (mirrored != protoMirrored));
+        draws.push_back({m, material, 0.0, &xf, m->_leftHanded != (mirrored != protoMirrored)});
       }
     }
   }
   return draws;
+}
+
+void GlRenderPass::UpdateDrawLists() {
+  GlRenderParam& param = _delegate.Param();
+  const std::uint64_t version = param.drawVersion.load();
+  const std::uint64_t settings = _delegate.GetRenderSettingsVersion();
+  bool rebuild = version != _builtVersion || settings != _builtSettings;
+  std::vector<GlMesh*> moved;
+  if (!rebuild) {
+    std::lock_guard lock(param.movedMutex);
+    if (_movedApplied < param.movedBase) {
+      rebuild = true;  // the log was trimmed past what this pass applied
+    } else {
+      moved.assign(param.moved.begin() + std::ptrdiff_t(_movedApplied - param.movedBase), param.moved.end());
+      _movedApplied = param.movedBase + param.moved.size();
+    }
+  }
+  if (!rebuild) {
+    std::size_t updated = 0;
+    for (GlMesh* m : moved) {
+      auto it = _slots.find(m);
+      if (it == _slots.end()) continue;  // a blend draw or an unbatched one: read in place
+      for (const auto& [batch, slot] : it->second) {
+        if (!UpdateBatchInstance(_batches[batch], slot)) rebuild = true;  // it left its cell
+        ++updated;
+      }
+    }
+    _delegate.CountInstancesUpdated(updated);
+    if (!rebuild) return;
+  }
+  _builtVersion = version;
+  _builtSettings = settings;
+  {
+    std::lock_guard lock(param.movedMutex);
+    _movedApplied = param.movedBase + param.moved.size();
+  }
+  _draws = CollectDraws();
+  _opaque.clear();
+  _blended.clear();
+  for (const Draw& d : _draws) (d.material->_compiled.alphaMode == 2 ? _blended : _opaque).push_back(d);
+  _batches.clear();
+  _slots.clear();
+  if (_delegate.BatchesDraws()) {
+    _batches = BuildBatches(_opaque);
+    _opaque.clear();
+    for (std::size_t b = 0; b < _batches.size(); ++b) {
+      for (std::size_t i = 0; i < _batches[b].members.size(); ++i) _slots[_batches[b].members[i]].push_back({b, i});
+    }
+    _delegate.CountBatchesBuilt(_batches.size());
+  }
 }
 
 void GlRenderPass::PrepareTextures(const RenderPassState& state, const std::vector<Draw>& draws, int width, int height) {
@@ -219,8 +265,6 @@ void GlRenderPass::DrawScene(const RenderPassState& state, bool colorPass) {
   glm::dmat4 viewRotation = state.viewMatrix;
   viewRotation[3] = glm::dvec4(0, 0, 0, 1);
   const glm::mat4 viewRotProj = ToFloat(state.projectionMatrix * viewRotation);
-  glm::dmat4 toRelative(1.0);
-  toRelative[3] = glm::dvec4(-eye, 1.0);
 
   // Lights: scene lights, else (setting) one default key light.
   struct LightU {
@@ -253,38 +297,28 @@ void GlRenderPass::DrawScene(const RenderPassState& state, bool colorPass) {
     lights.push_back({0, toWorking * glm::vec3(2.5f), glm::vec3(0.0f), glm::normalize(glm::vec3(-0.4f, -0.8f, -0.45f)), 0.0f, {1, 0}});
   }
 
-  // Each draw sorted on its own: opaque and mask first, then blend back to front.
-  std::vector<Draw> opaque, blended;
-  for (const Draw& d : _draws) (d.material->_compiled.alphaMode == 2 ? blended : opaque).push_back(d);
-  // Back to front: most negative view z first; ties by path keep the order deterministic.
-  std::stable_sort(blended.begin(), blended.end(), [](const Draw& a, const Draw& b) { return a.depth < b.depth; });
+  // Blend draws sorted back to front (most negative view z first); ties keep path order.
+  const glm::dmat4 viewProjection = state.projectionMatrix * state.viewMatrix;
+  const bool cull = _delegate.CullsToFrustum();
+  for (Draw& d : _blended) {
+    const glm::dvec3 center = d.mesh->_extent.IsEmpty() ? glm::dvec3(0.0) : (d.mesh->_extent.min + d.mesh->_extent.max) * 0.5;
+    d.depth = (state.viewMatrix * *d.transform * glm::dvec4(center, 1.0)).z;
+  }
+  std::vector<const Draw*> blended;
+  blended.reserve(_blended.size());
+  for (const Draw& d : _blended) blended.push_back(&d);
+  std::stable_sort(blended.begin(), blended.end(), [](const Draw* a, const Draw* b) { return a->depth < b->depth; });
 
-  const GlMesh* lastMesh = nullptr;
   const GlProgram* lastProgram = nullptr;
   const GlMaterial* lastMaterial = nullptr;
-  GLenum lastMode = GL_TRIANGLES;
-  auto drawOne = [&](const Draw& d) {
-    GlProgram* program = _delegate.ProgramFor(*d.material, *d.mesh);
-    if (!program || !program->program) return;
+  // Program, lights, environment, material uniforms and textures: once per run of draws
+  // with the same program and material.
+  auto bindMaterial = [&](GlProgram* program, const GlMaterial& material) {
     glUseProgram(program->program.Get());
-    const glm::dmat4 modelRel = toRelative * *d.transform;
-    const glm::mat4 modelRelF = ToFloat(modelRel);
-    const glm::mat3 normalMatrix = glm::mat3(glm::transpose(glm::inverse(glm::dmat3(modelRel))));
-    glUniformMatrix4fv(program->Location("u_modelRelative"), 1, GL_FALSE, glm::value_ptr(modelRelF));
-    glUniformMatrix3fv(program->Location("u_normalMatrix"), 1, GL_FALSE, glm::value_ptr(normalMatrix));
-    // Consecutive draws of one mesh (its instances) share everything but the matrices.
-    const bool sameAsLast = d.mesh == lastMesh && program == lastProgram && d.material == lastMaterial;
-    lastMesh = d.mesh;
+    if (program == lastProgram && &material == lastMaterial) return;
     lastProgram = program;
-    lastMaterial = d.material;
-    if (sameAsLast) {
-      glFrontFace(d.leftHanded ? GL_CW : GL_CCW);
-      glDrawElements(lastMode, d.mesh->_indexCount, GL_UNSIGNED_INT, nullptr);
-      _delegate.CountDraw();
-      return;
-    }
+    lastMaterial = &material;
     glUniformMatrix4fv(program->Location("u_viewRotationProjection"), 1, GL_FALSE, glm::value_ptr(viewRotProj));
-    glUniform1i(program->Location("u_primId"), d.mesh->_primId);
     glUniform1i(program->Location("u_lightCount"), int(lights.size()));
     for (std::size_t i = 0; i < lights.size(); ++i) {
       const std::string idx = "[" + std::to_string(i) + "]";
@@ -298,9 +332,9 @@ void GlRenderPass::DrawScene(const RenderPassState& state, bool colorPass) {
     _delegate.SetEnvironmentUniforms(*program);
     glUniform1i(program->Location("u_refSamples"), _refSamplesPerFrame);
     glUniform1i(program->Location("u_refFrame"), _refFrame);
-    for (const auto& u : d.material->_compiled.uniforms) SetUniform(*program, u, toWorking);
+    for (const auto& u : material._compiled.uniforms) SetUniform(*program, u, toWorking);
     glUniformMatrix3fv(program->Location("u_toWorking"), 1, GL_FALSE, glm::value_ptr(toWorking));
-    const auto& slots = d.material->_compiled.textures;
+    const auto& slots = material._compiled.textures;
     for (std::size_t i = 0; i < slots.size(); ++i) {
       auto* tex = dynamic_cast<GlTexture*>(_index.GetBprim(types.texture, slots[i].texture));
       glActiveTexture(GL_TEXTURE0 + GLenum(i));
@@ -309,36 +343,85 @@ void GlRenderPass::DrawScene(const RenderPassState& state, bool colorPass) {
       glUniform1i(program->Location(slots[i].glslName), GLint(i));
       _delegate.CountTextureBind();
     }
-    // Culling: back faces unless double-sided; mirrored transforms flip the front face.
-    // Points and lines are 1 pixel wide and never culled.
-    const bool triangles = d.mesh->_kind == PrimitiveKind::Triangles;
-    if (d.mesh->_doubleSided || !triangles) glDisable(GL_CULL_FACE);
+  };
+  // Culling: back faces unless double-sided; mirrored transforms flip the front face.
+  // Points and lines are 1 pixel wide and never culled. Returns the draw mode.
+  auto bindGeometry = [&](GlProgram* program, const GlMesh& mesh, const glm::dvec3& cellOrigin, bool leftHanded) {
+    const bool triangles = mesh._kind == PrimitiveKind::Triangles;
+    if (mesh._doubleSided || !triangles) glDisable(GL_CULL_FACE);
     else glEnable(GL_CULL_FACE);
-    glFrontFace(d.leftHanded ? GL_CW : GL_CCW);
-    glBindVertexArray(d.mesh->_vao.Get());
-    const GLenum mode = triangles ? GL_TRIANGLES : d.mesh->_kind == PrimitiveKind::Lines ? GL_LINES : GL_POINTS;
+    glFrontFace(leftHanded ? GL_CW : GL_CCW);
+    glBindVertexArray(mesh._geometry->vao.Get());
+    const glm::vec3 offset(cellOrigin - eye);  // double precision, then float
+    glUniform3fv(program->Location("u_cellOffset"), 1, glm::value_ptr(offset));
     if (!triangles) {
       glLineWidth(1.0f);
       glPointSize(1.0f);
     }
-    lastMode = mode;
-    glDrawElements(mode, d.mesh->_indexCount, GL_UNSIGNED_INT, nullptr);
+    return triangles ? GLenum(GL_TRIANGLES) : mesh._kind == PrimitiveKind::Lines ? GLenum(GL_LINES) : GLenum(GL_POINTS);
+  };
+  constexpr GLuint kModel = 8, kNormal = 12, kPrimId = 15;
+  auto drawOne = [&](const Draw& d) {
+    if (cull && OutsideFrustum(TransformedBounds(d.mesh->_extent, *d.transform), viewProjection)) {
+      _delegate.CountCulled(1);
+      return;
+    }
+    GlProgram* program = _delegate.ProgramFor(*d.material, *d.mesh);
+    if (!program || !program->program) return;
+    bindMaterial(program, *d.material);
+    const glm::dvec3 origin = CellOrigin(*d.transform);
+    const GLenum mode = bindGeometry(program, *d.mesh, origin, d.leftHanded);
+    // The instance record as constant attributes (the same values a batch's buffer holds).
+    const InstanceRecord r = MakeInstanceRecord(*d.transform, origin, d.mesh->_primId);
+    for (GLuint l = kModel; l <= kPrimId; ++l) glDisableVertexAttribArray(l);
+    for (GLuint c = 0; c < 4; ++c) glVertexAttrib4fv(kModel + c, r.model + 4 * c);
+    for (GLuint c = 0; c < 3; ++c) glVertexAttrib3fv(kNormal + c, r.normal + 3 * c);
+    glVertexAttribI1i(kPrimId, r.primId);
+    glDrawElements(mode, d.mesh->_geometry->indexCount, GL_UNSIGNED_INT, nullptr);
     _delegate.CountDraw();
+  };
+  auto drawBatch = [&](const DrawBatch& b) {
+    if (cull && OutsideFrustum(b.bound, viewProjection)) {
+      _delegate.CountCulled(b.members.size());
+      return;
+    }
+    GlProgram* program = _delegate.ProgramFor(*b.material, *b.mesh);
+    if (!program || !program->program) return;
+    bindMaterial(program, *b.material);
+    const GLenum mode = bindGeometry(program, *b.mesh, b.cellOrigin, b.leftHanded);
+    glBindBuffer(GL_ARRAY_BUFFER, b.records.Get());
+    const GLsizei stride = sizeof(InstanceRecord);
+    for (GLuint c = 0; c < 4; ++c) {
+      glEnableVertexAttribArray(kModel + c);
+      glVertexAttribPointer(kModel + c, 4, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<const void*>(offsetof(InstanceRecord, model) + 16 * c));
+      glVertexAttribDivisor(kModel + c, 1);
+    }
+    for (GLuint c = 0; c < 3; ++c) {
+      glEnableVertexAttribArray(kNormal + c);
+      glVertexAttribPointer(kNormal + c, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<const void*>(offsetof(InstanceRecord, normal) + 12 * c));
+      glVertexAttribDivisor(kNormal + c, 1);
+    }
+    glEnableVertexAttribArray(kPrimId);
+    glVertexAttribIPointer(kPrimId, 1, GL_INT, stride, reinterpret_cast<const void*>(offsetof(InstanceRecord, primId)));
+    glVertexAttribDivisor(kPrimId, 1);
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+    glDrawElementsInstanced(mode, b.geometry->indexCount, GL_UNSIGNED_INT, nullptr, GLsizei(b.members.size()));
+    _delegate.CountDraw(b.members.size());
   };
 
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glDepthMask(GL_TRUE);
   glDisable(GL_BLEND);
-  for (const Draw& d : opaque) drawOne(d);
+  for (const DrawBatch& b : _batches) drawBatch(b);
+  for (const Draw& d : _opaque) drawOne(d);
   if (colorPass && !blended.empty()) {
     glDepthMask(GL_FALSE);
     glEnablei(GL_BLEND, 0);
     glBlendFunci(0, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);  // premultiplied "over"
     glColorMaski(1, GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
     glColorMaski(2, GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-    lastMesh = nullptr;
-    for (const Draw& d : blended) drawOne(d);
+    for (const Draw* d : blended) drawOne(*d);
     glColorMaski(1, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     glColorMaski(2, GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     glDisablei(GL_BLEND, 0);
@@ -391,7 +474,7 @@ void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector&
   EnsureTargets(width, height, samples, aovs);
   // Collected once per Execute: the MSAA id pass and the reference frames (their jitter
   // moves only the projection) draw the same list.
-  _draws = CollectDraws(state);
+  UpdateDrawLists();
   PrepareTextures(state, _draws, width, height);
   const glm::vec4 clear = ValueGetOr(_delegate.GetRenderSetting(RenderSettingsTokens().clearColor, glm::vec4(0.0f)), glm::vec4(0.0f));
   glm::dmat4 viewRotation = state.viewMatrix;

@@ -2,29 +2,33 @@
 #include <functional>
 #include <vector>
 
+#include "glBatches.h"
 #include "glRenderDelegate.h"
 
 namespace hdgltf::gl {
 
-/// Draws every visible mesh of the index: background, opaque and mask (depth write on),
-/// then blend sorted back to front per primitive (depth write off), with optional MSAA.
-/// Rendering is camera-relative: model matrices are offset by the camera position in double
-/// precision before conversion to float, so far-from-origin assets keep their precision.
+/// Draws every visible mesh of the index: background, opaque and mask (depth write on, as
+/// instanced batches, glBatches.h), then blend sorted back to front per primitive (depth
+/// write off), with optional MSAA. Batches and draws outside the view frustum are skipped.
+/// Rendering is camera-relative: instances are placed relative to their cell's corner, and
+/// the cell's offset from the camera is computed in double precision per frame, so
+/// far-from-origin assets keep their precision.
+/// The draw lists and batches are cached: rebuilt when the delegate's draw version changes
+/// (membership, geometry, materials), while a transform edit rewrites only its instances.
 class GlRenderPass : public RenderPass {
  public:
   GlRenderPass(RenderIndex& index, GlRenderDelegate& delegate) : _index(index), _delegate(delegate) {}
+  ~GlRenderPass() override {
+    if (_delegate.Param().makeCurrent) _delegate.Param().makeCurrent();  // its buffers die on its context
+  }
   void Execute(const RenderPassState& state, const AovBindingVector& aovs) override;
 
  private:
-  // One draw per rprim, or per instance of an instanced rprim.
-  struct Draw {
-    GlMesh* mesh;
-    const GlMaterial* material;
-    double depth;  // view-space z of the prim's bounds center
-    const glm::dmat4* transform;
-    bool leftHanded;
-  };
-  std::vector<Draw> CollectDraws(const RenderPassState& state) const;
+  using Draw = DrawItem;  // one draw per rprim, or per instance of an instanced rprim
+  std::vector<Draw> CollectDraws() const;
+  /// Rebuilds the cached draw lists and batches when the draw version changed, else
+  /// rewrites the instances of prims whose transform changed.
+  void UpdateDrawLists();
   /// Uploads the textures the draws bind, each from the finest mip level this view can
   /// sample (render setting skipUnsampledTextureLevels), or again from a finer level when
   /// the view has come closer since the last upload.
@@ -49,7 +53,14 @@ class GlRenderPass : public RenderPass {
   GlRenderBuffer* _depth = nullptr;
   GlRenderBuffer* _displayColor = nullptr;
   FramebufferHandle _displayFbo;
-  std::vector<Draw> _draws;  // this Execute's draws (CollectDraws)
+  std::vector<Draw> _draws;    // every draw (CollectDraws), cached
+  std::vector<Draw> _opaque;   // opaque and mask draws not in batches (batching off)
+  std::vector<Draw> _blended;  // blend draws (sorted per frame)
+  std::vector<DrawBatch> _batches;
+  std::unordered_map<const GlMesh*, std::vector<std::pair<std::size_t, std::size_t>>> _slots;  // -> (batch, instance)
+  std::uint64_t _builtVersion = 0;
+  std::uint64_t _builtSettings = ~0ull;
+  std::uint64_t _movedApplied = 0;  // moved-log sequence number applied up to
   int _refSamplesPerFrame = 0, _refFrame = 0;  // reference-mode uniforms of the frame drawn
 };
 

@@ -545,9 +545,17 @@ ShaderSources GenerateShaders(const CompiledNetwork& net, const PrimFeatures& pr
   for (int s = 0; s < 4; ++s) {
     if (sets & (1u << s)) vs << "layout(location = " << 3 + s << ") in vec2 a_st" << s << ";\n";
   }
-  vs << "uniform mat4 u_modelRelative;  // object -> camera-relative world\n"
+  // Per instance (an instanced batch's buffer, or constant attributes for a single draw):
+  // the model matrix relative to the instance's cell origin, its normal matrix and prim id;
+  // u_cellOffset moves the cell origin to camera-relative world (see glBatches.h).
+  vs << "layout(location = 8) in mat4 a_instanceModel;\n"
+     << "layout(location = 12) in vec3 a_instanceNormal0;\n"
+     << "layout(location = 13) in vec3 a_instanceNormal1;\n"
+     << "layout(location = 14) in vec3 a_instanceNormal2;\n"
+     << "layout(location = 15) in int a_instancePrimId;\n"
+     << "uniform vec3 u_cellOffset;\n"
      << "uniform mat3 u_toWorking;  // linear Rec.709 -> working space (COLOR_0 is linear Rec.709)\n"
-     << "uniform mat3 u_normalMatrix;\n"
+     << "flat out int v_primId;\n"
      << "uniform mat4 u_viewRotationProjection;\n"
      << "out vec3 v_position;\n"
      << (prim.hasNormals ? "out vec3 v_normal;\n" : "") << (color0 ? "out vec4 v_color0;\n" : "")
@@ -556,15 +564,18 @@ ShaderSources GenerateShaders(const CompiledNetwork& net, const PrimFeatures& pr
     if (sets & (1u << s)) vs << "out vec2 v_st" << s << ";\n";
   }
   vs << "void main() {\n"
-     << "  vec4 p = u_modelRelative * vec4(a_position, 1.0);\n"
+     << "  mat4 model = a_instanceModel;  // object -> camera-relative world\n"
+     << "  model[3].xyz += u_cellOffset;\n"
+     << "  vec4 p = model * vec4(a_position, 1.0);\n"
      << "  v_position = p.xyz;\n"
-     << (prim.hasNormals ? "  v_normal = u_normalMatrix * a_normal;\n" : "")
+     << "  v_primId = a_instancePrimId;\n"
+     << (prim.hasNormals ? "  v_normal = mat3(a_instanceNormal0, a_instanceNormal1, a_instanceNormal2) * a_normal;\n" : "")
      << (color0 ? "  v_color0 = vec4(u_toWorking * a_color0.rgb, a_color0.a);\n" : "");
   if (tangents) {
     // Tangent and bitangent are directions on the surface: transformed by the model matrix
     // (the bitangent built in object space, so mirrored transforms keep the frame right).
-    vs << "  v_tangent = mat3(u_modelRelative) * a_tangent.xyz;\n"
-       << "  v_bitangent = mat3(u_modelRelative) * (cross(a_normal, a_tangent.xyz) * a_tangent.w);\n";
+    vs << "  v_tangent = mat3(model) * a_tangent.xyz;\n"
+       << "  v_bitangent = mat3(model) * (cross(a_normal, a_tangent.xyz) * a_tangent.w);\n";
   }
   for (int s = 0; s < 4; ++s) {
     if (sets & (1u << s)) vs << "  v_st" << s << " = a_st" << s << ";\n";
@@ -586,7 +597,7 @@ ShaderSources GenerateShaders(const CompiledNetwork& net, const PrimFeatures& pr
      << "layout(location = 0) out vec4 o_color;\n"
      << "layout(location = 1) out vec4 o_normal;\n"
      << "layout(location = 2) out int o_primId;\n"
-     << "uniform int u_primId;\n"
+     << "flat in int v_primId;\n"
      << LightingGlsl()
      << (!net.usesNormalMap ? "" : tangents ? kNormalMapAttributeGlsl : triangles ? kNormalMapDerivativeGlsl : kNormalMapNoneGlsl)
      << net.libraries << decls << "void main() {\n";
@@ -606,7 +617,7 @@ ShaderSources GenerateShaders(const CompiledNetwork& net, const PrimFeatures& pr
   else fs << "  vec3 c = s.customColor ? s.color : s.unlit ? s.baseColor : hdShade(s, v_position);\n";
   if (net.alphaMode == 2) fs << "  o_color = vec4(c * s.alpha, s.alpha);  // premultiplied\n";
   else fs << "  o_color = vec4(c, 1.0);\n";
-  fs << "  o_normal = vec4(s.normal, 1.0);\n  o_primId = u_primId;\n}\n";
+  fs << "  o_normal = vec4(s.normal, 1.0);\n  o_primId = v_primId;\n}\n";
   return {vs.str(), fs.str()};
 }
 
