@@ -35,7 +35,7 @@ target_compile_definitions(hdgltf_test_support PRIVATE
   HDGLTF_TEST_ARTIFACTS_DIR="${PROJECT_BINARY_DIR}/test-artifacts")
 
 add_executable(hdgltf_render_tests render/render_test.cpp render/gl/incrementalSync_test.cpp render/color_test.cpp
-  render/gl/brdfStress_test.cpp render/lighting_test.cpp render/exactIbl_test.cpp render/fidelity_test.cpp render/material_test.cpp render/convert_test.cpp render/corpus_test.cpp support/usdaReader.cpp)
+  render/gl/brdfStress_test.cpp render/lighting_test.cpp render/exactIbl_test.cpp render/fidelity_test.cpp render/material_test.cpp render/convert_test.cpp render/corpus_test.cpp render/largeScene_test.cpp support/usdaReader.cpp)
 target_link_libraries(hdgltf_render_tests PRIVATE hdgltf_convert hdgltf_harness hdgltf_host hdgltf_io hdgltf_color hdgltf_gl_core hdgltf_gltf_core hdgltf_scenegen
   hdgltf_test_support GTest::gtest_main hdgltf_warnings)
 target_compile_definitions(hdgltf_render_tests PRIVATE HDGLTF_PLUGIN_BUILD_DIR="${HDGLTF_PLUGIN_BUILD_DIR}"
@@ -72,6 +72,8 @@ if(HDGLTF_PYTHON)
   add_test(NAME python.docExamples COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/run_doc_examples.sh
     ${PROJECT_SOURCE_DIR}/docs/python.md $<TARGET_FILE_DIR:hdgltf_python>)
   set_tests_properties(python.docExamples PROPERTIES LABELS "python;render")
+  add_test(NAME python.deepHierarchy COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/deep_hierarchy.py)
+  set_tests_properties(python.deepHierarchy PROPERTIES LABELS "python;render" ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:hdgltf_python>")
   if(HDGLTF_SANITIZE)
     # An ASan-built module needs the runtime loaded first; the interpreter itself leaks by design.
     # libstdc++ is preloaded too, so ASan's __cxa_throw interceptor resolves (exceptions

@@ -15,13 +15,13 @@ target_include_directories(hdgltf_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hdgltf_host PUBLIC hdgltf::schema PRIVATE hdgltf_color hdgltf_warnings)
 
 # Conversion to USD ASCII / MaterialX / JSON (used by the CLI, the Python module and tests).
-add_library(hdgltf_convert STATIC convert.cpp batch.cpp)
+add_library(hdgltf_convert STATIC convert.cpp convertText.cpp usdaWriter.cpp batch.cpp)
 target_include_directories(hdgltf_convert PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hdgltf_convert PUBLIC hdgltf::schema PRIVATE PkgConfig::OIIO nlohmann_json::nlohmann_json hdgltf_warnings)
 
 # The program: bin/hdgltf-core. Users run bin/hdgltf, a launcher that sets one glibc malloc
 # tunable (transparent huge pages) before the program's libraries load (launcher.cpp).
-add_executable(hdgltf_core main.cpp bench.cpp loadBench.cpp renderBench.cpp exactBench.cpp inspect.cpp ${demo_cpp})
+add_executable(hdgltf_core main.cpp bench.cpp loadBench.cpp renderBench.cpp exactBench.cpp scaleBench.cpp inspect.cpp ${demo_cpp})
 set_target_properties(hdgltf_core PROPERTIES OUTPUT_NAME hdgltf-core)
 target_link_libraries(hdgltf_core PRIVATE hdgltf_convert hdgltf_harness hdgltf_host hdgltf_io hdgltf_osd_core hdgltf_shadergen hdgltf_scenegen PkgConfig::OIIO CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb hdgltf_warnings)
 add_dependencies(hdgltf_core hdGltf hdGl)

@@ -25,6 +25,8 @@ struct BenchOptions {
   bool exactRealOnly = false;               ///< skip the synthetic environments
   int exactSize = 128, exactStride = 4, exactReference = 0;
   int exactCubeSize = 128, exactSamples = 64;
+  // bench scale (scaleBench.cpp)
+  long long scaleMax = 1000000;  ///< largest generated scene (nodes)
 };
 
 /// Returns a process exit code (0 ok, 1 failure).
@@ -35,5 +37,7 @@ int RunLoadBench(const BenchOptions& options);
 int RunRenderBench(const BenchOptions& options);
 /// `bench render --exact`: the fast path against the exact integral (exactBench.cpp).
 int RunExactBench(const BenchOptions& options);
+/// `bench scale`: generated flat/chain/tree scenes of 10^3..10^6 nodes (scaleBench.cpp).
+int RunScaleBench(const BenchOptions& options);
 
 }  // namespace hdgltf::cli

@@ -266,9 +266,10 @@ int main(int argc, char** argv) {
   validate->add_option("-j,--jobs", validateJobs, "parallel jobs")->capture_default_str()->check(CLI::Range(1, 64));
 
   // bench
-  auto* bench = app.add_subcommand("bench", "Benchmarks: subdivision (time vs error over levels, uniform vs adaptive); load (load/translate phases and peak memory); render (quality knobs: time vs error against the reference mode)");
+  auto* bench = app.add_subcommand("bench", "Benchmarks: subdivision (time vs error over levels, uniform vs adaptive); load (load/translate phases and peak memory); render (quality knobs: time vs error against the reference mode); scale (generated scenes of 10^3..10^6 nodes: time and memory per node, one edit)");
   cli::BenchOptions benchOptions;
-  bench->add_option("what", benchOptions.what, "the sweep to run: subdivision, load or render")->capture_default_str();
+  bench->add_option("what", benchOptions.what, "the sweep to run: subdivision, load, render or scale")->capture_default_str();
+  bench->add_option("--scale-max", benchOptions.scaleMax, "scale: largest generated scene in nodes (10^3 steps of 10x)")->capture_default_str()->check(CLI::Range(1000LL, 10000000LL));
   bench->add_option("--max-level", benchOptions.maxLevel, "highest refinement level")->capture_default_str()->check(CLI::Range(1, 8));
   bench->add_option("--repeats", benchOptions.repeats, "runs per measurement (the median is reported)")->capture_default_str()->check(CLI::Range(1, 1000));
   bench->add_option("--input", benchOptions.input, "subdivision: also sweep this asset's largest mesh (Loop); load: measure this asset and 1..64 copies of it");

@@ -9,9 +9,13 @@
 #include <memory>
 #include <optional>
 #include <stdexcept>
+#include <string>
+#include <unordered_map>
+#include <vector>
 
 #include "convert.h"
 #include "gltfWriter.h"
+#include "scaleScene.h"
 #include "host.h"
 #include "hdgltf/schema/pluginRegistry.h"
 #include "hdgltf/schema/tokens.h"
@@ -71,6 +75,38 @@ Value FromPython(const py::handle& h) {
   throw std::invalid_argument("expected a number, a string or a sequence of 2-4 numbers");
 }
 
+// The text of every path in `ids`, summed without building it (each distinct ancestor is
+// measured once); the path strings of a deep hierarchy grow as nodes x depth.
+std::size_t PathTextBytes(const std::vector<PrimPath>& ids) {
+  std::unordered_map<PrimPath, std::size_t> length;  // text length per node
+  std::size_t total = 0;
+  std::vector<PrimPath> up;
+  for (const PrimPath& id : ids) {
+    PrimPath p = id;
+    while (!p.IsEmpty() && !p.IsRoot() && !length.count(p)) {
+      up.push_back(p);
+      p = p.GetParent();
+    }
+    std::size_t base = p.IsEmpty() || p.IsRoot() ? 0 : length[p];
+    for (auto it = up.rbegin(); it != up.rend(); ++it) base = length[*it] = base + 1 + it->GetName().GetString().size();
+    up.clear();
+    total += length.count(id) ? length[id] : 1;
+  }
+  return total;
+}
+
+// Python lists of path strings are refused beyond this size (a 10^5-deep chain's paths
+// alone would be 5 GB): an error, not an unbounded allocation.
+constexpr std::size_t kPathTextLimit = std::size_t(256) << 20;
+void CheckPathText(const std::vector<PrimPath>& ids, const char* what) {
+  const std::size_t bytes = PathTextBytes(ids);
+  if (bytes > kPathTextLimit) {
+    throw std::length_error(std::string(what) + ": the " + std::to_string(ids.size()) + " prim paths would take " +
+                            std::to_string(bytes >> 20) + " MiB of text (limit " + std::to_string(kPathTextLimit >> 20) +
+                            " MiB; a hierarchy this deep is better walked by node name, see docs/python.md)");
+  }
+}
+
 class Scene {
  public:
   Scene(const std::string& path, const py::object& scene, std::optional<double> time) : _host(PluginRegistry::GetInstance()) {
@@ -90,7 +126,9 @@ class Scene {
   py::list Prims() const {
     py::list out;
     RenderIndex& index = *_host.GetRenderIndex();
-    for (const PrimPath& id : index.GetRprimIds()) {
+    const std::vector<PrimPath> ids = index.GetRprimIds();
+    CheckPathText(ids, "prims()");
+    for (const PrimPath& id : ids) {
       py::dict d;
       d["path"] = id.GetString();
       d["type"] = index.GetRprimType(id).GetString();
@@ -206,7 +244,9 @@ class Scene {
   py::dict SyncCounts() const {
     py::dict out;
     RenderIndex& index = *_host.GetRenderIndex();
-    for (const PrimPath& id : index.GetRprimIds()) out[py::str(id.GetString())] = index.GetRprim(id)->GetSyncCount();
+    const std::vector<PrimPath> ids = index.GetRprimIds();
+    CheckPathText(ids, "sync_counts()");
+    for (const PrimPath& id : ids) out[py::str(id.GetString())] = index.GetRprim(id)->GetSyncCount();
     for (const PrimPath& id : index.GetSprimIds(PrimTypeTokens().material)) {
       out[py::str(id.GetString())] = index.GetSprim(PrimTypeTokens().material, id)->GetSyncCount();
     }
@@ -230,14 +270,21 @@ class Scene {
   mutable cli::Host _host;
 };
 
-void WriteTestScene(const std::string& name, const std::string& path) {
+void WriteTestScene(const std::string& name, const std::string& path, long long nodes) {
   namespace sg = hdgltf::scenegen;
+  sg::ScaleSceneSpec spec;
+  if (sg::ParseHierarchy(name, spec.hierarchy)) {
+    if (nodes < 1) throw std::invalid_argument("nodes must be >= 1");
+    spec.nodes = nodes;
+    if (!sg::WriteScaleScene(spec, path)) throw std::runtime_error(path + ": cannot write");
+    return;
+  }
   sg::GltfWriter w = name == "demo"        ? sg::BuildDemoScene()
                      : name == "materials" ? sg::BuildMaterialSheetScene()
                      : name == "quad"      ? sg::BuildTexturedQuadScene()
                      : name == "hierarchy" ? sg::BuildHierarchyScene()
                      : name == "lights"    ? sg::BuildPunctualLightsScene()
-                                           : throw std::invalid_argument("unknown scene '" + name + "' (demo, materials, quad, hierarchy, lights)");
+                                           : throw std::invalid_argument("unknown scene '" + name + "' (demo, materials, quad, hierarchy, lights, flat, chain, tree)");
   if (!w.Write(path)) throw std::runtime_error(path + ": cannot write");
 }
 
@@ -245,8 +292,9 @@ void WriteTestScene(const std::string& name, const std::string& path) {
 
 PYBIND11_MODULE(hdgltf, m) {
   m.doc() = "hdgltf: glTF 2.0 scenes through a Hydra-style render index; headless rendering, conversion, edits";
-  m.def("write_test_scene", &WriteTestScene, py::arg("name"), py::arg("path"),
-        "Writes one of hdgltf's generated scenes (demo, materials, quad, hierarchy, lights) as .glb/.gltf");
+  m.def("write_test_scene", &WriteTestScene, py::arg("name"), py::arg("path"), py::arg("nodes") = 1000,
+        "Writes one of hdgltf's generated scenes (demo, materials, quad, hierarchy, lights) as .glb/.gltf, or a large "
+        "one (flat, chain, tree: `nodes` nodes, one triangle each) as .gltf");
   py::class_<Scene>(m, "Scene")
       .def(py::init<const std::string&, const py::object&, std::optional<double>>(), py::arg("path"), py::arg("scene") = py::none(),
            py::arg("time") = py::none(),

@@ -127,5 +127,14 @@ rm "$work/plugins_copy/hdGl/hdGl.so"
 cp "$plugindir/hdGl/plugInfo.json" "$work/plugins_copy/hdGl/plugInfo.json"
 check missing_library expect_exit 1 "hdGl.so' does not exist" env HDGLTF_PLUGINPATH="$work/plugins_copy" LD_LIBRARY_PATH="$work/isolated/lib" "$hdgltf" render -o "$work/x.png"
 
+# Deep hierarchies: a chain of 10^5 nested nodes through every subcommand (no recursion
+# bounded by the asset; the USDA stays linear in size).
+"$scenegen" chain 100000 "$work/chain.gltf" >/dev/null
+check deep_info bash -c "'$hdgltf' info '$work/chain.gltf' | grep -q '100000'"
+check deep_validate "$hdgltf" validate "$work/chain.gltf"
+check deep_render "$hdgltf" render "$work/chain.gltf" -o "$work/chain.png" --width 64 --height 64 -q
+check deep_render_png png_ok "$work/chain.png"
+check deep_convert bash -c "'$hdgltf' convert '$work/chain.gltf' '$work/chain.usda' 2>/dev/null && [ \$(grep -c 'def Xform \"n' '$work/chain.usda') -eq 100000 ]"
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

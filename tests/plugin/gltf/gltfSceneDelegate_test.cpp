@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <thread>
 
@@ -14,6 +16,7 @@
 #include "../../support/base64.h"
 #include "../../support/fakeDelegates.h"
 #include "gltfWriter.h"
+#include "scaleScene.h"
 #include "hdgltf/schema/nodeRegistry.h"
 
 using namespace hdgltf;
@@ -506,4 +509,62 @@ TEST(GltfSceneDelegate, OnlyTexturesOfVisiblePrimsEnterTheIndex) {
   std::sort(events.begin(), events.end());
   EXPECT_EQ(events, (std::vector<std::string>{"bprim:/Textures/image1_srgb_texture", "rprim:/Scene/quad1/prim0",
                                                "sprim:/Materials/m1_1"}));
+}
+
+// Large scenes: translation is iterative and linear, so hierarchies of any depth load (the
+// ASan suite runs these too), cycles are found at any depth, and prim paths share prefixes.
+namespace {
+SceneSource ScaleSource(scenegen::Hierarchy h, std::int64_t nodes) {
+  scenegen::ScaleSceneSpec spec;
+  spec.hierarchy = h;
+  spec.nodes = nodes;
+  const std::string text = scenegen::BuildScaleSceneText(spec);
+  SceneSource s;
+  s.path = "scale.gltf";
+  s.bytes = std::make_shared<std::vector<std::uint8_t>>(text.begin(), text.end());
+  return s;
+}
+}  // namespace
+
+TEST(GltfSceneDelegate, HundredThousandFlatNodesLoadAndSync) {
+  auto l = Load(ScaleSource(scenegen::Hierarchy::Flat, 100000));
+  ASSERT_TRUE(l);
+  const auto ids = l->index->GetRprimIds();
+  ASSERT_EQ(ids.size(), 100000u);
+  EXPECT_GE(l->index->SyncAll(), 100000u);
+  EXPECT_TRUE(std::is_sorted(ids.begin(), ids.end()));
+  EXPECT_EQ(l->scene->GetPrimId(ids[0]), 0);
+  EXPECT_EQ(l->scene->GetPrimId(ids.back()), 99999);
+}
+
+TEST(GltfSceneDelegate, HundredThousandDeepChainLoadsAndMoves) {
+  const std::size_t before = PrimPath::InternedCount();
+  auto l = Load(ScaleSource(scenegen::Hierarchy::Chain, 100000));
+  ASSERT_TRUE(l);
+  // Paths share prefixes: one interned node per node and per prim, not per character.
+  EXPECT_LT(PrimPath::InternedCount() - before, 2 * 100000u + 16);
+  const auto ids = l->index->GetRprimIds();
+  ASSERT_EQ(ids.size(), 100000u);
+  EXPECT_EQ(ids.front().GetElementCount(), 100002u);  // "n1" sorts before "prim0"
+  // (Not synced: the fake delegate logs full path strings, O(depth) each.)
+  for (const PrimPath& id : ids) l->index->GetChangeTracker().MarkClean(PrimKind::Rprim, id);
+  // Moving a node halfway down moves the deepest prim; only the prims below become dirty.
+  ASSERT_TRUE(l->scene->SetNodeLocalTransform("n50000", glm::translate(glm::dmat4(1.0), glm::dvec3(0.0, 0.0, 5.0))));
+  EXPECT_DOUBLE_EQ(l->scene->GetTransform(ids.front())[3].z, 5.0);
+  EXPECT_EQ(l->index->GetChangeTracker().GetDirtyPrims(PrimKind::Rprim).size(), 50000u);
+}
+
+TEST(GltfSceneDelegate, CycleAtTheBottomOfADeepChainIsAnError) {
+  // The last of 50,000 nested nodes lists the first as its child.
+  scenegen::ScaleSceneSpec spec;
+  spec.hierarchy = scenegen::Hierarchy::Chain;
+  spec.nodes = 50000;
+  std::string text = scenegen::BuildScaleSceneText(spec);
+  const std::string last = "\"name\":\"n49999\",\"mesh\":0,\"translation\":[";
+  const std::size_t at = text.find(last);
+  ASSERT_NE(at, std::string::npos);
+  text.insert(text.find(']', at + last.size()) + 1, ",\"children\":[0]");
+  Error e = LoadError(text);
+  EXPECT_EQ(e.code, ErrorCode::InvalidGltf);
+  EXPECT_EQ(e.jsonPointer, "/nodes/0");
 }
