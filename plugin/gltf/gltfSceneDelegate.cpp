@@ -35,6 +35,23 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// The top-level members the loader reads before tinygltf does (asset, URIs, extensions):
+// the rest of a large document is lexed here, not built (tinygltf builds its own).
+nlohmann::json ParseLoaderMembers(const std::string& text) {
+  bool keep = true;
+  return nlohmann::json::parse(
+      text,
+      [&](int depth, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+        if (depth == 1 && event == nlohmann::json::parse_event_t::key) {
+          keep = parsed == "asset" || parsed == "buffers" || parsed == "images" || parsed == "extensionsUsed" ||
+                 parsed == "extensionsRequired";
+          return keep;
+        }
+        return depth < 1 || keep;
+      },
+      false);
+}
+
 const std::set<std::string>& SupportedExtensions() {
   static const std::set<std::string> kSupported = {
       "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_unlit", "KHR_mesh_quantization",
@@ -71,6 +88,7 @@ Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoa
   // and its BIN chunk are read into their own buffers, and the BIN buffer is handed to
   // tinygltf as buffer 0 without a copy (see kGlbBinName).
   Prepass prepass;
+  bool filtered = false;  // prepass.json holds only the members the loader reads (text .gltf)
   std::string text;  // the .gltf's JSON text as tinygltf parses it
   bool binary = false;
   if (!source.bytes) {
@@ -90,7 +108,8 @@ Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoa
       text.resize(std::size_t(size));
       f.seekg(0);
       if (!f.read(text.data(), size)) return MakeError(ErrorCode::FileRead, "cannot read file", _file);
-      prepass.json = nlohmann::json::parse(text, nullptr, false);
+      prepass.json = ParseLoaderMembers(text);
+      filtered = true;
     }
     _baseDir = fs::weakly_canonical(fs::absolute(source.path).parent_path(), ec).string();
   } else {
@@ -107,6 +126,8 @@ Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoa
 
   // Draco / meshopt: decoded into plain glTF first (compression.h); tinygltf loads that.
   if (prepass.json.is_object() && UsesGeometryCompression(prepass.json)) {
+    if (filtered) prepass.json = nlohmann::json::parse(text, nullptr, false);  // the expander rewrites all of it
+    filtered = false;
     BufferFileReader readFile = [&](const std::string& uri, const std::string& pointer) -> Expected<std::vector<std::uint8_t>> {
       std::vector<unsigned char> data;
       std::string why;
@@ -153,6 +174,8 @@ Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoa
     ok = false;
     err = e.what();
   }
+  // A failure names a JSON pointer: the whole document is needed for it.
+  if (!ok && filtered && !prepass.json.is_discarded()) prepass.json = nlohmann::json::parse(text, nullptr, false);
   std::string().swap(text);
   std::vector<std::uint8_t>().swap(prepass.glbBin);  // moved into the model (or unused)
   if (!ok) {

@@ -86,12 +86,15 @@ Inspection Inspect(const std::string& path) {
     }
   }
   // The asset's declared extensions (read from its JSON: the generic interface has none).
+  // Only those two top-level arrays are kept: the rest of the document is lexed, not built.
   json extensionsUsed = json::array(), extensionsRequired = json::array();
   {
-    std::ifstream f(path, std::ios::binary);
-    std::string head(20, '\0');
-    f.read(head.data(), 20);
+    std::ifstream f(path, std::ios::binary | std::ios::ate);
+    const std::streamoff size = f ? std::streamoff(f.tellg()) : 0;
     std::string text;
+    std::string head(20, '\0');
+    f.seekg(0);
+    f.read(head.data(), 20);
     if (f.gcount() == 20 && head.compare(0, 4, "glTF") == 0) {
       std::uint32_t length = 0;
       std::memcpy(&length, head.data() + 12, 4);
@@ -99,17 +102,36 @@ Inspection Inspect(const std::string& path) {
         text.resize(length);
         f.read(text.data(), length);
       }
-    } else {
+    } else if (size > 0 && size < (std::streamoff(1) << 32)) {
+      text.resize(std::size_t(size));
       f.clear();
       f.seekg(0);
-      text.assign(std::istreambuf_iterator<char>(f), {});
+      f.read(text.data(), size);
     }
-    const json j = json::parse(text, nullptr, false);
+    bool keep = true;
+    const json j = json::parse(
+        text,
+        [&](int depth, json::parse_event_t event, json& parsed) {
+          if (depth == 1 && event == json::parse_event_t::key) {
+            keep = parsed == "extensionsUsed" || parsed == "extensionsRequired";
+            return keep;
+          }
+          return depth < 1 || keep;
+        },
+        false);
     if (j.is_object()) {
       extensionsUsed = j.value("extensionsUsed", json::array());
       extensionsRequired = j.value("extensionsRequired", json::array());
     }
   }
+  // A large scene's teardown is left to the process exit (`info` ends it).
+  struct Release {
+    std::unique_ptr<SceneDelegate>& scene;
+    const RenderIndex& index;
+    ~Release() {
+      if (index.GetRprimIds().size() > 10000) (void)scene.release();
+    }
+  } release{*scene, index};
   json textures = json::array();
   for (const PrimPath& id : index.GetBprimIds(t.texture)) {
     textures.push_back({{"id", id.GetString()},

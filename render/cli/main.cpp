@@ -2,6 +2,7 @@
 // 2 usage error. Errors go to stderr, one line each, naming the file and JSON pointer.
 #include <chrono>
 #include <cstdio>
+#include <memory>
 #include <cstdlib>
 #include <malloc.h>
 #include <filesystem>
@@ -80,7 +81,16 @@ int RunRender(const std::string& input, const std::string& output, cli::RenderOp
   // PNG needs only the color AOV and its display-referred version; EXR only what was asked.
   options.displayColor = ext == ".png";
   if (ext == ".png") options.aovs = {"color"};
-  cli::Host host(PluginRegistry::GetInstance());
+  // The command ends the process: a large scene's teardown (about 2 µs per prim) is left to
+  // the OS, as the image is already written (HostTeardown below).
+  auto hostOwner = std::make_unique<cli::Host>(PluginRegistry::GetInstance());
+  cli::Host& host = *hostOwner;
+  struct HostTeardown {
+    std::unique_ptr<cli::Host>& host;
+    ~HostTeardown() {
+      if (host && host->GetRenderIndex() && host->GetRenderIndex()->GetRprimIds().size() > 10000) (void)host.release();
+    }
+  } teardown{hostOwner};
   SceneLoadOptions load;
   // --scene: an index when it is a number, else a scene name.
   if (!scene.empty()) {

@@ -173,7 +173,7 @@ void Plot(const std::vector<Row>& rows, const std::vector<std::string>& series, 
 struct EditResult {
   bool ok = false;
   std::string error;
-  double firstMs = 0, editMs = 0;
+  double firstMs = 0, againMs = 0, editMs = 0;
   std::size_t synced = 0;
   int meshesUploaded = 0, batchBuilds = 0;
   double instancesUpdated = 0;
@@ -201,6 +201,11 @@ EditResult MeasureEdit(const fs::path& scene, int width, int height) {
   if (auto ok = host.CreateRenderer(); !ok) return r.error = ok.error().ToString(), r;
   if (auto f = host.Render(opts); !f) return r.error = f.error().ToString(), r;
   r.firstMs = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  // The same frame again, nothing changed: the floor a re-render cannot go below here
+  // (rasterizing every visible triangle, the readback, the host's automatic framing).
+  const auto ta = Clock::now();
+  if (auto f = host.Render(opts); !f) return r.error = f.error().ToString(), r;
+  r.againMs = std::chrono::duration<double, std::milli>(Clock::now() - ta).count();
   RenderDelegate& d = *host.GetRenderDelegate();
   const double uploads = StatOf(d, "meshesUploaded"), builds = StatOf(d, "batchBuilds"), updated = StatOf(d, "instancesUpdated");
   const auto t1 = Clock::now();
@@ -300,11 +305,12 @@ int RunScaleBench(const BenchOptions& o) {
     } else {
       char buf[512];
       std::snprintf(buf, sizeof buf,
-                    "\nOne transform edit in the %lld-node flat scene (in one process): first render (load included) %.0f ms, "
-                    "re-render after the edit %.1f ms (**%.2f %%**); rprims synced %zu, geometry uploads %d, batch rebuilds %d, "
-                    "instance records rewritten %.0f.\n",
-                    (long long)spec.nodes, e.firstMs, e.editMs, 100.0 * e.editMs / std::max(1e-9, e.firstMs), e.synced, e.meshesUploaded,
-                    e.batchBuilds, e.instancesUpdated);
+                    "\nOne transform edit in the %lld-node flat scene (in one process, %dx%d, 4x MSAA): first render (load included) "
+                    "%.0f ms; the same frame again with nothing changed %.1f ms; re-render after the edit %.1f ms (**%.2f %%** of the "
+                    "first; the edit itself %+.1f ms over the unchanged frame); rprims synced %zu, geometry uploads %d, batch "
+                    "rebuilds %d, instance records rewritten %.0f.\n",
+                    (long long)spec.nodes, o.width, o.height, e.firstMs, e.againMs, e.editMs, 100.0 * e.editMs / std::max(1e-9, e.firstMs),
+                    e.editMs - e.againMs, e.synced, e.meshesUploaded, e.batchBuilds, e.instancesUpdated);
       t << buf;
     }
   }

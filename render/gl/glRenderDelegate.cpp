@@ -104,6 +104,7 @@ void GlMesh::Sync(SceneDelegate* delegate, RenderParam* renderParam, DirtyBits* 
   if ((bits & (B::DirtyTopology | B::DirtySubdivTags)) && _kind == PrimitiveKind::Triangles) {
     _controlTopology = delegate->GetMeshTopology(id);
     _controlTopology.subdivTags = delegate->GetSubdivTags(id);
+    _controlTopologyKept = true;
     _leftHanded = _controlTopology.orientation == Orientation::LeftHanded;
     _geometryDirty = true;
   }
@@ -146,6 +147,11 @@ void GlMesh::Sync(SceneDelegate* delegate, RenderParam* renderParam, DirtyBits* 
     _indices.resize(_points.size());
     for (std::size_t i = 0; i < _indices.size(); ++i) _indices[i] = std::uint32_t(i);
   } else if (_geometryDirty) {
+    if (!_controlTopologyKept) {  // dropped after the last triangulation (no subdivision)
+      _controlTopology = delegate->GetMeshTopology(id);
+      _controlTopology.subdivTags = delegate->GetSubdivTags(id);
+      _controlTopologyKept = true;
+    }
     _indices = _controlTopology.Triangulate();
     _refineWarning.clear();
     // Refine on this worker thread (CPU, OpenSubdiv) only when the mesh asks for it; the
@@ -196,6 +202,12 @@ void GlMesh::Sync(SceneDelegate* delegate, RenderParam* renderParam, DirtyBits* 
       if (ok) safe.insert(safe.end(), _indices.begin() + std::ptrdiff_t(t), _indices.begin() + std::ptrdiff_t(t + per));
     }
     _indices.swap(safe);
+    _indicesInGeometry = false;
+    // Meshes drawn without subdivision need their control topology only to triangulate.
+    if (_kind == PrimitiveKind::Triangles && _controlTopology.scheme == SubdivisionScheme::None) {
+      _controlTopology = MeshTopology();
+      _controlTopologyKept = false;
+    }
   }
   *dirtyBits = 0;
 }
@@ -609,12 +621,16 @@ void GlRenderDelegate::UploadMesh(GlMesh& m, const GlMaterial& material) {
   src.tangents = m._tangents;
   src.color0 = m._color0;
   for (int k = 0; k < 4; ++k) src.st[k] = m._st[k];
-  src.indices = &m._indices;
+  src.indices = &m.Indices();
   src.features = f;
   bool uploaded = false;
-  m._geometry = _geometries.Acquire(src, uploaded);
+  std::shared_ptr<GlGeometry> geometry = _geometries.Acquire(src, uploaded);
+  m._geometry = std::move(geometry);
   if (uploaded) ++_meshesUploaded;
   else ++_geometriesShared;
+  // The geometry keeps the indices (its identity): the prim's copy goes.
+  std::vector<std::uint32_t>().swap(m._indices);
+  m._indicesInGeometry = true;
   m._uploadedBits = f.Bits();
   m._geometryDirty = false;
 }

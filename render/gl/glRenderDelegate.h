@@ -111,7 +111,10 @@ class GlMesh : public Rprim {
 
   // CPU state pulled in Sync.
   PrimitiveKind _kind = PrimitiveKind::Triangles;
-  std::vector<std::uint32_t> _indices;  // triangles, segments or points
+  std::vector<std::uint32_t> _indices;  // triangles, segments or points; emptied once uploaded
+  bool _indicesInGeometry = false;      // _indices moved to the GPU geometry (its srcIndices)
+  /// The indices drawn (the geometry's copy once uploaded).
+  const std::vector<std::uint32_t>& Indices() const { return _indicesInGeometry && _geometry ? _geometry->srcIndices : _indices; }
   ValueArray<glm::vec3> _points, _normals;
   ValueArray<glm::vec4> _tangents;
   ValueArray<glm::vec2> _st[4];
@@ -126,7 +129,8 @@ class GlMesh : public Rprim {
   int _primId = 0;
   bool _geometryDirty = true;
   // Subdivision: the control mesh and what refinement last made of it.
-  MeshTopology _controlTopology;
+  MeshTopology _controlTopology;  // kept only for subdivision meshes (others re-fetch it)
+  bool _controlTopologyKept = false;
   BasisCurvesTopology _curves;
   int _refineLevel = 0;
   bool _adaptive = false;

@@ -234,8 +234,9 @@ void GlRenderPass::PrepareTextures(const RenderPassState& state, const std::vect
         auto it = std::find_if(computed.begin(), computed.end(), same);
         if (it == computed.end()) {
           const TextureFootprint fp{tex->_width, tex->_height, slot.uvAreaScale, slot.uvMinScale};
-          const double lod = MinLevelOfDetail(m._points.data(), m._st[set].data(), m._points.size(), m._indices.data(),
-                                              m._indices.size(), viewProjection * *d.transform, width, height, fp);
+          const std::vector<std::uint32_t>& indices = m.Indices();
+          const double lod = MinLevelOfDetail(m._points.data(), m._st[set].data(), m._points.size(), indices.data(),
+                                              indices.size(), viewProjection * *d.transform, width, height, fp);
           computed.push_back({set, tex->_width, tex->_height, slot.uvAreaScale, slot.uvMinScale, lod});
           it = computed.end() - 1;
         }
