@@ -129,7 +129,7 @@ class GltfSceneDelegate : public SceneDelegate {
   Expected<ValueArray<T>> ReadAttribute(int accessor, int components);
   void GenerateMissingTangents();
   void TranslateInstancer(int nodeIndex, const PrimPath& nodePath, const tinygltf::Value& ext, std::size_t firstRprim);
-  void ApplySubdivisionExtras(int nodeIndex, int meshIndex, const std::string& pointer, Mesh& mesh);
+  void ApplySubdivisionExtras(int nodeIndex, int meshIndex, Mesh& mesh);
 
   std::shared_ptr<tinygltf::Model> _model;  // shared: zero-copy arrays view its buffers
   std::unique_ptr<MaterialTranslator> _materialTranslator;

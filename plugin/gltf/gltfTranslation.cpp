@@ -31,6 +31,18 @@
 namespace hdgltf::gltf {
 namespace fs = std::filesystem;
 
+namespace {
+// "prim<k>": interned once for the first primitives (every node's rprims use them).
+Token PrimElementName(std::size_t k) {
+  static const std::vector<Token> kFirst = [] {
+    std::vector<Token> t;
+    for (int i = 0; i < 16; ++i) t.emplace_back("prim" + std::to_string(i));
+    return t;
+  }();
+  return k < kFirst.size() ? kFirst[k] : Token("prim" + std::to_string(k));
+}
+}  // namespace
+
 void GltfSceneDelegate::TranslateInstancer(int nodeIndex, const PrimPath& nodePath, const tinygltf::Value& ext,
                                            std::size_t firstRprim) {
   const std::string ptr = "/nodes/" + std::to_string(nodeIndex) + "/extensions/EXT_mesh_gpu_instancing/attributes";
@@ -226,11 +238,12 @@ void GltfSceneDelegate::TranslateHierarchy(const std::vector<int>& roots, const 
 }
 
 bool GltfSceneDelegate::TranslateNode(int nodeIndex, int parentIndex, const PrimPath& root) {
-  const std::string ptr = "/nodes/" + std::to_string(nodeIndex);
+  // JSON pointers are built only for messages (most nodes have none).
+  const auto ptr = [nodeIndex] { return "/nodes/" + std::to_string(nodeIndex); };
   if (_nodes[nodeIndex]) {
     // §3.5.3: the node hierarchy is a forest; a node with two parents or a cycle is invalid.
     std::lock_guard lock(_diagMutex);
-    _diagnostics.push_back({Severity::Error, "node is reached twice (a cycle or two parents)", _file, ptr});
+    _diagnostics.push_back({Severity::Error, "node is reached twice (a cycle or two parents)", _file, ptr()});
     return false;
   }
   const Node* parent = parentIndex >= 0 ? _nodes[parentIndex].get() : nullptr;
@@ -262,7 +275,7 @@ bool GltfSceneDelegate::TranslateNode(int nodeIndex, int parentIndex, const Prim
   };
   if (!finite(node->local) || !finite(parentWorld * node->local)) {
     std::lock_guard lock(_diagMutex);
-    _diagnostics.push_back({Severity::Error, "node transform is not finite (it overflows double precision)", _file, ptr});
+    _diagnostics.push_back({Severity::Error, "node transform is not finite (it overflows double precision)", _file, ptr()});
     node->local = glm::dmat4(1.0);
   }
   node->world = parentWorld * node->local;
@@ -278,7 +291,7 @@ bool GltfSceneDelegate::TranslateNode(int nodeIndex, int parentIndex, const Prim
   if (n.mesh >= 0) {
     if (std::size_t(n.mesh) >= _model->meshes.size()) {
       std::lock_guard lock(_diagMutex);
-      _diagnostics.push_back({Severity::Error, "mesh " + std::to_string(n.mesh) + " does not exist", _file, ptr + "/mesh"});
+      _diagnostics.push_back({Severity::Error, "mesh " + std::to_string(n.mesh) + " does not exist", _file, ptr() + "/mesh"});
     } else {
       const std::size_t before = raw->rprims.size();
       TranslatePrimitives(nodeIndex, path, raw->world);
@@ -289,7 +302,7 @@ bool GltfSceneDelegate::TranslateNode(int nodeIndex, int parentIndex, const Prim
   }
   if (n.camera >= 0) {
     if (std::size_t(n.camera) >= _model->cameras.size()) {
-      Warn("camera " + std::to_string(n.camera) + " does not exist; ignored", ptr + "/camera");
+      Warn("camera " + std::to_string(n.camera) + " does not exist; ignored", ptr() + "/camera");
     } else {
       raw->camera = path.AppendChild("camera");
       _cameras[raw->camera] = nodeIndex;
@@ -299,7 +312,7 @@ bool GltfSceneDelegate::TranslateNode(int nodeIndex, int parentIndex, const Prim
     const tinygltf::Value& l = it->second.Get("light");
     const int li = l.IsInt() ? l.GetNumberAsInt() : -1;
     if (li < 0 || std::size_t(li) >= _model->lights.size()) {
-      Warn("light does not exist; ignored", ptr + "/extensions/KHR_lights_punctual/light");
+      Warn("light does not exist; ignored", ptr() + "/extensions/KHR_lights_punctual/light");
     } else {
       raw->light = path.AppendChild("light");
       _lights[raw->light] = nodeIndex;
@@ -342,19 +355,19 @@ void GltfSceneDelegate::TranslatePrimitives(int nodeIndex, const PrimPath& nodeP
   const bool mirrored = glm::determinant(glm::dmat3(world)) < 0.0;  // §3.7.4: flip the winding
   for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
     const tinygltf::Primitive& prim = mesh.primitives[p];
-    const std::string ptr = "/meshes/" + std::to_string(meshIndex) + "/primitives/" + std::to_string(p);
+    const auto ptr = [meshIndex, p] { return "/meshes/" + std::to_string(meshIndex) + "/primitives/" + std::to_string(p); };
     auto fail = [&](const Error& e) {
       std::lock_guard lock(_diagMutex);
-      _diagnostics.push_back({Severity::Error, e.message, _file, e.jsonPointer.empty() ? ptr : e.jsonPointer});
+      _diagnostics.push_back({Severity::Error, e.message, _file, e.jsonPointer.empty() ? ptr() : e.jsonPointer});
     };
     const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
     if (mode < TINYGLTF_MODE_POINTS || mode > TINYGLTF_MODE_TRIANGLE_FAN) {
-      Warn("primitive mode " + std::to_string(mode) + " is not a glTF mode; skipped", ptr + "/mode");
+      Warn("primitive mode " + std::to_string(mode) + " is not a glTF mode; skipped", ptr() + "/mode");
       continue;
     }
     auto pos = prim.attributes.find("POSITION");
     if (pos == prim.attributes.end()) {
-      Warn("primitive has no POSITION; skipped", ptr + "/attributes");
+      Warn("primitive has no POSITION; skipped", ptr() + "/attributes");
       continue;
     }
     // Convert the primitive's arrays (shared by every node that uses this mesh).
@@ -386,13 +399,13 @@ void GltfSceneDelegate::TranslatePrimitives(int nodeIndex, const PrimPath& nodeP
       if (auto it = prim.attributes.find("NORMAL"); it != prim.attributes.end()) {
         auto normals = ReadAttribute<glm::vec3>(it->second, 3);
         if (!normals) return fail(normals.error());
-        if (normals->size() != vertexCount) return fail(MakeError(ErrorCode::InvalidGltf, "NORMAL count differs from POSITION", _file, ptr + "/attributes/NORMAL"));
+        if (normals->size() != vertexCount) return fail(MakeError(ErrorCode::InvalidGltf, "NORMAL count differs from POSITION", _file, ptr() + "/attributes/NORMAL"));
         arrays->normals = std::move(*normals);
       }
       if (auto it = prim.attributes.find("TANGENT"); it != prim.attributes.end()) {
         auto t = ReadAttribute<glm::vec4>(it->second, 4);
         if (!t) return fail(t.error());
-        if (t->size() != vertexCount) return fail(MakeError(ErrorCode::InvalidGltf, "TANGENT count differs from POSITION", _file, ptr + "/attributes/TANGENT"));
+        if (t->size() != vertexCount) return fail(MakeError(ErrorCode::InvalidGltf, "TANGENT count differs from POSITION", _file, ptr() + "/attributes/TANGENT"));
         arrays->tangents = std::move(*t);
       }
       for (int set = 0; set < 4; ++set) {
@@ -400,7 +413,7 @@ void GltfSceneDelegate::TranslatePrimitives(int nodeIndex, const PrimPath& nodeP
         if (it == prim.attributes.end()) break;
         auto uv = ReadAttribute<glm::vec2>(it->second, 2);
         if (!uv) return fail(uv.error());
-        if (uv->size() != vertexCount) return fail(MakeError(ErrorCode::InvalidGltf, "TEXCOORD count differs from POSITION", _file, ptr + "/attributes/TEXCOORD_" + std::to_string(set)));
+        if (uv->size() != vertexCount) return fail(MakeError(ErrorCode::InvalidGltf, "TEXCOORD count differs from POSITION", _file, ptr() + "/attributes/TEXCOORD_" + std::to_string(set)));
         arrays->texcoords.push_back(std::move(*uv));
       }
       if (auto it = prim.attributes.find("COLOR_0"); it != prim.attributes.end()) {
@@ -408,7 +421,7 @@ void GltfSceneDelegate::TranslatePrimitives(int nodeIndex, const PrimPath& nodeP
         if (!c) return fail(c.error());
         const int comps = AccessorComponents(_model->accessors[it->second].type);
         if ((comps != 3 && comps != 4) || c->size() / comps != vertexCount) {
-          return fail(MakeError(ErrorCode::InvalidGltf, "COLOR_0 must be VEC3/VEC4 with one value per vertex", _file, ptr + "/attributes/COLOR_0"));
+          return fail(MakeError(ErrorCode::InvalidGltf, "COLOR_0 must be VEC3/VEC4 with one value per vertex", _file, ptr() + "/attributes/COLOR_0"));
         }
         std::vector<glm::vec4> col(vertexCount, glm::vec4(1.0f));
         for (std::size_t v = 0; v < vertexCount; ++v) {
@@ -485,15 +498,15 @@ void GltfSceneDelegate::TranslatePrimitives(int nodeIndex, const PrimPath& nodeP
     m->texcoords = arrays->texcoords;
     m->color0 = arrays->color0;
     m->extent = arrays->extent;
-    if (mode == TINYGLTF_MODE_TRIANGLES) ApplySubdivisionExtras(nodeIndex, meshIndex, ptr, *m);
+    if (mode == TINYGLTF_MODE_TRIANGLES) ApplySubdivisionExtras(nodeIndex, meshIndex, *m);
     if (prim.material >= 0 && std::size_t(prim.material) >= _model->materials.size()) {
-      Warn("material " + std::to_string(prim.material) + " does not exist; using the default material", ptr + "/material");
+      Warn("material " + std::to_string(prim.material) + " does not exist; using the default material", ptr() + "/material");
       m->materialId = MaterialPathFor(-1);
     } else {
       m->materialId = MaterialPathFor(prim.material);
       if (prim.material >= 0) m->doubleSided = _model->materials[prim.material].doubleSided;
     }
-    const PrimPath id = nodePath.AppendChild("prim" + std::to_string(p));
+    const PrimPath id = nodePath.AppendChild(PrimElementName(p));
     _nodes[nodeIndex]->rprims.push_back(id);
     _meshes[id] = std::move(m);
   }
@@ -548,15 +561,13 @@ double Number(const tinygltf::Value& v, double fallback) { return v.IsNumber() ?
 }  // namespace
 
 // extras.subdivision on the node (wins) or the mesh; see docs/subdivision.md.
-void GltfSceneDelegate::ApplySubdivisionExtras(int nodeIndex, int meshIndex, const std::string& pointer, Mesh& mesh) {
+void GltfSceneDelegate::ApplySubdivisionExtras(int nodeIndex, int meshIndex, Mesh& mesh) {
   const tinygltf::Value* sub = SubdivisionExtras(_model->nodes[nodeIndex].extras);
-  std::string ptr = "/nodes/" + std::to_string(nodeIndex) + "/extras/subdivision";
-  if (!sub) {
-    sub = SubdivisionExtras(_model->meshes[meshIndex].extras);
-    ptr = "/meshes/" + std::to_string(meshIndex) + "/extras/subdivision";
-  }
-  if (!sub) return;
-  (void)pointer;
+  const bool onNode = sub != nullptr;
+  if (!sub) sub = SubdivisionExtras(_model->meshes[meshIndex].extras);
+  if (!sub) return;  // the common case: no string built
+  const std::string ptr = onNode ? "/nodes/" + std::to_string(nodeIndex) + "/extras/subdivision"
+                                 : "/meshes/" + std::to_string(meshIndex) + "/extras/subdivision";
   MeshTopology& t = mesh.MutableTopology();
   const std::string scheme = sub->Get("scheme").IsString() ? sub->Get("scheme").Get<std::string>() : "catmullClark";
   if (scheme == "catmullClark") t.scheme = SubdivisionScheme::CatmullClark;

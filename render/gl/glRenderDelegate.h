@@ -59,6 +59,9 @@ struct GlRenderParam : RenderParam {
   void MarkMoved(GlMesh* m) {
     std::lock_guard lock(movedMutex);
     moved.push_back(m);
+    // Bounded: past a million entries (edits that never change membership) the passes
+    // rebuild instead, and the next commit empties the log.
+    if (moved.size() > (std::size_t(1) << 20)) MarkDrawChanged();
   }
 };
 

@@ -155,8 +155,11 @@ TEST(RenderCorpus, GpuInstancingDrawsEveryInstance) {
   opts.height = 64;
   opts.msaa = 1;
   ASSERT_TRUE(host.Render(opts));
-  const int draws = ValueGetOr(host.GetRenderDelegate()->GetRenderStats().at("drawCalls"), 0);
-  EXPECT_EQ(std::size_t(draws), instances + plain) << "one draw per instance (and per plain prim)";
+  const auto stats = host.GetRenderDelegate()->GetRenderStats();
+  const double drawn = ValueGetOr(stats.at("instancesDrawn"), 0.0) + ValueGetOr(stats.at("instancesCulled"), 0.0);
+  EXPECT_EQ(std::size_t(drawn), instances + plain) << "every instance (and plain prim) drawn or culled, once";
+  // Instances of one prototype and material draw as instanced batches, not one draw each.
+  EXPECT_LT(ValueGetOr(stats.at("drawCalls"), 0), int(instances + plain) / 2);
   // The instances spread: the world bounds hold all of them, far beyond one prototype.
   const Range3d world = host.ComputeWorldBounds();
   const Range3d proto = host.GetSceneDelegate()->GetExtent(host.GetRenderIndex()->GetRprimIds()[0]);
