@@ -133,7 +133,7 @@ void Plot(const std::vector<Row>& rows, const std::vector<std::string>& series, 
     std::snprintf(label, sizeof label, "%g s", std::pow(10.0, e));
     OIIO::ImageBufAlgo::render_text(img, 14, y + 5, label, 13, font, black);
   }
-  // Slope-1 guide through the first point: constant time per node.
+  // The frame.
   OIIO::ImageBufAlgo::render_line(img, L, T, W - R, T, black);
   OIIO::ImageBufAlgo::render_line(img, L, H - B, W - R, H - B, black);
   OIIO::ImageBufAlgo::render_line(img, L, T, L, H - B, black);
