@@ -24,7 +24,7 @@ struct BenchOptions {
   std::vector<std::string> exactMaterials;  ///< material names to keep (empty: all)
   bool exactRealOnly = false;               ///< skip the synthetic environments
   int exactSize = 128, exactStride = 4, exactReference = 0;
-  int exactCubeSize = 128, exactSamples = 64;
+  int exactCubeSize = 128, exactSamples = 64, exactSpecularSamples = 32, exactMsaa = 1;
   // bench scale (scaleBench.cpp)
   long long scaleMax = 1000000;  ///< largest generated scene (nodes)
 };

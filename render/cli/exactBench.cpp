@@ -28,6 +28,8 @@ int RunExactBench(const BenchOptions& o) {
   ho.referenceSamples = o.exactReference;
   ho.cubeSize = o.exactCubeSize;
   ho.samples = o.exactSamples;
+  ho.specularSamples = o.exactSpecularSamples;
+  ho.msaa = o.exactMsaa;
   harness::ExactHarness h;
   if (auto ok = h.Init(ho); !ok) {
     std::fprintf(stderr, "hdgltf: bench: %s\n", ok.error().ToString().c_str());

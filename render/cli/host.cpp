@@ -109,6 +109,7 @@ Expected<Frame> Host::Render(const RenderOptions& options) {
   _renderer->SetRenderSetting(settings.environmentRotation, options.environmentRotation);
   _renderer->SetRenderSetting(settings.environmentCubeSize, options.environmentCubeSize);
   _renderer->SetRenderSetting(settings.environmentSamples, options.environmentSamples);
+  _renderer->SetRenderSetting(Token("environmentSpecularSamples"), options.environmentSpecularSamples);
   _renderer->SetRenderSetting(settings.brdfLutSize, options.brdfLutSize);
   _renderer->SetRenderSetting(settings.referenceSamples, options.referenceSamples);
   _renderer->SetRenderSetting(settings.referenceNoiseTarget, options.referenceNoiseTarget);

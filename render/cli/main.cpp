@@ -148,7 +148,8 @@ int RunRender(const std::string& input, const std::string& output, cli::RenderOp
       {"hdgltf:environmentIntensity", std::to_string(options.environmentIntensity)},
       {"hdgltf:environmentRotation", std::to_string(options.environmentRotation)},
       {"hdgltf:quality", "cube " + std::to_string(options.environmentCubeSize) + ", samples " +
-                             std::to_string(options.environmentSamples) + ", lut " + std::to_string(options.brdfLutSize) +
+                             std::to_string(options.environmentSamples) + ", specular samples " +
+                             std::to_string(options.environmentSpecularSamples) + ", lut " + std::to_string(options.brdfLutSize) +
                              (options.sampleShading ? ", per-sample shading" : ", per-pixel shading") +
                              (options.iblMultiScatter ? ", IBL multiple scattering" : "")},
       {"hdgltf:reference", options.referenceSamples > 0 ? std::to_string(frame->referenceSamples) + " samples, noise " +
@@ -236,6 +237,9 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(CLI::IsMember({16, 32, 64, 128, 256, 512, 1024, 2048}));
   render->add_option("--env-samples", options.environmentSamples, "importance samples per prefiltered texel (quality knob)")
       ->capture_default_str()->check(CLI::Range(1, 65536));
+  render->add_option("--env-specular-samples", options.environmentSpecularSamples, "specular environment samples per "
+                     "shaded point for the true view (quality knob; 0: the split sum)")
+      ->capture_default_str()->check(CLI::Range(0, 1024));
   render->add_option("--lut-size", options.brdfLutSize, "split-sum BRDF table size (quality knob)")
       ->capture_default_str()->check(CLI::Range(8, 1024));
   render->add_option("--reference", options.referenceSamples, "brute-force reference: Monte Carlo samples per pixel "
@@ -301,6 +305,8 @@ int main(int argc, char** argv) {
   bench->add_option("--exact-reference", benchOptions.exactReference, "render --exact: also the reference mode at N samples per pixel (0: no)")->capture_default_str()->check(CLI::Range(0, 65536));
   bench->add_option("--exact-cube-size", benchOptions.exactCubeSize, "render --exact: the fast path's --env-cube-size")->capture_default_str()->check(CLI::Range(16, 2048));
   bench->add_option("--exact-samples", benchOptions.exactSamples, "render --exact: the fast path's --env-samples")->capture_default_str()->check(CLI::Range(1, 65536));
+  bench->add_option("--exact-msaa", benchOptions.exactMsaa, "render --exact: the fast path's --msaa (shaded per sample)")->capture_default_str()->check(CLI::Range(1, 16));
+  bench->add_option("--exact-specular-samples", benchOptions.exactSpecularSamples, "render --exact: the fast path's --env-specular-samples")->capture_default_str()->check(CLI::Range(0, 1024));
 
   try {
     app.parse(argc, argv);

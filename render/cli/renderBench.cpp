@@ -1,5 +1,5 @@
 // `hdgltf bench render`: the fast path's quality knobs (environment cubemap size, prefilter
-// samples, BRDF table size, MSAA) against wall time and error, where the error is measured
+// samples, per-pixel specular samples, BRDF table size, MSAA) against wall time and error, where the error is measured
 // against the reference mode (brute-force Monte Carlo) of the same scene, camera and
 // environment: RMSE of the linear color and the YIQ-RMS dB score of glTF render-fidelity
 // tooling, both over the pixels the asset covers. Prints a markdown table and plots the
@@ -35,6 +35,7 @@ using Clock = std::chrono::steady_clock;
 struct Knobs {
   std::string name;
   int cube, samples, lut, msaa;
+  int specular = RenderOptions().environmentSpecularSamples;  ///< --env-specular-samples
   bool sampleShading = true;
 };
 
@@ -52,12 +53,12 @@ struct Scene {
 
 Knobs DefaultKnobs() {
   RenderOptions d;
-  return {"default", d.environmentCubeSize, d.environmentSamples, d.brdfLutSize, d.msaa};
+  return {"default", d.environmentCubeSize, d.environmentSamples, d.brdfLutSize, d.msaa, d.environmentSpecularSamples};
 }
 
 std::vector<Knobs> Sweep(bool quick) {
   const Knobs d = DefaultKnobs();
-  std::vector<Knobs> out = {d, {"low", 32, 8, 16, 1}, {"high", 512, 1024, 256, 4}};
+  std::vector<Knobs> out = {d, {"low", 32, 8, 16, 1, 0}, {"high", 512, 1024, 256, 4, 256}};
   if (quick) return out;
   auto vary = [&](const char* what, std::initializer_list<int> values, int Knobs::*field) {
     for (int v : values) {
@@ -72,6 +73,7 @@ std::vector<Knobs> Sweep(bool quick) {
   vary("samples", {8, 16, 32, 64, 128, 256, 1024}, &Knobs::samples);
   vary("lut", {16, 32, 64, 128, 256}, &Knobs::lut);
   vary("msaa", {1, 2, 4}, &Knobs::msaa);
+  vary("specular", {0, 8, 16, 32, 64, 128}, &Knobs::specular);
   Knobs pixel = d;
   pixel.name = "msaa per-pixel shading";
   pixel.sampleShading = false;
@@ -220,6 +222,7 @@ int RunRenderBench(const BenchOptions& o) {
       fast.environmentSamples = k.samples;
       fast.brdfLutSize = k.lut;
       fast.msaa = k.msaa;
+      fast.environmentSpecularSamples = k.specular;
       fast.sampleShading = k.sampleShading;
       std::vector<double> times, envTimes;
       Expected<Frame> frame = MakeError(ErrorCode::None, "");
@@ -252,8 +255,8 @@ int RunRenderBench(const BenchOptions& o) {
   }
   fs::remove_all(tmp);
   std::ostringstream t;
-  t << "| scene | knobs | cube | samples | LUT | MSAA | render ms (median) | of which IBL build ms | RMSE (linear) | YIQ dB | YIQ dB interior | Pareto |\n"
-    << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|:-:|\n";
+  t << "| scene | knobs | cube | samples | specular | LUT | MSAA | render ms (median) | of which IBL build ms | RMSE (linear) | YIQ dB | YIQ dB interior | Pareto |\n"
+    << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|:-:|\n";
   for (const Result& r : rows) {
     bool dominated = false;
     for (const Result& q : rows) {
@@ -263,8 +266,8 @@ int RunRenderBench(const BenchOptions& o) {
       }
     }
     char buf[512];
-    std::snprintf(buf, sizeof buf, "| %s | %s | %d | %d | %d | %d | %.1f | %.1f | %.4f | %.2f | %.2f | %s |\n", r.scene.c_str(),
-                  r.knobs.name.c_str(), r.knobs.cube, r.knobs.samples, r.knobs.lut, r.knobs.msaa, r.ms, r.environmentMs,
+    std::snprintf(buf, sizeof buf, "| %s | %s | %d | %d | %d | %d | %d | %.1f | %.1f | %.4f | %.2f | %.2f | %s |\n", r.scene.c_str(),
+                  r.knobs.name.c_str(), r.knobs.cube, r.knobs.samples, r.knobs.specular, r.knobs.lut, r.knobs.msaa, r.ms, r.environmentMs,
                   r.error.rmseLinear, r.error.yiqDb, r.error.yiqDbInterior, dominated ? "" : "✓");
     t << buf;
   }

@@ -488,6 +488,7 @@ void GlEnvironment::Bind(int firstUnit) const {
   };
   bind(kUnitSpecular, GL_TEXTURE_CUBE_MAP, _specular);
   bind(kUnitRough, GL_TEXTURE_CUBE_MAP_ARRAY, _rough);
+  bind(kUnitSource, GL_TEXTURE_CUBE_MAP, _source);
   bind(kUnitIrradiance, GL_TEXTURE_CUBE_MAP, _irradiance);
   bind(kUnitLut, GL_TEXTURE_2D, _lut);
   bind(kUnitEquirect, GL_TEXTURE_2D, _equirect);

@@ -12,12 +12,15 @@
 //
 // What is built (only what the render uses; docs/rendering.md#image-based-lighting):
 // - the equirect image (float, mipmapped): background, mirrors (roughness 0 reads it
-//   directly, blended into the glossy chain up to its first level) and the reference mode;
+//   directly, blended with the sampled lobe up to the source cube's texel, or with the split
+//   sum's glossy chain up to its first level) and the reference mode;
 // - on the CPU (ComputeEnvironmentData, in the background from Prefetch): the environment's
 //   lights, its brightest blocks (a sun), taken out of the image and shaded per pixel with
-//   the exact BRDF; from what remains, an energy-exact source cube (cubeSize, full mip chain)
+//   the exact BRDF; from what remains, an energy-exact source cube (cubeSize, full mip chain;
+//   the per-pixel specular lobe reads it, lightingGlsl.cpp hdEnvSpecularSampled)
 //   and 64 x 32 coarse cells with their energies and centroids;
-// - the glossy chain: mip m of size max(cubeSize / 2, 16) / 2^m, down to 16 x 16, prefiltered with GGX
+// - for the split sum (environmentSpecularSamples 0, --ibl-multiscatter) and clearcoat:
+//   the glossy chain: mip m of size max(cubeSize / 2, 16) / 2^m, down to 16 x 16, prefiltered with GGX
 //   importance samples (Hammersley, `samples` per texel, each read from the source mip that
 //   matches its solid angle) at the alpha whose lobe spans about one of its texels;
 // - the rough layers: a cube-map array, 6 layers of 16 x 16 from the chain's last roughness
@@ -76,7 +79,7 @@ class GlEnvironment {
  public:
   // Texture units (offsets from the first unit given to Bind).
   static constexpr int kUnitSpecular = 0, kUnitIrradiance = 1, kUnitLut = 2, kUnitEquirect = 3, kUnitMarginal = 4,
-                       kUnitConditional = 5, kUnitDensity = 6, kUnitRough = 7, kUnitCount = 8;
+                       kUnitConditional = 5, kUnitDensity = 6, kUnitRough = 7, kUnitSource = 8, kUnitCount = 9;
 
   /// Builds what `s` needs, reusing whatever is unchanged (the decoded image, the table).
   /// `toWorking` converts the image (linear Rec.709) into the working space.
@@ -90,6 +93,9 @@ class GlEnvironment {
 
   static constexpr int kMaxLights = 16;
   int GetSpecularMipCount() const { return _mipCount; }
+  /// The energy-exact source cube (the image less its lights): size and mip levels.
+  int GetSourceSize() const { return _settings.cubeSize; }
+  int GetSourceLevels() const { return int(_data.cube.levels.size()); }
   /// GGX alpha of each mip of the glossy chain (increasing); the rough layers run from
   /// roughness sqrt(last) to 1 in GetRoughLayers() steps.
   const std::vector<float>& GetGlossyAlphas() const { return _glossyAlphas; }

@@ -173,6 +173,9 @@ struct GlProgram {
 
 class GlRenderDelegate : public RenderDelegate {
  public:
+  /// Render setting environmentSpecularSamples: per-pixel samples of the specular environment
+  /// lobe (docs/rendering.md#image-based-lighting); 0 reads the split-sum prefiltered maps.
+  static constexpr int kDefaultSpecularSamples = 32;
   GlRenderDelegate();
   ~GlRenderDelegate() override;
 
@@ -280,6 +283,7 @@ class GlRenderDelegate : public RenderDelegate {
   std::vector<glm::vec3> _envLightDir, _envLightEnergy;  // world, per pass (PrepareEnvironment)
   std::vector<float> _envLightSpread;
   bool _iblMultiScatter = false;
+  int _envSpecularSamples = kDefaultSpecularSamples;
   int _referenceSamplesTaken = 0;
   double _referenceNoise = 0.0;
   double _referenceRelativeNoise = 0.0;

@@ -244,6 +244,92 @@ vec3 hdEnvLightResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float spread, flo
   return diffuse + (full - diffuse) * specularWeight;
 }
 
+// GGX visible-normal sampling (Heitz 2018) in a tangent frame: the half vector for the view
+// ve (z along the normal). The sampled direction's weight f cos / pdf stays bounded at
+// grazing views, where sampling D alone has unbounded variance.
+vec3 hdSampleVndfLocal(vec3 ve, float alpha, vec2 xi) {
+  vec3 vh = normalize(vec3(alpha * ve.x, alpha * ve.y, ve.z));
+  float lensq = vh.x * vh.x + vh.y * vh.y;
+  vec3 t1 = lensq > 0.0 ? vec3(-vh.y, vh.x, 0.0) * inversesqrt(lensq) : vec3(1.0, 0.0, 0.0);
+  vec3 t2 = cross(vh, t1);
+  float r = sqrt(xi.x), phi = 2.0 * HD_PI * xi.y;
+  float p1 = r * cos(phi), p2 = r * sin(phi);
+  float sh = 0.5 * (1.0 + vh.z);
+  p2 = (1.0 - sh) * sqrt(max(0.0, 1.0 - p1 * p1)) + sh * p2;
+  vec3 nh = p1 * t1 + p2 * t2 + sqrt(max(0.0, 1.0 - p1 * p1 - p2 * p2)) * vh;
+  return normalize(vec3(alpha * nh.x, alpha * nh.y, max(nh.z, 0.0)));
+}
+
+// The fast path's specular environment term, per pixel: the GGX lobe for the true view,
+// integrated by filtered importance sampling (Colbert and Krivanek 2007) of the energy-exact
+// source cube (the environment less its lights): N visible-normal samples on a fixed
+// Hammersley set in the frame of the view, each read from the source mip whose texel solid
+// angle matches the sample's, 1 / (N pdf). Returns (x, y) with the lobe's response to F0
+// equal to F0 x + y (Schlick: F = F0 (1 - s5) + s5, s5 = (1 - V.H)^5), so one pass serves the
+// metal and the dielectric lobes. Each is a ratio estimate: the weighted mean radiance of the
+// samples (weights G2/G1 (1 - s5) and G2/G1 s5) times the exact energy of that part, the
+// split-sum table's A and B; a uniform environment is exact at any sample count, and only
+// the lobe's shape is left to the samples.
+uniform samplerCube u_envSource;
+uniform float u_envSourceSize;
+uniform float u_envSourceLevels;
+uniform int u_envSpecularSamples;    // 0: the split sum
+// How much of a lobe the samples carry rather than the mirror image: linear in alpha up to
+// the alpha whose lobe spans one source texel, (pi / 2) / size, where the cube stops
+// resolving it (the environment lights' specular part is weighted the same).
+float hdEnvSampledWeight(float roughness) {
+  return clamp(roughness * roughness * u_envSourceSize / (0.5 * HD_PI), 0.0, 1.0);
+}
+void hdEnvSpecularSampled(vec3 n, vec3 v, float NdotV, float alpha, vec2 ab, out vec3 x, out vec3 y) {
+  x = vec3(0.0); y = vec3(0.0);
+  float wx = 0.0, wy = 0.0;
+  vec3 tv = v - n * dot(n, v);
+  float tl = dot(tv, tv);
+  vec3 t = tl > 1e-10 ? tv * inversesqrt(tl) : normalize(cross(abs(n.y) < 0.999 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0), n));
+  vec3 b = cross(n, t);
+  float nv = max(NdotV, 1e-4);
+  vec3 ve = vec3(sqrt(max(0.0, 1.0 - nv * nv)), 0.0, nv);
+  float a = max(alpha, 1e-4), a2 = a * a;
+  float lambdaV = nv + sqrt(a2 + (1.0 - a2) * nv * nv);  // 2 N.V / G1(v)
+  int count = u_envSpecularSamples;
+  // Shaded per MSAA sample, sample s of S takes the set rotated (Cranley-Patterson) by s times
+  // the R2 sequence's step: each share covers the whole lobe, the shares' errors are not
+  // alike, and the pixel averages N S distinct samples for the cost of N (read at the mip
+  // that N S samples call for).
+#ifdef HD_PER_SAMPLE
+  int share = gl_SampleID, shares = max(gl_NumSamples, 1);
+#else
+  int share = 0, shares = 1;
+#endif
+  int total = count * shares;
+  // log2 of 1 / (N texel solid angle); a sample's lod is half log2 of its solid angle over a texel's.
+  float base = log2(6.0 * u_envSourceSize * u_envSourceSize / (4.0 * HD_PI * float(total)));
+  vec2 shift = fract(vec2(0.0, 0.5 / float(count)) + float(share) * vec2(0.7548776662, 0.5698402910));
+  for (int i = 0; i < count; ++i) {
+    vec2 xi = fract(vec2((float(i) + 0.5) / float(count), float(bitfieldReverse(uint(i))) * 2.3283064365386963e-10) + shift);
+    vec3 he = hdSampleVndfLocal(ve, a, xi);
+    float VdotH = dot(ve, he);
+    vec3 le = 2.0 * VdotH * he - ve;
+    if (le.z <= 0.0 || VdotH <= 0.0) continue;
+    // pdf(l) = D(h) G1(v) / (4 N.V) = D(h) / (2 lambdaV)
+    float pdf = hdBrdfD(he.z, a) / (2.0 * lambdaV);
+    float lod = clamp(0.5 * (base - log2(max(pdf, 1e-30))), 0.0, u_envSourceLevels - 1.0);
+    vec3 l = t * le.x + b * le.y + n * le.z;
+    vec3 radiance = textureLod(u_envSource, u_envRotation * l, lod).rgb;
+    // G2 / G1(v) = 4 N.L N.V V / G1(v) = 2 N.L V lambdaV
+    float w = 2.0 * le.z * hdBrdfV(le.z, nv, a) * lambdaV;
+    float s5 = hdPow5(1.0 - VdotH);
+    x += radiance * (w * (1.0 - s5));
+    y += radiance * (w * s5);
+    wx += w * (1.0 - s5);
+    wy += w * s5;
+  }
+  // Ratio estimates: the lobe's mean radiance from the samples, its energy from the table
+  // (A, B), so a uniform environment is exact whatever the sample count.
+  x *= u_envIntensity * ab.x / max(wx, 1e-20);
+  y *= u_envIntensity * ab.y / max(wy, 1e-20);
+}
+
 #ifdef HD_REFERENCE
 // Reference mode: the environment term integrated by Monte Carlo, with no prefiltering and no
 // table. Each sample pairs one direction drawn from the environment's luminance and one from
@@ -291,24 +377,11 @@ float hdEnvPdf(vec3 l) {
 }
 // Bilinear, as the fast path reads its cubemaps; the density's 3x3 maximum covers it.
 vec3 hdEnvRadiance(vec3 l) { return u_envIntensity * textureLod(u_envEquirect, hdEquirectUv(u_envRotation * l), 0.0).rgb; }
-// GGX visible-normal sampling (Heitz 2018): the sampled direction's weight f cos / pdf stays
-// bounded at grazing views, where sampling D alone has unbounded variance.
 vec3 hdSampleVndf(vec3 n, vec3 v, float alpha, vec2 xi) {
   vec3 up = abs(n.y) < 0.999 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0);
   vec3 t = normalize(cross(up, n)), b = cross(n, t);
-  vec3 ve = vec3(dot(v, t), dot(v, b), max(dot(v, n), 1e-4));
-  vec3 vh = normalize(vec3(alpha * ve.x, alpha * ve.y, ve.z));
-  float lensq = vh.x * vh.x + vh.y * vh.y;
-  vec3 t1 = lensq > 0.0 ? vec3(-vh.y, vh.x, 0.0) * inversesqrt(lensq) : vec3(1.0, 0.0, 0.0);
-  vec3 t2 = cross(vh, t1);
-  float r = sqrt(xi.x), phi = 2.0 * HD_PI * xi.y;
-  float p1 = r * cos(phi), p2 = r * sin(phi);
-  float sh = 0.5 * (1.0 + vh.z);
-  p2 = (1.0 - sh) * sqrt(max(0.0, 1.0 - p1 * p1)) + sh * p2;
-  vec3 nh = p1 * t1 + p2 * t2 + sqrt(max(0.0, 1.0 - p1 * p1 - p2 * p2)) * vh;
-  vec3 he = normalize(vec3(alpha * nh.x, alpha * nh.y, max(nh.z, 0.0)));
-  vec3 h = t * he.x + b * he.y + n * he.z;
-  return reflect(-v, h);
+  vec3 he = hdSampleVndfLocal(vec3(dot(v, t), dot(v, b), max(dot(v, n), 1e-4)), alpha, xi);
+  return reflect(-v, t * he.x + b * he.y + n * he.z);
 }
 // Its density of l: G1(v) D(h) / (4 N.V) = D(h) / (2 (N.V + sqrt(a^2 + (1 - a^2) N.V^2))).
 float hdVndfPdf(vec3 n, vec3 v, vec3 l, float alpha) {
@@ -401,7 +474,6 @@ vec3 hdShade(SurfaceInputs s, vec3 p) {
   // Split sum: prefiltered radiance times the tabulated DFG terms, the same layering.
   vec3 abt = hdEnvBrdf(f.NdotV, f.roughness);
   vec2 ab = abt.xy;
-  vec3 prefiltered = hdEnvironment(hdSpecularDirection(f.n, f.v, f.roughness), f.roughness);
   float q = (s.ior - 1.0) / (s.ior + 1.0);
   vec3 f0 = min(vec3(q * q) * s.specularColor, vec3(1.0));
   vec3 specD = hdIblFresnel(f.NdotV, f.roughness, f0, ab);
@@ -410,15 +482,31 @@ vec3 hdShade(SurfaceInputs s, vec3 p) {
   // The Khronos-compatible mode keeps that renderer's 1 - w max(F0 A + B).
   float f0max = hdMax3(f0);
   float diffuseWeight = u_iblMultiScatter == 0 ? 1.0 - s.specular * (f0max + (1.0 - f0max) * abt.z) : 1.0 - s.specular * hdMax3(specD);
-  vec3 dielectric = diffuseWeight * s.baseColor * hdEnvironmentIrradiance(f.n) + s.specular * specD * prefiltered;
-  vec3 metal = hdIblFresnel(f.NdotV, f.roughness, s.baseColor, ab) * prefiltered;
+  vec3 specMetal = hdIblFresnel(f.NdotV, f.roughness, s.baseColor, ab);
+  bool sampled = u_envSpecularSamples > 0 && u_iblMultiScatter == 0;
+  float sampledWeight = sampled ? hdEnvSampledWeight(f.roughness) : hdEnvPrefilteredWeight(f.roughness);
+  if (sampled && sampledWeight > 0.0) {
+    // The lobe for the true view, sampled per pixel; below the first glossy level it blends
+    // with the mirror image the way hdEnvironment does.
+    vec3 sx, sy;
+    hdEnvSpecularSampled(f.n, f.v, f.NdotV, f.roughness * f.roughness, ab, sx, sy);
+    vec3 mirror = sampledWeight < 1.0 ? u_envIntensity * textureLod(u_envEquirect, hdEquirectUv(u_envRotation * reflect(-f.v, f.n)), 0.0).rgb : vec3(0.0);
+    specD = mix(mirror * specD, f0 * sx + sy, sampledWeight);
+    specMetal = mix(mirror * specMetal, s.baseColor * sx + sy, sampledWeight);
+  } else {
+    vec3 prefiltered = hdEnvironment(hdSpecularDirection(f.n, f.v, f.roughness), f.roughness);
+    specD *= prefiltered;
+    specMetal *= prefiltered;
+  }
+  vec3 dielectric = diffuseWeight * s.baseColor * hdEnvironmentIrradiance(f.n) + s.specular * specD;
+  vec3 metal = specMetal;
   vec3 ambient = mix(dielectric, metal, f.metallic);
   if (f.coat > 0.0) {
     vec2 abc = hdEnvBrdf(f.NcdotV, f.coatRough).xy;
     ambient = mix(ambient, hdEnvironment(hdSpecularDirection(f.nc, f.v, f.coatRough), f.coatRough) * (abc.x + abc.y), f.coat);
   }
   // The lights' specular part counts where the maps, not the image, carry the lobe.
-  float lightSpecular = hdEnvPrefilteredWeight(f.roughness);
+  float lightSpecular = sampledWeight;
   for (int i = 0; i < min(u_envLightCount, HD_MAX_ENV_LIGHTS); ++i) {
     ambient += hdEnvLightResponse(s, f, u_envLightDir[i], u_envLightSpread[i], lightSpecular) * u_envLightEnergy[i];
   }

@@ -454,7 +454,8 @@ class Emitter {
 
 std::uint32_t PrimFeatures::Bits() const {
   return (hasNormals ? 1u : 0u) | (hasColor0 ? 2u : 0u) | (doubleSided ? 4u : 0u) | ((texcoordSets & 0xFu) << 4) |
-         (hasTangents ? 1u << 8 : 0u) | (std::uint32_t(kind) << 9) | (reference ? 1u << 12 : 0u);
+         (hasTangents ? 1u << 8 : 0u) | (std::uint32_t(kind) << 9) | (reference ? 1u << 12 : 0u) |
+         (perSample ? 1u << 13 : 0u);
 }
 
 PrimFeatures EffectiveFeatures(const CompiledNetwork& net, const PrimFeatures& prim) {
@@ -467,6 +468,7 @@ PrimFeatures EffectiveFeatures(const CompiledNetwork& net, const PrimFeatures& p
   f.hasColor0 = prim.hasColor0 && net.usesColor0;
   f.doubleSided = prim.kind == PrimitiveKind::Triangles && prim.doubleSided;
   f.reference = prim.reference;
+  f.perSample = prim.perSample && !prim.reference;
   return f;
 }
 
@@ -490,6 +492,7 @@ std::string DescribeProgramKey(const CompiledNetwork& net, const PrimFeatures& p
   if (f.hasColor0) d += " color0";
   if (f.doubleSided) d += " doubleSided";
   if (f.reference) d += " reference";
+  if (f.perSample) d += " perSample";
   d += net.alphaMode == 1 ? " mask" : net.alphaMode == 2 ? " blend" : " opaque";
   if (net.unlit || (f.kind != PrimitiveKind::Triangles && !f.hasNormals)) d += " unlit";
   return d;
@@ -586,6 +589,7 @@ ShaderSources GenerateShaders(const CompiledNetwork& net, const PrimFeatures& pr
   const std::string decls = split == std::string::npos ? std::string() : net.surfaceCode.substr(0, split);
   const std::string body = split == std::string::npos ? net.surfaceCode : net.surfaceCode.substr(split + 1);
   fs << "#version 410 core\n#define HD_MAX_LIGHTS " << kMaxLights << "\n" << (prim.reference ? "#define HD_REFERENCE\n" : "")
+     << (prim.perSample && !prim.reference ? "#define HD_PER_SAMPLE\n" : "")
      << "in vec3 v_position;\n"
      << (prim.hasNormals ? "in vec3 v_normal;\n" : "") << (color0 ? "in vec4 v_color0;\n" : "")
      << (tangents ? "in vec3 v_tangent;\nin vec3 v_bitangent;\n" : "");

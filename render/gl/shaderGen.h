@@ -79,6 +79,7 @@ struct PrimFeatures {
   bool doubleSided = false;
   PrimitiveKind kind = PrimitiveKind::Triangles;
   bool reference = false;          ///< the reference mode's program (Monte Carlo environment)
+  bool perSample = false;          ///< shaded per MSAA sample: each sample takes its own share of the specular samples
   std::uint32_t Bits() const;
 };
 

@@ -204,13 +204,14 @@ Expected<std::vector<CaseResult>> ExactHarness::Run(const HarnessEnvironment& en
     }
     cli::RenderOptions ro;
     ro.width = ro.height = s.options.size;
-    ro.msaa = 1;
+    ro.msaa = s.options.msaa;
     ro.aovs = {"color"};
     ro.displayColor = false;
     ro.environmentMap = file;
     ro.environmentRotation = float(kRotation);
     ro.environmentCubeSize = s.options.cubeSize;
     ro.environmentSamples = s.options.samples;
+    ro.environmentSpecularSamples = s.options.specularSamples;
     CaseResult r;
     r.environment = env.name;
     r.material = materials[k].name;

@@ -9,7 +9,7 @@
 //   auto rows = harness.Run(*env, HarnessMaterials());
 //
 // Scene (docs/rendering.md#exact-integral): a 192 x 96 UV sphere of radius 1 at the origin, a
-// perspective camera on +Z at 3.2 (yfov 0.7 rad), size x size pixels, one sample per pixel,
+// perspective camera on +Z at 3.2 (yfov 0.7 rad), size x size pixels, one sample per pixel (options.msaa),
 // the environment at rotation -90 degrees (the image read unrotated). Compared: interior
 // pixels (exact n.v > minNdotV) on a stride x stride lattice.
 #include <memory>
@@ -62,6 +62,8 @@ struct HarnessOptions {
   double minNdotV = 0.3;
   int referenceSamples = 0;  ///< > 0: also render the reference mode at this many samples
   int cubeSize = 128, samples = 64;  ///< the fast path's environment knobs
+  int specularSamples = 32;          ///< its per-pixel specular samples (0: the split sum)
+  int msaa = 1;                      ///< samples per pixel, shaded per sample (`hdgltf render` uses 4)
   PluginRegistry* registry = nullptr;  ///< held weakly; null: PluginRegistry::GetInstance()
 };
 

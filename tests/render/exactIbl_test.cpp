@@ -3,9 +3,12 @@
 // bounds on the linear mean and the display error. Before the energy-exact environment
 // (commit 361dab1) Lambert under royal_esplanade was 10.7 % too bright, dielectric r0.30
 // 9.4 %, a mirror 21 % too dark, and a rough metal in a white furnace 1.9 % too bright.
+// With the split sum (environmentSpecularSamples 0) the metals below miss their bounds.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <vector>
 
 #include "../support/renderHelpers.h"
 #include "exactHarness.h"
@@ -16,19 +19,21 @@ namespace fs = std::filesystem;
 namespace {
 
 // 64 x 64 pixels, every third one compared: a few hundred pixels a case.
+harness::ExactHarness& MakeHarness(harness::ExactHarness& h, int specularSamples) {
+  harness::HarnessOptions o;
+  o.size = 64;
+  o.stride = 3;
+  o.specularSamples = specularSamples;
+  o.registry = &test::BuildRegistry();
+  auto ok = h.Init(o);
+  EXPECT_TRUE(ok) << (ok ? std::string() : ok.error().ToString());
+  return h;
+}
+// The defaults.
 harness::ExactHarness& Harness() {
   static harness::ExactHarness h;
-  static const bool ready = [] {
-    harness::HarnessOptions o;
-    o.size = 64;
-    o.stride = 3;
-    o.registry = &test::BuildRegistry();
-    auto ok = h.Init(o);
-    if (!ok) ADD_FAILURE() << ok.error().ToString();
-    return bool(ok);
-  }();
-  EXPECT_TRUE(ready);
-  return h;
+  static harness::ExactHarness& ready = MakeHarness(h, 32);
+  return ready;
 }
 
 gl::exact::Material Find(const std::string& name) {
@@ -68,4 +73,39 @@ TEST(ExactIbl, SunsAndFurnacesKeepTheirEnergy) {
     ASSERT_TRUE(rows) << rows.error().ToString();
     for (const auto& r : *rows) ExpectWithin(r, env.name == "uniform" ? 0.005 : 0.01, 1.0);
   }
+}
+
+// Metals, where the split sum's N = V = R lobe is wrong at grazing views: the per-pixel
+// lobe (32 samples) against the exact integral, and the split sum shown to miss the same
+// bounds (venice r0.10 2.4/255, r0.60 2.6, r1.00 2.4; royal_esplanade r0.10 9.1/255 and
+// 5 % dark), so the test fails when the per-pixel lobe is lost.
+TEST(ExactIbl, MetalsFollowTheLobeOfTheTrueView) {
+  const fs::path venice = fs::path(HDGLTF_CORPUS_DIR) / "env" / "venice.exr";
+  const fs::path royal = fs::path(HDGLTF_CORPUS_DIR) / "gltf-transform" / "royal_esplanade_1k.hdr";
+  if (!fs::exists(venice) || !fs::exists(royal)) GTEST_SKIP() << "corpus not found at " << HDGLTF_CORPUS_DIR;
+  auto v = harness::LoadHarnessEnvironment("venice", venice.string());
+  auto r = harness::LoadHarnessEnvironment("royal_esplanade", royal.string());
+  ASSERT_TRUE(v && r);
+  // (environment, materials, mean bound, MAD bound); one exact pass per environment.
+  struct Case { const harness::HarnessEnvironment* env; std::vector<std::string> materials; std::vector<std::pair<double, double>> bounds; };
+  const std::vector<Case> cases = {{&*v, {"metal r0.10", "metal r0.60", "metal r1.00"}, {{0.01, 1.0}, {0.01, 2.0}, {0.01, 2.0}}},
+                                   {&*r, {"metal r0.10"}, {{0.02, 3.0}}}};
+  harness::ExactHarness splitSum;
+  MakeHarness(splitSum, 0);
+  int splitSumMisses = 0, count = 0;
+  for (const Case& c : cases) {
+    std::vector<gl::exact::Material> materials;
+    for (const auto& m : c.materials) materials.push_back(Find(m));
+    auto rows = Harness().Run(*c.env, materials);
+    auto old = splitSum.Run(*c.env, materials);
+    ASSERT_TRUE(rows && old);
+    for (std::size_t k = 0; k < materials.size(); ++k) {
+      const auto [mean, mad] = c.bounds[k];
+      ExpectWithin((*rows)[k], mean, mad);
+      const auto& e = (*old)[k].fast;
+      if (std::abs(e.meanRatio - 1.0) > mean || e.madCompat > mad) ++splitSumMisses;
+      ++count;
+    }
+  }
+  EXPECT_EQ(splitSumMisses, count) << "the split sum should miss every bound here";
 }

@@ -112,7 +112,8 @@ void CompareWithKhronos(const std::string& name, const SceneSource& source, bool
 // Khronos renderer's environment term). The bounds are the differences measured at c175ce3
 // (the energy-exact environment, which moved the fast path toward the exact integral and
 // the sphere grid and alpha quads away from the Khronos renderer: 14.05 -> 15.38 and
-// 4.38 -> 5.58/255; DamagedHelmet 11.27 -> 10.28), plus 0.5/255, so a regression (an
+// 4.38 -> 5.58/255; DamagedHelmet 11.27 -> 10.28) and re-measured with the per-pixel
+// specular lobe (DamagedHelmet 10.73, sphere grid 15.45, alpha 5.62), plus 0.5/255, so a regression (an
 // orientation, color or BRDF change) fails. The truth is the exact integral
 // (exactIbl_test.cpp); why the gap remains: docs/rendering.md#cross-check.
 void Check(const std::string& name, const SceneSource& source, double maxDefault, double maxMultiScatter) {
@@ -133,7 +134,7 @@ TEST(Fidelity, DamagedHelmetAgainstTheKhronosSampleRenderer) {
   if (!fs::exists(helmet)) GTEST_SKIP() << "corpus absent: " << helmet;
   SceneSource s;
   s.path = helmet.string();
-  Check("damaged_helmet", s, 10.8, 10.8);
+  Check("damaged_helmet", s, 11.2, 10.8);
 }
 
 TEST(Fidelity, SphereGridAgainstTheKhronosSampleRenderer) {

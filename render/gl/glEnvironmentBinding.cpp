@@ -1,0 +1,85 @@
+// The GL delegate's environment: its settings, preparing GlEnvironment for a pass, and the
+// uniforms every lit program reads (render/gl/environment.h, lightingGlsl.cpp).
+#include "glRenderDelegate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "hdgltf/schema/tokens.h"
+
+namespace hdgltf::gl {
+
+int GlRenderDelegate::ReferenceSamples() const {
+  return std::max(0, ValueGetOr(GetRenderSetting(RenderSettingsTokens().referenceSamples, 0), 0));
+}
+
+EnvironmentSettings GlRenderDelegate::CurrentEnvironmentSettings() const {
+  const auto& t = RenderSettingsTokens();
+  EnvironmentSettings e;
+  e.file = ValueGetOr(GetRenderSetting(t.environmentMap, std::string()), std::string());
+  e.cubeSize = ValueGetOr(GetRenderSetting(t.environmentCubeSize, e.cubeSize), e.cubeSize);
+  e.samples = ValueGetOr(GetRenderSetting(t.environmentSamples, e.samples), e.samples);
+  e.lutSize = ValueGetOr(GetRenderSetting(t.brdfLutSize, e.lutSize), e.lutSize);
+  e.reference = ReferenceSamples() > 0;
+  return e;
+}
+
+Expected<void> GlRenderDelegate::PrepareEnvironment() {
+  const auto& t = RenderSettingsTokens();
+  const EnvironmentSettings e = CurrentEnvironmentSettings();
+  // Per-pass uniform values, resolved once here rather than at every program switch.
+  _envIntensity = ValueGetOr(GetRenderSetting(t.environmentIntensity, 1.0f), 1.0f);
+  _envRotation = EnvironmentRotation(ValueGetOr(GetRenderSetting(t.environmentRotation, 0.0f), 0.0f));
+  _iblMultiScatter = ValueGetOr(GetRenderSetting(t.iblMultiScatter, false), false);
+  _envSpecularSamples = std::clamp(ValueGetOr(GetRenderSetting(Token("environmentSpecularSamples"), kDefaultSpecularSamples),
+                                              kDefaultSpecularSamples), 0, 1024);
+  auto ok = _environment.Prepare(e, _toWorking);
+  _environmentError = ok ? std::string() : ok.error().ToString();
+  // Lights: image frame -> world (the rotation's transpose), intensity applied.
+  _envLightDir.clear();
+  _envLightEnergy.clear();
+  _envLightSpread.clear();
+  for (const EnvironmentLight& l : _environment.GetLights()) {
+    _envLightDir.push_back(glm::transpose(_envRotation) * l.direction);
+    _envLightEnergy.push_back(l.energy * _envIntensity);
+    _envLightSpread.push_back(l.spreadAlpha);
+  }
+  return ok;
+}
+
+void GlRenderDelegate::SetEnvironmentUniforms(GlProgram& p) const {
+  const int u = _environmentUnit;
+  glUniform1i(p.Location("u_envSpecular"), u + GlEnvironment::kUnitSpecular);
+  glUniform1i(p.Location("u_envIrradiance"), u + GlEnvironment::kUnitIrradiance);
+  glUniform1i(p.Location("u_brdfLut"), u + GlEnvironment::kUnitLut);
+  glUniform1i(p.Location("u_envEquirect"), u + GlEnvironment::kUnitEquirect);
+  glUniform1i(p.Location("u_envMarginal"), u + GlEnvironment::kUnitMarginal);
+  glUniform1i(p.Location("u_envConditional"), u + GlEnvironment::kUnitConditional);
+  glUniform1i(p.Location("u_envDensity"), u + GlEnvironment::kUnitDensity);
+  glUniform1i(p.Location("u_envRough"), u + GlEnvironment::kUnitRough);
+  glUniform1i(p.Location("u_envSource"), u + GlEnvironment::kUnitSource);
+  glUniform1f(p.Location("u_envSourceSize"), float(_environment.GetSourceSize()));
+  glUniform1f(p.Location("u_envSourceLevels"), float(_environment.GetSourceLevels()));
+  glUniform1i(p.Location("u_envSpecularSamples"), _envSpecularSamples);
+
+  const auto& alphas = _environment.GetGlossyAlphas();
+  glUniform1i(p.Location("u_envGlossyLevels"), std::min(int(alphas.size()), 8));
+  glUniform1fv(p.Location("u_envGlossyAlpha"), std::min(int(alphas.size()), 8), alphas.data());
+  glUniform1i(p.Location("u_envRoughLayers"), _environment.GetRoughLayers());
+  glUniform1f(p.Location("u_envIntensity"), _envIntensity);
+  glUniform1f(p.Location("u_envPdfScale"), _environment.GetPdfScale());
+  glUniform1i(p.Location("u_iblMultiScatter"), _iblMultiScatter ? 1 : 0);
+  glUniformMatrix3fv(p.Location("u_envRotation"), 1, GL_FALSE, &_envRotation[0][0]);
+  // The environment's lights in world space, intensity applied.
+  const auto& lights = _environment.GetLights();
+  const int count = std::min(int(lights.size()), GlEnvironment::kMaxLights);
+  glUniform1i(p.Location("u_envLightCount"), count);
+  if (count > 0) {
+    glUniform3fv(p.Location("u_envLightDir"), count, &_envLightDir[0].x);
+    glUniform3fv(p.Location("u_envLightEnergy"), count, &_envLightEnergy[0].x);
+    glUniform1fv(p.Location("u_envLightSpread"), count, _envLightSpread.data());
+  }
+}
+
+}  // namespace hdgltf::gl
