@@ -483,7 +483,9 @@ vec3 hdShade(SurfaceInputs s, vec3 p) {
   float f0max = hdMax3(f0);
   float diffuseWeight = u_iblMultiScatter == 0 ? 1.0 - s.specular * (f0max + (1.0 - f0max) * abt.z) : 1.0 - s.specular * hdMax3(specD);
   vec3 specMetal = hdIblFresnel(f.NdotV, f.roughness, s.baseColor, ab);
-  bool sampled = u_envSpecularSamples > 0 && u_iblMultiScatter == 0;
+  // A pure dielectric keeps the split sum: its lobe (F0 = 0.04 for IOR 1.5) already meets
+  // the exact integral's bounds that way (docs/rendering.md#exact-integral), at no sampling cost.
+  bool sampled = u_envSpecularSamples > 0 && u_iblMultiScatter == 0 && f.metallic > 0.0;
   float sampledWeight = sampled ? hdEnvSampledWeight(f.roughness) : hdEnvPrefilteredWeight(f.roughness);
   if (sampled && sampledWeight > 0.0) {
     // The lobe for the true view, sampled per pixel; below the first glossy level it blends

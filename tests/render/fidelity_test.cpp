@@ -113,7 +113,7 @@ void CompareWithKhronos(const std::string& name, const SceneSource& source, bool
 // (the energy-exact environment, which moved the fast path toward the exact integral and
 // the sphere grid and alpha quads away from the Khronos renderer: 14.05 -> 15.38 and
 // 4.38 -> 5.58/255; DamagedHelmet 11.27 -> 10.28) and re-measured with the per-pixel
-// specular lobe (DamagedHelmet 10.73, sphere grid 15.45, alpha 5.62), plus 0.5/255, so a regression (an
+// specular lobe (DamagedHelmet 10.78, sphere grid 15.68, alpha 5.58), plus 0.5/255, so a regression (an
 // orientation, color or BRDF change) fails. The truth is the exact integral
 // (exactIbl_test.cpp); why the gap remains: docs/rendering.md#cross-check.
 void Check(const std::string& name, const SceneSource& source, double maxDefault, double maxMultiScatter) {
@@ -138,7 +138,7 @@ TEST(Fidelity, DamagedHelmetAgainstTheKhronosSampleRenderer) {
 }
 
 TEST(Fidelity, SphereGridAgainstTheKhronosSampleRenderer) {
-  Check("sphere_grid", Generated(scenegen::BuildSphereGridScene(), "sphere_grid"), 15.9, 10.1);
+  Check("sphere_grid", Generated(scenegen::BuildSphereGridScene(), "sphere_grid"), 16.2, 10.1);
 }
 
 TEST(Fidelity, AlphaModesAgainstTheKhronosSampleRenderer) {
