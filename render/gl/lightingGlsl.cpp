@@ -471,7 +471,8 @@ vec3 hdShade(SurfaceInputs s, vec3 p) {
 #ifdef HD_REFERENCE
   vec3 ambient = hdReferenceEnvironment(s, f);
 #else
-  // Split sum: prefiltered radiance times the tabulated DFG terms, the same layering.
+  // The tabulated DFG terms; the specular radiance is the sampled lobe or the split sum's
+  // prefiltered maps, the same layering.
   vec3 abt = hdEnvBrdf(f.NdotV, f.roughness);
   vec2 ab = abt.xy;
   float q = (s.ior - 1.0) / (s.ior + 1.0);
@@ -488,8 +489,8 @@ vec3 hdShade(SurfaceInputs s, vec3 p) {
   bool sampled = u_envSpecularSamples > 0 && u_iblMultiScatter == 0 && f.metallic > 0.0;
   float sampledWeight = sampled ? hdEnvSampledWeight(f.roughness) : hdEnvPrefilteredWeight(f.roughness);
   if (sampled && sampledWeight > 0.0) {
-    // The lobe for the true view, sampled per pixel; below the first glossy level it blends
-    // with the mirror image the way hdEnvironment does.
+    // The lobe for the true view, sampled per pixel; below the source cube's texel it blends
+    // with the mirror image (hdEnvSampledWeight), as hdEnvironment does below the chain.
     vec3 sx, sy;
     hdEnvSpecularSampled(f.n, f.v, f.NdotV, f.roughness * f.roughness, ab, sx, sy);
     vec3 mirror = sampledWeight < 1.0 ? u_envIntensity * textureLod(u_envEquirect, hdEquirectUv(u_envRotation * reflect(-f.v, f.n)), 0.0).rgb : vec3(0.0);
