@@ -72,6 +72,7 @@ add_library(hdgltf_osd INTERFACE)
 target_include_directories(hdgltf_osd SYSTEM INTERFACE ${OSD_INCLUDE_DIR})
 target_link_libraries(hdgltf_osd INTERFACE ${OSD_CPU_LIBRARY})
 find_package(CLI11 REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 of batch outputs (libssl-dev)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 # Python module: Debian's interpreter (/usr/bin/python3, with python3-numpy), never a pyenv

@@ -16,6 +16,8 @@ packages=(
   python3-dev python3-numpy pybind11-dev
   clang libclang-rt-14-dev
   libdraco-dev libmeshoptimizer-dev
+  libssl-dev
+  slurm-wlm munge
 )
 if [ "${1:-}" = "--khronos" ]; then
   packages+=(chromium)

@@ -15,10 +15,10 @@ endforeach()
 add_executable(hdgltf_unit_tests
   schema/token_test.cpp schema/primPath_test.cpp schema/value_test.cpp schema/meshTopology_test.cpp
   schema/nodeRegistry_test.cpp schema/changeTracker_test.cpp schema/renderIndex_test.cpp schema/engine_test.cpp
-  schema/pluginRegistry_test.cpp
+  schema/pluginRegistry_test.cpp schema/imageCache_test.cpp cli/manifest_test.cpp
   plugin/gltf/accessorReader_test.cpp plugin/gltf/gltfSceneDelegate_test.cpp plugin/gltf/coverage_test.cpp
   render/gl/shaderGen_test.cpp render/gl/ibl_test.cpp render/gl/exactIntegral_test.cpp render/gl/textureLevels_test.cpp render/color/colorConfig_test.cpp render/osd/subdivision_test.cpp)
-target_link_libraries(hdgltf_unit_tests PRIVATE hdgltf::schema hdgltf_gltf_core hdgltf_gl_core hdgltf_shadergen hdgltf_color hdgltf_osd_core hdgltf_scenegen
+target_link_libraries(hdgltf_unit_tests PRIVATE hdgltf::schema hdgltf_batch hdgltf_gltf_core hdgltf_gl_core hdgltf_shadergen hdgltf_color hdgltf_osd_core hdgltf_scenegen
   TinyGLTF::TinyGLTF PkgConfig::OIIO draco::draco meshoptimizer::meshoptimizer GTest::gtest_main hdgltf_warnings)
 target_compile_definitions(hdgltf_unit_tests PRIVATE
   HDGLTF_TEST_PLUGIN_GOOD_PATH="$<TARGET_FILE:hdgltf_test_plugin_good>"
@@ -35,7 +35,7 @@ target_compile_definitions(hdgltf_test_support PRIVATE
   HDGLTF_TEST_ARTIFACTS_DIR="${PROJECT_BINARY_DIR}/test-artifacts")
 
 add_executable(hdgltf_render_tests render/render_test.cpp render/gl/incrementalSync_test.cpp render/color_test.cpp
-  render/gl/brdfStress_test.cpp render/lighting_test.cpp render/exactIbl_test.cpp render/fidelity_test.cpp render/material_test.cpp render/convert_test.cpp render/corpus_test.cpp render/largeScene_test.cpp support/usdaReader.cpp)
+  render/gl/brdfStress_test.cpp render/lighting_test.cpp render/exactIbl_test.cpp render/fidelity_test.cpp render/material_test.cpp render/convert_test.cpp render/corpus_test.cpp render/largeScene_test.cpp render/batchReuse_test.cpp support/usdaReader.cpp)
 target_link_libraries(hdgltf_render_tests PRIVATE hdgltf_convert hdgltf_harness hdgltf_host hdgltf_io hdgltf_color hdgltf_gl_core hdgltf_gltf_core hdgltf_scenegen
   hdgltf_test_support GTest::gtest_main hdgltf_warnings)
 target_compile_definitions(hdgltf_render_tests PRIVATE HDGLTF_PLUGIN_BUILD_DIR="${HDGLTF_PLUGIN_BUILD_DIR}"
@@ -104,3 +104,18 @@ set_tests_properties(fuzz.loader PROPERTIES LABELS fuzz TIMEOUT 900)
 add_test(NAME sanitize.unitSuite COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sanitize/run_unit_asan.sh
   ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/asan-unit)
 set_tests_properties(sanitize.unitSuite PROPERTIES LABELS sanitize TIMEOUT 1800)
+
+# Batch jobs on a real Slurm cluster started on this machine (testenv/slurm/cluster.sh):
+# a job array against the single-process batch, and a cancelled task resumed. Skipped (not
+# passed) only where Slurm cannot start; one cluster at a time.
+foreach(case array cancel)
+  add_test(NAME slurm.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh
+    $<TARGET_FILE:hdgltf> $<TARGET_FILE:hdgltf_scenegen_tool> ${PROJECT_SOURCE_DIR}/testenv/slurm
+    ${PROJECT_BINARY_DIR}/test-artifacts/slurm-${case} ${case})
+  set_tests_properties(slurm.${case} PROPERTIES LABELS "slurm;render" SKIP_RETURN_CODE 77 RESOURCE_LOCK slurm TIMEOUT 600)
+endforeach()
+
+# `hdgltf batch`: manifests, failures, identity with `hdgltf render`, resumption, shards.
+add_test(NAME cli.batch COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/batch_test.sh
+  $<TARGET_FILE:hdgltf> $<TARGET_FILE:hdgltf_scenegen_tool> ${PROJECT_BINARY_DIR}/test-artifacts/batch)
+set_tests_properties(cli.batch PROPERTIES LABELS "cli;render")

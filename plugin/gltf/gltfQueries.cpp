@@ -24,6 +24,7 @@
 #include "tangents.h"
 #include "gltfSceneTypes.h"
 #include "sandboxedFiles.h"
+#include "hdgltf/schema/imageCache.h"
 #include "hdgltf/schema/tokens.h"
 #include "imageDecoder.h"
 #include "materialTranslator.h"
@@ -107,11 +108,19 @@ Value GltfSceneDelegate::Get(const PrimPath& id, const Token& key) {
     if (key != tt.image) return {};
     // Decode on first request, once, whichever thread asks first.
     std::call_once(tex.once, [&] {
-      ++_imagesDecoded;
       const tinygltf::Image& img = _model->images[tex.imageIndex];
       const std::string ptr = "/images/" + std::to_string(tex.imageIndex);
       static const EncodedImage kNone;
       const EncodedImage& bytes = std::size_t(tex.imageIndex) < _encodedImages.size() ? _encodedImages[tex.imageIndex] : kNone;
+      // Another load of this process may have decoded the same bytes (ImageCache).
+      const std::string cacheKey = _imageCache && bytes.data ? ImageCacheKey(bytes.data, bytes.size, img.mimeType, tex.colorSpace) : std::string();
+      if (!cacheKey.empty()) {
+        if (auto hit = _imageCache->Find(cacheKey)) {
+          tex.image = std::move(hit);
+          return;
+        }
+      }
+      ++_imagesDecoded;
       auto decoded = DecodeImage(bytes.data, bytes.size, img.uri.empty() || img.uri.rfind("data:", 0) == 0 ? img.name : img.uri, img.mimeType,
                                  tex.colorSpace);
       if (!decoded) {
@@ -119,6 +128,7 @@ Value GltfSceneDelegate::Get(const PrimPath& id, const Token& key) {
         return;
       }
       tex.image = *decoded;
+      if (!cacheKey.empty()) _imageCache->Insert(cacheKey, tex.image);
     });
     return tex.image ? Value(tex.image) : Value();
   }

@@ -254,6 +254,7 @@ Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoa
   // Prim ids in path order: deterministic across runs.
   int id = 0;
   for (const PrimPath& path : _meshOrder) _meshes.at(path)->primId = id++;
+  _imageCache = options.imageCache;
   if (options.prefetchImages) StartImagePrefetch();
   return {};
 }

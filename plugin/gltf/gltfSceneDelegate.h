@@ -156,6 +156,7 @@ class GltfSceneDelegate : public SceneDelegate {
   std::vector<Diagnostic> _diagnostics;
   mutable std::mutex _diagMutex;
   std::atomic<int> _imagesDecoded{0};
+  std::shared_ptr<ImageCache> _imageCache;  // SceneLoadOptions::imageCache (decodes shared across loads)
   std::unique_ptr<tbb::task_group> _prefetch;  // background decodes started by Load; waited for on destruction
   int _animationChannelsApplied = 0, _morphedPrims = 0, _skinnedPrims = 0;
   int _tangentsGenerated = 0, _tangentVerticesSplit = 0;

@@ -1,11 +1,14 @@
 #include "imageDecoder.h"
 
+#include <cstdio>
+
 #include <algorithm>
 #include <condition_variable>
 #include <mutex>
 #include <optional>
 
 #include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/hash.h>
 #include <OpenImageIO/imageio.h>
 
 #include "hdgltf/schema/tokens.h"
@@ -173,6 +176,14 @@ static Expected<std::shared_ptr<const ImageData>> Decode(const std::uint8_t* byt
 Expected<std::shared_ptr<const ImageData>> DecodeImage(const std::uint8_t* bytes, std::size_t size, const std::string& nameHint,
                                                        const std::string& mimeType, const Token& colorSpace) {
   return Decode(bytes, size, nameHint, mimeType, colorSpace, false);
+}
+
+std::string ImageCacheKey(const std::uint8_t* bytes, std::size_t size, const std::string& mimeType, const Token& colorSpace) {
+  const auto fp = OIIO::farmhash::Fingerprint128(reinterpret_cast<const char*>(bytes), size);
+  char text[64];
+  std::snprintf(text, sizeof text, "%016llx%016llx:%zu:", static_cast<unsigned long long>(OIIO::farmhash::Uint128High64(fp)),
+                static_cast<unsigned long long>(OIIO::farmhash::Uint128Low64(fp)), size);
+  return text + mimeType + ":" + colorSpace.GetString();
 }
 
 Expected<void> ProbeImage(const std::uint8_t* bytes, std::size_t size, const std::string& nameHint, const std::string& mimeType) {

@@ -19,6 +19,10 @@ inline constexpr std::size_t kMaxDecodedImageBytes = std::size_t(1) << 30;
 Expected<std::shared_ptr<const ImageData>> DecodeImage(const std::uint8_t* bytes, std::size_t size, const std::string& nameHint,
                                                        const std::string& mimeType, const Token& colorSpace);
 
+/// The ImageCache key of a decode: a 128-bit fingerprint of the encoded bytes with their size,
+/// MIME type and color space (everything DecodeImage's result depends on but the name).
+std::string ImageCacheKey(const std::uint8_t* bytes, std::size_t size, const std::string& mimeType, const Token& colorSpace);
+
 /// Checks that the bytes open as an image within the same limits, reading only the header.
 Expected<void> ProbeImage(const std::uint8_t* bytes, std::size_t size, const std::string& nameHint, const std::string& mimeType);
 

@@ -186,6 +186,7 @@ void Plot(const std::vector<Row>& allRows, const std::string& path) {
 int RunBench(const BenchOptions& o) {
   if (o.what == "load" || o.what == "load-one") return RunLoadBench(o);
   if (o.what == "scale") return RunScaleBench(o);
+  if (o.what == "batch") return RunBatchBench(o);
   if (o.what == "render" && o.exact) return RunExactBench(o);
   if (o.what == "render") return RunRenderBench(o);
   if (o.what != "subdivision") {

@@ -27,6 +27,10 @@ struct BenchOptions {
   int exactCubeSize = 128, exactSamples = 64, exactSpecularSamples = 32, exactMsaa = 1;
   // bench scale (scaleBench.cpp)
   long long scaleMax = 1000000;  ///< largest generated scene (nodes)
+  // bench batch (batchBench.cpp)
+  int batchJobs = 50;            ///< renders (assets cycled, each under its own environment rotation)
+  int slurmArray = 0;            ///< > 0: also as a Slurm job array of this many tasks
+  std::string slurmScript;       ///< the sbatch script (testenv/slurm/render-array.sbatch)
 };
 
 /// Returns a process exit code (0 ok, 1 failure).
@@ -37,6 +41,8 @@ int RunLoadBench(const BenchOptions& options);
 int RunRenderBench(const BenchOptions& options);
 /// `bench render --exact`: the fast path against the exact integral (exactBench.cpp).
 int RunExactBench(const BenchOptions& options);
+/// `bench batch`: one batch process against one process per render (batchBench.cpp).
+int RunBatchBench(const BenchOptions& options);
 /// `bench scale`: generated flat/chain/tree scenes of 10^3..10^6 nodes (scaleBench.cpp).
 int RunScaleBench(const BenchOptions& options);
 

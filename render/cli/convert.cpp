@@ -18,6 +18,7 @@
 #include "hdgltf/schema/nodeRegistry.h"
 #include "hdgltf/schema/pluginRegistry.h"
 #include "hdgltf/schema/tokens.h"
+#include "atomicFile.h"
 #include "batch.h"
 #include "convertText.h"
 #include "usdaWriter.h"
@@ -238,9 +239,9 @@ Expected<ConversionReport> ConvertScene(SceneDelegate& scene, const RenderIndex&
   if (ext == ".usda") text = WriteUsda(scene, index, files, report);
   else if (ext == ".mtlx") text = WriteMtlx(scene, index, files, report);
   else text = WriteJson(scene, index);
-  std::ofstream f(output, std::ios::binary | std::ios::trunc);
-  f << text;
-  if (!f) return MakeError(ErrorCode::ImageIO, "cannot write the output file", output);
+  // The document last and whole (a temporary renamed into place): its presence means the
+  // textures it names are written.
+  if (auto ok = io::WriteFileAtomically(output, text); !ok) return ok.error();
   report.files.insert(report.files.begin(), output);
   // One warning per distinct message.
   std::sort(report.warnings.begin(), report.warnings.end());
@@ -248,9 +249,8 @@ Expected<ConversionReport> ConvertScene(SceneDelegate& scene, const RenderIndex&
   return report;
 }
 
-namespace {
-// Loads and converts one file; returns "" or a one-line error. Warnings are appended.
-std::string ConvertOne(const std::string& input, const std::string& output, std::vector<std::string>& messages) {
+std::string ConvertFile(const std::string& input, const std::string& output, const SceneLoadOptions& load,
+                        std::vector<std::string>& messages) {
   PluginRegistry& reg = PluginRegistry::GetInstance();
   auto type = reg.FindSceneDelegateForExtension(fs::path(input).extension().string());
   if (!type) {
@@ -262,7 +262,7 @@ std::string ConvertOne(const std::string& input, const std::string& output, std:
   if (!scene) return scene.error().ToString();
   SceneSource src;
   src.path = input;
-  if (auto ok = (*scene)->Load(src, {}); !ok) return ok.error().ToString();
+  if (auto ok = (*scene)->Load(src, load); !ok) return ok.error().ToString();
   RecordingRenderDelegate rd;
   RenderIndex index(rd);
   (*scene)->Populate(index);
@@ -274,6 +274,8 @@ std::string ConvertOne(const std::string& input, const std::string& output, std:
                      std::to_string(report->warnings.size()) + " warnings)");
   return {};
 }
+
+namespace {
 bool KnownFormat(const std::string& ext) { return ext == ".usda" || ext == ".mtlx" || ext == ".json"; }
 }  // namespace
 
@@ -284,7 +286,7 @@ int RunConvert(const std::string& input, const std::string& output) {
     return 2;
   }
   std::vector<std::string> messages;
-  const std::string error = ConvertOne(input, output, messages);
+  const std::string error = ConvertFile(input, output, {}, messages);
   for (const std::string& m : messages) std::cerr << "hdgltf: " << m << "\n";
   if (!error.empty()) {
     std::cerr << "hdgltf: " << error << "\n";
@@ -316,7 +318,7 @@ int RunConvertBatch(const std::vector<std::string>& inputs, const std::string& o
   }
   const std::vector<std::string> errors = RunBatch(files, jobs, false, [&](std::size_t k) {
     std::vector<std::string> messages;
-    return ConvertOne(files[k], outputs[k], messages);
+    return ConvertFile(files[k], outputs[k], {}, messages);
   });
   std::size_t failed = missing.size();
   for (const std::string& e : errors) failed += !e.empty();

@@ -22,6 +22,11 @@ struct ConversionReport {
 /// Writes `output` (format by extension) from a populated index of `scene`.
 Expected<ConversionReport> ConvertScene(SceneDelegate& scene, const RenderIndex& index, const std::string& output);
 
+/// Loads `input` (through the plugin registry, with `load`) and converts it to `output`.
+/// Returns "" or a one-line error; diagnostics, warnings and a "wrote" line go to `messages`.
+std::string ConvertFile(const std::string& input, const std::string& output, const SceneLoadOptions& load,
+                        std::vector<std::string>& messages);
+
 /// The `hdgltf convert IN OUT` command: loads IN through the plugin registry. Exit codes:
 /// 0 written (warnings on stderr), 1 the input failed to load or the output failed to write,
 /// 2 usage error (unknown output extension).

@@ -21,6 +21,10 @@ Host::~Host() {
 }
 
 Expected<void> Host::Open(const SceneSource& source, const SceneLoadOptions& options) {
+  // The last scene's prims go first (the render delegate, if any, stays for the next).
+  _task.reset();
+  _index.reset();
+  _scene.reset();
   _file = source.path;
   const std::string ext = std::filesystem::path(source.path).extension().string();
   auto type = _registry.FindSceneDelegateForExtension(ext);
@@ -46,6 +50,15 @@ Expected<void> Host::CreateRenderer(const std::string& renderDelegateType) {
   _index.reset();
   _renderer = std::move(*delegate);
   if (auto ok = _renderer->Initialize(); !ok) return ok;
+  _index = std::make_unique<RenderIndex>(*_renderer);
+  _scene->Populate(*_index);
+  return {};
+}
+
+Expected<void> Host::UseRenderer() {
+  if (!_scene) return MakeError(ErrorCode::InvalidValue, "no scene is open");
+  if (!_renderer) return CreateRenderer();
+  _task.reset();
   _index = std::make_unique<RenderIndex>(*_renderer);
   _scene->Populate(*_index);
   return {};
@@ -116,6 +129,7 @@ Expected<Frame> Host::Render(const RenderOptions& options) {
   _renderer->SetRenderSetting(settings.iblMultiScatter, options.iblMultiScatter);
   _renderer->SetRenderSetting(settings.skipUnsampledTextureLevels, !options.allTextureLevels);
   _renderer->SetRenderSetting(settings.clearColor, options.background);
+  _renderer->SetRenderSetting(Token("environmentCacheMiB"), options.environmentCacheMiB);
 
   // Render buffers, one per requested AOV.
   struct AovSpec {

@@ -46,6 +46,7 @@ struct RenderOptions {
   bool iblMultiScatter = false;        ///< the Khronos renderer's IBL energy compensation
   bool allTextureLevels = false;       ///< upload every mip level, also those the view cannot sample
   glm::vec4 background{0.0f};          ///< linear RGBA behind the asset; alpha 0: the environment
+  int environmentCacheMiB = 0;         ///< other prepared environments kept (render setting environmentCacheMiB)
 };
 
 struct Frame {
@@ -69,10 +70,15 @@ class Host {
   explicit Host(PluginRegistry& registry) : _registry(registry) {}
   ~Host();
 
-  /// Loads the scene with the scene delegate plugin registered for its extension.
+  /// Loads the scene with the scene delegate plugin registered for its extension. A scene
+  /// already open is closed first (its prims removed); the render delegate stays.
   Expected<void> Open(const SceneSource& source, const SceneLoadOptions& options);
   /// Creates and initializes the render delegate plugin, then populates the index.
   Expected<void> CreateRenderer(const std::string& renderDelegateType = {});
+  /// Populates a new index of the open scene with the render delegate this host already
+  /// has (its programs, environments and color processors carry over: batch jobs), or
+  /// creates the default one.
+  Expected<void> UseRenderer();
   Expected<Frame> Render(const RenderOptions& options);
 
   SceneDelegate* GetSceneDelegate() const { return _scene.get(); }

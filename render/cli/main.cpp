@@ -13,11 +13,12 @@
 #include <nlohmann/json.hpp>
 
 #include "hdgltf/schema/tokens.h"
+#include "batchCommand.h"
 #include "bench.h"
 #include "convert.h"
 #include "inspect.h"
 #include "host.h"
-#include "imageOutput.h"
+#include "renderJob.h"
 
 extern const std::uint8_t kHdgltfDemoScene[];
 extern const std::size_t kHdgltfDemoSceneSize;
@@ -47,10 +48,6 @@ SceneSource SourceFor(const std::string& input) {
   return src;
 }
 
-void PrintDiagnostics(const SceneDelegate& scene) {
-  for (const Diagnostic& d : scene.GetDiagnostics()) std::cerr << "hdgltf: " << d.ToString() << "\n";
-}
-
 int RunRender(const std::string& input, const std::string& output, cli::RenderOptions options, const std::string& scene,
               double time, int refineLevel, const std::string& orbit, const std::string& target, bool quiet) {
   const auto start = std::chrono::steady_clock::now();
@@ -73,14 +70,10 @@ int RunRender(const std::string& input, const std::string& output, cli::RenderOp
     }
     options.target = t;
   }
-  const std::string ext = std::filesystem::path(output).extension().string();
-  if (ext != ".png" && ext != ".exr") {
+  if (auto ok = cli::CheckRenderOutput(output); !ok) {
     std::cerr << "hdgltf: " << output << ": output must end in .png or .exr\n";
     return kExitUsage;
   }
-  // PNG needs only the color AOV and its display-referred version; EXR only what was asked.
-  options.displayColor = ext == ".png";
-  if (ext == ".png") options.aovs = {"color"};
   // The command ends the process: a large scene's teardown (about 2 µs per prim) is left to
   // the OS, as the image is already written (HostTeardown below).
   auto hostOwner = std::make_unique<cli::Host>(PluginRegistry::GetInstance());
@@ -91,77 +84,25 @@ int RunRender(const std::string& input, const std::string& output, cli::RenderOp
       if (host && host->GetRenderIndex() && host->GetRenderIndex()->GetRprimIds().size() > 10000) (void)host.release();
     }
   } teardown{hostOwner};
-  SceneLoadOptions load;
+  cli::RenderJob job;
+  job.source = SourceFor(input);
+  job.inputLabel = input.empty() ? std::string("<embedded demo>") : input;
+  job.output = output;
   // --scene: an index when it is a number, else a scene name.
   if (!scene.empty()) {
     char* end = nullptr;
     const long index = std::strtol(scene.c_str(), &end, 10);
-    if (end && *end == '\0' && index >= 0) load.sceneIndex = int(index);
-    else load.sceneName = scene;
+    if (end && *end == '\0' && index >= 0) job.load.sceneIndex = int(index);
+    else job.load.sceneName = scene;
   }
-  load.time = time;
-  load.prefetchImages = true;  // a render follows: decode while the GL context is created
+  job.load.time = time;
   options.refineLevel = refineLevel;  // the render setting, as Hydra applies refineLevel
-  if (auto ok = host.Open(SourceFor(input), load); !ok) return Fail(ok.error());
-  if (auto ok = host.CreateRenderer(); !ok) return Fail(ok.error());
-  auto frame = host.Render(options);
-  if (!frame) return Fail(frame.error());
-  PrintDiagnostics(*host.GetSceneDelegate());
-  {
-    const auto stats = host.GetRenderDelegate()->GetRenderStats();
-    if (auto it = stats.find("errors"); it != stats.end()) {
-      const std::string text = ValueGetOr(it->second, std::string());
-      std::size_t b = 0;
-      while (b < text.size()) {
-        std::size_t e = text.find('\n', b);
-        if (e == std::string::npos) e = text.size();
-        if (e > b) std::cerr << "hdgltf: warning: " << text.substr(b, e - b) << "\n";
-        b = e + 1;
-      }
-    }
-  }
-
-  // PNG: the display-referred AOV (OCIO display/view on the GPU). EXR: scene-linear AOVs in
-  // the working space, with the color space in the metadata.
-  std::vector<io::ImageLayer> layers;
-  for (const auto& a : frame->aovs) {
-    const bool display = a.name == "displayColor";
-    if ((ext == ".png") != display) continue;
-    io::ImageLayer l;
-    l.name = a.name;
-    l.channels = a.channels;
-    l.pixels = a.pixels;
-    if (a.name == "color" || display) l.channelNames = {"R", "G", "B", "A"};
-    else if (a.name == "depth") l.channelNames = {"Z"};
-    else if (a.name == "normal") l.channelNames = {"N.X", "N.Y", "N.Z"};
-    else l.channelNames = {a.name};
-    layers.push_back(std::move(l));
-  }
-  const std::map<std::string, std::string> metadata = {
-      {"hdgltf:camera", frame->cameraDescription},
-      {"hdgltf:input", input.empty() ? std::string("<embedded demo>") : input},
-      {"hdgltf:msaa", std::to_string(options.referenceSamples > 0 ? 1 : options.msaa)},
-      {"hdgltf:ocioConfig", options.ocioConfig},
-      {"hdgltf:view", frame->view},
-      {"hdgltf:display", frame->display},
-      {"hdgltf:environment", options.environmentMap.empty() ? std::string("<default>") : options.environmentMap},
-      {"hdgltf:environmentIntensity", std::to_string(options.environmentIntensity)},
-      {"hdgltf:environmentRotation", std::to_string(options.environmentRotation)},
-      {"hdgltf:quality", "cube " + std::to_string(options.environmentCubeSize) + ", samples " +
-                             std::to_string(options.environmentSamples) + ", specular samples " +
-                             std::to_string(options.environmentSpecularSamples) + ", lut " + std::to_string(options.brdfLutSize) +
-                             (options.sampleShading ? ", per-sample shading" : ", per-pixel shading") +
-                             (options.iblMultiScatter ? ", IBL multiple scattering" : "")},
-      {"hdgltf:reference", options.referenceSamples > 0 ? std::to_string(frame->referenceSamples) + " samples, noise " +
-                                                              std::to_string(frame->referenceNoise) + " (relative " +
-                                                              std::to_string(frame->referenceRelativeNoise) + ")" +
-                                                              (options.referenceNoiseTarget > 0.0f
-                                                                   ? ", target " + std::to_string(options.referenceNoiseTarget)
-                                                                   : std::string())
-                                                        : std::string("off")}};
-  if (auto ok = io::WriteImage(output, frame->width, frame->height, layers, metadata, frame->workingSpace); !ok) {
-    return Fail(ok.error());
-  }
+  job.options = options;
+  auto done = cli::RunRenderJob(host, job);
+  if (!done) return Fail(done.error());
+  for (const std::string& d : done->diagnostics) std::cerr << "hdgltf: " << d << "\n";
+  for (const std::string& w : done->warnings) std::cerr << "hdgltf: warning: " << w << "\n";
+  const cli::Frame* frame = &done->frame;
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!quiet) {
     const auto stats = host.GetRenderDelegate()->GetRenderStats();
@@ -279,10 +220,30 @@ int main(int argc, char** argv) {
   validate->add_flag("--json", validateJson, "JSON report on stdout");
   validate->add_option("-j,--jobs", validateJobs, "parallel jobs")->capture_default_str()->check(CLI::Range(1, 64));
 
+  // batch
+  auto* batch = app.add_subcommand("batch", "Run a manifest of render and convert jobs (JSON Lines; docs/batch.md) in one process");
+  cli::BatchCommandOptions batchOptions;
+  batch->add_option("manifest", batchOptions.manifest, "JSON Lines: {\"input\": ..., \"output\": ..., render options...} per line")
+      ->required()->check(CLI::ExistingFile);
+  batch->add_option("--shard", batchOptions.shard, "K/N: only the jobs whose index is K modulo N; slurm: K and N from "
+                    "SLURM_ARRAY_TASK_ID/_COUNT (an sbatch --array task)");
+  batch->add_flag("--skip-existing", batchOptions.skipExisting, "skip jobs whose output exists and whose sidecar "
+                  "(OUTPUT.hdgltf.json) records the same options and the file's SHA-256");
+  batch->add_option("--report", batchOptions.report, "write a JSON report: per job status, error, time, SHA-256");
+  batch->add_option("--image-cache-mib", batchOptions.imageCacheMiB, "decoded images kept between jobs (MiB)")
+      ->capture_default_str()->check(CLI::Range(0, 1 << 20));
+  batch->add_option("--env-cache-mib", batchOptions.environmentCacheMiB, "prepared environments kept besides the current one (MiB)")
+      ->capture_default_str()->check(CLI::Range(0, 1 << 20));
+  batch->add_flag("--list", batchOptions.list, "print the shard's jobs (index, line, input, output) and exit");
+  batch->add_flag("-q,--quiet", batchOptions.quiet, "no progress lines");
+
   // bench
   auto* bench = app.add_subcommand("bench", "Benchmarks: subdivision (time vs error over levels, uniform vs adaptive); load (load/translate phases and peak memory); render (quality knobs: time vs error against the reference mode); scale (generated scenes of 10^3..10^6 nodes: time and memory per node, one edit)");
   cli::BenchOptions benchOptions;
-  bench->add_option("what", benchOptions.what, "the sweep to run: subdivision, load, render or scale")->capture_default_str();
+  bench->add_option("what", benchOptions.what, "the sweep to run: subdivision, load, render, scale or batch")->capture_default_str();
+  bench->add_option("--count", benchOptions.batchJobs, "batch: renders to run")->capture_default_str()->check(CLI::Range(1, 100000));
+  bench->add_option("--slurm-array", benchOptions.slurmArray, "batch: also as a Slurm job array of N tasks (a running cluster; testenv/slurm/bench.sh)")->check(CLI::Range(1, 1000));
+  bench->add_option("--slurm-script", benchOptions.slurmScript, "batch: the sbatch script for --slurm-array (testenv/slurm/render-array.sbatch)");
   bench->add_option("--scale-max", benchOptions.scaleMax, "scale: largest generated scene in nodes (10^3 steps of 10x)")->capture_default_str()->check(CLI::Range(1000LL, 10000000LL));
   bench->add_option("--max-level", benchOptions.maxLevel, "highest refinement level")->capture_default_str()->check(CLI::Range(1, 8));
   bench->add_option("--repeats", benchOptions.repeats, "runs per measurement (the median is reported)")->capture_default_str()->check(CLI::Range(1, 1000));
@@ -329,7 +290,14 @@ int main(int argc, char** argv) {
     }
     return RunRender(input, output, options, sceneArg, animationTime, refineLevel, orbit, target, quiet);
   }
-  if (*bench) return cli::RunBench(benchOptions);
+  if (*batch) return cli::RunBatchCommand(batchOptions);
+  if (*bench) {
+    if (benchOptions.slurmArray > 0 && benchOptions.slurmScript.empty()) {
+      std::cerr << "hdgltf: --slurm-array needs --slurm-script\n";
+      return kExitUsage;
+    }
+    return cli::RunBench(benchOptions);
+  }
   if (*info) return cli::RunInfo(infoInput, infoJson);
   if (*convert) {
     if (!convertOutDir.empty()) return cli::RunConvertBatch(convertArgs, convertOutDir, convertFormat, convertJobs);

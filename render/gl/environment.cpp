@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <list>
+#include <memory>
+#include <mutex>
 
 #include <epoxy/gl.h>
 #include <glm/gtc/matrix_transform.hpp>
@@ -21,6 +24,27 @@ constexpr int kLowestMipSize = 16;  // the glossy chain stops at 16x16
 constexpr int kRoughSize = 16, kRoughLayers = 6;
 // 512 visible-normal samples: within 0.2 % of a converged table (ibl.cpp).
 constexpr int kLutSamples = 512;
+
+// The BRDF table depends only on its size: computed once per process and size, shared by
+// every environment (a batch's jobs under different HDRIs), at most a few sizes held.
+std::vector<glm::vec3> SharedBrdfLut(int size) {
+  static std::mutex mutex;
+  static std::list<std::pair<int, std::shared_ptr<const std::vector<glm::vec3>>>> tables;  // most recent first
+  std::unique_lock lock(mutex);
+  for (auto it = tables.begin(); it != tables.end(); ++it) {
+    if (it->first == size) {
+      tables.splice(tables.begin(), tables, it);
+      return *tables.front().second;
+    }
+  }
+  lock.unlock();
+  auto table = std::make_shared<const std::vector<glm::vec3>>(GenerateBrdfLut(size, kLutSamples));
+  lock.lock();
+  tables.emplace_front(size, table);
+  if (tables.size() > 4) tables.pop_back();
+  return *table;
+}
+
 // Diffuse irradiance is summed over every coarse cell of the environment (kPatchesX x
 // kPatchesY, energy-exact, at their centroids) instead of importance-sampled.
 constexpr int kPatchesX = 64, kPatchesY = 32;
@@ -243,8 +267,21 @@ void GlEnvironment::Prefetch(const EnvironmentSettings& sIn) {
   p.lutSize = lutSize;
   const int cubeSize = 1 << Log2Floor(std::clamp(sIn.cubeSize, 16, 2048));
   if (needImage) p.image = std::async(std::launch::async, [file = sIn.file, cubeSize] { return LoadImage(file, cubeSize); });
-  if (needLut) p.lut = std::async(std::launch::async, [lutSize] { return GenerateBrdfLut(lutSize, kLutSamples); });
+  if (needLut) p.lut = std::async(std::launch::async, [lutSize] { return SharedBrdfLut(lutSize); });
   _pending = std::move(p);
+}
+
+
+std::size_t GlEnvironment::GetResidentBytes() const {
+  const std::size_t image = _image.size() * sizeof(float);           // CPU copy, RGB float
+  std::size_t cube = 0;                                             // CPU levels (RGBA + coverage)
+  for (const auto& level : _data.cube.levels) {
+    for (const auto& face : level) cube += face.size() * (sizeof(glm::vec4) + sizeof(float));
+  }
+  const std::size_t edge = std::size_t(_settings.cubeSize);
+  const std::size_t sourceGpu = 6 * edge * edge * 8 * 4 / 3;         // RGBA16F-sized, mipmapped
+  const std::size_t chainGpu = sourceGpu / 4 + 6 * 16 * 16 * 8 * 7;   // glossy chain, rough layers, irradiance
+  return image + image * 4 / 3 + cube + sourceGpu + chainGpu;       // the equirect on the GPU, mipmapped
 }
 
 Expected<void> GlEnvironment::Prepare(const EnvironmentSettings& sIn, const glm::mat3& toWorking) {
@@ -310,7 +347,7 @@ Expected<void> GlEnvironment::Prepare(const EnvironmentSettings& sIn, const glm:
   if (s.lutSize != _lutSizeBuilt) {
     const std::vector<glm::vec3> lut = _pending && _pending->lutSize == s.lutSize && _pending->lut.valid()
                                            ? _pending->lut.get()
-                                           : GenerateBrdfLut(s.lutSize, kLutSamples);
+                                           : SharedBrdfLut(s.lutSize);
     Upload2D(_lut, GL_RGB32F, GL_RGB, s.lutSize, s.lutSize, &lut[0].x, false, false);
     glBindTexture(GL_TEXTURE_2D, _lut.Get());
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);

@@ -111,6 +111,9 @@ class GlEnvironment {
   /// Milliseconds the last Prepare spent building GPU resources (0 when all was cached).
   double GetLastPrepareMs() const { return _lastPrepareMs; }
   int GetBuildCount() const { return _builds; }
+  /// Estimated memory it holds, CPU and GPU (the image and its mips, the source cube with its
+  /// CPU copy, the prefiltered maps): what an environment cache budgets for.
+  std::size_t GetResidentBytes() const;
 
  private:
   Expected<void> EnsurePrograms();

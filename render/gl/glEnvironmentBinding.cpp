@@ -25,6 +25,31 @@ EnvironmentSettings GlRenderDelegate::CurrentEnvironmentSettings() const {
   return e;
 }
 
+GlEnvironment& GlRenderDelegate::SelectEnvironment(const std::string& file) {
+  auto it = std::find_if(_environments.begin(), _environments.end(), [&](const auto& e) { return e.first == file; });
+  if (it == _environments.end()) {
+    _environments.emplace_front(file, std::make_unique<GlEnvironment>());
+  } else if (it != _environments.begin()) {
+    _environments.splice(_environments.begin(), _environments, it);
+  }
+  _environment = _environments.front().second.get();
+  // The others stay while they fit the budget (GL thread: their textures are freed here).
+  const std::size_t budget = std::size_t(std::max(0, ValueGetOr(GetRenderSetting(Token("environmentCacheMiB"),
+                                                                 kDefaultEnvironmentCacheMiB), kDefaultEnvironmentCacheMiB))) << 20;
+  std::size_t held = 0;
+  for (auto e = std::next(_environments.begin()); e != _environments.end();) {
+    held += e->second->GetResidentBytes();
+    if (held > budget) {
+      _environmentBuildsRetired += e->second->GetBuildCount();
+      e = _environments.erase(e);
+      ++_environmentEvictions;
+    } else {
+      ++e;
+    }
+  }
+  return *_environment;
+}
+
 Expected<void> GlRenderDelegate::PrepareEnvironment() {
   const auto& t = RenderSettingsTokens();
   const EnvironmentSettings e = CurrentEnvironmentSettings();
@@ -34,13 +59,13 @@ Expected<void> GlRenderDelegate::PrepareEnvironment() {
   _iblMultiScatter = ValueGetOr(GetRenderSetting(t.iblMultiScatter, false), false);
   _envSpecularSamples = std::clamp(ValueGetOr(GetRenderSetting(Token("environmentSpecularSamples"), kDefaultSpecularSamples),
                                               kDefaultSpecularSamples), 0, 1024);
-  auto ok = _environment.Prepare(e, _toWorking);
+  auto ok = SelectEnvironment(e.file).Prepare(e, _toWorking);
   _environmentError = ok ? std::string() : ok.error().ToString();
   // Lights: image frame -> world (the rotation's transpose), intensity applied.
   _envLightDir.clear();
   _envLightEnergy.clear();
   _envLightSpread.clear();
-  for (const EnvironmentLight& l : _environment.GetLights()) {
+  for (const EnvironmentLight& l : _environment->GetLights()) {
     _envLightDir.push_back(glm::transpose(_envRotation) * l.direction);
     _envLightEnergy.push_back(l.energy * _envIntensity);
     _envLightSpread.push_back(l.spreadAlpha);
@@ -59,20 +84,20 @@ void GlRenderDelegate::SetEnvironmentUniforms(GlProgram& p) const {
   glUniform1i(p.Location("u_envDensity"), u + GlEnvironment::kUnitDensity);
   glUniform1i(p.Location("u_envRough"), u + GlEnvironment::kUnitRough);
   glUniform1i(p.Location("u_envSource"), u + GlEnvironment::kUnitSource);
-  glUniform1f(p.Location("u_envSourceSize"), float(_environment.GetSourceSize()));
-  glUniform1f(p.Location("u_envSourceLevels"), float(_environment.GetSourceLevels()));
+  glUniform1f(p.Location("u_envSourceSize"), float(_environment->GetSourceSize()));
+  glUniform1f(p.Location("u_envSourceLevels"), float(_environment->GetSourceLevels()));
   glUniform1i(p.Location("u_envSpecularSamples"), _envSpecularSamples);
 
-  const auto& alphas = _environment.GetGlossyAlphas();
+  const auto& alphas = _environment->GetGlossyAlphas();
   glUniform1i(p.Location("u_envGlossyLevels"), std::min(int(alphas.size()), 8));
   glUniform1fv(p.Location("u_envGlossyAlpha"), std::min(int(alphas.size()), 8), alphas.data());
-  glUniform1i(p.Location("u_envRoughLayers"), _environment.GetRoughLayers());
+  glUniform1i(p.Location("u_envRoughLayers"), _environment->GetRoughLayers());
   glUniform1f(p.Location("u_envIntensity"), _envIntensity);
-  glUniform1f(p.Location("u_envPdfScale"), _environment.GetPdfScale());
+  glUniform1f(p.Location("u_envPdfScale"), _environment->GetPdfScale());
   glUniform1i(p.Location("u_iblMultiScatter"), _iblMultiScatter ? 1 : 0);
   glUniformMatrix3fv(p.Location("u_envRotation"), 1, GL_FALSE, &_envRotation[0][0]);
   // The environment's lights in world space, intensity applied.
-  const auto& lights = _environment.GetLights();
+  const auto& lights = _environment->GetLights();
   const int count = std::min(int(lights.size()), GlEnvironment::kMaxLights);
   glUniform1i(p.Location("u_envLightCount"), count);
   if (count > 0) {

@@ -25,6 +25,7 @@ GlRenderDelegate::~GlRenderDelegate() {
   _programs.clear();
   _samplers.clear();
   _background.reset();
+  _environments.clear();
 }
 
 Expected<void> GlRenderDelegate::Initialize() {
@@ -135,8 +136,10 @@ std::map<std::string, Value> GlRenderDelegate::GetRenderStats() const {
           {"workingSpace", _workingSpace},
           {"displayPrograms", int(_displayTransform.GetProgramCount())},
           {"refinerBuilds", int(_subdivision.GetRefinerBuildCount())},
-          {"environmentBuilds", _environment.GetBuildCount()},
-          {"environmentMs", _environment.GetLastPrepareMs()},
+          {"environmentBuilds", EnvironmentBuilds()},
+          {"environmentMs", _environment ? _environment->GetLastPrepareMs() : 0.0},
+          {"environmentsCached", int(_environments.size())},
+          {"environmentEvictions", int(_environmentEvictions)},
           {"environmentError", _environmentError},
           {"referenceSamples", _referenceSamplesTaken},
           {"referenceNoise", _referenceNoise},
@@ -412,7 +415,15 @@ void GlRenderDelegate::CommitResources(RenderIndex& index) {
   }
   // The environment's file read and BRDF table run on other threads while the meshes,
   // programs and textures upload here and in the pass (PrepareEnvironment takes them).
-  _environment.Prefetch(CurrentEnvironmentSettings());
+  {
+    const EnvironmentSettings env = CurrentEnvironmentSettings();
+    SelectEnvironment(env.file).Prefetch(env);
+  }
+  // A new render index (the next scene of a batch): refiners of the last one are not kept.
+  if (index.GetSerial() != _indexSerial) {
+    if (_indexSerial != 0) _subdivision.Clear();
+    _indexSerial = index.GetSerial();
+  }
   const auto& types = PrimTypeTokens();
   // Nothing but transforms changed since the last commit: no geometry or program to make.
   const std::uint64_t version = _param.drawVersion.load();

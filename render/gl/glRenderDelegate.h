@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <atomic>
 #include <functional>
+#include <list>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -202,7 +203,11 @@ class GlRenderDelegate : public RenderDelegate {
   Expected<void> PrepareEnvironment();
   /// The environment settings the render settings name now.
   EnvironmentSettings CurrentEnvironmentSettings() const;
-  const GlEnvironment& Environment() const { return _environment; }
+  const GlEnvironment& Environment() const { return *_environment; }
+  /// Render setting environmentCacheMiB: prepared environments other than the current one
+  /// are kept (least recently used first out) while their estimated memory fits this many
+  /// MiB (default 0: only the current one, as a single render needs).
+  static constexpr int kDefaultEnvironmentCacheMiB = 0;
   /// First of GlEnvironment::kUnitCount texture units reserved for the environment (the
   /// highest units; materials use units from 0).
   int EnvironmentUnit() const { return _environmentUnit; }
@@ -275,7 +280,19 @@ class GlRenderDelegate : public RenderDelegate {
   std::unordered_map<ProgramKey, std::unique_ptr<GlProgram>, ProgramKeyHash> _programs;
   std::vector<std::pair<SamplerState, SamplerHandle>> _samplers;
   std::unique_ptr<GlProgram> _background;
-  GlEnvironment _environment;
+  /// Prepared environments by file, most recently used first; _environment is the front.
+  std::list<std::pair<std::string, std::unique_ptr<GlEnvironment>>> _environments;
+  GlEnvironment* _environment = nullptr;  // null until the first commit or pass selects one
+  std::uint64_t _environmentEvictions = 0;
+  int _environmentBuildsRetired = 0;  // builds of evicted environments
+  int EnvironmentBuilds() const {
+    int n = _environmentBuildsRetired;
+    for (const auto& e : _environments) n += e.second->GetBuildCount();
+    return n;
+  }
+  /// Makes the environment of `file` current (created when absent); evicts past the budget.
+  GlEnvironment& SelectEnvironment(const std::string& file);
+  std::uint64_t _indexSerial = 0;  // RenderIndex::GetSerial() of the last commit
   int _environmentUnit = 10;
   std::string _environmentError;
   float _envIntensity = 1.0f;

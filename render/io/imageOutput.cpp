@@ -1,7 +1,10 @@
 #include "imageOutput.h"
 
+#include "atomicFile.h"
+
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include <OpenImageIO/imageio.h>
@@ -11,11 +14,32 @@ namespace {
 constexpr int kPngCompressionLevel = 1;
 }  // namespace
 
+namespace {
+Expected<void> WriteImageTo(const std::string& path, const std::string& ext, int width, int height, const std::vector<ImageLayer>& layers,
+                            const std::map<std::string, std::string>& metadata, const std::string& colorSpace);
+}  // namespace
+
 Expected<void> WriteImage(const std::string& path, int width, int height, const std::vector<ImageLayer>& layers,
                           const std::map<std::string, std::string>& metadata, const std::string& colorSpace) {
   if (layers.empty()) return MakeError(ErrorCode::InvalidValue, "nothing to write", path);
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext != ".png" && ext != ".exr") return MakeError(ErrorCode::Unsupported, "output must be .png or .exr", path);
+  // Written whole under a temporary name, then renamed (atomicFile.h).
+  const std::string temporary = TemporaryPathFor(path);
+  auto ok = WriteImageTo(temporary, ext, width, height, layers, metadata, colorSpace);
+  if (!ok) {
+    std::remove(temporary.c_str());
+    Error e = ok.error();
+    e.file = path;
+    return e;
+  }
+  return CommitTemporary(temporary, path);
+}
+
+namespace {
+Expected<void> WriteImageTo(const std::string& path, const std::string& ext, int width, int height, const std::vector<ImageLayer>& layers,
+                            const std::map<std::string, std::string>& metadata, const std::string& colorSpace) {
   try {
     auto out = OIIO::ImageOutput::create(path);
     if (!out) return MakeError(ErrorCode::ImageIO, "cannot create image writer: " + OIIO::geterror(), path);
@@ -83,5 +107,6 @@ Expected<void> WriteImage(const std::string& path, int width, int height, const 
     return MakeError(ErrorCode::ImageIO, e.what(), path);
   }
 }
+}  // namespace
 
 }  // namespace hdgltf::io

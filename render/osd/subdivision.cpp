@@ -99,6 +99,11 @@ std::size_t SubdivisionCache::GetEntryCount() const {
   return _entries.size();
 }
 
+void SubdivisionCache::Clear() {
+  std::lock_guard lock(_mutex);
+  _entries.clear();
+}
+
 Expected<std::shared_ptr<const SubdivisionCache::Entry>> SubdivisionCache::Get(const MeshTopology& welded,
                                                                                int originalVertexCount,
                                                                                const std::vector<int>& fvarIndices, int level) {

@@ -64,6 +64,8 @@ class SubdivisionCache {
   /// How many refiners were built (tests check that moving points builds none).
   std::uint64_t GetRefinerBuildCount() const;
   std::size_t GetEntryCount() const;
+  /// Forgets every entry (meshes that hold one keep it alive until they drop it).
+  void Clear();
 
  private:
   mutable std::mutex _mutex;

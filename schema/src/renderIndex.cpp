@@ -1,12 +1,17 @@
 #include "hdgltf/schema/renderIndex.h"
 
+#include <atomic>
+
 #include <tbb/parallel_for.h>
 
 #include "hdgltf/schema/sceneDelegate.h"
 
 namespace hdgltf {
 
-RenderIndex::RenderIndex(RenderDelegate& renderDelegate) : _renderDelegate(renderDelegate) {}
+RenderIndex::RenderIndex(RenderDelegate& renderDelegate) : _renderDelegate(renderDelegate) {
+  static std::atomic<std::uint64_t> serials{0};
+  _serial = ++serials;
+}
 
 RenderIndex::~RenderIndex() { Clear(); }
 

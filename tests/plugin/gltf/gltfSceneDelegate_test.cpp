@@ -11,6 +11,8 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <nlohmann/json.hpp>
+
+#include "hdgltf/schema/imageCache.h"
 #include <OpenImageIO/imageio.h>
 
 #include "../../support/base64.h"
@@ -163,6 +165,32 @@ TEST(GltfSceneDelegate, ImagesAreDecodedOnlyWhenAsked) {
   EXPECT_EQ(l->scene->GetDecodedImageCount(), 1u);
   l->scene->Get(textures[0], TextureTokens().image);
   EXPECT_EQ(l->scene->GetDecodedImageCount(), 1u);  // decoded once
+}
+
+// Loads that share an ImageCache (batch jobs) decode an image's bytes once between them.
+TEST(GltfSceneDelegate, LoadsSharingAnImageCacheDecodeOnce) {
+  const scenegen::GltfWriter w = scenegen::BuildTexturedQuadScene();
+  SceneLoadOptions shared;
+  shared.imageCache = std::make_shared<ImageCache>(std::size_t(64) << 20);
+  auto first = Load(FromWriter(w, "first"), shared);
+  auto second = Load(FromWriter(w, "second"), shared);
+  ASSERT_TRUE(first && second);
+  const auto textures = first->index->GetBprimIds(PrimTypeTokens().texture);
+  ASSERT_EQ(textures.size(), 1u);
+  const Value va = first->scene->Get(textures[0], TextureTokens().image);
+  const Value vb = second->scene->Get(textures[0], TextureTokens().image);
+  auto a = ValueGet<std::shared_ptr<const ImageData>>(va);
+  auto b = ValueGet<std::shared_ptr<const ImageData>>(vb);
+  ASSERT_TRUE(a && b && *a);
+  EXPECT_EQ(*a, *b);  // the same decoded pixels
+  EXPECT_EQ(first->scene->GetImagesDecoded(), 1);
+  EXPECT_EQ(second->scene->GetImagesDecoded(), 0);
+  EXPECT_EQ(shared.imageCache->GetStats().hits, 1u);
+  // Without the cache every load decodes.
+  auto alone = Load(FromWriter(w, "alone"));
+  ASSERT_TRUE(alone);
+  alone->scene->Get(textures[0], TextureTokens().image);
+  EXPECT_EQ(alone->scene->GetImagesDecoded(), 1);
 }
 
 // With prefetchImages the images visible prims need decode in the background from the end

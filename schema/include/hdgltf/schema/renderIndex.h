@@ -5,6 +5,7 @@
 //   RenderIndex index(renderDelegate);        // delegate held weakly
 //   sceneDelegate->Populate(index);           // Insert* calls
 //   index.SyncAll();
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -56,6 +57,9 @@ class HDGLTF_API RenderIndex {
   ChangeTracker& GetChangeTracker() { return _tracker; }
   const ChangeTracker& GetChangeTracker() const { return _tracker; }
   RenderDelegate& GetRenderDelegate() const { return _renderDelegate; }
+  /// A number no other index of this process has had (starting at 1): a render delegate
+  /// that outlives its index (batch jobs) tells a new scene from the last one by it.
+  std::uint64_t GetSerial() const { return _serial; }
 
  private:
   template <class P>
@@ -81,6 +85,7 @@ class HDGLTF_API RenderIndex {
   mutable bool _rprimIdsValid = true;   // false after a removal: rebuilt from the map
   mutable bool _rprimIdsSorted = true;
   std::uint64_t _settingsVersion = 0;
+  std::uint64_t _serial = 0;
 };
 
 }  // namespace hdgltf

@@ -50,6 +50,8 @@ struct SceneSource {
   std::string baseDirectory;
 };
 
+class ImageCache;  // imageCache.h
+
 struct SceneLoadOptions {
   int sceneIndex = -1;        ///< -1: the asset's default scene
   std::string sceneName;      ///< when set, selects the scene by name
@@ -60,6 +62,8 @@ struct SceneLoadOptions {
   /// so decoding overlaps with what the host does next (creating the GL context). For hosts
   /// that render next (`hdgltf render` sets it); off, images decode only when asked for.
   bool prefetchImages = false;
+  /// Decoded images shared with other loads of this process (batch jobs); null: none.
+  std::shared_ptr<ImageCache> imageCache;
 };
 
 class HDGLTF_API SceneDelegate {
