@@ -153,11 +153,27 @@ int RunBatchBench(const BenchOptions& o) {
     if (o.slurmArray > 0) {
       const fs::path arrayDir = work / ("array" + std::to_string(rep));
       const std::string arrayManifest = manifestFor(arrayDir);
+      const double submitted = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
       ProcessResult a = RunProcess({"sbatch", "--wait", "--quiet", "--array=0-" + std::to_string(o.slurmArray - 1),
                                     "--output=" + (arrayDir / "task-%a.out").string(), o.slurmScript, exe, arrayManifest},
                                    log);
       failures += a.status != 0;
-      arrayTimes.push_back(a.seconds);
+      // From submission to the end of the last task, by the tasks' reports (sbatch --wait
+      // itself returns only at its next poll of the job's state, seconds later).
+      double last = 0;
+      int reports = 0;
+      for (const auto& e : fs::directory_iterator(arrayDir)) {
+        const std::string name = e.path().filename().string();
+        if (name.rfind("report-", 0) != 0 || e.path().extension() != ".json") continue;
+        try {
+          const nlohmann::json r = nlohmann::json::parse(ReadAll(e.path().string()));
+          last = std::max(last, r["summary"]["updatedAt"].get<double>());
+          ++reports;
+        } catch (const std::exception&) {
+        }
+      }
+      failures += reports != o.slurmArray;
+      arrayTimes.push_back(reports ? last - submitted : a.seconds);
     }
   }
   const double n = double(jobs.size());
@@ -172,7 +188,7 @@ int RunBatchBench(const BenchOptions& o) {
                 Median(batchTimes) / n, batchPeak);
   t << row;
   if (!arrayTimes.empty()) {
-    std::snprintf(row, sizeof row, "| Slurm job array, %d tasks (`--shard slurm`) | %.2f s | %.3f s | — |\n", o.slurmArray,
+    std::snprintf(row, sizeof row, "| Slurm job array, %d tasks (`--shard slurm`; submission to the last task's end) | %.2f s | %.3f s | — |\n", o.slurmArray,
                   Median(arrayTimes), Median(arrayTimes) / n);
     t << row;
   }

@@ -152,6 +152,10 @@ int RunBatchCommand(const BatchCommandOptions& options) {
   auto imageCache = std::make_shared<ImageCache>(std::size_t(std::max(0, options.imageCacheMiB)) << 20);
   Host host(PluginRegistry::GetInstance());
   const auto batchStart = std::chrono::steady_clock::now();
+  auto epochSeconds = [] {
+    return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  };
+  const double startedAt = epochSeconds();
   json report = {{"hdgltf", HDGLTF_VERSION_STRING},
                  {"manifest", options.manifest},
                  {"shard", std::to_string(shardK) + "/" + std::to_string(shardN)},
@@ -169,6 +173,8 @@ int RunBatchCommand(const BatchCommandOptions& options) {
     report["summary"] = {{"jobs", mine.size()}, {"ok", ok}, {"failed", failed}, {"skipped", skipped},
                          {"finished", final},
                          {"seconds", std::chrono::duration<double>(now - batchStart).count()},
+                         {"startedAt", startedAt},
+                         {"updatedAt", epochSeconds()},
                          {"peakRssMiB", PeakRssMiB()},
                          {"programsCompiled", StatInt(stats, "programsCompiled")},
                          {"environmentBuilds", StatInt(stats, "environmentBuilds")},
