@@ -23,10 +23,6 @@
 #include "manifest.h"
 #include "renderJob.h"
 
-#ifndef HDGLTF_VERSION_STRING
-#define HDGLTF_VERSION_STRING "unknown"
-#endif
-
 namespace hdgltf::cli {
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -156,7 +152,7 @@ int RunBatchCommand(const BatchCommandOptions& options) {
     return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   };
   const double startedAt = epochSeconds();
-  json report = {{"hdgltf", HDGLTF_VERSION_STRING},
+  json report = {{"hdgltf", HdgltfVersion()},
                  {"manifest", options.manifest},
                  {"shard", std::to_string(shardK) + "/" + std::to_string(shardN)},
                  {"jobs", json::array()}};

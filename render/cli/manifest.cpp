@@ -12,10 +12,6 @@
 
 #include "digest.h"
 
-#ifndef HDGLTF_VERSION_STRING
-#define HDGLTF_VERSION_STRING "unknown"
-#endif
-
 namespace hdgltf::cli {
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -330,9 +326,11 @@ Manifest ReadManifest(const std::string& path) {
   return ParseManifest(text.str(), path, fs::path(path).parent_path().string());
 }
 
+const char* HdgltfVersion() { return HDGLTF_VERSION_STRING; }
+
 std::string JobOptionsHash(const BatchJob& job) {
   json identity;
-  identity["hdgltf"] = HDGLTF_VERSION_STRING;
+  identity["hdgltf"] = HdgltfVersion();
   identity["options"] = job.options;
   struct stat st {};
   if (::stat(job.input.c_str(), &st) == 0) {

@@ -37,6 +37,9 @@ Manifest ReadManifest(const std::string& path);
 /// The same on text (for tests); `baseDir` resolves relative paths, `name` names errors.
 Manifest ParseManifest(const std::string& text, const std::string& name, const std::string& baseDir);
 
+/// "hdgltf X.Y.Z": the version recorded in options hashes and reports.
+const char* HdgltfVersion();
+
 /// Hex digest of what a job's result depends on: its effective options, the input file's size
 /// and modification time, and the hdgltf version. --skip-existing compares it.
 std::string JobOptionsHash(const BatchJob& job);

@@ -5,12 +5,7 @@
 set -u
 hdgltf=$1 scenegen=$2 work=$3
 rm -rf "$work"; mkdir -p "$work"
-passed=0 failed=0
-check() {  # check NAME COMMAND...: passes when the command succeeds
-  local name=$1; shift
-  if "$@" >"$work/$name.log" 2>&1; then passed=$((passed + 1)); echo "PASS $name"
-  else failed=$((failed + 1)); echo "FAIL $name"; sed 's/^/    /' "$work/$name.log"; fi
-}
+source "$(dirname "$0")/check.sh"
 # json FILE EXPR: prints EXPR over the parsed file r (a command, so bash -c sees it too).
 mkdir -p "$work/bin"
 printf '#!/usr/bin/env python3\nimport json, sys\nr = json.load(open(sys.argv[1]))\nprint(eval(sys.argv[2]))\n' > "$work/bin/json"

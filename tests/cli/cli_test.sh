@@ -4,12 +4,7 @@
 set -u
 hdgltf=$1 scenegen=$2 libschema=$3 plugindir=$4 work=$5
 rm -rf "$work"; mkdir -p "$work"
-passed=0 failed=0
-check() {  # check NAME COMMAND...: passes when the command succeeds
-  local name=$1; shift
-  if "$@" >"$work/$name.log" 2>&1; then passed=$((passed + 1)); echo "PASS $name"
-  else failed=$((failed + 1)); echo "FAIL $name"; sed 's/^/    /' "$work/$name.log"; fi
-}
+source "$(dirname "$0")/check.sh"
 expect_exit() {  # expect_exit CODE PATTERN COMMAND...: exit code and one-line stderr match
   local code=$1 pattern=$2; shift 2
   local err rc
