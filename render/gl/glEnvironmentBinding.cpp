@@ -25,22 +25,31 @@ EnvironmentSettings GlRenderDelegate::CurrentEnvironmentSettings() const {
   return e;
 }
 
-GlEnvironment& GlRenderDelegate::SelectEnvironment(const std::string& file) {
-  auto it = std::find_if(_environments.begin(), _environments.end(), [&](const auto& e) { return e.first == file; });
+GlEnvironment& GlRenderDelegate::SelectEnvironment(const EnvironmentSettings& settings) {
+  // One entry per file and settings (a batch alternating two cube sizes keeps both).
+  const std::string key = settings.file + "|" + std::to_string(settings.cubeSize) + "|" + std::to_string(settings.samples) + "|" +
+                          std::to_string(settings.lutSize) + "|" + (settings.reference ? "r" : "");
+  const std::size_t budget = std::size_t(std::max(0, ValueGetOr(GetRenderSetting(Token("environmentCacheMiB"),
+                                                                 kDefaultEnvironmentCacheMiB), kDefaultEnvironmentCacheMiB))) << 20;
+  auto it = std::find_if(_environments.begin(), _environments.end(), [&](const auto& e) { return e.key == key; });
+  if (it == _environments.end() && budget == 0) {
+    // No room for another: the environment of the same file is prepared again in place
+    // (it keeps the decoded image and rebuilds only what the settings change).
+    it = std::find_if(_environments.begin(), _environments.end(), [&](const auto& e) { return e.file == settings.file; });
+    if (it != _environments.end()) it->key = key;
+  }
   if (it == _environments.end()) {
-    _environments.emplace_front(file, std::make_unique<GlEnvironment>());
+    _environments.push_front({key, settings.file, std::make_unique<GlEnvironment>()});
   } else if (it != _environments.begin()) {
     _environments.splice(_environments.begin(), _environments, it);
   }
-  _environment = _environments.front().second.get();
+  _environment = _environments.front().env.get();
   // The others stay while they fit the budget (GL thread: their textures are freed here).
-  const std::size_t budget = std::size_t(std::max(0, ValueGetOr(GetRenderSetting(Token("environmentCacheMiB"),
-                                                                 kDefaultEnvironmentCacheMiB), kDefaultEnvironmentCacheMiB))) << 20;
   std::size_t held = 0;
   for (auto e = std::next(_environments.begin()); e != _environments.end();) {
-    held += e->second->GetResidentBytes();
+    held += e->env->GetResidentBytes();
     if (held > budget) {
-      _environmentBuildsRetired += e->second->GetBuildCount();
+      _environmentBuildsRetired += e->env->GetBuildCount();
       e = _environments.erase(e);
       ++_environmentEvictions;
     } else {
@@ -59,7 +68,7 @@ Expected<void> GlRenderDelegate::PrepareEnvironment() {
   _iblMultiScatter = ValueGetOr(GetRenderSetting(t.iblMultiScatter, false), false);
   _envSpecularSamples = std::clamp(ValueGetOr(GetRenderSetting(Token("environmentSpecularSamples"), kDefaultSpecularSamples),
                                               kDefaultSpecularSamples), 0, 1024);
-  auto ok = SelectEnvironment(e.file).Prepare(e, _toWorking);
+  auto ok = SelectEnvironment(e).Prepare(e, _toWorking);
   _environmentError = ok ? std::string() : ok.error().ToString();
   // Lights: image frame -> world (the rotation's transpose), intensity applied.
   _envLightDir.clear();

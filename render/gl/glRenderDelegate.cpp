@@ -417,7 +417,7 @@ void GlRenderDelegate::CommitResources(RenderIndex& index) {
   // programs and textures upload here and in the pass (PrepareEnvironment takes them).
   {
     const EnvironmentSettings env = CurrentEnvironmentSettings();
-    SelectEnvironment(env.file).Prefetch(env);
+    SelectEnvironment(env).Prefetch(env);
   }
   // A new render index (the next scene of a batch): refiners of the last one are not kept.
   if (index.GetSerial() != _indexSerial) {

@@ -280,18 +280,23 @@ class GlRenderDelegate : public RenderDelegate {
   std::unordered_map<ProgramKey, std::unique_ptr<GlProgram>, ProgramKeyHash> _programs;
   std::vector<std::pair<SamplerState, SamplerHandle>> _samplers;
   std::unique_ptr<GlProgram> _background;
-  /// Prepared environments by file, most recently used first; _environment is the front.
-  std::list<std::pair<std::string, std::unique_ptr<GlEnvironment>>> _environments;
+  /// Prepared environments by file and settings, most recently used first; _environment is
+  /// the front.
+  struct CachedEnvironment {
+    std::string key, file;  // key: file and settings
+    std::unique_ptr<GlEnvironment> env;
+  };
+  std::list<CachedEnvironment> _environments;
   GlEnvironment* _environment = nullptr;  // null until the first commit or pass selects one
   std::uint64_t _environmentEvictions = 0;
   int _environmentBuildsRetired = 0;  // builds of evicted environments
   int EnvironmentBuilds() const {
     int n = _environmentBuildsRetired;
-    for (const auto& e : _environments) n += e.second->GetBuildCount();
+    for (const auto& e : _environments) n += e.env->GetBuildCount();
     return n;
   }
-  /// Makes the environment of `file` current (created when absent); evicts past the budget.
-  GlEnvironment& SelectEnvironment(const std::string& file);
+  /// Makes the environment of `settings` current (created when absent); evicts past the budget.
+  GlEnvironment& SelectEnvironment(const EnvironmentSettings& settings);
   std::uint64_t _indexSerial = 0;  // RenderIndex::GetSerial() of the last commit
   int _environmentUnit = 10;
   std::string _environmentError;

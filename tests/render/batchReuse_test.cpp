@@ -109,3 +109,18 @@ TEST(BatchReuse, PreparedEnvironmentsStayWithinTheirBudget) {
     EXPECT_EQ(Stat(host, "environmentEvictions"), budget > 0 ? 0 : 2);
   }
 }
+
+TEST(BatchReuse, OneFileUnderTwoSettingsIsPreparedOnceEach) {
+  const SceneSource demo = FromWriter(scenegen::BuildDemoScene(), "demo");
+  const std::string a = WriteEnvironment("batch_env_settings", 20);
+  cli::Host host(BuildRegistry());
+  cli::RenderOptions o = Small();
+  o.environmentCacheMiB = 64;
+  o.environmentMap = a;
+  for (int cube : {64, 32, 64, 32}) {
+    o.environmentCubeSize = cube;
+    ASSERT_TRUE(RenderOn(host, demo, o));
+  }
+  EXPECT_EQ(Stat(host, "environmentBuilds"), 2);
+  EXPECT_EQ(Stat(host, "environmentsCached"), 2);
+}
