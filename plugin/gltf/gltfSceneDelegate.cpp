@@ -80,6 +80,44 @@ std::vector<Diagnostic> GltfSceneDelegate::GetDiagnostics() const {
   return _diagnostics;
 }
 
+// A .gltf buffer without uri has no data (only a GLB's first buffer reads the BIN chunk).
+// The specification allows it; when no buffer view reads it, it loads as an empty buffer
+// (a warning); when one does, the asset cannot be drawn faithfully and it is an error
+// naming the view.
+Expected<void> GltfSceneDelegate::SupplyBuffersWithoutUri(Prepass& prepass, bool& filtered, std::string& text) {
+  if (!prepass.json.is_object()) return {};
+  auto buffers = prepass.json.find("buffers");
+  if (buffers == prepass.json.end() || !buffers->is_array()) return {};
+  std::vector<std::size_t> missing;
+  for (std::size_t i = 0; i < buffers->size(); ++i) {
+    if ((*buffers)[i].is_object() && !(*buffers)[i].contains("uri")) missing.push_back(i);
+  }
+  if (missing.empty()) return {};
+  nlohmann::json full = filtered ? nlohmann::json::parse(text, nullptr, false) : prepass.json;
+  if (!full.is_object()) return {};  // tinygltf reports the syntax error
+  if (auto views = full.find("bufferViews"); views != full.end() && views->is_array()) {
+    for (std::size_t v = 0; v < views->size(); ++v) {
+      const auto& view = (*views)[v];
+      if (!view.is_object() || !view.contains("buffer") || !view["buffer"].is_number_integer()) continue;
+      const auto b = view["buffer"].get<std::int64_t>();
+      if (b >= 0 && std::find(missing.begin(), missing.end(), std::size_t(b)) != missing.end()) {
+        return MakeError(ErrorCode::InvalidGltf, "buffer " + std::to_string(b) + " has no uri and a .gltf has no BIN chunk, but buffer view " +
+                         std::to_string(v) + " reads it", _file, "/bufferViews/" + std::to_string(v) + "/buffer");
+      }
+    }
+  }
+  for (std::size_t i : missing) {
+    Warn("buffer " + std::to_string(i) + " has no uri (no data in a .gltf) and no buffer view reads it; it loads as a placeholder",
+         "/buffers/" + std::to_string(i));
+    full["buffers"][i]["uri"] = kEmptyBufferName;
+    full["buffers"][i]["byteLength"] = 1;  // tinygltf refuses an empty file: one zero byte
+  }
+  text = full.dump();
+  prepass.json = std::move(full);
+  filtered = false;
+  return {};
+}
+
 Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoadOptions& options) {
   _file = source.path;
   FsGuard guard;
@@ -123,6 +161,10 @@ Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoa
   }
   guard.base = _baseDir.empty() ? std::string() : (fs::path(_baseDir) / "").string();
   if (auto bad = CheckUris(prepass.json, _file)) return *bad;
+  for (const std::string& w : prepass.warnings) Warn(w, "");
+  if (!binary) {
+    if (auto ok = SupplyBuffersWithoutUri(prepass, filtered, text); !ok) return ok.error();
+  }
 
   // Draco / meshopt: decoded into plain glTF first (compression.h); tinygltf loads that.
   if (prepass.json.is_object() && UsesGeometryCompression(prepass.json)) {

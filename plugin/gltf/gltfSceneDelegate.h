@@ -31,6 +31,8 @@ class Value;
 
 namespace hdgltf::gltf {
 
+struct Prepass;  // prepass.h
+
 class MaterialTranslator;
 
 class GltfSceneDelegate : public SceneDelegate {
@@ -137,6 +139,9 @@ class GltfSceneDelegate : public SceneDelegate {
   std::string _baseDir;
   int _sceneIndex = -1;
   int _refineLevelOverride = -1;
+  /// Gives .gltf buffers without uri that no view reads an empty placeholder (warning);
+  /// one that a view reads is an error. Rewrites `text` (and prepass.json) when it changes.
+  Expected<void> SupplyBuffersWithoutUri(Prepass& prepass, bool& filtered, std::string& text);
   RenderIndex* _index = nullptr;  // held weakly, set by Populate
 
   std::vector<EncodedImage> _encodedImages;  // encoded bytes per glTF image, decoded lazily

@@ -30,7 +30,13 @@ Expected<Prepass> SplitGlb(std::uint64_t fileSize, const ReadAt& read, const std
   std::memcpy(&version, head + 4, 4);
   std::memcpy(&total, head + 8, 4);
   if (version != 2) return GlbError("version " + std::to_string(version) + " is not 2", file);
-  if (total != fileSize) return GlbError("header says " + std::to_string(total) + " bytes, the file has " + std::to_string(fileSize), file);
+  if (total > fileSize) return GlbError("header says " + std::to_string(total) + " bytes, the file has " + std::to_string(fileSize), file);
+  if (total < fileSize) {
+    // The container ends at its length (§4.4): what follows is not part of the asset.
+    p.warnings.push_back("the file has " + std::to_string(fileSize - total) + " bytes after the GLB's length (" +
+                         std::to_string(total) + "); they are ignored");
+    fileSize = total;
+  }
   if (fileSize < 20 || !read(12, 8, head + 12)) return GlbError("no JSON chunk", file);
   std::uint32_t jsonLength = 0, jsonType = 0;
   std::memcpy(&jsonLength, head + 12, 4);

@@ -18,6 +18,7 @@ struct Prepass {
   nlohmann::json json = nlohmann::json::value_t::discarded;  // discarded: does not parse
   std::vector<std::uint8_t> glbBin;                          // the GLB BIN chunk
   bool hasBin = false;
+  std::vector<std::string> warnings;  // allowed departures (bytes after a GLB's length)
 };
 
 /// Splits and checks a GLB (`binary`) or parses a .gltf; GLB structure errors are fatal.

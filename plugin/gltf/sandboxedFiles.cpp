@@ -9,17 +9,17 @@ namespace hdgltf::gltf {
 namespace fs = std::filesystem;
 
 namespace {
-bool IsGlbBin(const FsGuard& g, const std::string& path) {
-  const std::string name = kGlbBinName;
-  return g.glbBin && path.size() >= name.size() && path.compare(path.size() - name.size(), name.size(), name) == 0 &&
+bool IsVirtual(const std::string& path, const std::string& name) {
+  return path.size() >= name.size() && path.compare(path.size() - name.size(), name.size(), name) == 0 &&
          (path.size() == name.size() || path[path.size() - name.size() - 1] == '/');
 }
+bool IsGlbBin(const FsGuard& g, const std::string& path) { return g.glbBin && IsVirtual(path, kGlbBinName); }
 
 }  // namespace
 
 bool GuardedFileExists(const std::string& path, void* user) {
   auto* g = static_cast<FsGuard*>(user);
-  if (IsGlbBin(*g, path)) return true;
+  if (IsGlbBin(*g, path) || IsVirtual(path, kEmptyBufferName)) return true;
   if (g->base.empty()) return false;
   std::error_code ec;
   return fs::is_regular_file(path, ec);
@@ -32,6 +32,10 @@ bool GuardedRead(std::vector<unsigned char>* out, std::string* err, const std::s
   if (IsGlbBin(*g, path)) {
     out->swap(*g->glbBin);
     g->glbBin = nullptr;  // read once
+    return true;
+  }
+  if (IsVirtual(path, kEmptyBufferName)) {
+    out->assign(1, 0);
     return true;
   }
   std::error_code ec;

@@ -24,6 +24,8 @@ struct FsGuard {
 /// The file name buffer 0 of a GLB is given, so that tinygltf takes the BIN chunk through
 /// the file callbacks (swapped in, not copied).
 inline constexpr const char* kGlbBinName = "hdgltf-glb-bin-chunk.bin";
+/// The file name a .gltf buffer without uri (and without readers) is given: one zero byte.
+inline constexpr const char* kEmptyBufferName = "hdgltf-empty-buffer.bin";
 
 // tinygltf FsCallbacks; `user` is an FsGuard.
 bool GuardedFileExists(const std::string& path, void* user);
