@@ -23,6 +23,7 @@
 #include "compression.h"
 #include "deform.h"
 #include "prepass.h"
+#include "validator.h"
 #include "tangents.h"
 #include "gltfSceneTypes.h"
 #include "sandboxedFiles.h"
@@ -162,8 +163,13 @@ Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoa
   guard.base = _baseDir.empty() ? std::string() : (fs::path(_baseDir) / "").string();
   if (auto bad = CheckUris(prepass.json, _file)) return *bad;
   for (const std::string& w : prepass.warnings) Warn(w, "");
-  if (!binary) {
-    if (auto ok = SupplyBuffersWithoutUri(prepass, filtered, text); !ok) return ok.error();
+  // The validation pass (hdgltf validate): over the document as written, before anything
+  // is rewritten for loading; its findings never stop the load.
+  nlohmann::json validated;
+  if (options.validate) {
+    validated = filtered ? nlohmann::json::parse(text, nullptr, false) : prepass.json;
+    _validation = ValidateDocument(validated, _file);
+    for (const std::string& w : prepass.warnings) _validation.push_back({Severity::Warning, w, _file, "", "GLB_TRAILING_BYTES"});
   }
 
   // Draco / meshopt: decoded into plain glTF first (compression.h); tinygltf loads that.
@@ -184,6 +190,11 @@ Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoa
     prepass.glbBin = std::move(r->bin);
     prepass.hasBin = true;
     binary = true;  // buffer 0 is now the expanded BIN
+  }
+  // After decompression (an EXT_meshopt_compression fallback buffer has no uri and is
+  // replaced by the decoded data).
+  if (!binary) {
+    if (auto ok = SupplyBuffersWithoutUri(prepass, filtered, text); !ok) return ok.error();
   }
   // GLB: buffer 0 (no uri) reads the BIN chunk through a virtual file, swapped into
   // tinygltf's buffer; the JSON is handed over as text.
@@ -228,6 +239,13 @@ Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoa
   }
   prepass = {};
   if (!warn.empty()) Warn(warn.substr(0, warn.find('\n')), "");
+  // The data rules read the buffers as loaded (not for compressed assets: their views are
+  // rewritten to the decoded data).
+  if (options.validate && validated.is_object() && !UsesGeometryCompression(validated)) {
+    std::vector<const std::vector<unsigned char>*> buffers;
+    for (const auto& b : _model->buffers) buffers.push_back(&b.data);
+    ValidateData(validated, buffers, _file, _validation);
+  }
 
   // Extensions (§3.12): required ones we lack are fatal, optional ones are ignored with a note.
   for (std::size_t i = 0; i < _model->extensionsRequired.size(); ++i) {

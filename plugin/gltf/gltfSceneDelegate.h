@@ -70,6 +70,7 @@ class GltfSceneDelegate : public SceneDelegate {
   Expected<void> SetMaterialParameter(const PrimPath& nodePath, const Token& input, const Value& value) override;
   /// How many texture images were decoded so far (each at most once, only when asked for).
   int GetImagesDecoded() const { return _imagesDecoded.load(); }
+  std::vector<Diagnostic> GetValidationMessages() const override { return _validation; }
   /// Replaces a material's whole network (any registered material model); marks DirtyResource.
   Expected<void> SetMaterialNetwork(const PrimPath& materialId, MaterialNetwork network) override;
   /// Replaces a glTF node's local transform; marks the rprims/cameras/lights under it.
@@ -159,6 +160,7 @@ class GltfSceneDelegate : public SceneDelegate {
   std::map<std::string, std::shared_ptr<PrimitiveArrays>> _primitiveCache;  // by accessor set
   std::map<std::pair<int, int>, std::shared_ptr<PrimitiveArrays>> _primitiveByIndex;  // by (mesh, primitive)
   std::vector<Diagnostic> _diagnostics;
+  std::vector<Diagnostic> _validation;  // SceneLoadOptions::validate: the validation pass (validator.h)
   mutable std::mutex _diagMutex;
   std::atomic<int> _imagesDecoded{0};
   std::shared_ptr<ImageCache> _imageCache;  // SceneLoadOptions::imageCache (decodes shared across loads)

@@ -28,7 +28,7 @@ target_compile_definitions(hdgltf_batch PRIVATE HDGLTF_VERSION_STRING="hdgltf ${
 
 # The program: bin/hdgltf-core. Users run bin/hdgltf, a launcher that sets one glibc malloc
 # tunable (transparent huge pages) before the program's libraries load (launcher.cpp).
-add_executable(hdgltf_core main.cpp batchBench.cpp bench.cpp loadBench.cpp renderBench.cpp exactBench.cpp scaleBench.cpp inspect.cpp ${demo_cpp})
+add_executable(hdgltf_core main.cpp validateCommand.cpp batchBench.cpp bench.cpp loadBench.cpp renderBench.cpp exactBench.cpp scaleBench.cpp inspect.cpp ${demo_cpp})
 set_target_properties(hdgltf_core PROPERTIES OUTPUT_NAME hdgltf-core)
 target_link_libraries(hdgltf_core PRIVATE hdgltf_batch hdgltf_convert hdgltf_harness hdgltf_host hdgltf_io hdgltf_osd_core hdgltf_shadergen hdgltf_scenegen PkgConfig::OIIO CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb hdgltf_warnings)
 add_dependencies(hdgltf_core hdGltf hdGl)

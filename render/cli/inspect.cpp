@@ -219,39 +219,4 @@ int RunInfo(const std::string& input, bool asJson) {
   return 0;
 }
 
-int RunValidate(const std::vector<std::string>& inputs, bool asJson, int jobs) {
-  std::vector<std::string> missing;
-  const std::vector<std::string> files = ExpandInputs(inputs, missing);
-  std::vector<Inspection> results(files.size());
-  RunBatch(files, jobs, asJson, [&](std::size_t k) {
-    results[k] = Inspect(files[k]);
-    return results[k].error ? results[k].error->ToString() : std::string();
-  });
-
-  std::size_t invalid = missing.size();
-  json report = json::array();
-  for (const Inspection& r : results) {
-    invalid += r.error.has_value();
-    json entry = {{"file", r.file}, {"valid", !r.error.has_value()}, {"diagnostics", DiagnosticsJson(r.diagnostics)}};
-    if (r.error) {
-      entry["error"] = r.error->ToString();
-      entry["message"] = r.error->message;
-      entry["pointer"] = r.error->jsonPointer;
-    }
-    report.push_back(entry);
-  }
-  for (const std::string& m : missing) report.push_back({{"file", m}, {"valid", false}, {"error", m + ": no such file"}});
-  if (asJson) {
-    std::cout << json{{"files", report.size()}, {"invalid", invalid}, {"results", report}}.dump(2) << "\n";
-  } else {
-    std::printf("%zu files, %zu valid, %zu invalid\n", files.size() + missing.size(), files.size() + missing.size() - invalid,
-                invalid);
-    for (const Inspection& r : results) {
-      if (r.error) std::printf("  %s\n", r.error->ToString().c_str());
-    }
-    for (const std::string& m : missing) std::printf("  %s: no such file\n", m.c_str());
-  }
-  return invalid ? 1 : 0;
-}
-
 }  // namespace hdgltf::cli

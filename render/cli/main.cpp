@@ -214,11 +214,13 @@ int main(int argc, char** argv) {
   info->add_flag("--json", infoJson, "JSON on stdout");
   auto* validate = app.add_subcommand("validate", "Check scenes; exit 0 when all are valid, 1 otherwise");
   std::vector<std::string> validateInputs;
-  bool validateJson = false;
-  int validateJobs = 1;
+  cli::ValidateOptions validateOptions;
   validate->add_option("inputs", validateInputs, "files and directories (searched for .gltf/.glb)")->required();
-  validate->add_flag("--json", validateJson, "JSON report on stdout");
-  validate->add_option("-j,--jobs", validateJobs, "parallel jobs")->capture_default_str()->check(CLI::Range(1, 64));
+  validate->add_flag("--json", validateOptions.json, "reports shaped like the official glTF-Validator's on stdout (one file: the report)");
+  validate->add_option("-j,--jobs", validateOptions.jobs, "parallel jobs")->capture_default_str()->check(CLI::Range(1, 64));
+  validate->add_option("--max-severity", validateOptions.maxSeverity, "the most severe level a valid file may have: "
+                       "error, warning (default: only errors fail), info, hint")->capture_default_str();
+  validate->add_option("--ignore", validateOptions.ignore, "drop messages with this code (repeatable)");
 
   // batch
   auto* batch = app.add_subcommand("batch", "Run a manifest of render and convert jobs (JSON Lines; docs/batch.md) in one process");
@@ -307,6 +309,6 @@ int main(int argc, char** argv) {
     }
     return cli::RunConvert(convertArgs[0], convertArgs[1]);
   }
-  if (*validate) return cli::RunValidate(validateInputs, validateJson, validateJobs);
+  if (*validate) return cli::RunValidate(validateInputs, validateOptions);
   return kExitUsage;
 }

@@ -49,8 +49,10 @@ std::string Join(const std::string& file, const std::string& ptr, const std::str
 std::string Error::ToString() const { return Join(file, jsonPointer, message); }
 
 std::string Diagnostic::ToString() const {
-  const char* sev = severity == Severity::Error ? "error: "
-                    : severity == Severity::Warning ? "warning: " : "info: ";
+  const char* sev = severity == Severity::Error     ? "error: "
+                    : severity == Severity::Warning ? "warning: "
+                    : severity == Severity::Hint    ? "hint: "
+                                                    : "info: ";
   return sev + Join(file, jsonPointer, message);
 }
 

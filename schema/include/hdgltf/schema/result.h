@@ -94,7 +94,7 @@ inline Error MakeError(ErrorCode code, std::string message, std::string file = {
   return Error{code, std::move(message), std::move(file), std::move(jsonPointer)};
 }
 
-enum class Severity { Info, Warning, Error };
+enum class Severity { Info, Warning, Error, Hint };
 
 /// A non-fatal finding about scene data, with the fallback that was applied in its message.
 struct Diagnostic {
@@ -102,6 +102,7 @@ struct Diagnostic {
   std::string message;
   std::string file;
   std::string jsonPointer;
+  std::string code{};  ///< validation messages: the official glTF-Validator's code, e.g. UNRESOLVED_REFERENCE
   HDGLTF_API std::string ToString() const;  ///< "warning: file: /ptr: message"
 };
 

@@ -62,6 +62,9 @@ struct SceneLoadOptions {
   /// so decoding overlaps with what the host does next (creating the GL context). For hosts
   /// that render next (`hdgltf render` sets it); off, images decode only when asked for.
   bool prefetchImages = false;
+  /// Also run the format's validation pass (GetValidationMessages); its findings never
+  /// make Load fail.
+  bool validate = false;
   /// Decoded images shared with other loads of this process (batch jobs); null: none.
   std::shared_ptr<ImageCache> imageCache;
 };
@@ -76,6 +79,9 @@ class HDGLTF_API SceneDelegate {
   virtual void Populate(RenderIndex& index) = 0;
   /// Warnings and notes collected while loading and populating.
   virtual std::vector<Diagnostic> GetDiagnostics() const { return {}; }
+  /// With SceneLoadOptions::validate: the validation pass's messages (each with a code),
+  /// also when Load failed.
+  virtual std::vector<Diagnostic> GetValidationMessages() const { return {}; }
 
   // --- Rprim queries -----------------------------------------------------------------
   virtual MeshTopology GetMeshTopology(const PrimPath& id);

@@ -1,0 +1,30 @@
+#pragma once
+// The validation pass (`hdgltf validate`): the glTF 2.0 specification's rules over the JSON
+// document, separate from loading. Each message carries a code in the official
+// glTF-Validator's public vocabulary, a severity and the JSON pointer of what it is about.
+// The JSON rules need only the document; the data rules (accessor bounds against the data,
+// finite floats, animation inputs, quaternions) also read the buffers' bytes.
+//   auto messages = gltf::ValidateDocument(json, "a.gltf");
+//   gltf::ValidateData(json, buffers, "a.gltf", messages);
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "hdgltf/schema/result.h"
+
+namespace hdgltf::gltf {
+
+/// Schema and semantic rules of the document (types, required properties, enums, ranges,
+/// patterns, references, extensions, hierarchy, meshes, accessors, buffer views, cameras,
+/// images, materials, skins, animations). Messages have file, code, severity and pointer.
+std::vector<Diagnostic> ValidateDocument(const nlohmann::json& gltf, const std::string& file);
+
+/// Data rules over buffers[i]'s bytes (null or short: that buffer is skipped): min/max
+/// against the values, NaN and infinity, animation inputs (non-negative, increasing) and
+/// rotation outputs (unit quaternions). Appends to `out`.
+void ValidateData(const nlohmann::json& gltf, const std::vector<const std::vector<unsigned char>*>& buffers,
+                  const std::string& file, std::vector<Diagnostic>& out);
+
+}  // namespace hdgltf::gltf

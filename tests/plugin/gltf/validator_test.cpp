@@ -1,0 +1,230 @@
+// The validation pass: one generated case per rule, each asserting the official code and the
+// JSON pointer. Cases are written from the glTF 2.0 specification's text and schema.
+#include "validator.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <functional>
+
+using namespace hdgltf;
+using namespace hdgltf::gltf;
+using nlohmann::json;
+
+namespace {
+
+// A valid asset: a triangle (positions, normals, one UV set, indices) with a textured
+// material, a camera, a skin-free animation of its node, in one buffer given separately.
+json Base() {
+  return json::parse(R"({
+    "asset": {"version": "2.0"},
+    "scene": 0,
+    "scenes": [{"nodes": [0]}],
+    "nodes": [{"mesh": 0, "children": [1]}, {"camera": 0, "translation": [0, 0, 3]}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "indices": 2, "material": 0}]}],
+    "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}, "metallicFactor": 0.5}}],
+    "textures": [{"source": 0, "sampler": 0}],
+    "samplers": [{"magFilter": 9729, "wrapS": 10497}],
+    "images": [{"uri": "tex.png"}],
+    "cameras": [{"type": "perspective", "perspective": {"yfov": 0.8, "znear": 0.1, "zfar": 100}}],
+    "accessors": [
+      {"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]},
+      {"bufferView": 0, "byteOffset": 36, "componentType": 5126, "count": 3, "type": "VEC2"},
+      {"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"},
+      {"bufferView": 2, "componentType": 5126, "count": 2, "type": "SCALAR", "min": [0], "max": [1]},
+      {"bufferView": 2, "byteOffset": 8, "componentType": 5126, "count": 2, "type": "VEC4"}
+    ],
+    "bufferViews": [
+      {"buffer": 0, "byteLength": 60, "target": 34962},
+      {"buffer": 0, "byteOffset": 60, "byteLength": 6, "target": 34963},
+      {"buffer": 0, "byteOffset": 68, "byteLength": 40}
+    ],
+    "buffers": [{"byteLength": 108, "uri": "data.bin"}],
+    "animations": [{"channels": [{"sampler": 0, "target": {"node": 1, "path": "rotation"}}],
+                    "samplers": [{"input": 3, "output": 4}]}]
+  })");
+}
+
+// The bytes of Base()'s buffer: positions, UVs, indices, animation times and rotations.
+std::vector<unsigned char> BaseData() {
+  std::vector<unsigned char> b(108, 0);
+  const float pos[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0}, uv[6] = {0, 0, 1, 0, 0, 1};
+  const std::uint16_t idx[3] = {0, 1, 2};
+  const float times[2] = {0, 1}, rot[8] = {0, 0, 0, 1, 0, 0.70710678f, 0, 0.70710678f};
+  std::memcpy(b.data(), pos, 36);
+  std::memcpy(b.data() + 36, uv, 24);
+  std::memcpy(b.data() + 60, idx, 6);
+  std::memcpy(b.data() + 68, times, 8);
+  std::memcpy(b.data() + 76, rot, 32);
+  return b;
+}
+
+std::vector<Diagnostic> Check(const json& j, const std::vector<unsigned char>* data = nullptr) {
+  auto out = ValidateDocument(j, "t.gltf");
+  if (data) ValidateData(j, {data}, "t.gltf", out);
+  return out;
+}
+
+std::string Dump(const std::vector<Diagnostic>& ds) {
+  std::string s;
+  for (const auto& d : ds) s += "\n  " + d.code + " " + d.jsonPointer + ": " + d.message;
+  return s;
+}
+
+struct Case {
+  const char* code;
+  const char* pointer;
+  std::function<void(json&)> edit;
+};
+
+}  // namespace
+
+TEST(Validator, TheBaseAssetIsValid) {
+  const auto data = BaseData();
+  const auto out = Check(Base(), &data);
+  for (const auto& d : out) EXPECT_NE(d.severity, Severity::Error) << Dump(out);
+}
+
+TEST(Validator, EachDocumentRuleReportsItsCodeAndPointer) {
+  const std::vector<Case> cases = {
+      {"UNDEFINED_PROPERTY", "", [](json& j) { j.erase("asset"); }},
+      {"UNDEFINED_PROPERTY", "/asset", [](json& j) { j["asset"].erase("version"); }},
+      {"PATTERN_MISMATCH", "/asset/version", [](json& j) { j["asset"]["version"] = "2"; }},
+      {"UNKNOWN_ASSET_MAJOR_VERSION", "/asset/version", [](json& j) { j["asset"]["version"] = "3.0"; }},
+      {"ASSET_MIN_VERSION_GREATER_THAN_VERSION", "/asset/minVersion", [](json& j) { j["asset"]["minVersion"] = "2.1"; }},
+      {"EMPTY_ENTITY", "/skins", [](json& j) { j["skins"] = json::array(); }},
+      {"TYPE_MISMATCH", "/nodes", [](json& j) { j["nodes"] = 7; }},
+      {"ARRAY_TYPE_MISMATCH", "/textures/0", [](json& j) { j["textures"][0] = 3; }},
+      {"UNRESOLVED_REFERENCE", "/nodes/0/mesh", [](json& j) { j["nodes"][0]["mesh"] = 4; }},
+      {"UNRESOLVED_REFERENCE", "/scene", [](json& j) { j["scene"] = 1; }},
+      {"UNRESOLVED_REFERENCE", "/textures/0/source", [](json& j) { j["textures"][0]["source"] = 2; }},
+      {"UNRESOLVED_REFERENCE", "/materials/0/pbrMetallicRoughness/baseColorTexture/index",
+       [](json& j) { j["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["index"] = 5; }},
+      {"UNRESOLVED_REFERENCE", "/animations/0/channels/0/sampler", [](json& j) { j["animations"][0]["channels"][0]["sampler"] = 1; }},
+      {"INVALID_INDEX", "/accessors/0/bufferView", [](json& j) { j["accessors"][0]["bufferView"] = -1; }},
+      {"UNDEFINED_PROPERTY", "/accessors/0", [](json& j) { j["accessors"][0].erase("componentType"); }},
+      {"VALUE_NOT_IN_LIST", "/accessors/0/componentType", [](json& j) { j["accessors"][0]["componentType"] = 5124; }},
+      {"VALUE_NOT_IN_LIST", "/accessors/0/type", [](json& j) { j["accessors"][0]["type"] = "VEC5"; }},
+      {"VALUE_NOT_IN_RANGE", "/accessors/0/count", [](json& j) { j["accessors"][0]["count"] = 0; }},
+      {"ACCESSOR_NORMALIZED_INVALID", "/accessors/0/normalized", [](json& j) { j["accessors"][0]["normalized"] = true; }},
+      {"ARRAY_LENGTH_NOT_IN_LIST", "/accessors/0/min", [](json& j) { j["accessors"][0]["min"] = {0, 0}; }},
+      {"ACCESSOR_OFFSET_ALIGNMENT", "/accessors/1/byteOffset", [](json& j) { j["accessors"][1]["byteOffset"] = 38; }},
+      {"ACCESSOR_TOO_LONG", "/accessors/0", [](json& j) { j["accessors"][0]["count"] = 6; }},
+      {"ACCESSOR_SMALL_BYTESTRIDE", "/accessors/0", [](json& j) { j["bufferViews"][0]["byteStride"] = 8; }},
+      {"UNSATISFIED_DEPENDENCY", "/accessors/0/byteOffset", [](json& j) { j["accessors"][0].erase("bufferView"); j["accessors"][0]["byteOffset"] = 0; }},
+      {"ACCESSOR_SPARSE_COUNT_OUT_OF_RANGE", "/accessors/0/sparse/count", [](json& j) {
+         j["accessors"][0]["sparse"] = {{"count", 4}, {"indices", {{"bufferView", 1}, {"componentType", 5123}}}, {"values", {{"bufferView", 0}}}};
+       }},
+      {"UNDEFINED_PROPERTY", "/bufferViews/0", [](json& j) { j["bufferViews"][0].erase("buffer"); }},
+      {"BUFFER_VIEW_TOO_LONG", "/bufferViews/2", [](json& j) { j["bufferViews"][2]["byteLength"] = 48; }},
+      {"VALUE_NOT_IN_RANGE", "/bufferViews/0/byteStride", [](json& j) { j["bufferViews"][0]["byteStride"] = 256; }},
+      {"VALUE_MULTIPLE_OF", "/bufferViews/0/byteStride", [](json& j) { j["bufferViews"][0]["byteStride"] = 14; }},
+      {"BUFFER_VIEW_TOO_BIG_BYTE_STRIDE", "/bufferViews/1/byteStride", [](json& j) { j["bufferViews"][1]["byteStride"] = 8; }},
+      {"BUFFER_VIEW_INVALID_BYTE_STRIDE", "/bufferViews/1/byteStride", [](json& j) { j["bufferViews"][1]["byteStride"] = 4; }},
+      {"VALUE_NOT_IN_LIST", "/bufferViews/0/target", [](json& j) { j["bufferViews"][0]["target"] = 1234; }},
+      {"BUFFER_DATA_URI_MIME_TYPE_INVALID", "/buffers/0/uri", [](json& j) { j["buffers"][0]["uri"] = "data:text/plain;base64,AAAA"; }},
+      {"VALUE_NOT_IN_RANGE", "/buffers/0/byteLength", [](json& j) { j["buffers"][0]["byteLength"] = 0; }},
+      {"CAMERA_ZFAR_LEQUAL_ZNEAR", "/cameras/0/perspective/zfar", [](json& j) { j["cameras"][0]["perspective"]["zfar"] = 0.1; }},
+      {"VALUE_NOT_IN_RANGE", "/cameras/0/perspective/yfov", [](json& j) { j["cameras"][0]["perspective"]["yfov"] = 0; }},
+      {"CAMERA_XMAG_YMAG_ZERO", "/cameras/0/orthographic/xmag", [](json& j) {
+         j["cameras"][0] = {{"type", "orthographic"}, {"orthographic", {{"xmag", 0}, {"ymag", 1}, {"znear", 0}, {"zfar", 10}}}};
+       }},
+      {"ONE_OF_MISMATCH", "/cameras/0", [](json& j) { j["cameras"][0]["orthographic"] = {{"xmag", 1}, {"ymag", 1}, {"znear", 0}, {"zfar", 1}}; }},
+      {"VALUE_NOT_IN_LIST", "/cameras/0/type", [](json& j) { j["cameras"][0]["type"] = "fisheye"; }},
+      {"ONE_OF_MISMATCH", "/images/0", [](json& j) { j["images"][0]["bufferView"] = 2; }},
+      {"UNSATISFIED_DEPENDENCY", "/images/0", [](json& j) { j["images"][0] = {{"bufferView", 2}}; }},
+      {"VALUE_NOT_IN_LIST", "/samplers/0/wrapS", [](json& j) { j["samplers"][0]["wrapS"] = 1; }},
+      {"VALUE_NOT_IN_RANGE", "/materials/0/pbrMetallicRoughness/metallicFactor", [](json& j) { j["materials"][0]["pbrMetallicRoughness"]["metallicFactor"] = 2; }},
+      {"VALUE_NOT_IN_LIST", "/materials/0/alphaMode", [](json& j) { j["materials"][0]["alphaMode"] = "CLIP"; }},
+      {"MATERIAL_ALPHA_CUTOFF_INVALID_MODE", "/materials/0/alphaCutoff", [](json& j) { j["materials"][0]["alphaCutoff"] = 0.3; }},
+      {"EMPTY_ENTITY", "/meshes/0/primitives", [](json& j) { j["meshes"][0]["primitives"] = json::array(); }},
+      {"MESH_PRIMITIVE_INVALID_ATTRIBUTE", "/meshes/0/primitives/0/attributes/TEXCOORD", [](json& j) { j["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD"] = 1; }},
+      {"MESH_PRIMITIVE_POSITION_ACCESSOR_WITHOUT_BOUNDS", "/meshes/0/primitives/0/attributes/POSITION", [](json& j) { j["accessors"][0].erase("min"); }},
+      {"MESH_PRIMITIVE_UNEQUAL_ACCESSOR_COUNT", "/meshes/0/primitives/0/attributes/TEXCOORD_0", [](json& j) { j["accessors"][1]["count"] = 2; }},
+      {"MESH_PRIMITIVE_TOO_FEW_TEXCOORDS", "/meshes/0/primitives/0/material", [](json& j) { j["materials"][0]["normalTexture"] = {{"index", 0}, {"texCoord", 1}}; }},
+      {"MESH_PRIMITIVE_INDICES_ACCESSOR_INVALID_FORMAT", "/meshes/0/primitives/0/indices", [](json& j) { j["meshes"][0]["primitives"][0]["indices"] = 1; }},
+      {"MESH_PRIMITIVE_JOINTS_WEIGHTS_MISMATCH", "/meshes/0/primitives/0/attributes", [](json& j) { j["meshes"][0]["primitives"][0]["attributes"]["JOINTS_0"] = 1; }},
+      {"MESH_PRIMITIVE_MORPH_TARGET_NO_BASE_ACCESSOR", "/meshes/0/primitives/0/targets/0/NORMAL", [](json& j) { j["meshes"][0]["primitives"][0]["targets"] = {{{"NORMAL", 0}}}; }},
+      {"MESH_INVALID_WEIGHTS_COUNT", "/meshes/0/weights", [](json& j) { j["meshes"][0]["weights"] = {0.5}; }},
+      {"VALUE_NOT_IN_LIST", "/meshes/0/primitives/0/mode", [](json& j) { j["meshes"][0]["primitives"][0]["mode"] = 7; }},
+      {"ROTATION_NON_UNIT", "/nodes/1/rotation", [](json& j) { j["nodes"][1]["rotation"] = {0, 0, 0, 2}; }},
+      {"NODE_MATRIX_TRS", "/nodes/1", [](json& j) { j["nodes"][1]["matrix"] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}; }},
+      {"ARRAY_LENGTH_NOT_IN_LIST", "/nodes/1/translation", [](json& j) { j["nodes"][1]["translation"] = {1, 2}; }},
+      {"NODE_LOOP", "/nodes/0", [](json& j) { j["nodes"][1]["children"] = {0}; }},
+      {"NODE_PARENT_OVERRIDE", "/nodes/2/children/0", [](json& j) { j["nodes"].push_back({{"children", {1}}}); }},
+      {"DUPLICATE_ELEMENTS", "/nodes/0/children/1", [](json& j) { j["nodes"][0]["children"] = {1, 1}; }},
+      {"SCENE_NON_ROOT_NODE", "/scenes/0/nodes/1", [](json& j) { j["scenes"][0]["nodes"] = {0, 1}; }},
+      {"NODE_WEIGHTS_INVALID", "/nodes/0/weights", [](json& j) { j["nodes"][0]["weights"] = {1}; }},
+      {"UNDECLARED_EXTENSION", "/materials/0/extensions/KHR_materials_unlit", [](json& j) { j["materials"][0]["extensions"]["KHR_materials_unlit"] = json::object(); }},
+      {"UNUSED_EXTENSION_REQUIRED", "/extensionsRequired/0", [](json& j) { j["extensionsRequired"] = {"KHR_materials_unlit"}; }},
+      {"DUPLICATE_ELEMENTS", "/extensionsUsed/1", [](json& j) { j["extensionsUsed"] = {"KHR_materials_unlit", "KHR_materials_unlit"}; }},
+      {"UNDEFINED_PROPERTY", "/skins/0", [](json& j) { j["skins"] = {{{"skeleton", 0}}}; }},
+      {"SKIN_IBM_INVALID_FORMAT", "/skins/0/inverseBindMatrices", [](json& j) { j["skins"] = {{{"joints", {1}}, {"inverseBindMatrices", 0}}}; }},
+      {"INVALID_IBM_ACCESSOR_COUNT", "/skins/0/inverseBindMatrices", [](json& j) {
+         j["accessors"].push_back({{"bufferView", 2}, {"componentType", 5126}, {"count", 1}, {"type", "MAT4"}});
+         j["skins"] = {{{"joints", {0, 1}}, {"inverseBindMatrices", 5}}};
+       }},
+      {"EMPTY_ENTITY", "/animations/0/channels", [](json& j) { j["animations"][0]["channels"] = json::array(); }},
+      {"ANIMATION_SAMPLER_INPUT_ACCESSOR_WITHOUT_BOUNDS", "/animations/0/samplers/0/input", [](json& j) { j["accessors"][3].erase("max"); }},
+      {"ANIMATION_SAMPLER_INPUT_ACCESSOR_INVALID_FORMAT", "/animations/0/samplers/0/input", [](json& j) { j["animations"][0]["samplers"][0]["input"] = 2; }},
+      {"ANIMATION_SAMPLER_OUTPUT_ACCESSOR_INVALID_COUNT", "/animations/0/channels/0/sampler", [](json& j) { j["animations"][0]["samplers"][0]["interpolation"] = "CUBICSPLINE"; }},
+      {"ANIMATION_SAMPLER_OUTPUT_ACCESSOR_INVALID_FORMAT", "/animations/0/channels/0/sampler", [](json& j) { j["animations"][0]["channels"][0]["target"]["path"] = "scale"; }},
+      {"ANIMATION_DUPLICATE_TARGETS", "/animations/0/channels/1/target", [](json& j) { j["animations"][0]["channels"].push_back(j["animations"][0]["channels"][0]); }},
+      {"ANIMATION_CHANNEL_TARGET_NODE_MATRIX", "/animations/0/channels/0/target/path", [](json& j) {
+         j["nodes"][1].erase("translation");
+         j["nodes"][1]["matrix"] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+       }},
+      {"ANIMATION_CHANNEL_TARGET_NODE_WEIGHTS_NO_MORPHS", "/animations/0/channels/0/target/path", [](json& j) {
+         j["animations"][0]["channels"][0]["target"] = {{"node", 0}, {"path", "weights"}};
+       }},
+      {"VALUE_NOT_IN_LIST", "/animations/0/samplers/0/interpolation", [](json& j) { j["animations"][0]["samplers"][0]["interpolation"] = "SMOOTH"; }},
+  };
+  for (const Case& c : cases) {
+    json j = Base();
+    c.edit(j);
+    const auto out = Check(j);
+    const bool found = std::any_of(out.begin(), out.end(), [&](const Diagnostic& d) { return d.code == c.code && d.jsonPointer == c.pointer; });
+    EXPECT_TRUE(found) << c.code << " at '" << c.pointer << "' not reported; got:" << Dump(out);
+    for (const Diagnostic& d : out) EXPECT_EQ(d.file, "t.gltf");
+  }
+}
+
+TEST(Validator, EachDataRuleReportsItsCodeAndPointer) {
+  struct DataCase {
+    const char* code;
+    const char* pointer;
+    std::function<void(std::vector<unsigned char>&)> edit;
+  };
+  const std::vector<DataCase> cases = {
+      {"ACCESSOR_MAX_MISMATCH", "/accessors/0/max/0", [](std::vector<unsigned char>& b) { const float x = 2; std::memcpy(b.data() + 12, &x, 4); }},
+      {"ACCESSOR_MIN_MISMATCH", "/accessors/0/min/1", [](std::vector<unsigned char>& b) { const float y = -1; std::memcpy(b.data() + 4, &y, 4); }},
+      {"ACCESSOR_INVALID_FLOAT", "/accessors/1", [](std::vector<unsigned char>& b) { const float n = NAN; std::memcpy(b.data() + 40, &n, 4); }},
+      {"ACCESSOR_ANIMATION_INPUT_NON_INCREASING", "/accessors/3", [](std::vector<unsigned char>& b) { const float t = 0; std::memcpy(b.data() + 72, &t, 4); }},
+      {"ACCESSOR_ANIMATION_SAMPLER_OUTPUT_NON_NORMALIZED_QUATERNION", "/accessors/4", [](std::vector<unsigned char>& b) { const float w = 2; std::memcpy(b.data() + 88, &w, 4); }},
+  };
+  for (const DataCase& c : cases) {
+    auto data = BaseData();
+    c.edit(data);
+    const auto out = Check(Base(), &data);
+    const bool found = std::any_of(out.begin(), out.end(), [&](const Diagnostic& d) { return d.code == c.code && d.jsonPointer == c.pointer; });
+    EXPECT_TRUE(found) << c.code << " at '" << c.pointer << "' not reported; got:" << Dump(out);
+  }
+  // A negative first time (the min/max bound updated to match, so only the input rule fires).
+  json j = Base();
+  j["accessors"][3]["min"] = {-1};
+  auto data = BaseData();
+  const float t = -1;
+  std::memcpy(data.data() + 68, &t, 4);
+  const auto out = Check(j, &data);
+  EXPECT_TRUE(std::any_of(out.begin(), out.end(), [](const Diagnostic& d) { return d.code == "ACCESSOR_ANIMATION_INPUT_NEGATIVE" && d.jsonPointer == "/accessors/3"; }))
+      << Dump(out);
+}
+
+TEST(Validator, ALongChainOfChildrenNeedsNoRecursion) {
+  json j = Base();
+  const int n = 100000;
+  for (int i = 0; i < n; ++i) j["nodes"].push_back({{"children", {i + 3 < n + 2 ? i + 3 : 1}}});
+  j["nodes"].back().erase("children");
+  const auto out = Check(j);
+  for (const auto& d : out) EXPECT_NE(d.code, "NODE_LOOP") << d.jsonPointer;
+}
