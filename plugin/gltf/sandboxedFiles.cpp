@@ -1,5 +1,6 @@
 #include "sandboxedFiles.h"
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 
@@ -68,7 +69,7 @@ bool GuardedWrite(std::string* err, const std::string&, const std::vector<unsign
 
 // tinygltf image callback: keep the encoded bytes; decoding happens later, only if used.
 // Images inside a buffer (GLB, bufferView) are kept as views of it, not copied.
-bool StoreEncodedImage(tinygltf::Image* image, const int index, std::string*, std::string*, int, int,
+bool StoreEncodedImage(tinygltf::Image* image, const int index, std::string* err, std::string*, int, int,
                        const unsigned char* bytes, int size, void* user) {
   auto* sink = static_cast<ImageSink*>(user);
   if (index < 0) return false;
@@ -76,12 +77,21 @@ bool StoreEncodedImage(tinygltf::Image* image, const int index, std::string*, st
   auto& e = (*sink->images)[std::size_t(index)];
   const std::size_t n = std::size_t(std::max(size, 0));
   e = {};
+  // Bytes inside a loaded buffer are referenced (a buffer view's image); tinygltf does not
+  // check that the view fits its buffer, so one that starts inside and runs past the end is
+  // refused here. Anything else (a decoded data URI) is tinygltf's own copy.
+  const auto at = reinterpret_cast<std::uintptr_t>(bytes);
   for (const tinygltf::Buffer& b : sink->model->buffers) {
-    if (!b.data.empty() && bytes >= b.data.data() && bytes + n <= b.data.data() + b.data.size()) {
-      e.data = bytes;
-      e.size = n;
-      break;
+    const auto begin = reinterpret_cast<std::uintptr_t>(b.data.data()), end = begin + b.data.size();
+    if (b.data.empty() || at < begin || at >= end) continue;
+    if (n > end - at) {
+      if (err) *err += "image " + std::to_string(index) + ": its buffer view (" + std::to_string(n) + " bytes at byte " + std::to_string(at - begin) +
+                       ") runs past the end of its buffer (" + std::to_string(b.data.size()) + " bytes)\n";
+      return false;
     }
+    e.data = bytes;
+    e.size = n;
+    break;
   }
   if (!e.data) {
     e.owned.assign(bytes, bytes + n);

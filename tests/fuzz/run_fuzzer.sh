@@ -15,9 +15,12 @@ for s in demo quad hierarchy subdiv materials; do "$scenegen" "$s" "$seeds/$s.gl
 # A crash leaves crash-*/leak-*/timeout-*/oom-* files in $findings and a non-zero exit.
 cd "$findings"
 # Full malloc stacks so the third-party suppressions (lsan.supp) can match.
+status=0
 ASAN_OPTIONS="fast_unwind_on_malloc=0:${ASAN_OPTIONS:-}" LSAN_OPTIONS="suppressions=$src/tests/fuzz/lsan.supp:${LSAN_OPTIONS:-}" \
 "$build/bin/hdgltf_fuzz_loader" "$seeds" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=3072 -max_len=262144 \
-  -print_final_stats=1 2>&1 | tail -25
-status=${PIPESTATUS[0]}
+  -print_final_stats=1 > "$build/fuzz.log" 2>&1 || status=$?
+# A finding: the sanitizer's report (its first lines name the fault and the stacks), else the stats.
+if grep -q "^==[0-9]*==ERROR" "$build/fuzz.log"; then sed -n '/^==[0-9]*==ERROR/,/^SUMMARY/p' "$build/fuzz.log" | head -80; fi
+tail -12 "$build/fuzz.log"
 ls "$findings"
 exit "$status"

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <filesystem>
 #include <functional>
 #include <fstream>
@@ -310,6 +311,26 @@ TEST(GltfSceneDelegate, AccessorPastItsBufferViewIsAnError) {
   Error e = LoadError(TriangleGltf([](json& j) { j["accessors"][0]["count"] = 4; }));
   EXPECT_FALSE(e.message.empty());
   EXPECT_EQ(e.file, "test.gltf");
+}
+
+// A GLB image whose buffer view runs past the BIN chunk (found by the fuzz target: tinygltf
+// hands the image callback the view's length unchecked) is an error, not a read past it.
+TEST(GltfSceneDelegate, ImageViewPastItsBufferIsAnError) {
+  const std::vector<std::uint8_t> glb = scenegen::BuildTexturedQuadScene().ToGlb();
+  std::uint32_t jsonLength = 0, binLength = 0;
+  std::memcpy(&jsonLength, glb.data() + 12, 4);
+  json j = json::parse(glb.begin() + 20, glb.begin() + 20 + jsonLength);
+  std::memcpy(&binLength, glb.data() + 20 + jsonLength, 4);
+  const std::vector<std::uint8_t> bin(glb.begin() + 28 + jsonLength, glb.begin() + 28 + jsonLength + binLength);
+  const int view = j["images"][0]["bufferView"];
+  j["bufferViews"][view]["byteLength"] = j["bufferViews"][view]["byteLength"].get<int>() + int(binLength);
+  SceneSource src;
+  src.path = "past.glb";
+  src.bytes = std::make_shared<std::vector<std::uint8_t>>(scenegen::MakeGlb(j.dump(), bin));
+  GltfSceneDelegate d;
+  auto ok = d.Load(src, {});
+  ASSERT_FALSE(ok);
+  EXPECT_NE(ok.error().ToString().find("runs past the end of its buffer"), std::string::npos) << ok.error().ToString();
 }
 
 TEST(GltfSceneDelegate, UnsupportedRequiredExtensionIsAnError) {
