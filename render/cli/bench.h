@@ -27,6 +27,7 @@ struct BenchOptions {
   int exactCubeSize = 128, exactSamples = 64, exactSpecularSamples = 32, exactMsaa = 1;
   // bench scale (scaleBench.cpp)
   long long scaleMax = 1000000;  ///< largest generated scene (nodes)
+  bool scaleEditOnly = false;    ///< only the transform-edit measurement
   // bench batch (batchBench.cpp)
   int batchJobs = 50;            ///< renders (assets cycled, each under its own environment rotation)
   int slurmArray = 0;            ///< > 0: also as a Slurm job array of this many tasks

@@ -64,23 +64,53 @@ Expected<void> Host::UseRenderer() {
   return {};
 }
 
-Range3d Host::ComputeWorldBounds() const {
+Range3d Host::PrimWorldBounds(const PrimPath& id) const {
   Range3d bounds;
-  for (const PrimPath& id : _index->GetRprimIds()) {
-    if (!_scene->GetVisible(id)) continue;
-    const Range3d local = _scene->GetExtent(id);
-    if (local.IsEmpty()) continue;
-    std::vector<glm::dmat4> placements = ComputeInstanceTransforms(*_scene, id);
-    if (placements.empty()) placements.push_back(_scene->GetTransform(id));
-    for (const glm::dmat4& m : placements) {
-      for (int c = 0; c < 8; ++c) {
-        const glm::dvec3 p((c & 1) ? local.max.x : local.min.x, (c & 2) ? local.max.y : local.min.y,
-                           (c & 4) ? local.max.z : local.min.z);
-        bounds.Extend(glm::dvec3(m * glm::dvec4(p, 1.0)));
-      }
+  if (!_scene->GetVisible(id)) return bounds;
+  const Range3d local = _scene->GetExtent(id);
+  if (local.IsEmpty()) return bounds;
+  std::vector<glm::dmat4> placements = ComputeInstanceTransforms(*_scene, id);
+  if (placements.empty()) placements.push_back(_scene->GetTransform(id));
+  for (const glm::dmat4& m : placements) {
+    for (int c = 0; c < 8; ++c) {
+      const glm::dvec3 p((c & 1) ? local.max.x : local.min.x, (c & 2) ? local.max.y : local.min.y, (c & 4) ? local.max.z : local.min.z);
+      bounds.Extend(glm::dvec3(m * glm::dvec4(p, 1.0)));
     }
   }
   return bounds;
+}
+
+Range3d Host::ComputeWorldBounds() const {
+  const ChangeTracker& tracker = _index->GetChangeTracker();
+  if (_boundsSerial == _index->GetSerial() && _boundsState == tracker.GetSceneStateVersion()) return _bounds;
+  bool rebuilt = _boundsSerial != _index->GetSerial();
+  if (!rebuilt) {
+    // Since the last render only marked prims can have moved; a prim inserted or removed
+    // changes the count, and then every box is recomputed.
+    using B = RprimDirtyBits;
+    const DirtyBits placement = B::DirtyTransform | B::DirtyVisibility | B::DirtyExtent | B::DirtyPoints | B::DirtyInstancer |
+                                B::DirtyInstanceIndex | B::DirtyTopology;
+    for (const PrimPath& id : tracker.GetDirtyPrims(PrimKind::Rprim)) {
+      if (tracker.GetDirtyBits(PrimKind::Rprim, id) & placement) _primBounds[id] = PrimWorldBounds(id);
+    }
+    rebuilt = _primBounds.size() != _index->GetRprimCount();
+  }
+  if (rebuilt) {
+    const std::vector<PrimPath> ids = _index->GetRprimIds();
+    _primBounds.clear();
+    _primBounds.reserve(ids.size());
+    for (const PrimPath& id : ids) _primBounds.emplace(id, PrimWorldBounds(id));
+  }
+  _bounds = Range3d();
+  for (const auto& [id, box] : _primBounds) {
+    if (!box.IsEmpty()) {
+      _bounds.Extend(box.min);
+      _bounds.Extend(box.max);
+    }
+  }
+  _boundsSerial = _index->GetSerial();
+  _boundsState = tracker.GetSceneStateVersion();
+  return _bounds;
 }
 
 Expected<PrimPath> Host::ResolveCamera(const std::string& spec) const {
@@ -204,6 +234,8 @@ Expected<Frame> Host::Render(const RenderOptions& options) {
   if (!_task) _task = std::make_unique<RenderTask>(params);
   else _task->SetParams(params);
   _engine.Execute(*_index, {_task.get()});
+  // The sync consumed the dirty bits the bounds were brought up to date with.
+  if (_boundsState != 0) _boundsState = _index->GetChangeTracker().GetSceneStateVersion();
   {
     // An environment that could not be read fails the render (the delegate reports it).
     const auto stats = _renderer->GetRenderStats();

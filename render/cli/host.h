@@ -5,6 +5,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -85,11 +86,14 @@ class Host {
   RenderDelegate* GetRenderDelegate() const { return _renderer.get(); }
   RenderIndex* GetRenderIndex() const { return _index.get(); }
   const std::string& GetSceneDelegateType() const { return _sceneType; }
-  /// World-space bounds of every visible rprim.
+  /// World-space bounds of every visible rprim. Cached per prim: a render after an edit
+  /// recomputes only the prims the change tracker lists as dirty (transform, visibility,
+  /// extent, points, instancing), then unions the cached boxes.
   Range3d ComputeWorldBounds() const;
 
  private:
   Expected<PrimPath> ResolveCamera(const std::string& spec) const;
+  Range3d PrimWorldBounds(const PrimPath& id) const;
 
   PluginRegistry& _registry;
   std::unique_ptr<SceneDelegate> _scene;
@@ -99,6 +103,11 @@ class Host {
   Engine _engine;
   std::string _sceneType;
   std::string _file;
+  // ComputeWorldBounds's cache: per rprim, its world box; valid for the index of serial
+  // _boundsSerial while the tracker's scene state is _boundsState (after the last sync).
+  mutable std::unordered_map<PrimPath, Range3d> _primBounds;
+  mutable Range3d _bounds;
+  mutable std::uint64_t _boundsSerial = 0, _boundsState = 0;
 };
 
 }  // namespace hdgltf::cli

@@ -247,6 +247,7 @@ int main(int argc, char** argv) {
   bench->add_option("--slurm-array", benchOptions.slurmArray, "batch: also as a Slurm job array of N tasks (a running cluster; testenv/slurm/bench.sh)")->check(CLI::Range(1, 1000));
   bench->add_option("--slurm-script", benchOptions.slurmScript, "batch: the sbatch script for --slurm-array (testenv/slurm/render-array.sbatch)");
   bench->add_option("--scale-max", benchOptions.scaleMax, "scale: largest generated scene in nodes (10^3 steps of 10x)")->capture_default_str()->check(CLI::Range(1000LL, 10000000LL));
+  bench->add_flag("--scale-edit-only", benchOptions.scaleEditOnly, "scale: only the transform edits in the 10^5-node scene (no sweep)");
   bench->add_option("--max-level", benchOptions.maxLevel, "highest refinement level")->capture_default_str()->check(CLI::Range(1, 8));
   bench->add_option("--repeats", benchOptions.repeats, "runs per measurement (the median is reported)")->capture_default_str()->check(CLI::Range(1, 1000));
   bench->add_option("--input", benchOptions.input, "subdivision: also sweep this asset's largest mesh (Loop); load: measure this asset and 1..64 copies of it");

@@ -173,10 +173,10 @@ void Plot(const std::vector<Row>& rows, const std::vector<std::string>& series, 
 struct EditResult {
   bool ok = false;
   std::string error;
-  double firstMs = 0, againMs = 0, editMs = 0;
+  double firstMs = 0, againMs = 0, editMs = 0;  // medians over the edits
   std::size_t synced = 0;
   int meshesUploaded = 0, batchBuilds = 0;
-  double instancesUpdated = 0;
+  double instancesUpdated = 0, redrawnPixels = 0;
 };
 
 double StatOf(RenderDelegate& d, const char* key) {
@@ -187,8 +187,12 @@ double StatOf(RenderDelegate& d, const char* key) {
   return ValueGetOr(it->second, 0.0);
 }
 
-// One transform edit in a flat scene of `nodes`: the re-render's cost and what it touched.
-EditResult MeasureEdit(const fs::path& scene, int width, int height) {
+// Transform edits in a flat scene of `nodes` (`kEdits` of them, each moving a node near the
+// middle of the grid within its instance cell and inside the scene's bounds, so the
+// automatic camera stays): the re-render's cost and what it touched, with the render
+// delegate's incremental redraw on or off.
+EditResult MeasureEdit(const fs::path& scene, std::int64_t nodes, int width, int height, bool incremental) {
+  constexpr int kEdits = 7;
   EditResult r;
   Host host(PluginRegistry::GetInstance());
   SceneSource src;
@@ -199,25 +203,38 @@ EditResult MeasureEdit(const fs::path& scene, int width, int height) {
   const auto t0 = Clock::now();
   if (auto ok = host.Open(src, {}); !ok) return r.error = ok.error().ToString(), r;
   if (auto ok = host.CreateRenderer(); !ok) return r.error = ok.error().ToString(), r;
+  host.GetRenderDelegate()->SetRenderSetting(Token("incrementalRedraw"), incremental);
   if (auto f = host.Render(opts); !f) return r.error = f.error().ToString(), r;
   r.firstMs = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-  // The same frame again, nothing changed: the floor a re-render cannot go below here
-  // (rasterizing every visible triangle, the readback, the host's automatic framing).
-  const auto ta = Clock::now();
-  if (auto f = host.Render(opts); !f) return r.error = f.error().ToString(), r;
-  r.againMs = std::chrono::duration<double, std::milli>(Clock::now() - ta).count();
   RenderDelegate& d = *host.GetRenderDelegate();
   const double uploads = StatOf(d, "meshesUploaded"), builds = StatOf(d, "batchBuilds"), updated = StatOf(d, "instancesUpdated");
-  const auto t1 = Clock::now();
-  if (auto ok = host.GetSceneDelegate()->SetNodeLocalTransform("n0", glm::translate(glm::dmat4(1.0), glm::dvec3(0.25, 0.1, 0.0))); !ok) {
-    return r.error = ok.error().ToString(), r;
+  const std::int64_t side = std::int64_t(std::ceil(std::sqrt(double(nodes))));
+  std::vector<double> again, edit;
+  for (int e = 0; e < kEdits; ++e) {
+    // The same frame again, nothing changed: the floor a re-render cannot go below here.
+    const auto ta = Clock::now();
+    if (auto f = host.Render(opts); !f) return r.error = f.error().ToString(), r;
+    again.push_back(std::chrono::duration<double, std::milli>(Clock::now() - ta).count());
+    std::int64_t col = side / 2 + 3 * e, row = std::min(side / 2 + e, (nodes - 1) / side - 1);
+    while (col % 32 == 0 || col % 32 == 31) --col;
+    while (row % 32 == 0 || row % 32 == 31) --row;
+    const std::string node = "n" + std::to_string(row * side + col);
+    const auto t1 = Clock::now();
+    if (auto ok = host.GetSceneDelegate()->SetNodeLocalTransform(
+            node, glm::translate(glm::dmat4(1.0), glm::dvec3(double(col) + 0.25, -double(row) + 0.1, 0.0)));
+        !ok) {
+      return r.error = ok.error().ToString(), r;
+    }
+    r.synced = host.GetRenderIndex()->GetChangeTracker().GetDirtyPrims(PrimKind::Rprim).size();
+    if (auto f = host.Render(opts); !f) return r.error = f.error().ToString(), r;
+    edit.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t1).count());
+    r.redrawnPixels = StatOf(d, "redrawnPixels");
   }
-  r.synced = host.GetRenderIndex()->GetChangeTracker().GetDirtyPrims(PrimKind::Rprim).size();
-  if (auto f = host.Render(opts); !f) return r.error = f.error().ToString(), r;
-  r.editMs = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
+  r.againMs = Median(again);
+  r.editMs = Median(edit);
   r.meshesUploaded = int(StatOf(d, "meshesUploaded") - uploads);
   r.batchBuilds = int(StatOf(d, "batchBuilds") - builds);
-  r.instancesUpdated = StatOf(d, "instancesUpdated") - updated;
+  r.instancesUpdated = (StatOf(d, "instancesUpdated") - updated) / kEdits;
   r.ok = true;
   return r;
 }
@@ -241,7 +258,7 @@ int RunScaleBench(const BenchOptions& o) {
   std::vector<Row> rows;
   std::vector<std::string> names;
   for (const Series& s : series) names.push_back(s.name);
-  for (const Series& s : series) {
+  for (const Series& s : o.scaleEditOnly ? std::vector<Series>() : series) {
     for (std::int64_t n = 1000; n <= o.scaleMax; n *= 10) {
       scenegen::ScaleSceneSpec spec = s.spec;
       spec.nodes = n;
@@ -263,7 +280,7 @@ int RunScaleBench(const BenchOptions& o) {
     }
   }
   std::ostringstream t;
-  t << "| series | nodes | info s | info µs/node | info peak MiB | render " << o.width << "² s | render µs/node | render peak MiB | render KiB/node |\n"
+  if (!rows.empty()) t << "| series | nodes | info s | info µs/node | info peak MiB | render " << o.width << "² s | render µs/node | render peak MiB | render KiB/node |\n"
     << "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   int status = 0;
   for (const Row& r : rows) {
@@ -282,9 +299,9 @@ int RunScaleBench(const BenchOptions& o) {
                   cell(r.render, "%.2f", 1024.0 * r.render.peakMiB / double(r.nodes)).c_str());
     t << buf;
   }
-  t << "\nLog-log slope of wall time against nodes (1 = constant time per node; fitted over 10^4..10^" << int(std::log10(double(o.scaleMax)) + 0.5)
+  if (!rows.empty()) t << "\nLog-log slope of wall time against nodes (1 = constant time per node; fitted over 10^4..10^" << int(std::log10(double(o.scaleMax)) + 0.5)
     << ", where the fixed start-up cost no longer dominates):\n\n| series | info slope | render slope |\n|---|---:|---:|\n";
-  for (const std::string& name : names) {
+  for (const std::string& name : rows.empty() ? std::vector<std::string>() : names) {
     std::vector<const Row*> sel;
     for (const Row& r : rows) {
       if (r.series == name && r.nodes >= 10000) sel.push_back(&r);
@@ -298,26 +315,30 @@ int RunScaleBench(const BenchOptions& o) {
     scenegen::ScaleSceneSpec spec{H::Flat, std::min<std::int64_t>(100000, o.scaleMax), 1, 1, 8};
     const fs::path file = tmp / "edit.gltf";
     scenegen::WriteScaleScene(spec, file.string());
-    const EditResult e = MeasureEdit(file, o.width, o.height);
-    if (!e.ok) {
-      std::fprintf(stderr, "hdgltf: bench scale: edit: %s\n", e.error.c_str());
-      status = 1;
-    } else {
+    t << "\nTransform edits in the " << spec.nodes << "-node flat scene (in one process, " << o.width << "x" << o.height
+      << ", 4x MSAA; medians of 7 edits, each of a node near the grid's middle, and of the frames before them):\n\n"
+      << "| redraw | first render (load included) | unchanged frame | re-render after an edit | edit / first | pixels redrawn | "
+         "rprims synced | geometry uploads | batch rebuilds | instance records per edit |\n"
+      << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+    for (bool incremental : {true, false}) {
+      const EditResult e = MeasureEdit(file, spec.nodes, o.width, o.height, incremental);
+      if (!e.ok) {
+        std::fprintf(stderr, "hdgltf: bench scale: edit: %s\n", e.error.c_str());
+        status = 1;
+        continue;
+      }
       char buf[512];
-      std::snprintf(buf, sizeof buf,
-                    "\nOne transform edit in the %lld-node flat scene (in one process, %dx%d, 4x MSAA): first render (load included) "
-                    "%.0f ms; the same frame again with nothing changed %.1f ms; re-render after the edit %.1f ms (**%.2f %%** of the "
-                    "first; the edit itself %+.1f ms over the unchanged frame); rprims synced %zu, geometry uploads %d, batch "
-                    "rebuilds %d, instance records rewritten %.0f.\n",
-                    (long long)spec.nodes, o.width, o.height, e.firstMs, e.againMs, e.editMs, 100.0 * e.editMs / std::max(1e-9, e.firstMs),
-                    e.editMs - e.againMs, e.synced, e.meshesUploaded, e.batchBuilds, e.instancesUpdated);
+      std::snprintf(buf, sizeof buf, "| %s | %.0f ms | %.1f ms | %.1f ms | **%.2f %%** | %.0f | %zu | %d | %d | %.0f |\n",
+                    incremental ? "incremental (default)" : "full (`incrementalRedraw` off)", e.firstMs, e.againMs, e.editMs,
+                    100.0 * e.editMs / std::max(1e-9, e.firstMs), e.redrawnPixels, e.synced, e.meshesUploaded, e.batchBuilds,
+                    e.instancesUpdated);
       t << buf;
     }
   }
   fs::remove_all(tmp, ec);
   std::printf("%s", t.str().c_str());
   if (!o.table.empty()) std::ofstream(o.table) << t.str();
-  if (!o.plot.empty()) Plot(rows, names, o.plot);
+  if (!o.plot.empty() && !rows.empty()) Plot(rows, names, o.plot);
   return status;
 }
 

@@ -5,7 +5,7 @@ add_library(hdgltf_shadergen STATIC shaderGen.cpp lightingGlsl.cpp programKeys.c
 target_include_directories(hdgltf_shadergen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hdgltf_shadergen PUBLIC hdgltf::schema PRIVATE TBB::tbb hdgltf_warnings)
 
-add_library(hdgltf_gl_core STATIC eglContext.cpp glRenderDelegate.cpp glPrims.cpp glEnvironmentBinding.cpp glRenderPass.cpp glGeometry.cpp glBatches.cpp glDisplayTransform.cpp glShader.cpp environment.cpp)
+add_library(hdgltf_gl_core STATIC eglContext.cpp glRenderDelegate.cpp glPrims.cpp glEnvironmentBinding.cpp glRenderPass.cpp glGeometry.cpp glBatches.cpp glRedraw.cpp glDisplayTransform.cpp glShader.cpp environment.cpp)
 target_include_directories(hdgltf_gl_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hdgltf_gl_core PUBLIC hdgltf::schema hdgltf_shadergen hdgltf_color hdgltf_osd_core PkgConfig::EPOXY PRIVATE hdgltf_io hdgltf_warnings)
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "glBatches.h"
 #include "hdgltf/schema/tokens.h"
 
 namespace hdgltf::gl {
@@ -133,6 +134,7 @@ void GlMesh::Sync(SceneDelegate* delegate, RenderParam* renderParam, DirtyBits* 
     _color0 = ValueGetOr(delegate->Get(id, pv.color0), ValueArray<glm::vec4>());
     _geometryDirty = true;
   }
+  const Range3d before = TransformedBounds(_extent, _transform);  // where it was drawn
   if (bits & B::DirtyTransform) _transform = delegate->GetTransform(id);
   if (bits & (B::DirtyTransform | B::DirtyInstancer | B::DirtyInstanceIndex)) _instances = ComputeInstanceTransforms(*delegate, id);
   if (bits & B::DirtyExtent) _extent = delegate->GetExtent(id);
@@ -188,7 +190,7 @@ void GlMesh::Sync(SceneDelegate* delegate, RenderParam* renderParam, DirtyBits* 
   if (auto* gp = static_cast<GlRenderParam*>(renderParam)) {
     const bool instanced = !_instances.empty() || (bits & (B::DirtyInstancer | B::DirtyInstanceIndex));
     if ((bits & ~DirtyBits(B::DirtyTransform)) || _geometryDirty || instanced) gp->MarkDrawChanged();
-    else if (bits & B::DirtyTransform) gp->MarkMoved(this);
+    else if (bits & B::DirtyTransform) gp->MarkMoved(this, before);
   }
   if (_geometryDirty) {
     const std::size_t n = _points.size();
@@ -213,6 +215,8 @@ void GlMesh::Sync(SceneDelegate* delegate, RenderParam* renderParam, DirtyBits* 
 
 bool GlRenderBuffer::Allocate(int width, int height, AovFormat format, bool multiSampled) {
   if (width <= 0 || height <= 0 || width > 16384 || height > 16384) return false;
+  // The same description keeps the texture and its pixels (an incremental redraw adds to them).
+  if (_texture && width == _width && height == _height && format == _format && multiSampled == _multiSampled) return true;
   _width = width;
   _height = height;
   _format = format;

@@ -109,11 +109,13 @@ std::vector<RenderSettingDescriptor> GlRenderDelegate::GetRenderSettingDescripto
           {"Upload textures only from the finest mip level the view can sample (the image is unchanged)", t.skipUnsampledTextureLevels, true},
           {"Store raw textures read in one or two channels as R/RG (the image is unchanged)", t.packTextureChannels, true},
           {"Draw opaque and mask prims that share geometry and material as instanced batches (the image is unchanged)", Token("drawBatching"), true},
-          {"Skip prims and batches whose bounds lie outside the view frustum (the image is unchanged)", Token("frustumCulling"), true}};
+          {"Skip prims and batches whose bounds lie outside the view frustum (the image is unchanged)", Token("frustumCulling"), true},
+          {"After transform edits alone, redraw only the pixels the moved prims covered or cover (the image is unchanged)", Token("incrementalRedraw"), true}};
 }
 
 bool GlRenderDelegate::BatchesDraws() const { return ValueGetOr(GetRenderSetting(Token("drawBatching"), true), true); }
 bool GlRenderDelegate::CullsToFrustum() const { return ValueGetOr(GetRenderSetting(Token("frustumCulling"), true), true); }
+bool GlRenderDelegate::RedrawsIncrementally() const { return ValueGetOr(GetRenderSetting(Token("incrementalRedraw"), true), true); }
 
 std::map<std::string, Value> GlRenderDelegate::GetRenderStats() const {
   return {{"programsCompiled", int(_programsCompiled)},
@@ -129,6 +131,8 @@ std::map<std::string, Value> GlRenderDelegate::GetRenderStats() const {
           {"batchesBuilt", double(_batchesBuilt)},
           {"batchBuilds", int(_batchBuilds)},
           {"instancesUpdated", double(_instancesUpdated)},
+          {"redrawnPixels", double(_redrawnPixels)},
+          {"incrementalFrames", double(_incrementalFrames)},
           {"geometriesShared", double(_geometriesShared)},
           {"geometriesLive", int(_geometries.LiveCount())},
           {"textureBinds", int(_textureBinds)},

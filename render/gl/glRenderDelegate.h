@@ -51,15 +51,19 @@ struct GlRenderParam : RenderParam {
   // rewrites those instances only). Sync runs in parallel: both are thread safe.
   std::atomic<std::uint64_t> drawVersion{1};
   std::mutex movedMutex;
-  std::vector<GlMesh*> moved;     // since the last trim (CommitResources after a version change)
+  struct Moved {
+    GlMesh* mesh;
+    Range3d before;  // its world bounds before the move (incremental redraw)
+  };
+  std::vector<Moved> moved;       // since the last trim (CommitResources after a version change)
   std::uint64_t movedBase = 0;    // sequence number of moved[0]
   void MarkDrawChanged() { drawVersion.fetch_add(1, std::memory_order_relaxed); }
   /// Makes the delegate's context current (prims free GL objects in Finalize and their
   /// destructors, while another delegate's context may be current).
   std::function<void()> makeCurrent;
-  void MarkMoved(GlMesh* m) {
+  void MarkMoved(GlMesh* m, const Range3d& before) {
     std::lock_guard lock(movedMutex);
-    moved.push_back(m);
+    moved.push_back({m, before});
     // Bounded: past a million entries (edits that never change membership) the passes
     // rebuild instead, and the next commit empties the log.
     if (moved.size() > (std::size_t(1) << 20)) MarkDrawChanged();
@@ -164,6 +168,7 @@ class GlRenderBuffer : public RenderBuffer {
   bool _multiSampled = false;
   TextureHandle _texture;  // resolved single-sample pixels
   std::vector<std::uint8_t> _cpu;
+  std::uint64_t _drawnStamp = 0;  // the frame (GlRenderDelegate::NextFrameStamp) that last drew it
 };
 
 struct GlProgram {
@@ -241,6 +246,15 @@ class GlRenderDelegate : public RenderDelegate {
   bool BatchesDraws() const;
   /// Render setting frustumCulling (default on).
   bool CullsToFrustum() const;
+  /// Render setting incrementalRedraw (default on): glRedraw.h.
+  bool RedrawsIncrementally() const;
+  /// A frame drew `pixels` pixels of `total`; `incremental`: only what moved (glRedraw.h).
+  /// A number per frame drawn by any pass of this delegate (render buffers record theirs).
+  std::uint64_t NextFrameStamp() { return ++_frameStamps; }
+  void CountRedraw(std::size_t pixels, bool incremental) {
+    _redrawnPixels = pixels;
+    _incrementalFrames += incremental;
+  }
   GlRenderParam& Param() { return _param; }
   void CountTextureBind() { ++_textureBinds; }
   /// Records an error once (shown by hosts through GetRenderStats()["errors"]).
@@ -322,6 +336,7 @@ class GlRenderDelegate : public RenderDelegate {
   GlGeometryCache _geometries;
   std::uint64_t _committedVersion = 0;  // _param.drawVersion at the last full commit
   std::uint64_t _geometriesShared = 0, _instancesDrawn = 0, _instancesCulled = 0, _batchesBuilt = 0, _batchBuilds = 0, _instancesUpdated = 0;
+  std::uint64_t _redrawnPixels = 0, _incrementalFrames = 0, _frameStamps = 0;
   std::uint64_t _programsCompiled = 0, _texturesUploaded = 0, _textureBytesUploaded = 0, _textureLevelsSkipped = 0, _texturesPacked = 0, _meshesUploaded = 0, _drawCalls = 0, _textureBinds = 0;
 };
 

@@ -16,8 +16,8 @@
 namespace hdgltf::gl {
 namespace {
 
-void AllocateTexture(GlRenderBuffer& rb) {
-  if (rb._texture) return;
+bool AllocateTexture(GlRenderBuffer& rb) {
+  if (rb._texture) return false;
   GLuint t = 0;
   glGenTextures(1, &t);
   rb._texture.Reset(t);
@@ -33,6 +33,7 @@ void AllocateTexture(GlRenderBuffer& rb) {
   }
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  return true;
 }
 
 glm::mat4 ToFloat(const glm::dmat4& m) { return glm::mat4(m); }
@@ -62,8 +63,9 @@ void SetUniform(GlProgram& p, const CompiledNetwork::Uniform& u, const glm::mat3
 
 }  // namespace
 
-void GlRenderPass::EnsureTargets(int width, int height, int samples, const AovBindingVector& aovs) {
+bool GlRenderPass::EnsureTargets(int width, int height, int samples, const AovBindingVector& aovs) {
   const auto& a = AovTokens();
+  const GlRenderBuffer* before[5] = {_color, _normal, _primId, _depth, _displayColor};
   _color = _normal = _primId = _depth = _displayColor = nullptr;
   for (const AovBinding& b : aovs) {
     auto* rb = dynamic_cast<GlRenderBuffer*>(b.renderBuffer);
@@ -74,10 +76,13 @@ void GlRenderPass::EnsureTargets(int width, int height, int samples, const AovBi
     else if (b.aovName == a.depth) _depth = rb;
     else if (b.aovName == a.displayColor) _displayColor = rb;
   }
+  const GlRenderBuffer* now[5] = {_color, _normal, _primId, _depth, _displayColor};
+  bool created = !std::equal(before, before + 5, now);
   for (GlRenderBuffer* rb : {_color, _normal, _primId, _depth, _displayColor}) {
-    if (rb) AllocateTexture(*rb);
+    if (rb) created = AllocateTexture(*rb) || created;
   }
   const bool sizeChanged = width != _width || height != _height || samples != _samples;
+  created = created || sizeChanged;
   _width = width;
   _height = height;
   _samples = samples;
@@ -123,7 +128,9 @@ void GlRenderPass::EnsureTargets(int width, int height, int samples, const AovBi
     glBindRenderbuffer(GL_RENDERBUFFER, d);
     glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT32F, width, height);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, d);
+    created = true;
   }
+  return created;
 }
 
 std::vector<GlRenderPass::Draw> GlRenderPass::CollectDraws() const {
@@ -148,12 +155,12 @@ std::vector<GlRenderPass::Draw> GlRenderPass::CollectDraws() const {
   return draws;
 }
 
-void GlRenderPass::UpdateDrawLists() {
+bool GlRenderPass::UpdateDrawLists() {
   GlRenderParam& param = _delegate.Param();
   const std::uint64_t version = param.drawVersion.load();
   const std::uint64_t settings = _delegate.GetRenderSettingsVersion();
   bool rebuild = version != _builtVersion || settings != _builtSettings;
-  std::vector<GlMesh*> moved;
+  std::vector<GlRenderParam::Moved> moved;
   if (!rebuild) {
     std::lock_guard lock(param.movedMutex);
     if (_movedApplied < param.movedBase) {
@@ -165,7 +172,9 @@ void GlRenderPass::UpdateDrawLists() {
   }
   if (!rebuild) {
     std::size_t updated = 0;
-    for (GlMesh* m : moved) {
+    for (const auto& [m, before] : moved) {
+      _damage.push_back(before);
+      _damage.push_back(TransformedBounds(m->_extent, m->_transform));
       auto it = _slots.find(m);
       if (it == _slots.end()) continue;  // a blend draw or an unbatched one: read in place
       for (const auto& [batch, slot] : it->second) {
@@ -174,7 +183,7 @@ void GlRenderPass::UpdateDrawLists() {
       }
     }
     _delegate.CountInstancesUpdated(updated);
-    if (!rebuild) return;
+    if (!rebuild) return false;
   }
   _builtVersion = version;
   _builtSettings = settings;
@@ -196,9 +205,10 @@ void GlRenderPass::UpdateDrawLists() {
     }
     _delegate.CountBatchesBuilt(_batches.size());
   }
+  return true;
 }
 
-void GlRenderPass::PrepareTextures(const RenderPassState& state, const std::vector<Draw>& draws, int width, int height) {
+bool GlRenderPass::PrepareTextures(const RenderPassState& state, const std::vector<Draw>& draws, int width, int height) {
   const auto& types = PrimTypeTokens();
   const bool skip = _delegate.SkipsUnsampledTextureLevels();
   std::map<GlTexture*, int> finest;  // ordered by address only for the loop below; uploads are independent
@@ -247,38 +257,27 @@ void GlRenderPass::PrepareTextures(const RenderPassState& state, const std::vect
       channels[tex] |= slot.channels;
     }
   }
+  bool uploaded = false;
   for (const auto& [tex, level] : finest) {
     const std::uint8_t read = channels[tex];
     // A new view may need finer levels, an edited material more channels: upload again.
     if (tex->_needsUpload || tex->_uploadedBase < 0 || level < tex->_uploadedBase || (read & ~tex->_uploadedChannels)) {
       _delegate.UploadTexture(*tex, std::min(level, tex->_uploadedBase < 0 ? level : tex->_uploadedBase), read);
+      uploaded = true;
     }
   }
+  return uploaded;
 }
 
-void GlRenderPass::DrawScene(const RenderPassState& state, bool colorPass) {
+std::vector<GlRenderPass::LightUniforms> GlRenderPass::CollectLights(const RenderPassState& state) const {
   const auto& types = PrimTypeTokens();
-  // Camera-relative matrices: world -> camera-relative world is a translation by -eye in
-  // double precision; the view keeps only its rotation.
   const glm::dvec3 eye = state.cameraPosition;
-  // Everything shaded is in the working space: light and environment colors move there.
   const glm::mat3 toWorking = _delegate.ToWorking();
-  glm::dmat4 viewRotation = state.viewMatrix;
-  viewRotation[3] = glm::dvec4(0, 0, 0, 1);
-  const glm::mat4 viewRotProj = ToFloat(state.projectionMatrix * viewRotation);
-
-  // Lights: scene lights, else (setting) one default key light.
-  struct LightU {
-    int type;
-    glm::vec3 color, position, direction;
-    float range;
-    glm::vec2 cone;
-  };
-  std::vector<LightU> lights;
+  std::vector<LightUniforms> lights;
   for (const PrimPath& id : _index.GetSprimIds(types.light)) {
     auto* l = dynamic_cast<Light*>(_index.GetSprim(types.light, id));
     if (!l || int(lights.size()) >= kMaxLights) continue;
-    LightU u;
+    LightUniforms u;
     u.type = l->type == Light::Type::Directional ? 0 : l->type == Light::Type::Point ? 1 : 2;
     u.color = toWorking * (l->color * l->intensity);
     u.position = glm::vec3(glm::dvec3(l->transform[3]) - eye);
@@ -297,6 +296,21 @@ void GlRenderPass::DrawScene(const RenderPassState& state, bool colorPass) {
   if (lights.empty() && ValueGetOr(defaultLighting, true) && !userEnvironment) {
     lights.push_back({0, toWorking * glm::vec3(2.5f), glm::vec3(0.0f), glm::normalize(glm::vec3(-0.4f, -0.8f, -0.45f)), 0.0f, {1, 0}});
   }
+  return lights;
+}
+
+void GlRenderPass::DrawScene(const RenderPassState& state, bool colorPass) {
+  const auto& types = PrimTypeTokens();
+  // Camera-relative matrices: world -> camera-relative world is a translation by -eye in
+  // double precision; the view keeps only its rotation.
+  const glm::dvec3 eye = state.cameraPosition;
+  // Everything shaded is in the working space: light and environment colors move there.
+  const glm::mat3 toWorking = _delegate.ToWorking();
+  glm::dmat4 viewRotation = state.viewMatrix;
+  viewRotation[3] = glm::dvec4(0, 0, 0, 1);
+  const glm::mat4 viewRotProj = ToFloat(state.projectionMatrix * viewRotation);
+
+  const std::vector<LightUniforms>& lights = _lights;
 
   // Blend draws sorted back to front (most negative view z first); ties keep path order.
   const glm::dmat4 viewProjection = state.projectionMatrix * state.viewMatrix;
@@ -362,11 +376,17 @@ void GlRenderPass::DrawScene(const RenderPassState& state, bool colorPass) {
     return triangles ? GLenum(GL_TRIANGLES) : mesh._kind == PrimitiveKind::Lines ? GLenum(GL_LINES) : GLenum(GL_POINTS);
   };
   constexpr GLuint kModel = 8, kNormal = 12, kPrimId = 15;
-  auto drawOne = [&](const Draw& d) {
-    if (cull && OutsideFrustum(TransformedBounds(d.mesh->_extent, *d.transform), viewProjection)) {
-      _delegate.CountCulled(1);
-      return;
+  // Outside the view (counted as culled), or outside the rectangle an incremental redraw
+  // draws (not counted: it is drawn, in the frames that hold its pixels).
+  auto skip = [&](const Range3d& bound, std::size_t instances) {
+    if (cull && OutsideFrustum(bound, viewProjection)) {
+      _delegate.CountCulled(instances);
+      return true;
     }
+    return _redrawFrustum && OutsideFrustum(bound, *_redrawFrustum);
+  };
+  auto drawOne = [&](const Draw& d) {
+    if ((cull || _redrawFrustum) && skip(TransformedBounds(d.mesh->_extent, *d.transform), 1)) return;
     GlProgram* program = _delegate.ProgramFor(*d.material, *d.mesh);
     if (!program || !program->program) return;
     bindMaterial(program, *d.material);
@@ -382,10 +402,7 @@ void GlRenderPass::DrawScene(const RenderPassState& state, bool colorPass) {
     _delegate.CountDraw();
   };
   auto drawBatch = [&](const DrawBatch& b) {
-    if (cull && OutsideFrustum(b.bound, viewProjection)) {
-      _delegate.CountCulled(b.members.size());
-      return;
-    }
+    if (skip(b.bound, b.members.size())) return;
     GlProgram* program = _delegate.ProgramFor(*b.material, *b.mesh);
     if (!program || !program->program) return;
     bindMaterial(program, *b.material);
@@ -472,11 +489,11 @@ void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector&
   if (samples < requested) {
     _delegate.ReportError("MSAA " + std::to_string(requested) + " is more than this GL driver supports; using " + std::to_string(samples));
   }
-  EnsureTargets(width, height, samples, aovs);
+  const bool created = EnsureTargets(width, height, samples, aovs);
   // Collected once per Execute: the MSAA id pass and the reference frames (their jitter
   // moves only the projection) draw the same list.
-  UpdateDrawLists();
-  PrepareTextures(state, _draws, width, height);
+  const bool rebuilt = UpdateDrawLists();
+  const bool uploaded = PrepareTextures(state, _draws, width, height);
   const glm::vec4 clear = ValueGetOr(_delegate.GetRenderSetting(RenderSettingsTokens().clearColor, glm::vec4(0.0f)), glm::vec4(0.0f));
   glm::dmat4 viewRotation = state.viewMatrix;
   viewRotation[3] = glm::dvec4(0, 0, 0, 1);
@@ -484,6 +501,43 @@ void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector&
   // The environment (cached across frames until a setting changes), bound to its units.
   if (auto ok = _delegate.PrepareEnvironment(); !ok) _delegate.ReportError(ok.error().ToString());
   _delegate.Environment().Bind(_delegate.EnvironmentUnit());
+  _lights = CollectLights(state);
+
+  // Incremental redraw: the same frame but for moved prims draws only their rectangle.
+  FrameKey key{state.viewMatrix, state.projectionMatrix, state.cameraPosition, width, height, samples, _builtVersion,
+               _delegate.GetRenderSettingsVersion(), &_delegate.Environment(), {}};
+  for (const LightUniforms& l : _lights) {
+    key.lights.insert(key.lights.end(), {float(l.type), l.color.x, l.color.y, l.color.z, l.position.x, l.position.y, l.position.z,
+                                         l.direction.x, l.direction.y, l.direction.z, l.range, l.cone.x, l.cone.y});
+  }
+  // Every target still holds this pass's last frame (no other pass drew into it since).
+  bool ours = true;
+  for (const GlRenderBuffer* rb : {_color, _normal, _primId, _depth, _displayColor}) ours = ours && (!rb || rb->_drawnStamp == _lastStamp);
+  std::optional<PixelRect> rect;
+  if (_haveLast && ours && !created && !rebuilt && !uploaded && key == _lastKey && _delegate.ReferenceSamples() == 0 &&
+      _delegate.RedrawsIncrementally()) {
+    rect = DamageRect(_damage, state.projectionMatrix * state.viewMatrix, width, height);
+    // Past half the frame a rectangle saves little.
+    if (rect && 2 * std::int64_t(rect->z - rect->x) * (rect->w - rect->y) > std::int64_t(width) * height) rect.reset();
+  }
+  _damage.clear();
+  _lastKey = std::move(key);
+  _haveLast = true;
+  _lastStamp = _delegate.NextFrameStamp();
+  for (GlRenderBuffer* rb : {_color, _normal, _primId, _depth, _displayColor}) {
+    if (rb) rb->_drawnStamp = _lastStamp;
+  }
+  if (rect && (rect->z <= rect->x || rect->w <= rect->y)) {
+    _delegate.CountRedraw(0, true);  // nothing that moved is in view: every pixel stands
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    return;
+  }
+  _delegate.CountRedraw(rect ? std::size_t(rect->z - rect->x) * std::size_t(rect->w - rect->y) : std::size_t(width) * height, bool(rect));
+  if (rect) {
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(rect->x, rect->y, rect->z - rect->x, rect->w - rect->y);
+    _redrawFrustum = SubFrustum(state.projectionMatrix * state.viewMatrix, *rect, width, height);
+  }
 
   auto clearAndBackground = [&](bool withBackground) {
     const GLenum bufs[3] = {GLenum(_color ? GL_COLOR_ATTACHMENT0 : GL_NONE), GLenum(_normal ? GL_COLOR_ATTACHMENT1 : GL_NONE),
@@ -569,6 +623,8 @@ void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector&
     glDrawBuffers(1, &buf);
     if (auto ok = _delegate.RunDisplayTransform(_color->_texture.Get(), width, height); !ok) _delegate.ReportError(ok.error().ToString());
   }
+  glDisable(GL_SCISSOR_TEST);
+  _redrawFrustum.reset();
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   glFinish();
 }

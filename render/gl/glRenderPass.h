@@ -1,8 +1,10 @@
 #pragma once
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "glBatches.h"
+#include "glRedraw.h"
 #include "glRenderDelegate.h"
 
 namespace hdgltf::gl {
@@ -15,6 +17,8 @@ namespace hdgltf::gl {
 /// far-from-origin assets keep their precision.
 /// The draw lists and batches are cached: rebuilt when the delegate's draw version changes
 /// (membership, geometry, materials), while a transform edit rewrites only its instances.
+/// After transform edits alone, only the pixels the moved prims cover before or after are
+/// redrawn (glRedraw.h).
 class GlRenderPass : public RenderPass {
  public:
   GlRenderPass(RenderIndex& index, GlRenderDelegate& delegate) : _index(index), _delegate(delegate) {}
@@ -25,15 +29,25 @@ class GlRenderPass : public RenderPass {
 
  private:
   using Draw = DrawItem;  // one draw per rprim, or per instance of an instanced rprim
+  struct LightUniforms {
+    int type;
+    glm::vec3 color, position, direction;
+    float range;
+    glm::vec2 cone;
+  };
   std::vector<Draw> CollectDraws() const;
   /// Rebuilds the cached draw lists and batches when the draw version changed, else
-  /// rewrites the instances of prims whose transform changed.
-  void UpdateDrawLists();
+  /// rewrites the instances of prims whose transform changed (their world boxes before and
+  /// after go to _damage). True when it rebuilt.
+  bool UpdateDrawLists();
   /// Uploads the textures the draws bind, each from the finest mip level this view can
   /// sample (render setting skipUnsampledTextureLevels), or again from a finer level when
-  /// the view has come closer since the last upload.
-  void PrepareTextures(const RenderPassState& state, const std::vector<Draw>& draws, int width, int height);
-  void EnsureTargets(int width, int height, int samples, const AovBindingVector& aovs);
+  /// the view has come closer since the last upload. True when it uploaded any.
+  bool PrepareTextures(const RenderPassState& state, const std::vector<Draw>& draws, int width, int height);
+  /// True when it created a target (its pixels are undefined until drawn).
+  bool EnsureTargets(int width, int height, int samples, const AovBindingVector& aovs);
+  /// Scene lights, else (setting) one default key light, in the working space.
+  std::vector<LightUniforms> CollectLights(const RenderPassState& state) const;
   void DrawScene(const RenderPassState& state, bool colorPass);
   void DrawBackground(const glm::mat4& invViewRotProj, const glm::vec4& clear);
   /// Reference mode: `totalSamples` Monte Carlo samples per pixel into the color AOV.
@@ -62,6 +76,14 @@ class GlRenderPass : public RenderPass {
   std::uint64_t _builtSettings = ~0ull;
   std::uint64_t _movedApplied = 0;  // moved-log sequence number applied up to
   int _refSamplesPerFrame = 0, _refFrame = 0;  // reference-mode uniforms of the frame drawn
+  std::vector<LightUniforms> _lights;          // of the frame being drawn
+  // Incremental redraw: the last frame's key (valid once a frame was drawn), the world
+  // boxes moved prims covered and cover since, and the sub-frustum of this frame's rectangle.
+  FrameKey _lastKey;
+  bool _haveLast = false;
+  std::uint64_t _lastStamp = 0;  // the stamp this pass left on its render buffers
+  std::vector<Range3d> _damage;
+  std::optional<glm::dmat4> _redrawFrustum;
 };
 
 }  // namespace hdgltf::gl

@@ -43,11 +43,18 @@ const std::unordered_map<PrimPath, ChangeTracker::Entry>& ChangeTracker::MapFor(
   return kind == PrimKind::Rprim ? _rprims : kind == PrimKind::Sprim ? _sprims : _bprims;
 }
 
+void ChangeTracker::List(PrimKind kind, const PrimPath& id, Entry& e) {
+  if (e.listed) return;
+  e.listed = true;
+  ListFor(kind).push_back(id);
+}
+
 void ChangeTracker::PrimInserted(PrimKind kind, const PrimPath& id, DirtyBits initialBits) {
   Entry& e = MapFor(kind)[id];
   e.bits = initialBits;
   ++e.version;
   ++_sceneStateVersion;
+  if (initialBits) List(kind, id, e);
 }
 
 void ChangeTracker::PrimRemoved(PrimKind kind, const PrimPath& id) {
@@ -62,6 +69,7 @@ void ChangeTracker::MarkDirty(PrimKind kind, const PrimPath& id, DirtyBits bits)
   it->second.bits |= bits;
   ++it->second.version;
   ++_sceneStateVersion;
+  List(kind, id, it->second);
 }
 
 void ChangeTracker::MarkRprimDirty(const PrimPath& id, DirtyBits bits) { MarkDirty(PrimKind::Rprim, id, bits); }
@@ -72,6 +80,7 @@ void ChangeTracker::MarkAllRprimsDirty(DirtyBits bits) {
   for (auto& [id, e] : _rprims) {
     e.bits |= bits;
     ++e.version;
+    if (bits) List(PrimKind::Rprim, id, e);
   }
   ++_sceneStateVersion;
 }
@@ -89,6 +98,7 @@ void ChangeTracker::MarkClean(PrimKind kind, const PrimPath& id, DirtyBits remai
   // Hydra keeps Varying set on prims that changed, as a hint for the next frame.
   const DirtyBits varying = it->second.bits ? DirtyBits(RprimDirtyBits::Varying) : DirtyBits(0);
   it->second.bits = (kind == PrimKind::Rprim ? varying : 0) | (remaining & ~RprimDirtyBits::Varying);
+  if (remaining & ~RprimDirtyBits::Varying) List(kind, id, it->second);
 }
 
 std::uint64_t ChangeTracker::GetVersion(PrimKind kind, const PrimPath& id) const {
@@ -100,10 +110,31 @@ std::uint64_t ChangeTracker::GetVersion(PrimKind kind, const PrimPath& id) const
 std::vector<PrimPath> ChangeTracker::GetDirtyPrims(PrimKind kind) const {
   std::vector<PrimPath> out;
   const DirtyBits ignore = kind == PrimKind::Rprim ? DirtyBits(RprimDirtyBits::Varying) : DirtyBits(0);
-  for (const auto& [id, e] : MapFor(kind)) {
-    if (e.bits & ~ignore) out.push_back(id);
+  const auto& m = MapFor(kind);
+  // Every dirty prim is listed (marking lists it; only a take unlists it, and a take
+  // returns every dirty prim it unlists).
+  for (const PrimPath& id : _dirtyLists[int(kind)]) {
+    auto it = m.find(id);
+    if (it != m.end() && it->second.listed && (it->second.bits & ~ignore)) out.push_back(id);
   }
   PrimPath::Sort(out);
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+std::vector<PrimPath> ChangeTracker::TakeDirtyPrims(PrimKind kind) {
+  std::vector<PrimPath> listed;
+  listed.swap(ListFor(kind));
+  const DirtyBits ignore = kind == PrimKind::Rprim ? DirtyBits(RprimDirtyBits::Varying) : DirtyBits(0);
+  auto& m = MapFor(kind);
+  std::vector<PrimPath> out;
+  out.reserve(listed.size());
+  for (PrimPath& id : listed) {
+    auto it = m.find(id);
+    if (it == m.end() || !it->second.listed) continue;  // removed, or a second listing of one id
+    it->second.listed = false;
+    if (it->second.bits & ~ignore) out.push_back(std::move(id));
+  }
   return out;
 }
 

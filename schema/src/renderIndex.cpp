@@ -159,12 +159,16 @@ std::size_t RenderIndex::SyncGroup(PrimKind kind, std::unordered_map<PrimPath, E
     DirtyBits bits;
   };
   // Any order: prims sync independently (in parallel), so no sorted dirty list is needed.
+  // Only the prims marked since the last sync are visited (the tracker's dirty list), so an
+  // unchanged frame or a one-prim edit costs nothing per prim of the scene.
   std::vector<Work> work;
   const DirtyBits ignore = kind == PrimKind::Rprim ? DirtyBits(RprimDirtyBits::Varying) : DirtyBits(0);
-  for (auto& [id, entry] : prims) {
+  for (PrimPath& id : _tracker.TakeDirtyPrims(kind)) {
+    auto it = prims.find(id);
+    if (it == prims.end()) continue;
     // Varying is the tracker's own hint; prims see only what changed.
     const DirtyBits bits = _tracker.GetDirtyBits(kind, id) & ~ignore;
-    if (bits) work.push_back({&entry, id, bits});
+    if (bits) work.push_back({&it->second, std::move(id), bits});
   }
   RenderParam* param = _renderDelegate.GetRenderParam();
   tbb::parallel_for(std::size_t(0), work.size(), [&](std::size_t i) {

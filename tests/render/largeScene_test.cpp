@@ -199,3 +199,58 @@ TEST(LargeScene, TransformEditRewritesOnlyItsInstance) {
   EXPECT_EQ(Stat(host, "batchBuilds"), builds);
   EXPECT_EQ(Stat(host, "instancesUpdated"), updated + 1.0);
 }
+
+// After transform edits alone, only the moved prims' pixels are redrawn (glRedraw.h); every
+// AOV equals a full redraw's, bit for bit, through blending, textures, MSAA and the display
+// transform, and anything else (a camera change, a hidden prim) redraws the whole frame.
+TEST(LargeScene, IncrementalRedrawEqualsAFullRedraw) {
+  cli::Host incremental(BuildRegistry()), full(BuildRegistry());
+  SceneSource src;
+  src.path = "alpha.glb";
+  src.bytes = std::make_shared<std::vector<std::uint8_t>>(scenegen::BuildAlphaModesScene().ToGlb());
+  for (cli::Host* h : {&incremental, &full}) {
+    ASSERT_TRUE(h->Open(src, {}));
+    ASSERT_TRUE(h->CreateRenderer());
+  }
+  full.GetRenderDelegate()->SetRenderSetting(Token("incrementalRedraw"), false);
+  cli::RenderOptions o;
+  o.width = 120;
+  o.height = 80;
+  o.msaa = 4;
+  o.aovs = {"color", "primId", "depth", "normal"};
+  o.displayColor = true;
+  const double total = double(o.width) * o.height;
+  auto step = [&](const std::string& what, const std::function<void(cli::Host&)>& change, bool expectIncremental) {
+    if (change) {
+      change(incremental);
+      change(full);
+    }
+    const double before = Stat(incremental, "incrementalFrames");
+    auto x = incremental.Render(o), y = full.Render(o);
+    ASSERT_TRUE(x && y) << what;
+    ExpectSameFrames(*x, *y, what);
+    EXPECT_EQ(Stat(incremental, "incrementalFrames") - before, expectIncremental ? 1.0 : 0.0) << what;
+    if (expectIncremental) EXPECT_LT(Stat(incremental, "redrawnPixels"), total / 2) << what;
+    else EXPECT_EQ(Stat(incremental, "redrawnPixels"), total) << what;
+  };
+  auto move = [](const char* node, glm::dvec3 t) {
+    return [node, t](cli::Host& h) { ASSERT_TRUE(h.GetSceneDelegate()->SetNodeLocalTransform(node, glm::translate(glm::dmat4(1.0), t))); };
+  };
+  step("first frame", {}, false);
+  step("the blended quad moved", move("quad_BLEND", {1.0, 0.1, 0.05}), true);
+  // (Moves stay inside their 32-unit instance cell: one that leaves it rebuilds the batches.)
+  step("the opaque quad moved", move("quad_OPAQUE", {-0.95, 0.05, 0.1}), true);
+  step("two quads moved before one frame", [&](cli::Host& h) {
+    move("quad_MASK", {0.1, 0.2, 0.0})(h);
+    move("quad_BLEND", {1.2, 0.05, 0.02})(h);
+  }, true);
+  step("nothing changed", {}, true);
+  EXPECT_EQ(Stat(incremental, "redrawnPixels"), 0.0);
+  step("a quad moved out of view", move("quad_MASK", {0.0, 12.0, 0.0}), true);
+  step("a quad hidden", [](cli::Host& h) { ASSERT_TRUE(h.GetSceneDelegate()->SetNodeVisible("quad_OPAQUE", false)); }, false);
+  o.orbit = glm::dvec3(20.0, 80.0, 4.0);
+  o.target = glm::dvec3(0.0);
+  step("the camera moved", {}, false);
+  // (Within the scene's bounds: the orbit's clipping planes follow them.)
+  step("a quad moved under the new camera", move("quad_BLEND", {1.1, 0.1, 0.02}), true);
+}

@@ -52,3 +52,31 @@ TEST(ChangeTracker, ToStringNamesBits) {
             "DirtyPoints|DirtyTransform");
   EXPECT_EQ(RprimDirtyBits::ToString(0), "Clean");
 }
+
+// The dirty list SyncAll walks: each dirty prim once, then forgotten until marked again;
+// removed prims are skipped, and a prim cleaned with bits remaining stays listed.
+TEST(ChangeTracker, TakeDirtyPrimsListsEachMarkedPrimOnce) {
+  ChangeTracker t;
+  const PrimPath a = PrimPath::Parse("/a").value(), b = PrimPath::Parse("/b").value(), c = PrimPath::Parse("/c").value();
+  for (const PrimPath& p : {a, b, c}) t.PrimInserted(PrimKind::Rprim, p, RprimDirtyBits::AllDirty);
+  t.MarkRprimDirty(a, RprimDirtyBits::DirtyPoints);  // already listed: not twice
+  t.PrimRemoved(PrimKind::Rprim, c);
+  auto sorted = [](std::vector<PrimPath> v) {
+    PrimPath::Sort(v);
+    return v;
+  };
+  EXPECT_EQ(sorted(t.TakeDirtyPrims(PrimKind::Rprim)), (std::vector<PrimPath>{a, b}));
+  for (const PrimPath& p : {a, b}) t.MarkClean(PrimKind::Rprim, p, p == b ? DirtyBits(RprimDirtyBits::CustomBitsBegin) : 0);
+  EXPECT_EQ(t.GetDirtyPrims(PrimKind::Rprim), std::vector<PrimPath>{b});
+  EXPECT_EQ(t.TakeDirtyPrims(PrimKind::Rprim), std::vector<PrimPath>{b});
+  t.MarkClean(PrimKind::Rprim, b);
+  EXPECT_TRUE(t.TakeDirtyPrims(PrimKind::Rprim).empty());
+  // Removed and inserted again before a take: listed twice, returned once.
+  t.PrimInserted(PrimKind::Rprim, c, RprimDirtyBits::AllDirty);
+  t.PrimRemoved(PrimKind::Rprim, c);
+  t.PrimInserted(PrimKind::Rprim, c, RprimDirtyBits::AllDirty);
+  EXPECT_EQ(t.TakeDirtyPrims(PrimKind::Rprim), std::vector<PrimPath>{c});
+  t.MarkRprimDirty(a, RprimDirtyBits::DirtyTransform);
+  t.MarkAllRprimsDirty(RprimDirtyBits::DirtyDisplayStyle);
+  EXPECT_EQ(sorted(t.TakeDirtyPrims(PrimKind::Rprim)), (std::vector<PrimPath>{a, b, c}));
+}

@@ -122,15 +122,26 @@ class HDGLTF_API ChangeTracker {
   std::uint64_t GetSceneStateVersion() const { return _sceneStateVersion; }
   /// Prims of `kind` with any bit set except Varying, sorted by path.
   std::vector<PrimPath> GetDirtyPrims(PrimKind kind) const;
+  /// The prims of `kind` with any bit set except Varying, each once, in no particular
+  /// order, and forgets them: a prim is listed again when it is next marked (or cleaned
+  /// with bits remaining). Cost proportional to the prims marked since the last take, not to
+  /// the scene: what RenderIndex::SyncAll iterates.
+  std::vector<PrimPath> TakeDirtyPrims(PrimKind kind);
 
  private:
   struct Entry {
     DirtyBits bits = 0;
     std::uint64_t version = 0;
+    bool listed = false;  // in the kind's dirty list, not taken yet
   };
   std::unordered_map<PrimPath, Entry>& MapFor(PrimKind kind);
   const std::unordered_map<PrimPath, Entry>& MapFor(PrimKind kind) const;
+  std::vector<PrimPath>& ListFor(PrimKind kind) { return _dirtyLists[int(kind)]; }
+  void List(PrimKind kind, const PrimPath& id, Entry& e);
   std::unordered_map<PrimPath, Entry> _rprims, _sprims, _bprims;
+  // Per kind, the prims marked since the last take (a removed prim's id may linger until
+  // then; the take skips it).
+  std::vector<PrimPath> _dirtyLists[3];
   std::uint64_t _sceneStateVersion = 1;
 };
 

@@ -44,6 +44,7 @@ class HDGLTF_API RenderIndex {
   Token GetRprimType(const PrimPath& id) const;
   /// Ids of the prims of one kind, sorted by path (deterministic order).
   std::vector<PrimPath> GetRprimIds() const;
+  std::size_t GetRprimCount() const { return _rprims.size(); }
   std::vector<PrimPath> GetSprimIds(const Token& typeId) const;
   std::vector<PrimPath> GetBprimIds(const Token& typeId) const;
   SceneDelegate* GetSceneDelegateFor(const PrimPath& id) const;
