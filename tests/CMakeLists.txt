@@ -74,6 +74,9 @@ if(HDGLTF_PYTHON)
   set_tests_properties(python.docExamples PROPERTIES LABELS "python;render")
   add_test(NAME python.deepHierarchy COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/deep_hierarchy.py)
   set_tests_properties(python.deepHierarchy PROPERTIES LABELS "python;render" ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:hdgltf_python>")
+  # Files the specification allows pass validate, render, convert and the Python module.
+  add_test(NAME python.lenientFiles COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/lenient_files.py $<TARGET_FILE:hdgltf>)
+  set_tests_properties(python.lenientFiles PROPERTIES LABELS "python;cli" ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:hdgltf_python>")
   if(HDGLTF_SANITIZE)
     # An ASan-built module needs the runtime loaded first; the interpreter itself leaks by design.
     # libstdc++ is preloaded too, so ASan's __cxa_throw interceptor resolves (exceptions

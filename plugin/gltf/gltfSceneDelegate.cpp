@@ -147,6 +147,7 @@ Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoa
       text.resize(std::size_t(size));
       f.seekg(0);
       if (!f.read(text.data(), size)) return MakeError(ErrorCode::FileRead, "cannot read file", _file);
+      NormalizeIntegerFloats(text);  // 3.0 where an integer belongs (allowed; tinygltf refuses it)
       prepass.json = ParseLoaderMembers(text);
       filtered = true;
     }
@@ -157,7 +158,10 @@ Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoa
     auto parsed = ParseForPrepass(bytes, binary, _file);
     if (!parsed) return parsed.error();
     prepass = std::move(*parsed);
-    if (!binary) text.assign(bytes.begin(), bytes.end());
+    if (!binary) {
+      text.assign(bytes.begin(), bytes.end());
+      if (NormalizeIntegerFloats(text)) prepass.json = nlohmann::json::parse(text, nullptr, false);
+    }
     if (!source.baseDirectory.empty()) _baseDir = fs::weakly_canonical(source.baseDirectory, ec).string();
   }
   guard.base = _baseDir.empty() ? std::string() : (fs::path(_baseDir) / "").string();

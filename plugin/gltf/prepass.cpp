@@ -1,11 +1,14 @@
 #include "prepass.h"
 
 #include <cctype>
+#include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <regex>
+#include <string_view>
 
 namespace hdgltf::gltf {
 namespace fs = std::filesystem;
@@ -65,10 +68,100 @@ Expected<Prepass> SplitGlb(std::uint64_t fileSize, const ReadAt& read, const std
     }
     at += 8 + std::uint64_t(length);
   }
+  NormalizeIntegerFloats(text);
   p.json = nlohmann::json::parse(text, nullptr, false);
   return p;
 }
+
+// Properties the glTF 2.0 schema (and the ratified extensions' schemas) type as integers or
+// arrays of integers; the values of `attributes` objects and of morph `targets` are indices.
+bool IsIntegerProperty(std::string_view key) {
+  static const char* const kKeys[] = {"bufferView", "buffer", "byteOffset", "byteLength", "byteStride", "componentType", "count",
+                                      "target", "mode", "material", "indices", "mesh", "skin", "camera", "scene", "source",
+                                      "sampler", "index", "texCoord", "input", "output", "node", "inverseBindMatrices",
+                                      "skeleton", "magFilter", "minFilter", "wrapS", "wrapT", "light"};
+  for (const char* k : kKeys) {
+    if (key == k) return true;
+  }
+  return false;
+}
+bool IsIntegerArray(std::string_view key) { return key == "children" || key == "nodes" || key == "joints" || key == "variants"; }
 }  // namespace
+
+std::size_t NormalizeIntegerFloats(std::string& json) {
+  struct Frame {
+    bool object;
+    bool extras;          // inside an extras value: left as written
+    bool allInteger;      // an attributes object (or a morph target): every value an index
+    bool integerArray;    // children, nodes, joints, variants
+    std::string_view by;  // the key whose value this is ("" for an array element)
+  };
+  std::vector<Frame> stack;
+  std::string_view key;      // the last object key seen
+  bool expectKey = false;    // in an object, before a key
+  std::string out;           // built only once a number is rewritten
+  std::size_t copied = 0, rewritten = 0;
+  const std::size_t n = json.size();
+  for (std::size_t i = 0; i < n;) {
+    const char c = json[i];
+    if (c == '"') {
+      std::size_t j = i + 1;
+      while (j < n && json[j] != '"') j += json[j] == '\\' ? 2 : 1;
+      if (expectKey && !stack.empty() && stack.back().object) {
+        key = std::string_view(json).substr(i + 1, std::min(j, n) - i - 1);
+        expectKey = false;
+      }
+      i = j + 1;
+    } else if (c == '{' || c == '[') {
+      const bool keyed = !stack.empty() && stack.back().object;
+      const bool inArray = !stack.empty() && !stack.back().object;
+      Frame f{c == '{', !stack.empty() && (stack.back().extras || (keyed && key == "extras")), false, false,
+              keyed ? key : std::string_view()};
+      if (!f.extras && f.object) f.allInteger = f.by == "attributes" || (inArray && stack.back().by == "targets");
+      if (!f.extras && !f.object) f.integerArray = IsIntegerArray(f.by);
+      stack.push_back(f);
+      expectKey = f.object;
+      ++i;
+    } else if (c == '}' || c == ']') {
+      if (!stack.empty()) stack.pop_back();
+      expectKey = false;
+      ++i;
+    } else if (c == ',') {
+      expectKey = !stack.empty() && stack.back().object;
+      ++i;
+    } else if (c == '-' || (c >= '0' && c <= '9')) {
+      std::size_t j = i + 1;
+      bool fractional = false;
+      while (j < n && (std::isdigit(static_cast<unsigned char>(json[j])) || json[j] == '.' || json[j] == 'e' || json[j] == 'E' || json[j] == '+' ||
+                       json[j] == '-')) {
+        fractional = fractional || json[j] == '.' || json[j] == 'e' || json[j] == 'E';
+        ++j;
+      }
+      const Frame* f = stack.empty() ? nullptr : &stack.back();
+      const bool wanted = f && !f->extras && (f->object ? (f->allInteger || IsIntegerProperty(key)) : f->integerArray);
+      if (fractional && wanted) {
+        const std::string number = json.substr(i, j - i);
+        char* end = nullptr;
+        const double v = std::strtod(number.c_str(), &end);
+        if (end == number.c_str() + number.size() && std::isfinite(v) && v == std::floor(v) && std::fabs(v) < 9.0e15) {
+          out.append(json, copied, i - copied);
+          out += std::to_string(static_cast<long long>(v));
+          copied = j;
+          ++rewritten;
+        }
+      }
+      i = j;
+    } else {
+      ++i;
+    }
+  }
+  if (rewritten) {
+    out.append(json, copied, std::string::npos);
+    json.swap(out);
+  }
+  return rewritten;
+}
+
 
 Expected<Prepass> ParseForPrepass(const std::vector<std::uint8_t>& bytes, bool binary, const std::string& file) {
   if (binary) {

@@ -33,6 +33,12 @@ std::optional<Error> CheckUris(const nlohmann::json& gltf, const std::string& fi
 
 std::string PercentDecode(const std::string& s);
 
+/// glTF's JSON schema types its indices, counts, offsets and enums "integer", and JSON
+/// Schema counts a number with a zero fraction (3.0, 1e2) as an integer; tinygltf does not.
+/// Rewrites such numbers in `json` (text) as plain integers where the schema asks for an
+/// integer (outside `extras`), in place; returns how many it rewrote.
+std::size_t NormalizeIntegerFloats(std::string& json);
+
 /// The JSON pointer a tinygltf error message is about ("accessor[3] ..." -> /accessors/3,
 /// a missing file -> the buffer or image whose uri names it); "" when it cannot tell.
 std::string PointerForTinygltfError(const std::string& message, const nlohmann::json& gltf);

@@ -72,14 +72,14 @@ class Checker {
   }
 
   enum class Kind { Object, Array, String, Integer, Number, Boolean };
-  static const char* KindName(Kind k) {
+  static const char* KindName(Kind k) {  // with its article
     switch (k) {
-      case Kind::Object: return "object";
-      case Kind::Array: return "array";
-      case Kind::String: return "string";
-      case Kind::Integer: return "integer";
-      case Kind::Number: return "number";
-      case Kind::Boolean: return "boolean";
+      case Kind::Object: return "an object";
+      case Kind::Array: return "an array";
+      case Kind::String: return "a string";
+      case Kind::Integer: return "an integer";
+      case Kind::Number: return "a number";
+      case Kind::Boolean: return "a boolean";
     }
     return "";
   }
@@ -104,7 +104,7 @@ class Checker {
       return nullptr;
     }
     if (!Is(*it, k)) {
-      Error("TYPE_MISMATCH", ptr + "/" + key, "type mismatch: '" + Str(*it).substr(0, 60) + "' is not a " + KindName(k));
+      Error("TYPE_MISMATCH", ptr + "/" + key, "type mismatch: '" + Str(*it).substr(0, 60) + "' is not " + KindName(k));
       return nullptr;
     }
     return &*it;

@@ -9,6 +9,7 @@
 #include "../../support/base64.h"
 #include "gltfSceneDelegate.h"
 #include "gltfWriter.h"
+#include "prepass.h"
 
 using namespace hdgltf;
 using namespace hdgltf::gltf;
@@ -96,4 +97,28 @@ TEST(LenientLoad, GlbWithBytesAfterItsLengthLoads) {
   auto refused = truncated.Load(s, {});
   ASSERT_FALSE(refused);
   EXPECT_NE(refused.error().message.find("header says"), std::string::npos);
+}
+
+// JSON Schema's integers include numbers with a zero fraction (3.0, 1e1): rewritten where the
+// glTF schema asks for an integer, left alone elsewhere (extras, strings, real numbers).
+TEST(LenientLoad, IntegersWrittenAsFloatsBecomeIntegers) {
+  std::string text = R"({"scene":0.0,"nodes":[{"mesh":1e0,"children":[2.0,3],"translation":[1.0,2.5,0.0],)"
+                     R"("extras":{"count":4.0,"mesh":[1.0]}}],"meshes":[{"primitives":[{"attributes":{"POSITION":0.0,"TEXCOORD_0":1.0},)"
+                     R"("targets":[{"POSITION":2.0},{"NORMAL":3.0}],"mode":4.0}],"weights":[1.0,0.0]}],)"
+                     R"("accessors":[{"count":3.5,"name":"\"count\":7.0"}]})";
+  EXPECT_EQ(NormalizeIntegerFloats(text), 8u);
+  EXPECT_EQ(text, R"({"scene":0,"nodes":[{"mesh":1,"children":[2,3],"translation":[1.0,2.5,0.0],)"
+                  R"("extras":{"count":4.0,"mesh":[1.0]}}],"meshes":[{"primitives":[{"attributes":{"POSITION":0,"TEXCOORD_0":1},)"
+                  R"("targets":[{"POSITION":2},{"NORMAL":3}],"mode":4}],"weights":[1.0,0.0]}],)"
+                  R"("accessors":[{"count":3.5,"name":"\"count\":7.0"}]})");
+  // Loaded: the triangle whose every integer is written as a float.
+  nlohmann::json j = Triangle("application/octet-stream");
+  j["nodes"][0]["mesh"] = 0.0;
+  j["accessors"][0]["count"] = 3.0;
+  j["accessors"][0]["componentType"] = 5126.0;
+  j["bufferViews"][0]["byteLength"] = 36.0;
+  j["buffers"][0]["byteLength"] = 36.0;
+  GltfSceneDelegate d;
+  auto ok = d.Load(Source(j.dump(), "floats.gltf"), {});
+  ASSERT_TRUE(ok) << ok.error().ToString();
 }
