@@ -121,6 +121,7 @@ Expected<void> GltfSceneDelegate::SupplyBuffersWithoutUri(Prepass& prepass, bool
 
 Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoadOptions& options) {
   _file = source.path;
+  _validation.clear();
   FsGuard guard;
   std::error_code ec;
   // The asset's JSON and GLB BIN chunk. A GLB on disk is never read whole: its JSON chunk
@@ -140,6 +141,13 @@ Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoa
     f.seekg(0);
     binary = size >= 4 && f.read(magic, 4) && std::equal(magic, magic + 4, "glTF");
     if (binary) {
+      if (options.validate) {
+        std::ifstream g(source.path, std::ios::binary);
+        _validation = ValidateGlb(std::uint64_t(size), [&](std::uint64_t offset, std::size_t n, std::uint8_t* out) {
+          g.seekg(std::streamoff(offset));
+          return bool(g.read(reinterpret_cast<char*>(out), std::streamsize(n)));
+        }, _file);
+      }
       auto parsed = ReadGlbFile(source.path, std::uint64_t(size), _file);
       if (!parsed) return parsed.error();
       prepass = std::move(*parsed);
@@ -155,6 +163,13 @@ Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoa
   } else {
     const std::vector<std::uint8_t>& bytes = *source.bytes;
     binary = bytes.size() >= 4 && std::equal(bytes.begin(), bytes.begin() + 4, "glTF");
+    if (binary && options.validate) {
+      _validation = ValidateGlb(bytes.size(), [&](std::uint64_t offset, std::size_t n, std::uint8_t* out) {
+        if (offset > bytes.size() || n > bytes.size() - offset) return false;
+        std::memcpy(out, bytes.data() + offset, n);
+        return true;
+      }, _file);
+    }
     auto parsed = ParseForPrepass(bytes, binary, _file);
     if (!parsed) return parsed.error();
     prepass = std::move(*parsed);
@@ -172,8 +187,8 @@ Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoa
   nlohmann::json validated;
   if (options.validate) {
     validated = filtered ? nlohmann::json::parse(text, nullptr, false) : prepass.json;
-    _validation = ValidateDocument(validated, _file);
-    for (const std::string& w : prepass.warnings) _validation.push_back({Severity::Warning, w, _file, "", "GLB_TRAILING_BYTES"});
+    // After the GLB container's messages (ValidateGlb, GLB_EXTRA_DATA among them).
+    for (Diagnostic& d : ValidateDocument(validated, _file)) _validation.push_back(std::move(d));
   }
 
   // Draco / meshopt: decoded into plain glTF first (compression.h); tinygltf loads that.

@@ -7,6 +7,7 @@
 //   auto messages = gltf::ValidateDocument(json, "a.gltf");
 //   gltf::ValidateData(json, buffers, "a.gltf", messages);
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -26,5 +27,14 @@ std::vector<Diagnostic> ValidateDocument(const nlohmann::json& gltf, const std::
 /// rotation outputs (unit quaternions). Appends to `out`.
 void ValidateData(const nlohmann::json& gltf, const std::vector<const std::vector<unsigned char>*>& buffers,
                   const std::string& file, std::vector<Diagnostic>& out);
+
+/// Reads `size` bytes at `offset` of a file into `out` (false past its end).
+using ByteReader = std::function<bool(std::uint64_t offset, std::size_t size, std::uint8_t* out)>;
+
+/// The GLB container (§4.4) of a file of `fileSize` bytes: header (magic, version, length),
+/// chunk headers, lengths and alignment, chunk order, types and duplicates, bytes after
+/// the declared length; then, with its JSON chunk parsed (`gltf`, may be discarded), buffer
+/// 0 against the BIN chunk and URIs inside a GLB. Reads only headers and the JSON chunk.
+std::vector<Diagnostic> ValidateGlb(std::uint64_t fileSize, const ByteReader& read, const std::string& file);
 
 }  // namespace hdgltf::gltf

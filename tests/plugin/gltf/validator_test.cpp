@@ -228,3 +228,111 @@ TEST(Validator, ALongChainOfChildrenNeedsNoRecursion) {
   const auto out = Check(j);
   for (const auto& d : out) EXPECT_NE(d.code, "NODE_LOOP") << d.jsonPointer;
 }
+
+namespace {
+
+struct Chunk {
+  std::uint32_t type;
+  std::vector<std::uint8_t> data;
+};
+constexpr std::uint32_t kJsonChunk = 0x4E4F534Au, kBinChunk = 0x004E4942u;
+
+// A GLB of `chunks` (lengths as given: no padding added), its header length `total` (0: the
+// real one) and `tail` bytes after it.
+std::vector<std::uint8_t> Glb(const std::vector<Chunk>& chunks, std::uint32_t total = 0, std::size_t tail = 0) {
+  std::vector<std::uint8_t> out(12);
+  auto put = [&out](std::size_t at, std::uint32_t v) { std::memcpy(out.data() + at, &v, 4); };
+  for (const Chunk& c : chunks) {
+    const std::size_t at = out.size();
+    out.resize(at + 8);
+    put(at, std::uint32_t(c.data.size()));
+    put(at + 4, c.type);
+    out.insert(out.end(), c.data.begin(), c.data.end());
+  }
+  put(0, 0x46546C67u);
+  put(4, 2);
+  put(8, total ? total : std::uint32_t(out.size()));
+  out.resize(out.size() + tail, 0);
+  return out;
+}
+
+// Base() as a GLB: buffer 0 is the BIN chunk; `edit` changes the document first.
+Chunk JsonChunk(const std::function<void(json&)>& edit = {}) {
+  json j = Base();
+  j["buffers"][0].erase("uri");
+  if (edit) edit(j);
+  std::string text = j.dump();
+  text.resize((text.size() + 3) / 4 * 4, ' ');
+  return {kJsonChunk, std::vector<std::uint8_t>(text.begin(), text.end())};
+}
+Chunk BinChunk(std::size_t size = 108) {
+  std::vector<std::uint8_t> b = BaseData();
+  b.resize(size, 0);
+  return {kBinChunk, b};
+}
+
+std::vector<Diagnostic> CheckGlb(const std::vector<std::uint8_t>& glb) {
+  return ValidateGlb(glb.size(), [&glb](std::uint64_t offset, std::size_t n, std::uint8_t* out) {
+    if (offset > glb.size() || n > glb.size() - offset) return false;
+    std::memcpy(out, glb.data() + offset, n);
+    return true;
+  }, "t.glb");
+}
+
+}  // namespace
+
+// §4.4 (GLB): header, chunk structure and order, buffer 0 against the BIN chunk.
+TEST(Validator, EachGlbRuleReportsItsCode) {
+  const std::vector<std::uint8_t> good = Glb({JsonChunk(), BinChunk()});
+  EXPECT_TRUE(CheckGlb(good).empty()) << Dump(CheckGlb(good));
+  struct GlbCase {
+    const char* code;
+    const char* pointer;
+    std::vector<std::uint8_t> glb;
+  };
+  auto withVersion = [&](std::uint32_t v) {
+    auto g = good;
+    std::memcpy(g.data() + 4, &v, 4);
+    return g;
+  };
+  const std::uint32_t size = std::uint32_t(good.size());
+  const std::vector<GlbCase> cases = {
+      {"GLB_UNEXPECTED_END_OF_HEADER", "", std::vector<std::uint8_t>(good.begin(), good.begin() + 10)},
+      {"GLB_INVALID_VERSION", "", withVersion(1)},
+      {"GLB_LENGTH_TOO_SMALL", "", Glb({JsonChunk(), BinChunk()}, 16)},
+      {"GLB_LENGTH_MISMATCH", "", Glb({JsonChunk(), BinChunk()}, size + 8)},
+      {"GLB_EXTRA_DATA", "", Glb({JsonChunk(), BinChunk()}, 0, 4)},
+      {"GLB_UNEXPECTED_END_OF_CHUNK_HEADER", "", Glb({JsonChunk(), BinChunk()}, size + 4, 4)},
+      {"GLB_CHUNK_LENGTH_UNALIGNED", "", Glb({JsonChunk(), BinChunk(110)})},
+      {"GLB_CHUNK_TOO_BIG", "", [&] {
+         auto g = good;
+         const std::uint32_t big = 4096;
+         std::memcpy(g.data() + 20 + JsonChunk().data.size(), &big, 4);  // the BIN chunk's length
+         return g;
+       }()},
+      {"GLB_UNEXPECTED_END_OF_CHUNK_DATA", "", [&] {
+         auto g = good;
+         g.resize(g.size() - 8);  // the file cut inside the BIN chunk, its header length kept
+         return g;
+       }()},
+      {"GLB_UNEXPECTED_FIRST_CHUNK", "", Glb({BinChunk(), JsonChunk()})},
+      {"GLB_DUPLICATE_CHUNK", "", Glb({JsonChunk(), BinChunk(), BinChunk()})},
+      {"GLB_UNEXPECTED_BIN_CHUNK", "", Glb({JsonChunk(), {0x5A595857u, {1, 2, 3, 4}}, BinChunk()})},
+      {"GLB_UNKNOWN_CHUNK_TYPE", "", Glb({JsonChunk(), BinChunk(), {0x5A595857u, {1, 2, 3, 4}}})},
+      {"GLB_EMPTY_CHUNK", "", Glb({{kJsonChunk, {}}, BinChunk()})},
+      {"GLB_EMPTY_BIN_CHUNK", "", Glb({JsonChunk([](json& j) { j["buffers"][0]["uri"] = "data.bin"; }), BinChunk(0)})},
+      {"BUFFER_MISSING_GLB_DATA", "/buffers/0", Glb({JsonChunk()})},
+      {"BUFFER_BYTE_LENGTH_MISMATCH", "/buffers/0/byteLength", Glb({JsonChunk([](json& j) { j["buffers"][0]["byteLength"] = 200; }), BinChunk()})},
+      {"BUFFER_GLB_CHUNK_TOO_BIG", "/buffers/0/byteLength", Glb({JsonChunk(), BinChunk(120)})},
+      {"DATA_URI_GLB", "/buffers/1/uri", Glb({JsonChunk([](json& j) {
+                                                j["buffers"].push_back({{"byteLength", 4}, {"uri", "data:application/octet-stream;base64,AAAAAA=="}});
+                                              }),
+                                              BinChunk()})},
+  };
+  for (const GlbCase& c : cases) {
+    const auto out = CheckGlb(c.glb);
+    const bool found = std::any_of(out.begin(), out.end(), [&](const Diagnostic& d) { return d.code == c.code && d.jsonPointer == c.pointer; });
+    EXPECT_TRUE(found) << c.code << " at '" << c.pointer << "' not reported; got:" << Dump(out);
+    for (const Diagnostic& d : out) EXPECT_EQ(d.file, "t.glb");
+  }
+}
