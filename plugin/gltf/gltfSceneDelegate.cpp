@@ -265,6 +265,11 @@ Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoa
     for (const auto& b : _model->buffers) buffers.push_back(&b.data);
     ValidateData(validated, buffers, _file, _validation);
   }
+  if (options.validate && validated.is_object()) {
+    std::vector<ImageBytes> images;
+    for (const EncodedImage& e : _encodedImages) images.push_back({e.data, e.size});
+    ValidateImages(validated, images, _file, _validation);
+  }
 
   // Extensions (§3.12): required ones we lack are fatal, optional ones are ignored with a note.
   for (std::size_t i = 0; i < _model->extensionsRequired.size(); ++i) {

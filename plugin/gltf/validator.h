@@ -28,6 +28,18 @@ std::vector<Diagnostic> ValidateDocument(const nlohmann::json& gltf, const std::
 void ValidateData(const nlohmann::json& gltf, const std::vector<const std::vector<unsigned char>*>& buffers,
                   const std::string& file, std::vector<Diagnostic>& out);
 
+/// One image's encoded bytes (null: not read).
+struct ImageBytes {
+  const std::uint8_t* data = nullptr;
+  std::size_t size = 0;
+};
+
+/// Image rules over images[i]'s encoded bytes: the format recognized from the content
+/// (PNG, JPEG, WebP, KTX2) against the declared MIME type, a format that needs an
+/// extension, headers cut short or invalid, and non-power-of-two sizes. Appends to `out`.
+void ValidateImages(const nlohmann::json& gltf, const std::vector<ImageBytes>& images, const std::string& file,
+                    std::vector<Diagnostic>& out);
+
 /// Reads `size` bytes at `offset` of a file into `out` (false past its end).
 using ByteReader = std::function<bool(std::uint64_t offset, std::size_t size, std::uint8_t* out)>;
 

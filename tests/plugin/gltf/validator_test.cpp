@@ -336,3 +336,76 @@ TEST(Validator, EachGlbRuleReportsItsCode) {
     for (const Diagnostic& d : out) EXPECT_EQ(d.file, "t.glb");
   }
 }
+
+namespace {
+
+// The first 33 bytes of a PNG of w×h (signature and IHDR; the checks read no further).
+std::vector<std::uint8_t> PngHeader(std::uint32_t w, std::uint32_t h, const char* chunk = "IHDR") {
+  std::vector<std::uint8_t> b(33, 0);
+  const std::uint8_t head[12] = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A, 0, 0, 0, 13};
+  std::memcpy(b.data(), head, 12);
+  std::memcpy(b.data() + 12, chunk, 4);
+  for (int k = 0; k < 4; ++k) {
+    b[16 + std::size_t(k)] = std::uint8_t(w >> (24 - 8 * k));
+    b[20 + std::size_t(k)] = std::uint8_t(h >> (24 - 8 * k));
+  }
+  b[24] = 8;  // bit depth
+  b[25] = 6;  // RGBA
+  return b;
+}
+// A baseline JPEG's markers up to its frame header (SOI, APP0, SOF0 of w×h).
+std::vector<std::uint8_t> JpegHeader(std::uint16_t w, std::uint16_t h) {
+  const std::uint8_t head[30] = {0xFF, 0xD8, 0xFF, 0xE0, 0, 16, 'J', 'F', 'I', 'F', 0, 1, 1, 0, 0, 1, 0, 1, 0, 0,
+                                 0xFF, 0xC0, 0, 17, 8, std::uint8_t(h >> 8), std::uint8_t(h), std::uint8_t(w >> 8), std::uint8_t(w), 3};
+  std::vector<std::uint8_t> b(head, head + 30);
+  b.resize(39, 0);
+  return b;
+}
+
+}  // namespace
+
+// Images, from their content: the recognized format against the declared MIME type, formats
+// that need an extension, headers cut short or invalid, non-power-of-two sizes.
+TEST(Validator, EachImageRuleReportsItsCodeAndPointer) {
+  struct ImageCase {
+    const char* code;  // nullptr: nothing reported
+    const char* mime;  // the image's mimeType ("" : none)
+    std::vector<std::uint8_t> bytes;
+  };
+  std::vector<std::uint8_t> webp = {'R', 'I', 'F', 'F', 22, 0, 0, 0, 'W', 'E', 'B', 'P', 'V', 'P', '8', 'L', 10, 0, 0, 0, 0x2F, 3, 0, 0, 0, 0};
+  webp.resize(30, 0);
+  const std::vector<std::uint8_t> jpeg = JpegHeader(64, 32), png = PngHeader(64, 32);
+  const std::vector<ImageCase> cases = {
+      {nullptr, "image/png", PngHeader(64, 32)},
+      {nullptr, "image/jpeg", jpeg},
+      {"IMAGE_MIME_TYPE_INVALID", "image/jpeg", PngHeader(64, 32)},
+      {"IMAGE_MIME_TYPE_INVALID", "image/png", jpeg},
+      {"IMAGE_UNRECOGNIZED_FORMAT", "image/png", {'G', 'I', 'F', '8', '9', 'a', 1, 0, 1, 0, 0, 0, 0, 0}},
+      {"IMAGE_UNEXPECTED_EOS", "image/png", std::vector<std::uint8_t>(png.begin(), png.begin() + 20)},
+      {"IMAGE_UNEXPECTED_EOS", "image/jpeg", std::vector<std::uint8_t>(jpeg.begin(), jpeg.begin() + 22)},
+      {"IMAGE_DATA_INVALID", "image/png", PngHeader(64, 32, "IDAT")},
+      {"IMAGE_DATA_INVALID", "image/png", PngHeader(0, 32)},
+      {"IMAGE_NPOT_DIMENSIONS", "image/png", PngHeader(60, 32)},
+      {"IMAGE_NPOT_DIMENSIONS", "image/jpeg", JpegHeader(64, 48)},
+      {"IMAGE_NON_ENABLED_MIME_TYPE", "image/webp", webp},
+  };
+  for (const ImageCase& c : cases) {
+    json j = Base();
+    j["images"][0] = {{"bufferView", 2}, {"mimeType", c.mime}};
+    std::vector<Diagnostic> out;
+    ValidateImages(j, {{c.bytes.data(), c.bytes.size()}}, "t.gltf", out);
+    if (!c.code) {
+      EXPECT_TRUE(out.empty()) << c.mime << Dump(out);
+      continue;
+    }
+    const bool found = std::any_of(out.begin(), out.end(), [&](const Diagnostic& d) { return d.code == c.code && d.jsonPointer == "/images/0"; });
+    EXPECT_TRUE(found) << c.code << " (" << c.mime << ") not reported; got:" << Dump(out);
+  }
+  // With its extension declared, a WebP image is accepted.
+  json j = Base();
+  j["images"][0] = {{"bufferView", 2}, {"mimeType", "image/webp"}};
+  j["extensionsUsed"] = {"EXT_texture_webp"};
+  std::vector<Diagnostic> out;
+  ValidateImages(j, {{webp.data(), webp.size()}}, "t.gltf", out);
+  EXPECT_TRUE(out.empty()) << Dump(out);
+}
