@@ -119,6 +119,16 @@ Expected<void> GltfSceneDelegate::SupplyBuffersWithoutUri(Prepass& prepass, bool
   return {};
 }
 
+// The rules read values of unexpected JSON types defensively; should one still throw, the
+// pass stops with a message rather than taking the process down.
+void GltfSceneDelegate::GuardValidation(const std::function<void()>& rules) {
+  try {
+    rules();
+  } catch (const std::exception& e) {
+    _validation.push_back({Severity::Error, std::string("the validation pass stopped: ") + e.what(), _file, "", "HDGLTF_VALIDATION_STOPPED"});
+  }
+}
+
 Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoadOptions& options) {
   _file = source.path;
   _validation.clear();
@@ -188,7 +198,9 @@ Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoa
   if (options.validate) {
     validated = filtered ? nlohmann::json::parse(text, nullptr, false) : prepass.json;
     // After the GLB container's messages (ValidateGlb, GLB_EXTRA_DATA among them).
-    for (Diagnostic& d : ValidateDocument(validated, _file)) _validation.push_back(std::move(d));
+    GuardValidation([&] {
+      for (Diagnostic& d : ValidateDocument(validated, _file)) _validation.push_back(std::move(d));
+    });
   }
 
   // Draco / meshopt: decoded into plain glTF first (compression.h); tinygltf loads that.
@@ -263,12 +275,12 @@ Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoa
   if (options.validate && validated.is_object() && !UsesGeometryCompression(validated)) {
     std::vector<const std::vector<unsigned char>*> buffers;
     for (const auto& b : _model->buffers) buffers.push_back(&b.data);
-    ValidateData(validated, buffers, _file, _validation);
+    GuardValidation([&] { ValidateData(validated, buffers, _file, _validation); });
   }
   if (options.validate && validated.is_object()) {
     std::vector<ImageBytes> images;
     for (const EncodedImage& e : _encodedImages) images.push_back({e.data, e.size});
-    ValidateImages(validated, images, _file, _validation);
+    GuardValidation([&] { ValidateImages(validated, images, _file, _validation); });
   }
 
   // Extensions (§3.12): required ones we lack are fatal, optional ones are ignored with a note.

@@ -12,6 +12,7 @@
 // Edits (SetMaterialParameter, SetNodeTransform, SetVisible) mark only the affected prims dirty.
 #include <atomic>
 #include <map>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <set>
@@ -111,6 +112,7 @@ class GltfSceneDelegate : public SceneDelegate {
 
  private:
   void Warn(const std::string& message, const std::string& pointer);
+  void GuardValidation(const std::function<void()>& rules);
   /// Translates the scene's node forest below `root` (iterative; any depth).
   void TranslateHierarchy(const std::vector<int>& roots, const PrimPath& root);
   /// One node under its (already translated) parent; false when it was reached before.

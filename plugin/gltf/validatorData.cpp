@@ -12,47 +12,110 @@ void ValidateData(const nlohmann::json& gltf, const std::vector<const std::vecto
   Checker c(gltf, file, out);
   const json* accessors = c.Array("accessors");
   if (!accessors) return;
-  // Reads accessor `i`'s float components (FLOAT, or normalized integers); false when its
-  // data is not at hand (no view, sparse, short buffer).
-  auto read = [&](std::size_t i, std::vector<double>& values, int& components) {
-    const json& a = (*accessors)[i];
-    if (!a.is_object() || a.contains("sparse") || !a.contains("bufferView") || !a["bufferView"].is_number_integer()) return false;
-    components = ComponentCount(a.value("type", std::string()));
-    const int ct = a.value("componentType", 0), size = ComponentSize(ct);
-    const bool normalized = a.value("normalized", false);
-    if (!components || !size || (ct != 5126 && !normalized)) return false;
-    const json* view = c.Element("bufferViews", a["bufferView"]);
-    if (!view || !view->contains("buffer") || !(*view)["buffer"].is_number_integer()) return false;
+  // The bytes `count` elements of `element` bytes span in buffer view `viewIndex` from
+  // `offset` (its byteStride, else tight); null when they are not all at hand.
+  auto span = [&](const json& viewIndex, std::uint64_t offset, std::uint64_t count, std::uint64_t element, std::uint64_t& stride) -> const unsigned char* {
+    const json* view = c.Element("bufferViews", viewIndex);
+    if (!view || !view->contains("buffer") || !(*view)["buffer"].is_number_integer() || count == 0) return nullptr;
     const auto b = (*view)["buffer"].get<std::int64_t>();
-    if (b < 0 || std::size_t(b) >= buffers.size() || !buffers[std::size_t(b)]) return false;
+    if (b < 0 || std::size_t(b) >= buffers.size() || !buffers[std::size_t(b)]) return nullptr;
     const auto& bytes = *buffers[std::size_t(b)];
-    const std::uint64_t count = a.value("count", std::uint64_t(0));
-    const std::uint64_t element = std::uint64_t(components) * std::uint64_t(size);
-    const std::uint64_t stride = view->value("byteStride", element);
-    const std::uint64_t start = view->value("byteOffset", std::uint64_t(0)) + a.value("byteOffset", std::uint64_t(0));
-    if (count == 0 || count > (std::uint64_t(1) << 26) || stride < element) return false;
-    if (start + stride * (count - 1) + element > bytes.size() ||
-        a.value("byteOffset", std::uint64_t(0)) + stride * (count - 1) + element > view->value("byteLength", std::uint64_t(0))) {
-      return false;
+    stride = view->value("byteStride", element);
+    const std::uint64_t start = view->value("byteOffset", std::uint64_t(0)) + offset;
+    if (stride < element || count > (std::uint64_t(1) << 26)) return nullptr;
+    if (start + stride * (count - 1) + element > bytes.size() || offset + stride * (count - 1) + element > view->value("byteLength", std::uint64_t(0))) {
+      return nullptr;
     }
-    values.resize(std::size_t(count * std::uint64_t(components)));
-    for (std::uint64_t e = 0; e < count; ++e) {
-      for (int k = 0; k < components; ++k) {
-        const unsigned char* p = bytes.data() + start + e * stride + std::uint64_t(k * size);
-        double v = 0;
-        switch (ct) {
-          case 5126: { float f; std::memcpy(&f, p, 4); v = f; break; }
-          case 5120: { std::int8_t x; std::memcpy(&x, p, 1); v = std::max(double(x) / 127.0, -1.0); break; }
-          case 5121: v = double(*p) / 255.0; break;
-          case 5122: { std::int16_t x; std::memcpy(&x, p, 2); v = std::max(double(x) / 32767.0, -1.0); break; }
-          case 5123: { std::uint16_t x; std::memcpy(&x, p, 2); v = double(x) / 65535.0; break; }
-          default: return false;
-        }
-        values[std::size_t(e) * std::size_t(components) + std::size_t(k)] = v;
+    return bytes.data() + start;
+  };
+  auto component = [](const unsigned char* p, int ct) {
+    switch (ct) {
+      case 5126: { float f; std::memcpy(&f, p, 4); return double(f); }
+      case 5120: { std::int8_t x; std::memcpy(&x, p, 1); return std::max(double(x) / 127.0, -1.0); }
+      case 5121: return double(*p) / 255.0;
+      case 5122: { std::int16_t x; std::memcpy(&x, p, 2); return std::max(double(x) / 32767.0, -1.0); }
+      case 5123: { std::uint16_t x; std::memcpy(&x, p, 2); return double(x) / 65535.0; }
+      default: return 0.0;
+    }
+  };
+  // Sparse indices (strictly increasing, inside the accessor); read into `indices`. False
+  // when they break a rule (reported) or are not at hand.
+  auto sparseIndices = [&](const json& a, const std::string& ptr, std::vector<std::uint64_t>& indices) {
+    const json& sp = a["sparse"];
+    if (!sp.is_object() || !sp.contains("indices") || !sp["indices"].is_object() || !sp.value("count", json()).is_number_unsigned()) return false;
+    const json& ix = sp["indices"];
+    const int ct = ix.value("componentType", 0), size = ComponentSize(ct);
+    std::uint64_t stride = 0;
+    const std::uint64_t n = sp["count"].get<std::uint64_t>();
+    const unsigned char* p = size && (ct == 5121 || ct == 5123 || ct == 5125) && ix.contains("bufferView")
+                                 ? span(ix["bufferView"], ix.value("byteOffset", std::uint64_t(0)), n, std::uint64_t(size), stride)
+                                 : nullptr;
+    if (!p) return false;
+    const std::uint64_t count = a.value("count", std::uint64_t(0));
+    indices.resize(std::size_t(n));
+    for (std::uint64_t e = 0; e < n; ++e) {
+      std::uint32_t v = 0;
+      std::memcpy(&v, p + e * stride, std::size_t(size));  // little-endian: the low bytes
+      indices[std::size_t(e)] = v;
+      if (v >= count) {
+        c.Error("ACCESSOR_SPARSE_INDEX_OOB", ptr + "/sparse", "sparse index " + std::to_string(e) + " (" + std::to_string(v) +
+                                                                  ") is not less than the accessor's count " + std::to_string(count));
+        return false;
+      }
+      if (e > 0 && v <= indices[std::size_t(e) - 1]) {
+        c.Error("ACCESSOR_SPARSE_INDICES_NON_INCREASING", ptr + "/sparse",
+                "sparse index " + std::to_string(e) + " (" + std::to_string(v) + ") is not greater than the previous");
+        return false;
       }
     }
     return true;
   };
+  // Reads accessor `i`'s float components (FLOAT, or normalized integers), zeros without a
+  // buffer view, with its sparse values applied; false when its data is not at hand.
+  auto read = [&](std::size_t i, std::vector<double>& values, int& components) {
+    const json& a = (*accessors)[i];
+    if (!a.is_object()) return false;
+    const std::string ptr = "/accessors/" + std::to_string(i);
+    std::vector<std::uint64_t> indices;
+    const bool sparse = a.contains("sparse");
+    if (sparse && !sparseIndices(a, ptr, indices)) return false;
+    components = ComponentCount(a.value("type", std::string()));
+    const int ct = a.value("componentType", 0), size = ComponentSize(ct);
+    if (!components || !size || (ct != 5126 && !a.value("normalized", false))) return false;
+    const std::uint64_t count = a.value("count", std::uint64_t(0)), element = std::uint64_t(components) * std::uint64_t(size);
+    if (count == 0 || count > (std::uint64_t(1) << 26)) return false;
+    values.assign(std::size_t(count * std::uint64_t(components)), 0.0);
+    auto fill = [&](const unsigned char* p, std::uint64_t stride, std::uint64_t n, const std::uint64_t* at) {
+      for (std::uint64_t e = 0; e < n; ++e) {
+        const std::size_t to = std::size_t(at ? at[e] : e) * std::size_t(components);
+        for (int k = 0; k < components; ++k) values[to + std::size_t(k)] = component(p + e * stride + std::uint64_t(k * size), ct);
+      }
+    };
+    std::uint64_t stride = 0;
+    if (a.contains("bufferView")) {
+      const unsigned char* p = span(a["bufferView"], a.value("byteOffset", std::uint64_t(0)), count, element, stride);
+      if (!p) return false;
+      fill(p, stride, count, nullptr);
+    }
+    if (sparse) {
+      const json& vals = a["sparse"].value("values", json());
+      const unsigned char* p = vals.is_object() && vals.contains("bufferView")
+                                   ? span(vals["bufferView"], vals.value("byteOffset", std::uint64_t(0)), indices.size(), element, stride)
+                                   : nullptr;
+      if (!p) return false;
+      fill(p, element, indices.size(), indices.data());  // sparse values are tightly packed
+    }
+    return true;
+  };
+  // Sparse indices of accessors whose values are not read as floats are checked too.
+  for (std::size_t i = 0; i < accessors->size(); ++i) {
+    const json& a = (*accessors)[i];
+    if (!a.is_object() || !a.contains("sparse")) continue;
+    const int ct = a.value("componentType", 0);
+    if (ct == 5126 || a.value("normalized", false)) continue;  // read() checks them
+    std::vector<std::uint64_t> indices;
+    sparseIndices(a, "/accessors/" + std::to_string(i), indices);
+  }
   std::set<std::size_t> animationInputs, rotationOutputs;
   if (const json* anims = c.Array("animations")) {
     for (const json& anim : *anims) {

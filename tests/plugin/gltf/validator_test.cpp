@@ -409,3 +409,34 @@ TEST(Validator, EachImageRuleReportsItsCodeAndPointer) {
   ValidateImages(j, {{webp.data(), webp.size()}}, "t.gltf", out);
   EXPECT_TRUE(out.empty()) << Dump(out);
 }
+
+// Sparse accessors: indices strictly increasing and inside the accessor; min/max checked
+// against the values with the sparse substitution applied.
+TEST(Validator, SparseAccessorRules) {
+  // Accessor 0 (three positions) gets `n` sparse elements: uint16 indices at byte 108,
+  // VEC3 values at byte 112 of the buffer.
+  auto check = [](std::vector<std::uint16_t> indices, std::vector<float> values) {
+    json j = Base();
+    const std::size_t n = indices.size();
+    j["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", 108}, {"byteLength", 4}});
+    j["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", 112}, {"byteLength", 12 * n}});
+    j["buffers"][0]["byteLength"] = 112 + 12 * n;
+    j["accessors"][0]["sparse"] = {{"count", n}, {"indices", {{"bufferView", 3}, {"componentType", 5123}}}, {"values", {{"bufferView", 4}}}};
+    auto data = BaseData();
+    data.resize(112 + 12 * n, 0);
+    std::memcpy(data.data() + 108, indices.data(), 2 * n);
+    std::memcpy(data.data() + 112, values.data(), 12 * n);
+    return Check(j, &data);
+  };
+  auto has = [](const std::vector<Diagnostic>& out, const char* code, const char* pointer) {
+    return std::any_of(out.begin(), out.end(), [&](const Diagnostic& d) { return d.code == code && d.jsonPointer == pointer; });
+  };
+  const auto fine = check({1}, {1, 1, 0});  // within the declared bounds
+  for (const auto& d : fine) EXPECT_NE(d.severity, Severity::Error) << Dump(fine);
+  const auto oob = check({5}, {1, 1, 0});
+  EXPECT_TRUE(has(oob, "ACCESSOR_SPARSE_INDEX_OOB", "/accessors/0/sparse")) << Dump(oob);
+  const auto twice = check({1, 1}, {1, 1, 0, 0, 1, 0});
+  EXPECT_TRUE(has(twice, "ACCESSOR_SPARSE_INDICES_NON_INCREASING", "/accessors/0/sparse")) << Dump(twice);
+  const auto beyond = check({2}, {2, 0, 0});  // the substituted value exceeds max[0]
+  EXPECT_TRUE(has(beyond, "ACCESSOR_MAX_MISMATCH", "/accessors/0/max/0")) << Dump(beyond);
+}
