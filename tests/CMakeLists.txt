@@ -122,3 +122,6 @@ endforeach()
 add_test(NAME cli.batch COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/batch_test.sh
   $<TARGET_FILE:hdgltf> $<TARGET_FILE:hdgltf_scenegen_tool> ${PROJECT_BINARY_DIR}/test-artifacts/batch)
 set_tests_properties(cli.batch PROPERTIES LABELS "cli;render")
+# validate --json read back by a reader of the official report shape.
+add_test(NAME cli.validateReport COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/validate_report.py $<TARGET_FILE:hdgltf>)
+set_tests_properties(cli.validateReport PROPERTIES LABELS cli)

@@ -344,6 +344,7 @@ std::vector<Diagnostic> ValidateDocument(const nlohmann::json& gltf, const std::
   c.RootArrays();
   c.Asset();
   c.Extensions();
+  c.ExtensionPlacement();
   c.Buffers();
   c.BufferViews();
   c.Accessors();

@@ -217,6 +217,7 @@ class Checker {
   void RootArrays();
   void Asset();
   void Extensions();
+  void ExtensionPlacement();  // validatorExtensions.cpp
   void Buffers();
   void BufferViews();
   void Accessors();

@@ -72,6 +72,21 @@ void Checker::Meshes() {
               Error("MESH_PRIMITIVE_TOO_FEW_TEXCOORDS", pp + "/material", "the material reads TEXCOORD_" + std::to_string(set) + ", which the primitive lacks");
             }
           }
+          // A tangent space: given (TANGENT), or generated from the normal texture's UVs
+          // (MikkTSpace, §3.7.2.1); anisotropy and a clearcoat normal map need one.
+          if (!attrs->contains("TANGENT")) {
+            const json& ext = m->value("extensions", json::object());
+            const bool needs = ext.is_object() && (ext.contains("KHR_materials_anisotropy") ||
+                                                   (ext.value("KHR_materials_clearcoat", json::object()).is_object() &&
+                                                    ext.value("KHR_materials_clearcoat", json::object()).contains("clearcoatNormalTexture")));
+            if (m->contains("normalTexture")) {
+              Add("MESH_PRIMITIVE_GENERATED_TANGENT_SPACE", Severity::Info, pp + "/material",
+                  "the material's normal texture needs a tangent space, which the primitive lacks: it is generated (MikkTSpace)");
+            } else if (needs) {
+              Error("MESH_PRIMITIVE_NO_TANGENT_SPACE", pp + "/material",
+                    "the material needs a tangent space, which the primitive lacks and no normal texture can generate");
+            }
+          }
         }
       }
       if (const json* t = Prop(prim, pp, "targets", Kind::Array)) {

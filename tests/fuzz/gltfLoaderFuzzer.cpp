@@ -1,7 +1,8 @@
-// libFuzzer target over the glTF loader: any bytes, as .glb or .gltf, through Load, Populate
-// and every query a render delegate makes (topology, primvars, transforms, materials,
-// texture decoding). Crashes, hangs, sanitizer reports and allocations beyond the RSS limit
-// are failures. Built with clang (-DHDGLTF_FUZZ=ON); tests/fuzz/run_fuzzer.sh runs it.
+// libFuzzer target over the glTF loader: any bytes, as .glb or .gltf, through Load (with
+// the validation pass), Populate and every query a render delegate makes (topology,
+// primvars, transforms, materials, texture decoding). Crashes, hangs, sanitizer reports and
+// allocations beyond the RSS limit are failures. Built with clang (-DHDGLTF_FUZZ=ON);
+// tests/fuzz/run_fuzzer.sh runs it.
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -21,7 +22,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   src.path = binary ? "fuzz.glb" : "fuzz.gltf";
   src.bytes = std::make_shared<std::vector<std::uint8_t>>(data, data + size);
   gltf::GltfSceneDelegate scene;
-  if (!scene.Load(src, {})) return 0;
+  SceneLoadOptions options;
+  options.validate = true;  // the validation pass too (its rules read the data defensively)
+  if (!scene.Load(src, options)) return 0;
   cli::RecordingRenderDelegate rd;
   RenderIndex index(rd);
   scene.Populate(index);

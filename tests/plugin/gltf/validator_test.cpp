@@ -97,6 +97,18 @@ TEST(Validator, EachDocumentRuleReportsItsCodeAndPointer) {
       {"ARRAY_TYPE_MISMATCH", "/textures/0", [](json& j) { j["textures"][0] = 3; }},
       {"UNRESOLVED_REFERENCE", "/nodes/0/mesh", [](json& j) { j["nodes"][0]["mesh"] = 4; }},
       {"UNRESOLVED_REFERENCE", "/scene", [](json& j) { j["scene"] = 1; }},
+      {"UNEXPECTED_EXTENSION_OBJECT", "/nodes/0/extensions/KHR_materials_unlit", [](json& j) {
+         j["extensionsUsed"] = {"KHR_materials_unlit"};
+         j["nodes"][0]["extensions"]["KHR_materials_unlit"] = json::object();
+       }},
+      {"UNEXPECTED_EXTENSION_OBJECT", "/materials/0/extensions/KHR_texture_transform", [](json& j) {
+         j["extensionsUsed"] = {"KHR_texture_transform"};
+         j["materials"][0]["extensions"]["KHR_texture_transform"] = {{"scale", {2, 2}}};
+       }},
+      {"MESH_PRIMITIVE_NO_TANGENT_SPACE", "/meshes/0/primitives/0/material",
+       [](json& j) { j["materials"][0]["extensions"]["KHR_materials_anisotropy"] = {{"anisotropyStrength", 0.5}}; }},
+      {"MESH_PRIMITIVE_GENERATED_TANGENT_SPACE", "/meshes/0/primitives/0/material",
+       [](json& j) { j["materials"][0]["normalTexture"] = {{"index", 0}}; }},
       {"UNRESOLVED_REFERENCE", "/textures/0/source", [](json& j) { j["textures"][0]["source"] = 2; }},
       {"UNRESOLVED_REFERENCE", "/materials/0/pbrMetallicRoughness/baseColorTexture/index",
        [](json& j) { j["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["index"] = 5; }},
