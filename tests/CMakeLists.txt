@@ -16,7 +16,7 @@ add_executable(hdgltf_unit_tests
   schema/token_test.cpp schema/primPath_test.cpp schema/value_test.cpp schema/meshTopology_test.cpp
   schema/nodeRegistry_test.cpp schema/changeTracker_test.cpp schema/renderIndex_test.cpp schema/engine_test.cpp
   schema/pluginRegistry_test.cpp schema/imageCache_test.cpp cli/manifest_test.cpp
-  plugin/gltf/accessorReader_test.cpp plugin/gltf/gltfSceneDelegate_test.cpp plugin/gltf/lenientLoad_test.cpp plugin/gltf/validator_test.cpp plugin/gltf/coverage_test.cpp
+  plugin/gltf/accessorReader_test.cpp plugin/gltf/gltfSceneDelegate_test.cpp plugin/gltf/lenientLoad_test.cpp plugin/gltf/validator_test.cpp plugin/gltf/validatorCorpus_test.cpp plugin/gltf/coverage_test.cpp
   render/gl/shaderGen_test.cpp render/gl/ibl_test.cpp render/gl/exactIntegral_test.cpp render/gl/textureLevels_test.cpp render/color/colorConfig_test.cpp render/osd/subdivision_test.cpp)
 target_link_libraries(hdgltf_unit_tests PRIVATE hdgltf::schema hdgltf_batch hdgltf_gltf_core hdgltf_gl_core hdgltf_shadergen hdgltf_color hdgltf_osd_core hdgltf_scenegen
   TinyGLTF::TinyGLTF PkgConfig::OIIO draco::draco meshoptimizer::meshoptimizer GTest::gtest_main hdgltf_warnings)
@@ -24,7 +24,7 @@ target_compile_definitions(hdgltf_unit_tests PRIVATE
   HDGLTF_TEST_PLUGIN_GOOD_PATH="$<TARGET_FILE:hdgltf_test_plugin_good>"
   HDGLTF_TEST_PLUGIN_BADVERSION_PATH="$<TARGET_FILE:hdgltf_test_plugin_badversion>"
   HDGLTF_TEST_PLUGIN_NOENTRY_PATH="$<TARGET_FILE:hdgltf_test_plugin_noentry>"
-  HDGLTF_CORPUS_DIR="${PROJECT_SOURCE_DIR}/../shared/corpus")
+  HDGLTF_CORPUS_DIR="${PROJECT_SOURCE_DIR}/../shared/corpus" HDGLTF_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_dependencies(hdgltf_unit_tests hdgltf_test_plugin_good hdgltf_test_plugin_badversion hdgltf_test_plugin_noentry)
 gtest_discover_tests(hdgltf_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
