@@ -229,12 +229,14 @@ class Checker {
   void Meshes();
   void Nodes();
   void Skins();
+  void SkinHierarchy(const json& skin, const std::string& ptr, const json* joints, bool skeleton);
   void Animations();
 
  private:
   const json& _root;
   std::string _file;
   std::vector<Diagnostic>& _out;
+  std::vector<int> _parent;  // per node, its parent (-1: a root); set by Nodes()
 };
 
 }  // namespace hdgltf::gltf::validation

@@ -6,6 +6,109 @@
 
 namespace hdgltf::gltf {
 
+namespace {
+
+// Skinning data per primitive: weights non-negative and summing to 1 per vertex over every
+// WEIGHTS set, joint indices inside the skin of every node that draws the mesh.
+template <class Read, class Span>
+void Weights(validation::Checker& c, Read& read, Span& span) {
+  using nlohmann::json;
+  const json* meshes = c.Array("meshes");
+  if (!meshes) return;
+  // The fewest joints among the skins of the nodes drawing each mesh.
+  std::vector<std::size_t> joints(meshes->size(), std::size_t(-1));
+  if (const json* nodes = c.Array("nodes")) {
+    for (const json& n : *nodes) {
+      if (!n.is_object() || !n.contains("mesh") || !n["mesh"].is_number_integer() || n["mesh"].get<std::int64_t>() < 0 ||
+          n["mesh"].get<std::size_t>() >= meshes->size()) {
+        continue;
+      }
+      const json* skin = n.contains("skin") ? c.Element("skins", n["skin"]) : nullptr;
+      if (skin && skin->contains("joints") && (*skin)["joints"].is_array()) {
+        std::size_t& m = joints[n["mesh"].get<std::size_t>()];
+        m = std::min(m, (*skin)["joints"].size());
+      }
+    }
+  }
+  for (std::size_t mi = 0; mi < meshes->size(); ++mi) {
+    const json& mesh = (*meshes)[mi];
+    if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) continue;
+    for (std::size_t pi = 0; pi < mesh["primitives"].size(); ++pi) {
+      const json& p = mesh["primitives"][pi];
+      if (!p.is_object() || !p.contains("attributes") || !p["attributes"].is_object()) continue;
+      const json& attrs = p["attributes"];
+      std::vector<double> sum;
+      bool readAll = true, quantized = false;
+      for (int set = 0; attrs.contains("WEIGHTS_" + std::to_string(set)); ++set) {
+        const json& index = attrs["WEIGHTS_" + std::to_string(set)];
+        if (!index.is_number_integer() || index.get<std::int64_t>() < 0 || index.get<std::size_t>() >= c.Count("accessors")) {
+          readAll = false;
+          break;
+        }
+        std::vector<double> w;
+        int n = 0;
+        if (!read(index.get<std::size_t>(), w, n) || n != 4) {
+          readAll = false;
+          break;
+        }
+        const json& acc = (*c.Array("accessors"))[index.get<std::size_t>()];
+        quantized = quantized || acc.value("componentType", 5126) != 5126;
+        const std::string ptr = "/accessors/" + std::to_string(index.get<std::size_t>());
+        if (sum.empty()) sum.assign(w.size() / 4, 0.0);
+        if (sum.size() * 4 != w.size()) {
+          readAll = false;
+          break;
+        }
+        for (std::size_t k = 0; k < w.size(); ++k) {
+          if (w[k] < 0) {
+            c.Error("ACCESSOR_WEIGHTS_NEGATIVE", ptr, "weights element " + std::to_string(k / 4) + " (component " + std::to_string(k % 4) +
+                                                          ") is negative");
+            readAll = false;
+            break;
+          }
+          sum[k / 4] += w[k];
+        }
+        if (!readAll) break;
+      }
+      // Float weights within 2e-3 of 1; quantized ones within their steps.
+      const double tolerance = quantized ? 4.0 * 4.0 / 255.0 : 2e-3;
+      for (std::size_t v = 0; readAll && v < sum.size(); ++v) {
+        if (std::abs(sum[v] - 1.0) > tolerance) {
+          c.Error("ACCESSOR_WEIGHTS_NON_NORMALIZED", "/accessors/" + std::to_string(attrs["WEIGHTS_0"].get<std::size_t>()),
+                  "weights of vertex " + std::to_string(v) + " sum to " + validation::Checker::FormatNumber(sum[v]) + ", not 1");
+          break;
+        }
+      }
+      // Joint indices (unsigned byte or short) inside the skin.
+      if (joints[mi] == std::size_t(-1)) continue;
+      for (int set = 0; attrs.contains("JOINTS_" + std::to_string(set)); ++set) {
+        const json& index = attrs["JOINTS_" + std::to_string(set)];
+        const json* acc = c.Element("accessors", index);
+        if (!acc || !acc->contains("bufferView") || acc->contains("sparse") || acc->value("type", std::string()) != "VEC4") continue;
+        const int ct = acc->value("componentType", 0), size = ct == 5121 ? 1 : ct == 5123 ? 2 : 0;
+        const std::uint64_t count = acc->value("count", std::uint64_t(0));
+        std::uint64_t stride = 0;
+        const unsigned char* d = size ? span((*acc)["bufferView"], acc->value("byteOffset", std::uint64_t(0)), count, std::uint64_t(4 * size), stride) : nullptr;
+        for (std::uint64_t e = 0; d && e < count; ++e) {
+          for (int k = 0; k < 4; ++k) {
+            std::uint16_t j = 0;
+            std::memcpy(&j, d + e * stride + std::uint64_t(k * size), std::size_t(size));
+            if (j >= joints[mi]) {
+              c.Error("ACCESSOR_JOINTS_INDEX_OOB", "/accessors/" + std::to_string(index.get<std::size_t>()),
+                      "joints element " + std::to_string(e) + " (component " + std::to_string(k) + ") is " + std::to_string(j) +
+                          ", past the skin's " + std::to_string(joints[mi]) + " joints");
+              d = nullptr;
+              break;
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
 void ValidateData(const nlohmann::json& gltf, const std::vector<const std::vector<unsigned char>*>& buffers, const std::string& file,
                   std::vector<Diagnostic>& out) {
   using namespace validation;
@@ -116,6 +219,7 @@ void ValidateData(const nlohmann::json& gltf, const std::vector<const std::vecto
     std::vector<std::uint64_t> indices;
     sparseIndices(a, "/accessors/" + std::to_string(i), indices);
   }
+  Weights(c, read, span);
   std::set<std::size_t> animationInputs, rotationOutputs;
   if (const json* anims = c.Array("animations")) {
     for (const json& anim : *anims) {

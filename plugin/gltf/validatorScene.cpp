@@ -116,7 +116,8 @@ void Checker::Meshes() {
 
 void Checker::Nodes() {
   const json* a = Array("nodes");
-  std::vector<int> parent(a ? a->size() : 0, -1);
+  std::vector<int>& parent = _parent;
+  parent.assign(a ? a->size() : 0, -1);
   for (std::size_t i = 0; a && i < a->size(); ++i) {
     const json& n = (*a)[i];
     if (!n.is_object()) continue;
@@ -194,7 +195,58 @@ void Checker::Nodes() {
   if (_root.contains("scene")) RefProp(_root, "", "scene", "scenes");
 }
 
+// The joints share a root (the topmost ancestor of each is the same node), and the
+// skeleton, when given, is an ancestor of (or is) every joint. Walks are bounded: past 10^7
+// steps over the hierarchy (an adversarial depth) the rule is not applied.
+void Checker::SkinHierarchy(const json& skin, const std::string& ptr, const json* joints, bool skeleton) {
+  if (!joints || joints->empty() || _parent.empty()) return;
+  std::size_t budget = 10000000;
+  auto up = [&](std::size_t n, std::size_t target, bool& found) {  // n's topmost ancestor; found: passed `target`
+    found = n == target;
+    for (std::size_t steps = 0; _parent[n] >= 0; ++steps) {
+      if (steps > _parent.size() || budget == 0) return std::size_t(-1);  // a loop (NODE_LOOP) or no budget left
+      --budget;
+      n = std::size_t(_parent[n]);
+      found = found || n == target;
+    }
+    return n;
+  };
+  const std::size_t sk = skeleton ? skin["skeleton"].get<std::size_t>() : std::size_t(-1);
+  std::size_t root = std::size_t(-1);
+  for (std::size_t j = 0; j < joints->size(); ++j) {
+    const json& v = (*joints)[j];
+    if (!v.is_number_integer() || v.get<std::int64_t>() < 0 || v.get<std::size_t>() >= _parent.size()) return;
+    bool passed = false;
+    const std::size_t r = up(v.get<std::size_t>(), sk, passed);
+    if (r == std::size_t(-1)) return;
+    if (j == 0) root = r;
+    if (r != root) {
+      Error("SKIN_NO_COMMON_ROOT", ptr + "/joints", "joints do not have a common root (joint " + std::to_string(j) + " is under another root)");
+      return;
+    }
+    if (skeleton && !passed) {
+      Error("SKIN_SKELETON_INVALID", ptr + "/skeleton", "the skeleton node is not an ancestor of joint " + std::to_string(j));
+      return;
+    }
+  }
+}
+
 void Checker::Skins() {
+  // A node's skin needs a mesh with joints, and a mesh with joints a skin.
+  const json* nodes = Array("nodes");
+  for (std::size_t i = 0; nodes && i < nodes->size(); ++i) {
+    const json& n = (*nodes)[i];
+    if (!n.is_object() || !n.contains("mesh")) continue;
+    const json* mesh = Element("meshes", n["mesh"]);
+    if (!mesh || !mesh->contains("primitives") || !(*mesh)["primitives"].is_array()) continue;
+    bool skinned = false;
+    for (const json& p : (*mesh)["primitives"]) {
+      skinned = skinned || (p.is_object() && p.value("attributes", json::object()).is_object() && p["attributes"].contains("JOINTS_0"));
+    }
+    const std::string ptr = "/nodes/" + std::to_string(i);
+    if (n.contains("skin") && !skinned) Error("NODE_SKIN_WITH_NON_SKINNED_MESH", ptr, "the node has a skin, but its mesh has no joints data");
+    if (!n.contains("skin") && skinned) Add("NODE_SKINNED_MESH_WITHOUT_SKIN", Severity::Warning, ptr, "the node's mesh is skinned, but the node has no skin");
+  }
   const json* a = Array("skins");
   for (std::size_t i = 0; a && i < a->size(); ++i) {
     const json& s = (*a)[i];
@@ -203,7 +255,8 @@ void Checker::Skins() {
     const json* joints = Prop(s, ptr, "joints", Kind::Array, true);
     if (joints && joints->empty()) Error("EMPTY_ENTITY", ptr + "/joints", "entity cannot be empty");
     for (std::size_t j = 0; joints && j < joints->size(); ++j) Ref((*joints)[j], ptr + "/joints/" + std::to_string(j), "nodes");
-    if (s.contains("skeleton")) RefProp(s, ptr, "skeleton", "nodes");
+    const bool skeleton = s.contains("skeleton") && RefProp(s, ptr, "skeleton", "nodes");
+    SkinHierarchy(s, ptr, joints, skeleton);
     if (s.contains("inverseBindMatrices") && RefProp(s, ptr, "inverseBindMatrices", "accessors")) {
       const json* ibm = Element("accessors", s["inverseBindMatrices"]);
       if (ibm && (ibm->value("type", std::string()) != "MAT4" || ibm->value("componentType", 0) != 5126)) {

@@ -452,3 +452,66 @@ TEST(Validator, SparseAccessorRules) {
   const auto beyond = check({2}, {2, 0, 0});  // the substituted value exceeds max[0]
   EXPECT_TRUE(has(beyond, "ACCESSOR_MAX_MISMATCH", "/accessors/0/max/0")) << Dump(beyond);
 }
+
+// Skins: a common root of the joints, the skeleton above them, a skin only with a skinned
+// mesh (and the reverse), weights non-negative and normalized, joints inside the skin.
+TEST(Validator, SkinRules) {
+  const std::vector<Case> cases = {
+      {"SKIN_NO_COMMON_ROOT", "/skins/0/joints", [](json& j) {
+         j["nodes"].push_back(json::object());
+         j["skins"] = {{{"joints", {1, 2}}}};
+       }},
+      {"SKIN_SKELETON_INVALID", "/skins/0/skeleton", [](json& j) {
+         j["nodes"].push_back(json::object());
+         j["skins"] = {{{"joints", {1}}, {"skeleton", 2}}};
+       }},
+      {"NODE_SKIN_WITH_NON_SKINNED_MESH", "/nodes/0", [](json& j) {
+         j["skins"] = {{{"joints", {1}}}};
+         j["nodes"][0]["skin"] = 0;
+       }},
+      {"NODE_SKINNED_MESH_WITHOUT_SKIN", "/nodes/0", [](json& j) { j["meshes"][0]["primitives"][0]["attributes"]["JOINTS_0"] = 2; }},
+  };
+  for (const Case& c : cases) {
+    json j = Base();
+    c.edit(j);
+    const auto out = Check(j);
+    EXPECT_TRUE(std::any_of(out.begin(), out.end(), [&](const Diagnostic& d) { return d.code == c.code && d.jsonPointer == c.pointer; }))
+        << c.code << " at '" << c.pointer << "' not reported; got:" << Dump(out);
+  }
+  // Weights and joints data: three VEC4 float weights at byte 108, three VEC4 ubyte joints at
+  // 156; node 0 is skinned by a one-joint skin.
+  auto check = [](const std::vector<float>& weights, const std::vector<std::uint8_t>& joints) {
+    json j = Base();
+    j["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", 108}, {"byteLength", 48}});
+    j["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", 156}, {"byteLength", 12}});
+    j["buffers"][0]["byteLength"] = 168;
+    j["accessors"].push_back({{"bufferView", 3}, {"componentType", 5126}, {"count", 3}, {"type", "VEC4"}});
+    j["accessors"].push_back({{"bufferView", 4}, {"componentType", 5121}, {"count", 3}, {"type", "VEC4"}});
+    j["meshes"][0]["primitives"][0]["attributes"]["WEIGHTS_0"] = 5;
+    j["meshes"][0]["primitives"][0]["attributes"]["JOINTS_0"] = 6;
+    j["skins"] = {{{"joints", {1}}}};
+    j["nodes"][0]["skin"] = 0;
+    auto data = BaseData();
+    data.resize(168, 0);
+    std::memcpy(data.data() + 108, weights.data(), 48);
+    std::memcpy(data.data() + 156, joints.data(), 12);
+    return Check(j, &data);
+  };
+  auto has = [](const std::vector<Diagnostic>& out, const char* code, const char* pointer) {
+    return std::any_of(out.begin(), out.end(), [&](const Diagnostic& d) { return d.code == code && d.jsonPointer == pointer; });
+  };
+  const std::vector<float> normalized = {1, 0, 0, 0, 0.5f, 0.5f, 0, 0, 0.25f, 0.25f, 0.25f, 0.25f};
+  const std::vector<std::uint8_t> inside(12, 0);
+  const auto fine = check(normalized, inside);
+  for (const auto& d : fine) EXPECT_NE(d.severity, Severity::Error) << Dump(fine);
+  std::vector<float> negative = normalized;
+  negative[5] = -0.5f;
+  negative[6] = 1.0f;
+  EXPECT_TRUE(has(check(negative, inside), "ACCESSOR_WEIGHTS_NEGATIVE", "/accessors/5"));
+  std::vector<float> heavy = normalized;
+  heavy[0] = 1.5f;
+  EXPECT_TRUE(has(check(heavy, inside), "ACCESSOR_WEIGHTS_NON_NORMALIZED", "/accessors/5"));
+  std::vector<std::uint8_t> outside = inside;
+  outside[4] = 1;  // joint 1 of a one-joint skin
+  EXPECT_TRUE(has(check(normalized, outside), "ACCESSOR_JOINTS_INDEX_OOB", "/accessors/6"));
+}
