@@ -356,6 +356,7 @@ std::vector<Diagnostic> ValidateDocument(const nlohmann::json& gltf, const std::
   c.Nodes();
   c.Skins();
   c.Animations();
+  c.Links();
   return out;
 }
 

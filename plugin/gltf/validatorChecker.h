@@ -218,6 +218,7 @@ class Checker {
   void Asset();
   void Extensions();
   void ExtensionPlacement();  // validatorExtensions.cpp
+  void Links();               // validatorLinks.cpp
   void Buffers();
   void BufferViews();
   void Accessors();

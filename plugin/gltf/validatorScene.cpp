@@ -241,7 +241,8 @@ void Checker::Skins() {
     if (!mesh || !mesh->contains("primitives") || !(*mesh)["primitives"].is_array()) continue;
     bool skinned = false;
     for (const json& p : (*mesh)["primitives"]) {
-      skinned = skinned || (p.is_object() && p.value("attributes", json::object()).is_object() && p["attributes"].contains("JOINTS_0"));
+      const auto attrs = p.is_object() ? p.find("attributes") : p.end();
+      skinned = skinned || (p.is_object() && attrs != p.end() && attrs->is_object() && attrs->contains("JOINTS_0"));
     }
     const std::string ptr = "/nodes/" + std::to_string(i);
     if (n.contains("skin") && !skinned) Error("NODE_SKIN_WITH_NON_SKINNED_MESH", ptr, "the node has a skin, but its mesh has no joints data");

@@ -29,15 +29,16 @@ json Base() {
     "cameras": [{"type": "perspective", "perspective": {"yfov": 0.8, "znear": 0.1, "zfar": 100}}],
     "accessors": [
       {"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]},
-      {"bufferView": 0, "byteOffset": 36, "componentType": 5126, "count": 3, "type": "VEC2"},
+      {"bufferView": 3, "componentType": 5126, "count": 3, "type": "VEC2"},
       {"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"},
       {"bufferView": 2, "componentType": 5126, "count": 2, "type": "SCALAR", "min": [0], "max": [1]},
       {"bufferView": 2, "byteOffset": 8, "componentType": 5126, "count": 2, "type": "VEC4"}
     ],
     "bufferViews": [
-      {"buffer": 0, "byteLength": 60, "target": 34962},
+      {"buffer": 0, "byteLength": 36, "target": 34962},
       {"buffer": 0, "byteOffset": 60, "byteLength": 6, "target": 34963},
-      {"buffer": 0, "byteOffset": 68, "byteLength": 40}
+      {"buffer": 0, "byteOffset": 68, "byteLength": 40},
+      {"buffer": 0, "byteOffset": 36, "byteLength": 24, "target": 34962}
     ],
     "buffers": [{"byteLength": 108, "uri": "data.bin"}],
     "animations": [{"channels": [{"sampler": 0, "target": {"node": 1, "path": "rotation"}}],
@@ -104,6 +105,42 @@ TEST(Validator, EachDocumentRuleReportsItsCodeAndPointer) {
       {"UNEXPECTED_EXTENSION_OBJECT", "/materials/0/extensions/KHR_texture_transform", [](json& j) {
          j["extensionsUsed"] = {"KHR_texture_transform"};
          j["materials"][0]["extensions"]["KHR_texture_transform"] = {{"scale", {2, 2}}};
+       }},
+      {"MESH_PRIMITIVE_ATTRIBUTES_ACCESSOR_INVALID_FORMAT", "/meshes/0/primitives/0/attributes/TEXCOORD_0",
+       [](json& j) { j["accessors"][1]["componentType"] = 5122; }},
+      {"MESH_PRIMITIVE_ATTRIBUTES_ACCESSOR_UNSIGNED_INT", "/meshes/0/primitives/0/attributes/TEXCOORD_0",
+       [](json& j) { j["accessors"][1]["componentType"] = 5125; }},
+      {"MESH_PRIMITIVE_ACCESSOR_WITHOUT_BYTESTRIDE", "/bufferViews/0", [](json& j) {
+         j["accessors"][1] = {{"bufferView", 0}, {"componentType", 5126}, {"count", 3}, {"type", "VEC2"}};
+       }},
+      {"MESH_PRIMITIVE_ACCESSOR_UNALIGNED", "/meshes/0/primitives/0/attributes/TEXCOORD_0", [](json& j) {
+         j["accessors"][1] = {{"bufferView", 3}, {"byteOffset", 2}, {"componentType", 5123}, {"normalized", true}, {"count", 3}, {"type", "VEC2"}};
+       }},
+      {"ACCESSOR_TOTAL_OFFSET_ALIGNMENT", "/accessors/2", [](json& j) { j["bufferViews"][1]["byteOffset"] = 61; }},
+      {"MESH_PRIMITIVE_INDICES_ACCESSOR_WITH_BYTESTRIDE", "/meshes/0/primitives/0/indices", [](json& j) { j["bufferViews"][1]["byteStride"] = 4; }},
+      {"BUFFER_VIEW_TARGET_OVERRIDE", "/meshes/0/primitives/0/indices", [](json& j) { j["bufferViews"][1]["target"] = 34962; }},
+      {"BUFFER_VIEW_TARGET_OVERRIDE", "/animations/0/samplers/0/input", [](json& j) {
+         j["accessors"][3]["bufferView"] = 1;  // the indices' view
+       }},
+      {"BUFFER_VIEW_TARGET_MISSING", "/bufferViews/1", [](json& j) { j["bufferViews"][1].erase("target"); }},
+      {"ANIMATION_SAMPLER_ACCESSOR_WITH_BYTESTRIDE", "/animations/0/samplers/0/input", [](json& j) { j["bufferViews"][2]["byteStride"] = 16; }},
+      {"ANIMATION_SAMPLER_INPUT_ACCESSOR_TOO_FEW_ELEMENTS", "/animations/0/samplers/0/input", [](json& j) {
+         j["animations"][0]["samplers"][0]["interpolation"] = "CUBICSPLINE";
+         j["accessors"][3]["count"] = 1;
+       }},
+      {"MESH_PRIMITIVE_INCOMPATIBLE_MODE", "/meshes/0/primitives/0", [](json& j) { j["meshes"][0]["primitives"][0]["mode"] = 1; }},
+      {"MESH_PRIMITIVE_MORPH_TARGET_INVALID_ATTRIBUTE_COUNT", "/meshes/0/primitives/0/targets/0/TEXCOORD_0", [](json& j) {
+         j["meshes"][0]["primitives"][0]["targets"] = {{{"TEXCOORD_0", 3}}};
+       }},
+      {"SKIN_IBM_ACCESSOR_WITH_BYTESTRIDE", "/skins/0/inverseBindMatrices", [](json& j) {
+         j["accessors"].push_back({{"bufferView", 2}, {"componentType", 5126}, {"count", 1}, {"type", "MAT4"}});
+         j["bufferViews"][2]["byteStride"] = 64;
+         j["skins"] = {{{"joints", {1}}, {"inverseBindMatrices", 5}}};
+       }},
+      {"TEXTURE_INVALID_IMAGE_MIME_TYPE", "/textures/0/source", [](json& j) { j["images"][0] = {{"uri", "a.webp"}, {"mimeType", "image/webp"}}; }},
+      {"NODE_MATRIX_NON_TRS", "/nodes/1/matrix", [](json& j) {
+         j["nodes"][1].erase("translation");
+         j["nodes"][1]["matrix"] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0.5, 0, 0, 3, 1};
        }},
       {"MESH_PRIMITIVE_NO_TANGENT_SPACE", "/meshes/0/primitives/0/material",
        [](json& j) { j["materials"][0]["extensions"]["KHR_materials_anisotropy"] = {{"anisotropyStrength", 0.5}}; }},
@@ -433,7 +470,7 @@ TEST(Validator, SparseAccessorRules) {
     j["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", 108}, {"byteLength", 4}});
     j["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", 112}, {"byteLength", 12 * n}});
     j["buffers"][0]["byteLength"] = 112 + 12 * n;
-    j["accessors"][0]["sparse"] = {{"count", n}, {"indices", {{"bufferView", 3}, {"componentType", 5123}}}, {"values", {{"bufferView", 4}}}};
+    j["accessors"][0]["sparse"] = {{"count", n}, {"indices", {{"bufferView", 4}, {"componentType", 5123}}}, {"values", {{"bufferView", 5}}}};
     auto data = BaseData();
     data.resize(112 + 12 * n, 0);
     std::memcpy(data.data() + 108, indices.data(), 2 * n);
@@ -485,8 +522,8 @@ TEST(Validator, SkinRules) {
     j["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", 108}, {"byteLength", 48}});
     j["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", 156}, {"byteLength", 12}});
     j["buffers"][0]["byteLength"] = 168;
-    j["accessors"].push_back({{"bufferView", 3}, {"componentType", 5126}, {"count", 3}, {"type", "VEC4"}});
-    j["accessors"].push_back({{"bufferView", 4}, {"componentType", 5121}, {"count", 3}, {"type", "VEC4"}});
+    j["accessors"].push_back({{"bufferView", 4}, {"componentType", 5126}, {"count", 3}, {"type", "VEC4"}});
+    j["accessors"].push_back({{"bufferView", 5}, {"componentType", 5121}, {"count", 3}, {"type", "VEC4"}});
     j["meshes"][0]["primitives"][0]["attributes"]["WEIGHTS_0"] = 5;
     j["meshes"][0]["primitives"][0]["attributes"]["JOINTS_0"] = 6;
     j["skins"] = {{{"joints", {1}}}};
