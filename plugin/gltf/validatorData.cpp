@@ -1,6 +1,10 @@
-// Data rules of the validation pass (validator.h): accessor min/max against the values,
-// finite floats, animation inputs and rotation outputs, over the buffers' bytes.
+// Data rules of the validation pass (validator.h), over the buffers' bytes: accessor min/max
+// against the values, finite floats, sparse indices, skinning weights and joints, indices,
+// normals, tangents and colors, animation inputs and rotation outputs.
 #include "validator.h"
+
+#include <functional>
+#include <optional>
 
 #include "validatorChecker.h"
 
@@ -104,6 +108,81 @@ void Weights(validation::Checker& c, Read& read, Span& span) {
         }
       }
     }
+  }
+}
+
+// Vertex and index data per primitive: indices inside the vertices and never the restart
+// value, unit normals, tangents of unit xyz with w = ±1, float colors inside 0..1.
+template <class Read, class Span>
+void PrimitiveData(validation::Checker& c, Read& read, Span& span) {
+  using nlohmann::json;
+  const json* meshes = c.Array("meshes");
+  std::set<std::size_t> normals, tangents, colors;
+  for (std::size_t mi = 0; meshes && mi < meshes->size(); ++mi) {
+    const json& mesh = (*meshes)[mi];
+    if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) continue;
+    for (const json& p : mesh["primitives"]) {
+      if (!p.is_object() || !p.contains("attributes") || !p["attributes"].is_object()) continue;
+      const json& attrs = p["attributes"];
+      auto index = [&](const char* key) -> std::optional<std::size_t> {
+        if (!attrs.contains(key) || !c.Element("accessors", attrs[key])) return std::nullopt;
+        return attrs[key].get<std::size_t>();
+      };
+      if (auto n = index("NORMAL")) normals.insert(*n);
+      if (auto t = index("TANGENT")) tangents.insert(*t);
+      for (auto it = attrs.begin(); it != attrs.end(); ++it) {
+        if (it.key().rfind("COLOR_", 0) == 0 && c.Element("accessors", *it)) colors.insert(it->get<std::size_t>());
+      }
+      // Indices against the vertex count (POSITION's).
+      const json* pos = attrs.contains("POSITION") ? c.Element("accessors", attrs["POSITION"]) : nullptr;
+      const json* ix = p.contains("indices") ? c.Element("accessors", p["indices"]) : nullptr;
+      if (!pos || !ix || !ix->contains("bufferView") || ix->contains("sparse") || ix->value("type", std::string()) != "SCALAR") continue;
+      const int ct = ix->value("componentType", 0), size = ct == 5121 ? 1 : ct == 5123 ? 2 : ct == 5125 ? 4 : 0;
+      const std::uint64_t count = ix->value("count", std::uint64_t(0)), vertices = pos->value("count", std::uint64_t(0));
+      std::uint64_t stride = 0;
+      const unsigned char* d = size ? span((*ix)["bufferView"], ix->value("byteOffset", std::uint64_t(0)), count, std::uint64_t(size), stride) : nullptr;
+      const std::uint64_t restart = size == 1 ? 0xFFu : size == 2 ? 0xFFFFu : 0xFFFFFFFFu;
+      const std::string ptr = "/accessors/" + std::to_string(p["indices"].get<std::size_t>());
+      for (std::uint64_t e = 0; d && e < count; ++e) {
+        std::uint32_t v = 0;
+        std::memcpy(&v, d + e * stride, std::size_t(size));
+        if (v == restart) {
+          c.Error("ACCESSOR_INDEX_PRIMITIVE_RESTART", ptr, "index " + std::to_string(e) + " is the primitive restart value " + std::to_string(v));
+          break;
+        }
+        if (v >= vertices) {
+          c.Error("ACCESSOR_INDEX_OOB", ptr, "index " + std::to_string(e) + " (" + std::to_string(v) + ") is past the " + std::to_string(vertices) + " vertices");
+          break;
+        }
+      }
+    }
+  }
+  auto each = [&](const std::set<std::size_t>& set, int components, const std::function<bool(const double*)>& ok, const char* code, const char* what) {
+    for (std::size_t i : set) {
+      const json& a = (*c.Array("accessors"))[i];
+      if (a.value("componentType", 0) != 5126 && code != std::string("ACCESSOR_NON_CLAMPED")) continue;
+      std::vector<double> v;
+      int n = 0;
+      if (!read(i, v, n) || n != components) continue;
+      for (std::size_t e = 0; e + std::size_t(components) <= v.size(); e += std::size_t(components)) {
+        if (!ok(&v[e])) {
+          c.Error(code, "/accessors/" + std::to_string(i), std::string(what) + " " + std::to_string(e / std::size_t(components)));
+          break;
+        }
+      }
+    }
+  };
+  auto unit = [](const double* x) { return std::abs(std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]) - 1.0) <= 6e-4; };
+  each(normals, 3, unit, "ACCESSOR_VECTOR3_NON_UNIT", "the normal is not of unit length at vertex");
+  each(tangents, 4, unit, "ACCESSOR_VECTOR3_NON_UNIT", "the tangent's xyz is not of unit length at vertex");
+  each(tangents, 4, [](const double* x) { return x[3] == 1.0 || x[3] == -1.0; }, "ACCESSOR_INVALID_SIGN", "the tangent's w is not 1 or -1 at vertex");
+  for (int components : {3, 4}) {
+    each(colors, components, [components](const double* x) {
+      for (int k = 0; k < components; ++k) {
+        if (x[k] < 0.0 || x[k] > 1.0) return false;
+      }
+      return true;
+    }, "ACCESSOR_NON_CLAMPED", "the color is not inside 0..1 at vertex");
   }
 }
 
@@ -220,6 +299,7 @@ void ValidateData(const nlohmann::json& gltf, const std::vector<const std::vecto
     sparseIndices(a, "/accessors/" + std::to_string(i), indices);
   }
   Weights(c, read, span);
+  PrimitiveData(c, read, span);
   std::set<std::size_t> animationInputs, rotationOutputs;
   if (const json* anims = c.Array("animations")) {
     for (const json& anim : *anims) {

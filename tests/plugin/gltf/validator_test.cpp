@@ -552,3 +552,39 @@ TEST(Validator, SkinRules) {
   outside[4] = 1;  // joint 1 of a one-joint skin
   EXPECT_TRUE(has(check(normalized, outside), "ACCESSOR_JOINTS_INDEX_OOB", "/accessors/6"));
 }
+
+// Index and vertex data: indices inside the vertices and not the restart value, unit
+// normals, tangents of unit xyz with w = ±1, colors inside 0..1.
+TEST(Validator, IndexAndVertexDataRules) {
+  struct DataCase {
+    const char* code;
+    const char* pointer;
+    std::function<void(json&, std::vector<unsigned char>&)> edit;
+  };
+  const std::vector<DataCase> cases = {
+      {"ACCESSOR_INDEX_OOB", "/accessors/2", [](json&, std::vector<unsigned char>& b) { const std::uint16_t i = 5; std::memcpy(b.data() + 62, &i, 2); }},
+      {"ACCESSOR_INDEX_PRIMITIVE_RESTART", "/accessors/2", [](json&, std::vector<unsigned char>& b) { const std::uint16_t i = 65535; std::memcpy(b.data() + 62, &i, 2); }},
+      // The positions (0,0,0), (1,0,0), (0,1,0) read as normals: the first is not unit.
+      {"ACCESSOR_VECTOR3_NON_UNIT", "/accessors/0", [](json& j, std::vector<unsigned char>&) { j["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] = 0; }},
+      // The rotations (0,0,0,1), (0,0.71,0,0.71) read as tangents: zero xyz, w not ±1.
+      {"ACCESSOR_VECTOR3_NON_UNIT", "/accessors/4", [](json& j, std::vector<unsigned char>&) { j["meshes"][0]["primitives"][0]["attributes"]["TANGENT"] = 4; }},
+      {"ACCESSOR_INVALID_SIGN", "/accessors/4", [](json& j, std::vector<unsigned char>& b) {
+         j["meshes"][0]["primitives"][0]["attributes"]["TANGENT"] = 4;
+         const float t[8] = {1, 0, 0, 1, 0, 1, 0, 0.5f};
+         std::memcpy(b.data() + 76, t, 32);
+       }},
+      {"ACCESSOR_NON_CLAMPED", "/accessors/0", [](json& j, std::vector<unsigned char>& b) {
+         j["meshes"][0]["primitives"][0]["attributes"]["COLOR_0"] = 0;
+         const float x = 2;
+         std::memcpy(b.data() + 12, &x, 4);
+       }},
+  };
+  for (const DataCase& c : cases) {
+    json j = Base();
+    auto data = BaseData();
+    c.edit(j, data);
+    const auto out = Check(j, &data);
+    EXPECT_TRUE(std::any_of(out.begin(), out.end(), [&](const Diagnostic& d) { return d.code == c.code && d.jsonPointer == c.pointer; }))
+        << c.code << " at '" << c.pointer << "' not reported; got:" << Dump(out);
+  }
+}
