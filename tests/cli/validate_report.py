@@ -77,7 +77,7 @@ valid = {
     "asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
     "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
     "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]}],
-    "bufferViews": [{"buffer": 0, "byteLength": 36}],
+    "bufferViews": [{"buffer": 0, "byteLength": 36, "target": 34962}],
     "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64," + positions}],
 }
 invalid = json.loads(json.dumps(valid))
