@@ -51,7 +51,8 @@ void Checker::Asset() {
   }
 }
 
-// Every "extensions" object of the document names an extension of extensionsUsed.
+// Every "extensions" object of the document names an extension of extensionsUsed, on an
+// object that extension extends.
 void Checker::Extensions() {
   std::set<std::string> used;
   if (const json* u = Array("extensionsUsed")) {
@@ -80,6 +81,7 @@ void Checker::Extensions() {
           for (auto e = it->begin(); e != it->end(); ++e) {
             if (!used.count(e.key())) Error("UNDECLARED_EXTENSION", child + "/" + Escape(e.key()), "extension is not declared in extensionsUsed");
           }
+          ExtensionPlacement(ptr, *it);
         }
         if (it.key() == "extras") continue;  // application data: anything goes
         if (it->is_structured()) stack.push_back({&*it, child});
@@ -344,7 +346,6 @@ std::vector<Diagnostic> ValidateDocument(const nlohmann::json& gltf, const std::
   c.RootArrays();
   c.Asset();
   c.Extensions();
-  c.ExtensionPlacement();
   c.Buffers();
   c.BufferViews();
   c.Accessors();

@@ -217,7 +217,9 @@ class Checker {
   void RootArrays();
   void Asset();
   void Extensions();
-  void ExtensionPlacement();  // validatorExtensions.cpp
+  // The extensions of the object at `owner` on the objects their specifications extend
+  // (validatorExtensions.cpp); called by Extensions() for every extensions object.
+  void ExtensionPlacement(const std::string& owner, const json& extensions);
   void Links();               // validatorLinks.cpp
   void Buffers();
   void BufferViews();

@@ -65,34 +65,15 @@ const char* AllowedOn(const std::string& extension) {
 
 }  // namespace
 
-void Checker::ExtensionPlacement() {
-  // Iterative walk over every "extensions" object (extras skipped).
-  std::vector<std::pair<const json*, std::string>> stack{{&_root, ""}};
-  while (!stack.empty()) {
-    auto [v, ptr] = stack.back();
-    stack.pop_back();
-    if (v->is_object()) {
-      for (auto it = v->begin(); it != v->end(); ++it) {
-        if (it.key() == "extras") continue;
-        const std::string child = ptr + "/" + Escape(it.key());
-        if (it.key() == "extensions" && it->is_object()) {
-          const std::string kind = KindAt(ptr);
-          for (auto e = it->begin(); e != it->end(); ++e) {
-            const char* allowed = AllowedOn(e.key());
-            if (!allowed || kind.empty()) continue;
-            const std::string kinds = std::string(" ") + allowed + " ";
-            if (kinds.find(" " + kind + " ") == std::string::npos) {
-              Error("UNEXPECTED_EXTENSION_OBJECT", child + "/" + Escape(e.key()),
-                    "unexpected location for this extension: " + e.key() + " extends " + allowed + ", not " + kind);
-            }
-          }
-        }
-        if (it->is_structured()) stack.push_back({&*it, child});
-      }
-    } else if (v->is_array()) {
-      for (std::size_t i = 0; i < v->size(); ++i) {
-        if ((*v)[i].is_structured()) stack.push_back({&(*v)[i], ptr + "/" + std::to_string(i)});
-      }
+void Checker::ExtensionPlacement(const std::string& owner, const json& extensions) {
+  const std::string kind = KindAt(owner);
+  if (kind.empty()) return;
+  for (auto e = extensions.begin(); e != extensions.end(); ++e) {
+    const char* allowed = AllowedOn(e.key());
+    if (!allowed) continue;
+    if ((std::string(" ") + allowed + " ").find(" " + kind + " ") == std::string::npos) {
+      Error("UNEXPECTED_EXTENSION_OBJECT", owner + "/extensions/" + Escape(e.key()),
+            "unexpected location for this extension: " + e.key() + " extends " + allowed + ", not " + kind);
     }
   }
 }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "glBatches.h"
+
 namespace hdgltf::gl {
 
 bool FrameKey::operator==(const FrameKey& o) const {
@@ -14,27 +16,22 @@ std::optional<PixelRect> DamageRect(const std::vector<Range3d>& boxes, const glm
   double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
   for (const Range3d& b : boxes) {
     if (b.IsEmpty()) return std::nullopt;
-    int outside[6] = {0, 0, 0, 0, 0, 0};
+    if (OutsideFrustum(b, viewProjection)) continue;  // out of view: no pixels
     double bx0 = INFINITY, by0 = INFINITY, bx1 = -INFINITY, by1 = -INFINITY;
     bool behind = false;
     for (int i = 0; i < 8; ++i) {
       const glm::dvec3 p(i & 1 ? b.max.x : b.min.x, i & 2 ? b.max.y : b.min.y, i & 4 ? b.max.z : b.min.z);
       const glm::dvec4 c = viewProjection * glm::dvec4(p, 1.0);
-      for (int a = 0; a < 3; ++a) {
-        outside[2 * a] += c[a] < -c.w;
-        outside[2 * a + 1] += c[a] > c.w;
-      }
       // In front of the camera plane, the box's projection is the hull of its corners'.
       if (!(c.w > 1e-12)) {
         behind = true;
-        continue;
+        break;
       }
       bx0 = std::min(bx0, c.x / c.w);
       bx1 = std::max(bx1, c.x / c.w);
       by0 = std::min(by0, c.y / c.w);
       by1 = std::max(by1, c.y / c.w);
     }
-    if (std::any_of(outside, outside + 6, [](int k) { return k == 8; })) continue;  // out of view: no pixels
     if (behind || !std::isfinite(bx0) || !std::isfinite(bx1) || !std::isfinite(by0) || !std::isfinite(by1)) return std::nullopt;
     x0 = std::min(x0, bx0);
     x1 = std::max(x1, bx1);
