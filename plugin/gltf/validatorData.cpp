@@ -143,9 +143,18 @@ void PrimitiveData(validation::Checker& c, Read& read, Span& span) {
       const unsigned char* d = size ? span((*ix)["bufferView"], ix->value("byteOffset", std::uint64_t(0)), count, std::uint64_t(size), stride) : nullptr;
       const std::uint64_t restart = size == 1 ? 0xFFu : size == 2 ? 0xFFFFu : 0xFFFFFFFFu;
       const std::string ptr = "/accessors/" + std::to_string(p["indices"].get<std::size_t>());
+      const bool triangles = !p.contains("mode") || p["mode"] == 4;
+      std::uint64_t degenerate = 0;
+      std::uint32_t tri[3] = {0, 0, 0};
       for (std::uint64_t e = 0; d && e < count; ++e) {
         std::uint32_t v = 0;
         std::memcpy(&v, d + e * stride, std::size_t(size));
+        tri[e % 3] = v;
+        if (triangles && e % 3 == 2) degenerate += tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2];
+        if (triangles && d && e + 1 == count && degenerate) {
+          c.Add("ACCESSOR_INDEX_TRIANGLE_DEGENERATE", Severity::Info, ptr,
+                "the indices hold " + std::to_string(degenerate) + " degenerate triangles (of " + std::to_string(count / 3) + ")");
+        }
         if (v == restart) {
           c.Error("ACCESSOR_INDEX_PRIMITIVE_RESTART", ptr, "index " + std::to_string(e) + " is the primitive restart value " + std::to_string(v));
           break;

@@ -563,6 +563,7 @@ TEST(Validator, IndexAndVertexDataRules) {
   };
   const std::vector<DataCase> cases = {
       {"ACCESSOR_INDEX_OOB", "/accessors/2", [](json&, std::vector<unsigned char>& b) { const std::uint16_t i = 5; std::memcpy(b.data() + 62, &i, 2); }},
+      {"ACCESSOR_INDEX_TRIANGLE_DEGENERATE", "/accessors/2", [](json&, std::vector<unsigned char>& b) { const std::uint16_t i = 0; std::memcpy(b.data() + 62, &i, 2); }},
       {"ACCESSOR_INDEX_PRIMITIVE_RESTART", "/accessors/2", [](json&, std::vector<unsigned char>& b) { const std::uint16_t i = 65535; std::memcpy(b.data() + 62, &i, 2); }},
       // The positions (0,0,0), (1,0,0), (0,1,0) read as normals: the first is not unit.
       {"ACCESSOR_VECTOR3_NON_UNIT", "/accessors/0", [](json& j, std::vector<unsigned char>&) { j["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] = 0; }},
