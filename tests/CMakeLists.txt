@@ -16,7 +16,7 @@ add_executable(hdgltf_unit_tests
   schema/token_test.cpp schema/primPath_test.cpp schema/value_test.cpp schema/meshTopology_test.cpp
   schema/nodeRegistry_test.cpp schema/changeTracker_test.cpp schema/renderIndex_test.cpp schema/engine_test.cpp
   schema/pluginRegistry_test.cpp schema/imageCache_test.cpp cli/manifest_test.cpp
-  plugin/gltf/accessorReader_test.cpp plugin/gltf/gltfSceneDelegate_test.cpp plugin/gltf/lenientLoad_test.cpp plugin/gltf/validator_test.cpp plugin/gltf/validatorCorpus_test.cpp plugin/gltf/coverage_test.cpp
+  plugin/gltf/accessorReader_test.cpp plugin/gltf/gltfSceneDelegate_test.cpp plugin/gltf/lenientLoad_test.cpp plugin/gltf/validator_test.cpp plugin/gltf/validatorCorpus_test.cpp plugin/gltf/splitLoad_test.cpp plugin/gltf/coverage_test.cpp
   render/gl/shaderGen_test.cpp render/gl/ibl_test.cpp render/gl/exactIntegral_test.cpp render/gl/textureLevels_test.cpp render/color/colorConfig_test.cpp render/osd/subdivision_test.cpp)
 target_link_libraries(hdgltf_unit_tests PRIVATE hdgltf::schema hdgltf_batch hdgltf_gltf_core hdgltf_gl_core hdgltf_shadergen hdgltf_color hdgltf_osd_core hdgltf_scenegen
   TinyGLTF::TinyGLTF PkgConfig::OIIO draco::draco meshoptimizer::meshoptimizer GTest::gtest_main hdgltf_warnings)
@@ -57,6 +57,13 @@ add_test(NAME install.findPackage COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/insta
   ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test-artifacts/install
   "$<$<BOOL:${HDGLTF_SANITIZE}>:-fsanitize=address,undefined>")
 set_tests_properties(install.findPackage PROPERTIES LABELS "install")
+
+# Google Benchmark: the load's parse and path ordering (tests/bench); a smoke run here.
+find_package(benchmark REQUIRED)
+add_executable(hdgltf_microbench bench/load_microbench.cpp)
+target_link_libraries(hdgltf_microbench PRIVATE hdgltf::schema hdgltf_gltf_core hdgltf_scenegen TinyGLTF::TinyGLTF benchmark::benchmark hdgltf_warnings)
+add_test(NAME bench.loadMicrobench COMMAND hdgltf_microbench --benchmark_filter=/10000/ --benchmark_min_time=0.01)
+set_tests_properties(bench.loadMicrobench PROPERTIES LABELS bench PASS_REGULAR_EXPRESSION "BM_TinygltfSplit/10000")
 
 # The benchmark sweep still runs (a short smoke run; real numbers: docs/benchmarks.md).
 add_test(NAME bench.subdivisionSmoke COMMAND hdgltf bench subdivision --max-level 2 --repeats 1

@@ -27,6 +27,7 @@
 #include "tangents.h"
 #include "gltfSceneTypes.h"
 #include "sandboxedFiles.h"
+#include "splitLoad.h"
 #include "hdgltf/schema/tokens.h"
 #include "imageDecoder.h"
 #include "materialTranslator.h"
@@ -253,7 +254,10 @@ Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoa
   std::string err, warn;
   bool ok = false;
   try {
-    ok = loader.LoadASCIIFromString(_model.get(), &err, &warn, text.data(), unsigned(text.size()), _baseDir);
+    // Large `nodes` and `materials` arrays parse in chunks on the other cores (splitLoad.h).
+    SplitLoadOptions split;
+    split.beforeWholeLoad = [this] { _encodedImages.clear(); };
+    ok = LoadAsciiSplit(loader, _model.get(), &err, &warn, text, _baseDir, split);
   } catch (const std::exception& e) {
     ok = false;
     err = e.what();
