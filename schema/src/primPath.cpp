@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <atomic>
 #include <cassert>
+#include <cstdint>
 #include <mutex>
 #include <ostream>
 #include <shared_mutex>
+#include <string_view>
 #include <unordered_map>
 #include <unordered_set>
 #include <vector>
@@ -165,16 +167,16 @@ void PrimPath::AppendString(std::string& out) const {
     out += *cached;
     return;
   }
-  std::vector<const Node*> chain;
+  // Two walks up the chain: the length, then the elements written back to front.
   std::size_t length = 0;
+  for (const Node* n = _node; n && n->parent; n = n->parent) length += 1 + n->name.GetString().size();
+  std::size_t at = out.size() + length;
+  out.resize(at);
   for (const Node* n = _node; n && n->parent; n = n->parent) {
-    chain.push_back(n);
-    length += 1 + n->name.GetString().size();
-  }
-  out.reserve(out.size() + length);
-  for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
-    out += '/';
-    out += (*it)->name.GetString();
+    const std::string& name = n->name.GetString();
+    at -= name.size();
+    out.replace(at, name.size(), name);
+    out[--at] = '/';
   }
 }
 
@@ -233,8 +235,47 @@ void PrimPath::Sort(std::vector<PrimPath>& paths) {
   // Shallow paths compare in a few steps: a plain sort is fastest.
   std::size_t deepest = 0;
   for (const PrimPath& p : paths) deepest = std::max(deepest, p.GetElementCount());
-  if (paths.size() < 256 || deepest <= 48) {
+  if (paths.size() < 256) {
     std::sort(paths.begin(), paths.end());
+    return;
+  }
+  if (deepest <= 48) {
+    // Shallow paths: sort their strings, written once into one buffer (operator< is the
+    // string order). Pairwise Compare would chase ancestor links at every step.
+    std::string text;
+    std::vector<std::pair<std::size_t, std::size_t>> spans;  // offset, length
+    spans.reserve(paths.size());
+    for (const PrimPath& p : paths) {
+      const std::size_t at = text.size();
+      p.AppendString(text);
+      spans.push_back({at, text.size() - at});
+    }
+    // Past the prefix every string shares, the next 8 bytes (big-endian, zero-padded: a
+    // shorter string sorts first) decide most comparisons without reading the buffer.
+    const std::string_view all(text);
+    const std::string_view first = all.substr(spans[0].first, spans[0].second);
+    std::size_t common = first.size();
+    for (const auto& [at, length] : spans) {
+      const std::string_view v = all.substr(at, length);
+      std::size_t k = 0;
+      while (k < common && k < v.size() && v[k] == first[k]) ++k;
+      common = k;
+    }
+    struct Keyed {
+      std::uint64_t head;
+      std::string_view tail;
+      PrimPath path;
+    };
+    std::vector<Keyed> keyed;
+    keyed.reserve(paths.size());
+    for (std::size_t i = 0; i < paths.size(); ++i) {
+      const std::string_view v = all.substr(spans[i].first + common, spans[i].second - common);
+      std::uint64_t head = 0;
+      for (std::size_t k = 0; k < 8; ++k) head = (head << 8) | (k < v.size() ? std::uint8_t(v[k]) : 0u);
+      keyed.push_back({head, v.size() > 8 ? v.substr(8) : std::string_view(), paths[i]});
+    }
+    std::sort(keyed.begin(), keyed.end(), [](const Keyed& a, const Keyed& b) { return a.head != b.head ? a.head < b.head : a.tail < b.tail; });
+    for (std::size_t i = 0; i < paths.size(); ++i) paths[i] = keyed[i].path;
     return;
   }
   // The union of the paths' ancestor chains as a tree (each chain stops at the first node

@@ -1,5 +1,6 @@
 #include "hdgltf/schema/primPath.h"
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -72,6 +73,39 @@ TEST(PrimPath, OrderIsTheStringOrder) {
   }
   EXPECT_FALSE(PrimPath() < PrimPath());
   EXPECT_TRUE(PrimPath() < PrimPath::AbsoluteRoot());
+}
+
+TEST(PrimPath, SortGivesTheStringOrderForManyPaths) {
+  // Sort's three ways: fewer than 256 paths, shallow ones (sorted by their strings, past
+  // their shared prefix), and deep ones (ranked over their ancestor tree). Names share long
+  // prefixes and differ past the first 8 bytes, next to '_' and digits ('/' sorts first).
+  std::vector<PrimPath> shallow{PrimPath(), PrimPath::AbsoluteRoot()};
+  const PrimPath base = PrimPath::Parse("/Scene/group_with_a_long_name").value();
+  for (int i = 0; i < 1500; ++i) {
+    const PrimPath n = base.AppendChild("node_" + std::to_string(i % 37) + "_suffix" + std::to_string(i));
+    shallow.push_back(n);
+    if (i % 3 == 0) shallow.push_back(n.AppendChild("prim" + std::to_string(i % 5)));
+    if (i % 7 == 0) shallow.push_back(n.AppendChild("node_").AppendChild("x"));
+  }
+  PrimPath deep = PrimPath::Parse("/Scene").value();
+  std::vector<PrimPath> deepSet;
+  for (int d = 0; d < 60; ++d) {
+    deep = deep.AppendChild(d % 2 ? "a" : "a_");
+    for (int k = 0; k < 6; ++k) deepSet.push_back(deep.AppendChild("leaf" + std::to_string((k * 7) % 6)));
+  }
+  for (std::vector<PrimPath> paths : {std::vector<PrimPath>(shallow.begin(), shallow.begin() + 200), shallow, deepSet}) {
+    std::reverse(paths.begin(), paths.end());
+    std::rotate(paths.begin(), paths.begin() + paths.size() / 3, paths.end());
+    std::vector<PrimPath> sorted = paths;
+    PrimPath::Sort(sorted);
+    std::vector<std::string> texts;
+    for (const PrimPath& p : paths) texts.push_back(p.IsEmpty() ? std::string() : p.GetString());
+    std::sort(texts.begin(), texts.end());
+    ASSERT_EQ(sorted.size(), texts.size());
+    for (std::size_t i = 0; i < sorted.size(); ++i) {
+      ASSERT_EQ(sorted[i].IsEmpty() ? std::string() : sorted[i].GetString(), texts[i]) << "at " << i << " of " << sorted.size();
+    }
+  }
 }
 
 TEST(PrimPath, DeepPathsShareTheirPrefixes) {
