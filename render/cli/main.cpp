@@ -108,10 +108,13 @@ int RunRender(const std::string& input, const std::string& output, cli::RenderOp
     const auto stats = host.GetRenderDelegate()->GetRenderStats();
     auto stat = [&](const char* k) { auto it = stats.find(k); return it == stats.end() ? 0 : ValueGetOr(it->second, 0); };
     auto statD = [&](const char* k) { auto it = stats.find(k); return it == stats.end() ? 0.0 : ValueGetOr(it->second, 0.0); };
-    std::printf("hdgltf: wrote %s (%dx%d, camera %s, %s -> %s / %s) in %.3f s; %d programs compiled, %d textures "
+    const cli::RenderJobResult::Phases& p = done->seconds;
+    std::printf("hdgltf: wrote %s (%dx%d, camera %s, %s -> %s / %s) in %.3f s (load %.3f, renderer %.3f, frame %.3f, "
+                "write %.3f); %d programs compiled, %d textures "
                 "(%.1f MiB, %d in one or two channels, %d finer mip levels not needed), %d draws\n",
                 output.c_str(), frame->width, frame->height, frame->cameraDescription.c_str(), frame->workingSpace.c_str(),
-                frame->display.c_str(), frame->view.c_str(), seconds, stat("programsCompiled"), stat("texturesUploaded"),
+                frame->display.c_str(), frame->view.c_str(), seconds, p.open, p.renderer, p.render, p.write,
+                stat("programsCompiled"), stat("texturesUploaded"),
                 statD("textureBytesUploaded") / 1048576.0, stat("texturesPacked"), stat("textureLevelsSkipped"), stat("drawCalls"));
     if (options.referenceSamples > 0) {
       std::printf("hdgltf: reference: %d samples per pixel, estimated noise %.3g (RMS standard error of the linear luminance, "

@@ -1,5 +1,6 @@
 #include "renderJob.h"
 
+#include <chrono>
 #include <filesystem>
 
 #include "imageOutput.h"
@@ -20,11 +21,22 @@ Expected<RenderJobResult> RunRenderJob(Host& host, RenderJob job) {
   options.displayColor = png;
   if (png) options.aovs = {"color"};
   job.load.prefetchImages = true;  // a render follows: decode while the GL context is made
+  RenderJobResult result;
+  using Clock = std::chrono::steady_clock;
+  auto mark = Clock::now();
+  auto lap = [&mark] {
+    const auto now = Clock::now();
+    const double s = std::chrono::duration<double>(now - mark).count();
+    mark = now;
+    return s;
+  };
   if (auto ok = host.Open(job.source, job.load); !ok) return ok.error();
+  result.seconds.open = lap();
   if (auto ok = host.UseRenderer(); !ok) return ok.error();
+  result.seconds.renderer = lap();
   auto frame = host.Render(options);
   if (!frame) return frame.error();
-  RenderJobResult result;
+  result.seconds.render = lap();
   for (const Diagnostic& d : host.GetSceneDelegate()->GetDiagnostics()) result.diagnostics.push_back(d.ToString());
   result.stats = host.GetRenderDelegate()->GetRenderStats();
   if (auto it = result.stats.find("errors"); it != result.stats.end()) {
@@ -79,6 +91,7 @@ Expected<RenderJobResult> RunRenderJob(Host& host, RenderJob job) {
   if (auto ok = io::WriteImage(job.output, frame->width, frame->height, layers, metadata, frame->workingSpace); !ok) {
     return ok.error();
   }
+  result.seconds.write = lap();
   result.frame = std::move(*frame);
   return result;
 }
