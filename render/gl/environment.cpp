@@ -6,6 +6,7 @@
 #include <list>
 #include <memory>
 #include <mutex>
+#include <vector>
 
 #include <epoxy/gl.h>
 #include <glm/gtc/matrix_transform.hpp>
@@ -167,7 +168,31 @@ void Upload2D(TextureHandle& tex, GLenum internal, GLenum format, int w, int h, 
   glBindTexture(GL_TEXTURE_2D, t);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   glTexImage2D(GL_TEXTURE_2D, 0, GLint(internal), w, h, 0, format, GL_FLOAT, data);
-  if (mipmaps) glGenerateMipmap(GL_TEXTURE_2D);
+  if (mipmaps) {
+    // The 2x2 box chain glGenerateMipmap makes, built here: on llvmpipe the driver's
+    // generator compiles its blit shaders in every process (~0.1 s of a render).
+    const int channels = format == GL_RGBA ? 4 : format == GL_RGB ? 3 : format == GL_RG ? 2 : 1;
+    std::vector<float> finer(data, data + std::size_t(w) * h * channels), coarser;
+    int fw = w, fh = h;
+    for (int level = 1; fw > 1 || fh > 1; ++level) {
+      const int cw = std::max(1, fw / 2), ch = std::max(1, fh / 2);
+      coarser.assign(std::size_t(cw) * ch * channels, 0.0f);
+      for (int y = 0; y < ch; ++y) {
+        const int y0 = std::min(2 * y, fh - 1), y1 = std::min(2 * y + 1, fh - 1);
+        for (int x = 0; x < cw; ++x) {
+          const int x0 = std::min(2 * x, fw - 1), x1 = std::min(2 * x + 1, fw - 1);
+          for (int c = 0; c < channels; ++c) {
+            auto at = [&](int xx, int yy) { return finer[(std::size_t(yy) * fw + xx) * channels + c]; };
+            coarser[(std::size_t(y) * cw + x) * channels + c] = 0.25f * (at(x0, y0) + at(x1, y0) + at(x0, y1) + at(x1, y1));
+          }
+        }
+      }
+      glTexImage2D(GL_TEXTURE_2D, level, GLint(internal), cw, ch, 0, format, GL_FLOAT, coarser.data());
+      finer.swap(coarser);
+      fw = cw;
+      fh = ch;
+    }
+  }
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, mipmaps ? GL_LINEAR_MIPMAP_LINEAR : GL_NEAREST);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, mipmaps ? GL_LINEAR : GL_NEAREST);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, repeatS ? GL_REPEAT : GL_CLAMP_TO_EDGE);

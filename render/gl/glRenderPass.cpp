@@ -136,11 +136,20 @@ bool GlRenderPass::EnsureTargets(int width, int height, int samples, const AovBi
 std::vector<GlRenderPass::Draw> GlRenderPass::CollectDraws() const {
   const auto& types = PrimTypeTokens();
   std::vector<Draw> draws;
-  for (const PrimPath& id : _index.GetRprimIds()) {
+  const std::vector<PrimPath> ids = _index.GetRprimIds();
+  draws.reserve(ids.size());
+  // Neighbouring prims usually share their material: its lookup is kept for the next.
+  PrimPath lastMaterialId;
+  const GlMaterial* lastMaterial = nullptr;
+  for (const PrimPath& id : ids) {
     auto* m = dynamic_cast<GlMesh*>(_index.GetRprim(id));
     if (!m || !m->_visible || !m->_geometry || m->_geometry->indexCount == 0) continue;
-    auto* mat = dynamic_cast<GlMaterial*>(_index.GetSprim(types.material, m->_materialId));
-    const GlMaterial* material = mat && mat->_compiled.valid ? mat : &_delegate.FallbackMaterial();
+    if (!lastMaterial || m->_materialId != lastMaterialId) {
+      auto* mat = dynamic_cast<GlMaterial*>(_index.GetSprim(types.material, m->_materialId));
+      lastMaterial = mat && mat->_compiled.valid ? mat : &_delegate.FallbackMaterial();
+      lastMaterialId = m->_materialId;
+    }
+    const GlMaterial* material = lastMaterial;
     if (m->_instances.empty()) {
       draws.push_back({m, material, 0.0, &m->_transform, m->_leftHanded});
     } else {
@@ -199,6 +208,7 @@ bool GlRenderPass::UpdateDrawLists() {
   _slots.clear();
   if (_delegate.BatchesDraws()) {
     _batches = BuildBatches(_opaque);
+    _slots.reserve(_opaque.size());
     _opaque.clear();
     for (std::size_t b = 0; b < _batches.size(); ++b) {
       for (std::size_t i = 0; i < _batches[b].members.size(); ++i) _slots[_batches[b].members[i]].push_back({b, i});
