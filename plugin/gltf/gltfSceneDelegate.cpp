@@ -40,6 +40,24 @@ namespace {
 // The top-level members the loader reads before tinygltf does (asset, URIs, extensions):
 // the rest of a large document is lexed here, not built (tinygltf builds its own).
 nlohmann::json ParseLoaderMembers(const std::string& text) {
+  static const std::vector<std::string> kMembers = {"asset", "buffers", "images", "extensionsUsed", "extensionsRequired"};
+  // A large document: those members found by a lexical scan (splitLoad.h) and parsed alone;
+  // the rest is parsed by tinygltf, which reports its syntax errors as before.
+  if (text.size() >= (std::size_t(1) << 20)) {
+    if (auto spans = ScanTopLevelMembers(text, kMembers, false)) {
+      nlohmann::json out = nlohmann::json::object();
+      bool parsed = true;
+      for (const ArrayElements& m : *spans) {
+        nlohmann::json value = nlohmann::json::parse(text.begin() + std::ptrdiff_t(m.begin), text.begin() + std::ptrdiff_t(m.end), nullptr, false);
+        if (value.is_discarded()) {
+          parsed = false;
+          break;
+        }
+        out[m.member] = std::move(value);
+      }
+      if (parsed) return out;
+    }
+  }
   bool keep = true;
   return nlohmann::json::parse(
       text,
@@ -326,6 +344,13 @@ Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoa
   _materialTranslator = CreateMetallicRoughnessTranslator(_file);
   _refineLevelOverride = options.refineLevel > 8 ? 8 : options.refineLevel;
   _nodes.resize(_model->nodes.size());
+  // The maps translation fills, sized once (a large scene would rehash them a dozen times).
+  std::size_t primitives = 0;
+  for (const tinygltf::Node& n : _model->nodes) {
+    if (n.mesh >= 0 && std::size_t(n.mesh) < _model->meshes.size()) primitives += _model->meshes[std::size_t(n.mesh)].primitives.size();
+  }
+  _nodePaths.reserve(_model->nodes.size());
+  _meshes.reserve(primitives);
 
   // Translate the hierarchy now (cheap: no decoding); prims are inserted by Populate.
   const PrimPath root = PrimPath::AbsoluteRoot().AppendChild("Scene");

@@ -123,6 +123,10 @@ void GltfSceneDelegate::GenerateMissingTangents() {
     Result* result;
   };
   std::vector<Job> jobs;
+  // No material with a normal map: nothing to generate, no walk over the prims.
+  bool anyNormalMap = false;
+  for (std::size_t i = 0; i < _model->materials.size() && !anyNormalMap; ++i) anyNormalMap = NormalMapUvSet(*_model, int(i)) >= 0;
+  if (!anyNormalMap) return;
   for (const PrimPath& path : _meshOrder) {
     Mesh& m = *_meshes.at(path);
     if (m.type != PrimTypeTokens().mesh || !m.tangents.empty() || m.normals.empty()) continue;
@@ -181,6 +185,13 @@ void GltfSceneDelegate::GenerateMissingTangents() {
 
 // Morph targets and skins (deform.h): per rprim, since weights and skins belong to nodes.
 Expected<void> GltfSceneDelegate::PoseDeformedMeshes() {
+  // Most scenes have neither: no walk over their prims.
+  const bool anySkin = !_model->skins.empty() ||
+                       std::any_of(_model->nodes.begin(), _model->nodes.end(), [](const tinygltf::Node& n) { return n.skin >= 0; });
+  const bool anyTargets = std::any_of(_model->meshes.begin(), _model->meshes.end(), [](const tinygltf::Mesh& mesh) {
+    return std::any_of(mesh.primitives.begin(), mesh.primitives.end(), [](const tinygltf::Primitive& p) { return !p.targets.empty(); });
+  });
+  if (!anySkin && !anyTargets) return {};
   std::vector<glm::dmat4> globals;
   for (const PrimPath& path : _meshOrder) {
     const std::unique_ptr<Mesh>& m = _meshes.at(path);
@@ -258,12 +269,11 @@ bool GltfSceneDelegate::TranslateNode(int nodeIndex, int parentIndex, const Prim
   if (n.name.empty()) name = "node" + std::to_string(nodeIndex);
   PrimPath path = parentPath.AppendChild(name);
   // Siblings with the same name get the node index appended (a hash lookup, not a scan).
-  while (_nodePaths.count(path)) {
+  while (!_nodePaths.emplace(path, nodeIndex).second) {
     name += "_" + std::to_string(nodeIndex);
     path = parentPath.AppendChild(name);
   }
   node->path = path;
-  _nodePaths.emplace(path, nodeIndex);
   node->local = NodeLocalTransform(n);
   // JSON numbers are finite, but their products need not be: a transform (local, or the
   // world transform composed with the parents) that is not finite is an error.
@@ -279,8 +289,10 @@ bool GltfSceneDelegate::TranslateNode(int nodeIndex, int parentIndex, const Prim
     node->local = glm::dmat4(1.0);
   }
   node->world = parentWorld * node->local;
+  static const std::string kVisibility = "KHR_node_visibility", kInstancing = "EXT_mesh_gpu_instancing",
+                           kLights = "KHR_lights_punctual";  // (a literal key would build a string per node)
   // KHR_node_visibility: a hidden node hides its subtree.
-  if (auto it = n.extensions.find("KHR_node_visibility"); it != n.extensions.end() && it->second.Has("visible") &&
+  if (auto it = n.extensions.find(kVisibility); it != n.extensions.end() && it->second.Has("visible") &&
                                                         it->second.Get("visible").IsBool()) {
     node->visibleSelf = it->second.Get("visible").Get<bool>();
   }
@@ -295,7 +307,7 @@ bool GltfSceneDelegate::TranslateNode(int nodeIndex, int parentIndex, const Prim
     } else {
       const std::size_t before = raw->rprims.size();
       TranslatePrimitives(nodeIndex, path, raw->world);
-      if (auto it = n.extensions.find("EXT_mesh_gpu_instancing"); it != n.extensions.end()) {
+      if (auto it = n.extensions.find(kInstancing); it != n.extensions.end()) {
         TranslateInstancer(nodeIndex, path, it->second, before);
       }
     }
@@ -308,7 +320,7 @@ bool GltfSceneDelegate::TranslateNode(int nodeIndex, int parentIndex, const Prim
       _cameras[raw->camera] = nodeIndex;
     }
   }
-  if (auto it = n.extensions.find("KHR_lights_punctual"); it != n.extensions.end()) {
+  if (auto it = n.extensions.find(kLights); it != n.extensions.end()) {
     const tinygltf::Value& l = it->second.Get("light");
     const int li = l.IsInt() ? l.GetNumberAsInt() : -1;
     if (li < 0 || std::size_t(li) >= _model->lights.size()) {

@@ -111,7 +111,8 @@ struct Chunk {
 
 }  // namespace
 
-std::optional<std::vector<ArrayElements>> FindTopLevelArrays(std::string_view text, const std::vector<std::string>& members) {
+std::optional<std::vector<ArrayElements>> ScanTopLevelMembers(std::string_view text, const std::vector<std::string>& members,
+                                                              bool elements) {
   Scanner sc{text};
   std::vector<ArrayElements> found;
   std::vector<bool> seen(members.size(), false);
@@ -136,14 +137,17 @@ std::optional<std::vector<ArrayElements>> FindTopLevelArrays(std::string_view te
       const std::size_t k = std::size_t(m - members.begin());
       if (seen[k]) return std::nullopt;  // the parser keeps the last of two: not ours to guess
       seen[k] = true;
-      if (!sc.AtEnd() && sc.Peek() == '[') {
-        ArrayElements a;
-        a.member = *m;
+      ArrayElements a;
+      a.member = *m;
+      a.isArray = !sc.AtEnd() && sc.Peek() == '[';
+      if (a.isArray && elements) {
         if (!sc.Elements(a)) return std::nullopt;
-        found.push_back(std::move(a));
-      } else if (!sc.Value()) {
-        return std::nullopt;
+      } else {
+        a.begin = sc.i;
+        if (!sc.Value()) return std::nullopt;
+        a.end = sc.i;
       }
+      found.push_back(std::move(a));
     } else if (!sc.Value()) {
       return std::nullopt;
     }
@@ -156,6 +160,13 @@ std::optional<std::vector<ArrayElements>> FindTopLevelArrays(std::string_view te
     if (sc.Peek() != '}') return std::nullopt;
     return found;
   }
+}
+
+std::optional<std::vector<ArrayElements>> FindTopLevelArrays(std::string_view text, const std::vector<std::string>& members) {
+  auto found = ScanTopLevelMembers(text, members, true);
+  if (!found) return found;
+  found->erase(std::remove_if(found->begin(), found->end(), [](const ArrayElements& a) { return !a.isArray; }), found->end());
+  return found;
 }
 
 bool LoadAsciiSplit(tinygltf::TinyGLTF& loader, tinygltf::Model* model, std::string* err, std::string* warn,

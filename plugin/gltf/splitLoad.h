@@ -24,20 +24,26 @@ class TinyGLTF;
 
 namespace hdgltf::gltf {
 
-/// Where a top-level array's elements lie in a JSON document's text.
+/// Where a top-level member's value lies in a JSON document's text; for an array whose
+/// elements were asked for, also each element.
 struct ArrayElements {
   std::string member;         // "nodes"
-  std::size_t begin = 0;      // the '[' .. one past the ']'
+  std::size_t begin = 0;      // the value's first byte ('[' for an array) .. one past its last
   std::size_t end = 0;
+  bool isArray = false;
   std::vector<std::size_t> starts;  // each element's first byte, in order
   std::vector<std::size_t> ends;    // one past each element's last byte
 };
 
-/// The top-level arrays named in `members` of the JSON object `text`, found by a lexical scan
-/// (strings, escapes and nesting honoured; values are not parsed). nullopt where the text is
-/// not a plain object of members (a syntax error, a key with an escape, a member named twice):
-/// the caller then loads the whole document and lets the parser report it. A member that is
-/// absent, or not an array, is left out of the result.
+/// The top-level members named in `members` of the JSON object `text`, found by a lexical
+/// scan (strings, escapes and nesting honoured; values are not parsed); arrays have their
+/// elements listed when `elements` is set. nullopt where the text is not a plain object of
+/// members (a syntax error, a key with an escape, a member named twice): the caller then
+/// parses the whole document and lets the parser report it. Absent members are left out.
+std::optional<std::vector<ArrayElements>> ScanTopLevelMembers(std::string_view text, const std::vector<std::string>& members,
+                                                              bool elements);
+
+/// ScanTopLevelMembers with elements, keeping only the members whose value is an array.
 std::optional<std::vector<ArrayElements>> FindTopLevelArrays(std::string_view text, const std::vector<std::string>& members);
 
 struct SplitLoadOptions {

@@ -440,11 +440,17 @@ void GlRenderDelegate::CommitResources(RenderIndex& index) {
     _param.moved.clear();
   }
   // Textures upload in the render pass, from the finest mip level its view samples.
+  PrimPath lastMaterialId;  // neighbouring prims usually share their material
+  const GlMaterial* lastMaterial = nullptr;
   for (const PrimPath& id : index.GetRprimIds()) {
     auto* m = dynamic_cast<GlMesh*>(index.GetRprim(id));
     if (!m || !m->_visible) continue;  // hidden prims upload nothing until shown
-    auto* mat = dynamic_cast<GlMaterial*>(index.GetSprim(types.material, m->_materialId));
-    const GlMaterial& material = mat && mat->_compiled.valid ? *mat : *_fallbackMaterial;
+    if (!lastMaterial || m->_materialId != lastMaterialId) {
+      auto* mat = dynamic_cast<GlMaterial*>(index.GetSprim(types.material, m->_materialId));
+      lastMaterial = mat && mat->_compiled.valid ? mat : _fallbackMaterial.get();
+      lastMaterialId = m->_materialId;
+    }
+    const GlMaterial& material = *lastMaterial;
     if (!m->_refineWarning.empty()) ReportError(std::exchange(m->_refineWarning, std::string()));
     UploadMesh(*m, material);
     ProgramFor(material, *m);  // compile now, not mid-pass

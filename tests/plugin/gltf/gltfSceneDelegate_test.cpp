@@ -302,6 +302,27 @@ TEST(GltfSceneDelegate, FilesOutsideTheAssetDirectoryAreNotRead) {
   EXPECT_NE(ok.error().message.find("outside"), std::string::npos) << ok.error().ToString();
 }
 
+// A document over 1 MiB has its buffers and images found by a lexical scan (splitLoad.h)
+// rather than a filtered parse: the URI checks see the same members.
+TEST(GltfSceneDelegate, FilesOutsideTheAssetDirectoryAreNotReadFromALargeDocument) {
+  const fs::path dir = TempDir("escape_large");
+  fs::create_directories(dir / "asset");
+  std::ofstream(dir / "secret.bin", std::ios::binary) << std::string(36, '\0');
+  auto text = TriangleGltf([](json& j) {
+    for (int i = 0; i < 40000; ++i) j["nodes"].push_back({{"name", "padding_node_" + std::to_string(i)}});
+    j["buffers"][0]["uri"] = "../secret.bin";
+  });
+  ASSERT_GT(text.size(), std::size_t(1) << 20);
+  std::ofstream(dir / "asset" / "a.gltf") << text;
+  GltfSceneDelegate d;
+  SceneSource src;
+  src.path = (dir / "asset" / "a.gltf").string();
+  auto ok = d.Load(src, {});
+  ASSERT_FALSE(ok);
+  EXPECT_NE(ok.error().message.find("outside"), std::string::npos) << ok.error().ToString();
+  EXPECT_EQ(ok.error().jsonPointer, "/buffers/0/uri");
+}
+
 TEST(GltfSceneDelegate, BadAccessorIsAnErrorWithPointer) {
   Error e = LoadError(TriangleGltf([](json& j) { j["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = 7; }));
   EXPECT_EQ(e.jsonPointer.rfind("/meshes/0/primitives/0", 0) == 0 || e.jsonPointer == "/accessors/7", true) << e.ToString();

@@ -91,6 +91,15 @@ TEST(SplitLoad, FindsTopLevelArraysLexically) {
   EXPECT_EQ(text.substr(a.starts[2], a.ends[2] - a.starts[2]), "{}");
   EXPECT_EQ(text[a.begin], '[');
   EXPECT_EQ(text[a.end - 1], ']');
+  // Any value, with elements or without.
+  auto values = ScanTopLevelMembers(text, {"a", "materials", "z", "missing"}, false);
+  ASSERT_TRUE(values);
+  ASSERT_EQ(values->size(), 3u);
+  EXPECT_EQ(text.substr((*values)[0].begin, (*values)[0].end - (*values)[0].begin), R"("nodes]}")");
+  EXPECT_EQ(text.substr((*values)[1].begin, (*values)[1].end - (*values)[1].begin), "{}");
+  EXPECT_EQ(text.substr((*values)[2].begin, (*values)[2].end - (*values)[2].begin), "[1]");
+  EXPECT_TRUE((*values)[2].isArray);
+  EXPECT_TRUE((*values)[2].starts.empty());
   // Not for this scan: an escaped key (it could spell "nodes"), a member named twice, a
   // value that does not end, two values without a comma, no object at all.
   for (const char* bad : {R"({"nod\u0065s":[{}]})", R"({"nodes":[{}],"nodes":[]})", R"({"nodes":[{}, {"a":1})",
