@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 
@@ -18,6 +19,22 @@ namespace fs = std::filesystem;
 namespace {
 
 bool NoImages(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) { return true; }
+
+// Corpus buffers are read by plain files only, at most 64 MiB: tinygltf's own reader sizes a
+// directory (a uri of ".") as 2^63 bytes, which the sanitizer build aborts on.
+bool Exists(const std::string& path, void*) { return fs::is_regular_file(path); }
+std::string Expand(const std::string& path, void*) { return path; }
+bool ReadPlainFile(std::vector<unsigned char>* out, std::string* err, const std::string& path, void*) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec) || fs::file_size(path, ec) > (std::uintmax_t(64) << 20)) {
+    if (err) *err += "not read: " + path + "\n";
+    return false;
+  }
+  std::ifstream in(path, std::ios::binary);
+  out->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  return true;
+}
+bool NoWrite(std::string*, const std::string&, const std::vector<unsigned char>&, void*) { return false; }
 
 struct Loaded {
   bool ok = false;
@@ -158,6 +175,7 @@ TEST(SplitLoad, EveryCorpusDocumentLoadsAsAWhole) {
     const std::string text = ss.str();
     tinygltf::TinyGLTF loader;
     loader.SetImageLoader(&NoImages, nullptr);
+    loader.SetFsCallbacks({&Exists, &Expand, &ReadPlainFile, &NoWrite, nullptr});
     Loaded whole, split;
     const std::string base = e.path().parent_path().string();
     // (tinygltf throws on a few hostile files, e.g. a huge byteLength: both ways alike.)
