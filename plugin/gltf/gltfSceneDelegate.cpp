@@ -11,6 +11,7 @@
 #include <cstring>
 #include <optional>
 #include <set>
+#include <unordered_set>
 
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -397,12 +398,23 @@ std::set<PrimPath> GltfSceneDelegate::TexturesOf(const PrimPath& material) const
   return out;
 }
 
-std::set<PrimPath> GltfSceneDelegate::VisibleTextures() const {
-  std::set<PrimPath> materials, out;
+std::vector<PrimPath> GltfSceneDelegate::VisibleMaterials() const {
+  // A hash set (a scene may bind 10^4 materials to 10^6 prims), then path order.
+  std::unordered_set<PrimPath> seen;
+  std::vector<PrimPath> out;
+  const PrimPath* last = nullptr;
   for (const auto& [path, mesh] : _meshes) {
-    if (_nodes[mesh->nodeIndex]->visible) materials.insert(mesh->materialId);
+    if (!_nodes[mesh->nodeIndex]->visible || (last && *last == mesh->materialId)) continue;
+    last = &mesh->materialId;
+    if (seen.insert(mesh->materialId).second) out.push_back(mesh->materialId);
   }
-  for (const PrimPath& material : materials) {
+  PrimPath::Sort(out);
+  return out;
+}
+
+std::set<PrimPath> GltfSceneDelegate::VisibleTextures() const {
+  std::set<PrimPath> out;
+  for (const PrimPath& material : VisibleMaterials()) {
     for (const PrimPath& tex : TexturesOf(material)) out.insert(tex);
   }
   return out;
@@ -429,11 +441,7 @@ void GltfSceneDelegate::StartImagePrefetch() {
 // decoded); a prim made visible later brings its textures in and re-syncs its material.
 void GltfSceneDelegate::InsertVisibleTextures(bool markMaterials) {
   if (!_index) return;
-  std::set<PrimPath> materials;
-  for (const auto& [path, mesh] : _meshes) {
-    if (_nodes[mesh->nodeIndex]->visible) materials.insert(mesh->materialId);
-  }
-  for (const PrimPath& material : materials) {
+  for (const PrimPath& material : VisibleMaterials()) {
     bool added = false;
     for (const PrimPath& tex : TexturesOf(material)) {
       if (_insertedTextures.insert(tex).second) {

@@ -125,6 +125,8 @@ class GltfSceneDelegate : public SceneDelegate {
   std::set<PrimPath> TexturesOf(const PrimPath& material) const;
   /// Textures of the materials bound to visible prims (what Populate inserts).
   std::set<PrimPath> VisibleTextures() const;
+  /// The materials bound to visible prims, each once, in path order.
+  std::vector<PrimPath> VisibleMaterials() const;
   /// Decodes VisibleTextures() in the background, largest encoded image first.
   void StartImagePrefetch();
   /// Waits for the background decodes (before edits, counts and destruction).
@@ -151,7 +153,7 @@ class GltfSceneDelegate : public SceneDelegate {
   std::unordered_map<PrimPath, std::unique_ptr<Mesh>> _meshes;  // O(1) at any depth
   std::vector<PrimPath> _meshOrder;  // _meshes' ids in path order (deterministic walks)
   std::map<PrimPath, MaterialNetwork> _materials;
-  std::map<int, PrimPath> _materialPaths;
+  std::unordered_map<int, PrimPath> _materialPaths;
   std::map<PrimPath, std::unique_ptr<Texture>> _textures;
   std::map<PrimPath, std::unique_ptr<Instancer>> _instancers;
   std::set<PrimPath> _insertedTextures;  // texture bprims in the index (visible prims' materials)
@@ -160,7 +162,7 @@ class GltfSceneDelegate : public SceneDelegate {
   std::map<PrimPath, int> _lights;   // -> glTF node index
   std::vector<std::unique_ptr<Node>> _nodes;  // per glTF node index, scene nodes only
   std::map<std::string, std::shared_ptr<PrimitiveArrays>> _primitiveCache;  // by accessor set
-  std::map<std::pair<int, int>, std::shared_ptr<PrimitiveArrays>> _primitiveByIndex;  // by (mesh, primitive)
+  std::unordered_map<std::uint64_t, std::shared_ptr<PrimitiveArrays>> _primitiveByIndex;  // by mesh << 32 | primitive
   std::vector<Diagnostic> _diagnostics;
   std::vector<Diagnostic> _validation;  // SceneLoadOptions::validate: the validation pass (validator.h)
   mutable std::mutex _diagMutex;

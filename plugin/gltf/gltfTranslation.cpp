@@ -385,7 +385,7 @@ void GltfSceneDelegate::TranslatePrimitives(int nodeIndex, const PrimPath& nodeP
     // Convert the primitive's arrays (shared by every node that uses this mesh).
     // Keyed by the accessors the primitive reads: meshes that reuse accessors share arrays.
     // First by (mesh, primitive): a mesh placed by many nodes converts once, without a key.
-    std::shared_ptr<PrimitiveArrays>& byPrimitive = _primitiveByIndex[{meshIndex, int(p)}];
+    std::shared_ptr<PrimitiveArrays>& byPrimitive = _primitiveByIndex[std::uint64_t(std::uint32_t(meshIndex)) << 32 | p];
     std::string cacheKey;
     if (!byPrimitive) {
       cacheKey = std::to_string(mode) + "/" + std::to_string(prim.indices);

@@ -36,6 +36,7 @@ Expected<void> GlRenderDelegate::Initialize() {
   GLint units = 16;
   glGetIntegerv(GL_MAX_TEXTURE_IMAGE_UNITS, &units);
   _environmentUnit = std::max(0, int(units) - GlEnvironment::kUnitCount);
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &_maxTextureSize);
   _fallbackMaterial = std::make_unique<GlMaterial>(PrimPath::AbsoluteRoot().AppendChild("FallbackMaterial"));
   MaterialNetwork net;
   const PrimPath surface = _fallbackMaterial->GetId().AppendChild("surface");

@@ -216,6 +216,10 @@ class GlRenderDelegate : public RenderDelegate {
   /// First of GlEnvironment::kUnitCount texture units reserved for the environment (the
   /// highest units; materials use units from 0).
   int EnvironmentUnit() const { return _environmentUnit; }
+  /// The texture unit of the instance cells' camera-relative offsets (glBatches.h): the
+  /// one below the environment's.
+  int CellUnit() const { return std::max(0, _environmentUnit - 1); }
+  int MaxTextureSize() const { return _maxTextureSize; }
   /// Sets the environment uniforms (samplers, rotation, intensity, mip count) of `p`, as the
   /// last PrepareEnvironment resolved them.
   void SetEnvironmentUniforms(GlProgram& p) const;
@@ -313,6 +317,7 @@ class GlRenderDelegate : public RenderDelegate {
   GlEnvironment& SelectEnvironment(const EnvironmentSettings& settings);
   std::uint64_t _indexSerial = 0;  // RenderIndex::GetSerial() of the last commit
   int _environmentUnit = 10;
+  int _maxTextureSize = 16384;
   std::string _environmentError;
   float _envIntensity = 1.0f;
   glm::mat3 _envRotation{1.0f};

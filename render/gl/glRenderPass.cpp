@@ -187,12 +187,12 @@ bool GlRenderPass::UpdateDrawLists() {
       auto it = _slots.find(m);
       if (it == _slots.end()) continue;  // a blend draw or an unbatched one: read in place
       for (const auto& [batch, slot] : it->second) {
-        if (!UpdateBatchInstance(_batches[batch], slot)) rebuild = true;  // it left its cell
+        UpdateBatchInstance(_batches[batch], slot, _cells);
         ++updated;
       }
     }
     _delegate.CountInstancesUpdated(updated);
-    if (!rebuild) return false;
+    return false;
   }
   _builtVersion = version;
   _builtSettings = settings;
@@ -206,8 +206,9 @@ bool GlRenderPass::UpdateDrawLists() {
   for (const Draw& d : _draws) (d.material->_compiled.alphaMode == 2 ? _blended : _opaque).push_back(d);
   _batches.clear();
   _slots.clear();
+  _cells.Clear();
   if (_delegate.BatchesDraws()) {
-    _batches = BuildBatches(_opaque);
+    _batches = BuildBatches(_opaque, _cells);
     _slots.reserve(_opaque.size());
     _opaque.clear();
     for (std::size_t b = 0; b < _batches.size(); ++b) {
@@ -312,8 +313,7 @@ std::vector<GlRenderPass::LightUniforms> GlRenderPass::CollectLights(const Rende
 void GlRenderPass::DrawScene(const RenderPassState& state, bool colorPass) {
   const auto& types = PrimTypeTokens();
   // Camera-relative matrices: world -> camera-relative world is a translation by -eye in
-  // double precision; the view keeps only its rotation.
-  const glm::dvec3 eye = state.cameraPosition;
+  // double precision (the cells' offsets, uploaded by Execute); the view keeps only its rotation.
   // Everything shaded is in the working space: light and environment colors move there.
   const glm::mat3 toWorking = _delegate.ToWorking();
   glm::dmat4 viewRotation = state.viewMatrix;
@@ -344,6 +344,7 @@ void GlRenderPass::DrawScene(const RenderPassState& state, bool colorPass) {
     lastProgram = program;
     lastMaterial = &material;
     glUniformMatrix4fv(program->Location("u_viewRotationProjection"), 1, GL_FALSE, glm::value_ptr(viewRotProj));
+    glUniform1i(program->Location("u_cellOffsets"), _delegate.CellUnit());
     glUniform1i(program->Location("u_lightCount"), int(lights.size()));
     for (std::size_t i = 0; i < lights.size(); ++i) {
       const std::string idx = "[" + std::to_string(i) + "]";
@@ -371,21 +372,19 @@ void GlRenderPass::DrawScene(const RenderPassState& state, bool colorPass) {
   };
   // Culling: back faces unless double-sided; mirrored transforms flip the front face.
   // Points and lines are 1 pixel wide and never culled. Returns the draw mode.
-  auto bindGeometry = [&](GlProgram* program, const GlMesh& mesh, const glm::dvec3& cellOrigin, bool leftHanded) {
+  auto bindGeometry = [&](const GlMesh& mesh, bool leftHanded) {
     const bool triangles = mesh._kind == PrimitiveKind::Triangles;
     if (mesh._doubleSided || !triangles) glDisable(GL_CULL_FACE);
     else glEnable(GL_CULL_FACE);
     glFrontFace(leftHanded ? GL_CW : GL_CCW);
     glBindVertexArray(mesh._geometry->vao.Get());
-    const glm::vec3 offset(cellOrigin - eye);  // double precision, then float
-    glUniform3fv(program->Location("u_cellOffset"), 1, glm::value_ptr(offset));
     if (!triangles) {
       glLineWidth(1.0f);
       glPointSize(1.0f);
     }
     return triangles ? GLenum(GL_TRIANGLES) : mesh._kind == PrimitiveKind::Lines ? GLenum(GL_LINES) : GLenum(GL_POINTS);
   };
-  constexpr GLuint kModel = 8, kNormal = 12, kPrimId = 15;
+  constexpr GLuint kModel = 8, kNormal = 12, kIds = 15;
   // Outside the view (counted as culled), or outside the rectangle an incremental redraw
   // draws (not counted: it is drawn, in the frames that hold its pixels).
   auto skip = [&](const Range3d& bound, std::size_t instances) {
@@ -400,41 +399,71 @@ void GlRenderPass::DrawScene(const RenderPassState& state, bool colorPass) {
     GlProgram* program = _delegate.ProgramFor(*d.material, *d.mesh);
     if (!program || !program->program) return;
     bindMaterial(program, *d.material);
-    const glm::dvec3 origin = CellOrigin(*d.transform);
-    const GLenum mode = bindGeometry(program, *d.mesh, origin, d.leftHanded);
+    const GLenum mode = bindGeometry(*d.mesh, d.leftHanded);
     // The instance record as constant attributes (the same values a batch's buffer holds).
-    const InstanceRecord r = MakeInstanceRecord(*d.transform, origin, d.mesh->_primId);
-    for (GLuint l = kModel; l <= kPrimId; ++l) glDisableVertexAttribArray(l);
+    const InstanceRecord r = MakeInstanceRecord(*d.transform, _cells.Origin(d.cell), d.mesh->_primId, d.cell);
+    for (GLuint l = kModel; l <= kIds; ++l) glDisableVertexAttribArray(l);
     for (GLuint c = 0; c < 4; ++c) glVertexAttrib4fv(kModel + c, r.model + 4 * c);
     for (GLuint c = 0; c < 3; ++c) glVertexAttrib3fv(kNormal + c, r.normal + 3 * c);
-    glVertexAttribI1i(kPrimId, r.primId);
+    glVertexAttribI2i(kIds, r.primId, r.cell);
     glDrawElements(mode, d.mesh->_geometry->indexCount, GL_UNSIGNED_INT, nullptr);
     _delegate.CountDraw();
   };
-  auto drawBatch = [&](const DrawBatch& b) {
-    if (skip(b.bound, b.members.size())) return;
-    GlProgram* program = _delegate.ProgramFor(*b.material, *b.mesh);
-    if (!program || !program->program) return;
-    bindMaterial(program, *b.material);
-    const GLenum mode = bindGeometry(program, *b.mesh, b.cellOrigin, b.leftHanded);
+  // The batch's records from instance `first` on, as per-instance attributes.
+  auto pointRecords = [&](const DrawBatch& b, std::size_t first) {
     glBindBuffer(GL_ARRAY_BUFFER, b.records.Get());
     const GLsizei stride = sizeof(InstanceRecord);
+    const std::size_t base = first * sizeof(InstanceRecord);
+    auto at = [&](std::size_t offset) { return reinterpret_cast<const void*>(base + offset); };
     for (GLuint c = 0; c < 4; ++c) {
       glEnableVertexAttribArray(kModel + c);
-      glVertexAttribPointer(kModel + c, 4, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<const void*>(offsetof(InstanceRecord, model) + 16 * c));
+      glVertexAttribPointer(kModel + c, 4, GL_FLOAT, GL_FALSE, stride, at(offsetof(InstanceRecord, model) + 16 * c));
       glVertexAttribDivisor(kModel + c, 1);
     }
     for (GLuint c = 0; c < 3; ++c) {
       glEnableVertexAttribArray(kNormal + c);
-      glVertexAttribPointer(kNormal + c, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<const void*>(offsetof(InstanceRecord, normal) + 12 * c));
+      glVertexAttribPointer(kNormal + c, 3, GL_FLOAT, GL_FALSE, stride, at(offsetof(InstanceRecord, normal) + 12 * c));
       glVertexAttribDivisor(kNormal + c, 1);
     }
-    glEnableVertexAttribArray(kPrimId);
-    glVertexAttribIPointer(kPrimId, 1, GL_INT, stride, reinterpret_cast<const void*>(offsetof(InstanceRecord, primId)));
-    glVertexAttribDivisor(kPrimId, 1);
+    glEnableVertexAttribArray(kIds);
+    glVertexAttribIPointer(kIds, 2, GL_INT, stride, at(offsetof(InstanceRecord, primId)));
+    glVertexAttribDivisor(kIds, 1);
     glBindBuffer(GL_ARRAY_BUFFER, 0);
-    glDrawElementsInstanced(mode, b.geometry->indexCount, GL_UNSIGNED_INT, nullptr, GLsizei(b.members.size()));
-    _delegate.CountDraw(b.members.size());
+  };
+  // A batch: one draw for each run of consecutive cell ranges in view (one draw when all are).
+  auto drawBatch = [&](const DrawBatch& b) {
+    if (skip(b.bound, b.members.size())) return;
+    GlProgram* program = _delegate.ProgramFor(*b.material, *b.mesh);
+    if (!program || !program->program) return;
+    bool bound = false;
+    GLenum mode = GL_TRIANGLES;
+    auto draw = [&](std::size_t first, std::size_t count) {
+      if (count == 0) return;
+      if (!bound) {
+        bindMaterial(program, *b.material);
+        mode = bindGeometry(*b.mesh, b.leftHanded);
+        bound = true;
+      }
+      pointRecords(b, first);
+      glDrawElementsInstanced(mode, b.geometry->indexCount, GL_UNSIGNED_INT, nullptr, GLsizei(count));
+      _delegate.CountDraw(count);
+    };
+    const bool whole = b.ranges.size() == 1 || !(cull || _redrawFrustum);
+    if (whole) {
+      draw(0, b.members.size());
+      return;
+    }
+    std::size_t runFirst = 0, runCount = 0;
+    for (const CellRange& r : b.ranges) {
+      if (skip(r.bound, r.count)) {
+        draw(runFirst, runCount);
+        runFirst = r.first + r.count, runCount = 0;
+        continue;
+      }
+      if (runCount == 0) runFirst = r.first;
+      runCount += r.count;
+    }
+    draw(runFirst, runCount);
   };
 
   glEnable(GL_DEPTH_TEST);
@@ -512,6 +541,15 @@ void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector&
   if (auto ok = _delegate.PrepareEnvironment(); !ok) _delegate.ReportError(ok.error().ToString());
   _delegate.Environment().Bind(_delegate.EnvironmentUnit());
   _lights = CollectLights(state);
+  // Single draws read their transform in place: their cells are found each frame, then
+  // every cell's camera-relative offset is uploaded for this camera.
+  for (std::vector<Draw>* list : {&_opaque, &_blended}) {
+    for (Draw& d : *list) d.cell = _cells.IndexOf(CellOrigin(*d.transform));
+  }
+  if (!_cells.Upload(state.cameraPosition, _delegate.CellUnit(), _delegate.MaxTextureSize())) {
+    _delegate.ReportError("the scene places instances in " + std::to_string(_cells.Size()) +
+                          " cells, more than this GL driver's texture holds");
+  }
 
   // Incremental redraw: the same frame but for moved prims draws only their rectangle.
   FrameKey key{state.viewMatrix, state.projectionMatrix, state.cameraPosition, width, height, samples, _builtVersion,

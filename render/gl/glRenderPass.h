@@ -71,6 +71,7 @@ class GlRenderPass : public RenderPass {
   std::vector<Draw> _opaque;   // opaque and mask draws not in batches (batching off)
   std::vector<Draw> _blended;  // blend draws (sorted per frame)
   std::vector<DrawBatch> _batches;
+  CellTable _cells;  // of the batches and, per frame, of the single draws
   std::unordered_map<const GlMesh*, std::vector<std::pair<std::size_t, std::size_t>>> _slots;  // -> (batch, instance)
   std::uint64_t _builtVersion = 0;
   std::uint64_t _builtSettings = ~0ull;

@@ -549,14 +549,15 @@ ShaderSources GenerateShaders(const CompiledNetwork& net, const PrimFeatures& pr
     if (sets & (1u << s)) vs << "layout(location = " << 3 + s << ") in vec2 a_st" << s << ";\n";
   }
   // Per instance (an instanced batch's buffer, or constant attributes for a single draw):
-  // the model matrix relative to the instance's cell origin, its normal matrix and prim id;
-  // u_cellOffset moves the cell origin to camera-relative world (see glBatches.h).
+  // the model matrix relative to the instance's cell origin, its normal matrix, prim id and
+  // cell; the cell's camera-relative offset (u_cellOffsets, per frame) moves it to
+  // camera-relative world (see glBatches.h).
   vs << "layout(location = 8) in mat4 a_instanceModel;\n"
      << "layout(location = 12) in vec3 a_instanceNormal0;\n"
      << "layout(location = 13) in vec3 a_instanceNormal1;\n"
      << "layout(location = 14) in vec3 a_instanceNormal2;\n"
-     << "layout(location = 15) in int a_instancePrimId;\n"
-     << "uniform vec3 u_cellOffset;\n"
+     << "layout(location = 15) in ivec2 a_instanceIds;  // prim id, cell\n"
+     << "uniform sampler2D u_cellOffsets;\n"
      << "uniform mat3 u_toWorking;  // linear Rec.709 -> working space (COLOR_0 is linear Rec.709)\n"
      << "flat out int v_primId;\n"
      << "uniform mat4 u_viewRotationProjection;\n"
@@ -568,10 +569,11 @@ ShaderSources GenerateShaders(const CompiledNetwork& net, const PrimFeatures& pr
   }
   vs << "void main() {\n"
      << "  mat4 model = a_instanceModel;  // object -> camera-relative world\n"
-     << "  model[3].xyz += u_cellOffset;\n"
+     << "  const int cellWidth = " << kCellTextureWidth << ";\n"
+     << "  model[3].xyz += texelFetch(u_cellOffsets, ivec2(a_instanceIds.y % cellWidth, a_instanceIds.y / cellWidth), 0).xyz;\n"
      << "  vec4 p = model * vec4(a_position, 1.0);\n"
      << "  v_position = p.xyz;\n"
-     << "  v_primId = a_instancePrimId;\n"
+     << "  v_primId = a_instanceIds.x;\n"
      << (prim.hasNormals ? "  v_normal = mat3(a_instanceNormal0, a_instanceNormal1, a_instanceNormal2) * a_normal;\n" : "")
      << (color0 ? "  v_color0 = vec4(u_toWorking * a_color0.rgb, a_color0.a);\n" : "");
   if (tangents) {

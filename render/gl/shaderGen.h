@@ -15,6 +15,10 @@
 
 namespace hdgltf::gl {
 
+/// Texels per row of the instance cells' offset texture the vertex shader reads (cell c is
+/// texel (c % width, c / width); glBatches.h).
+inline constexpr int kCellTextureWidth = 4096;
+
 /// Sampler state of a texture node (MaterialX address modes / filter type).
 struct SamplerState {
   enum class Wrap { Periodic, Clamp, Mirror, Constant };

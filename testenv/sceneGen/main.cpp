@@ -1,6 +1,7 @@
 // hdgltf_scenegen: writes the project's generated test scenes.
 // Usage: hdgltf_scenegen (demo|quad|hierarchy|subdiv|materials|spheres|alpha|large) OUT.(glb|gltf)
-//        hdgltf_scenegen (flat|chain|tree) NODES OUT.gltf     (scaleScene.h: large-scene benchmarks)
+//        hdgltf_scenegen (flat|chain|tree) NODES OUT.gltf [MESHES [MATERIALS]]
+//                                                   (scaleScene.h: large-scene benchmarks)
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
@@ -22,8 +23,14 @@ int main(int argc, char** argv) {
       {"alpha", BuildAlphaModesScene},
       {"large", [] { return BuildLargeScene(); }}};
   ScaleSceneSpec spec;
-  if (argc == 4 && ParseHierarchy(argv[1], spec.hierarchy)) {
+  if (argc >= 4 && argc <= 6 && ParseHierarchy(argv[1], spec.hierarchy)) {
     spec.nodes = std::atoll(argv[2]);
+    if (argc >= 5) spec.meshes = std::atoi(argv[4]);
+    if (argc >= 6) spec.materials = std::atoi(argv[5]);
+    if (spec.meshes < 1 || spec.materials < 1) {
+      std::fprintf(stderr, "hdgltf_scenegen: MESHES and MATERIALS must be >= 1\n");
+      return 2;
+    }
     if (spec.nodes < 1 || !WriteScaleScene(spec, argv[3])) {
       std::fprintf(stderr, "hdgltf_scenegen: %s: cannot write (NODES must be >= 1)\n", argv[3]);
       return 1;
@@ -33,7 +40,7 @@ int main(int argc, char** argv) {
   auto it = argc == 3 ? scenes.find(argv[1]) : scenes.end();
   if (it == scenes.end()) {
     std::fprintf(stderr, "usage: hdgltf_scenegen (demo|quad|hierarchy|subdiv|materials|spheres|alpha|large) OUT.(glb|gltf)\n"
-                         "       hdgltf_scenegen (flat|chain|tree) NODES OUT.gltf\n");
+                         "       hdgltf_scenegen (flat|chain|tree) NODES OUT.gltf [MESHES [MATERIALS]]\n");
     return 2;
   }
   if (!it->second().Write(argv[2])) {

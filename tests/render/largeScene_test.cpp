@@ -123,7 +123,7 @@ TEST(LargeScene, BatchingChangesNoPixel) {
   auto a = batched.Render(SmallFrame()), b = plain.Render(SmallFrame());
   ASSERT_TRUE(a && b);
   ExpectSameFrames(*a, *b, "initial");
-  EXPECT_LT(Stat(batched, "drawCalls"), 30.0);  // 3 geometries x 4 materials (x cells)
+  EXPECT_EQ(Stat(batched, "drawCalls"), 4.0);  // 4 glTF meshes (geometry g % 3, material m % 4), across every cell
   EXPECT_EQ(Stat(plain, "drawCalls"), 900.0);
   EXPECT_EQ(Stat(batched, "instancesDrawn"), 900.0);
   const auto edit = [&](const std::string& what, const std::function<void(cli::Host&)>& change) {
@@ -154,6 +154,37 @@ TEST(LargeScene, BatchingChangesNoPixel) {
       }
     }
   });
+}
+
+// A batch spans cells: instances are placed relative to their 32-unit cell, whose
+// camera-relative offset comes from a per-frame table, so 2,025 instances over four cells
+// are one draw; and the whole scene moved 10^8 units away (where float positions are 8 units
+// apart) draws the same pixels as at the origin.
+TEST(LargeScene, OneDrawAcrossCellsAndTheSamePixelsFarFromTheOrigin) {
+  scenegen::ScaleSceneSpec spec;
+  spec.hierarchy = scenegen::Hierarchy::Chain;  // n0 places everything
+  spec.nodes = 2025;                            // a 45 x 45 grid
+  cli::Host host(BuildRegistry());
+  ASSERT_TRUE(host.Open(ScaleSource(spec, "far"), {}));
+  ASSERT_TRUE(host.CreateRenderer());
+  cli::RenderOptions o = SmallFrame();
+  o.orbit = glm::dvec3(0.0, 90.0, 80.0);
+  o.target = glm::dvec3(22.0, -22.0, 0.0);
+  auto nearFrame = host.Render(o);
+  ASSERT_TRUE(nearFrame);
+  EXPECT_EQ(Stat(host, "drawCalls"), 1.0);
+  EXPECT_EQ(Stat(host, "instancesDrawn"), 2025.0);
+  EXPECT_EQ(Stat(host, "instancesCulled"), 0.0);
+  EXPECT_GT(Covered(*nearFrame), 1000u);
+  const glm::dvec3 far(1.0e8, -3.2e7, 6.4e6);  // multiples of the cell size; float spacing 8 there
+  ASSERT_TRUE(host.GetSceneDelegate()->SetNodeLocalTransform("n0", glm::translate(glm::dmat4(1.0), far)));
+  o.target = *o.target + far;
+  const double builds = Stat(host, "batchBuilds");
+  auto farFrame = host.Render(o);
+  ASSERT_TRUE(farFrame);
+  EXPECT_EQ(Stat(host, "batchBuilds"), builds) << "moved instances name their new cells; no rebuild";
+  EXPECT_EQ(Stat(host, "drawCalls"), 2.0) << "one more draw";
+  ExpectSameFrames(*nearFrame, *farFrame, "at the origin vs 10^8 away");
 }
 
 // Frustum culling skips what the view cannot see and changes no pixel.
