@@ -7,6 +7,6 @@ target_link_libraries(hdgltf_shadergen PUBLIC hdgltf::schema PRIVATE TBB::tbb hd
 
 add_library(hdgltf_gl_core STATIC eglContext.cpp glRenderDelegate.cpp glPrims.cpp glEnvironmentBinding.cpp glRenderPass.cpp glGeometry.cpp glBatches.cpp glRedraw.cpp glDisplayTransform.cpp glShader.cpp environment.cpp)
 target_include_directories(hdgltf_gl_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hdgltf_gl_core PUBLIC hdgltf::schema hdgltf_shadergen hdgltf_color hdgltf_osd_core PkgConfig::EPOXY PRIVATE hdgltf_io hdgltf_warnings)
+target_link_libraries(hdgltf_gl_core PUBLIC hdgltf::schema hdgltf_shadergen hdgltf_color hdgltf_osd_core PkgConfig::EPOXY PRIVATE hdgltf_io TBB::tbb hdgltf_warnings)
 
 hdgltf_add_plugin(NAME hdGl SOURCES pluginEntry.cpp LINK hdgltf_gl_core)

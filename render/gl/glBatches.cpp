@@ -7,6 +7,8 @@
 #include <iterator>
 
 #include <glm/matrix.hpp>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include "glRenderDelegate.h"
 
@@ -135,12 +137,23 @@ struct BatchKeyHash {
   }
 };
 
-void UploadRecords(DrawBatch& b, const CellTable& cells) {
-  std::vector<InstanceRecord> records;
-  records.reserve(b.transforms.size());
-  for (std::size_t i = 0; i < b.transforms.size(); ++i) {
-    records.push_back(MakeInstanceRecord(*b.transforms[i], cells.Origin(b.cells[i]), b.members[i]->_primId, b.cells[i]));
+// f(i) for every instance i < n, on TBB threads when there are many (f writes slot i only).
+template <class F>
+void ForEachInstance(std::size_t n, const F& f) {
+  if (n < 8192) {
+    for (std::size_t i = 0; i < n; ++i) f(i);
+    return;
   }
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t i = r.begin(); i < r.end(); ++i) f(i);
+  });
+}
+
+void UploadRecords(DrawBatch& b, const CellTable& cells) {
+  std::vector<InstanceRecord> records(b.transforms.size());
+  ForEachInstance(records.size(), [&](std::size_t i) {
+    records[i] = MakeInstanceRecord(*b.transforms[i], cells.Origin(b.cells[i]), b.members[i]->_primId, b.cells[i]);
+  });
   GLuint buf = 0;
   glGenBuffers(1, &buf);
   b.records.Reset(buf);
@@ -168,13 +181,14 @@ void SortByCell(DrawBatch& b) {
     b.members = std::move(members);
     b.cells = std::move(cellOf);
   }
+  std::vector<Range3d> world(n);
+  ForEachInstance(n, [&](std::size_t i) { world[i] = TransformedBounds(b.members[i]->_extent, *b.transforms[i]); });
   for (std::size_t i = 0; i < n; ++i) {
     if (b.ranges.empty() || b.cells[i] != b.cells[b.ranges.back().first]) b.ranges.push_back({std::uint32_t(i), 0, {}});
     CellRange& r = b.ranges.back();
     ++r.count;
-    const Range3d world = TransformedBounds(b.members[i]->_extent, *b.transforms[i]);
-    r.bound.Extend(world);
-    b.bound.Extend(world);
+    r.bound.Extend(world[i]);
+    b.bound.Extend(world[i]);
   }
 }
 

@@ -184,10 +184,10 @@ bool GlRenderPass::UpdateDrawLists() {
     for (const auto& [m, before] : moved) {
       _damage.push_back(before);
       _damage.push_back(TransformedBounds(m->_extent, m->_transform));
-      auto it = _slots.find(m);
-      if (it == _slots.end()) continue;  // a blend draw or an unbatched one: read in place
-      for (const auto& [batch, slot] : it->second) {
-        UpdateBatchInstance(_batches[batch], slot, _cells);
+      // None for a blend draw or an unbatched one: those read their transform in place.
+      const auto [first, last] = std::equal_range(_slots.begin(), _slots.end(), Slot{m, 0, 0});
+      for (auto it = first; it != last; ++it) {
+        UpdateBatchInstance(_batches[it->batch], it->instance, _cells);
         ++updated;
       }
     }
@@ -212,8 +212,9 @@ bool GlRenderPass::UpdateDrawLists() {
     _slots.reserve(_opaque.size());
     _opaque.clear();
     for (std::size_t b = 0; b < _batches.size(); ++b) {
-      for (std::size_t i = 0; i < _batches[b].members.size(); ++i) _slots[_batches[b].members[i]].push_back({b, i});
+      for (std::size_t i = 0; i < _batches[b].members.size(); ++i) _slots.push_back({_batches[b].members[i], std::uint32_t(b), std::uint32_t(i)});
     }
+    std::stable_sort(_slots.begin(), _slots.end());
     _delegate.CountBatchesBuilt(_batches.size());
   }
   return true;

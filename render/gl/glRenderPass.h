@@ -72,7 +72,12 @@ class GlRenderPass : public RenderPass {
   std::vector<Draw> _blended;  // blend draws (sorted per frame)
   std::vector<DrawBatch> _batches;
   CellTable _cells;  // of the batches and, per frame, of the single draws
-  std::unordered_map<const GlMesh*, std::vector<std::pair<std::size_t, std::size_t>>> _slots;  // -> (batch, instance)
+  struct Slot {
+    const GlMesh* mesh;
+    std::uint32_t batch, instance;
+    bool operator<(const Slot& o) const { return mesh < o.mesh; }
+  };
+  std::vector<Slot> _slots;  // every batched instance, sorted by mesh (a transform edit finds its records)
   std::uint64_t _builtVersion = 0;
   std::uint64_t _builtSettings = ~0ull;
   std::uint64_t _movedApplied = 0;  // moved-log sequence number applied up to

@@ -3,15 +3,18 @@
 #include <mutex>
 #include <ostream>
 #include <shared_mutex>
-#include <unordered_set>
+#include <string>
+#include <string_view>
+#include <unordered_map>
 
 namespace hdgltf {
 namespace {
 
-// Interned strings live for the life of the process; node-based set keeps addresses stable.
+// Interned strings live for the life of the process (each its own allocation, so addresses
+// stay put); the table is keyed by views of them, so a lookup builds no string.
 struct TokenTable {
   std::shared_mutex mutex;
-  std::unordered_set<std::string> strings;
+  std::unordered_map<std::string_view, const std::string*> strings;
 };
 
 TokenTable& Table() {
@@ -24,17 +27,21 @@ TokenTable& Table() {
 Token::Token(std::string_view s) {
   if (s.empty()) return;
   TokenTable& t = Table();
-  const std::string key(s);
   {
     std::shared_lock lock(t.mutex);
-    auto it = t.strings.find(key);
+    auto it = t.strings.find(s);
     if (it != t.strings.end()) {
-      _rep = &*it;
+      _rep = it->second;
       return;
     }
   }
   std::unique_lock lock(t.mutex);
-  _rep = &*t.strings.insert(key).first;
+  auto it = t.strings.find(s);  // another thread may have added it meanwhile
+  if (it == t.strings.end()) {
+    const std::string* owned = new std::string(s);
+    it = t.strings.emplace(std::string_view(*owned), owned).first;
+  }
+  _rep = it->second;
 }
 
 std::size_t Token::InternedCount() {
