@@ -78,7 +78,7 @@ const std::set<std::string>& SupportedExtensions() {
       "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_unlit", "KHR_mesh_quantization",
       "KHR_materials_ior", "KHR_materials_specular", "KHR_materials_clearcoat", "KHR_texture_transform",
       "KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_meshopt_compression", "EXT_mesh_gpu_instancing",
-      "KHR_node_visibility"};
+      "KHR_node_visibility", "KHR_materials_variants"};
   return kSupported;
 }
 
@@ -342,6 +342,7 @@ Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoa
     _animationChannelsApplied = *applied;
   }
 
+  if (auto variants = ReadMaterialVariants(options.materialVariant); !variants) return variants;
   _materialTranslator = CreateMetallicRoughnessTranslator(_file);
   _refineLevelOverride = options.refineLevel > 8 ? 8 : options.refineLevel;
   _nodes.resize(_model->nodes.size());

@@ -28,6 +28,7 @@
 namespace tinygltf {
 class Model;
 class Value;
+struct Primitive;
 }
 
 namespace hdgltf::gltf {
@@ -82,6 +83,10 @@ class GltfSceneDelegate : public SceneDelegate {
   /// asked for); marks DirtyTexture on the texture bprims that read it. Materials keep their
   /// programs: the texture prim paths do not change.
   Expected<void> SetImage(const std::string& image, std::vector<std::uint8_t> encoded) override;
+  /// KHR_materials_variants (gltfVariants.cpp).
+  std::vector<std::string> GetMaterialVariants() const override { return _variantNames; }
+  std::string GetMaterialVariant() const override;
+  Expected<void> SetMaterialVariant(const std::string& name) override;
 
   /// Posing statistics of the last Load: animation channels sampled, prims morphed / skinned.
   int GetAnimationChannelsApplied() const { return _animationChannelsApplied; }
@@ -119,6 +124,14 @@ class GltfSceneDelegate : public SceneDelegate {
   bool TranslateNode(int nodeIndex, int parentIndex, const PrimPath& root);
   void TranslatePrimitives(int nodeIndex, const PrimPath& nodePath, const glm::dmat4& world);
   PrimPath MaterialPathFor(int materialIndex);
+  /// KHR_materials_variants: the root's variant names (and the selected one), a primitive's
+  /// mappings, the material a variant binds to a mesh (-1: the default material).
+  Expected<void> ReadMaterialVariants(const std::string& selected);
+  int FindMaterialVariant(const std::string& name) const;
+  using VariantMappings = std::vector<std::pair<int, int>>;  // (variant, material)
+  VariantMappings ReadVariantMappings(const tinygltf::Primitive& prim, int meshIndex, int primIndex);
+  static int MaterialIndexFor(int defaultMaterial, const VariantMappings& mappings, int variant);
+  void BindMaterial(Mesh& mesh, int materialIndex);
   /// Recomputes world transforms and visibility below `nodeIndex` (iterative).
   void UpdateWorldTransforms(int nodeIndex);
   Expected<void> PoseDeformedMeshes();
@@ -154,6 +167,9 @@ class GltfSceneDelegate : public SceneDelegate {
   std::vector<PrimPath> _meshOrder;  // _meshes' ids in path order (deterministic walks)
   std::map<PrimPath, MaterialNetwork> _materials;
   std::unordered_map<int, PrimPath> _materialPaths;
+  std::vector<std::string> _variantNames;  // KHR_materials_variants, in order
+  int _variant = -1;                       // the selected one; -1: the default bindings
+  std::vector<std::pair<PrimPath, VariantMappings>> _variantMeshes;  // the rprims whose primitive maps variants
   std::map<PrimPath, std::unique_ptr<Texture>> _textures;
   std::map<PrimPath, std::unique_ptr<Instancer>> _instancers;
   std::set<PrimPath> _insertedTextures;  // texture bprims in the index (visible prims' materials)

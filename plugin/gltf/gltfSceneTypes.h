@@ -34,6 +34,7 @@ struct GltfSceneDelegate::Mesh {
   ValueArray<glm::vec4> color0;
   PrimPath materialId;
   bool doubleSided = false;
+  int defaultMaterial = -1;  // the primitive's own material (-1: the default); variants: _variantMeshes
   Range3d extent;
   int primId = 0;
   int refineLevel = 0;  // from extras.subdivision.level (docs/subdivision.md)

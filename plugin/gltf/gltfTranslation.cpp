@@ -513,12 +513,13 @@ void GltfSceneDelegate::TranslatePrimitives(int nodeIndex, const PrimPath& nodeP
     if (mode == TINYGLTF_MODE_TRIANGLES) ApplySubdivisionExtras(nodeIndex, meshIndex, *m);
     if (prim.material >= 0 && std::size_t(prim.material) >= _model->materials.size()) {
       Warn("material " + std::to_string(prim.material) + " does not exist; using the default material", ptr() + "/material");
-      m->materialId = MaterialPathFor(-1);
     } else {
-      m->materialId = MaterialPathFor(prim.material);
-      if (prim.material >= 0) m->doubleSided = _model->materials[prim.material].doubleSided;
+      m->defaultMaterial = prim.material;
     }
+    VariantMappings mappings = prim.extensions.empty() ? VariantMappings() : ReadVariantMappings(prim, meshIndex, int(p));
+    BindMaterial(*m, MaterialIndexFor(m->defaultMaterial, mappings, _variant));
     const PrimPath id = nodePath.AppendChild(PrimElementName(p));
+    if (!mappings.empty()) _variantMeshes.push_back({id, std::move(mappings)});
     _nodes[nodeIndex]->rprims.push_back(id);
     _meshes[id] = std::move(m);
   }

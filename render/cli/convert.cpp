@@ -236,6 +236,16 @@ Expected<ConversionReport> ConvertScene(SceneDelegate& scene, const RenderIndex&
   const std::string relDir = out.stem().string() + "_textures";
   TextureFiles files(scene, out.parent_path() / relDir, relDir, report);
   std::string text;
+  // KHR_materials_variants: the bindings of one variant are written, not variant sets.
+  if (const std::vector<std::string> variants = scene.GetMaterialVariants(); !variants.empty() && ext != ".json") {
+    std::string others;
+    for (const std::string& v : variants) {
+      if (v != scene.GetMaterialVariant()) others += (others.empty() ? "" : ", ") + v;
+    }
+    const std::string selected = scene.GetMaterialVariant();
+    report.warnings.push_back("KHR_materials_variants: only the " + (selected.empty() ? std::string("default") : "'" + selected + "'") +
+                              " material bindings are written; variants " + others + " are not (--variant selects one)");
+  }
   if (ext == ".usda") text = WriteUsda(scene, index, files, report);
   else if (ext == ".mtlx") text = WriteMtlx(scene, index, files, report);
   else text = WriteJson(scene, index);
@@ -279,14 +289,16 @@ namespace {
 bool KnownFormat(const std::string& ext) { return ext == ".usda" || ext == ".mtlx" || ext == ".json"; }
 }  // namespace
 
-int RunConvert(const std::string& input, const std::string& output) {
+int RunConvert(const std::string& input, const std::string& output, const std::string& variant) {
   const std::string ext = fs::path(output).extension().string();
   if (!KnownFormat(ext)) {
     std::cerr << "hdgltf: " << output << ": unknown output format '" << ext << "' (use .usda, .mtlx or .json)\n";
     return 2;
   }
   std::vector<std::string> messages;
-  const std::string error = ConvertFile(input, output, {}, messages);
+  SceneLoadOptions load;
+  load.materialVariant = variant;
+  const std::string error = ConvertFile(input, output, load, messages);
   for (const std::string& m : messages) std::cerr << "hdgltf: " << m << "\n";
   if (!error.empty()) {
     std::cerr << "hdgltf: " << error << "\n";

@@ -30,7 +30,7 @@ std::string ConvertFile(const std::string& input, const std::string& output, con
 /// The `hdgltf convert IN OUT` command: loads IN through the plugin registry. Exit codes:
 /// 0 written (warnings on stderr), 1 the input failed to load or the output failed to write,
 /// 2 usage error (unknown output extension).
-int RunConvert(const std::string& input, const std::string& output);
+int RunConvert(const std::string& input, const std::string& output, const std::string& variant = {});
 
 /// Batch: every input (files, directories, globs) to `outDir`/<stem>.<format> on `jobs`
 /// threads; progress on stderr; a failure summary at the end. Exit 0 when all converted.

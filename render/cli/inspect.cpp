@@ -169,7 +169,8 @@ Inspection Inspect(const std::string& path) {
             {"programs", programs},
             {"rprimsWithInvalidMaterials", keys.invalidMaterials},
             {"cameras", cameras},
-            {"lights", index.GetSprimIds(t.light).size()}};
+            {"lights", index.GetSprimIds(t.light).size()},
+            {"materialVariants", (*scene)->GetMaterialVariants()}};
   return r;
 }
 
@@ -208,6 +209,11 @@ int RunInfo(const std::string& input, bool asJson) {
               i["instancers"].get<std::size_t>(), i["instances"].get<std::size_t>());
   std::printf("  materials %zu, textures to decode %zu, cameras %zu, lights %zu\n", i["materials"].size(),
               i["texturesToDecode"].size(), i["cameras"].size(), i["lights"].get<std::size_t>());
+  if (!i["materialVariants"].empty()) {
+    std::string names;
+    for (const auto& v : i["materialVariants"]) names += (names.empty() ? "" : ", ") + v.get<std::string>();
+    std::printf("  material variants %zu (--variant NAME): %s\n", i["materialVariants"].size(), names.c_str());
+  }
   for (const auto& tex : i["texturesToDecode"]) {
     std::printf("    %s (%s)\n", tex["id"].get<std::string>().c_str(), tex["colorSpace"].get<std::string>().c_str());
   }

@@ -49,7 +49,8 @@ SceneSource SourceFor(const std::string& input) {
 }
 
 int RunRender(const std::string& input, const std::string& output, cli::RenderOptions options, const std::string& scene,
-              double time, int refineLevel, const std::string& orbit, const std::string& target, bool quiet) {
+              const std::string& variant, double time, int refineLevel, const std::string& orbit, const std::string& target,
+              bool quiet) {
   const auto start = std::chrono::steady_clock::now();
   auto parse3 = [](const std::string& s, glm::dvec3& out) {
     return std::sscanf(s.c_str(), "%lf,%lf,%lf", &out.x, &out.y, &out.z) == 3;
@@ -96,6 +97,7 @@ int RunRender(const std::string& input, const std::string& output, cli::RenderOp
     else job.load.sceneName = scene;
   }
   job.load.time = time;
+  job.load.materialVariant = variant;
   options.refineLevel = refineLevel;  // the render setting, as Hydra applies refineLevel
   job.options = options;
   auto done = cli::RunRenderJob(host, job);
@@ -162,6 +164,9 @@ int main(int argc, char** argv) {
   render->add_flag("--msaa-pixel-shading", pixelShading, "with MSAA, shade once per pixel instead of per sample (faster, "
                    "less accurate at silhouettes and grazing rims)");
   render->add_option("--scene", sceneArg, "glTF scene by index or name (default: the asset's default scene)");
+  std::string variant;
+  render->add_option("--variant", variant, "material variant by name (KHR_materials_variants; `hdgltf info` lists them; "
+                     "default: the default bindings)");
   render->add_option("--time", animationTime, "pose at this animation time in seconds: every animation is sampled, "
                      "skins and morph targets follow (default: the pose the nodes author)")->check(CLI::Range(0.0, 1e9));
   int refineLevel = -1;
@@ -206,6 +211,8 @@ int main(int argc, char** argv) {
   int convertJobs = 1;
   convert->add_option("args", convertArgs, "INPUT OUT.(usda|mtlx|json), or with --out-dir: INPUTS... (files, directories, globs)")
       ->required();
+  std::string convertVariant;
+  convert->add_option("--variant", convertVariant, "material variant whose bindings are written (KHR_materials_variants)");
   convert->add_option("--out-dir", convertOutDir, "batch mode: write <stem>.<format> for every input into this directory");
   convert->add_option("--format", convertFormat, "batch mode output format")->check(CLI::IsMember({"usda", "mtlx", "json"}))->capture_default_str();
   convert->add_option("-j,--jobs", convertJobs, "parallel jobs (batch mode)")->capture_default_str()->check(CLI::Range(1, 64));
@@ -294,7 +301,7 @@ int main(int argc, char** argv) {
       std::cerr << "hdgltf: --camera and --orbit exclude each other\n";
       return kExitUsage;
     }
-    return RunRender(input, output, options, sceneArg, animationTime, refineLevel, orbit, target, quiet);
+    return RunRender(input, output, options, sceneArg, variant, animationTime, refineLevel, orbit, target, quiet);
   }
   if (*batch) return cli::RunBatchCommand(batchOptions);
   if (*bench) {
@@ -311,7 +318,7 @@ int main(int argc, char** argv) {
       std::cerr << "hdgltf: convert takes INPUT OUTPUT (or INPUTS... --out-dir DIR)\n";
       return 2;
     }
-    return cli::RunConvert(convertArgs[0], convertArgs[1]);
+    return cli::RunConvert(convertArgs[0], convertArgs[1], convertVariant);
   }
   if (*validate) return cli::RunValidate(validateInputs, validateOptions);
   return kExitUsage;

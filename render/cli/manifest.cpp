@@ -43,6 +43,7 @@ const std::vector<KeySpec>& Keys() {
       {"msaa-pixel-shading", Type::Bool},
       {"scene", Type::IntOrString},
       {"time", Type::Number, 0, 1e9},
+      {"variant", Type::String},
       {"refine-level", Type::Int, 0, 8},
       {"display", Type::String},
       {"view", Type::String},
@@ -182,6 +183,7 @@ void ApplyRender(const json& o, BatchJob& job) {
       if (v.is_string()) job.render.load.sceneName = v.get<std::string>();
       else job.render.load.sceneIndex = v.get<int>();
     } else if (key == "time") job.render.load.time = v.get<double>();
+    else if (key == "variant") job.render.load.materialVariant = v.get<std::string>();
     else if (key == "refine-level") r.refineLevel = v.get<int>();
     else if (key == "display") r.display = v.get<std::string>();
     else if (key == "view") r.view = v.get<std::string>();

@@ -109,10 +109,12 @@ void CheckPathText(const std::vector<PrimPath>& ids, const char* what) {
 
 class Scene {
  public:
-  Scene(const std::string& path, const py::object& scene, std::optional<double> time) : _host(PluginRegistry::GetInstance()) {
+  Scene(const std::string& path, const py::object& scene, std::optional<double> time, const std::string& variant)
+      : _host(PluginRegistry::GetInstance()) {
     SceneSource src;
     src.path = path;
     SceneLoadOptions opts;
+    opts.materialVariant = variant;
     if (py::isinstance<py::str>(scene)) opts.sceneName = scene.cast<std::string>();
     else if (!scene.is_none()) opts.sceneIndex = scene.cast<int>();
     if (time) {
@@ -193,6 +195,11 @@ class Scene {
     }
     if (auto ok = _host.GetSceneDelegate()->SetNodeLocalTransform(node, local); !ok) Throw(ok.error());
   }
+  void SetVariant(const std::string& name) {
+    if (auto ok = _host.GetSceneDelegate()->SetMaterialVariant(name); !ok) Throw(ok.error());
+  }
+  std::vector<std::string> Variants() const { return _host.GetSceneDelegate()->GetMaterialVariants(); }
+  std::string Variant() const { return _host.GetSceneDelegate()->GetMaterialVariant(); }
   void SetVisible(const std::string& node, bool visible) {
     if (auto ok = _host.GetSceneDelegate()->SetNodeVisible(node, visible); !ok) Throw(ok.error());
   }
@@ -284,7 +291,9 @@ void WriteTestScene(const std::string& name, const std::string& path, long long 
                      : name == "quad"      ? sg::BuildTexturedQuadScene()
                      : name == "hierarchy" ? sg::BuildHierarchyScene()
                      : name == "lights"    ? sg::BuildPunctualLightsScene()
-                                           : throw std::invalid_argument("unknown scene '" + name + "' (demo, materials, quad, hierarchy, lights, flat, chain, tree)");
+                     : name == "variants"  ? sg::BuildMaterialVariantsScene()
+                                           : throw std::invalid_argument("unknown scene '" + name +
+                                                                         "' (demo, materials, quad, hierarchy, lights, variants, flat, chain, tree)");
   if (!w.Write(path)) throw std::runtime_error(path + ": cannot write");
 }
 
@@ -293,13 +302,18 @@ void WriteTestScene(const std::string& name, const std::string& path, long long 
 PYBIND11_MODULE(hdgltf, m) {
   m.doc() = "hdgltf: glTF 2.0 scenes through a Hydra-style render index; headless rendering, conversion, edits";
   m.def("write_test_scene", &WriteTestScene, py::arg("name"), py::arg("path"), py::arg("nodes") = 1000,
-        "Writes one of hdgltf's generated scenes (demo, materials, quad, hierarchy, lights) as .glb/.gltf, or a large "
+        "Writes one of hdgltf's generated scenes (demo, materials, quad, hierarchy, lights, variants) as .glb/.gltf, or a large "
         "one (flat, chain, tree: `nodes` nodes, one triangle each) as .gltf");
   py::class_<Scene>(m, "Scene")
-      .def(py::init<const std::string&, const py::object&, std::optional<double>>(), py::arg("path"), py::arg("scene") = py::none(),
-           py::arg("time") = py::none(),
+      .def(py::init<const std::string&, const py::object&, std::optional<double>, const std::string&>(), py::arg("path"),
+           py::arg("scene") = py::none(), py::arg("time") = py::none(), py::arg("variant") = "",
            "Opens a .gltf/.glb through the plugin registry (raises RuntimeError naming file and JSON pointer). "
-           "scene: index or name (default: the asset's default scene); time: pose every animation at this time in seconds")
+           "scene: index or name (default: the asset's default scene); time: pose every animation at this time in seconds; "
+           "variant: the material variant (KHR_materials_variants) to load with (default: the default bindings)")
+      .def("variants", &Scene::Variants, "Material variant names (KHR_materials_variants), in order")
+      .def("variant", &Scene::Variant, "The selected material variant ('' = the default bindings)")
+      .def("set_variant", &Scene::SetVariant, py::arg("name"),
+           "Selects a material variant by name ('' = the default bindings); only the prims whose material changes re-sync")
       .def("prims", &Scene::Prims, "Rprims: list of dicts with path, type, material, visible")
       .def("materials", [](const Scene& s) { return s.Ids(PrimTypeTokens().material); })
       .def("cameras", [](const Scene& s) { return s.Ids(PrimTypeTokens().camera); })

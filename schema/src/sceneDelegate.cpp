@@ -58,6 +58,10 @@ Expected<void> SceneDelegate::SetNodeVisible(const std::string&, bool) {
 Expected<void> SceneDelegate::SetImage(const std::string&, std::vector<std::uint8_t>) {
   return MakeError(ErrorCode::Unsupported, "this scene delegate does not support edits");
 }
+Expected<void> SceneDelegate::SetMaterialVariant(const std::string& name) {
+  if (name.empty()) return {};
+  return MakeError(ErrorCode::InvalidValue, "no material variant named '" + name + "': the scene has none");
+}
 
 std::vector<glm::dmat4> ComputeInstanceTransforms(SceneDelegate& delegate, const PrimPath& rprimId) {
   const PrimPath instancer = delegate.GetInstancerId(rprimId);

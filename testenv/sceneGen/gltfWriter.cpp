@@ -522,6 +522,33 @@ GltfWriter BuildAlphaModesScene() {
   return w;
 }
 
+GltfWriter BuildMaterialVariantsScene() {
+  GltfWriter w;
+  const int quad = w.AddGeometry(MakePlane(1.0f, 1.0f));
+  auto flat = [&](const char* name, glm::dvec3 c, bool doubleSided) {
+    return w.AddMaterial({{"name", name}, {"doubleSided", doubleSided},
+                          {"pbrMetallicRoughness", {{"baseColorFactor", {c.x, c.y, c.z, 1.0}}, {"metallicFactor", 0.0}, {"roughnessFactor", 1.0}}}});
+  };
+  const int red = flat("red", {0.8, 0.1, 0.1}, false), blue = flat("blue", {0.1, 0.1, 0.8}, false);
+  const int green = flat("green", {0.1, 0.8, 0.1}, true);
+  const int checker = w.AddTexture(w.AddImage(MakeChecker(64, 8, {240, 240, 240, 255}, {20, 20, 20, 255}), "checker"));
+  const int textured = w.AddMaterial({{"name", "textured"}, {"pbrMetallicRoughness", {{"baseColorTexture", {{"index", checker}}}, {"metallicFactor", 0.0}}}});
+  // Variants 0 "green", 1 "textured", 2 "unused" (mapped by no primitive).
+  w.Json()["extensions"]["KHR_materials_variants"] = {{"variants", {{{"name", "green"}}, {{"name", "textured"}}, {{"name", "unused"}}}}};
+  w.Json()["extensionsUsed"] = {"KHR_materials_variants"};
+  const char* names[3] = {"left", "middle", "right"};
+  for (int i = 0; i < 3; ++i) {
+    const int mesh = w.AddMesh(quad, i == 1 ? blue : red, names[i]);
+    auto& prim = w.Json()["meshes"][std::size_t(mesh)]["primitives"][0];
+    if (i == 0) prim["extensions"]["KHR_materials_variants"]["mappings"] = {{{"material", green}, {"variants", {0}}}, {{"material", textured}, {"variants", {1}}}};
+    if (i == 2) prim["extensions"]["KHR_materials_variants"]["mappings"] = {{{"material", green}, {"variants", {0, 1}}}};
+    w.AddRootNode({{"name", names[i]}, {"mesh", mesh}, {"translation", {(i - 1) * 1.15, 0.0, 0.0}}, {"rotation", {0.7071068, 0.0, 0.0, 0.7071068}}});
+  }
+  const int cam = w.AddCamera({{"type", "perspective"}, {"perspective", {{"yfov", 0.6}, {"znear", 0.1}, {"zfar", 20.0}}}});
+  w.AddRootNode({{"name", "camera"}, {"camera", cam}, {"translation", {0.0, 0.0, 3.6}}});
+  return w;
+}
+
 GltfWriter BuildDoubleSidedScene() {
   GltfWriter w;
   const int quad = w.AddGeometry(MakePlane(1.0f, 1.0f));

@@ -116,6 +116,11 @@ GltfWriter BuildHierarchyScene();
 /// Three quads with a horizontal alpha ramp texture (alpha 0 -> 1) in front of a checker wall:
 /// OPAQUE (left), MASK with alphaCutoff 0.5 (middle), BLEND (right).
 GltfWriter BuildAlphaModesScene();
+/// KHR_materials_variants: three quads, left red, middle blue, right red; variant "green"
+/// makes the left and right ones green (a doubleSided material), "textured" makes the left
+/// one checker-textured (the scene's only image) and the right one green; "unused" maps
+/// nothing.
+GltfWriter BuildMaterialVariantsScene();
 /// Two quads seen from behind: single-sided (culled, invisible) left, doubleSided right
 /// (drawn, lit with the reversed normal).
 GltfWriter BuildDoubleSidedScene();

@@ -67,6 +67,9 @@ struct SceneLoadOptions {
   bool validate = false;
   /// Decoded images shared with other loads of this process (batch jobs); null: none.
   std::shared_ptr<ImageCache> imageCache;
+  /// The material variant (glTF: KHR_materials_variants) whose bindings the scene loads
+  /// with, by name; empty: the default bindings. A name the scene lacks fails the load.
+  std::string materialVariant;
 };
 
 class HDGLTF_API SceneDelegate {
@@ -132,6 +135,16 @@ class HDGLTF_API SceneDelegate {
   /// Replaces the encoded bytes (PNG, JPEG, ...) of the image named `image` (its name, or
   /// its index in decimal); the texture prims that read it re-sync, nothing else.
   virtual Expected<void> SetImage(const std::string& image, std::vector<std::uint8_t> encoded);
+
+  // --- Material variants (glTF: KHR_materials_variants) -----------------------------------
+  /// The variants the scene offers, in their order (empty: none).
+  virtual std::vector<std::string> GetMaterialVariants() const { return {}; }
+  /// The selected variant; empty: the default bindings.
+  virtual std::string GetMaterialVariant() const { return {}; }
+  /// Selects a variant by name (empty: the default bindings). Marks DirtyMaterialId and
+  /// DirtyDoubleSided on exactly the rprims whose material changes; a material or texture
+  /// that no prim used before enters the index.
+  virtual Expected<void> SetMaterialVariant(const std::string& name);
 };
 
 /// World transforms of every instance of `rprimId` per the instancing contract above;
