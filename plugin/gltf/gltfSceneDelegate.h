@@ -128,6 +128,7 @@ class GltfSceneDelegate : public SceneDelegate {
   /// mappings, the material a variant binds to a mesh (-1: the default material).
   Expected<void> ReadMaterialVariants(const std::string& selected);
   int FindMaterialVariant(const std::string& name) const;
+  Error UnknownVariant(const std::string& name, const std::string& pointer) const;  // names the variants there are
   using VariantMappings = std::vector<std::pair<int, int>>;  // (variant, material)
   VariantMappings ReadVariantMappings(const tinygltf::Primitive& prim, int meshIndex, int primIndex);
   static int MaterialIndexFor(int defaultMaterial, const VariantMappings& mappings, int variant);

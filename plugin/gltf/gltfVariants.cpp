@@ -36,14 +36,16 @@ Expected<void> GltfSceneDelegate::ReadMaterialVariants(const std::string& select
   }
   if (selected.empty()) return {};
   _variant = FindMaterialVariant(selected);
-  if (_variant < 0) {
-    std::string names;
-    for (const std::string& n : _variantNames) names += (names.empty() ? "" : ", ") + n;
-    return MakeError(ErrorCode::InvalidValue,
-                     "no material variant named '" + selected + "' (" + (names.empty() ? "the scene has none" : "variants: " + names) + ")",
-                     _file, _variantNames.empty() ? std::string() : ptr);
-  }
+  if (_variant < 0) return UnknownVariant(selected, _variantNames.empty() ? std::string() : ptr);
   return {};
+}
+
+Error GltfSceneDelegate::UnknownVariant(const std::string& name, const std::string& pointer) const {
+  std::string names;
+  for (const std::string& n : _variantNames) names += (names.empty() ? "" : ", ") + n;
+  return MakeError(ErrorCode::InvalidValue,
+                   "no material variant named '" + name + "' (" + (names.empty() ? "the scene has none" : "variants: " + names) + ")", _file,
+                   pointer);
 }
 
 int GltfSceneDelegate::FindMaterialVariant(const std::string& name) const {
@@ -112,12 +114,7 @@ std::string GltfSceneDelegate::GetMaterialVariant() const { return _variant >= 0
 
 Expected<void> GltfSceneDelegate::SetMaterialVariant(const std::string& name) {
   const int variant = name.empty() ? -1 : FindMaterialVariant(name);
-  if (!name.empty() && variant < 0) {
-    std::string names;
-    for (const std::string& n : _variantNames) names += (names.empty() ? "" : ", ") + n;
-    return MakeError(ErrorCode::InvalidValue,
-                     "no material variant named '" + name + "' (" + (names.empty() ? "the scene has none" : "variants: " + names) + ")", _file);
-  }
+  if (!name.empty() && variant < 0) return UnknownVariant(name, {});
   if (variant == _variant) return {};
   FinishPrefetch();  // edits never race the background decodes
   _variant = variant;
