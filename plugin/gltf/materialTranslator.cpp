@@ -260,6 +260,26 @@ class MetallicRoughnessTranslator : public MaterialTranslator {
         net.nodes[surfacePath].parameters[in.specular_color] = color;
       }
     }
+    // KHR_materials_sheen: color = sheenColorFactor * sheenColorTexture.rgb (sRGB), roughness =
+    // sheenRoughnessFactor * sheenRoughnessTexture.a (raw).
+    if (auto it = m.extensions.find("KHR_materials_sheen"); it != m.extensions.end()) {
+      const std::string extPtr = mptr + "/extensions/KHR_materials_sheen";
+      glm::vec3 color(0.0f);
+      const tinygltf::Value& cf = it->second.Get("sheenColorFactor");
+      if (cf.IsArray() && cf.ArrayLen() == 3) {
+        for (int i = 0; i < 3; ++i) color[i] = float(cf.Get(i).GetNumberAsDouble());
+      }
+      const TexRef ref = Ref(it->second.Get("sheenColorTexture"));
+      PrimPath tex;
+      if (ref.index >= 0) tex = addTexture("sheen_color_texture", n.gltf_image_color3, ref, cs.srgb_texture, extPtr + "/sheenColorTexture");
+      if (!tex.IsEmpty()) {
+        net.nodes[tex].parameters[in.factor] = color;
+        connect(net.nodes[surfacePath], in.sheen_color, tex, in.out);
+      } else {
+        net.nodes[surfacePath].parameters[in.sheen_color] = color;
+      }
+      factorTimesTexture(it->second, extPtr, "sheenRoughnessFactor", 0.0f, "sheenRoughnessTexture", 3, in.sheen_roughness);
+    }
     // KHR_materials_clearcoat: layer weight (R), roughness (G), its own normal map.
     if (auto it = m.extensions.find("KHR_materials_clearcoat"); it != m.extensions.end()) {
       const std::string extPtr = mptr + "/extensions/KHR_materials_clearcoat";

@@ -145,6 +145,10 @@ class UsdMaterialWriter {
       s << "            float inputs:clearcoatRoughness = " << Num(_v.Get<float>(surface, in.clearcoat_roughness, 0.0f)) << "\n";
     }
     if (_v.Conn(surface, in.clearcoat_normal)) _warnings.push_back(_id + ": clearcoat normal map not representable in UsdPreviewSurface; dropped");
+    // KHR_materials_sheen: UsdPreviewSurface has no sheen layer (the .mtlx output keeps it).
+    if (_v.Conn(surface, in.sheen_color) || _v.Get<glm::vec3>(surface, in.sheen_color, glm::vec3(0.0f)) != glm::vec3(0.0f)) {
+      _warnings.push_back(_id + ": KHR_materials_sheen (sheen_color, sheen_roughness) is not representable in UsdPreviewSurface; dropped");
+    }
     if (_v.Conn(surface, in.specular) || _v.Conn(surface, in.specular_color) || _v.Get<float>(surface, in.specular, 1.0f) != 1.0f ||
         _v.Get<glm::vec3>(surface, in.specular_color, glm::vec3(1.0f)) != glm::vec3(1.0f)) {
       _warnings.push_back(_id + ": KHR_materials_specular is not representable in UsdPreviewSurface's metallic workflow; dropped");

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <memory>
+#include <mutex>
 
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
@@ -20,6 +23,10 @@ glm::dvec3 ImageDir(double u, double theta) {
   return {std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi)};
 }
 
+constexpr int kSheenCurveNodes = 512;
+
+double MaxSheen(const Material& m) { return std::max({m.sheenColor[0], m.sheenColor[1], m.sheenColor[2], 0.0}); }
+
 // f(l, v) (n.l) per material for one direction, added to sum[k] times `energy`.
 void Accumulate(const std::vector<Material>& materials, const glm::dvec3& n, const glm::dvec3& v,
                 const glm::dvec3& l, const glm::dvec3& energy, glm::dvec3* sum) {
@@ -33,6 +40,15 @@ void Accumulate(const std::vector<Material>& materials, const glm::dvec3& n, con
   in.VdotH = std::clamp(glm::dot(v, h), 0.0, 1.0);
   for (std::size_t k = 0; k < materials.size(); ++k) {
     const Material& m = materials[k];
+    // KHR_materials_sheen: the base scaled by min(1 - m E(N.V), 1 - m E(N.L)), plus the lobe.
+    double scaling = 1.0;
+    std::array<double, 3> sheen{0, 0, 0};
+    if (m.HasSheen()) {
+      scaling = reference::SheenAlbedoScaling(MaxSheen(m), SheenAlbedoAt(m.sheenRoughness, in.NdotV),
+                                              SheenAlbedoAt(m.sheenRoughness, NdotL));
+      const double lobe = reference::SheenBrdf(NdotL, in.NdotV, in.NdotH, m.sheenRoughness);
+      for (int c = 0; c < 3; ++c) sheen[c] = m.sheenColor[c] * lobe;
+    }
     in.baseColor = m.baseColor;
     in.metallic = m.metallic;
     in.roughness = m.roughness;
@@ -50,11 +66,30 @@ void Accumulate(const std::vector<Material>& materials, const glm::dvec3& n, con
     } else {
       f = reference::Brdf(in);
     }
-    for (int c = 0; c < 3; ++c) sum[k][c] += f[c] * NdotL * energy[c];
+    for (int c = 0; c < 3; ++c) sum[k][c] += (f[c] * scaling + sheen[c]) * NdotL * energy[c];
   }
 }
 
 }  // namespace
+
+double SheenAlbedoAt(double sheenRoughness, double mu) {
+  static std::mutex mutex;
+  static std::map<double, std::shared_ptr<const std::vector<double>>> curves;
+  std::shared_ptr<const std::vector<double>> curve;
+  {
+    std::lock_guard lock(mutex);
+    auto& c = curves[sheenRoughness];
+    if (!c) {
+      std::vector<double> e(kSheenCurveNodes + 1);
+      for (int i = 0; i <= kSheenCurveNodes; ++i) e[std::size_t(i)] = reference::SheenAlbedo(double(i) / kSheenCurveNodes, sheenRoughness);
+      c = std::make_shared<const std::vector<double>>(std::move(e));
+    }
+    curve = c;
+  }
+  const double x = std::clamp(mu, 0.0, 1.0) * kSheenCurveNodes;
+  const int i = std::min(int(x), kSheenCurveNodes - 1);
+  return (*curve)[std::size_t(i)] + ((*curve)[std::size_t(i) + 1] - (*curve)[std::size_t(i)]) * (x - i);
+}
 
 EquirectImage MakeUniformEnvironment(int width, int height, glm::vec3 radiance) {
   EquirectImage img{width, height, std::vector<float>(std::size_t(width) * height * 3)};
@@ -181,7 +216,9 @@ std::vector<glm::dvec3> ExactIntegrator::Radiance(const std::vector<Material>& m
         const double f0 = std::min(q * q, 1.0);
         const double dielectric = m.specularWeight * (f0 + (1.0 - f0) * t5);
         const double metal = m.baseColor[c] + (1.0 - m.baseColor[c]) * t5;
-        sum[k][c] += (dielectric * (1.0 - m.metallic) + metal * m.metallic) * Lr[c];
+        const double e = m.HasSheen() ? SheenAlbedoAt(m.sheenRoughness, NdotV) : 0.0;
+        const double scaling = reference::SheenAlbedoScaling(MaxSheen(m), e, e);
+        sum[k][c] += (dielectric * (1.0 - m.metallic) + metal * m.metallic) * scaling * Lr[c];
       }
     }
   }

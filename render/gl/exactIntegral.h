@@ -49,12 +49,21 @@ glm::dmat3 WorldToImage(double degrees);
 /// Solid angle of row y's texels (exact band area: (2 pi / W) (cos theta0 - cos theta1)).
 double TexelSolidAngle(int y, int width, int height);
 
-/// A glTF metallic-roughness material (KHR_materials_ior / _specular as brdfReference.h).
+/// A glTF metallic-roughness material (KHR_materials_ior / _specular / _sheen as
+/// brdfReference.h; sheenColor 0: no sheen layer).
 struct Material {
   std::string name;
   std::array<double, 3> baseColor{1, 1, 1};
   double metallic = 0, roughness = 1, ior = 1.5, specularWeight = 1;
+  std::array<double, 3> sheenColor{0, 0, 0};
+  double sheenRoughness = 0;
+  bool HasSheen() const { return sheenColor[0] > 0 || sheenColor[1] > 0 || sheenColor[2] > 0; }
 };
+
+/// The sheen lobe's directional albedo E(mu) at one sheen roughness (reference::SheenAlbedo at
+/// kSheenCurveNodes + 1 nodes in mu, linear between them), computed once per roughness per
+/// process (thread safe).
+double SheenAlbedoAt(double sheenRoughness, double mu);
 
 class ExactIntegrator {
  public:

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "hdgltf/schema/tokens.h"
+#include "sheen.h"
 
 namespace hdgltf::gl {
 
@@ -114,6 +115,25 @@ void GlRenderDelegate::SetEnvironmentUniforms(GlProgram& p) const {
     glUniform3fv(p.Location("u_envLightEnergy"), count, &_envLightEnergy[0].x);
     glUniform1fv(p.Location("u_envLightSpread"), count, _envLightSpread.data());
   }
+}
+
+void GlRenderDelegate::BindSheenTable() {
+  glActiveTexture(GL_TEXTURE0 + GLenum(SheenUnit()));
+  if (!_sheenTable) {
+    const std::vector<glm::vec2>& table = SharedSheenAlbedoTable(kSheenTableSize);
+    GLuint name = 0;
+    glGenTextures(1, &name);
+    _sheenTable.Reset(name);
+    glBindTexture(GL_TEXTURE_2D, name);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RG32F, kSheenTableSize, kSheenTableSize, 0, GL_RG, GL_FLOAT, &table[0].x);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    ++_sheenTableUploads;
+  }
+  glBindTexture(GL_TEXTURE_2D, _sheenTable.Get());
+  glBindSampler(GLuint(SheenUnit()), 0);
 }
 
 }  // namespace hdgltf::gl

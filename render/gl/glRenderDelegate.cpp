@@ -142,6 +142,7 @@ std::map<std::string, Value> GlRenderDelegate::GetRenderStats() const {
           {"displayPrograms", int(_displayTransform.GetProgramCount())},
           {"refinerBuilds", int(_subdivision.GetRefinerBuildCount())},
           {"environmentBuilds", EnvironmentBuilds()},
+          {"sheenTableUploads", _sheenTableUploads},
           {"environmentMs", _environment ? _environment->GetLastPrepareMs() : 0.0},
           {"environmentsCached", int(_environments.size())},
           {"environmentEvictions", int(_environmentEvictions)},

@@ -219,6 +219,11 @@ class GlRenderDelegate : public RenderDelegate {
   /// The texture unit of the instance cells' camera-relative offsets (glBatches.h): the
   /// one below the environment's.
   int CellUnit() const { return std::max(0, _environmentUnit - 1); }
+  /// The texture unit of KHR_materials_sheen's albedo table (sheen.h): the one below the cells'.
+  int SheenUnit() const { return std::max(0, _environmentUnit - 2); }
+  /// Binds that table to SheenUnit(), uploading it on first use: a scene without a sheen
+  /// material never computes or uploads it (render stat sheenTableUploads).
+  void BindSheenTable();
   int MaxTextureSize() const { return _maxTextureSize; }
   /// Sets the environment uniforms (samplers, rotation, intensity, mip count) of `p`, as the
   /// last PrepareEnvironment resolved them.
@@ -316,6 +321,8 @@ class GlRenderDelegate : public RenderDelegate {
   /// Makes the environment of `settings` current (created when absent); evicts past the budget.
   GlEnvironment& SelectEnvironment(const EnvironmentSettings& settings);
   std::uint64_t _indexSerial = 0;  // RenderIndex::GetSerial() of the last commit
+  TextureHandle _sheenTable;
+  int _sheenTableUploads = 0;
   int _environmentUnit = 10;
   int _maxTextureSize = 16384;
   std::string _environmentError;

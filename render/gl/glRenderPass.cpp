@@ -357,6 +357,10 @@ void GlRenderPass::DrawScene(const RenderPassState& state, bool colorPass) {
       glUniform2fv(program->Location("u_lightCone" + idx), 1, glm::value_ptr(lights[i].cone));
     }
     _delegate.SetEnvironmentUniforms(*program);
+    if (material._compiled.usesSheen) {
+      _delegate.BindSheenTable();
+      glUniform1i(program->Location("u_sheenAlbedo"), _delegate.SheenUnit());
+    }
     glUniform1i(program->Location("u_refSamples"), _refSamplesPerFrame);
     glUniform1i(program->Location("u_refFrame"), _refFrame);
     for (const auto& u : material._compiled.uniforms) SetUniform(*program, u, toWorking);

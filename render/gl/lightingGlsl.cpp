@@ -6,7 +6,7 @@
 namespace hdgltf::gl {
 namespace {
 
-// The glTF 2.0 BRDF (Appendix B, with KHR_materials_ior/specular/clearcoat) and lighting,
+// The glTF 2.0 BRDF (Appendix B, with KHR_materials_ior/specular/clearcoat/sheen) and lighting,
 // shared by every program. hdBrdf* mirror render/gl/brdfReference.h (C++, double) line by
 // line; the numerical guards are listed in docs/materials.md.
 const char* const kLightingGlsl = R"GLSL(
@@ -17,6 +17,7 @@ struct SurfaceInputs {
   float occlusion; vec3 emissive; float alphaCutoff; float ior;
   float specular; vec3 specularColor;
   float clearcoat; float clearcoatRoughness; vec3 clearcoatNormal;
+  vec3 sheenColor; float sheenRoughness;
   bool unlit; bool customColor; vec3 color;
 };
 SurfaceInputs hdDefaultSurface(vec3 ng) {
@@ -25,6 +26,7 @@ SurfaceInputs hdDefaultSurface(vec3 ng) {
   s.occlusion = 1.0; s.emissive = vec3(0.0); s.alphaCutoff = 0.5; s.ior = 1.5;
   s.specular = 1.0; s.specularColor = vec3(1.0);
   s.clearcoat = 0.0; s.clearcoatRoughness = 0.0; s.clearcoatNormal = ng;
+  s.sheenColor = vec3(0.0); s.sheenRoughness = 0.0;
   s.unlit = false; s.customColor = false; s.color = vec3(0.0);
   return s;
 }
@@ -149,6 +151,39 @@ vec3 hdBrdf(float NdotL, float NdotV, float NdotH, float VdotH, vec3 baseColor, 
 // KHR_materials_clearcoat layer: Fresnel on N_c.V with F0 = 0.04 (ior 1.5).
 float hdCoatFresnel(float NcdotV) { return 0.04 + 0.96 * hdPow5(1.0 - clamp(NcdotV, 0.0, 1.0)); }
 
+#ifdef HD_SHEEN
+// KHR_materials_sheen (compiled only into programs of sheen materials): the Charlie lobe,
+// line by line brdfReference.h's DistributionCharlie / SheenLambda / VisibilitySheen, and the
+// project's table of its directional albedo (sheen.h): R = E(N.V), G = the base's cosine-
+// weighted mean of max(E(N.V), E(N.L)) over the hemisphere, at (N.V, sheen roughness).
+uniform sampler2D u_sheenAlbedo;
+const float HD_SHEEN_MIN_ALPHA = 1e-4;
+float hdSheenAlpha(float sheenRoughness) { return max(sheenRoughness * sheenRoughness, HD_SHEEN_MIN_ALPHA); }
+float hdSheenD(float NdotH, float a) {
+  float x = clamp(NdotH, 0.0, 1.0);
+  float sin2h = (1.0 - x) * (1.0 + x);
+  return (2.0 + 1.0 / a) * pow(sin2h, 0.5 / a) / (2.0 * HD_PI);
+}
+float hdSheenFit(float x, float a) {
+  float t = (1.0 - a) * (1.0 - a);
+  return mix(21.5473, 25.3245, t) / (1.0 + mix(3.82987, 3.32435, t) * pow(x, mix(0.19823, 0.16801, t))) +
+         mix(-1.97760, -1.27393, t) * x + mix(-4.32054, -4.85967, t);
+}
+float hdSheenLambda(float c, float a) {
+  c = abs(c);
+  return c < 0.5 ? exp(hdSheenFit(c, a)) : exp(2.0 * hdSheenFit(0.5, a) - hdSheenFit(1.0 - c, a));
+}
+// At most 1 (the Khronos Sample Renderer's bound): f N.L stays finite where both directions graze.
+float hdSheenV(float NdotL, float NdotV, float a) {
+  float d = (1.0 + hdSheenLambda(NdotV, a) + hdSheenLambda(NdotL, a)) * 4.0 * NdotV * NdotL;
+  return d > 1.0 ? 1.0 / d : 1.0;
+}
+vec2 hdSheenTable(float NdotV, float sheenRoughness) {
+  vec2 size = vec2(textureSize(u_sheenAlbedo, 0));
+  return texture(u_sheenAlbedo, (clamp(vec2(NdotV, sheenRoughness), 0.0, 1.0) * (size - 1.0) + 0.5) / size).rg;
+}
+#endif
+
 int hdLightCount() { return min(u_lightCount, HD_MAX_LIGHTS); }
 // Direction to light i and its radiance arriving at p (range and cone attenuation applied).
 vec3 hdLightAt(int i, vec3 p, out vec3 l) {
@@ -184,6 +219,8 @@ vec3 hdSafeNormalize(vec3 v, vec3 fallback) {
 // and by the reference mode for every sampled direction.
 struct ShadeFrame {
   vec3 n, v, nc; float NdotV, NcdotV, roughness, metallic, coatRough, coat;
+  float sheenRough, sheenMax;  // sheen roughness and max(sheen color); sheenMax 0: no sheen
+  vec2 sheenE;                 // hdSheenTable at N.V
 };
 ShadeFrame hdShadeFrame(SurfaceInputs s, vec3 p) {
   ShadeFrame f;
@@ -197,6 +234,13 @@ ShadeFrame hdShadeFrame(SurfaceInputs s, vec3 p) {
   f.coatRough = clamp(s.clearcoatRoughness, 0.0, 1.0);
   f.NcdotV = clamp(dot(f.nc, f.v), 0.0, 1.0);
   f.coat = clamp(s.clearcoat, 0.0, 1.0) * hdCoatFresnel(f.NcdotV);
+  f.sheenRough = clamp(s.sheenRoughness, 0.0, 1.0);
+  f.sheenMax = 0.0;
+  f.sheenE = vec2(0.0);
+#ifdef HD_SHEEN
+  f.sheenMax = max(hdMax3(s.sheenColor), 0.0);
+  if (f.sheenMax > 0.0) f.sheenE = hdSheenTable(f.NdotV, f.sheenRough);
+#endif
   return f;
 }
 // `minRoughness` keeps mirror lobes finite where the integrand is sampled (reference mode);
@@ -205,6 +249,26 @@ ShadeFrame hdShadeFrame(SurfaceInputs s, vec3 p) {
 float hdSpreadRoughness(float roughness, float minRoughness, float spread) {
   float a = roughness * roughness;
   return max(spread > 0.0 ? sqrt(sqrt(a * a + spread * spread)) : roughness, minRoughness);
+}
+// KHR_materials_sheen over the base, for unit radiance from l: the base layer's albedo
+// scaling min(1 - m E(N.V), 1 - m E(N.L)) (m = max sheen color) and the sheen lobe D V N.L.
+float hdSheenBaseScaling(ShadeFrame f, float NdotL) {
+#ifdef HD_SHEEN
+  if (f.sheenMax > 0.0) {
+    float el = NdotL > 0.0 ? hdSheenTable(NdotL, f.sheenRough).r : 0.0;
+    return max(0.0, min(1.0 - f.sheenMax * f.sheenE.r, 1.0 - f.sheenMax * el));
+  }
+#endif
+  return 1.0;
+}
+vec3 hdSheenLobe(SurfaceInputs s, ShadeFrame f, vec3 l, vec3 h, float NdotL) {
+#ifdef HD_SHEEN
+  if (f.sheenMax > 0.0 && NdotL > 0.0) {
+    float a = hdSheenAlpha(f.sheenRough);
+    return s.sheenColor * (min(hdSheenD(dot(f.n, h), a) * hdSheenV(NdotL, f.NdotV, a), HD_BIG) * NdotL);
+  }
+#endif
+  return vec3(0.0);
 }
 vec3 hdSurfaceResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float minRoughness, float spread) {
   float NdotL = dot(f.n, l);
@@ -217,6 +281,7 @@ vec3 hdSurfaceResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float minRoughness
     c = hdBrdf(NdotL, f.NdotV, VdotH > 0.0 ? dot(f.n, h) : 0.0, VdotH, s.baseColor, f.metallic, hdSpreadRoughness(f.roughness, minRoughness, spread),
                s.ior, s.specular, s.specularColor) * NdotL;
   }
+  if (f.sheenMax > 0.0) c = c * hdSheenBaseScaling(f, NdotL) + hdSheenLobe(s, f, l, h, NdotL);
   if (f.coat > 0.0) {
     float NcdotL = dot(f.nc, l);
     float cr = hdSpreadRoughness(f.coatRough, minRoughness, spread);
@@ -241,7 +306,10 @@ vec3 hdEnvLightResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float spread, flo
   vec3 oneMinusFr = (1.0 - min(vec3(r * r) * s.specularColor, vec3(1.0))) * s5;
   float dw = (1.0 - s.specular) + s.specular * min(oneMinusFr.x, min(oneMinusFr.y, oneMinusFr.z));
   vec3 diffuse = (1.0 - f.metallic) * dw * s.baseColor / HD_PI * NdotL * (1.0 - f.coat);
-  return diffuse + (full - diffuse) * specularWeight;
+  // The sheen lobe is whole too: the samples that carry it read the maps less the lights.
+  vec3 whole = diffuse;
+  if (f.sheenMax > 0.0) whole = diffuse * hdSheenBaseScaling(f, NdotL) + hdSheenLobe(s, f, l, h, NdotL) * (1.0 - f.coat);
+  return whole + (full - whole) * specularWeight;
 }
 
 // GGX visible-normal sampling (Heitz 2018) in a tangent frame: the half vector for the view
@@ -280,7 +348,9 @@ uniform int u_envSpecularSamples;    // 0: the split sum
 float hdEnvSampledWeight(float roughness) {
   return clamp(roughness * roughness * u_envSourceSize / (0.5 * HD_PI), 0.0, 1.0);
 }
-void hdEnvSpecularSampled(vec3 n, vec3 v, float NdotV, float alpha, vec2 ab, out vec3 x, out vec3 y) {
+// `sheen` (KHR_materials_sheen over the lobe: max sheen color, E(N.V), sheen roughness) scales
+// each sample by the base layer's albedo scaling for its direction.
+void hdEnvSpecularSampled(vec3 n, vec3 v, float NdotV, float alpha, vec2 ab, vec3 sheen, out vec3 x, out vec3 y) {
   x = vec3(0.0); y = vec3(0.0);
   float wx = 0.0, wy = 0.0;
   vec3 tv = v - n * dot(n, v);
@@ -316,6 +386,9 @@ void hdEnvSpecularSampled(vec3 n, vec3 v, float NdotV, float alpha, vec2 ab, out
     float lod = clamp(0.5 * (base - log2(max(pdf, 1e-30))), 0.0, u_envSourceLevels - 1.0);
     vec3 l = t * le.x + b * le.y + n * le.z;
     vec3 radiance = textureLod(u_envSource, u_envRotation * l, lod).rgb;
+#ifdef HD_SHEEN
+    if (sheen.x > 0.0) radiance *= max(0.0, 1.0 - sheen.x * max(sheen.y, hdSheenTable(le.z, sheen.z).r));
+#endif
     // G2 / G1(v) = 4 N.L N.V V / G1(v) = 2 N.L V lambdaV
     float w = 2.0 * le.z * hdBrdfV(le.z, nv, a) * lambdaV;
     float s5 = hdPow5(1.0 - VdotH);
@@ -329,6 +402,48 @@ void hdEnvSpecularSampled(vec3 n, vec3 v, float NdotV, float alpha, vec2 ab, out
   x *= u_envIntensity * ab.x / max(wx, 1e-20);
   y *= u_envIntensity * ab.y / max(wy, 1e-20);
 }
+
+#ifdef HD_SHEEN
+// The sheen lobe's environment term, per shaded point: HD_SHEEN_SAMPLES directions uniform
+// over the hemisphere (the Charlie lobe is wide and lies toward grazing directions, where a
+// cosine or visible-normal set is thin), read from the source cube at the mip of their solid
+// angle, as a ratio estimate: the samples' D V N.L-weighted mean radiance times the lobe's
+// exact albedo E(N.V) from the table, so a uniform environment is exact at any count. MSAA
+// samples take rotations of the set, as hdEnvSpecularSampled does.
+const int HD_SHEEN_SAMPLES = 32;
+vec3 hdEnvSheenSampled(vec3 n, vec3 v, float NdotV, float sheenRoughness, float E) {
+  vec3 tv = v - n * dot(n, v);
+  float tl = dot(tv, tv);
+  vec3 t = tl > 1e-10 ? tv * inversesqrt(tl) : normalize(cross(abs(n.y) < 0.999 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0), n));
+  vec3 b = cross(n, t);
+  float nv = max(NdotV, 1e-4);
+  vec3 ve = vec3(sqrt(max(0.0, 1.0 - nv * nv)), 0.0, nv);
+  float a = hdSheenAlpha(sheenRoughness);
+#ifdef HD_PER_SAMPLE
+  int share = gl_SampleID, shares = max(gl_NumSamples, 1);
+#else
+  int share = 0, shares = 1;
+#endif
+  // Each sample covers 2 pi / (N S) of solid angle: the mip whose texels are that large.
+  float lod = clamp(0.5 * log2(6.0 * u_envSourceSize * u_envSourceSize / (2.0 * float(HD_SHEEN_SAMPLES * shares))) - 1.0,
+                    0.0, u_envSourceLevels - 1.0);
+  vec2 shift = fract(vec2(0.0, 0.5 / float(HD_SHEEN_SAMPLES)) + float(share) * vec2(0.7548776662, 0.5698402910));
+  vec3 sum = vec3(0.0);
+  float wsum = 0.0;
+  for (int i = 0; i < HD_SHEEN_SAMPLES; ++i) {
+    vec2 xi = fract(vec2((float(i) + 0.5) / float(HD_SHEEN_SAMPLES), float(bitfieldReverse(uint(i))) * 2.3283064365386963e-10) + shift);
+    float cosT = xi.x, sinT = sqrt(max(0.0, 1.0 - cosT * cosT)), phi = 2.0 * HD_PI * xi.y;
+    vec3 le = vec3(sinT * cos(phi), sinT * sin(phi), cosT);
+    vec3 he = normalize(le + ve);
+    float w = min(hdSheenD(he.z, a) * hdSheenV(le.z, nv, a), HD_BIG) * le.z;
+    if (!(w > 0.0)) continue;
+    vec3 l = t * le.x + b * le.y + n * le.z;
+    sum += textureLod(u_envSource, u_envRotation * l, lod).rgb * w;
+    wsum += w;
+  }
+  return wsum > 0.0 ? u_envIntensity * E * sum / wsum : E * hdEnvironmentIrradiance(n);
+}
+#endif
 
 #ifdef HD_REFERENCE
 // Reference mode: the environment term integrated by Monte Carlo, with no prefiltering and no
@@ -403,8 +518,10 @@ vec3 hdReferenceEnvironment(SurfaceInputs s, ShadeFrame f) {
   float ac = max(f.coatRough, HD_REF_MIN_ROUGHNESS); ac *= ac;
   // Lobe probabilities: the coat when present, diffuse in proportion to the dielectric part.
   float pCoat = f.coat > 0.0 ? 0.3 : 0.0;
-  float pDiffuse = (1.0 - pCoat) * 0.5 * (1.0 - f.metallic);
-  float pSpec = 1.0 - pCoat - pDiffuse;
+  // The sheen lobe: directions uniform over the hemisphere (it lies toward grazing ones).
+  float pSheen = f.sheenMax > 0.0 ? 0.25 : 0.0;
+  float pDiffuse = (1.0 - pCoat - pSheen) * 0.5 * (1.0 - f.metallic);
+  float pSpec = 1.0 - pCoat - pSheen - pDiffuse;
   uint state = hdHashU(uint(gl_FragCoord.x) * 1973u + uint(gl_FragCoord.y) * 9277u + uint(u_refFrame) * 26699u);
   vec3 sum = vec3(0.0);
   for (int i = 0; i < u_refSamples; ++i) {
@@ -427,12 +544,18 @@ vec3 hdReferenceEnvironment(SurfaceInputs s, ShadeFrame f) {
           l = t * (sinT * cos(phi)) + b * (sinT * sin(phi)) + f.n * cosT;
         } else if (pick < pDiffuse + pSpec) {
           l = hdSampleVndf(f.n, f.v, a, xi);
+        } else if (pick < pDiffuse + pSpec + pSheen) {
+          float cosT = xi.y, sinT = sqrt(max(0.0, 1.0 - xi.y * xi.y)), phi = 2.0 * HD_PI * xi.x;
+          vec3 up = abs(f.n.y) < 0.999 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0);
+          vec3 t = normalize(cross(up, f.n)), b = cross(f.n, t);
+          l = t * (sinT * cos(phi)) + b * (sinT * sin(phi)) + f.n * cosT;
         } else {
           l = hdSampleVndf(f.nc, f.v, ac, xi);
         }
       }
       float pdfBrdf = pDiffuse * max(dot(f.n, l), 0.0) / HD_PI + pSpec * hdVndfPdf(f.n, f.v, l, a) +
-                      (pCoat > 0.0 ? pCoat * hdVndfPdf(f.nc, f.v, l, ac) : 0.0);
+                      (pCoat > 0.0 ? pCoat * hdVndfPdf(f.nc, f.v, l, ac) : 0.0) +
+                      (dot(f.n, l) > 0.0 ? pSheen / (2.0 * HD_PI) : 0.0);
       float pdf = hdEnvPdf(l) + pdfBrdf;
       if (!(pdf > 0.0)) continue;
       vec3 c = hdSurfaceResponse(s, f, l, HD_REF_MIN_ROUGHNESS, 0.0) * hdEnvRadiance(l) / pdf;
@@ -488,22 +611,42 @@ vec3 hdShade(SurfaceInputs s, vec3 p) {
   // the exact integral's bounds that way (docs/rendering.md#exact-integral), at no sampling cost.
   bool sampled = u_envSpecularSamples > 0 && u_iblMultiScatter == 0 && f.metallic > 0.0;
   float sampledWeight = sampled ? hdEnvSampledWeight(f.roughness) : hdEnvPrefilteredWeight(f.roughness);
+  // KHR_materials_sheen scales the base by 1 - m max(E(N.V), E(N.L)) per direction: the
+  // sampled lobe per sample, a mirror at N.L = N.V, the prefiltered lobe by its mean, which
+  // moves from E(N.V) (smooth) toward the cosine-weighted mean (the table's G) as alpha grows.
+  float sheenMirror = 1.0, sheenLobe = 1.0;
+  if (f.sheenMax > 0.0) {
+    sheenMirror = max(0.0, 1.0 - f.sheenMax * f.sheenE.r);
+    sheenLobe = max(0.0, 1.0 - f.sheenMax * mix(f.sheenE.r, f.sheenE.g, f.roughness * f.roughness));
+  }
   if (sampled && sampledWeight > 0.0) {
     // The lobe for the true view, sampled per pixel; below the source cube's texel it blends
     // with the mirror image (hdEnvSampledWeight), as hdEnvironment does below the chain.
     vec3 sx, sy;
-    hdEnvSpecularSampled(f.n, f.v, f.NdotV, f.roughness * f.roughness, ab, sx, sy);
-    vec3 mirror = sampledWeight < 1.0 ? u_envIntensity * textureLod(u_envEquirect, hdEquirectUv(u_envRotation * reflect(-f.v, f.n)), 0.0).rgb : vec3(0.0);
+    hdEnvSpecularSampled(f.n, f.v, f.NdotV, f.roughness * f.roughness, ab, vec3(f.sheenMax, f.sheenE.r, f.sheenRough), sx, sy);
+    vec3 mirror = sampledWeight < 1.0 ? sheenMirror * u_envIntensity * textureLod(u_envEquirect, hdEquirectUv(u_envRotation * reflect(-f.v, f.n)), 0.0).rgb : vec3(0.0);
     specD = mix(mirror * specD, f0 * sx + sy, sampledWeight);
     specMetal = mix(mirror * specMetal, s.baseColor * sx + sy, sampledWeight);
   } else {
-    vec3 prefiltered = hdEnvironment(hdSpecularDirection(f.n, f.v, f.roughness), f.roughness);
+    vec3 prefiltered = hdEnvironment(hdSpecularDirection(f.n, f.v, f.roughness), f.roughness) * sheenLobe;
     specD *= prefiltered;
     specMetal *= prefiltered;
   }
-  vec3 dielectric = diffuseWeight * s.baseColor * hdEnvironmentIrradiance(f.n) + s.specular * specD;
-  vec3 metal = specMetal;
-  vec3 ambient = mix(dielectric, metal, f.metallic);
+  vec3 diffuseAmbient = diffuseWeight * s.baseColor * hdEnvironmentIrradiance(f.n);
+  vec3 specularAmbient = mix(s.specular * specD, specMetal, f.metallic);
+#ifdef HD_SHEEN
+  // Sheen: the diffuse base under it keeps 1 - m times the cosine-weighted mean of
+  // max(E(N.V), E(N.L)) (the table's G; the specular lobe is scaled above, the environment
+  // lights per direction); the sheen lobe's own environment term is sampled.
+  vec3 sheenAmbient = vec3(0.0);
+  if (f.sheenMax > 0.0) {
+    diffuseAmbient *= max(0.0, 1.0 - f.sheenMax * f.sheenE.g);
+    sheenAmbient = s.sheenColor * hdEnvSheenSampled(f.n, f.v, f.NdotV, f.sheenRough, f.sheenE.r);
+  }
+  vec3 ambient = (1.0 - f.metallic) * diffuseAmbient + specularAmbient + sheenAmbient;
+#else
+  vec3 ambient = (1.0 - f.metallic) * diffuseAmbient + specularAmbient;
+#endif
   if (f.coat > 0.0) {
     vec2 abc = hdEnvBrdf(f.NcdotV, f.coatRough).xy;
     ambient = mix(ambient, hdEnvironment(hdSpecularDirection(f.nc, f.v, f.coatRough), f.coatRough) * (abc.x + abc.y), f.coat);

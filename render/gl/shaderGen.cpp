@@ -408,6 +408,16 @@ class Emitter {
         c << "  s.clearcoatRoughness = " << In(k, n, def, in.clearcoat_roughness) << ";\n";
         c << "  s.clearcoatNormal = " << (coatNormal.empty() ? "HD_NG" : "hdSafeNormalize(" + coatNormal + ", HD_NG)") << ";\n";
       }
+      // So does the sheen layer (KHR_materials_sheen): a sheen color of zero disables it.
+      const Value* sheenColor = Param(n, in.sheen_color);
+      const bool sheen = n.inputConnections.count(in.sheen_color) ||
+                         (sheenColor && ValueGetOr(*sheenColor, glm::vec3(0.0f)) != glm::vec3(0.0f));
+      _sig << " " << k << ".sheen=" << sheen;
+      if (sheen) {
+        _out.usesSheen = true;
+        c << "  s.sheenColor = " << In(k, n, def, in.sheen_color) << ";\n";
+        c << "  s.sheenRoughness = " << In(k, n, def, in.sheen_roughness) << ";\n";
+      }
     } else if (const SurfaceModel* model = FindModel(type)) {
       _out.alphaMode = model->alphaModeInput.IsEmpty() ? 0 : AsInt(Structural(k, n, def, model->alphaModeInput), 0);
       if (!model->alphaCutoffInput.IsEmpty()) {
@@ -592,6 +602,7 @@ ShaderSources GenerateShaders(const CompiledNetwork& net, const PrimFeatures& pr
   const std::string body = split == std::string::npos ? net.surfaceCode : net.surfaceCode.substr(split + 1);
   fs << "#version 410 core\n#define HD_MAX_LIGHTS " << kMaxLights << "\n" << (prim.reference ? "#define HD_REFERENCE\n" : "")
      << (prim.perSample && !prim.reference ? "#define HD_PER_SAMPLE\n" : "")
+     << (net.usesSheen ? "#define HD_SHEEN\n" : "")
      << "in vec3 v_position;\n"
      << (prim.hasNormals ? "in vec3 v_normal;\n" : "") << (color0 ? "in vec4 v_color0;\n" : "")
      << (tangents ? "in vec3 v_tangent;\nin vec3 v_bitangent;\n" : "");

@@ -58,6 +58,7 @@ struct CompiledNetwork {
   std::uint32_t texcoordSetsRead = 0;  ///< bit n: reads TEXCOORD_n
   bool readsVertexColor = false;
   bool usesNormalMap = false;         ///< a normal map is sampled (tangents matter)
+  bool usesSheen = false;             ///< a sheen layer (KHR_materials_sheen): HD_SHEEN, the sheen table bound
   bool usesColor0 = false;             ///< COLOR_0 is read (gltf_pbr always multiplies it)
   int alphaMode = 0;                   ///< 0 OPAQUE, 1 MASK, 2 BLEND
   bool unlit = false;

@@ -34,6 +34,10 @@ nlohmann::json MaterialJson(const Material& m) {
                                {"roughnessFactor", m.roughness}};
   if (m.specularWeight != 1.0) j["extensions"]["KHR_materials_specular"] = {{"specularFactor", m.specularWeight}};
   if (m.ior != 1.5) j["extensions"]["KHR_materials_ior"] = {{"ior", m.ior}};
+  if (m.HasSheen()) {
+    j["extensions"]["KHR_materials_sheen"] = {{"sheenColorFactor", {m.sheenColor[0], m.sheenColor[1], m.sheenColor[2]}},
+                                              {"sheenRoughnessFactor", m.sheenRoughness}};
+  }
   return j;
 }
 
@@ -46,6 +50,7 @@ scenegen::GltfWriter SphereScene(const Material& m, double distance, double yfov
   auto& used = w.Json()["extensionsUsed"];
   if (m.specularWeight != 1.0) used.push_back("KHR_materials_specular");
   if (m.ior != 1.5) used.push_back("KHR_materials_ior");
+  if (m.HasSheen()) used.push_back("KHR_materials_sheen");
   return w;
 }
 
@@ -133,6 +138,19 @@ std::vector<Material> HarnessMaterials() {
   for (double r : roughness) m.push_back(make("dielectric", {0.8, 0.8, 0.8}, 0.0, r));
   for (double r : roughness) m.push_back(make("metal", {1.0, 1.0, 1.0}, 1.0, r));
   m.push_back(make("gold", {1.0, 0.766, 0.336}, 1.0, 0.3));
+  // KHR_materials_sheen over a rough dielectric (velvet: base 0.2, sheen 1) and over a metal.
+  for (double sr : {0.3, 0.8}) {
+    Material velvet = make("velvet", {0.2, 0.2, 0.2}, 0.0, 0.8);
+    velvet.sheenColor = {1.0, 1.0, 1.0};
+    velvet.sheenRoughness = sr;
+    velvet.name = "velvet sheen r" + std::string(sr == 0.3 ? "0.30" : "0.80");
+    m.push_back(velvet);
+  }
+  Material sheenMetal = make("metal", {1.0, 0.766, 0.336}, 1.0, 0.5);
+  sheenMetal.sheenColor = {0.6, 0.6, 1.0};
+  sheenMetal.sheenRoughness = 0.5;
+  sheenMetal.name = "sheen over gold r0.50";
+  m.push_back(sheenMetal);
   return m;
 }
 

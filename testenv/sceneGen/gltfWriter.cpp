@@ -587,6 +587,37 @@ GltfWriter BuildPunctualLightsScene() {
   return w;
 }
 
+GltfWriter BuildSheenScene() {
+  GltfWriter w;
+  const int sphere = w.AddGeometry(MakeUvSphere(64, 32, 0.45f));
+  struct Column {
+    const char* name;
+    nlohmann::json base, sheen;
+    double metallic;
+  };
+  const Column columns[] = {{"base", {0.05, 0.08, 0.25, 1.0}, {0.0, 0.0, 0.0}, 0.0},
+                            {"white", {0.05, 0.08, 0.25, 1.0}, {1.0, 1.0, 1.0}, 0.0},
+                            {"pink", {0.05, 0.08, 0.25, 1.0}, {1.0, 0.3, 0.5}, 0.0},
+                            {"gold", {1.0, 0.766, 0.336, 1.0}, {0.5, 0.6, 1.0}, 1.0}};
+  for (int row = 0; row < 2; ++row) {
+    const double sheenRoughness = row == 0 ? 0.3 : 0.8;
+    for (int col = 0; col < 4; ++col) {
+      const Column& c = columns[col];
+      nlohmann::json material;
+      material["name"] = std::string(c.name) + (row == 0 ? "_r030" : "_r080");
+      material["pbrMetallicRoughness"] = {{"baseColorFactor", c.base}, {"metallicFactor", c.metallic}, {"roughnessFactor", 0.6}};
+      material["extensions"]["KHR_materials_sheen"] = {{"sheenColorFactor", c.sheen}, {"sheenRoughnessFactor", sheenRoughness}};
+      nlohmann::json node;
+      node["name"] = std::string("sphere_") + c.name + "_" + std::to_string(row);
+      node["mesh"] = w.AddMesh(sphere, w.AddMaterial(material));
+      node["translation"] = {(col - 1.5) * 1.0, (0.5 - row) * 1.0, 0.0};
+      w.AddRootNode(node);
+    }
+  }
+  w.Json()["extensionsUsed"] = {"KHR_materials_sheen"};
+  return w;
+}
+
 GltfWriter BuildSphereGridScene() {
   GltfWriter w;
   const int sphere = w.AddGeometry(MakeUvSphere(48, 24, 0.4f));

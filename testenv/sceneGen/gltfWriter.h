@@ -121,6 +121,10 @@ GltfWriter BuildAlphaModesScene();
 /// one checker-textured (the scene's only image) and the right one green; "unused" maps
 /// nothing.
 GltfWriter BuildMaterialVariantsScene();
+/// KHR_materials_sheen: 2 x 4 spheres, sheen roughness 0.3 (top row) and 0.8; left to right a
+/// dark blue base without sheen, the same base under a white sheen, under a pink sheen, and a
+/// gold metal under a pale blue sheen.
+GltfWriter BuildSheenScene();
 /// Two quads seen from behind: single-sided (culled, invisible) left, doubleSided right
 /// (drawn, lit with the reversed normal).
 GltfWriter BuildDoubleSidedScene();

@@ -109,3 +109,32 @@ TEST(ExactIbl, MetalsFollowTheLobeOfTheTrueView) {
   }
   EXPECT_EQ(splitSumMisses, count) << "the split sum should miss every bound here";
 }
+
+// KHR_materials_sheen against the exact integral of the layered BRDF (the Charlie lobe plus the
+// base scaled per direction by min(1 - m E(N.V), 1 - m E(N.L))): in the white furnace, where
+// the sampled lobe's ratio estimate and the tabulated albedo decide, and under venice. Ignoring
+// the layer (measured at 128^2 in the furnace) gives velvet r0.30 0.899, r0.80 0.571 and the
+// sheen over gold 1.062; scaling the base by E(N.V) alone, as the extension's simplified form
+// does, gave the sheen over gold 1.052.
+TEST(ExactIbl, SheenLayersMatchTheExactIntegral) {
+  const std::vector<gl::exact::Material> materials = {Find("velvet sheen r0.30"), Find("velvet sheen r0.80"), Find("sheen over gold r0.50")};
+  for (const auto& env : harness::SyntheticEnvironments(256, 128)) {
+    if (env.name != "uniform") continue;
+    auto rows = Harness().Run(env, materials);
+    ASSERT_TRUE(rows) << rows.error().ToString();
+    for (const auto& r : *rows) {
+      std::printf("sheen exact: %s / %s: mean %.4f, MAD %.2f/255\n", r.environment.c_str(), r.material.c_str(), r.fast.meanRatio, r.fast.madCompat);
+      ExpectWithin(r, 0.007, 0.6);
+    }
+  }
+  const fs::path venice = fs::path(HDGLTF_CORPUS_DIR) / "env" / "venice.exr";
+  if (!fs::exists(venice)) GTEST_SKIP() << "corpus not found at " << HDGLTF_CORPUS_DIR;
+  auto v = harness::LoadHarnessEnvironment("venice", venice.string());
+  ASSERT_TRUE(v) << v.error().ToString();
+  auto rows = Harness().Run(*v, materials);
+  ASSERT_TRUE(rows) << rows.error().ToString();
+  for (const auto& r : *rows) {
+    std::printf("sheen exact: %s / %s: mean %.4f, MAD %.2f/255\n", r.environment.c_str(), r.material.c_str(), r.fast.meanRatio, r.fast.madCompat);
+    ExpectWithin(r, 0.01, 1.5);
+  }
+}

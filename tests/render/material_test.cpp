@@ -103,6 +103,7 @@ sg::GltfWriter Build(const Scene& s) {
 struct Image {
   std::vector<float> rgba;  // linear color AOV, rows top to bottom
   std::string errors;
+  int sheenTableUploads = 0;  // render stat: the sheen albedo table computed and uploaded
   glm::vec4 At(int x, int y) const {
     const std::size_t i = (std::size_t(y) * kSize + x) * 4;
     return {rgba[i], rgba[i + 1], rgba[i + 2], rgba[i + 3]};
@@ -129,6 +130,7 @@ Image Render(const Scene& s, int msaa = 1) {
   if (!frame) return out;
   out.rgba = frame->aovs.at(0).pixels;
   out.errors = ValueGetOr(host.GetRenderDelegate()->GetRenderStats()["errors"], std::string());
+  out.sheenTableUploads = ValueGetOr(host.GetRenderDelegate()->GetRenderStats()["sheenTableUploads"], -1);
   EXPECT_EQ(out.errors, "");
   for (const Diagnostic& d : host.GetSceneDelegate()->GetDiagnostics()) ADD_FAILURE() << d.ToString();
   return out;
@@ -520,6 +522,57 @@ TEST(Material, ClearcoatLayerFactorsTexturesAndNormal) {
   bumped.images = {NormalTexel(0.0, 0.6)};  // tilted up: the coat reflects more sky
   bumped.material = coat({{"clearcoatFactor", 1.0}, {"clearcoatRoughnessFactor", 0.1}, {"clearcoatNormalTexture", {{"index", 0}}}});
   EXPECT_GT(MeanDiff(Render(bumped), f), kDiffer / 4);
+}
+
+TEST(Material, SheenLayerFactorsTexturesAndItsTableOnlyWhenUsed) {
+  auto sheen = [](json body) { return Dielectric(Ext("KHR_materials_sheen", std::move(body))); };
+  Scene none;
+  none.material = Dielectric();
+  Scene zero;  // a sheen color of zero disables the layer
+  zero.material = sheen({{"sheenColorFactor", {0.0, 0.0, 0.0}}, {"sheenRoughnessFactor", 0.5}});
+  Scene full;
+  full.material = sheen({{"sheenColorFactor", {1.0, 1.0, 1.0}}, {"sheenRoughnessFactor", 1.0}});
+  const Image n = Render(none), z = Render(zero), f = Render(full);
+  EXPECT_LT(MaxDiff(n, z), 1e-6);
+  EXPECT_GT(MeanDiff(n, f), kDiffer);
+  // The table is computed and uploaded only for a program that has the layer.
+  EXPECT_EQ(n.sheenTableUploads, 0);
+  EXPECT_EQ(z.sheenTableUploads, 0);
+  EXPECT_EQ(f.sheenTableUploads, 1);
+  // The quad tilted 70 degrees away from the view, where the sheen shows.
+  const json tilt = {{"rotation", {0.5735764, 0.0, 0.0, 0.8191520}}};
+  // The roughness matters.
+  Scene smooth, rough;
+  smooth.node = rough.node = tilt;
+  smooth.material = sheen({{"sheenColorFactor", {1.0, 1.0, 1.0}}, {"sheenRoughnessFactor", 0.3}});
+  rough.material = sheen({{"sheenColorFactor", {1.0, 1.0, 1.0}}, {"sheenRoughnessFactor", 1.0}});
+  EXPECT_GT(MeanDiff(Render(smooth), Render(rough)), kSame / 2);
+
+  // Color = factor x texture.rgb (sRGB), roughness = factor x texture.a (raw, not G).
+  const int byte = LinearToSrgbByte(0.3);
+  const double lin = SrgbToLinear(byte / 255.0), raw = byte / 255.0;
+  Scene tex;
+  tex.node = tilt;
+  tex.images = {Solid(byte, byte, 255, 128)};
+  tex.material = sheen({{"sheenColorFactor", {1.0, 0.5, 1.0}}, {"sheenColorTexture", TexIndex(0)},
+                        {"sheenRoughnessFactor", 0.9}, {"sheenRoughnessTexture", TexIndex(0)}});
+  Scene factors;
+  factors.node = tilt;
+  factors.material = sheen({{"sheenColorFactor", {lin, 0.5 * lin, 1.0}}, {"sheenRoughnessFactor", 0.9 * 128 / 255.0}});
+  Scene rawColor;
+  rawColor.node = tilt;
+  rawColor.material = sheen({{"sheenColorFactor", {raw, 0.5 * raw, 1.0}}, {"sheenRoughnessFactor", 0.9 * 128 / 255.0}});
+  Scene roughFromG;
+  roughFromG.node = tilt;
+  roughFromG.material = sheen({{"sheenColorFactor", {lin, 0.5 * lin, 1.0}}, {"sheenRoughnessFactor", 0.9 * byte / 255.0}});
+  const Image t = Render(tex);
+  const double same = MeanDiff(t, Render(factors)), rawDiff = MeanDiff(t, Render(rawColor)), gDiff = MeanDiff(t, Render(roughFromG));
+  std::printf("sheen texture vs factors %.2e, vs raw color %.2e, vs roughness from G %.2e\n", same, rawDiff, gDiff);
+  EXPECT_LT(same, kSame / 4);
+  EXPECT_GT(rawDiff, 4 * same);
+  EXPECT_GT(gDiff, 4 * same);
+  EXPECT_GT(rawDiff, kSame / 4);
+  EXPECT_GT(gDiff, kSame / 4);
 }
 
 TEST(Material, AlphaModesOpaqueMaskBlend) {

@@ -223,3 +223,122 @@ void main() {
   // Most of the domain must be well conditioned, or the bound says little.
   EXPECT_GT(compared, count * 3 / 2);
 }
+
+// --- KHR_materials_sheen: the Charlie lobe (hdSheenD x hdSheenV) against VisibilitySheen x
+// DistributionCharlie in double precision, over N.L x N.V x V.H x sheen roughness (the
+// roughness down to 0, where the lobe's exponent is largest), under the same rules.
+namespace {
+const std::vector<float> kSheenRoughness = {0.0f, 1e-3f, 0.01f, 0.05f, 0.1f, 0.2f, 0.3f, 0.5f, 0.7f, 0.9f, 1.0f - 1e-7f, 1.0f};
+double SheenReference(double nl, double nv, double nh, double r) { return reference::SheenBrdf(nl, nv, nh, r); }
+}  // namespace
+
+TEST(BrdfStress, SheenLobeMatchesDoubleReference) {
+  EglContext ctx;
+  auto ok = ctx.Create();
+  ASSERT_TRUE(ok) << ok.error().ToString();
+  const std::size_t na = kAngles.size(), count = na * na * na * kSheenRoughness.size();
+  const int width = 512, height = int((count + width - 1) / width);
+  const std::string vs = R"GLSL(#version 410 core
+void main() {
+  vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2) * 2.0 - 1.0;
+  gl_Position = vec4(p, 0.0, 1.0);
+}
+)GLSL";
+  std::string fs = "#version 410 core\n#define HD_MAX_LIGHTS 8\n#define HD_SHEEN\n";
+  fs += LightingGlsl();
+  fs += R"GLSL(
+uniform float u_angles[24];
+uniform float u_rough[12];
+uniform int u_width;
+uniform int u_count;
+layout(location = 0) out vec4 o_color;
+void main() {
+  int i = int(gl_FragCoord.y) * u_width + int(gl_FragCoord.x);
+  if (i >= u_count) { o_color = vec4(0.0); return; }
+  int nv = i % 24; i /= 24;
+  int nl = i % 24; i /= 24;
+  int vh = i % 24; i /= 24;
+  float NdotV = u_angles[nv], NdotL = u_angles[nl], VdotH = u_angles[vh];
+  float NdotH = VdotH <= 0.0 ? 0.0 : min(1.0, (NdotL + NdotV) / (2.0 * VdotH));
+  float a = hdSheenAlpha(u_rough[i]);
+  o_color = vec4(min(hdSheenD(NdotH, a) * hdSheenV(NdotL, NdotV, a), HD_BIG), 0.0, 0.0, 1.0);
+}
+)GLSL";
+  ASSERT_EQ(kAngles.size(), 24u);
+  ASSERT_EQ(kSheenRoughness.size(), 12u);
+  std::string log;
+  const GLuint program = LinkProgram(vs, fs, log);
+  ASSERT_NE(program, 0u) << log;
+  GLuint tex = 0, fbo = 0, vao = 0;
+  glGenTextures(1, &tex);
+  glBindTexture(GL_TEXTURE_2D, tex);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, width, height, 0, GL_RGBA, GL_FLOAT, nullptr);
+  glGenFramebuffers(1, &fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, tex, 0);
+  ASSERT_EQ(glCheckFramebufferStatus(GL_FRAMEBUFFER), GLenum(GL_FRAMEBUFFER_COMPLETE));
+  glGenVertexArrays(1, &vao);
+  glBindVertexArray(vao);
+  glViewport(0, 0, width, height);
+  glUseProgram(program);
+  glUniform1fv(glGetUniformLocation(program, "u_angles"), GLsizei(na), kAngles.data());
+  glUniform1fv(glGetUniformLocation(program, "u_rough"), GLsizei(kSheenRoughness.size()), kSheenRoughness.data());
+  glUniform1i(glGetUniformLocation(program, "u_width"), width);
+  glUniform1i(glGetUniformLocation(program, "u_count"), int(count));
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  std::vector<float> pixels(std::size_t(width) * height * 4);
+  glReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, pixels.data());
+  glDeleteVertexArrays(1, &vao);
+  glDeleteFramebuffers(1, &fbo);
+  glDeleteTextures(1, &tex);
+  glDeleteProgram(program);
+
+  std::size_t nonFinite = 0, compared = 0, skipped = 0;
+  double worst = 0.0;
+  std::string worstAt;
+  for (std::size_t i = 0; i < count; ++i) {
+    std::size_t k = i;
+    const float nv = kAngles[k % na];
+    k /= na;
+    const float nl = kAngles[k % na];
+    k /= na;
+    const float vh = kAngles[k % na];
+    k /= na;
+    const float r = kSheenRoughness[k];
+    const double g = pixels[i * 4];
+    if (!std::isfinite(g)) {
+      ++nonFinite;
+      continue;
+    }
+    const float nhF = DerivedNdotH(nl, nv, vh);
+    const double ref = SheenReference(nl, nv, nhF, r);
+    // Conditioning: one-ulp moves of N.L, N.V, N.H and the roughness.
+    double sensitivity = 0.0;
+    const float base[4] = {nl, nv, nhF, r};
+    for (int q = 0; q < 4; ++q) {
+      for (float dir : {-1.0f, 1.0f}) {
+        float v[4] = {base[0], base[1], base[2], base[3]};
+        v[q] = std::clamp(std::nextafter(v[q], dir * 2.0f), 0.0f, 1.0f);
+        const double moved = SheenReference(v[0], v[1], v[2], v[3]);
+        const double d = std::abs(moved - ref) / std::max(std::abs(ref), 1e-300);
+        sensitivity = std::max(sensitivity, std::isfinite(d) ? d : 1e300);
+      }
+    }
+    if (!std::isfinite(ref) || std::abs(ref) > 1e30 || (ref != 0.0 && std::abs(ref) < 1e-30) || sensitivity > 1e-4) {
+      ++skipped;
+      continue;
+    }
+    ++compared;
+    const double rel = ref == 0.0 ? std::abs(g) : std::abs(g - ref) / std::abs(ref);
+    if (rel > worst) {
+      worst = rel;
+      worstAt = "N.L=" + std::to_string(nl) + " N.V=" + std::to_string(nv) + " V.H=" + std::to_string(vh) + " r=" + std::to_string(r) +
+                " gpu=" + std::to_string(g) + " ref=" + std::to_string(ref);
+    }
+  }
+  std::printf("sheen stress: %zu combinations; NaN/Inf %zu; compared %zu; skipped (ill-conditioned or out of range) %zu; "
+              "worst relative error %.3e at %s\n", count, nonFinite, compared, skipped, worst, worstAt.c_str());
+  EXPECT_EQ(nonFinite, 0u);
+  EXPECT_LE(worst, 1e-3);
+  EXPECT_GT(compared, count / 2);
+}

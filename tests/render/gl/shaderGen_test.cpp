@@ -175,6 +175,8 @@ std::vector<MaterialNetwork> TranslatedNetworks() {
       {{"extensions", {{"KHR_materials_clearcoat", {{"clearcoatFactor", 1.0}, {"clearcoatTexture", t}, {"clearcoatRoughnessTexture", t}, {"clearcoatNormalTexture", t}}}}}},
       {{"extensions", {{"KHR_materials_specular", {{"specularTexture", t}, {"specularColorTexture", t}}}, {"KHR_materials_ior", {{"ior", 1.33}}}}}},
       {{"emissiveFactor", {1, 1, 1}}, {"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", 4.0}}}}}},
+      {{"extensions", {{"KHR_materials_sheen", {{"sheenColorFactor", {1.0, 0.5, 0.2}}, {"sheenColorTexture", t}, {"sheenRoughnessTexture", t}}}}}},
+      {{"extensions", {{"KHR_materials_sheen", {{"sheenColorFactor", {1.0, 1.0, 1.0}}}}, {"KHR_materials_clearcoat", {{"clearcoatFactor", 1.0}}}}}},
   };
   const int geo = w.AddGeometry(scenegen::MakePlane(1.0f, 1.0f));
   for (const json& m : materials) w.AddRootNode({{"mesh", w.AddMesh(geo, w.AddMaterial(m))}});
@@ -195,7 +197,7 @@ std::vector<MaterialNetwork> TranslatedNetworks() {
 TEST(ShaderGen, EveryFeatureKeyValidatesWithGlslang) {
   if (!HaveValidator()) GTEST_SKIP() << "glslangValidator not installed (testenv/setup.sh installs glslang-tools)";
   const std::vector<MaterialNetwork> nets = TranslatedNetworks();
-  ASSERT_EQ(nets.size(), 9u);
+  ASSERT_EQ(nets.size(), 11u);
   std::set<std::pair<std::uint64_t, std::uint32_t>> keys;
   const std::string dir = (std::filesystem::temp_directory_path() / ("hdgltf_glsl_" + std::to_string(::getpid()))).string();
   std::filesystem::create_directories(dir);
@@ -204,6 +206,21 @@ TEST(ShaderGen, EveryFeatureKeyValidatesWithGlslang) {
   for (const MaterialNetwork& net : nets) {
     const CompiledNetwork c = CompileNetwork(net, NodeRegistry::GetBuiltin(), AllTextures);
     ASSERT_TRUE(c.valid) << (c.errors.empty() ? "" : c.errors[0]);
+    // The sheen layer (the last two materials) compiles in only where a material has one,
+    // also per MSAA sample and in the reference mode.
+    const bool sheen = &net >= &nets[9];
+    EXPECT_EQ(c.usesSheen, sheen);
+    EXPECT_EQ(GenerateShaders(c, {}).fragment.find("#define HD_SHEEN") != std::string::npos, sheen);
+    if (sheen) {
+      for (int variant = 0; variant < 2; ++variant) {
+        PrimFeatures f;
+        f.hasNormals = true;
+        (variant == 0 ? f.perSample : f.reference) = true;
+        const std::string stem = dir + "/sheen" + std::to_string(&net - nets.data()) + "_" + std::to_string(variant);
+        std::ofstream(stem + ".frag") << GenerateShaders(c, f).fragment;
+        files.push_back(stem + ".frag");
+      }
+    }
     for (int kind = 0; kind < 3; ++kind) {
       for (int bits = 0; bits < 32; ++bits) {
         PrimFeatures f;
