@@ -227,6 +227,18 @@ TEST(Convert, MaterialSheetMapsEveryPropertyAsDocumented) {
   EXPECT_NE(c.mtlx.find("name=\"specular\" type=\"float\" value=\"0\""), std::string::npos);
 }
 
+// KHR_materials_sheen: USD's preview surface has no sheen (a warning per material that has one,
+// none for a sheen color of zero); the MaterialX gltf_pbr keeps both inputs.
+TEST(Convert, SheenIsKeptInMaterialXAndReportedForUsd) {
+  const Converted c = ConvertAll(FromWriter(scenegen::BuildSheenScene(), "sheen"), "sheen");
+  CheckConsistent(c);
+  const auto sheenWarnings = std::count_if(c.report.warnings.begin(), c.report.warnings.end(),
+                                           [](const std::string& w) { return w.find("KHR_materials_sheen") != std::string::npos; });
+  EXPECT_EQ(sheenWarnings, 6);  // 8 materials, 2 with sheen color 0
+  EXPECT_NE(c.mtlx.find("<input name=\"sheen_color\" type=\"color3\" value=\"1, 0.300000012, 0.5\" />"), std::string::npos);
+  EXPECT_NE(c.mtlx.find("<input name=\"sheen_roughness\" type=\"float\" value=\"0.800000012\" />"), std::string::npos);
+}
+
 TEST(Convert, CamerasLightsAndHierarchy) {
   const Converted lights = ConvertAll(FromWriter(scenegen::BuildPunctualLightsScene(), "lights"), "lights");
   CheckConsistent(lights);

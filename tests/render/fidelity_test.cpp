@@ -144,3 +144,10 @@ TEST(Fidelity, SphereGridAgainstTheKhronosSampleRenderer) {
 TEST(Fidelity, AlphaModesAgainstTheKhronosSampleRenderer) {
   Check("alpha_modes", Generated(scenegen::BuildAlphaModesScene(), "alpha_modes"), 6.1, 5.6);
 }
+
+// KHR_materials_sheen (hdgltf_scenegen sheen): the bound is the difference measured when the
+// layer was first executed, plus 0.5/255 (docs/rendering.md#sheen: where the two renderers'
+// sheen differs, measured column against column so the base layer's own gap cancels).
+TEST(Fidelity, SheenAgainstTheKhronosSampleRenderer) {
+  Check("sheen", Generated(scenegen::BuildSheenScene(), "sheen"), 15.6, 13.4);
+}
