@@ -30,6 +30,8 @@ int RunExactBench(const BenchOptions& o) {
   ho.samples = o.exactSamples;
   ho.specularSamples = o.exactSpecularSamples;
   ho.msaa = o.exactMsaa;
+  ho.exportDir = o.exactExport;
+  ho.externalDir = o.exactExternal;
   harness::ExactHarness h;
   if (auto ok = h.Init(ho); !ok) {
     std::fprintf(stderr, "hdgltf: bench: %s\n", ok.error().ToString().c_str());
@@ -70,10 +72,13 @@ int RunExactBench(const BenchOptions& o) {
   }
   std::ostringstream t;
   const bool ref = ho.referenceSamples > 0;
+  const bool ext = std::any_of(rows.begin(), rows.end(), [](const harness::CaseResult& r) { return r.hasExternal; });
   t << "| environment | material | fast mean / exact | rel. error mean | median | p99 | MAD SR Compat (/255) | MAD Standard (/255) | targets |";
   if (ref) t << " reference mean / exact | reference MAD SR Compat |";
+  if (ext) t << " fast bias SR Compat (/255) | other renderer: MAD SR Compat | its bias |";
   t << "\n|---|---|---:|---:|---:|---:|---:|---:|:-:|";
   if (ref) t << "---:|---:|";
+  if (ext) t << "---:|---:|---:|";
   t << "\n";
   int realCases = 0, realMet = 0;
   double worstRatio = 0, worstMad = 0;
@@ -92,6 +97,11 @@ int RunExactBench(const BenchOptions& o) {
     t << buf;
     if (ref) {
       std::snprintf(buf, sizeof buf, " %.4f | %.2f |", r.reference.meanRatio, r.reference.madCompat);
+      t << buf;
+    }
+    if (ext) {
+      if (r.hasExternal) std::snprintf(buf, sizeof buf, " %+.2f | %.2f | %+.2f |", r.fastBias, r.externalMad, r.externalBias);
+      else std::snprintf(buf, sizeof buf, " %+.2f | — | — |", r.fastBias);
       t << buf;
     }
     t << "\n";

@@ -279,6 +279,9 @@ int main(int argc, char** argv) {
   bench->add_option("--exact-reference", benchOptions.exactReference, "render --exact: also the reference mode at N samples per pixel (0: no)")->capture_default_str()->check(CLI::Range(0, 65536));
   bench->add_option("--exact-cube-size", benchOptions.exactCubeSize, "render --exact: the fast path's --env-cube-size")->capture_default_str()->check(CLI::Range(16, 2048));
   bench->add_option("--exact-samples", benchOptions.exactSamples, "render --exact: the fast path's --env-samples")->capture_default_str()->check(CLI::Range(1, 65536));
+  bench->add_option("--exact-export", benchOptions.exactExport, "render --exact: also write each case's sphere scene to DIR/MATERIAL.glb");
+  bench->add_option("--exact-external", benchOptions.exactExternal, "render --exact: compare another renderer's images DIR/ENV/MATERIAL.png "
+                    "(display-referred, Khronos SR Compat encoding) with the exact answer too");
   bench->add_option("--exact-msaa", benchOptions.exactMsaa, "render --exact: the fast path's --msaa (shaded per sample)")->capture_default_str()->check(CLI::Range(1, 16));
   bench->add_option("--exact-specular-samples", benchOptions.exactSpecularSamples, "render --exact: the fast path's --env-specular-samples")->capture_default_str()->check(CLI::Range(0, 1024));
 

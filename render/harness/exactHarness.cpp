@@ -1,6 +1,7 @@
 #include "exactHarness.h"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -47,10 +48,12 @@ scenegen::GltfWriter SphereScene(const Material& m, double distance, double yfov
   w.AddRootNode({{"name", "sphere"}, {"mesh", w.AddMesh(geo, w.AddMaterial(MaterialJson(m)), "sphere")}});
   const int cam = w.AddCamera({{"type", "perspective"}, {"perspective", {{"yfov", yfov}, {"znear", 0.1}, {"zfar", 20.0}, {"aspectRatio", 1.0}}}});
   w.AddRootNode({{"name", "camera"}, {"camera", cam}, {"translation", {0.0, 0.0, distance}}});
-  auto& used = w.Json()["extensionsUsed"];
+  // Listed only when there are any (a null extensionsUsed is not valid glTF).
+  nlohmann::json used = nlohmann::json::array();
   if (m.specularWeight != 1.0) used.push_back("KHR_materials_specular");
   if (m.ior != 1.5) used.push_back("KHR_materials_ior");
   if (m.HasSheen()) used.push_back("KHR_materials_sheen");
+  if (!used.empty()) w.Json()["extensionsUsed"] = used;
   return w;
 }
 
@@ -87,7 +90,33 @@ ErrorStats Compare(const std::vector<glm::dvec3>& fast, const std::vector<glm::d
   return s;
 }
 
+// Mean signed display difference x 255 (view: Khronos SR Compat) of `values` (display
+// values in 0..1, RGB) from the exact linear answers.
+double DisplayBias(const std::vector<glm::dvec3>& display, const std::vector<glm::dvec3>& exact, const color::CpuTransform& compat,
+                   double* mad) {
+  double bias = 0.0, abs = 0.0;
+  for (std::size_t i = 0; i < display.size(); ++i) {
+    const glm::vec3 de = compat.Apply(glm::vec3(exact[i]));
+    for (int c = 0; c < 3; ++c) {
+      const double d = display[i][c] - std::clamp(double(de[c]), 0.0, 1.0);
+      bias += d;
+      abs += std::abs(d);
+    }
+  }
+  const double n = std::max<double>(1.0, double(display.size()) * 3.0);
+  if (mad) *mad = abs / n * 255.0;
+  return bias / n * 255.0;
+}
+
 }  // namespace
+
+std::string CaseFileStem(const std::string& name) {
+  std::string s = name;
+  for (char& ch : s) {
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '.' && ch != '-') ch = '_';
+  }
+  return s;
+}
 
 Expected<HarnessEnvironment> LoadHarnessEnvironment(const std::string& name, const std::string& file) {
   auto img = io::ReadRgbImage(file);
@@ -220,6 +249,12 @@ Expected<std::vector<CaseResult>> ExactHarness::Run(const HarnessEnvironment& en
     if (!SphereScene(materials[k], s.view.distance, s.view.yfov).Write(glb.string())) {
       return MakeError(ErrorCode::ImageIO, glb.string() + ": cannot write the harness scene");
     }
+    if (!s.options.exportDir.empty()) {
+      std::error_code ec;
+      fs::create_directories(s.options.exportDir, ec);
+      fs::copy_file(glb, fs::path(s.options.exportDir) / (CaseFileStem(materials[k].name) + ".glb"), fs::copy_options::overwrite_existing, ec);
+      if (ec) return MakeError(ErrorCode::ImageIO, s.options.exportDir + ": cannot export the harness scene: " + ec.message());
+    }
     cli::RenderOptions ro;
     ro.width = ro.height = s.options.size;
     ro.msaa = s.options.msaa;
@@ -260,10 +295,35 @@ Expected<std::vector<CaseResult>> ExactHarness::Run(const HarnessEnvironment& en
       const ErrorStats e = Compare(px, exactK, s.compat, s.standard);
       if (pass == 0) {
         r.fast = e;
+        std::vector<glm::dvec3> display(px.size());
+        for (std::size_t i = 0; i < px.size(); ++i) {
+          const glm::vec3 d = s.compat.Apply(glm::vec3(px[i]));
+          display[i] = glm::clamp(glm::dvec3(d), 0.0, 1.0);
+        }
+        r.fastBias = DisplayBias(display, exactK, s.compat, nullptr);
       } else {
         r.reference = e;
         r.hasReference = true;
         r.referenceSamples = frame->referenceSamples;
+      }
+    }
+    // Another renderer's image of the same scene, where one was made.
+    if (!s.options.externalDir.empty()) {
+      const fs::path png = fs::path(s.options.externalDir) / CaseFileStem(env.name) / (CaseFileStem(materials[k].name) + ".png");
+      if (fs::exists(png)) {
+        auto img = io::ReadRgbImage(png.string());
+        if (!img) return img.error();
+        if (img->width != s.options.size || img->height != s.options.size) {
+          return MakeError(ErrorCode::InvalidValue, "harness: the external image is not " + std::to_string(s.options.size) + " pixels square",
+                           png.string());
+        }
+        std::vector<glm::dvec3> display(s.pixels.size());
+        for (std::size_t i = 0; i < s.pixels.size(); ++i) {
+          const float* p = &img->pixels[(std::size_t(s.pixels[i].second) * std::size_t(img->width) + std::size_t(s.pixels[i].first)) * 3];
+          display[i] = glm::dvec3(p[0], p[1], p[2]);
+        }
+        r.externalBias = DisplayBias(display, exactK, s.compat, &r.externalMad);
+        r.hasExternal = true;
       }
     }
     out.push_back(r);

@@ -54,7 +54,16 @@ struct CaseResult {
   bool hasReference = false;
   ErrorStats reference;
   int referenceSamples = 0;
+  /// The other renderer's image (HarnessOptions::externalDir), in display values: the mean
+  /// absolute and the mean signed difference x 255 from the exact answer in the same view.
+  bool hasExternal = false;
+  double externalMad = 0, externalBias = 0;
+  /// The fast path's mean signed display difference x 255 (its bias in that view).
+  double fastBias = 0;
 };
+
+/// "metal r0.30" -> "metal_r0.30": the file stem of a material's (or environment's) files.
+std::string CaseFileStem(const std::string& name);
 
 struct HarnessOptions {
   int size = 128;
@@ -64,6 +73,13 @@ struct HarnessOptions {
   int cubeSize = 128, samples = 64;  ///< the fast path's environment knobs
   int specularSamples = 32;          ///< its per-pixel specular samples (0: the split sum)
   int msaa = 1;                      ///< samples per pixel, shaded per sample (`hdgltf render` uses 4)
+  /// Non-empty: each case's sphere scene is also written to this folder as MATERIAL.glb
+  /// (CaseFileStem), for another renderer to render (testenv/khronos/exact.sh).
+  std::string exportDir;
+  /// Non-empty: images another renderer made of those scenes, ENV/MATERIAL.png in this
+  /// folder, display-referred in the `Khronos SR Compat` view's encoding (8 bits), compared
+  /// with the exact answer at the same pixels where present (CaseResult::external).
+  std::string externalDir;
   PluginRegistry* registry = nullptr;  ///< held weakly; null: PluginRegistry::GetInstance()
 };
 

@@ -3,7 +3,10 @@
 // 127.0.0.1, at the renderer's default IBL quality. Writes OUT/NAME.png (what the canvas
 // shows: Khronos PBR Neutral, then pow(1/2.2)) and OUT/NAME.json (the camera it fitted, so
 // hdgltf can render the same view).
-// Usage: node render.mjs --out DIR --env FILE.hdr --luts DIR [--width W] [--height H] NAME=FILE.glb...
+// Usage: node render.mjs --out DIR --env FILE.hdr --luts DIR [--width W] [--height H]
+//          [--gltf-camera] [--env-rotation DEG] NAME=FILE.glb...
+// --gltf-camera views through each scene's first camera (the exact-integral spheres,
+// testenv/khronos/exact.sh) instead of fitting one; --env-rotation replaces the default 90.
 import { createServer } from "node:http";
 import { readFileSync, writeFileSync, mkdirSync, existsSync } from "node:fs";
 import { dirname, join, resolve, extname } from "node:path";
@@ -20,11 +23,13 @@ for (let i = 0; i < args.length; ++i) {
   else if (a === "--luts") opt.luts = args[++i];
   else if (a === "--width") opt.width = Number(args[++i]);
   else if (a === "--height") opt.height = Number(args[++i]);
+  else if (a === "--gltf-camera") opt.gltfCamera = true;
+  else if (a === "--env-rotation") opt.envRotation = Number(args[++i]);
   else if (a.includes("=")) opt.scenes.push(a.split("=", 2));
   else throw new Error(`unknown argument ${a}`);
 }
 if (!opt.out || !opt.env || !opt.luts || opt.scenes.length === 0) {
-  console.error("usage: node render.mjs --out DIR --env FILE.hdr --luts DIR [--width W] [--height H] NAME=FILE.glb...");
+  console.error("usage: node render.mjs --out DIR --env FILE.hdr --luts DIR [--width W] [--height H] [--gltf-camera] [--env-rotation DEG] NAME=FILE.glb...");
   process.exit(2);
 }
 mkdirSync(opt.out, { recursive: true });
@@ -67,7 +72,8 @@ try {
     const t0 = Date.now();
     const r = await page.evaluate((job) => window.renderScene(job), {
       width: opt.width, height: opt.height, scene: `/files/${name}.glb`, environment: "/files/env.hdr",
-      luts: { ggx: "/files/lut_ggx.png", charlie: "/files/lut_charlie.png", sheen: "/files/lut_sheen_E.png" } });
+      luts: { ggx: "/files/lut_ggx.png", charlie: "/files/lut_charlie.png", sheen: "/files/lut_sheen_E.png" },
+      gltfCamera: !!opt.gltfCamera, environmentRotation: opt.envRotation });
     const png = Buffer.from(r.png.split(",")[1], "base64");
     writeFileSync(join(opt.out, `${name}.png`), png);
     delete r.png;
