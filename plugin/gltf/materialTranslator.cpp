@@ -235,6 +235,26 @@ class MetallicRoughnessTranslator : public MaterialTranslator {
       }
       net.nodes[surfacePath].parameters[input] = factor;
     };
+    // A color input of the surface: a color factor, optionally times an sRGB texture's RGB.
+    auto colorTimesTexture = [&](const tinygltf::Value& ext, const std::string& extPtr, const char* factorName,
+                                 glm::vec3 color, const char* textureName, const Token& input) {
+      const tinygltf::Value& cf = ext.Get(factorName);
+      if (cf.IsArray() && cf.ArrayLen() == 3) {
+        for (int i = 0; i < 3; ++i) color[i] = float(cf.Get(i).GetNumberAsDouble());
+      }
+      const TexRef ref = Ref(ext.Get(textureName));
+      PrimPath tex;
+      if (ref.index >= 0) {
+        const std::string nodeName = std::string(input.GetString()) + "_texture";
+        tex = addTexture(nodeName.c_str(), n.gltf_image_color3, ref, cs.srgb_texture, extPtr + "/" + textureName);
+      }
+      if (!tex.IsEmpty()) {
+        net.nodes[tex].parameters[in.factor] = color;
+        connect(net.nodes[surfacePath], input, tex, in.out);
+      } else {
+        net.nodes[surfacePath].parameters[input] = color;
+      }
+    };
     // KHR_materials_ior: the dielectric F0 = ((ior - 1) / (ior + 1))^2.
     if (auto it = m.extensions.find("KHR_materials_ior"); it != m.extensions.end()) {
       const tinygltf::Value& v = it->second.Get("ior");
@@ -245,39 +265,13 @@ class MetallicRoughnessTranslator : public MaterialTranslator {
     if (auto it = m.extensions.find("KHR_materials_specular"); it != m.extensions.end()) {
       const std::string extPtr = mptr + "/extensions/KHR_materials_specular";
       factorTimesTexture(it->second, extPtr, "specularFactor", 1.0f, "specularTexture", 3, in.specular);
-      glm::vec3 color(1.0f);
-      const tinygltf::Value& cf = it->second.Get("specularColorFactor");
-      if (cf.IsArray() && cf.ArrayLen() == 3) {
-        for (int i = 0; i < 3; ++i) color[i] = float(cf.Get(i).GetNumberAsDouble());
-      }
-      const TexRef ref = Ref(it->second.Get("specularColorTexture"));
-      PrimPath tex;
-      if (ref.index >= 0) tex = addTexture("specular_color_texture", n.gltf_image_color3, ref, cs.srgb_texture, extPtr + "/specularColorTexture");
-      if (!tex.IsEmpty()) {
-        net.nodes[tex].parameters[in.factor] = color;
-        connect(net.nodes[surfacePath], in.specular_color, tex, in.out);
-      } else {
-        net.nodes[surfacePath].parameters[in.specular_color] = color;
-      }
+      colorTimesTexture(it->second, extPtr, "specularColorFactor", glm::vec3(1.0f), "specularColorTexture", in.specular_color);
     }
     // KHR_materials_sheen: color = sheenColorFactor * sheenColorTexture.rgb (sRGB), roughness =
     // sheenRoughnessFactor * sheenRoughnessTexture.a (raw).
     if (auto it = m.extensions.find("KHR_materials_sheen"); it != m.extensions.end()) {
       const std::string extPtr = mptr + "/extensions/KHR_materials_sheen";
-      glm::vec3 color(0.0f);
-      const tinygltf::Value& cf = it->second.Get("sheenColorFactor");
-      if (cf.IsArray() && cf.ArrayLen() == 3) {
-        for (int i = 0; i < 3; ++i) color[i] = float(cf.Get(i).GetNumberAsDouble());
-      }
-      const TexRef ref = Ref(it->second.Get("sheenColorTexture"));
-      PrimPath tex;
-      if (ref.index >= 0) tex = addTexture("sheen_color_texture", n.gltf_image_color3, ref, cs.srgb_texture, extPtr + "/sheenColorTexture");
-      if (!tex.IsEmpty()) {
-        net.nodes[tex].parameters[in.factor] = color;
-        connect(net.nodes[surfacePath], in.sheen_color, tex, in.out);
-      } else {
-        net.nodes[surfacePath].parameters[in.sheen_color] = color;
-      }
+      colorTimesTexture(it->second, extPtr, "sheenColorFactor", glm::vec3(0.0f), "sheenColorTexture", in.sheen_color);
       factorTimesTexture(it->second, extPtr, "sheenRoughnessFactor", 0.0f, "sheenRoughnessTexture", 3, in.sheen_roughness);
     }
     // KHR_materials_clearcoat: layer weight (R), roughness (G), its own normal map.

@@ -348,17 +348,24 @@ uniform int u_envSpecularSamples;    // 0: the split sum
 float hdEnvSampledWeight(float roughness) {
   return clamp(roughness * roughness * u_envSourceSize / (0.5 * HD_PI), 0.0, 1.0);
 }
+// The frame of the view about n (t along v's tangential part, b = n x t) and the view in it,
+// ve = (sin, 0, cos); returns the view's cosine, at least 1e-4.
+float hdViewFrame(vec3 n, vec3 v, float NdotV, out vec3 t, out vec3 b, out vec3 ve) {
+  vec3 tv = v - n * dot(n, v);
+  float tl = dot(tv, tv);
+  t = tl > 1e-10 ? tv * inversesqrt(tl) : normalize(cross(abs(n.y) < 0.999 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0), n));
+  b = cross(n, t);
+  float nv = max(NdotV, 1e-4);
+  ve = vec3(sqrt(max(0.0, 1.0 - nv * nv)), 0.0, nv);
+  return nv;
+}
 // `sheen` (KHR_materials_sheen over the lobe: max sheen color, E(N.V), sheen roughness) scales
 // each sample by the base layer's albedo scaling for its direction.
 void hdEnvSpecularSampled(vec3 n, vec3 v, float NdotV, float alpha, vec2 ab, vec3 sheen, out vec3 x, out vec3 y) {
   x = vec3(0.0); y = vec3(0.0);
   float wx = 0.0, wy = 0.0;
-  vec3 tv = v - n * dot(n, v);
-  float tl = dot(tv, tv);
-  vec3 t = tl > 1e-10 ? tv * inversesqrt(tl) : normalize(cross(abs(n.y) < 0.999 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0), n));
-  vec3 b = cross(n, t);
-  float nv = max(NdotV, 1e-4);
-  vec3 ve = vec3(sqrt(max(0.0, 1.0 - nv * nv)), 0.0, nv);
+  vec3 t, b, ve;
+  float nv = hdViewFrame(n, v, NdotV, t, b, ve);
   float a = max(alpha, 1e-4), a2 = a * a;
   float lambdaV = nv + sqrt(a2 + (1.0 - a2) * nv * nv);  // 2 N.V / G1(v)
   int count = u_envSpecularSamples;
@@ -412,12 +419,8 @@ void hdEnvSpecularSampled(vec3 n, vec3 v, float NdotV, float alpha, vec2 ab, vec
 // samples take rotations of the set, as hdEnvSpecularSampled does.
 const int HD_SHEEN_SAMPLES = 32;
 vec3 hdEnvSheenSampled(vec3 n, vec3 v, float NdotV, float sheenRoughness, float E) {
-  vec3 tv = v - n * dot(n, v);
-  float tl = dot(tv, tv);
-  vec3 t = tl > 1e-10 ? tv * inversesqrt(tl) : normalize(cross(abs(n.y) < 0.999 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0), n));
-  vec3 b = cross(n, t);
-  float nv = max(NdotV, 1e-4);
-  vec3 ve = vec3(sqrt(max(0.0, 1.0 - nv * nv)), 0.0, nv);
+  vec3 t, b, ve;
+  float nv = hdViewFrame(n, v, NdotV, t, b, ve);
   float a = hdSheenAlpha(sheenRoughness);
 #ifdef HD_PER_SAMPLE
   int share = gl_SampleID, shares = max(gl_NumSamples, 1);

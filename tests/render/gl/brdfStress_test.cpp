@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -109,6 +110,45 @@ void main() {
   return s;
 }
 
+// Draws one full-screen triangle with `fragment` into a width x height RGBA32F target (the
+// current context) and reads its pixels back; `setUniforms` sets the program's uniforms.
+::testing::AssertionResult EvaluateFullScreen(const std::string& fragment, int width, int height, std::vector<float>& pixels,
+                                              const std::function<void(GLuint)>& setUniforms) {
+  const std::string vs = R"GLSL(#version 410 core
+void main() {
+  vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2) * 2.0 - 1.0;
+  gl_Position = vec4(p, 0.0, 1.0);
+}
+)GLSL";
+  std::string log;
+  const GLuint program = LinkProgram(vs, fragment, log);
+  if (program == 0) return ::testing::AssertionFailure() << log;
+  GLuint tex = 0, fbo = 0, vao = 0;
+  glGenTextures(1, &tex);
+  glBindTexture(GL_TEXTURE_2D, tex);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, width, height, 0, GL_RGBA, GL_FLOAT, nullptr);
+  glGenFramebuffers(1, &fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, tex, 0);
+  const bool complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+  if (complete) {
+    glGenVertexArrays(1, &vao);
+    glBindVertexArray(vao);
+    glViewport(0, 0, width, height);
+    glUseProgram(program);
+    setUniforms(program);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    pixels.assign(std::size_t(width) * std::size_t(height) * 4, 0.0f);
+    glReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, pixels.data());
+    glDeleteVertexArrays(1, &vao);
+  }
+  glDeleteFramebuffers(1, &fbo);
+  glDeleteTextures(1, &tex);
+  glDeleteProgram(program);
+  if (!complete) return ::testing::AssertionFailure() << "incomplete framebuffer";
+  return ::testing::AssertionSuccess();
+}
+
 }  // namespace
 
 TEST(BrdfStress, GlslMatchesDoubleReferenceOverAMillionCombinations) {
@@ -119,39 +159,14 @@ TEST(BrdfStress, GlslMatchesDoubleReferenceOverAMillionCombinations) {
   ASSERT_GE(count, 1000000u);
   const int width = 1024, height = int((count + width - 1) / width);
 
-  const std::string vs = R"GLSL(#version 410 core
-void main() {
-  vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2) * 2.0 - 1.0;
-  gl_Position = vec4(p, 0.0, 1.0);
-}
-)GLSL";
-  std::string log;
-  const GLuint program = LinkProgram(vs, FragmentSource(), log);
-  ASSERT_NE(program, 0u) << log;
-  GLuint tex = 0, fbo = 0, vao = 0;
-  glGenTextures(1, &tex);
-  glBindTexture(GL_TEXTURE_2D, tex);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, width, height, 0, GL_RGBA, GL_FLOAT, nullptr);
-  glGenFramebuffers(1, &fbo);
-  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, tex, 0);
-  ASSERT_EQ(glCheckFramebufferStatus(GL_FRAMEBUFFER), GLenum(GL_FRAMEBUFFER_COMPLETE));
-  glGenVertexArrays(1, &vao);
-  glBindVertexArray(vao);
-  glViewport(0, 0, width, height);
-  glUseProgram(program);
-  glUniform1fv(glGetUniformLocation(program, "u_angles"), GLsizei(kAngles.size()), kAngles.data());
-  glUniform1fv(glGetUniformLocation(program, "u_rough"), GLsizei(kRoughness.size()), kRoughness.data());
-  glUniform1fv(glGetUniformLocation(program, "u_metal"), GLsizei(kMetallic.size()), kMetallic.data());
-  glUniform1i(glGetUniformLocation(program, "u_width"), width);
-  glUniform1i(glGetUniformLocation(program, "u_count"), int(count));
-  glDrawArrays(GL_TRIANGLES, 0, 3);
-  std::vector<float> pixels(std::size_t(width) * height * 4);
-  glReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, pixels.data());
-  glDeleteVertexArrays(1, &vao);
-  glDeleteFramebuffers(1, &fbo);
-  glDeleteTextures(1, &tex);
-  glDeleteProgram(program);
+  std::vector<float> pixels;
+  ASSERT_TRUE(EvaluateFullScreen(FragmentSource(), width, height, pixels, [&](GLuint program) {
+    glUniform1fv(glGetUniformLocation(program, "u_angles"), GLsizei(kAngles.size()), kAngles.data());
+    glUniform1fv(glGetUniformLocation(program, "u_rough"), GLsizei(kRoughness.size()), kRoughness.data());
+    glUniform1fv(glGetUniformLocation(program, "u_metal"), GLsizei(kMetallic.size()), kMetallic.data());
+    glUniform1i(glGetUniformLocation(program, "u_width"), width);
+    glUniform1i(glGetUniformLocation(program, "u_count"), int(count));
+  }));
 
   std::size_t nonFinite = 0, compared = 0, illConditioned = 0, outOfRange = 0, undefinedRef = 0;
   struct Worst {
@@ -238,12 +253,6 @@ TEST(BrdfStress, SheenLobeMatchesDoubleReference) {
   ASSERT_TRUE(ok) << ok.error().ToString();
   const std::size_t na = kAngles.size(), count = na * na * na * kSheenRoughness.size();
   const int width = 512, height = int((count + width - 1) / width);
-  const std::string vs = R"GLSL(#version 410 core
-void main() {
-  vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2) * 2.0 - 1.0;
-  gl_Position = vec4(p, 0.0, 1.0);
-}
-)GLSL";
   std::string fs = "#version 410 core\n#define HD_MAX_LIGHTS 8\n#define HD_SHEEN\n";
   fs += LightingGlsl();
   fs += R"GLSL(
@@ -266,32 +275,13 @@ void main() {
 )GLSL";
   ASSERT_EQ(kAngles.size(), 24u);
   ASSERT_EQ(kSheenRoughness.size(), 12u);
-  std::string log;
-  const GLuint program = LinkProgram(vs, fs, log);
-  ASSERT_NE(program, 0u) << log;
-  GLuint tex = 0, fbo = 0, vao = 0;
-  glGenTextures(1, &tex);
-  glBindTexture(GL_TEXTURE_2D, tex);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, width, height, 0, GL_RGBA, GL_FLOAT, nullptr);
-  glGenFramebuffers(1, &fbo);
-  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, tex, 0);
-  ASSERT_EQ(glCheckFramebufferStatus(GL_FRAMEBUFFER), GLenum(GL_FRAMEBUFFER_COMPLETE));
-  glGenVertexArrays(1, &vao);
-  glBindVertexArray(vao);
-  glViewport(0, 0, width, height);
-  glUseProgram(program);
-  glUniform1fv(glGetUniformLocation(program, "u_angles"), GLsizei(na), kAngles.data());
-  glUniform1fv(glGetUniformLocation(program, "u_rough"), GLsizei(kSheenRoughness.size()), kSheenRoughness.data());
-  glUniform1i(glGetUniformLocation(program, "u_width"), width);
-  glUniform1i(glGetUniformLocation(program, "u_count"), int(count));
-  glDrawArrays(GL_TRIANGLES, 0, 3);
-  std::vector<float> pixels(std::size_t(width) * height * 4);
-  glReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, pixels.data());
-  glDeleteVertexArrays(1, &vao);
-  glDeleteFramebuffers(1, &fbo);
-  glDeleteTextures(1, &tex);
-  glDeleteProgram(program);
+  std::vector<float> pixels;
+  ASSERT_TRUE(EvaluateFullScreen(fs, width, height, pixels, [&](GLuint program) {
+    glUniform1fv(glGetUniformLocation(program, "u_angles"), GLsizei(na), kAngles.data());
+    glUniform1fv(glGetUniformLocation(program, "u_rough"), GLsizei(kSheenRoughness.size()), kSheenRoughness.data());
+    glUniform1i(glGetUniformLocation(program, "u_width"), width);
+    glUniform1i(glGetUniformLocation(program, "u_count"), int(count));
+  }));
 
   std::size_t nonFinite = 0, compared = 0, skipped = 0;
   double worst = 0.0;
