@@ -27,9 +27,33 @@ constexpr int kSheenCurveNodes = 512;
 
 double MaxSheen(const Material& m) { return std::max({m.sheenColor[0], m.sheenColor[1], m.sheenColor[2], 0.0}); }
 
+using SheenCurve = std::vector<double>;  // E at kSheenCurveNodes + 1 nodes in mu
+
+// The curve of one sheen roughness, computed once per process (the lock is taken once per
+// Radiance call and material, not per texel).
+std::shared_ptr<const SheenCurve> SheenCurveFor(double sheenRoughness) {
+  static std::mutex mutex;
+  static std::map<double, std::shared_ptr<const SheenCurve>> curves;
+  std::lock_guard lock(mutex);
+  auto& c = curves[sheenRoughness];
+  if (!c) {
+    SheenCurve e(kSheenCurveNodes + 1);
+    for (int i = 0; i <= kSheenCurveNodes; ++i) e[std::size_t(i)] = reference::SheenAlbedo(double(i) / kSheenCurveNodes, sheenRoughness);
+    c = std::make_shared<const SheenCurve>(std::move(e));
+  }
+  return c;
+}
+
+double Interpolate(const SheenCurve& curve, double mu) {
+  const double x = std::clamp(mu, 0.0, 1.0) * kSheenCurveNodes;
+  const int i = std::min(int(x), kSheenCurveNodes - 1);
+  return curve[std::size_t(i)] + (curve[std::size_t(i) + 1] - curve[std::size_t(i)]) * (x - i);
+}
+
 // f(l, v) (n.l) per material for one direction, added to sum[k] times `energy`.
-void Accumulate(const std::vector<Material>& materials, const glm::dvec3& n, const glm::dvec3& v,
-                const glm::dvec3& l, const glm::dvec3& energy, glm::dvec3* sum) {
+// `curves[k]`: material k's sheen albedo curve (null without sheen).
+void Accumulate(const std::vector<Material>& materials, const std::vector<std::shared_ptr<const SheenCurve>>& curves,
+                const glm::dvec3& n, const glm::dvec3& v, const glm::dvec3& l, const glm::dvec3& energy, glm::dvec3* sum) {
   const double NdotL = glm::dot(n, l);
   if (NdotL <= 0.0) return;
   const glm::dvec3 h = glm::normalize(l + v);
@@ -43,9 +67,8 @@ void Accumulate(const std::vector<Material>& materials, const glm::dvec3& n, con
     // KHR_materials_sheen: the base scaled by min(1 - m E(N.V), 1 - m E(N.L)), plus the lobe.
     double scaling = 1.0;
     std::array<double, 3> sheen{0, 0, 0};
-    if (m.HasSheen()) {
-      scaling = reference::SheenAlbedoScaling(MaxSheen(m), SheenAlbedoAt(m.sheenRoughness, in.NdotV),
-                                              SheenAlbedoAt(m.sheenRoughness, NdotL));
+    if (curves[k]) {
+      scaling = reference::SheenAlbedoScaling(MaxSheen(m), Interpolate(*curves[k], in.NdotV), Interpolate(*curves[k], NdotL));
       const double lobe = reference::SheenBrdf(NdotL, in.NdotV, in.NdotH, m.sheenRoughness);
       for (int c = 0; c < 3; ++c) sheen[c] = m.sheenColor[c] * lobe;
     }
@@ -72,24 +95,7 @@ void Accumulate(const std::vector<Material>& materials, const glm::dvec3& n, con
 
 }  // namespace
 
-double SheenAlbedoAt(double sheenRoughness, double mu) {
-  static std::mutex mutex;
-  static std::map<double, std::shared_ptr<const std::vector<double>>> curves;
-  std::shared_ptr<const std::vector<double>> curve;
-  {
-    std::lock_guard lock(mutex);
-    auto& c = curves[sheenRoughness];
-    if (!c) {
-      std::vector<double> e(kSheenCurveNodes + 1);
-      for (int i = 0; i <= kSheenCurveNodes; ++i) e[std::size_t(i)] = reference::SheenAlbedo(double(i) / kSheenCurveNodes, sheenRoughness);
-      c = std::make_shared<const std::vector<double>>(std::move(e));
-    }
-    curve = c;
-  }
-  const double x = std::clamp(mu, 0.0, 1.0) * kSheenCurveNodes;
-  const int i = std::min(int(x), kSheenCurveNodes - 1);
-  return (*curve)[std::size_t(i)] + ((*curve)[std::size_t(i) + 1] - (*curve)[std::size_t(i)]) * (x - i);
-}
+double SheenAlbedoAt(double sheenRoughness, double mu) { return Interpolate(*SheenCurveFor(sheenRoughness), mu); }
 
 EquirectImage MakeUniformEnvironment(int width, int height, glm::vec3 radiance) {
   EquirectImage img{width, height, std::vector<float>(std::size_t(width) * height * 3)};
@@ -171,6 +177,10 @@ std::vector<glm::dvec3> ExactIntegrator::Radiance(const std::vector<Material>& m
   std::vector<glm::dvec3> sum(materials.size(), glm::dvec3(0.0));
   const double NdotV = glm::dot(n, v);
   if (NdotV <= 0.0) return sum;
+  std::vector<std::shared_ptr<const SheenCurve>> curves(materials.size());
+  for (std::size_t k = 0; k < materials.size(); ++k) {
+    if (materials[k].HasSheen()) curves[k] = SheenCurveFor(materials[k].sheenRoughness);
+  }
   const glm::dvec3 r = 2.0 * NdotV * n - v;
   // The narrowest lobe among the materials (GGX, in l-space about 2 alpha wide; stretched by
   // about 1 / N.V at grazing angles): texels near r that are wide against it are subdivided.
@@ -189,7 +199,7 @@ std::vector<glm::dvec3> ExactIntegrator::Radiance(const std::vector<Material>& m
       if (angle < window + 2.0 * t.halfSize) s = std::clamp(int(std::ceil(16.0 * t.halfSize / lobe)), 2, 32);
     }
     if (s == 1) {
-      Accumulate(materials, n, v, t.dir, t.energy, sum.data());
+      Accumulate(materials, curves, n, v, t.dir, t.energy, sum.data());
       continue;
     }
     // Sub-grid: s x s cells in (u, theta), each with its own solid angle and centre.
@@ -200,7 +210,7 @@ std::vector<glm::dvec3> ExactIntegrator::Radiance(const std::vector<Material>& m
       const double omega = 2.0 * kPi / _width / s * (std::cos(ta) - std::cos(tb));
       for (int i = 0; i < s; ++i) {
         const double u = (t.x + (i + 0.5) / s) / _width;
-        Accumulate(materials, n, v, _imageToWorld * ImageDir(u, ta + 0.5 * dTheta), L * omega, sum.data());
+        Accumulate(materials, curves, n, v, _imageToWorld * ImageDir(u, ta + 0.5 * dTheta), L * omega, sum.data());
       }
     }
   }
@@ -216,7 +226,7 @@ std::vector<glm::dvec3> ExactIntegrator::Radiance(const std::vector<Material>& m
         const double f0 = std::min(q * q, 1.0);
         const double dielectric = m.specularWeight * (f0 + (1.0 - f0) * t5);
         const double metal = m.baseColor[c] + (1.0 - m.baseColor[c]) * t5;
-        const double e = m.HasSheen() ? SheenAlbedoAt(m.sheenRoughness, NdotV) : 0.0;
+        const double e = curves[k] ? Interpolate(*curves[k], NdotV) : 0.0;
         const double scaling = reference::SheenAlbedoScaling(MaxSheen(m), e, e);
         sum[k][c] += (dielectric * (1.0 - m.metallic) + metal * m.metallic) * scaling * Lr[c];
       }
