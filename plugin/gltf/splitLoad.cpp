@@ -217,6 +217,10 @@ bool LoadAsciiSplit(tinygltf::TinyGLTF& loader, tinygltf::Model* model, std::str
       const ArrayElements& a = *c.array;
       std::string doc = "{\"asset\":{\"version\":\"2.0\"},\"" + a.member + "\":[";
       doc.append(text, a.starts[c.first], a.ends[c.last - 1] - a.starts[c.first]).append("]}");
+      // tinygltf clears the model's arrays before it fills them (capacity stays): one
+      // allocation for the chunk's elements instead of a doubling series of them.
+      if (a.member == "nodes") c.model.nodes.reserve(c.last - c.first);
+      else c.model.materials.reserve(c.last - c.first);
       tinygltf::TinyGLTF chunkLoader;
       chunkLoader.SetFsCallbacks({&DenyExists, &KeepPath, &DenyRead, &DenyWrite, nullptr});
       std::string chunkErr, chunkWarn;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <future>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -20,12 +21,36 @@ Host::~Host() {
   _scene.reset();
 }
 
-Expected<void> Host::Open(const SceneSource& source, const SceneLoadOptions& options) {
-  // The last scene's prims go first (the render delegate, if any, stays for the next).
-  _task.reset();
-  _index.reset();
-  _scene.reset();
-  _file = source.path;
+namespace {
+
+void ApplyRenderSettings(RenderDelegate& renderer, const RenderOptions& options) {
+  const auto& settings = RenderSettingsTokens();
+  renderer.SetRenderSetting(settings.msaaSamples, std::max(1, options.msaa));
+  renderer.SetRenderSetting(settings.sampleShading, options.sampleShading);
+  renderer.SetRenderSetting(settings.ocioConfig, options.ocioConfig);
+  renderer.SetRenderSetting(settings.ocioDisplay, options.display);
+  renderer.SetRenderSetting(settings.ocioView, options.view);
+  renderer.SetRenderSetting(settings.workingSpace, options.workingSpace);
+  renderer.SetRenderSetting(settings.refineLevel, options.refineLevel);
+  renderer.SetRenderSetting(settings.environmentMap, options.environmentMap);
+  renderer.SetRenderSetting(settings.environmentIntensity, options.environmentIntensity);
+  renderer.SetRenderSetting(settings.environmentRotation, options.environmentRotation);
+  renderer.SetRenderSetting(settings.environmentCubeSize, options.environmentCubeSize);
+  renderer.SetRenderSetting(settings.environmentSamples, options.environmentSamples);
+  renderer.SetRenderSetting(Token("environmentSpecularSamples"), options.environmentSpecularSamples);
+  renderer.SetRenderSetting(settings.brdfLutSize, options.brdfLutSize);
+  renderer.SetRenderSetting(settings.referenceSamples, options.referenceSamples);
+  renderer.SetRenderSetting(settings.referenceNoiseTarget, options.referenceNoiseTarget);
+  renderer.SetRenderSetting(settings.iblMultiScatter, options.iblMultiScatter);
+  renderer.SetRenderSetting(settings.skipUnsampledTextureLevels, !options.allTextureLevels);
+  renderer.SetRenderSetting(settings.clearColor, options.background);
+  renderer.SetRenderSetting(Token("environmentCacheMiB"), options.environmentCacheMiB);
+}
+
+}  // namespace
+
+Expected<std::pair<std::unique_ptr<SceneDelegate>, std::string>> Host::LoadScene(const SceneSource& source,
+                                                                                    const SceneLoadOptions& options) const {
   const std::string ext = std::filesystem::path(source.path).extension().string();
   auto type = _registry.FindSceneDelegateForExtension(ext);
   if (!type) {
@@ -35,9 +60,56 @@ Expected<void> Host::Open(const SceneSource& source, const SceneLoadOptions& opt
   }
   auto delegate = _registry.CreateSceneDelegate(type->typeName);
   if (!delegate) return delegate.error();
-  _scene = std::move(*delegate);
-  _sceneType = type->typeName.GetString();
-  return _scene->Load(source, options);
+  std::unique_ptr<SceneDelegate> scene = std::move(*delegate);
+  if (auto ok = scene->Load(source, options); !ok) return ok.error();
+  return std::make_pair(std::move(scene), type->typeName.GetString());
+}
+
+Expected<void> Host::Open(const SceneSource& source, const SceneLoadOptions& options) {
+  // The last scene's prims go first (the render delegate, if any, stays for the next).
+  _task.reset();
+  _index.reset();
+  _scene.reset();
+  _file = source.path;
+  auto loaded = LoadScene(source, options);
+  if (!loaded) return loaded.error();
+  _scene = std::move(loaded->first);
+  _sceneType = loaded->second;
+  return {};
+}
+
+Expected<void> Host::OpenForRender(const SceneSource& source, const SceneLoadOptions& options, const RenderOptions& render) {
+  _task.reset();
+  _index.reset();
+  _scene.reset();
+  _file = source.path;
+  // A new delegate is made and prepared on another thread while the scene loads on this one
+  // (whose heap the scene's many small allocations stay in); PrefetchResources leaves its GL
+  // context current nowhere, so this thread takes it over. A delegate this host has already
+  // is prepared here, before the load.
+  std::future<std::unique_ptr<RenderDelegate>> made;
+  if (!_renderer) {
+    made = std::async(std::launch::async, [this, &render] {
+      std::unique_ptr<RenderDelegate> delegate;
+      auto type = _registry.FindRenderDelegate(std::string());
+      if (!type) return delegate;
+      auto created = _registry.CreateRenderDelegate(type->typeName);
+      if (!created || !(*created)->Initialize()) return delegate;
+      delegate = std::move(*created);
+      ApplyRenderSettings(*delegate, render);
+      delegate->PrefetchResources();
+      return delegate;
+    });
+  } else {
+    ApplyRenderSettings(*_renderer, render);
+    _renderer->PrefetchResources();
+  }
+  auto loaded = LoadScene(source, options);
+  if (made.valid()) _renderer = made.get();
+  if (!loaded) return loaded.error();
+  _scene = std::move(loaded->first);
+  _sceneType = loaded->second;
+  return {};
 }
 
 Expected<void> Host::CreateRenderer(const std::string& renderDelegateType) {
@@ -139,27 +211,7 @@ Expected<Frame> Host::Render(const RenderOptions& options) {
   // Color settings are checked here, before any work, so a bad config is a clear error.
   auto color = color::ResolveColorSettings(options.ocioConfig, options.workingSpace, options.display, options.view);
   if (!color) return color.error();
-  const auto& settings = RenderSettingsTokens();
-  _renderer->SetRenderSetting(settings.msaaSamples, std::max(1, options.msaa));
-  _renderer->SetRenderSetting(settings.sampleShading, options.sampleShading);
-  _renderer->SetRenderSetting(settings.ocioConfig, options.ocioConfig);
-  _renderer->SetRenderSetting(settings.ocioDisplay, options.display);
-  _renderer->SetRenderSetting(settings.ocioView, options.view);
-  _renderer->SetRenderSetting(settings.workingSpace, options.workingSpace);
-  _renderer->SetRenderSetting(settings.refineLevel, options.refineLevel);
-  _renderer->SetRenderSetting(settings.environmentMap, options.environmentMap);
-  _renderer->SetRenderSetting(settings.environmentIntensity, options.environmentIntensity);
-  _renderer->SetRenderSetting(settings.environmentRotation, options.environmentRotation);
-  _renderer->SetRenderSetting(settings.environmentCubeSize, options.environmentCubeSize);
-  _renderer->SetRenderSetting(settings.environmentSamples, options.environmentSamples);
-  _renderer->SetRenderSetting(Token("environmentSpecularSamples"), options.environmentSpecularSamples);
-  _renderer->SetRenderSetting(settings.brdfLutSize, options.brdfLutSize);
-  _renderer->SetRenderSetting(settings.referenceSamples, options.referenceSamples);
-  _renderer->SetRenderSetting(settings.referenceNoiseTarget, options.referenceNoiseTarget);
-  _renderer->SetRenderSetting(settings.iblMultiScatter, options.iblMultiScatter);
-  _renderer->SetRenderSetting(settings.skipUnsampledTextureLevels, !options.allTextureLevels);
-  _renderer->SetRenderSetting(settings.clearColor, options.background);
-  _renderer->SetRenderSetting(Token("environmentCacheMiB"), options.environmentCacheMiB);
+  ApplyRenderSettings(*_renderer, options);
 
   // Render buffers, one per requested AOV.
   struct AovSpec {

@@ -74,6 +74,12 @@ class Host {
   /// Loads the scene with the scene delegate plugin registered for its extension. A scene
   /// already open is closed first (its prims removed); the render delegate stays.
   Expected<void> Open(const SceneSource& source, const SceneLoadOptions& options);
+  /// Open, with the render delegate made ready meanwhile: the scene loads on another thread
+  /// while this one creates the delegate (if there is none yet), gives it `render`'s
+  /// settings and lets it prepare what they decide (RenderDelegate::PrefetchResources: the
+  /// environment, the color processors). Then UseRenderer and Render(render) as usual. A
+  /// delegate that fails to initialize is dropped here; UseRenderer reports why.
+  Expected<void> OpenForRender(const SceneSource& source, const SceneLoadOptions& options, const RenderOptions& render);
   /// Creates and initializes the render delegate plugin, then populates the index.
   Expected<void> CreateRenderer(const std::string& renderDelegateType = {});
   /// Populates a new index of the open scene with the render delegate this host already
@@ -93,6 +99,9 @@ class Host {
 
  private:
   Expected<PrimPath> ResolveCamera(const std::string& spec) const;
+  /// The scene delegate for `source`'s extension, loaded (touches no member).
+  Expected<std::pair<std::unique_ptr<SceneDelegate>, std::string>> LoadScene(const SceneSource& source,
+                                                                               const SceneLoadOptions& options) const;
   Range3d PrimWorldBounds(const PrimPath& id) const;
 
   PluginRegistry& _registry;

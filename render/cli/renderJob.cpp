@@ -30,7 +30,9 @@ Expected<RenderJobResult> RunRenderJob(Host& host, RenderJob job) {
     mark = now;
     return s;
   };
-  if (auto ok = host.Open(job.source, job.load); !ok) return ok.error();
+  // The render delegate and what the settings alone decide (environment, color) are made
+  // while the scene loads: the open phase includes them.
+  if (auto ok = host.OpenForRender(job.source, job.load, options); !ok) return ok.error();
   result.seconds.open = lap();
   if (auto ok = host.UseRenderer(); !ok) return ok.error();
   result.seconds.renderer = lap();

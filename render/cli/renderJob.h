@@ -28,8 +28,9 @@ struct RenderJobResult {
   std::vector<std::string> diagnostics; ///< the scene delegate's, one line each
   std::vector<std::string> warnings;    ///< the render delegate's errors met so far (one line each)
   std::map<std::string, Value> stats;   ///< the render delegate's statistics after the render
-  /// Wall time of each phase, in seconds: loading and translating the scene (Host::Open),
-  /// making the renderer and populating its index (UseRenderer), the frame (sync, upload,
+  /// Wall time of each phase, in seconds: loading and translating the scene while the render
+  /// delegate is made and prepared (Host::OpenForRender), populating its index
+  /// (UseRenderer; making the delegate too if that failed before), the frame (sync, upload,
   /// draw, readback: Host::Render) and writing the file.
   struct Phases {
     double open = 0, renderer = 0, render = 0, write = 0;

@@ -130,4 +130,8 @@ bool EglContext::MakeCurrent() {
   return eglMakeCurrent(_display, EGL_NO_SURFACE, EGL_NO_SURFACE, _context);
 }
 
+void EglContext::Release() {
+  if (_display && eglGetCurrentContext() == _context) eglMakeCurrent(_display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+}
+
 }  // namespace hdgltf::gl

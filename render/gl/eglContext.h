@@ -19,6 +19,8 @@ class EglContext {
 
   Expected<void> Create();
   bool MakeCurrent();
+  /// Makes no context current on this thread if this one is (another thread may take it).
+  void Release();
   /// "platform: vendor renderer, GL version" for logs.
   const std::string& Describe() const { return _description; }
 

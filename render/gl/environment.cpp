@@ -265,6 +265,16 @@ Expected<void> GlEnvironment::EnsurePrograms() {
 
 GlEnvironment::LoadedImage GlEnvironment::LoadImage(const std::string& file, int cubeSize) {
   LoadedImage out;
+  if (file.empty()) {  // the default environment: generated
+    out.width = kDefaultWidth;
+    out.height = kDefaultHeight;
+    out.pixels = DefaultEnvironmentImage(out.width, out.height);
+    if (cubeSize > 0) {
+      out.data = ComputeEnvironmentData(out.pixels, out.width, out.height, cubeSize);
+      out.dataCubeSize = cubeSize;
+    }
+    return out;
+  }
   auto img = io::ReadRgbImage(file);
   if (!img) {
     out.status = img.error();
@@ -282,7 +292,7 @@ GlEnvironment::LoadedImage GlEnvironment::LoadImage(const std::string& file, int
 
 void GlEnvironment::Prefetch(const EnvironmentSettings& sIn) {
   const int lutSize = std::clamp(sIn.lutSize, 8, 1024);
-  const bool needImage = !sIn.file.empty() && sIn.file != _loadedFile;
+  const bool needImage = sIn.file != _loadedFile;  // the default one (empty) too: it is generated
   const bool needLut = lutSize != _lutSizeBuilt;
   if (!needImage && !needLut) return;
   if (_pending && _pending->file == sIn.file && _pending->lutSize == lutSize) return;  // already on its way
@@ -324,11 +334,7 @@ Expected<void> GlEnvironment::Prepare(const EnvironmentSettings& sIn, const glm:
   bool pendingData = false;
   if (imageChanged) {
     // Read (or generate) the image, move it to the working space, upload it mipmapped.
-    if (s.file.empty()) {
-      _width = kDefaultWidth;
-      _height = kDefaultHeight;
-      _image = DefaultEnvironmentImage(_width, _height);
-    } else {
+    {
       LoadedImage img;
       if (_pending && _pending->file == s.file && _pending->image.valid()) {
         img = _pending->image.get();
@@ -343,7 +349,7 @@ Expected<void> GlEnvironment::Prepare(const EnvironmentSettings& sIn, const glm:
       _height = img.height;
       _image = std::move(img.pixels);
       if (img.dataCubeSize == s.cubeSize) {
-        // Built in the background from the file's radiance; moved to the working space here
+        // Built in the background from the image's radiance; moved to the working space here
         // (every part of it is linear in the radiance).
         _data = std::move(img.data);
         if (toWorking != glm::mat3(1.0f)) ToWorkingSpace(_data, toWorking);

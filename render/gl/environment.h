@@ -85,8 +85,9 @@ class GlEnvironment {
   /// `toWorking` converts the image (linear Rec.709) into the working space.
   /// Errors: unreadable or oversized image file, shader compile failure.
   Expected<void> Prepare(const EnvironmentSettings& s, const glm::mat3& toWorking);
-  /// Starts the CPU part of a later Prepare(s) in the background: reading the image file and
-  /// generating the BRDF table (no GL). Prepare takes the results when they match.
+  /// Starts the CPU part of a later Prepare(s) in the background: reading (or generating)
+  /// the image with its cube data, and the BRDF table (no GL). Prepare takes the results
+  /// when they match.
   void Prefetch(const EnvironmentSettings& s);
   /// Binds the textures to units firstUnit + kUnit*.
   void Bind(int firstUnit) const;
@@ -136,7 +137,7 @@ class GlEnvironment {
   struct Pending {
     std::string file;
     int lutSize = 0;
-    std::future<LoadedImage> image;              // invalid when the file is empty or loaded
+    std::future<LoadedImage> image;              // invalid when the image is loaded already
     std::future<std::vector<glm::vec3>> lut;     // invalid when the table is built
   };
   std::optional<Pending> _pending;

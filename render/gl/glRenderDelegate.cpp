@@ -412,6 +412,20 @@ void GlRenderDelegate::UploadMesh(GlMesh& m, const GlMaterial& material) {
   m._geometryDirty = false;
 }
 
+void GlRenderDelegate::PrefetchResources() {
+  if (!_initialized) return;
+  _context.MakeCurrent();
+  if (UpdateColor()) {
+    // The file read and the BRDF table on other threads, then the cubes, prefiltered as a
+    // pass would. An error is met again, and reported, by the pass.
+    const EnvironmentSettings env = CurrentEnvironmentSettings();
+    SelectEnvironment(env).Prefetch(env);
+    (void)PrepareEnvironment();
+  }
+  glFinish();          // done before another thread takes the context
+  _context.Release();  // every later entry point makes it current where it runs
+}
+
 void GlRenderDelegate::CommitResources(RenderIndex& index) {
   if (!_initialized) return;
   _context.MakeCurrent();

@@ -194,6 +194,7 @@ class GlRenderDelegate : public RenderDelegate {
   std::unique_ptr<Bprim> CreateBprim(const Token& typeId, const PrimPath& id) override;
   std::unique_ptr<RenderPass> CreateRenderPass(RenderIndex& index) override;
   void CommitResources(RenderIndex& index) override;
+  void PrefetchResources() override;
   RenderParam* GetRenderParam() override { return &_param; }
   std::vector<RenderSettingDescriptor> GetRenderSettingDescriptors() const override;
   std::map<std::string, Value> GetRenderStats() const override;

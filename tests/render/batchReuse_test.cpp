@@ -124,3 +124,53 @@ TEST(BatchReuse, OneFileUnderTwoSettingsIsPreparedOnceEach) {
   EXPECT_EQ(Stat(host, "environmentBuilds"), 2);
   EXPECT_EQ(Stat(host, "environmentsCached"), 2);
 }
+
+// Host::OpenForRender: the render delegate is made and its environment prepared on another
+// thread while the scene loads; the GL context then moves to this thread. The frame is the
+// one the plain sequence (Open, UseRenderer, Render) gives, and the environment is built
+// once, before the render (nothing left for the pass to build).
+TEST(OpenForRender, TheDelegateIsPreparedWhileTheSceneLoadsAndDrawsTheSamePixels) {
+  const SceneSource demo = FromWriter(scenegen::BuildDemoScene(), "demo");
+  cli::RenderOptions o = Small();
+  o.environmentMap = WriteEnvironment("openForRender_sun", 20);
+  cli::Host plain(BuildRegistry());
+  auto expected = RenderOn(plain, demo, o);
+  ASSERT_TRUE(expected) << expected.error().ToString();
+
+  cli::Host host(BuildRegistry());
+  ASSERT_TRUE(host.OpenForRender(demo, {}, o));
+  ASSERT_NE(host.GetRenderDelegate(), nullptr);
+  EXPECT_EQ(Stat(host, "environmentBuilds"), 1);  // prepared before any index exists
+  ASSERT_TRUE(host.UseRenderer());
+  auto frame = host.Render(o);
+  ASSERT_TRUE(frame) << frame.error().ToString();
+  EXPECT_EQ(Color(*frame), Color(*expected));  // bit for bit
+  EXPECT_EQ(Stat(host, "environmentBuilds"), 1);
+
+  // With the delegate already there (a batch's next job), it is prepared on this thread for
+  // the new settings, again before the render.
+  cli::RenderOptions other = o;
+  other.environmentMap = WriteEnvironment("openForRender_sun2", 44);
+  cli::Host plain2(BuildRegistry());
+  auto expected2 = RenderOn(plain2, demo, other);
+  ASSERT_TRUE(expected2) << expected2.error().ToString();
+  ASSERT_TRUE(host.OpenForRender(demo, {}, other));
+  EXPECT_EQ(Stat(host, "environmentBuilds"), 2);
+  ASSERT_TRUE(host.UseRenderer());
+  auto frame2 = host.Render(other);
+  ASSERT_TRUE(frame2) << frame2.error().ToString();
+  EXPECT_EQ(Color(*frame2), Color(*expected2));
+  EXPECT_EQ(Stat(host, "environmentBuilds"), 2);
+
+  // A scene that fails to load is its error (the delegate made meanwhile stays usable).
+  SceneSource missing;
+  missing.path = (fs::path(test::ArtifactsDir()) / "openForRender_missing.gltf").string();
+  auto failed = host.OpenForRender(missing, {}, o);
+  ASSERT_FALSE(failed);
+  EXPECT_NE(failed.error().ToString().find("openForRender_missing.gltf"), std::string::npos) << failed.error().ToString();
+  ASSERT_TRUE(host.OpenForRender(demo, {}, o));
+  ASSERT_TRUE(host.UseRenderer());
+  auto again = host.Render(o);
+  ASSERT_TRUE(again) << again.error().ToString();
+  EXPECT_EQ(Color(*again), Color(*expected));
+}

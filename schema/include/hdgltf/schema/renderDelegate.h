@@ -62,6 +62,14 @@ class HDGLTF_API RenderDelegate {
   virtual std::unique_ptr<RenderPass> CreateRenderPass(RenderIndex& index) = 0;
   /// Uploads, compiles and refines whatever the last SyncAll changed.
   virtual void CommitResources(RenderIndex& index) = 0;
+  /// Prepares, before any scene, what the render settings alone decide (the GL delegate:
+  /// its color processors, the environment's prefiltered textures and BRDF table). A hint
+  /// (not in Hydra): a host calls it after setting them, e.g. on another thread while a scene
+  /// loads. It may run on any thread while nothing else uses the delegate, and leaves nothing
+  /// bound to that thread (the GL delegate releases its context), so the delegate goes on
+  /// where the host renders. CommitResources and the passes still do whatever it has not;
+  /// errors wait for the render that meets them.
+  virtual void PrefetchResources() {}
   virtual RenderParam* GetRenderParam() { return nullptr; }
 
   virtual std::vector<RenderSettingDescriptor> GetRenderSettingDescriptors() const { return {}; }
