@@ -353,6 +353,11 @@ Expected<void> GltfSceneDelegate::Load(const SceneSource& source, const SceneLoa
   }
   _nodePaths.reserve(_model->nodes.size());
   _meshes.reserve(primitives);
+  // Each node adds its name and path, each primitive a path: the interning tables grow once.
+  if (_model->nodes.size() > 1024) {
+    Token::ReserveInterned(_model->nodes.size());
+    PrimPath::ReserveInterned(_model->nodes.size() + primitives);
+  }
 
   // Translate the hierarchy now (cheap: no decoding); prims are inserted by Populate.
   const PrimPath root = PrimPath::AbsoluteRoot().AppendChild("Scene");

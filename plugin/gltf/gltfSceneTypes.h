@@ -20,8 +20,9 @@ struct GltfSceneDelegate::Mesh {
   PrimPath instancerId;  // EXT_mesh_gpu_instancing: the node's instancer
   bool skinned = false;  // points are posed in world space; the node transform is ignored (§3.7.3.3)
   Token type;  // mesh, basisCurves (lines) or points
-  // Shared with every instance of the glTF primitive until one needs its own (copy on write).
-  std::shared_ptr<const MeshTopology> topology = std::make_shared<MeshTopology>();
+  // Shared with every instance of the glTF primitive until one needs its own (copy on write);
+  // set where the record is made (TranslatePrimitives), so no empty one is made per prim first.
+  std::shared_ptr<const MeshTopology> topology;
   Orientation orientation = Orientation::RightHanded;
   MeshTopology& MutableTopology() {
     if (topology.use_count() != 1) topology = std::make_shared<MeshTopology>(*topology);

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cassert>
 #include <cstdint>
+#include <memory>
 #include <mutex>
 #include <ostream>
 #include <shared_mutex>
@@ -11,6 +12,8 @@
 #include <unordered_map>
 #include <unordered_set>
 #include <vector>
+
+#include "internTable.h"
 
 namespace hdgltf {
 
@@ -29,21 +32,31 @@ namespace {
 struct Key {
   const void* parent;
   const void* name;
-  bool operator==(const Key& o) const { return parent == o.parent && name == o.name; }
 };
-struct KeyHash {
-  std::size_t operator()(const Key& k) const noexcept {
-    const auto a = reinterpret_cast<std::uintptr_t>(k.parent), b = reinterpret_cast<std::uintptr_t>(k.name);
-    return std::hash<std::uintptr_t>()(a * 0x9E3779B97F4A7C15ull ^ (b + 0x632BE59BD9B4E019ull + (a << 6) + (a >> 2)));
-  }
+struct KeyEq {
+  bool operator()(const Key& a, const Key& b) const { return a.parent == b.parent && a.name == b.name; }
 };
+std::size_t HashOf(const Key& k) {
+  const auto a = std::uint64_t(reinterpret_cast<std::uintptr_t>(k.parent)), b = std::uint64_t(reinterpret_cast<std::uintptr_t>(k.name));
+  return detail::MixBits(a * 0x9E3779B97F4A7C15ull ^ (b + 0x632BE59BD9B4E019ull + (a << 6) + (a >> 2)));
+}
 
 struct PathTable {
   std::shared_mutex mutex;
-  // Elements of an unordered_map keep their addresses across rehashing: Node* is stable.
-  std::unordered_map<Key, PrimPath::Node, KeyHash> nodes;
+  detail::InternTable<Key, PrimPath::Node, KeyEq> index;
+  // The nodes, in blocks that never move (a PrimPath is a Node*).
+  static constexpr std::size_t kBlock = 4096;
+  std::vector<std::unique_ptr<PrimPath::Node[]>> blocks;
+  std::size_t used = kBlock;  // in the last block
   PrimPath::Node root;
   PathTable() { root.text.store(new std::string("/")); }
+  PrimPath::Node* NewNode() {
+    if (used == kBlock) {
+      blocks.push_back(std::make_unique<PrimPath::Node[]>(kBlock));
+      used = 0;
+    }
+    return &blocks.back()[used++];
+  }
 };
 
 PathTable& Table() {
@@ -79,7 +92,13 @@ PrimPath PrimPath::AbsoluteRoot() { return PrimPath(&Table().root); }
 std::size_t PrimPath::InternedCount() {
   PathTable& t = Table();
   std::shared_lock lock(t.mutex);
-  return t.nodes.size() + 1;
+  return t.index.Size() + 1;
+}
+
+void PrimPath::ReserveInterned(std::size_t count) {
+  PathTable& t = Table();
+  std::unique_lock lock(t.mutex);
+  t.index.Reserve(count);
 }
 
 bool PrimPath::IsValidName(std::string_view name) {
@@ -132,21 +151,20 @@ PrimPath PrimPath::AppendChild(const Token& name) const {
   assert(_node && IsValidName(name.GetString()));
   PathTable& t = Table();
   const Key key{_node, &name.GetString()};
+  const std::size_t hash = HashOf(key);
   {
     std::shared_lock lock(t.mutex);
-    auto it = t.nodes.find(key);
-    if (it != t.nodes.end()) return PrimPath(&it->second);
+    if (Node* n = t.index.Find(key, hash)) return PrimPath(n);
   }
   std::unique_lock lock(t.mutex);
-  auto [it, inserted] = t.nodes.try_emplace(key);
-  if (inserted) {
-    Node& n = it->second;
-    n.parent = _node;
-    n.name = name;
-    n.depth = _node->depth + 1;
-    n.skip = AncestorAt(_node, SkipDepth(n.depth));
-  }
-  return PrimPath(&it->second);
+  if (Node* n = t.index.Find(key, hash)) return PrimPath(n);  // added meanwhile
+  Node* n = t.NewNode();
+  n->parent = _node;
+  n->name = name;
+  n->depth = _node->depth + 1;
+  n->skip = AncestorAt(_node, SkipDepth(n->depth));
+  t.index.Insert(key, hash, n);
+  return PrimPath(n);
 }
 
 PrimPath PrimPath::GetParent() const { return _node ? PrimPath(_node->parent) : PrimPath(); }

@@ -1,20 +1,25 @@
 #include "hdgltf/schema/token.h"
 
+#include <functional>
 #include <mutex>
 #include <ostream>
 #include <shared_mutex>
 #include <string>
 #include <string_view>
-#include <unordered_map>
+
+#include "internTable.h"
 
 namespace hdgltf {
 namespace {
 
 // Interned strings live for the life of the process (each its own allocation, so addresses
 // stay put); the table is keyed by views of them, so a lookup builds no string.
+struct ViewEq {
+  bool operator()(std::string_view a, std::string_view b) const { return a == b; }
+};
 struct TokenTable {
   std::shared_mutex mutex;
-  std::unordered_map<std::string_view, const std::string*> strings;
+  detail::InternTable<std::string_view, const std::string, ViewEq> strings;
 };
 
 TokenTable& Table() {
@@ -27,27 +32,33 @@ TokenTable& Table() {
 Token::Token(std::string_view s) {
   if (s.empty()) return;
   TokenTable& t = Table();
+  const std::size_t hash = std::hash<std::string_view>()(s);
   {
     std::shared_lock lock(t.mutex);
-    auto it = t.strings.find(s);
-    if (it != t.strings.end()) {
-      _rep = it->second;
+    if (const std::string* found = t.strings.Find(s, hash)) {
+      _rep = found;
       return;
     }
   }
   std::unique_lock lock(t.mutex);
-  auto it = t.strings.find(s);  // another thread may have added it meanwhile
-  if (it == t.strings.end()) {
-    const std::string* owned = new std::string(s);
-    it = t.strings.emplace(std::string_view(*owned), owned).first;
+  const std::string* found = t.strings.Find(s, hash);  // another thread may have added it meanwhile
+  if (!found) {
+    found = new std::string(s);
+    t.strings.Insert(std::string_view(*found), hash, found);
   }
-  _rep = it->second;
+  _rep = found;
 }
 
 std::size_t Token::InternedCount() {
   TokenTable& t = Table();
   std::shared_lock lock(t.mutex);
-  return t.strings.size();
+  return t.strings.Size();
+}
+
+void Token::ReserveInterned(std::size_t count) {
+  TokenTable& t = Table();
+  std::unique_lock lock(t.mutex);
+  t.strings.Reserve(count);
 }
 
 const std::string& Token::EmptyString() {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -140,4 +141,35 @@ TEST(PrimPath, DeepPathsShareTheirPrefixes) {
   chain[2].AppendString(s);
   EXPECT_EQ(s, "/deep/y/x/y");
   EXPECT_EQ(chain[2].GetString(), "/deep/y/x/y");
+}
+
+// The interning table grows (and is reserved) under paths already handed out: they stay the
+// same nodes, and paths interned from several threads at once exist once each.
+TEST(PrimPath, InternedPathsSurviveGrowthAndConcurrentInterning) {
+  const PrimPath parent = PrimPath::AbsoluteRoot().AppendChild(hdgltf::Token("internGrowth"));
+  const PrimPath early = parent.AppendChild(hdgltf::Token("early"));
+  const std::size_t before = PrimPath::InternedCount();
+  constexpr int kChildren = 20000, kThreads = 4;
+  PrimPath::ReserveInterned(1000);  // smaller than what follows: the table still grows
+  std::vector<std::vector<PrimPath>> seen(kThreads, std::vector<PrimPath>(kChildren));
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t) {
+    threads.emplace_back([&, t] {
+      // Each thread walks the names in its own order (even threads forward, odd backward).
+      for (int k = 0; k < kChildren; ++k) {
+        const int i = t % 2 ? kChildren - 1 - k : k;
+        seen[t][i] = parent.AppendChild(hdgltf::Token("c" + std::to_string(i)));
+      }
+    });
+  }
+  for (auto& th : threads) th.join();
+  EXPECT_EQ(PrimPath::InternedCount() - before, std::size_t(kChildren));
+  for (int i = 0; i < kChildren; i += 997) {
+    for (int t = 1; t < kThreads; ++t) EXPECT_EQ(seen[t][i], seen[0][i]);
+    EXPECT_EQ(seen[0][i].GetString(), "/internGrowth/c" + std::to_string(i));
+    EXPECT_EQ(seen[0][i].GetParent(), parent);
+  }
+  EXPECT_EQ(parent.AppendChild(hdgltf::Token("early")), early);
+  EXPECT_EQ(early.GetString(), "/internGrowth/early");
+  EXPECT_EQ(PrimPath::InternedCount() - before, std::size_t(kChildren));  // no new node for a lookup
 }

@@ -41,3 +41,17 @@ TEST(Token, InterningFromManyThreadsYieldsOneToken) {
   for (auto& t : threads) t.join();
   for (const Token& t : results) EXPECT_EQ(t, results[0]);
 }
+
+TEST(Token, TokensSurviveTheTableGrowingAndReserving) {
+  const Token early("token_before_growth");
+  const std::string* rep = &early.GetString();
+  const std::size_t before = Token::InternedCount();
+  Token::ReserveInterned(50000);
+  EXPECT_EQ(Token::InternedCount(), before);  // room, not tokens
+  for (int k = 0; k < 60000; ++k) Token("growth_" + std::to_string(k));
+  EXPECT_EQ(Token::InternedCount() - before, 60000u);
+  EXPECT_EQ(Token("token_before_growth"), early);
+  EXPECT_EQ(&Token("token_before_growth").GetString(), rep);
+  EXPECT_EQ(Token("growth_12345").GetString(), "growth_12345");
+  EXPECT_EQ(Token::InternedCount() - before, 60000u);
+}

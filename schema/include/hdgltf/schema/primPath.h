@@ -63,6 +63,9 @@ class HDGLTF_API PrimPath {
   static void Sort(std::vector<PrimPath>& paths);
   /// Number of distinct paths interned so far (statistics, tests).
   static std::size_t InternedCount();
+  /// Makes room for `count` more interned paths at once (a loader about to create many),
+  /// so the table does not grow, rehashing every path so far, while they are added.
+  static void ReserveInterned(std::size_t count);
   std::size_t Hash() const { return std::hash<const void*>()(_node); }
 
   struct Node;

@@ -30,6 +30,8 @@ class HDGLTF_API Token {
 
   /// Number of distinct tokens interned so far (for tests and statistics).
   static std::size_t InternedCount();
+  /// Makes room for `count` more distinct tokens at once (see PrimPath::ReserveInterned).
+  static void ReserveInterned(std::size_t count);
 
  private:
   static const std::string& EmptyString();
