@@ -14,7 +14,7 @@ add_library(hdgltf_schema SHARED
   src/result.cpp src/token.cpp src/primPath.cpp src/value.cpp src/meshTopology.cpp
   src/nodeRegistry.cpp src/changeTracker.cpp src/prim.cpp src/sceneDelegate.cpp
   src/renderDelegate.cpp src/renderIndex.cpp src/engine.cpp src/camera.cpp src/aov.cpp
-  src/pluginRegistry.cpp src/imageCache.cpp
+  src/pluginRegistry.cpp src/imageCache.cpp src/imageCodec.cpp
   ${gen_dir}/tokens.cpp ${gen_dir}/hdgltf/schema/tokens.h)
 add_library(hdgltf::schema ALIAS hdgltf_schema)
 set_target_properties(hdgltf_schema PROPERTIES OUTPUT_NAME hdgltf_schema EXPORT_NAME schema

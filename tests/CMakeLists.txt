@@ -16,16 +16,16 @@ add_executable(hdgltf_unit_tests
   schema/token_test.cpp schema/primPath_test.cpp schema/value_test.cpp schema/meshTopology_test.cpp
   schema/nodeRegistry_test.cpp schema/changeTracker_test.cpp schema/renderIndex_test.cpp schema/engine_test.cpp
   schema/pluginRegistry_test.cpp schema/imageCache_test.cpp cli/manifest_test.cpp
-  plugin/gltf/accessorReader_test.cpp plugin/gltf/gltfSceneDelegate_test.cpp plugin/gltf/lenientLoad_test.cpp plugin/gltf/validator_test.cpp plugin/gltf/validatorCorpus_test.cpp plugin/gltf/splitLoad_test.cpp plugin/gltf/coverage_test.cpp
+  plugin/gltf/accessorReader_test.cpp plugin/gltf/gltfSceneDelegate_test.cpp plugin/gltf/lenientLoad_test.cpp plugin/gltf/validator_test.cpp plugin/gltf/validatorCorpus_test.cpp plugin/gltf/splitLoad_test.cpp plugin/gltf/coverage_test.cpp plugin/oiio/oiioImageCodec_test.cpp
   render/gl/shaderGen_test.cpp render/gl/ibl_test.cpp render/gl/exactIntegral_test.cpp render/gl/sheen_test.cpp render/gl/textureLevels_test.cpp render/color/colorConfig_test.cpp render/osd/subdivision_test.cpp)
 target_link_libraries(hdgltf_unit_tests PRIVATE hdgltf::schema hdgltf_batch hdgltf_gltf_core hdgltf_gl_core hdgltf_shadergen hdgltf_color hdgltf_osd_core hdgltf_scenegen
   TinyGLTF::TinyGLTF PkgConfig::OIIO draco::draco meshoptimizer::meshoptimizer GTest::gtest_main hdgltf_warnings)
 target_compile_definitions(hdgltf_unit_tests PRIVATE
   HDGLTF_TEST_PLUGIN_GOOD_PATH="$<TARGET_FILE:hdgltf_test_plugin_good>"
   HDGLTF_TEST_PLUGIN_BADVERSION_PATH="$<TARGET_FILE:hdgltf_test_plugin_badversion>"
-  HDGLTF_TEST_PLUGIN_NOENTRY_PATH="$<TARGET_FILE:hdgltf_test_plugin_noentry>"
+  HDGLTF_TEST_PLUGIN_NOENTRY_PATH="$<TARGET_FILE:hdgltf_test_plugin_noentry>" HDGLTF_PLUGIN_BUILD_DIR="${HDGLTF_PLUGIN_BUILD_DIR}"
   HDGLTF_CORPUS_DIR="${PROJECT_SOURCE_DIR}/../shared/corpus" HDGLTF_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
-add_dependencies(hdgltf_unit_tests hdgltf_test_plugin_good hdgltf_test_plugin_badversion hdgltf_test_plugin_noentry)
+add_dependencies(hdgltf_unit_tests hdgltf_test_plugin_good hdgltf_test_plugin_badversion hdgltf_test_plugin_noentry hdOiio)
 gtest_discover_tests(hdgltf_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 add_library(hdgltf_test_support STATIC support/imageCompare.cpp)
@@ -41,7 +41,7 @@ target_link_libraries(hdgltf_render_tests PRIVATE hdgltf_convert hdgltf_harness 
 target_compile_definitions(hdgltf_render_tests PRIVATE HDGLTF_PLUGIN_BUILD_DIR="${HDGLTF_PLUGIN_BUILD_DIR}"
   HDGLTF_CORPUS_DIR="${PROJECT_SOURCE_DIR}/../shared/corpus" HDGLTF_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   HDGLTF_KHRONOS_BASELINE_DIR="${PROJECT_SOURCE_DIR}/testenv/baselines/khronos")
-add_dependencies(hdgltf_render_tests hdGltf hdGl)
+add_dependencies(hdgltf_render_tests hdGltf hdGl hdOiio)
 gtest_discover_tests(hdgltf_render_tests TEST_FILTER "-RenderCorpus.*:ConvertCorpus.*:Fidelity.*" PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(hdgltf_render_tests TEST_FILTER "Fidelity.*" PROPERTIES LABELS "fidelity;render" DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(hdgltf_render_tests TEST_FILTER "RenderCorpus.*:ConvertCorpus.*" PROPERTIES LABELS "corpus;render" DISCOVERY_TIMEOUT 60)
@@ -62,6 +62,7 @@ set_tests_properties(install.findPackage PROPERTIES LABELS "install")
 find_package(benchmark REQUIRED)
 add_executable(hdgltf_microbench bench/load_microbench.cpp)
 target_link_libraries(hdgltf_microbench PRIVATE hdgltf::schema hdgltf_gltf_core hdgltf_scenegen TinyGLTF::TinyGLTF benchmark::benchmark hdgltf_warnings)
+add_dependencies(hdgltf_microbench hdOiio)
 add_test(NAME bench.loadMicrobench COMMAND hdgltf_microbench --benchmark_filter=/10000/ --benchmark_min_time=0.01)
 set_tests_properties(bench.loadMicrobench PROPERTIES LABELS bench PASS_REGULAR_EXPRESSION "BM_TinygltfSplit/10000")
 

@@ -7,7 +7,7 @@
 //           "camera"  <nodePath>/camera        "light" <nodePath>/light
 //   bprims  "texture" /Textures/image<i>_<cs>  one per (image, color space) a material of a
 //                                              visible prim uses (hidden prims bring theirs when shown)
-// Images are decoded (OpenImageIO) lazily, the first time a texture bprim asks, once each.
+// Images are decoded (the image codec plugin) lazily, the first time a texture bprim asks, once each.
 // Thread safety: after Populate, all Get* methods are safe to call concurrently.
 // Edits (SetMaterialParameter, SetNodeTransform, SetVisible) mark only the affected prims dirty.
 #include <atomic>

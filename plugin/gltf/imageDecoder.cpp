@@ -2,176 +2,36 @@
 
 #include <cstdio>
 
-#include <algorithm>
-#include <condition_variable>
-#include <mutex>
-#include <optional>
+#include <openssl/evp.h>
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/hash.h>
-#include <OpenImageIO/imageio.h>
-
-#include "hdgltf/schema/tokens.h"
+#include "hdgltf/schema/pluginRegistry.h"
 
 namespace hdgltf::gltf {
 namespace {
 
-// Decodes run in parallel (TBB, one per texture bprim), but their transient memory is
-// bounded: each decode reserves its estimated footprint and waits while the decodes in
-// flight hold more than kDecodeBudget, unless none is in flight. Scanline images (PNG,
-// baseline JPEG) are read in bands of kBandRows rows straight into the output, so the
-// footprint is the output plus a quarter (the readers' row buffers; OpenImageIO's
-// whole-image read_image would add a full working copy). Tiled images are read whole
-// (twice the output); a progressive JPEG reserves three times, for the whole-image
-// coefficient buffers libjpeg allocates as it opens. Two 2048^2 RGB JPEGs fit the budget
-// together (docs/benchmarks.md).
-constexpr std::size_t kDecodeBudget = std::size_t(32) << 20;
-constexpr int kBandRows = 64;
-struct DecodeBudget {
-  std::mutex mutex;
-  std::condition_variable freed;
-  std::size_t inFlight = 0;
-};
-DecodeBudget& Budget() {
-  static DecodeBudget b;
-  return b;
-}
-class Reservation {
- public:
-  explicit Reservation(std::size_t bytes) : _bytes(bytes) {
-    DecodeBudget& b = Budget();
-    std::unique_lock lock(b.mutex);
-    b.freed.wait(lock, [&] { return b.inFlight == 0 || b.inFlight + _bytes <= kDecodeBudget; });
-    b.inFlight += _bytes;
+// Decoding goes through the process's image codec (the hdOiio plugin), which the registry
+// loads on the first image: a scene without images never loads OpenImageIO.
+Expected<std::shared_ptr<const ImageData>> Decode(const std::uint8_t* bytes, std::size_t size, const std::string& nameHint,
+                                                  const std::string& mimeType, const Token& colorSpace, bool headerOnly) {
+  if (!bytes || size == 0) return MakeError(ErrorCode::ImageIO, "image has no data", nameHint);
+  auto codec = PluginRegistry::GetInstance().GetImageCodec();
+  if (!codec) {
+    Error e = codec.error();
+    e.message = "cannot decode image: " + e.message;
+    e.file = nameHint;
+    return e;
   }
-  ~Reservation() {
-    DecodeBudget& b = Budget();
-    {
-      std::lock_guard lock(b.mutex);
-      b.inFlight -= _bytes;
-    }
-    b.freed.notify_all();
-  }
-  Reservation(const Reservation&) = delete;
-  Reservation& operator=(const Reservation&) = delete;
-
- private:
-  std::size_t _bytes;
-};
-
-// Size of a JPEG's frame when it is progressive (SOF2, or arithmetic SOF6/10/14): libjpeg then
-// allocates whole-image coefficient buffers when decoding starts, inside ImageInput::open.
-struct ProgressiveJpeg {
-  bool progressive = false;
-  std::size_t width = 0, height = 0, components = 0;
-};
-ProgressiveJpeg ProbeProgressiveJpeg(const std::uint8_t* b, std::size_t n) {
-  ProgressiveJpeg p;
-  if (n < 4 || b[0] != 0xFF || b[1] != 0xD8) return p;
-  std::size_t i = 2;
-  while (i + 4 <= n) {
-    if (b[i] != 0xFF) return p;
-    const std::uint8_t marker = b[i + 1];
-    const std::size_t length = (std::size_t(b[i + 2]) << 8) | b[i + 3];
-    if (marker == 0xC2 || marker == 0xC6 || marker == 0xCA || marker == 0xCE) {
-      if (i + 10 > n) return p;
-      p.progressive = true;
-      p.height = (std::size_t(b[i + 5]) << 8) | b[i + 6];
-      p.width = (std::size_t(b[i + 7]) << 8) | b[i + 8];
-      p.components = b[i + 9];
-      return p;
-    }
-    if (marker == 0xC0 || marker == 0xC1 || marker == 0xC3 || marker == 0xDA) return p;
-    i += 2 + length;
-  }
-  return p;
+  ImageDecodeOptions options;
+  options.nameHint = nameHint;
+  options.mimeType = mimeType;
+  options.colorSpace = colorSpace;
+  options.headerOnly = headerOnly;
+  options.maxDimension = kMaxImageDimension;
+  options.maxDecodedBytes = kMaxDecodedImageBytes;
+  return (*codec)->Decode(bytes, size, options);
 }
 
 }  // namespace
-
-// Opens the image and checks its header; reads the pixels unless `headerOnly`.
-static Expected<std::shared_ptr<const ImageData>> Decode(const std::uint8_t* bytes, std::size_t size, const std::string& nameHint,
-                                                  const std::string& mimeType, const Token& colorSpace, bool headerOnly) {
-  if (!bytes || size == 0) return MakeError(ErrorCode::ImageIO, "image has no data", nameHint);
-  // OpenImageIO picks the reader by file name; glTF images are PNG or JPEG by mime type.
-  std::string ext = ".png";
-  if (mimeType == "image/jpeg" || (size > 2 && bytes[0] == 0xFF && bytes[1] == 0xD8)) ext = ".jpg";
-  else if (mimeType == "image/webp") ext = ".webp";
-  else if (size > 4 && bytes[0] == 0x76 && bytes[1] == 0x2F && bytes[2] == 0x31 && bytes[3] == 0x01) ext = ".exr";
-  else if (size > 2 && bytes[0] == '#' && bytes[1] == '?') ext = ".hdr";
-  // A progressive JPEG's coefficient buffers (2 bytes per sample) and output are reserved
-  // before opening it, since libjpeg allocates them as decoding starts.
-  const ProgressiveJpeg pj = ProbeProgressiveJpeg(bytes, size);
-  std::optional<Reservation> early;
-  if (pj.progressive && pj.width * pj.height * pj.components <= kMaxDecodedImageBytes) {
-    early.emplace(pj.width * pj.height * pj.components * 3);
-  }
-  OIIO::Filesystem::IOMemReader reader(const_cast<std::uint8_t*>(bytes), size);
-  // glTF images carry straight (unassociated) alpha; OpenImageIO would premultiply PNGs.
-  OIIO::ImageSpec config;
-  config.attribute("oiio:UnassociatedAlpha", 1);
-  void* proxy = &reader;  // with a config, OIIO takes the proxy from it
-  config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
-  auto in = OIIO::ImageInput::open("memory" + ext, &config, &reader);
-  if (!in) return MakeError(ErrorCode::ImageIO, "cannot decode image: " + OIIO::geterror(), nameHint);
-  const OIIO::ImageSpec& spec = in->spec();
-  if (spec.width <= 0 || spec.height <= 0 || spec.width > 16384 || spec.height > 16384 || spec.nchannels <= 0) {
-    return MakeError(ErrorCode::ImageIO, "image size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
-                                             " is outside 1..16384", nameHint);
-  }
-  auto img = std::make_shared<ImageData>();
-  img->width = spec.width;
-  img->height = spec.height;
-  img->channels = std::min(spec.nchannels, 4);
-  img->colorSpace = colorSpace;
-  // Honor a file's explicit color space only where glTF leaves room for it: float images
-  // (EXR/HDR) of a color role that declare themselves scene-linear Rec.709. 8-bit and
-  // 16-bit PNG/JPEG color textures are sRGB by the glTF rules, whatever their metadata says.
-  const bool floatImage = spec.format.basetype == OIIO::TypeDesc::FLOAT || spec.format.basetype == OIIO::TypeDesc::HALF;
-  if (floatImage && colorSpace != ColorSpaceTokens().raw) {
-    const std::string declared = spec.get_string_attribute("oiio:ColorSpace");
-    if (declared == "Linear" || declared == "linear" || declared == "lin_rec709" || declared == "lin_srgb" ||
-        declared == "scene_linear") {
-      img->colorSpace = ColorSpaceTokens().lin_rec709;
-    }
-  }
-  OIIO::TypeDesc type = OIIO::TypeDesc::UINT8;
-  std::size_t bytesPerChannel = 1;
-  if (spec.format == OIIO::TypeDesc::UINT16) {
-    type = OIIO::TypeDesc::UINT16;
-    img->format = ImageData::Format::UInt16;
-    bytesPerChannel = 2;
-  } else if (spec.format.basetype == OIIO::TypeDesc::FLOAT || spec.format.basetype == OIIO::TypeDesc::HALF) {
-    type = OIIO::TypeDesc::FLOAT;
-    img->format = ImageData::Format::Float32;
-    bytesPerChannel = 4;
-  }
-  // The header is checked before allocating: a small file cannot claim gigabytes.
-  const std::size_t decodedBytes = std::size_t(spec.width) * std::size_t(spec.height) * std::size_t(img->channels) * bytesPerChannel;
-  if (decodedBytes > kMaxDecodedImageBytes) {
-    return MakeError(ErrorCode::ImageIO, "image " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + " would decode to " +
-                                             std::to_string(decodedBytes >> 20) + " MiB (limit " + std::to_string(kMaxDecodedImageBytes >> 20) + " MiB)",
-                     nameHint);
-  }
-  if (headerOnly) return std::shared_ptr<const ImageData>(std::move(img));
-  const bool tiled = spec.tile_width > 0;
-  std::optional<Reservation> reservation;
-  if (!early) reservation.emplace(tiled ? decodedBytes * 2 : decodedBytes + decodedBytes / 4);
-  img->pixels.resize(decodedBytes);
-  bool ok = true;
-  if (tiled) {
-    ok = in->read_image(0, 0, 0, img->channels, type, img->pixels.data());
-  } else {
-    const std::size_t rowBytes = decodedBytes / std::size_t(spec.height);
-    for (int y = 0; ok && y < spec.height; y += kBandRows) {
-      const int end = std::min(spec.height, y + kBandRows);
-      ok = in->read_scanlines(0, 0, spec.y + y, spec.y + end, 0, 0, img->channels, type, img->pixels.data() + rowBytes * std::size_t(y));
-    }
-  }
-  if (!ok) return MakeError(ErrorCode::ImageIO, "cannot decode image: " + in->geterror(), nameHint);
-  in->close();
-  return std::shared_ptr<const ImageData>(std::move(img));
-}
 
 Expected<std::shared_ptr<const ImageData>> DecodeImage(const std::uint8_t* bytes, std::size_t size, const std::string& nameHint,
                                                        const std::string& mimeType, const Token& colorSpace) {
@@ -179,11 +39,13 @@ Expected<std::shared_ptr<const ImageData>> DecodeImage(const std::uint8_t* bytes
 }
 
 std::string ImageCacheKey(const std::uint8_t* bytes, std::size_t size, const std::string& mimeType, const Token& colorSpace) {
-  const auto fp = OIIO::farmhash::Fingerprint128(reinterpret_cast<const char*>(bytes), size);
+  // SHA-256 (OpenSSL) of the encoded bytes, the first 128 bits kept.
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int length = 0;
+  if (!EVP_Digest(bytes, size, digest, &length, EVP_sha256(), nullptr) || length < 16) return {};  // no key: not cached
   char text[64];
-  std::snprintf(text, sizeof text, "%016llx%016llx:%zu:", static_cast<unsigned long long>(OIIO::farmhash::Uint128High64(fp)),
-                static_cast<unsigned long long>(OIIO::farmhash::Uint128Low64(fp)), size);
-  return text + mimeType + ":" + colorSpace.GetString();
+  for (int i = 0; i < 16; ++i) std::snprintf(text + 2 * i, 3, "%02x", digest[i]);
+  return std::string(text) + ":" + std::to_string(size) + ":" + mimeType + ":" + colorSpace.GetString();
 }
 
 Expected<void> ProbeImage(const std::uint8_t* bytes, std::size_t size, const std::string& nameHint, const std::string& mimeType) {

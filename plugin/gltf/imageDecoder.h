@@ -1,5 +1,6 @@
 #pragma once
-// Decodes encoded image bytes (PNG, JPEG, ... whatever OpenImageIO reads) into ImageData.
+// Decodes encoded image bytes (PNG, JPEG, ... whatever the image codec reads: the hdOiio plugin,
+// OpenImageIO) into ImageData.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -12,6 +13,8 @@ namespace hdgltf::gltf {
 
 /// Largest decoded image accepted (checked from the header, before any allocation).
 inline constexpr std::size_t kMaxDecodedImageBytes = std::size_t(1) << 30;
+/// Largest width or height accepted.
+inline constexpr int kMaxImageDimension = 16384;
 
 /// `nameHint` names the image in errors and picks the format by extension when the bytes
 /// do not (".png", ".jpg"). The color space is recorded, never guessed from bit depth.

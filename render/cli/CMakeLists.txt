@@ -17,7 +17,7 @@ target_link_libraries(hdgltf_host PUBLIC hdgltf::schema PRIVATE hdgltf_color hdg
 # Conversion to USD ASCII / MaterialX / JSON (used by the CLI, the Python module and tests).
 add_library(hdgltf_convert STATIC convert.cpp convertText.cpp usdaWriter.cpp batch.cpp)
 target_include_directories(hdgltf_convert PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(hdgltf_convert PUBLIC hdgltf::schema PRIVATE hdgltf_io PkgConfig::OIIO nlohmann_json::nlohmann_json hdgltf_warnings)
+target_link_libraries(hdgltf_convert PUBLIC hdgltf::schema PRIVATE hdgltf_io nlohmann_json::nlohmann_json hdgltf_warnings)
 
 # Batch jobs: the manifest, sharding, resumption, reports (the CLI's batch command, tests).
 add_library(hdgltf_batch STATIC batchCommand.cpp manifest.cpp digest.cpp)
@@ -30,8 +30,8 @@ target_compile_definitions(hdgltf_batch PRIVATE HDGLTF_VERSION_STRING="hdgltf ${
 # tunable (transparent huge pages) before the program's libraries load (launcher.cpp).
 add_executable(hdgltf_core main.cpp validateCommand.cpp batchBench.cpp bench.cpp loadBench.cpp renderBench.cpp exactBench.cpp scaleBench.cpp inspect.cpp ${demo_cpp})
 set_target_properties(hdgltf_core PROPERTIES OUTPUT_NAME hdgltf-core)
-target_link_libraries(hdgltf_core PRIVATE hdgltf_batch hdgltf_convert hdgltf_harness hdgltf_host hdgltf_io hdgltf_osd_core hdgltf_shadergen hdgltf_scenegen PkgConfig::OIIO CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb hdgltf_warnings)
-add_dependencies(hdgltf_core hdGltf hdGl)
+target_link_libraries(hdgltf_core PRIVATE hdgltf_batch hdgltf_convert hdgltf_harness hdgltf_host hdgltf_io hdgltf_osd_core hdgltf_shadergen hdgltf_scenegen CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb hdgltf_warnings)
+add_dependencies(hdgltf_core hdGltf hdGl hdOiio)
 
 add_executable(hdgltf launcher.cpp)
 target_link_libraries(hdgltf PRIVATE hdgltf_warnings)

@@ -10,8 +10,6 @@
 #include <tuple>
 #include <sstream>
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
 
 #include "gltfWriter.h"
 #include "recordingDelegate.h"
@@ -134,18 +132,18 @@ void Plot(const std::vector<Row>& allRows, const std::string& path) {
   auto Y = [&](double e) { return int(H - B - (std::log10(e) - emin) / std::max(1e-9, emax - emin) * (H - T - B)); };
   for (double d = tmin; d <= tmax; d += 1) {
     const int x = X(std::pow(10.0, d));
-    OIIO::ImageBufAlgo::render_line(img, x, T, x, H - B, gray);
-    OIIO::ImageBufAlgo::render_text(img, x - 18, H - B + 22, std::to_string(std::pow(10.0, d)).substr(0, d < 0 ? 5 : int(d) + 1) + " ms", 14, font, black);
+    img.Line(x, T, x, H - B, gray);
+    img.Text(x - 18, H - B + 22, std::to_string(std::pow(10.0, d)).substr(0, d < 0 ? 5 : int(d) + 1) + " ms", 14, black);
   }
   for (double d = emin; d <= emax; d += 1) {
     const int y = Y(std::pow(10.0, d));
-    OIIO::ImageBufAlgo::render_line(img, L, y, W - R, y, gray);
-    OIIO::ImageBufAlgo::render_text(img, 8, y + 5, "1e" + std::to_string(int(d)), 14, font, black);
+    img.Line(L, y, W - R, y, gray);
+    img.Text(8, y + 5, "1e" + std::to_string(int(d)), 14, black);
   }
-  OIIO::ImageBufAlgo::render_line(img, L, H - B, W - R, H - B, black);
-  OIIO::ImageBufAlgo::render_line(img, L, T, L, H - B, black);
-  OIIO::ImageBufAlgo::render_text(img, L + 120, H - 18, "refinement time (median, log)", 16, font, black);
-  OIIO::ImageBufAlgo::render_text(img, 8, T - 8, "mean error / bbox diagonal (log)", 16, font, black);
+  img.Line(L, H - B, W - R, H - B, black);
+  img.Line(L, T, L, H - B, black);
+  img.Text(L + 120, H - 18, "refinement time (median, log)", 16, black);
+  img.Text(8, T - 8, "mean error / bbox diagonal (log)", 16, black);
   const float colors[][3] = {{0.85f, 0.2f, 0.15f}, {0.15f, 0.45f, 0.85f}, {0.2f, 0.65f, 0.25f}, {0.6f, 0.3f, 0.7f}, {0.9f, 0.6f, 0.1f}};
   std::vector<std::string> meshes;
   for (const Row& r : rows) {
@@ -154,31 +152,31 @@ void Plot(const std::vector<Row>& allRows, const std::string& path) {
   int legend = 0;
   for (std::size_t m = 0; m < meshes.size(); ++m) {
     for (const char* mode : {"uniform", "adaptive"}) {
-      const OIIO::cspan<float> c(colors[m % 5], 3);
+      const float* c = colors[m % 5];
       int px = -1, py = -1;
       for (const Row& r : rows) {
         if (r.mesh != meshes[m] || r.mode != mode || r.error.meanDistance <= 0) continue;
         const int x = X(r.ms), y = Y(r.error.meanDistance);
         if (px >= 0) {
-          if (std::string(mode) == "uniform") OIIO::ImageBufAlgo::render_line(img, px, py, x, y, c);
+          if (std::string(mode) == "uniform") img.Line(px, py, x, y, c);
           else {  // dashed
             for (int s = 0; s < 10; s += 2) {
-              OIIO::ImageBufAlgo::render_line(img, px + (x - px) * s / 10, py + (y - py) * s / 10, px + (x - px) * (s + 1) / 10,
+              img.Line(px + (x - px) * s / 10, py + (y - py) * s / 10, px + (x - px) * (s + 1) / 10,
                                               py + (y - py) * (s + 1) / 10, c);
             }
           }
         }
-        OIIO::ImageBufAlgo::render_box(img, x - 3, y - 3, x + 3, y + 3, c, std::string(mode) == "uniform");
-        OIIO::ImageBufAlgo::render_text(img, x + 5, y - 4, std::to_string(r.level), 12, font, c);
+        img.Box(x - 3, y - 3, x + 3, y + 3, c, std::string(mode) == "uniform");
+        img.Text(x + 5, y - 4, std::to_string(r.level), 12, c);
         px = x;
         py = y;
       }
       const int ly = T + 20 + 22 * legend++;
-      OIIO::ImageBufAlgo::render_box(img, W - R + 15, ly - 8, W - R + 25, ly + 2, c, std::string(mode) == "uniform");
-      OIIO::ImageBufAlgo::render_text(img, W - R + 32, ly + 2, meshes[m].substr(0, 26) + " " + mode, 13, font, black);
+      img.Box(W - R + 15, ly - 8, W - R + 25, ly + 2, c, std::string(mode) == "uniform");
+      img.Text(W - R + 32, ly + 2, meshes[m].substr(0, 26) + " " + mode, 13, black);
     }
   }
-  img.write(path);
+  if (auto ok = img.Write(path); !ok) std::fprintf(stderr, "hdgltf: %s\n", ok.error().ToString().c_str());
 }
 
 }  // namespace

@@ -13,7 +13,6 @@
 
 #include <glm/gtc/matrix_inverse.hpp>
 #include <nlohmann/json.hpp>
-#include <OpenImageIO/imageio.h>
 
 #include "hdgltf/schema/nodeRegistry.h"
 #include "hdgltf/schema/pluginRegistry.h"

@@ -1,6 +1,6 @@
 #include "convertText.h"
 
-#include <OpenImageIO/imageio.h>
+#include "imageOutput.h"
 
 #include "hdgltf/schema/tokens.h"
 
@@ -43,16 +43,10 @@ std::string TextureFiles::FileFor(const PrimPath& tex) {
   const bool isFloat = d.format == ImageData::Format::Float32;
   const fs::path target = _dir / (stem + (isFloat ? ".exr" : ".png"));
   if (!_written.count(target.string())) {
-    OIIO::ImageSpec spec(d.width, d.height, d.channels,
-                         d.format == ImageData::Format::UInt8 ? OIIO::TypeDesc::UINT8
-                         : d.format == ImageData::Format::UInt16 ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::FLOAT);
-    spec.attribute("oiio:UnassociatedAlpha", 1);  // glTF alpha is straight
-    auto out = OIIO::ImageOutput::create(target.string());
-    if (!out || !out->open(target.string(), spec) || !out->write_image(spec.format, d.pixels.data())) {
-      _report.warnings.push_back(tex.GetString() + ": cannot write " + target.string());
+    if (auto ok = io::WriteImageData(target.string(), d); !ok) {
+      _report.warnings.push_back(tex.GetString() + ": cannot write " + target.string() + ": " + ok.error().message);
       return rel;
     }
-    out->close();
     _written.insert(target.string());
     _report.files.push_back(target.string());
   }

@@ -78,7 +78,8 @@ Expected<void> Host::Open(const SceneSource& source, const SceneLoadOptions& opt
   return {};
 }
 
-Expected<void> Host::OpenForRender(const SceneSource& source, const SceneLoadOptions& options, const RenderOptions& render) {
+Expected<void> Host::OpenForRender(const SceneSource& source, const SceneLoadOptions& options, const RenderOptions& render,
+                                   bool writesImages) {
   _task.reset();
   _index.reset();
   _scene.reset();
@@ -86,26 +87,36 @@ Expected<void> Host::OpenForRender(const SceneSource& source, const SceneLoadOpt
   // A new delegate is made and prepared on another thread while the scene loads on this one
   // (whose heap the scene's many small allocations stay in); PrefetchResources leaves its GL
   // context current nowhere, so this thread takes it over. A delegate this host has already
-  // is prepared here, before the load.
+  // is prepared here, before the load. The image codec, which the output needs, is loaded
+  // on the other thread after the delegate (both take the dynamic loader's lock): errors
+  // are left for the write to report.
+  PluginRegistry& images = PluginRegistry::GetInstance();  // the registry image I/O uses
+  const bool loadCodec = writesImages && !images.HasImageCodec();
   std::future<std::unique_ptr<RenderDelegate>> made;
+  std::future<void> codec;
   if (!_renderer) {
-    made = std::async(std::launch::async, [this, &render] {
+    made = std::async(std::launch::async, [this, &render, loadCodec, &images] {
       std::unique_ptr<RenderDelegate> delegate;
       auto type = _registry.FindRenderDelegate(std::string());
-      if (!type) return delegate;
-      auto created = _registry.CreateRenderDelegate(type->typeName);
-      if (!created || !(*created)->Initialize()) return delegate;
-      delegate = std::move(*created);
-      ApplyRenderSettings(*delegate, render);
-      delegate->PrefetchResources();
+      if (type) {
+        auto created = _registry.CreateRenderDelegate(type->typeName);
+        if (created && (*created)->Initialize()) {
+          delegate = std::move(*created);
+          ApplyRenderSettings(*delegate, render);
+          delegate->PrefetchResources();
+        }
+      }
+      if (loadCodec) (void)images.GetImageCodec();
       return delegate;
     });
   } else {
+    if (loadCodec) codec = std::async(std::launch::async, [&images] { (void)images.GetImageCodec(); });
     ApplyRenderSettings(*_renderer, render);
     _renderer->PrefetchResources();
   }
   auto loaded = LoadScene(source, options);
   if (made.valid()) _renderer = made.get();
+  if (codec.valid()) codec.get();
   if (!loaded) return loaded.error();
   _scene = std::move(loaded->first);
   _sceneType = loaded->second;

@@ -79,7 +79,10 @@ class Host {
   /// settings and lets it prepare what they decide (RenderDelegate::PrefetchResources: the
   /// environment, the color processors). Then UseRenderer and Render(render) as usual. A
   /// delegate that fails to initialize is dropped here; UseRenderer reports why.
-  Expected<void> OpenForRender(const SceneSource& source, const SceneLoadOptions& options, const RenderOptions& render);
+  /// `writesImages`: the frame will be written to a file, so the image codec plugin
+  /// (OpenImageIO's ~250 libraries, ~0.35 s to load) is loaded meanwhile too.
+  Expected<void> OpenForRender(const SceneSource& source, const SceneLoadOptions& options, const RenderOptions& render,
+                               bool writesImages = false);
   /// Creates and initializes the render delegate plugin, then populates the index.
   Expected<void> CreateRenderer(const std::string& renderDelegateType = {});
   /// Populates a new index of the open scene with the render delegate this host already

@@ -14,8 +14,6 @@
 
 #include <unistd.h>
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
 
 #include "bench.h"
 #include "plotCanvas.h"
@@ -114,27 +112,27 @@ void Plot(const std::vector<Result>& rows, const std::string& path) {
   auto Y = [&](double db) { return int(H - B - (db - emin) / (emax - emin) * (H - T - B)); };
   for (double d = tmin; d <= tmax + 1e-9; d += 0.25) {
     const int x = X(std::pow(10.0, d));
-    OIIO::ImageBufAlgo::render_line(img, x, T, x, H - B, gray);
+    img.Line(x, T, x, H - B, gray);
     char label[32];
     std::snprintf(label, sizeof label, "%.0f ms", std::pow(10.0, d));
-    OIIO::ImageBufAlgo::render_text(img, x - 20, H - B + 20, label, 13, font, black);
+    img.Text(x - 20, H - B + 20, label, 13, black);
   }
   for (double e = emin; e <= emax + 1e-9; e += 5) {
     const int y = Y(e);
-    OIIO::ImageBufAlgo::render_line(img, L, y, W - R, y, gray);
-    OIIO::ImageBufAlgo::render_text(img, 18, y + 5, std::to_string(int(e)) + " dB", 13, font, black);
+    img.Line(L, y, W - R, y, gray);
+    img.Text(18, y + 5, std::to_string(int(e)) + " dB", 13, black);
   }
-  OIIO::ImageBufAlgo::render_line(img, L, H - B, W - R, H - B, black);
-  OIIO::ImageBufAlgo::render_line(img, L, T, L, H - B, black);
-  OIIO::ImageBufAlgo::render_text(img, L + 140, H - 16, "render time (median, log scale)", 15, font, black);
-  OIIO::ImageBufAlgo::render_text(img, 8, T - 12, "YIQ-RMS error vs reference (dB, lower is better)", 15, font, black);
+  img.Line(L, H - B, W - R, H - B, black);
+  img.Line(L, T, L, H - B, black);
+  img.Text(L + 140, H - 16, "render time (median, log scale)", 15, black);
+  img.Text(8, T - 12, "YIQ-RMS error vs reference (dB, lower is better)", 15, black);
   const float colors[][3] = {{0.85f, 0.2f, 0.15f}, {0.15f, 0.45f, 0.85f}, {0.2f, 0.6f, 0.25f}, {0.6f, 0.3f, 0.7f}};
   std::vector<std::string> scenes;
   for (const Result& r : rows) {
     if (std::find(scenes.begin(), scenes.end(), r.scene) == scenes.end()) scenes.push_back(r.scene);
   }
   for (std::size_t s = 0; s < scenes.size(); ++s) {
-    const OIIO::cspan<float> c(colors[s % 4], 3);
+    const float* c = colors[s % 4];
     std::vector<const Result*> pts;
     for (const Result& r : rows) {
       if (r.scene == scenes[s]) pts.push_back(&r);
@@ -142,8 +140,8 @@ void Plot(const std::vector<Result>& rows, const std::string& path) {
     for (const Result* r : pts) {
       const int x = X(r->ms), y = Y(r->error.yiqDb);
       const bool isDefault = r->knobs.name == "default";
-      OIIO::ImageBufAlgo::render_box(img, x - 3, y - 3, x + 3, y + 3, c, isDefault);
-      if (isDefault) OIIO::ImageBufAlgo::render_text(img, x + 6, y - 4, "default", 12, font, c);
+      img.Box(x - 3, y - 3, x + 3, y + 3, c, isDefault);
+      if (isDefault) img.Text(x + 6, y - 4, "default", 12, c);
     }
     // The Pareto front: sorted by time, each point better than every faster one.
     std::sort(pts.begin(), pts.end(), [](const Result* a, const Result* b) { return a->ms < b->ms; });
@@ -153,15 +151,15 @@ void Plot(const std::vector<Result>& rows, const std::string& path) {
       if (r->error.yiqDb >= best) continue;
       best = r->error.yiqDb;
       const int x = X(r->ms), y = Y(r->error.yiqDb);
-      if (px >= 0) OIIO::ImageBufAlgo::render_line(img, px, py, x, y, c);
+      if (px >= 0) img.Line(px, py, x, y, c);
       px = x;
       py = y;
     }
-    OIIO::ImageBufAlgo::render_box(img, W - R + 20, T + 10 + int(s) * 24, W - R + 32, T + 22 + int(s) * 24, c, true);
-    OIIO::ImageBufAlgo::render_text(img, W - R + 40, T + 22 + int(s) * 24, scenes[s], 14, font, black);
+    img.Box(W - R + 20, T + 10 + int(s) * 24, W - R + 32, T + 22 + int(s) * 24, c, true);
+    img.Text(W - R + 40, T + 22 + int(s) * 24, scenes[s], 14, black);
   }
-  OIIO::ImageBufAlgo::render_text(img, W - R + 20, T + 30 + int(scenes.size()) * 24, "lines: Pareto fronts", 13, font, black);
-  img.write(path);
+  img.Text(W - R + 20, T + 30 + int(scenes.size()) * 24, "lines: Pareto fronts", 13, black);
+  if (auto ok = img.Write(path); !ok) std::fprintf(stderr, "hdgltf: %s\n", ok.error().ToString().c_str());
 }
 
 }  // namespace

@@ -31,8 +31,9 @@ Expected<RenderJobResult> RunRenderJob(Host& host, RenderJob job) {
     return s;
   };
   // The render delegate and what the settings alone decide (environment, color) are made
-  // while the scene loads: the open phase includes them.
-  if (auto ok = host.OpenForRender(job.source, job.load, options); !ok) return ok.error();
+  // while the scene loads, and so is the image codec the output is written with: the open
+  // phase includes them.
+  if (auto ok = host.OpenForRender(job.source, job.load, options, /*writesImages=*/true); !ok) return ok.error();
   result.seconds.open = lap();
   if (auto ok = host.UseRenderer(); !ok) return ok.error();
   result.seconds.renderer = lap();

@@ -123,25 +123,25 @@ void Plot(const std::vector<Row>& rows, const std::vector<std::string>& series, 
   auto Y = [&](double s) { return int(H - B - (std::log10(s) - tmin) / (tmax - tmin) * (H - T - B)); };
   for (int e = 3; e <= 6; ++e) {
     const int x = X(std::pow(10.0, e));
-    OIIO::ImageBufAlgo::render_line(img, x, T, x, H - B, gray);
-    OIIO::ImageBufAlgo::render_text(img, x - 14, H - B + 20, "1e" + std::to_string(e), 13, font, black);
+    img.Line(x, T, x, H - B, gray);
+    img.Text(x - 14, H - B + 20, "1e" + std::to_string(e), 13, black);
   }
   for (double e = tmin; e <= tmax + 1e-9; e += 1) {
     const int y = Y(std::pow(10.0, e));
-    OIIO::ImageBufAlgo::render_line(img, L, y, W - R, y, gray);
+    img.Line(L, y, W - R, y, gray);
     char label[32];
     std::snprintf(label, sizeof label, "%g s", std::pow(10.0, e));
-    OIIO::ImageBufAlgo::render_text(img, 14, y + 5, label, 13, font, black);
+    img.Text(14, y + 5, label, 13, black);
   }
   // The frame.
-  OIIO::ImageBufAlgo::render_line(img, L, T, W - R, T, black);
-  OIIO::ImageBufAlgo::render_line(img, L, H - B, W - R, H - B, black);
-  OIIO::ImageBufAlgo::render_line(img, L, T, L, H - B, black);
-  OIIO::ImageBufAlgo::render_text(img, L + 170, H - 16, "nodes (log scale)", 15, font, black);
-  OIIO::ImageBufAlgo::render_text(img, 8, T - 12, "wall time per process (log scale): solid render 512x512, dashed info", 15, font, black);
+  img.Line(L, T, W - R, T, black);
+  img.Line(L, H - B, W - R, H - B, black);
+  img.Line(L, T, L, H - B, black);
+  img.Text(L + 170, H - 16, "nodes (log scale)", 15, black);
+  img.Text(8, T - 12, "wall time per process (log scale): solid render 512x512, dashed info", 15, black);
   const float colors[][3] = {{0.85f, 0.2f, 0.15f}, {0.15f, 0.45f, 0.85f}, {0.2f, 0.6f, 0.25f}, {0.6f, 0.3f, 0.7f}, {0.9f, 0.6f, 0.1f}, {0.3f, 0.3f, 0.3f}};
   for (std::size_t s = 0; s < series.size(); ++s) {
-    const OIIO::cspan<float> c(colors[s % 6], 3);
+    const float* c = colors[s % 6];
     for (int which = 0; which < 2; ++which) {
       int px = -1, py = -1;
       for (const Row& r : rows) {
@@ -149,13 +149,13 @@ void Plot(const std::vector<Row>& rows, const std::vector<std::string>& series, 
         const RunResult& m = which ? r.render : r.info;
         if (!m.ok) continue;
         const int x = X(double(r.nodes)), y = Y(m.seconds);
-        OIIO::ImageBufAlgo::render_box(img, x - 3, y - 3, x + 3, y + 3, c, which == 1);
+        img.Box(x - 3, y - 3, x + 3, y + 3, c, which == 1);
         if (px >= 0) {
           if (which) {
-            OIIO::ImageBufAlgo::render_line(img, px, py, x, y, c);
+            img.Line(px, py, x, y, c);
           } else {
             for (int k = 0; k < 10; k += 2) {
-              OIIO::ImageBufAlgo::render_line(img, px + (x - px) * k / 10, py + (y - py) * k / 10, px + (x - px) * (k + 1) / 10,
+              img.Line(px + (x - px) * k / 10, py + (y - py) * k / 10, px + (x - px) * (k + 1) / 10,
                                               py + (y - py) * (k + 1) / 10, c);
             }
           }
@@ -164,10 +164,10 @@ void Plot(const std::vector<Row>& rows, const std::vector<std::string>& series, 
         py = y;
       }
     }
-    OIIO::ImageBufAlgo::render_box(img, W - R + 20, T + 10 + int(s) * 24, W - R + 32, T + 22 + int(s) * 24, c, true);
-    OIIO::ImageBufAlgo::render_text(img, W - R + 40, T + 22 + int(s) * 24, series[s], 14, font, black);
+    img.Box(W - R + 20, T + 10 + int(s) * 24, W - R + 32, T + 22 + int(s) * 24, c, true);
+    img.Text(W - R + 40, T + 22 + int(s) * 24, series[s], 14, black);
   }
-  img.write(path);
+  if (auto ok = img.Write(path); !ok) std::fprintf(stderr, "hdgltf: %s\n", ok.error().ToString().c_str());
 }
 
 struct EditResult {

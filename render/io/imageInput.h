@@ -1,6 +1,6 @@
 #pragma once
-// Reading environment images with OpenImageIO (equirectangular .hdr / .exr, any format OIIO
-// reads). OIIO exceptions and errors become one-line errors naming the file.
+// Reading environment images through the image codec plugin (hdOiio: equirectangular .hdr /
+// .exr, any format OpenImageIO reads). Errors are one line and name the file.
 #include <string>
 #include <vector>
 

@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 
-#include <OpenImageIO/imageio.h>
+#include "hdgltf/schema/pluginRegistry.h"
 
 namespace hdgltf::io {
 namespace {
@@ -40,73 +40,74 @@ Expected<void> WriteImage(const std::string& path, int width, int height, const 
 namespace {
 Expected<void> WriteImageTo(const std::string& path, const std::string& ext, int width, int height, const std::vector<ImageLayer>& layers,
                             const std::map<std::string, std::string>& metadata, const std::string& colorSpace) {
-  try {
-    auto out = OIIO::ImageOutput::create(path);
-    if (!out) return MakeError(ErrorCode::ImageIO, "cannot create image writer: " + OIIO::geterror(), path);
-    const std::size_t pixels = std::size_t(width) * height;
-    if (ext == ".png") {
-      const ImageLayer& color = layers.front();
-      // Quantized straight from the layer (missing channels read 1).
-      std::vector<std::uint8_t> bytes(pixels * 4, 255);
-      const int channels = std::min(color.channels, 4);
-      for (std::size_t p = 0; p < pixels; ++p) {
-        for (int c = 0; c < channels; ++c) {
-          bytes[p * 4 + c] = std::uint8_t(std::lround(std::clamp(color.pixels[p * color.channels + c], 0.0f, 1.0f) * 255.0f));
-        }
+  auto codec = PluginRegistry::GetInstance().GetImageCodec();
+  if (!codec) return codec.error();
+  const std::size_t pixels = std::size_t(width) * height;
+  ImageWriteSpec spec;
+  spec.width = width;
+  spec.height = height;
+  // Render results hold associated (premultiplied) alpha; the writer stores what each format
+  // expects.
+  spec.straightAlpha = false;
+  if (ext == ".png") {
+    const ImageLayer& color = layers.front();
+    // Quantized straight from the layer (missing channels read 1).
+    std::vector<std::uint8_t> bytes(pixels * 4, 255);
+    const int channels = std::min(color.channels, 4);
+    for (std::size_t p = 0; p < pixels; ++p) {
+      for (int c = 0; c < channels; ++c) {
+        bytes[p * 4 + c] = std::uint8_t(std::lround(std::clamp(color.pixels[p * color.channels + c], 0.0f, 1.0f) * 255.0f));
       }
-      OIIO::ImageSpec spec(width, height, 4, OIIO::TypeDesc::UINT8);
-      spec.attribute("oiio:ColorSpace", "sRGB");
-      spec.attribute("Software", "hdgltf");
-      // zlib level 1: test images favour write speed (a quarter of level 6's time at 512x512,
-      // files about a fifth larger; docs/benchmarks.md). The pixels are the same either way.
-      spec.attribute("png:compressionLevel", kPngCompressionLevel);
-      if (!out->open(path, spec) || !out->write_image(OIIO::TypeDesc::UINT8, bytes.data()) || !out->close()) {
-        return MakeError(ErrorCode::ImageIO, "cannot write PNG: " + out->geterror(), path);
-      }
-      return {};
     }
-    if (ext == ".exr") {
-      // All layers interleaved into one multi-channel float image: R,G,B,A,Z,N.X,...
-      int total = 0;
-      std::vector<std::string> names;
-      for (const auto& l : layers) {
-        total += l.channels;
-        for (int c = 0; c < l.channels; ++c) {
-          names.push_back(c < int(l.channelNames.size()) ? l.channelNames[c] : l.name + "." + std::to_string(c));
-        }
-      }
-      std::vector<float> data(pixels * total);
-      for (std::size_t p = 0; p < pixels; ++p) {
-        int off = 0;
-        for (const auto& l : layers) {
-          for (int c = 0; c < l.channels; ++c) data[p * total + off + c] = l.pixels[p * l.channels + c];
-          off += l.channels;
-        }
-      }
-      OIIO::ImageSpec spec(width, height, total, OIIO::TypeDesc::FLOAT);
-      spec.channelnames = names;
-      spec.alpha_channel = -1;
-      for (std::size_t i = 0; i < names.size(); ++i) {
-        if (names[i] == "A") spec.alpha_channel = int(i);
-        if (names[i] == "Z") spec.z_channel = int(i);
-      }
-      spec.attribute("compression", "zip");
-      spec.attribute("oiio:ColorSpace", colorSpace);
-      spec.attribute("hdgltf:colorSpace", colorSpace);
-      spec.attribute("Software", "hdgltf");
-      for (const auto& [k, v] : metadata) spec.attribute(k, v);
-      // A fixed timestamp keeps files byte-identical run after run (OIIO would stamp "now").
-      spec.attribute("DateTime", "1970:01:01 00:00:00");
-      if (!out->open(path, spec) || !out->write_image(OIIO::TypeDesc::FLOAT, data.data()) || !out->close()) {
-        return MakeError(ErrorCode::ImageIO, "cannot write EXR: " + out->geterror(), path);
-      }
-      return {};
-    }
-    return MakeError(ErrorCode::Unsupported, "output must be .png or .exr", path);
-  } catch (const std::exception& e) {
-    return MakeError(ErrorCode::ImageIO, e.what(), path);
+    spec.channels = 4;
+    spec.format = ImageData::Format::UInt8;
+    spec.attributes = {{"oiio:ColorSpace", "sRGB"}, {"Software", "hdgltf"}};
+    // zlib level 1: test images favour write speed (a quarter of level 6's time at 512x512,
+    // files about a fifth larger; docs/benchmarks.md). The pixels are the same either way.
+    spec.intAttributes = {{"png:compressionLevel", kPngCompressionLevel}};
+    return (*codec)->WriteFile(path, spec, bytes.data());
   }
+  // .exr: all layers interleaved into one multi-channel float image: R,G,B,A,Z,N.X,...
+  int total = 0;
+  for (const auto& l : layers) {
+    total += l.channels;
+    for (int c = 0; c < l.channels; ++c) {
+      spec.channelNames.push_back(c < int(l.channelNames.size()) ? l.channelNames[c] : l.name + "." + std::to_string(c));
+    }
+  }
+  std::vector<float> data(pixels * total);
+  for (std::size_t p = 0; p < pixels; ++p) {
+    int off = 0;
+    for (const auto& l : layers) {
+      for (int c = 0; c < l.channels; ++c) data[p * total + off + c] = l.pixels[p * l.channels + c];
+      off += l.channels;
+    }
+  }
+  spec.channels = total;
+  spec.format = ImageData::Format::Float32;
+  spec.attributes = {{"compression", "zip"}, {"oiio:ColorSpace", colorSpace}, {"hdgltf:colorSpace", colorSpace}, {"Software", "hdgltf"}};
+  for (const auto& kv : metadata) spec.attributes.push_back(kv);
+  // A fixed timestamp keeps files byte-identical run after run (OIIO would stamp "now").
+  spec.attributes.emplace_back("DateTime", "1970:01:01 00:00:00");
+  return (*codec)->WriteFile(path, spec, data.data());
 }
 }  // namespace
+
+Expected<void> WriteImageData(const std::string& path, const ImageData& image) {
+  auto codec = PluginRegistry::GetInstance().GetImageCodec();
+  if (!codec) return codec.error();
+  ImageWriteSpec spec;
+  spec.width = image.width;
+  spec.height = image.height;
+  spec.channels = image.channels;
+  spec.format = image.format;
+  spec.straightAlpha = true;  // glTF alpha is straight
+  const std::size_t bytesPerChannel = image.format == ImageData::Format::UInt8 ? 1 : image.format == ImageData::Format::UInt16 ? 2 : 4;
+  if (image.width <= 0 || image.height <= 0 || image.channels <= 0 ||
+      image.pixels.size() < std::size_t(image.width) * image.height * image.channels * bytesPerChannel) {
+    return MakeError(ErrorCode::InvalidValue, "image data is smaller than its size says", path);
+  }
+  return (*codec)->WriteFile(path, spec, image.pixels.data());
+}
 
 }  // namespace hdgltf::io

@@ -1,12 +1,13 @@
 #pragma once
-// Writing render results with OpenImageIO: display-referred pixels -> PNG, scene-linear AOVs
-// -> EXR (every AOV a layer, metadata attached). OIIO exceptions become errors here.
+// Writing render results through the image codec plugin (hdOiio, OpenImageIO): display-referred
+// pixels -> PNG, scene-linear AOVs -> EXR (every AOV a layer, metadata attached).
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "hdgltf/schema/result.h"
+#include "hdgltf/schema/value.h"
 
 namespace hdgltf::io {
 
@@ -24,5 +25,9 @@ struct ImageLayer {
 /// Deterministic: the same pixels give byte-identical files.
 Expected<void> WriteImage(const std::string& path, int width, int height, const std::vector<ImageLayer>& layers,
                           const std::map<std::string, std::string>& metadata, const std::string& colorSpace);
+
+/// Writes decoded image data as stored (no conversion; alpha straight, as glTF's) to `path`,
+/// whatever format its extension names (.png for 8/16-bit, .exr for float).
+Expected<void> WriteImageData(const std::string& path, const ImageData& image);
 
 }  // namespace hdgltf::io

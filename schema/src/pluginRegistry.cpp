@@ -192,8 +192,14 @@ Expected<PluginTypeInfo> PluginRegistry::FindRenderDelegate(const std::string& t
                        " in " + SearchedWhere(_searchPaths, _manifestErrors) + " (no plugInfo.json declares it)");
 }
 
-Expected<const PluginApi*> PluginRegistry::LoadLocked(const PluginTypeInfo& info) {
-  if (auto it = _loaded.find(info.libraryPath); it != _loaded.end()) return it->second;
+Expected<const PluginApi*> PluginRegistry::Load(const PluginTypeInfo& info) {
+  {
+    std::lock_guard lock(_mutex);
+    if (auto it = _loaded.find(info.libraryPath); it != _loaded.end()) return it->second;
+  }
+  // Opened without the registry's lock: one plugin's libraries loading (OpenImageIO's take
+  // ~0.35 s) must not stall another thread's lookups. The dynamic loader serializes the
+  // loads themselves, and a library opened by two threads is one handle.
   std::error_code ec;
   if (!fs::exists(info.libraryPath, ec)) {
     return MakeError(ErrorCode::LibraryLoad, "plugin library '" + info.libraryPath + "' does not exist", info.manifestPath);
@@ -218,8 +224,15 @@ Expected<const PluginApi*> PluginRegistry::LoadLocked(const PluginTypeInfo& info
                          ", this host needs " + std::to_string(kPluginInterfaceVersion), info.manifestPath);
   }
   // The handle is kept open for the life of the process: delegates' vtables live there.
-  _loaded[info.libraryPath] = api;
-  return api;
+  std::lock_guard lock(_mutex);
+  return _loaded.emplace(info.libraryPath, api).first->second;
+}
+
+Expected<PluginTypeInfo> PluginRegistry::Find(const Token& typeName) const {
+  std::lock_guard lock(_mutex);
+  const PluginTypeInfo* info = FindLocked(typeName);
+  if (!info) return MakeError(ErrorCode::PluginNotFound, "no plugin declares type '" + typeName.GetString() + "'");
+  return *info;
 }
 
 bool PluginRegistry::IsLoaded(const Token& typeName) const {
@@ -229,10 +242,10 @@ bool PluginRegistry::IsLoaded(const Token& typeName) const {
 }
 
 Expected<std::unique_ptr<SceneDelegate>> PluginRegistry::CreateSceneDelegate(const Token& typeName) {
-  std::lock_guard lock(_mutex);
-  const PluginTypeInfo* info = FindLocked(typeName);
-  if (!info) return MakeError(ErrorCode::PluginNotFound, "no plugin declares type '" + typeName.GetString() + "'");
-  auto api = LoadLocked(*info);
+  auto found = Find(typeName);
+  if (!found) return found.error();
+  const PluginTypeInfo* info = &*found;
+  auto api = Load(*info);
   if (!api) return api.error();
   if (!(*api)->createSceneDelegate) {
     return MakeError(ErrorCode::MissingEntryPoint, "plugin '" + info->pluginName + "' provides no scene delegates", info->manifestPath);
@@ -243,10 +256,10 @@ Expected<std::unique_ptr<SceneDelegate>> PluginRegistry::CreateSceneDelegate(con
 }
 
 Expected<std::unique_ptr<RenderDelegate>> PluginRegistry::CreateRenderDelegate(const Token& typeName) {
-  std::lock_guard lock(_mutex);
-  const PluginTypeInfo* info = FindLocked(typeName);
-  if (!info) return MakeError(ErrorCode::PluginNotFound, "no plugin declares type '" + typeName.GetString() + "'");
-  auto api = LoadLocked(*info);
+  auto found = Find(typeName);
+  if (!found) return found.error();
+  const PluginTypeInfo* info = &*found;
+  auto api = Load(*info);
   if (!api) return api.error();
   if (!(*api)->createRenderDelegate) {
     return MakeError(ErrorCode::MissingEntryPoint, "plugin '" + info->pluginName + "' provides no render delegates", info->manifestPath);
@@ -255,5 +268,36 @@ Expected<std::unique_ptr<RenderDelegate>> PluginRegistry::CreateRenderDelegate(c
   if (!d) return MakeError(ErrorCode::PluginNotFound, "plugin '" + info->pluginName + "' cannot create '" + typeName.GetString() + "'", info->manifestPath);
   return d;
 }
+
+Expected<ImageCodec*> PluginRegistry::GetImageCodec() {
+  if (ImageCodec* made = _imageCodecReady.load(std::memory_order_acquire)) return made;
+  std::lock_guard codecLock(_imageCodecMutex);  // one thread creates it; the others wait for it
+  if (_imageCodec) return _imageCodec.get();
+  if (_imageCodecError) return *_imageCodecError;  // asked once: no retry per image
+  auto fail = [&](Error e) -> Expected<ImageCodec*> {
+    _imageCodecError = e;
+    return e;
+  };
+  auto types = GetTypesDerivedFrom(kImageCodecBase);
+  if (types.empty()) {
+    return fail(MakeError(ErrorCode::PluginNotFound, "no image codec plugin (reading or writing images needs one) in " +
+                                                         SearchedWhere(_searchPaths, _manifestErrors) + " (no plugInfo.json declares it)"));
+  }
+  const PluginTypeInfo& best = types.front();
+  auto api = Load(best);
+  if (!api) return fail(api.error());
+  if (!(*api)->createImageCodec) {
+    return fail(MakeError(ErrorCode::MissingEntryPoint, "plugin '" + best.pluginName + "' provides no image codecs", best.manifestPath));
+  }
+  _imageCodec = (*api)->createImageCodec(best.typeName.GetText());
+  if (!_imageCodec) {
+    return fail(MakeError(ErrorCode::PluginNotFound, "plugin '" + best.pluginName + "' cannot create '" + best.typeName.GetString() + "'",
+                          best.manifestPath));
+  }
+  _imageCodecReady.store(_imageCodec.get(), std::memory_order_release);
+  return _imageCodec.get();
+}
+
+bool PluginRegistry::HasImageCodec() const { return _imageCodecReady.load(std::memory_order_acquire) != nullptr; }
 
 }  // namespace hdgltf

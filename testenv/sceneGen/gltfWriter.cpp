@@ -11,7 +11,7 @@
 
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
-#include <OpenImageIO/imageio.h>
+#include "hdgltf/schema/pluginRegistry.h"
 #include <unistd.h>
 
 namespace hdgltf::scenegen {
@@ -201,11 +201,14 @@ std::vector<std::uint8_t> EncodePng(const Rgba8Image& image) {
   const std::string path = std::string(tmpl) + ".png";
   std::rename(tmpl, path.c_str());
   std::vector<std::uint8_t> bytes;
-  auto out = OIIO::ImageOutput::create(path);
-  if (out) {
-    OIIO::ImageSpec spec(image.width, image.height, 4, OIIO::TypeDesc::UINT8);
-    spec.attribute("oiio:UnassociatedAlpha", 1);  // straight alpha, written as given
-    if (out->open(path, spec) && out->write_image(OIIO::TypeDesc::UINT8, image.pixels.data()) && out->close()) {
+  // Encoded by the image codec plugin (hdOiio), which the registry loads on first use.
+  if (auto codec = PluginRegistry::GetInstance().GetImageCodec()) {
+    ImageWriteSpec spec;
+    spec.width = image.width;
+    spec.height = image.height;
+    spec.channels = 4;
+    spec.straightAlpha = true;  // written as given
+    if ((*codec)->WriteFile(path, spec, image.pixels.data())) {
       std::ifstream in(path, std::ios::binary);
       bytes.assign(std::istreambuf_iterator<char>(in), {});
     }

@@ -46,6 +46,10 @@ check time_negative expect_exit 2 "" "$hdgltf" render --time -1 -o "$work/x.png"
 # 5b. info and validate read scenes without rendering; a batch never stops at a bad file.
 check info_json bash -c "'$hdgltf' info '$work/quad.gltf' --json | grep -q '\"texturesToDecode\"' && '$hdgltf' info '$work/quad.gltf' --json | grep -q 'srgb_texture'"
 check validate_ok expect_exit 0 "" "$hdgltf" validate "$work/quad.gltf"
+# The image codec (OpenImageIO and its ~250 libraries) loads only where an image is decoded,
+# read or written: not for info on a textured scene, but for a render's output.
+check codec_not_loaded_by_info bash -c "! (LD_DEBUG=files '$hdgltf' info '$work/quad.gltf' 2>&1 >/dev/null | grep -q 'file=libOpenImageIO')"
+check codec_loaded_to_write bash -c "LD_DEBUG=files '$hdgltf' render '$work/quad.gltf' -o '$work/codec.png' --width 16 --height 16 -q 2>&1 | grep -q 'file=libOpenImageIO'"
 check validate_bad expect_exit 1 "" "$hdgltf" validate "$work/badmesh.gltf"
 mkdir -p "$work/batch/sub"; cp "$work/quad.gltf" "$work/quad.bin" "$work"/quad_*.png "$work/batch/"; cp "$work/badmesh.gltf" "$work/batch/sub/"
 check validate_batch bash -c "'$hdgltf' validate '$work/batch' -j 2 > '$work/batch.log'; [ \$? -eq 1 ] && grep -q '2 files, 1 valid, 1 invalid' '$work/batch.log' && grep -q 'badmesh.gltf: /nodes/0/mesh' '$work/batch.log'"

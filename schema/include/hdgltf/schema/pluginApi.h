@@ -14,9 +14,10 @@ namespace hdgltf {
 
 class SceneDelegate;
 class RenderDelegate;
+class ImageCodec;
 
 /// Bump whenever SceneDelegate, RenderDelegate, prim or PluginApi layouts change.
-inline constexpr std::uint32_t kPluginInterfaceVersion = 2;  // 2: ValueArray views, instancing, posing
+inline constexpr std::uint32_t kPluginInterfaceVersion = 3;  // 2: ValueArray views, instancing, posing; 3: image codecs
 inline constexpr const char* kPluginEntryPointName = "HdGltfGetPluginApi";
 
 struct PluginApi {
@@ -26,6 +27,8 @@ struct PluginApi {
   std::unique_ptr<SceneDelegate> (*createSceneDelegate)(const char* typeName);
   /// Creates the render delegate type named in the manifest; nullptr if not provided.
   std::unique_ptr<RenderDelegate> (*createRenderDelegate)(const char* typeName);
+  /// Creates the image codec type named in the manifest; nullptr if not provided.
+  std::unique_ptr<ImageCodec> (*createImageCodec)(const char* typeName) = nullptr;
 };
 
 using PluginEntryPoint = const PluginApi* (*)();

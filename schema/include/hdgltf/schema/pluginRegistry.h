@@ -9,13 +9,17 @@
 //     "Info":{"Types":{"GltfSceneDelegate":{"bases":["SceneDelegatePlugin"],"priority":10,
 //       "displayName":"glTF 2.0","fileExtensions":["gltf","glb"]}}}}]}
 // LibraryPath is relative to the manifest's directory unless absolute.
-// Thread safety: all methods lock; created delegates are independent objects.
+// Thread safety: all methods lock (a plugin library loads outside the lock); created delegates
+// are independent objects; the image codec is shared and thread-safe.
+#include <atomic>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "hdgltf/schema/imageCodec.h"
 #include "hdgltf/schema/pluginApi.h"
 #include "hdgltf/schema/renderDelegate.h"
 #include "hdgltf/schema/result.h"
@@ -39,6 +43,7 @@ class HDGLTF_API PluginRegistry {
  public:
   static inline const Token kSceneDelegateBase{"SceneDelegatePlugin"};
   static inline const Token kRenderDelegateBase{"RenderDelegatePlugin"};
+  static inline const Token kImageCodecBase{"ImageCodecPlugin"};
 
   /// A registry over explicit search entries (tests, embedding hosts).
   explicit PluginRegistry(std::vector<std::string> searchPaths);
@@ -65,19 +70,29 @@ class HDGLTF_API PluginRegistry {
   /// Loads the plugin's library if needed and creates the delegate. Errors name the file.
   Expected<std::unique_ptr<SceneDelegate>> CreateSceneDelegate(const Token& typeName);
   Expected<std::unique_ptr<RenderDelegate>> CreateRenderDelegate(const Token& typeName);
+  /// The highest-priority image codec (imageCodec.h), its library loaded and the codec
+  /// created on the first call; later calls return the same codec (or the same error).
+  Expected<ImageCodec*> GetImageCodec();
+  /// Whether GetImageCodec has created the codec (laziness tests).
+  bool HasImageCodec() const;
   /// Whether the library providing `typeName` has been dlopened (laziness tests).
   bool IsLoaded(const Token& typeName) const;
 
  private:
   void Scan();
   void ScanManifest(const std::string& manifestPath);
-  Expected<const PluginApi*> LoadLocked(const PluginTypeInfo& info);
+  Expected<const PluginApi*> Load(const PluginTypeInfo& info);
+  Expected<PluginTypeInfo> Find(const Token& typeName) const;
   const PluginTypeInfo* FindLocked(const Token& typeName) const;
 
   std::vector<std::string> _searchPaths;
   std::vector<PluginTypeInfo> _types;
   std::vector<Error> _manifestErrors;
   std::map<std::string, const PluginApi*> _loaded;  // by library path
+  std::mutex _imageCodecMutex;  // held while the codec's library loads
+  std::unique_ptr<ImageCodec> _imageCodec;
+  std::atomic<ImageCodec*> _imageCodecReady{nullptr};
+  std::optional<Error> _imageCodecError;
   mutable std::mutex _mutex;
 };
 
