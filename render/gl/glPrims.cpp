@@ -98,14 +98,14 @@ void GlMesh::Sync(SceneDelegate* delegate, RenderParam* renderParam, DirtyBits* 
   const auto& pv = PrimvarTokens();
   const DirtyBits bits = *dirtyBits;
   if ((bits & B::DirtyTopology) && _kind == PrimitiveKind::Lines) {
-    _curves = delegate->GetBasisCurvesTopology(id);
+    EnsureControl().curves = delegate->GetBasisCurvesTopology(id);
     _geometryDirty = true;
   }
   if ((bits & (B::DirtyTopology | B::DirtySubdivTags)) && _kind == PrimitiveKind::Triangles) {
-    _controlTopology = delegate->GetMeshTopology(id);
-    _controlTopology.subdivTags = delegate->GetSubdivTags(id);
-    _controlTopologyKept = true;
-    _leftHanded = _controlTopology.orientation == Orientation::LeftHanded;
+    Control& control = EnsureControl();
+    control.topology = delegate->GetMeshTopology(id);
+    control.topology.subdivTags = delegate->GetSubdivTags(id);
+    _leftHanded = control.topology.orientation == Orientation::LeftHanded;
     _geometryDirty = true;
   }
   if (bits & B::DirtyDisplayStyle) {
@@ -143,24 +143,25 @@ void GlMesh::Sync(SceneDelegate* delegate, RenderParam* renderParam, DirtyBits* 
   if (bits & B::DirtyMaterialId) _materialId = delegate->GetMaterialId(id);
   if (bits & B::DirtyPrimID) _primId = delegate->GetPrimId(id);
   if (_geometryDirty && _kind == PrimitiveKind::Lines) {
-    _indices = _curves.LineSegments(_points.size());
+    _indices = EnsureControl().curves.LineSegments(_points.size());
   } else if (_geometryDirty && _kind == PrimitiveKind::Points) {
     _indices.resize(_points.size());
     for (std::size_t i = 0; i < _indices.size(); ++i) _indices[i] = std::uint32_t(i);
   } else if (_geometryDirty) {
-    if (!_controlTopologyKept) {  // dropped after the last triangulation (no subdivision)
-      _controlTopology = delegate->GetMeshTopology(id);
-      _controlTopology.subdivTags = delegate->GetSubdivTags(id);
-      _controlTopologyKept = true;
+    if (!_control) {  // dropped after the last triangulation (no subdivision)
+      Control& control = EnsureControl();
+      control.topology = delegate->GetMeshTopology(id);
+      control.topology.subdivTags = delegate->GetSubdivTags(id);
     }
-    _indices = _controlTopology.Triangulate();
-    _refineWarning.clear();
+    Control& control = *_control;
+    _indices = control.topology.Triangulate();
+    control.refineWarning.clear();
     // Refine on this worker thread (CPU, OpenSubdiv) only when the mesh asks for it; the
     // refiner and stencils are shared through the cache, so moving points reuses them.
     auto* param = static_cast<GlRenderParam*>(renderParam);
-    if (_controlTopology.scheme != SubdivisionScheme::None && _refineLevel > 0 && param && param->subdivision) {
+    if (control.topology.scheme != SubdivisionScheme::None && _refineLevel > 0 && param && param->subdivision) {
       osd::SubdivInput in;
-      in.topology = _controlTopology;
+      in.topology = control.topology;
       in.level = _refineLevel;
       in.points = _points;
       for (const auto& st : _st) {
@@ -179,7 +180,7 @@ void GlMesh::Sync(SceneDelegate* delegate, RenderParam* renderParam, DirtyBits* 
         _color0 = refined->color0.empty() ? ValueArray<glm::vec4>() : ValueArray<glm::vec4>(std::move(refined->color0));
         _indices = std::move(refined->triangles);
       } else {
-        _refineWarning = id.GetString() + ": " + refined.error().message + "; drawn unrefined";
+        control.refineWarning = id.GetString() + ": " + refined.error().message + "; drawn unrefined";
       }
     }
   }
@@ -205,10 +206,7 @@ void GlMesh::Sync(SceneDelegate* delegate, RenderParam* renderParam, DirtyBits* 
     _indices.swap(safe);
     _indicesInGeometry = false;
     // Meshes drawn without subdivision need their control topology only to triangulate.
-    if (_kind == PrimitiveKind::Triangles && _controlTopology.scheme == SubdivisionScheme::None) {
-      _controlTopology = MeshTopology();
-      _controlTopologyKept = false;
-    }
+    if (_kind == PrimitiveKind::Triangles && _control && _control->topology.scheme == SubdivisionScheme::None) _control.reset();
   }
   *dirtyBits = 0;
 }

@@ -467,7 +467,7 @@ void GlRenderDelegate::CommitResources(RenderIndex& index) {
       lastMaterialId = m->_materialId;
     }
     const GlMaterial& material = *lastMaterial;
-    if (!m->_refineWarning.empty()) ReportError(std::exchange(m->_refineWarning, std::string()));
+    if (m->_control && !m->_control->refineWarning.empty()) ReportError(std::exchange(m->_control->refineWarning, std::string()));
     UploadMesh(*m, material);
     ProgramFor(material, *m);  // compile now, not mid-pass
   }

@@ -136,13 +136,22 @@ class GlMesh : public Rprim {
   PrimPath _materialId;
   int _primId = 0;
   bool _geometryDirty = true;
-  // Subdivision: the control mesh and what refinement last made of it.
-  MeshTopology _controlTopology;  // kept only for subdivision meshes (others re-fetch it)
-  bool _controlTopologyKept = false;
-  BasisCurvesTopology _curves;
+  // The control mesh (triangles: until triangulated, kept only for subdivision meshes, which
+  // refine from it; lines: their curve topology) and what refinement last said of it. Held
+  // apart so that the common prim, a triangle mesh drawn as authored, costs ~290 bytes less
+  // (200,000 of them: 57 MiB of pages not faulted in).
+  struct Control {
+    MeshTopology topology;
+    BasisCurvesTopology curves;
+    std::string refineWarning;
+  };
+  std::unique_ptr<Control> _control;
+  Control& EnsureControl() {
+    if (!_control) _control = std::make_unique<Control>();
+    return *_control;
+  }
   int _refineLevel = 0;
   bool _adaptive = false;
-  std::string _refineWarning;
   // GPU state: shared with every prim of identical content (glGeometry.h).
   std::shared_ptr<GlGeometry> _geometry;
   std::uint32_t _uploadedBits = ~0u;  // EffectiveFeatures bits of the last upload
