@@ -1,6 +1,7 @@
 #include "host.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <future>
@@ -87,18 +88,19 @@ Expected<void> Host::OpenForRender(const SceneSource& source, const SceneLoadOpt
   // A new delegate is made and prepared on another thread while the scene loads on this one
   // (whose heap the scene's many small allocations stay in); PrefetchResources leaves its GL
   // context current nowhere, so this thread takes it over. A delegate this host has already
-  // is prepared here, before the load. The image codec, which the output needs, is loaded
-  // on the other thread after the delegate (both take the dynamic loader's lock): errors
+  // is prepared here, before the load. The image codec, which the output needs, is loaded by
+  // whichever thread is free first: the delegate's, if the scene is still loading when the
+  // delegate is ready (a large scene), else this one once the scene is in (a small scene;
+  // its allocations then go to the main heap's huge pages, not a thread arena). Its errors
   // are left for the write to report.
   PluginRegistry& images = PluginRegistry::GetInstance();  // the registry image I/O uses
   const bool loadCodec = writesImages && !images.HasImageCodec();
+  std::atomic<bool> sceneIn{false};
   std::future<std::unique_ptr<RenderDelegate>> made;
-  std::future<void> codec;
   if (!_renderer) {
-    made = std::async(std::launch::async, [this, &render, loadCodec, &images] {
+    made = std::async(std::launch::async, [this, &render, loadCodec, &images, &sceneIn] {
       std::unique_ptr<RenderDelegate> delegate;
-      auto type = _registry.FindRenderDelegate(std::string());
-      if (type) {
+      if (auto type = _registry.FindRenderDelegate(std::string())) {
         auto created = _registry.CreateRenderDelegate(type->typeName);
         if (created && (*created)->Initialize()) {
           delegate = std::move(*created);
@@ -106,17 +108,17 @@ Expected<void> Host::OpenForRender(const SceneSource& source, const SceneLoadOpt
           delegate->PrefetchResources();
         }
       }
-      if (loadCodec) (void)images.GetImageCodec();
+      if (loadCodec && !sceneIn.load()) (void)images.GetImageCodec();
       return delegate;
     });
   } else {
-    if (loadCodec) codec = std::async(std::launch::async, [&images] { (void)images.GetImageCodec(); });
     ApplyRenderSettings(*_renderer, render);
     _renderer->PrefetchResources();
   }
   auto loaded = LoadScene(source, options);
+  sceneIn.store(true);
+  if (loadCodec && loaded) (void)images.GetImageCodec();  // or wait for the delegate's thread loading it
   if (made.valid()) _renderer = made.get();
-  if (codec.valid()) codec.get();
   if (!loaded) return loaded.error();
   _scene = std::move(loaded->first);
   _sceneType = loaded->second;
