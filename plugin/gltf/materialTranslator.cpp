@@ -1,5 +1,7 @@
 #include "materialTranslator.h"
 
+#include <algorithm>
+
 #include <tiny_gltf.h>
 
 #include "hdgltf/schema/tokens.h"
@@ -133,9 +135,13 @@ class MetallicRoughnessTranslator : public MaterialTranslator {
       node.inputConnections[input] = {MaterialConnection{up, output}};
     };
     const auto& cs = ColorSpaceTokens();
+    // KHR_materials_pbrSpecularGlossiness replaces the metallic-roughness inputs (a client
+    // that supports it renders with it, the extension's best practices): TranslateSpecGloss.
+    const auto sgIt = m.extensions.find("KHR_materials_pbrSpecularGlossiness");
+    const bool specGloss = sgIt != m.extensions.end() && sgIt->second.IsObject();
 
     // Base color: factor × texture (sRGB) × COLOR_0 (glTF §3.9.2).
-    if (pbr.baseColorTexture.index >= 0) {
+    if (pbr.baseColorTexture.index >= 0 && !specGloss) {
       const PrimPath tex = addTexture("base_color_texture", n.gltf_colorimage, Ref(pbr.baseColorTexture), cs.srgb_texture,
                                       mptr + "/pbrMetallicRoughness/baseColorTexture");
       if (!tex.IsEmpty()) {
@@ -153,7 +159,7 @@ class MetallicRoughnessTranslator : public MaterialTranslator {
     s.parameters[in.roughness] = float(pbr.roughnessFactor);
 
     // metallicRoughness: roughness = G, metallic = B, each times its factor (§3.9.2).
-    if (pbr.metallicRoughnessTexture.index >= 0) {
+    if (pbr.metallicRoughnessTexture.index >= 0 && !specGloss) {
       const PrimPath tex = addTexture("metallic_roughness_texture", n.gltf_image_vector3, Ref(pbr.metallicRoughnessTexture), cs.raw,
                                       mptr + "/pbrMetallicRoughness/metallicRoughnessTexture");
       if (!tex.IsEmpty()) {
@@ -175,6 +181,100 @@ class MetallicRoughnessTranslator : public MaterialTranslator {
           connect(net.nodes[mul], in.in1, ex, in.out);
           connect(net.nodes[surfacePath], c.input, mul, in.out);
           net.nodes[surfacePath].parameters.erase(c.input);
+        }
+      }
+    }
+
+    if (specGloss) {
+      // The extension's BRDF inputs c_diff = diffuse.rgb (1 - max(F0)), F0 = specular and
+      // alpha = (1 - glossiness)^2, as the surface's dielectric: metallic 0, specular weight 1
+      // (f90 = 1), IOR 1.5 and specular_color = F0 / 0.04, so that min(0.04 specular_color, 1)
+      // = F0 (exact in float: 0.2f^2 * 25 rounds to 1), roughness = 1 - glossiness. Both
+      // textures are sRGB in RGB; the glossiness in A is linear, as is diffuse alpha.
+      const tinygltf::Value& sg = sgIt->second;
+      const std::string sgPtr = mptr + "/extensions/KHR_materials_pbrSpecularGlossiness";
+      auto number = [](const tinygltf::Value& v, float fallback) { return v.IsNumber() ? float(v.GetNumberAsDouble()) : fallback; };
+      glm::vec4 diffuse(1.0f);
+      glm::vec3 specular(1.0f);
+      const tinygltf::Value& df = sg.Get("diffuseFactor");
+      for (int i = 0; i < 4 && df.IsArray() && df.ArrayLen() == 4; ++i) diffuse[i] = number(df.Get(i), 1.0f);
+      const tinygltf::Value& sf = sg.Get("specularFactor");
+      for (int i = 0; i < 3 && sf.IsArray() && sf.ArrayLen() == 3; ++i) specular[i] = number(sf.Get(i), 1.0f);
+      const float glossiness = number(sg.Get("glossinessFactor"), 1.0f);
+      constexpr float kF0ToSpecularColor = 25.0f;  // 1 / ((1.5 - 1) / (1.5 + 1))^2
+      auto node = [&](const char* name, const Token& type) {
+        const PrimPath p = path.AppendChild(name);
+        net.nodes[p].nodeTypeId = type;
+        return p;
+      };
+      PrimPath sgTex, diffuseTex;
+      if (TexRef ref = Ref(sg.Get("specularGlossinessTexture")); ref.index >= 0) {
+        sgTex = addTexture("specular_glossiness_texture", n.gltf_colorimage, ref, cs.srgb_texture, sgPtr + "/specularGlossinessTexture");
+        if (!sgTex.IsEmpty()) net.nodes[sgTex].parameters[in.color] = glm::vec4(specular, glossiness);
+      }
+      if (TexRef ref = Ref(sg.Get("diffuseTexture")); ref.index >= 0) {
+        diffuseTex = addTexture("diffuse_texture", n.gltf_colorimage, ref, cs.srgb_texture, sgPtr + "/diffuseTexture");
+      }
+      MaterialNode& sgSurface = net.nodes[surfacePath];
+      for (const Token& input : {in.base_color, in.alpha, in.roughness, in.specular_color}) sgSurface.parameters.erase(input);
+      sgSurface.parameters[in.metallic] = 0.0f;
+      sgSurface.parameters[in.specular] = 1.0f;
+      sgSurface.parameters[in.ior] = 1.5f;
+      if (sgTex.IsEmpty()) {
+        // Factors only: every input is a constant, (1 - max(F0)) folded into the diffuse factor.
+        const float keep = 1.0f - std::max(specular.x, std::max(specular.y, specular.z));
+        const glm::vec4 base(glm::vec3(diffuse) * keep, diffuse.a);
+        if (!diffuseTex.IsEmpty()) {
+          net.nodes[diffuseTex].parameters[in.color] = base;
+          connect(net.nodes[surfacePath], in.base_color, diffuseTex, in.outcolor);
+          connect(net.nodes[surfacePath], in.alpha, diffuseTex, in.outa);
+        } else {
+          net.nodes[surfacePath].parameters[in.base_color] = glm::vec3(base);
+          net.nodes[surfacePath].parameters[in.alpha] = base.a;
+        }
+        net.nodes[surfacePath].parameters[in.specular_color] = specular * kF0ToSpecularColor;
+        net.nodes[surfacePath].parameters[in.roughness] = 1.0f - glossiness;
+      } else {
+        // Per texel: F0 = specularFactor x texel.rgb, the diffuse kept 1 - max(F0), the
+        // roughness 1 - glossinessFactor x texel.a.
+        PrimPath channel[3];
+        for (int i = 0; i < 3; ++i) {
+          channel[i] = node(("specular_channel" + std::to_string(i)).c_str(), n.extract_color3);
+          net.nodes[channel[i]].parameters[in.index] = i;
+          connect(net.nodes[channel[i]], in.in, sgTex, in.outcolor);
+        }
+        const PrimPath max01 = node("specular_max01", n.max_float), maxAll = node("specular_max", n.max_float);
+        connect(net.nodes[max01], in.in1, channel[0], in.out);
+        connect(net.nodes[max01], in.in2, channel[1], in.out);
+        connect(net.nodes[maxAll], in.in1, max01, in.out);
+        connect(net.nodes[maxAll], in.in2, channel[2], in.out);
+        const PrimPath keep = node("diffuse_kept", n.subtract_float);
+        net.nodes[keep].parameters[in.in1] = 1.0f;
+        connect(net.nodes[keep], in.in2, maxAll, in.out);
+        const PrimPath base = node("diffuse_times_kept", n.multiply_color3FA);
+        connect(net.nodes[base], in.in2, keep, in.out);
+        if (!diffuseTex.IsEmpty()) {
+          net.nodes[diffuseTex].parameters[in.color] = diffuse;
+          connect(net.nodes[base], in.in1, diffuseTex, in.outcolor);
+          connect(net.nodes[surfacePath], in.alpha, diffuseTex, in.outa);
+        } else {
+          net.nodes[base].parameters[in.in1] = glm::vec3(diffuse);
+          net.nodes[surfacePath].parameters[in.alpha] = diffuse.a;
+        }
+        connect(net.nodes[surfacePath], in.base_color, base, in.out);
+        const PrimPath f0 = node("specular_f0", n.multiply_color3FA);
+        connect(net.nodes[f0], in.in1, sgTex, in.outcolor);
+        net.nodes[f0].parameters[in.in2] = kF0ToSpecularColor;
+        connect(net.nodes[surfacePath], in.specular_color, f0, in.out);
+        const PrimPath rough = node("roughness_from_glossiness", n.subtract_float);
+        net.nodes[rough].parameters[in.in1] = 1.0f;
+        connect(net.nodes[rough], in.in2, sgTex, in.outa);
+        connect(net.nodes[surfacePath], in.roughness, rough, in.out);
+      }
+      for (const char* excluded : {"KHR_materials_specular", "KHR_materials_ior"}) {
+        if (m.extensions.count(excluded)) {
+          diagnostics.push_back({Severity::Warning, std::string(excluded) + " is ignored beside KHR_materials_pbrSpecularGlossiness, which sets F0 itself",
+                                 _file, mptr + "/extensions/" + excluded});
         }
       }
     }
@@ -256,13 +356,13 @@ class MetallicRoughnessTranslator : public MaterialTranslator {
       }
     };
     // KHR_materials_ior: the dielectric F0 = ((ior - 1) / (ior + 1))^2.
-    if (auto it = m.extensions.find("KHR_materials_ior"); it != m.extensions.end()) {
+    if (auto it = m.extensions.find("KHR_materials_ior"); it != m.extensions.end() && !specGloss) {
       const tinygltf::Value& v = it->second.Get("ior");
       if (v.IsNumber()) surf.parameters[in.ior] = float(v.GetNumberAsDouble());
     }
     // KHR_materials_specular: weight = specularFactor * specularTexture.a (raw); F0 color =
     // specularColorFactor * specularColorTexture.rgb (sRGB).
-    if (auto it = m.extensions.find("KHR_materials_specular"); it != m.extensions.end()) {
+    if (auto it = m.extensions.find("KHR_materials_specular"); it != m.extensions.end() && !specGloss) {
       const std::string extPtr = mptr + "/extensions/KHR_materials_specular";
       factorTimesTexture(it->second, extPtr, "specularFactor", 1.0f, "specularTexture", 3, in.specular);
       colorTimesTexture(it->second, extPtr, "specularColorFactor", glm::vec3(1.0f), "specularColorTexture", in.specular_color);

@@ -375,6 +375,16 @@ class Emitter {
       const int index = AsInt(Structural(k, n, def, in.index), 0);
       if (index < 0 || index > 2) return Fail("node " + _pathOf[k].GetString() + ": extract index outside 0..2");
       c << "  float " << K << "out = (" << In(k, n, def, in.in) << ")[" << index << "];\n";
+    } else if (type == types.extract_color3) {
+      const int index = AsInt(Structural(k, n, def, in.index), 0);
+      if (index < 0 || index > 2) return Fail("node " + _pathOf[k].GetString() + ": extract index outside 0..2");
+      c << "  float " << K << "out = (" << In(k, n, def, in.in) << ")[" << index << "];\n";
+    } else if (type == types.multiply_color3FA) {
+      c << "  vec3 " << K << "out = " << In(k, n, def, in.in1) << " * " << In(k, n, def, in.in2) << ";\n";
+    } else if (type == types.subtract_float) {
+      c << "  float " << K << "out = " << In(k, n, def, in.in1) << " - " << In(k, n, def, in.in2) << ";\n";
+    } else if (type == types.max_float) {
+      c << "  float " << K << "out = max(" << In(k, n, def, in.in1) << ", " << In(k, n, def, in.in2) << ");\n";
     } else if (type == types.multiply_float) {
       c << "  float " << K << "out = " << In(k, n, def, in.in1) << " * " << In(k, n, def, in.in2) << ";\n";
     } else if (type == types.multiply_color3) {

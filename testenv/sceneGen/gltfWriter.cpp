@@ -621,6 +621,42 @@ GltfWriter BuildSheenScene() {
   return w;
 }
 
+GltfWriter BuildSpecularGlossinessScene() {
+  GltfWriter w;
+  const int sphere = w.AddGeometry(MakeUvSphere(64, 32, 0.45f));
+  // Checkers: diffuse (sRGB) orange / pale blue; specular-glossiness (sRGB RGB, linear A)
+  // dull grey (glossiness 0.3) / bright gold (glossiness 0.9).
+  const int diffuseTex = w.AddTexture(w.AddImage(MakeChecker(64, 8, {230, 120, 40, 255}, {150, 180, 230, 255}), "sg_diffuse"));
+  const int sgTex = w.AddTexture(w.AddImage(MakeChecker(64, 8, {60, 60, 60, 77}, {255, 196, 100, 230}), "sg_specular_glossiness"));
+  struct Sphere {
+    const char* name;
+    nlohmann::json sg;
+  };
+  const Sphere spheres[] = {
+      {"plastic", {{"diffuseFactor", {0.8, 0.1, 0.1, 1.0}}, {"specularFactor", {0.04, 0.04, 0.04}}, {"glossinessFactor", 0.7}}},
+      {"gold", {{"diffuseFactor", {0.0, 0.0, 0.0, 1.0}}, {"specularFactor", {1.0, 0.766, 0.336}}, {"glossinessFactor", 0.8}}},
+      {"tinted", {{"diffuseFactor", {0.2, 0.3, 0.8, 1.0}}, {"specularFactor", {0.5, 0.3, 0.1}}, {"glossinessFactor", 0.5}}},
+      {"rough", {{"diffuseFactor", {0.5, 0.5, 0.5, 1.0}}, {"specularFactor", {0.2, 0.2, 0.2}}, {"glossinessFactor", 0.1}}},
+      {"diffuse_texture", {{"diffuseTexture", {{"index", diffuseTex}}}, {"specularFactor", {0.05, 0.05, 0.05}}, {"glossinessFactor", 0.6}}},
+      {"sg_texture", {{"diffuseFactor", {0.3, 0.3, 0.3, 1.0}}, {"specularGlossinessTexture", {{"index", sgTex}}}}},
+      {"both_textures", {{"diffuseTexture", {{"index", diffuseTex}}}, {"specularGlossinessTexture", {{"index", sgTex}}}}},
+      {"both_scaled", {{"diffuseTexture", {{"index", diffuseTex}}}, {"diffuseFactor", {1.0, 1.0, 1.0, 1.0}},
+                       {"specularGlossinessTexture", {{"index", sgTex}}}, {"specularFactor", {0.5, 0.5, 0.5}}, {"glossinessFactor", 0.8}}}};
+  for (int k = 0; k < 8; ++k) {
+    nlohmann::json material;
+    material["name"] = spheres[k].name;
+    material["extensions"]["KHR_materials_pbrSpecularGlossiness"] = spheres[k].sg;
+    nlohmann::json node;
+    node["name"] = std::string("sphere_") + spheres[k].name;
+    node["mesh"] = w.AddMesh(sphere, w.AddMaterial(material));
+    node["translation"] = {(k % 4 - 1.5) * 1.0, (0.5 - k / 4) * 1.0, 0.0};
+    w.AddRootNode(node);
+  }
+  w.Json()["extensionsUsed"] = {"KHR_materials_pbrSpecularGlossiness"};
+  w.Json()["extensionsRequired"] = {"KHR_materials_pbrSpecularGlossiness"};
+  return w;
+}
+
 GltfWriter BuildSphereGridScene() {
   GltfWriter w;
   const int sphere = w.AddGeometry(MakeUvSphere(48, 24, 0.4f));

@@ -125,6 +125,10 @@ GltfWriter BuildMaterialVariantsScene();
 /// dark blue base without sheen, the same base under a white sheen, under a pink sheen, and a
 /// gold metal under a pale blue sheen.
 GltfWriter BuildSheenScene();
+/// KHR_materials_pbrSpecularGlossiness (required): 2 x 4 spheres; top row factors only
+/// (plastic, gold, a tinted specular, a rough grey), bottom row textured (a diffuse checker,
+/// a specular-glossiness checker, both, both under factors).
+GltfWriter BuildSpecularGlossinessScene();
 /// Two quads seen from behind: single-sided (culled, invisible) left, doubleSided right
 /// (drawn, lit with the reversed normal).
 GltfWriter BuildDoubleSidedScene();

@@ -177,6 +177,9 @@ std::vector<MaterialNetwork> TranslatedNetworks() {
       {{"emissiveFactor", {1, 1, 1}}, {"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", 4.0}}}}}},
       {{"extensions", {{"KHR_materials_sheen", {{"sheenColorFactor", {1.0, 0.5, 0.2}}, {"sheenColorTexture", t}, {"sheenRoughnessTexture", t}}}}}},
       {{"extensions", {{"KHR_materials_sheen", {{"sheenColorFactor", {1.0, 1.0, 1.0}}}}, {"KHR_materials_clearcoat", {{"clearcoatFactor", 1.0}}}}}},
+      // KHR_materials_pbrSpecularGlossiness: factors only, and both textures (the math nodes).
+      {{"extensions", {{"KHR_materials_pbrSpecularGlossiness", {{"specularFactor", {0.5, 0.3, 0.1}}, {"glossinessFactor", 0.4}}}}}},
+      {{"extensions", {{"KHR_materials_pbrSpecularGlossiness", {{"diffuseTexture", t}, {"specularGlossinessTexture", xf}}}}}},
   };
   const int geo = w.AddGeometry(scenegen::MakePlane(1.0f, 1.0f));
   for (const json& m : materials) w.AddRootNode({{"mesh", w.AddMesh(geo, w.AddMaterial(m))}});
@@ -197,7 +200,7 @@ std::vector<MaterialNetwork> TranslatedNetworks() {
 TEST(ShaderGen, EveryFeatureKeyValidatesWithGlslang) {
   if (!HaveValidator()) GTEST_SKIP() << "glslangValidator not installed (testenv/setup.sh installs glslang-tools)";
   const std::vector<MaterialNetwork> nets = TranslatedNetworks();
-  ASSERT_EQ(nets.size(), 11u);
+  ASSERT_EQ(nets.size(), 13u);
   std::set<std::pair<std::uint64_t, std::uint32_t>> keys;
   const std::string dir = (std::filesystem::temp_directory_path() / ("hdgltf_glsl_" + std::to_string(::getpid()))).string();
   std::filesystem::create_directories(dir);
@@ -206,9 +209,9 @@ TEST(ShaderGen, EveryFeatureKeyValidatesWithGlslang) {
   for (const MaterialNetwork& net : nets) {
     const CompiledNetwork c = CompileNetwork(net, NodeRegistry::GetBuiltin(), AllTextures);
     ASSERT_TRUE(c.valid) << (c.errors.empty() ? "" : c.errors[0]);
-    // The sheen layer (the last two materials) compiles in only where a material has one,
+    // The sheen layer (materials 9 and 10) compiles in only where a material has one,
     // also per MSAA sample and in the reference mode.
-    const bool sheen = &net >= &nets[9];
+    const bool sheen = &net == &nets[9] || &net == &nets[10];
     EXPECT_EQ(c.usesSheen, sheen);
     EXPECT_EQ(GenerateShaders(c, {}).fragment.find("#define HD_SHEEN") != std::string::npos, sheen);
     if (sheen) {
