@@ -9,6 +9,7 @@
 #include <unordered_set>
 
 #include <glm/gtc/matrix_inverse.hpp>
+#include <glm/vector_relational.hpp>
 
 #include "hdgltf/schema/nodeRegistry.h"
 #include "hdgltf/schema/tokens.h"
@@ -58,11 +59,28 @@ class UsdMaterialWriter {
     const int alphaMode = _v.Get<int>(surface, in.alpha_mode, 0);
     const bool unlit = _v.Get<bool>(surface, in.unlit, false);
     const char* colorInput = unlit ? "emissiveColor" : "diffuseColor";
+    // A dielectric whose F0 is a color at full specular weight (KHR_materials_specular,
+    // KHR_materials_pbrSpecularGlossiness) is UsdPreviewSurface's specular workflow:
+    // specularColor = F0 = min(((ior - 1) / (ior + 1))^2 specular_color, 1).
+    _specularWorkflow = !unlit && !_v.Conn(surface, in.metallic) && _v.Get<float>(surface, in.metallic, 1.0f) == 0.0f &&
+                        !_v.Conn(surface, in.specular) && _v.Get<float>(surface, in.specular, 1.0f) == 1.0f &&
+                        (_v.Conn(surface, in.specular_color) || _v.Get<glm::vec3>(surface, in.specular_color, glm::vec3(1.0f)) != glm::vec3(1.0f));
     if (unlit) {
       s << "            color3f inputs:diffuseColor = (0, 0, 0)\n";
       _warnings.push_back(_id + ": KHR_materials_unlit written as emissiveColor = base color, diffuseColor = 0");
     }
-    if (auto c = _v.Conn(surface, in.base_color)) {
+    auto baseConn = _v.Conn(surface, in.base_color);
+    if (const MaterialNode* mul = baseConn ? _v.Node(baseConn->upstreamNode) : nullptr; mul && mul->nodeTypeId == types.multiply_color3FA) {
+      // KHR_materials_pbrSpecularGlossiness's c_diff = diffuse (1 - max(F0)) per texel:
+      // UsdUVTexture has no such product, so the diffuse is written without it.
+      _warnings.push_back(_id + ": input base_color is the diffuse times a per-texel 1 - max(F0) (KHR_materials_pbrSpecularGlossiness), "
+                                "which UsdPreviewSurface cannot express; diffuseColor written without that factor");
+      baseConn = _v.Conn(*mul, in.in1);
+      if (!baseConn) {
+        s << "            color3f inputs:" << colorInput << " = " << Tuple(_v.Get<glm::vec3>(*mul, in.in1, glm::vec3(0.0f)), 3) << "\n";
+      }
+    }
+    if (auto c = baseConn; c && _v.Conn(surface, in.base_color)) {
       const MaterialNode* t = _v.Node(c->upstreamNode);
       if (t && t->nodeTypeId == types.gltf_colorimage) {
         const glm::vec4 f = _v.Get<glm::vec4>(*t, in.color, glm::vec4(1.0f));
@@ -77,7 +95,7 @@ class UsdMaterialWriter {
       } else {
         Unsupported("base_color", c->upstreamNode);
       }
-    } else {
+    } else if (!_v.Conn(surface, in.base_color)) {
       s << "            color3f inputs:" << colorInput << " = " << Tuple(_v.Get<glm::vec3>(surface, in.base_color, glm::vec3(1.0f)), 3) << "\n";
     }
     if (alphaMode != 0 && !opacityConnected) s << "            float inputs:opacity = " << Num(_v.Get<float>(surface, in.alpha, 1.0f)) << "\n";
@@ -86,8 +104,10 @@ class UsdMaterialWriter {
 
     // Metallic and roughness: constants, or image -> extract(index) -> multiply(factor).
     for (const auto& [input, name] : {std::pair{in.metallic, "metallic"}, std::pair{in.roughness, "roughness"}}) {
+      if (_specularWorkflow && input == in.metallic) continue;
       if (auto c = _v.Conn(surface, input)) {
-        const std::string out = ChannelChain(c->upstreamNode);
+        std::string out = ChannelChain(c->upstreamNode);
+        if (out.empty() && input == in.roughness) out = GlossinessChain(c->upstreamNode);
         if (!out.empty()) s << "            float inputs:" << name << ".connect = <" << out << ">\n";
         else Unsupported(name, c->upstreamNode);
       } else {
@@ -149,7 +169,38 @@ class UsdMaterialWriter {
     if (_v.Conn(surface, in.sheen_color) || _v.Get<glm::vec3>(surface, in.sheen_color, glm::vec3(0.0f)) != glm::vec3(0.0f)) {
       _warnings.push_back(_id + ": KHR_materials_sheen (sheen_color, sheen_roughness) is not representable in UsdPreviewSurface; dropped");
     }
-    if (_v.Conn(surface, in.specular) || _v.Conn(surface, in.specular_color) || _v.Get<float>(surface, in.specular, 1.0f) != 1.0f ||
+    if (_specularWorkflow) {
+      const float q = (ior - 1.0f) / (ior + 1.0f);
+      if (auto c = _v.Conn(surface, in.specular_color)) {
+        // gltf_image_color3(factor) (KHR_materials_specular) or multiply_color3FA(in1 <-
+        // gltf_colorimage(color), in2) (KHR_materials_pbrSpecularGlossiness): texel x factor.
+        const MaterialNode* t = _v.Node(c->upstreamNode);
+        PrimPath texPath = c->upstreamNode;
+        glm::vec3 factor(1.0f);
+        if (t && t->nodeTypeId == types.multiply_color3FA && !_v.Conn(*t, in.in2)) {
+          factor = glm::vec3(_v.Get<float>(*t, in.in2, 1.0f));
+          auto up = _v.Conn(*t, in.in1);
+          t = up ? _v.Node(up->upstreamNode) : nullptr;
+          if (up) texPath = up->upstreamNode;
+          if (t && t->nodeTypeId == types.gltf_colorimage) factor *= glm::vec3(_v.Get<glm::vec4>(*t, in.color, glm::vec4(1.0f)));
+          else t = nullptr;
+        } else if (t && t->nodeTypeId == types.gltf_image_color3) {
+          factor = _v.Get<glm::vec3>(*t, in.factor, glm::vec3(1.0f));
+        } else {
+          t = nullptr;
+        }
+        std::string tex;
+        if (t) tex = Texture(texPath, *t, glm::vec4(factor * (q * q), 1.0f), glm::vec4(0.0f), "specular");
+        if (!tex.empty()) s << "            color3f inputs:specularColor.connect = <" << tex << ".outputs:rgb>\n";
+        else Unsupported("specular_color", c->upstreamNode);
+        if (!tex.empty() && glm::any(glm::greaterThan(factor * (q * q), glm::vec3(1.0f + 1e-5f)))) {
+          _warnings.push_back(_id + ": specularColor above 1 is not clamped by UsdUVTexture (glTF takes min(F0, 1))");
+        }
+      } else {
+        const glm::vec3 f0 = glm::min(_v.Get<glm::vec3>(surface, in.specular_color, glm::vec3(1.0f)) * (q * q), glm::vec3(1.0f));
+        s << "            color3f inputs:specularColor = " << Tuple(f0, 3) << "\n";
+      }
+    } else if (_v.Conn(surface, in.specular) || _v.Conn(surface, in.specular_color) || _v.Get<float>(surface, in.specular, 1.0f) != 1.0f ||
         _v.Get<glm::vec3>(surface, in.specular_color, glm::vec3(1.0f)) != glm::vec3(1.0f)) {
       _warnings.push_back(_id + ": KHR_materials_specular is not representable in UsdPreviewSurface's metallic workflow; dropped");
     }
@@ -163,7 +214,7 @@ class UsdMaterialWriter {
     std::ostringstream o;
     o << "        def Shader \"PreviewSurface\"\n        {\n"
       << "            uniform token info:id = \"UsdPreviewSurface\"\n"
-      << "            int inputs:useSpecularWorkflow = 0\n"
+      << "            int inputs:useSpecularWorkflow = " << (_specularWorkflow ? 1 : 0) << "\n"
       << _surface.str() << "            token outputs:surface\n        }\n";
     return o.str();
   }
@@ -193,6 +244,21 @@ class UsdMaterialWriter {
     const std::string tex = Texture(imgC->upstreamNode, *img, scale, glm::vec4(0.0f), index == 2 ? "metallic" : "roughness");
     if (tex.empty()) return {};
     return tex + ".outputs:" + "rgb"[index];
+  }
+
+  // roughness = 1 - glossiness: subtract_float(in1 = 1, in2 <- gltf_colorimage(color).outa)
+  // (KHR_materials_pbrSpecularGlossiness), a texture's A scaled by -factor, biased by 1.
+  std::string GlossinessChain(const PrimPath& p) {
+    const auto& in = NodeInputTokens();
+    const auto& types = NodeTypeTokens();
+    const MaterialNode* sub = _v.Node(p);
+    if (!sub || sub->nodeTypeId != types.subtract_float || _v.Conn(*sub, in.in1) || _v.Get<float>(*sub, in.in1, 0.0f) != 1.0f) return {};
+    auto imgC = _v.Conn(*sub, in.in2);
+    const MaterialNode* img = imgC ? _v.Node(imgC->upstreamNode) : nullptr;
+    if (!img || img->nodeTypeId != types.gltf_colorimage || imgC->upstreamOutputName != in.outa) return {};
+    const float glossiness = _v.Get<glm::vec4>(*img, in.color, glm::vec4(1.0f)).a;
+    const std::string tex = Texture(imgC->upstreamNode, *img, {1, 1, 1, -glossiness}, {0, 0, 0, 1}, "roughness");
+    return tex.empty() ? std::string() : tex + ".outputs:a";
   }
 
   // A UsdUVTexture (with its primvar reader and UsdTransform2d) for a glTF texture node.
@@ -273,6 +339,7 @@ class UsdMaterialWriter {
   std::vector<std::string>& _warnings;
   std::string _id;
   std::ostringstream _surface, _shaders;
+  bool _specularWorkflow = false;
   std::set<std::string> _readers;
 };
 

@@ -239,6 +239,47 @@ TEST(Convert, SheenIsKeptInMaterialXAndReportedForUsd) {
   EXPECT_NE(c.mtlx.find("<input name=\"sheen_roughness\" type=\"float\" value=\"0.800000012\" />"), std::string::npos);
 }
 
+// KHR_materials_pbrSpecularGlossiness: UsdPreviewSurface's specular workflow (specularColor =
+// F0, roughness = 1 - glossiness as a texture's A scaled by -g biased by 1); the per-texel
+// 1 - max(F0) of the diffuse is reported; MaterialX keeps the whole network.
+TEST(Convert, SpecularGlossinessIsTheSpecularWorkflow) {
+  const Converted c = ConvertAll(FromWriter(scenegen::BuildSpecularGlossinessScene(), "specgloss"), "specgloss");
+  CheckConsistent(c);
+  const auto lost = std::count_if(c.report.warnings.begin(), c.report.warnings.end(), [](const std::string& w) {
+    return w.find("per-texel 1 - max(F0)") != std::string::npos;
+  });
+  EXPECT_EQ(lost, 3);  // the three materials with a specular-glossiness texture
+  for (const std::string& w : c.report.warnings) EXPECT_EQ(w.find("specularColor above 1"), std::string::npos) << w;
+  int specular = 0;
+  for (const auto& [path, p] : c.stage->byPath) {
+    if (p->type == "Shader" && p->name == "PreviewSurface") specular += Num(p, "inputs:useSpecularWorkflow") == 1.0;
+  }
+  EXPECT_EQ(specular, 7);  // the plastic's F0 is 0.04, the metallic workflow's own dielectric
+  // Factors: the tinted sphere's F0 (0.5, 0.3, 0.1), roughness 1 - 0.5, c_diff = (0.2, 0.3, 0.8) x (1 - 0.5).
+  const UsdaPrim* tinted = Prim(c, "/Root/Materials/tinted_2/PreviewSurface");
+  ASSERT_NE(tinted, nullptr);
+  EXPECT_NEAR(Num(tinted, "inputs:specularColor", 0), 0.5, 1e-6);
+  EXPECT_NEAR(Num(tinted, "inputs:specularColor", 2), 0.1, 1e-6);
+  EXPECT_NEAR(Num(tinted, "inputs:roughness"), 0.5, 1e-6);
+  EXPECT_NEAR(Num(tinted, "inputs:diffuseColor", 2), 0.4, 1e-6);
+  // Textured: F0 from the texture's rgb (scale = specularFactor 0.5 x 25 x 0.04), roughness from its a.
+  const UsdaPrim* scaled = Prim(c, "/Root/Materials/both_scaled_7/PreviewSurface");
+  ASSERT_NE(scaled, nullptr);
+  const std::string spec = Target(scaled, "inputs:specularColor.connect"), rough = Target(scaled, "inputs:roughness.connect");
+  ASSERT_EQ(spec, "/Root/Materials/both_scaled_7/specular_glossiness_texture_specular.outputs:rgb");
+  ASSERT_EQ(rough, "/Root/Materials/both_scaled_7/specular_glossiness_texture_roughness.outputs:a");
+  const UsdaPrim* specTex = Prim(c, "/Root/Materials/both_scaled_7/specular_glossiness_texture_specular");
+  const UsdaPrim* roughTex = Prim(c, "/Root/Materials/both_scaled_7/specular_glossiness_texture_roughness");
+  EXPECT_NEAR(Num(specTex, "inputs:scale", 0), 0.5, 1e-6);
+  EXPECT_EQ(Str(specTex, "inputs:sourceColorSpace"), "sRGB");
+  EXPECT_NEAR(Num(roughTex, "inputs:scale", 3), -0.8, 1e-6);
+  EXPECT_NEAR(Num(roughTex, "inputs:bias", 3), 1.0, 1e-6);
+  // MaterialX: the network's math nodes by their MaterialX categories.
+  for (const char* node : {"<extract name=", "<max name=", "<subtract name=", "<multiply name="}) {
+    EXPECT_NE(c.mtlx.find(node), std::string::npos) << node;
+  }
+}
+
 TEST(Convert, CamerasLightsAndHierarchy) {
   const Converted lights = ConvertAll(FromWriter(scenegen::BuildPunctualLightsScene(), "lights"), "lights");
   CheckConsistent(lights);
