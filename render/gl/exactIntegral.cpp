@@ -77,6 +77,7 @@ void Accumulate(const std::vector<Material>& materials, const std::vector<std::s
     in.roughness = m.roughness;
     in.ior = m.ior;
     in.specularWeight = m.specularWeight;
+    in.specularColor = m.specularColor;
     std::array<double, 3> f;
     if (m.roughness <= 0.0) {
       // Mirror: only the dielectric's diffuse part is a function; the delta peak is added
@@ -84,7 +85,10 @@ void Accumulate(const std::vector<Material>& materials, const std::vector<std::s
       const double t5 = std::pow(1.0 - in.VdotH, 5.0);
       const double r = (m.ior - 1.0) / (m.ior + 1.0);
       double maxFr = 0.0;
-      for (int c = 0; c < 3; ++c) maxFr = std::max(maxFr, std::min(r * r, 1.0) + (1.0 - std::min(r * r, 1.0)) * t5);
+      for (int c = 0; c < 3; ++c) {
+        const double f0 = std::min(r * r * m.specularColor[c], 1.0);
+        maxFr = std::max(maxFr, f0 + (1.0 - f0) * t5);
+      }
       for (int c = 0; c < 3; ++c) f[c] = (1.0 - m.metallic) * (1.0 - m.specularWeight * maxFr) * m.baseColor[c] / kPi;
     } else {
       f = reference::Brdf(in);
@@ -223,7 +227,7 @@ std::vector<glm::dvec3> ExactIntegrator::Radiance(const std::vector<Material>& m
       if (m.roughness > 0.0) continue;
       const double q = (m.ior - 1.0) / (m.ior + 1.0);
       for (int c = 0; c < 3; ++c) {
-        const double f0 = std::min(q * q, 1.0);
+        const double f0 = std::min(q * q * m.specularColor[c], 1.0);
         const double dielectric = m.specularWeight * (f0 + (1.0 - f0) * t5);
         const double metal = m.baseColor[c] + (1.0 - m.baseColor[c]) * t5;
         const double e = curves[k] ? Interpolate(*curves[k], NdotV) : 0.0;

@@ -55,6 +55,10 @@ struct Material {
   std::string name;
   std::array<double, 3> baseColor{1, 1, 1};
   double metallic = 0, roughness = 1, ior = 1.5, specularWeight = 1;
+  std::array<double, 3> specularColor{1, 1, 1};  ///< KHR_materials_specular: F0 = min(F0(ior) x this, 1)
+  /// Written for the fast path as KHR_materials_pbrSpecularGlossiness (diffuse = baseColor /
+  /// (1 - max F0), specular = F0, glossiness = 1 - roughness) rather than metallic-roughness.
+  bool specularGlossiness = false;
   std::array<double, 3> sheenColor{0, 0, 0};
   double sheenRoughness = 0;
   bool HasSheen() const { return sheenColor[0] > 0 || sheenColor[1] > 0 || sheenColor[2] > 0; }

@@ -610,9 +610,11 @@ vec3 hdShade(SurfaceInputs s, vec3 p) {
   float f0max = hdMax3(f0);
   float diffuseWeight = u_iblMultiScatter == 0 ? 1.0 - s.specular * (f0max + (1.0 - f0max) * abt.z) : 1.0 - s.specular * hdMax3(specD);
   vec3 specMetal = hdIblFresnel(f.NdotV, f.roughness, s.baseColor, ab);
-  // A pure dielectric keeps the split sum: its lobe (F0 = 0.04 for IOR 1.5) already meets
-  // the exact integral's bounds that way (docs/rendering.md#exact-integral), at no sampling cost.
-  bool sampled = u_envSpecularSamples > 0 && u_iblMultiScatter == 0 && f.metallic > 0.0;
+  // A plain dielectric keeps the split sum: its lobe (F0 = 0.04 for IOR 1.5) already meets
+  // the exact integral's bounds that way (docs/rendering.md#exact-integral), at no sampling
+  // cost. A dielectric whose specular is a large part of it (a colored or high F0:
+  // KHR_materials_specular, KHR_materials_pbrSpecularGlossiness) samples it, as a metal does.
+  bool sampled = u_envSpecularSamples > 0 && u_iblMultiScatter == 0 && (f.metallic > 0.0 || s.specular * f0max > 0.1);
   float sampledWeight = sampled ? hdEnvSampledWeight(f.roughness) : hdEnvPrefilteredWeight(f.roughness);
   // KHR_materials_sheen scales the base by 1 - m max(E(N.V), E(N.L)) per direction: the
   // sampled lobe per sample, a mirror at N.L = N.V, the prefiltered lobe by its mean, which

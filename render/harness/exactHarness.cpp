@@ -30,10 +30,27 @@ double Luminance(const glm::dvec3& c) { return 0.2126 * c.x + 0.7152 * c.y + 0.0
 nlohmann::json MaterialJson(const Material& m) {
   nlohmann::json j;
   j["name"] = m.name;
+  if (m.specularGlossiness) {
+    // c_diff = diffuse (1 - max(F0)), F0 = specular, alpha = (1 - glossiness)^2 (the dielectric
+    // of F0 = 0.04 x specularColor).
+    const double q = (m.ior - 1.0) / (m.ior + 1.0);
+    std::array<double, 3> f0;
+    for (int c = 0; c < 3; ++c) f0[c] = std::min(q * q * m.specularColor[c], 1.0);
+    const double keep = 1.0 - std::max(f0[0], std::max(f0[1], f0[2]));
+    const double d = keep > 0.0 ? 1.0 / keep : 0.0;
+    j["extensions"]["KHR_materials_pbrSpecularGlossiness"] = {
+        {"diffuseFactor", {m.baseColor[0] * d, m.baseColor[1] * d, m.baseColor[2] * d, 1.0}},
+        {"specularFactor", {f0[0], f0[1], f0[2]}},
+        {"glossinessFactor", 1.0 - m.roughness}};
+    return j;
+  }
   j["pbrMetallicRoughness"] = {{"baseColorFactor", {m.baseColor[0], m.baseColor[1], m.baseColor[2], 1.0}},
                                {"metallicFactor", m.metallic},
                                {"roughnessFactor", m.roughness}};
-  if (m.specularWeight != 1.0) j["extensions"]["KHR_materials_specular"] = {{"specularFactor", m.specularWeight}};
+  if (m.specularWeight != 1.0 || m.specularColor != std::array<double, 3>{1, 1, 1}) {
+    j["extensions"]["KHR_materials_specular"] = {{"specularFactor", m.specularWeight},
+                                                 {"specularColorFactor", {m.specularColor[0], m.specularColor[1], m.specularColor[2]}}};
+  }
   if (m.ior != 1.5) j["extensions"]["KHR_materials_ior"] = {{"ior", m.ior}};
   if (m.HasSheen()) {
     j["extensions"]["KHR_materials_sheen"] = {{"sheenColorFactor", {m.sheenColor[0], m.sheenColor[1], m.sheenColor[2]}},
@@ -50,7 +67,8 @@ scenegen::GltfWriter SphereScene(const Material& m, double distance, double yfov
   w.AddRootNode({{"name", "camera"}, {"camera", cam}, {"translation", {0.0, 0.0, distance}}});
   // Listed only when there are any (a null extensionsUsed is not valid glTF).
   nlohmann::json used = nlohmann::json::array();
-  if (m.specularWeight != 1.0) used.push_back("KHR_materials_specular");
+  if (m.specularGlossiness) used.push_back("KHR_materials_pbrSpecularGlossiness");
+  else if (m.specularWeight != 1.0 || m.specularColor != std::array<double, 3>{1, 1, 1}) used.push_back("KHR_materials_specular");
   if (m.ior != 1.5) used.push_back("KHR_materials_ior");
   if (m.HasSheen()) used.push_back("KHR_materials_sheen");
   if (!used.empty()) w.Json()["extensionsUsed"] = used;
@@ -180,6 +198,18 @@ std::vector<Material> HarnessMaterials() {
   sheenMetal.sheenRoughness = 0.5;
   sheenMetal.name = "sheen over gold r0.50";
   m.push_back(sheenMetal);
+  // KHR_materials_pbrSpecularGlossiness: a tinted specular over a blue diffuse, and a
+  // "metal" of the workflow (no diffuse, gold F0), both dielectrics of a colored F0.
+  Material tinted = make("specgloss tinted", {0.1, 0.15, 0.4}, 0.0, 0.3);
+  tinted.specularColor = {12.5, 7.5, 2.5};  // F0 (0.5, 0.3, 0.1)
+  tinted.specularGlossiness = true;
+  tinted.name = "specgloss tinted r0.30";
+  m.push_back(tinted);
+  Material sgGold = make("specgloss gold", {0.0, 0.0, 0.0}, 0.0, 0.2);
+  sgGold.specularColor = {25.0, 19.15, 8.4};  // F0 (1, 0.766, 0.336)
+  sgGold.specularGlossiness = true;
+  sgGold.name = "specgloss gold r0.20";
+  m.push_back(sgGold);
   return m;
 }
 

@@ -138,3 +138,46 @@ TEST(ExactIbl, SheenLayersMatchTheExactIntegral) {
     ExpectWithin(r, 0.01, 1.5);
   }
 }
+
+// KHR_materials_pbrSpecularGlossiness, written as the extension and rendered through its
+// translation: dielectrics of a colored F0 (a tinted specular over blue, and the workflow's
+// "metal", gold F0 without diffuse), against the exact integral of the inputs it defines. Their
+// specular is most of their light, so the fast path samples its lobe as it does a metal's: the
+// split sum (what a dielectric got before) misses each HDRI bound (MAD 2.9-5.0/255, gold under
+// royal_esplanade +2.5 %).
+TEST(ExactIbl, SpecularGlossinessMatchesTheExactIntegral) {
+  const std::vector<gl::exact::Material> materials = {Find("specgloss tinted r0.30"), Find("specgloss gold r0.20")};
+  std::vector<harness::HarnessEnvironment> envs;
+  for (auto& env : harness::SyntheticEnvironments(256, 128)) {
+    if (env.name == "uniform") envs.push_back(std::move(env));
+  }
+  for (const auto& [name, file] : {std::pair{"venice", "env/venice.exr"}, std::pair{"royal_esplanade", "gltf-transform/royal_esplanade_1k.hdr"}}) {
+    const fs::path path = fs::path(HDGLTF_CORPUS_DIR) / file;
+    if (!fs::exists(path)) continue;
+    auto e = harness::LoadHarnessEnvironment(name, path.string());
+    ASSERT_TRUE(e) << e.error().ToString();
+    envs.push_back(std::move(*e));
+  }
+  harness::ExactHarness splitSum;
+  MakeHarness(splitSum, 0);
+  int misses = 0, real = 0;
+  for (const auto& env : envs) {
+    auto rows = Harness().Run(env, materials);
+    auto old = splitSum.Run(env, materials);
+    ASSERT_TRUE(rows && old) << (rows ? old.error().ToString() : rows.error().ToString());
+    for (std::size_t k = 0; k < rows->size(); ++k) {
+      const auto& r = (*rows)[k];
+      const auto& e = (*old)[k].fast;
+      std::printf("specgloss exact: %s / %s: mean %.4f, MAD %.2f/255 (split sum %.4f, %.2f)\n", r.environment.c_str(),
+                  r.material.c_str(), r.fast.meanRatio, r.fast.madCompat, e.meanRatio, e.madCompat);
+      if (!env.real) {
+        ExpectWithin(r, 0.003, 0.1);
+        continue;
+      }
+      ExpectWithin(r, 0.01, 2.5);
+      ++real;
+      if (std::abs(e.meanRatio - 1.0) > 0.01 || e.madCompat > 2.5) ++misses;
+    }
+  }
+  EXPECT_EQ(misses, real) << "the split sum should miss every HDRI bound here";
+}
