@@ -151,3 +151,10 @@ TEST(Fidelity, AlphaModesAgainstTheKhronosSampleRenderer) {
 TEST(Fidelity, SheenAgainstTheKhronosSampleRenderer) {
   Check("sheen", Generated(scenegen::BuildSheenScene(), "sheen"), 15.6, 13.4);
 }
+// KHR_materials_pbrSpecularGlossiness (hdgltf_scenegen specgloss): the bound is the difference
+// measured when the extension was first executed, plus 0.5/255. The Khronos renderer leaves
+// out the specification's c_diff = diffuse (1 - max(F0)) (its diffuse is the diffuse color),
+// so its diffuse spheres are brighter (docs/rendering.md#specular-glossiness).
+TEST(Fidelity, SpecularGlossinessAgainstTheKhronosSampleRenderer) {
+  Check("specular_glossiness", Generated(scenegen::BuildSpecularGlossinessScene(), "specular_glossiness"), 24.7, 22.9);
+}
