@@ -136,7 +136,7 @@ class MetallicRoughnessTranslator : public MaterialTranslator {
     };
     const auto& cs = ColorSpaceTokens();
     // KHR_materials_pbrSpecularGlossiness replaces the metallic-roughness inputs (a client
-    // that supports it renders with it, the extension's best practices): TranslateSpecGloss.
+    // that supports it renders with it, the extension's best practices): see `if (specGloss)` below.
     const auto sgIt = m.extensions.find("KHR_materials_pbrSpecularGlossiness");
     const bool specGloss = sgIt != m.extensions.end() && sgIt->second.IsObject();
 
