@@ -1,6 +1,7 @@
 #include "exactHarness.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -252,7 +253,10 @@ Expected<void> ExactHarness::Init(const HarnessOptions& options) {
       _s->views.push_back(v);
     }
   }
-  _s->tmp = fs::temp_directory_path() / ("hdgltf-exact-" + std::to_string(::getpid()));
+  // One folder per harness: another one's destructor (which removes its folder) must not take
+  // this one's environment files with it.
+  static std::atomic<int> instances{0};
+  _s->tmp = fs::temp_directory_path() / ("hdgltf-exact-" + std::to_string(::getpid()) + "-" + std::to_string(instances++));
   fs::create_directories(_s->tmp);
   return {};
 }
