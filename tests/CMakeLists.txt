@@ -35,7 +35,7 @@ target_compile_definitions(hdgltf_test_support PRIVATE
   HDGLTF_TEST_ARTIFACTS_DIR="${PROJECT_BINARY_DIR}/test-artifacts")
 
 add_executable(hdgltf_render_tests render/render_test.cpp render/gl/incrementalSync_test.cpp render/color_test.cpp
-  render/gl/brdfStress_test.cpp render/lighting_test.cpp render/exactIbl_test.cpp render/fidelity_test.cpp render/material_test.cpp render/convert_test.cpp render/corpus_test.cpp render/largeScene_test.cpp render/variants_test.cpp render/batchReuse_test.cpp support/usdaReader.cpp)
+  render/gl/brdfStress_test.cpp render/lighting_test.cpp render/exactIbl_test.cpp render/fidelity_test.cpp render/material_test.cpp render/materialExtensions_test.cpp render/convert_test.cpp render/corpus_test.cpp render/largeScene_test.cpp render/variants_test.cpp render/batchReuse_test.cpp support/usdaReader.cpp)
 target_link_libraries(hdgltf_render_tests PRIVATE hdgltf_convert hdgltf_harness hdgltf_host hdgltf_io hdgltf_color hdgltf_gl_core hdgltf_gltf_core hdgltf_scenegen
   hdgltf_test_support GTest::gtest_main hdgltf_warnings)
 target_compile_definitions(hdgltf_render_tests PRIVATE HDGLTF_PLUGIN_BUILD_DIR="${HDGLTF_PLUGIN_BUILD_DIR}"

@@ -12,164 +12,14 @@
 #include <glm/gtx/quaternion.hpp>
 
 #include "host.h"
-#include "../support/renderHelpers.h"
+#include "materialScene.h"
 #include "hdgltf/schema/tokens.h"
 
 using namespace hdgltf;
 using namespace hdgltf::test;
 using nlohmann::json;
 namespace sg = hdgltf::scenegen;
-
-namespace {
-
-constexpr int kSize = 40;
-
-// A 2 x 2 quad in the XY plane facing +Z; UV (0,0) at the top left (glTF convention).
-sg::MeshData FacingQuad() {
-  sg::MeshData m;
-  m.positions = {{-1, 1, 0}, {-1, -1, 0}, {1, -1, 0}, {1, 1, 0}};
-  m.normals.assign(4, {0, 0, 1});
-  m.uvs = {{0, 0}, {0, 1}, {1, 1}, {1, 0}};
-  m.indices = {0, 1, 2, 0, 2, 3};
-  return m;
-}
-
-sg::Rgba8Image Solid(int r, int g, int b, int a = 255) {
-  sg::Rgba8Image img;
-  img.width = img.height = 4;
-  for (int i = 0; i < 16; ++i) img.pixels.insert(img.pixels.end(), {std::uint8_t(r), std::uint8_t(g), std::uint8_t(b), std::uint8_t(a)});
-  return img;
-}
-// An asymmetric pattern (for UV mapping tests): red left half, green/blue quadrants right.
-sg::Rgba8Image Pattern() {
-  sg::Rgba8Image img;
-  img.width = img.height = 8;
-  for (int y = 0; y < 8; ++y) {
-    for (int x = 0; x < 8; ++x) {
-      glm::u8vec4 c = x < 4 ? glm::u8vec4(220, 30, 30, 255) : y < 4 ? glm::u8vec4(30, 200, 40, 255) : glm::u8vec4(30, 40, 210, 255);
-      if (x == 1 && y == 1) c = {255, 255, 255, 255};
-      img.pixels.insert(img.pixels.end(), {c.r, c.g, c.b, c.a});
-    }
-  }
-  return img;
-}
-
-double SrgbToLinear(double v) { return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4); }
-int LinearToSrgbByte(double v) {
-  const double s = v <= 0.0031308 ? v * 12.92 : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055;
-  return int(std::lround(s * 255.0));
-}
-
-struct Scene {
-  json material = json::object();  ///< may reference textures 0..images.size()-1 (one per image)
-  std::vector<sg::Rgba8Image> images;
-  int sampler = 0;                  ///< 0 = linear/repeat, 1 = nearest/clamp, 2 = nearest/repeat, 3 = nearest/mirror
-  sg::MeshData mesh = FacingQuad();
-  json node = json::object();       ///< extra node properties (scale, rotation)
-  bool light = true;                ///< a directional light from the upper left
-  glm::vec3 lightDir{-0.4f, -0.5f, -0.75f};
-  bool withMaterial = true;
-  bool backView = false;            ///< camera behind the quad (looking +Z)
-};
-
-sg::GltfWriter Build(const Scene& s) {
-  sg::GltfWriter w;
-  for (const auto& img : s.images) {
-    const int image = w.AddImage(img, "img" + std::to_string(&img - s.images.data()));
-    if (s.sampler == 1) w.AddTexture(image, 9728, 9728, 33071, 33071);
-    else if (s.sampler == 2) w.AddTexture(image, 9728, 9728, 10497, 10497);
-    else if (s.sampler == 3) w.AddTexture(image, 9728, 9728, 33648, 33648);
-    else w.AddTexture(image, 9729, 9729, 10497, 10497);  // no mipmaps: constant lookups stay exact
-  }
-  const int mat = s.withMaterial ? w.AddMaterial(s.material) : -1;
-  json node = s.node;
-  node["name"] = "object";
-  node["mesh"] = w.AddMesh(w.AddGeometry(s.mesh), mat);
-  w.AddRootNode(node);
-  const int cam = w.AddCamera({{"type", "orthographic"}, {"orthographic", {{"xmag", 1.25}, {"ymag", 1.25}, {"znear", 0.1}, {"zfar", 20.0}}}});
-  if (s.backView) {
-    w.AddRootNode({{"name", "camera"}, {"camera", cam}, {"translation", {0.0, 0.0, -4.0}}, {"rotation", {0.0, 1.0, 0.0, 0.0}}});
-  } else {
-    w.AddRootNode({{"name", "camera"}, {"camera", cam}, {"translation", {0.0, 0.0, 4.0}}});
-  }
-  if (s.light) {
-    const glm::quat q = glm::rotation(glm::vec3(0, 0, -1), glm::normalize(s.lightDir));
-    const int light = w.AddLight({{"type", "directional"}, {"intensity", 2.0}, {"color", {1.0, 1.0, 1.0}}});
-    w.AddRootNode({{"name", "light"}, {"extensions", {{"KHR_lights_punctual", {{"light", light}}}}}, {"rotation", {q.x, q.y, q.z, q.w}}});
-  }
-  return w;
-}
-
-struct Image {
-  std::vector<float> rgba;  // linear color AOV, rows top to bottom
-  std::string errors;
-  int sheenTableUploads = 0;  // render stat: the sheen albedo table computed and uploaded
-  glm::vec4 At(int x, int y) const {
-    const std::size_t i = (std::size_t(y) * kSize + x) * 4;
-    return {rgba[i], rgba[i + 1], rgba[i + 2], rgba[i + 3]};
-  }
-};
-
-Image Render(const Scene& s, int msaa = 1) {
-  Image out;
-  cli::Host host(BuildRegistry());
-  auto ok = host.Open(FromWriter(Build(s), "material"), {});
-  EXPECT_TRUE(ok) << (ok ? "" : ok.error().ToString());
-  if (!ok) return out;
-  auto r = host.CreateRenderer();
-  EXPECT_TRUE(r) << (r ? "" : r.error().ToString());
-  if (!r) return out;
-  host.GetRenderDelegate()->SetRenderSetting(RenderSettingsTokens().defaultLighting, false);
-  cli::RenderOptions o;
-  o.width = o.height = kSize;
-  o.msaa = msaa;
-  o.camera = "0";
-  o.displayColor = false;
-  auto frame = host.Render(o);
-  EXPECT_TRUE(frame) << (frame ? "" : frame.error().ToString());
-  if (!frame) return out;
-  out.rgba = frame->aovs.at(0).pixels;
-  out.errors = ValueGetOr(host.GetRenderDelegate()->GetRenderStats()["errors"], std::string());
-  out.sheenTableUploads = ValueGetOr(host.GetRenderDelegate()->GetRenderStats()["sheenTableUploads"], -1);
-  EXPECT_EQ(out.errors, "");
-  for (const Diagnostic& d : host.GetSceneDelegate()->GetDiagnostics()) ADD_FAILURE() << d.ToString();
-  return out;
-}
-
-// Mean absolute RGB difference over the pixels the quad covers in both (alpha > 0).
-double MeanDiff(const Image& a, const Image& b) {
-  if (a.rgba.size() != b.rgba.size() || a.rgba.empty()) return 1e9;
-  double sum = 0.0;
-  std::size_t n = 0;
-  for (std::size_t p = 0; p < a.rgba.size(); p += 4) {
-    for (int c = 0; c < 3; ++c) sum += std::abs(double(a.rgba[p + c]) - b.rgba[p + c]);
-    ++n;
-  }
-  return sum / double(n * 3);
-}
-double MaxDiff(const Image& a, const Image& b) {
-  if (a.rgba.size() != b.rgba.size() || a.rgba.empty()) return 1e9;
-  double m = 0.0;
-  for (std::size_t p = 0; p < a.rgba.size(); p += 4) {
-    for (int c = 0; c < 3; ++c) m = std::max(m, std::abs(double(a.rgba[p + c]) - b.rgba[p + c]));
-  }
-  return m;
-}
-double MeanLuma(const Image& a) {
-  double sum = 0.0;
-  for (std::size_t p = 0; p < a.rgba.size(); p += 4) sum += (a.rgba[p] + a.rgba[p + 1] + a.rgba[p + 2]) / 3.0;
-  return sum / double(a.rgba.size() / 4);
-}
-
-constexpr double kSame = 2e-3;   // equivalent renders (8-bit texel quantization, filtering)
-constexpr double kDiffer = 1e-2; // a mis-mapping changes the image by more than this
-
-json Pbr(const json& pbr, json extra = json::object()) {
-  extra["pbrMetallicRoughness"] = pbr;
-  return extra;
-}
-
-}  // namespace
+using namespace hdgltf::test::material;
 
 TEST(Material, DefaultMaterialIsTheSpecDefaults) {
   Scene none;
@@ -217,26 +67,6 @@ TEST(Material, MetallicRoughnessTextureReadsRoughnessFromGAndMetallicFromB) {
   EXPECT_GT(MeanDiff(a, d), kDiffer);
 }
 
-namespace {
-// A constant tangent-space normal (x tilted) as texel bytes.
-sg::Rgba8Image NormalTexel(double x, double y) {
-  const double z = std::sqrt(std::max(0.0, 1.0 - x * x - y * y));
-  return Solid(int(std::lround((x * 0.5 + 0.5) * 255)), int(std::lround((y * 0.5 + 0.5) * 255)), int(std::lround((z * 0.5 + 0.5) * 255)));
-}
-glm::dvec3 DecodedNormal(const sg::Rgba8Image& texel, double scale) {
-  glm::dvec3 n(texel.pixels[0] / 255.0 * 2 - 1, texel.pixels[1] / 255.0 * 2 - 1, texel.pixels[2] / 255.0 * 2 - 1);
-  n.x *= scale;
-  n.y *= scale;
-  return glm::normalize(n);
-}
-json Ext(const char* name, json body) {
-  json e = json::object();
-  e["extensions"][name] = std::move(body);
-  return e;
-}
-json TexIndex(int i) { return json{{"index", i}}; }
-json Dielectric(json extra = json::object()) { return Pbr({{"baseColorFactor", {0.7, 0.7, 0.7, 1}}, {"metallicFactor", 0.0}, {"roughnessFactor", 0.4}}, extra); }
-}  // namespace
 
 TEST(Material, NormalMapIsRawScaledAndInTangentSpace) {
   const sg::Rgba8Image texel = NormalTexel(0.55, -0.3);
@@ -524,57 +354,6 @@ TEST(Material, ClearcoatLayerFactorsTexturesAndNormal) {
   EXPECT_GT(MeanDiff(Render(bumped), f), kDiffer / 4);
 }
 
-TEST(Material, SheenLayerFactorsTexturesAndItsTableOnlyWhenUsed) {
-  auto sheen = [](json body) { return Dielectric(Ext("KHR_materials_sheen", std::move(body))); };
-  Scene none;
-  none.material = Dielectric();
-  Scene zero;  // a sheen color of zero disables the layer
-  zero.material = sheen({{"sheenColorFactor", {0.0, 0.0, 0.0}}, {"sheenRoughnessFactor", 0.5}});
-  Scene full;
-  full.material = sheen({{"sheenColorFactor", {1.0, 1.0, 1.0}}, {"sheenRoughnessFactor", 1.0}});
-  const Image n = Render(none), z = Render(zero), f = Render(full);
-  EXPECT_LT(MaxDiff(n, z), 1e-6);
-  EXPECT_GT(MeanDiff(n, f), kDiffer);
-  // The table is computed and uploaded only for a program that has the layer.
-  EXPECT_EQ(n.sheenTableUploads, 0);
-  EXPECT_EQ(z.sheenTableUploads, 0);
-  EXPECT_EQ(f.sheenTableUploads, 1);
-  // The quad tilted 70 degrees away from the view, where the sheen shows.
-  const json tilt = {{"rotation", {0.5735764, 0.0, 0.0, 0.8191520}}};
-  // The roughness matters.
-  Scene smooth, rough;
-  smooth.node = rough.node = tilt;
-  smooth.material = sheen({{"sheenColorFactor", {1.0, 1.0, 1.0}}, {"sheenRoughnessFactor", 0.3}});
-  rough.material = sheen({{"sheenColorFactor", {1.0, 1.0, 1.0}}, {"sheenRoughnessFactor", 1.0}});
-  EXPECT_GT(MeanDiff(Render(smooth), Render(rough)), kSame / 2);
-
-  // Color = factor x texture.rgb (sRGB), roughness = factor x texture.a (raw, not G).
-  const int byte = LinearToSrgbByte(0.3);
-  const double lin = SrgbToLinear(byte / 255.0), raw = byte / 255.0;
-  Scene tex;
-  tex.node = tilt;
-  tex.images = {Solid(byte, byte, 255, 128)};
-  tex.material = sheen({{"sheenColorFactor", {1.0, 0.5, 1.0}}, {"sheenColorTexture", TexIndex(0)},
-                        {"sheenRoughnessFactor", 0.9}, {"sheenRoughnessTexture", TexIndex(0)}});
-  Scene factors;
-  factors.node = tilt;
-  factors.material = sheen({{"sheenColorFactor", {lin, 0.5 * lin, 1.0}}, {"sheenRoughnessFactor", 0.9 * 128 / 255.0}});
-  Scene rawColor;
-  rawColor.node = tilt;
-  rawColor.material = sheen({{"sheenColorFactor", {raw, 0.5 * raw, 1.0}}, {"sheenRoughnessFactor", 0.9 * 128 / 255.0}});
-  Scene roughFromG;
-  roughFromG.node = tilt;
-  roughFromG.material = sheen({{"sheenColorFactor", {lin, 0.5 * lin, 1.0}}, {"sheenRoughnessFactor", 0.9 * byte / 255.0}});
-  const Image t = Render(tex);
-  const double same = MeanDiff(t, Render(factors)), rawDiff = MeanDiff(t, Render(rawColor)), gDiff = MeanDiff(t, Render(roughFromG));
-  std::printf("sheen texture vs factors %.2e, vs raw color %.2e, vs roughness from G %.2e\n", same, rawDiff, gDiff);
-  EXPECT_LT(same, kSame / 4);
-  EXPECT_GT(rawDiff, 4 * same);
-  EXPECT_GT(gDiff, 4 * same);
-  EXPECT_GT(rawDiff, kSame / 4);
-  EXPECT_GT(gDiff, kSame / 4);
-}
-
 TEST(Material, AlphaModesOpaqueMaskBlend) {
   auto withAlpha = [](const char* mode, double alpha, double cutoff) {
     Scene s;
@@ -723,57 +502,4 @@ TEST(Material, DegenerateGeometryNeverProducesNanOrInf) {
     ASSERT_FALSE(a.rgba.empty());
     for (float v : a.rgba) ASSERT_TRUE(std::isfinite(v));
   }
-}
-
-// KHR_materials_pbrSpecularGlossiness: c_diff = diffuse (1 - max(F0)), F0 = specular (x the
-// texture's sRGB RGB), roughness = 1 - glossiness (x its linear A), on the dielectric of the
-// metallic-roughness BRDF. It must render as the metallic-roughness material with
-// KHR_materials_specular that spells those inputs out (F0 = 0.04 x specularColor).
-TEST(Material, SpecularGlossinessIsTheDielectricItSpellsOut) {
-  auto specGloss = [](json body) { return Ext("KHR_materials_pbrSpecularGlossiness", std::move(body)); };
-  auto spelledOut = [](glm::vec3 base, double alpha, double roughness, glm::vec3 f0) {
-    return Pbr({{"baseColorFactor", {base.r, base.g, base.b, alpha}}, {"metallicFactor", 0.0}, {"roughnessFactor", roughness}},
-               Ext("KHR_materials_specular", {{"specularFactor", 1.0}, {"specularColorFactor", {f0.r / 0.04, f0.g / 0.04, f0.b / 0.04}}}));
-  };
-  // Factors only.
-  const glm::vec3 diffuse(0.6f, 0.3f, 0.2f), f0(0.3f, 0.2f, 0.1f);
-  Scene sgf, mr, noKeep, glossAsRough, ignored;
-  sgf.material = specGloss({{"diffuseFactor", {0.6, 0.3, 0.2, 1.0}}, {"specularFactor", {0.3, 0.2, 0.1}}, {"glossinessFactor", 0.6}});
-  mr.material = spelledOut(diffuse * 0.7f, 1.0, 0.4, f0);
-  noKeep.material = spelledOut(diffuse, 1.0, 0.4, f0);        // c_diff without 1 - max(F0)
-  glossAsRough.material = spelledOut(diffuse * 0.7f, 1.0, 0.6, f0);  // glossiness read as roughness
-  ignored.material = json::object();                           // the extension ignored: default material
-  const Image s = Render(sgf);
-  const double same = MaxDiff(s, Render(mr)), keep = MeanDiff(s, Render(noKeep)), gloss = MeanDiff(s, Render(glossAsRough)),
-               none = MeanDiff(s, Render(ignored));
-  std::printf("spec-gloss factors vs spelled out: max %.2e; vs no 1-max(F0) %.2e, glossiness as roughness %.2e, ignored %.2e\n", same, keep,
-              gloss, none);
-  EXPECT_LT(same, 1e-5);
-  EXPECT_GT(keep, kDiffer);
-  EXPECT_GT(gloss, kSame);
-  EXPECT_GT(none, kDiffer);
-
-  // Textures: diffuse RGBA (sRGB), specular-glossiness RGB (sRGB) and A (linear).
-  const int d = LinearToSrgbByte(0.5), r = LinearToSrgbByte(0.25), g = LinearToSrgbByte(0.5), b = LinearToSrgbByte(0.1), a = 200;
-  auto lin = [](int byte) { return float(SrgbToLinear(byte / 255.0)); };
-  Scene tex;
-  tex.images = {Solid(d, d, d, 255), Solid(r, g, b, a)};
-  tex.material = specGloss({{"diffuseFactor", {1.0, 1.0, 0.5, 1.0}}, {"diffuseTexture", TexIndex(0)}, {"specularFactor", {1.0, 0.5, 1.0}},
-                            {"glossinessFactor", 0.9}, {"specularGlossinessTexture", TexIndex(1)}});
-  const glm::vec3 texF0 = glm::vec3(1.0f, 0.5f, 1.0f) * glm::vec3(lin(r), lin(g), lin(b));
-  const float texKeep = 1.0f - std::max(texF0.r, std::max(texF0.g, texF0.b));
-  const glm::vec3 texDiffuse = glm::vec3(1.0f, 1.0f, 0.5f) * lin(d);
-  const double texRough = 1.0 - 0.9 * a / 255.0;
-  Scene factors, rawF0, keepOfFactor;
-  factors.material = spelledOut(texDiffuse * texKeep, 1.0, texRough, texF0);
-  const glm::vec3 rawSpec = glm::vec3(1.0f, 0.5f, 1.0f) * glm::vec3(r, g, b) / 255.0f;
-  rawF0.material = spelledOut(texDiffuse * (1.0f - std::max(rawSpec.r, std::max(rawSpec.g, rawSpec.b))), 1.0, texRough, rawSpec);
-  keepOfFactor.material = spelledOut(texDiffuse * 0.0f, 1.0, texRough, texF0);  // 1 - max(specularFactor) alone
-  const Image t = Render(tex);
-  const double tSame = MeanDiff(t, Render(factors)), tRaw = MeanDiff(t, Render(rawF0)), tKeep = MeanDiff(t, Render(keepOfFactor));
-  std::printf("spec-gloss textures vs factors %.2e; vs raw specular %.2e, vs 1 - max(specularFactor) %.2e\n", tSame, tRaw, tKeep);
-  EXPECT_LT(tSame, kSame / 4);
-  EXPECT_GT(tRaw, 4 * tSame);
-  EXPECT_GT(tRaw, kSame / 4);
-  EXPECT_GT(tKeep, kDiffer);
 }
