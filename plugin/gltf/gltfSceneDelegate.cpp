@@ -78,7 +78,8 @@ const std::set<std::string>& SupportedExtensions() {
       "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_unlit", "KHR_mesh_quantization",
       "KHR_materials_ior", "KHR_materials_specular", "KHR_materials_clearcoat", "KHR_texture_transform",
       "KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_meshopt_compression", "EXT_mesh_gpu_instancing",
-      "KHR_node_visibility", "KHR_materials_variants", "KHR_materials_sheen", "KHR_materials_pbrSpecularGlossiness"};
+      "KHR_node_visibility", "KHR_materials_variants", "KHR_materials_sheen", "KHR_materials_pbrSpecularGlossiness",
+      "KHR_materials_iridescence"};
   return kSupported;
 }
 

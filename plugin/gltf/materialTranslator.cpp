@@ -374,6 +374,37 @@ class MetallicRoughnessTranslator : public MaterialTranslator {
       colorTimesTexture(it->second, extPtr, "sheenColorFactor", glm::vec3(0.0f), "sheenColorTexture", in.sheen_color);
       factorTimesTexture(it->second, extPtr, "sheenRoughnessFactor", 0.0f, "sheenRoughnessTexture", 3, in.sheen_roughness);
     }
+    // KHR_materials_iridescence: strength = iridescenceFactor * iridescenceTexture.r, the film's
+    // IOR, thickness (nm) = mix(minimum, maximum, iridescenceThicknessTexture.g), or the maximum
+    // without that texture (both textures linear).
+    if (auto it = m.extensions.find("KHR_materials_iridescence"); it != m.extensions.end() && !specGloss) {
+      const std::string extPtr = mptr + "/extensions/KHR_materials_iridescence";
+      const tinygltf::Value& ext = it->second;
+      auto number = [&](const char* name, float fallback) {
+        const tinygltf::Value& v = ext.Get(name);
+        return v.IsNumber() ? float(v.GetNumberAsDouble()) : fallback;
+      };
+      factorTimesTexture(ext, extPtr, "iridescenceFactor", 0.0f, "iridescenceTexture", 0, in.iridescence);
+      net.nodes[surfacePath].parameters[in.iridescence_ior] = number("iridescenceIor", 1.3f);
+      const float thinnest = number("iridescenceThicknessMinimum", 100.0f);
+      const float thickest = number("iridescenceThicknessMaximum", 400.0f);
+      const TexRef ref = Ref(ext.Get("iridescenceThicknessTexture"));
+      PrimPath tex;
+      if (ref.index >= 0) {
+        tex = addTexture("iridescence_thickness_texture", n.gltf_image_float, ref, cs.raw, extPtr + "/iridescenceThicknessTexture");
+      }
+      if (!tex.IsEmpty()) {
+        net.nodes[tex].parameters[in.channel] = 1;
+        const PrimPath range = path.AppendChild("iridescence_thickness_range");
+        net.nodes[range].nodeTypeId = n.mix_float;
+        net.nodes[range].parameters[in.bg] = thinnest;
+        net.nodes[range].parameters[in.fg] = thickest;
+        connect(net.nodes[range], in.mix, tex, in.out);
+        connect(net.nodes[surfacePath], in.iridescence_thickness, range, in.out);
+      } else {
+        net.nodes[surfacePath].parameters[in.iridescence_thickness] = thickest;
+      }
+    }
     // KHR_materials_clearcoat: layer weight (R), roughness (G), its own normal map.
     if (auto it = m.extensions.find("KHR_materials_clearcoat"); it != m.extensions.end()) {
       const std::string extPtr = mptr + "/extensions/KHR_materials_clearcoat";

@@ -169,6 +169,10 @@ class UsdMaterialWriter {
     if (_v.Conn(surface, in.sheen_color) || _v.Get<glm::vec3>(surface, in.sheen_color, glm::vec3(0.0f)) != glm::vec3(0.0f)) {
       _warnings.push_back(_id + ": KHR_materials_sheen (sheen_color, sheen_roughness) is not representable in UsdPreviewSurface; dropped");
     }
+    // KHR_materials_iridescence: nor a thin film (the .mtlx output keeps it).
+    if (_v.Conn(surface, in.iridescence) || _v.Get<float>(surface, in.iridescence, 0.0f) != 0.0f) {
+      _warnings.push_back(_id + ": KHR_materials_iridescence (iridescence, iridescence_ior, iridescence_thickness) is not representable in UsdPreviewSurface; dropped");
+    }
     if (_specularWorkflow) {
       const float q = (ior - 1.0f) / (ior + 1.0f);
       if (auto c = _v.Conn(surface, in.specular_color)) {

@@ -1,5 +1,5 @@
 #pragma once
-// The glTF 2.0 BRDF (Appendix B, with KHR_materials_ior, _specular and _sheen) in
+// The glTF 2.0 BRDF (Appendix B, with KHR_materials_ior, _specular, _sheen and _iridescence) in
 // double precision, written straight from the specification's formulas with no numerical
 // guards: the reference the GLSL implementation (lightingGlsl.cpp, hdBrdf) is measured against.
 // Returns f (per color channel) without the N.L factor; NaN/Inf where the math is undefined
@@ -17,7 +17,74 @@ struct BrdfInputs {
   double ior = 1.5;
   double specularWeight = 1;
   std::array<double, 3> specularColor{1, 1, 1};
+  /// KHR_materials_iridescence: strength (0: no film), the film's IOR and thickness (nm).
+  double iridescence = 0, iridescenceIor = 1.3, iridescenceThickness = 400;
 };
+
+// KHR_materials_iridescence: the reflectance of a thin dielectric film (IOR `filmIor`,
+// `thicknessNm` thick) between the outside (IOR `outsideIor`) and a base of normal-incidence
+// reflectance `baseF0`, at the angle of incidence whose cosine is `cosTheta1`: the Airy sum
+// of Belcour and Barla 2017 in the extension's form (Schlick at both interfaces, the
+// base's IOR inferred from F0 + 1e-4 with no extinction, phase shifts 0 or pi, the first two
+// orders of the spectral integral in Fourier space against Gaussian fits of the CIE XYZ
+// matching functions, to linear Rec.709). A film of zero thickness is no film: the base's
+// own Schlick Fresnel.
+inline std::array<double, 3> ThinFilmSensitivity(double opd, const std::array<double, 3>& shift) {
+  const double phase = 2.0 * M_PI * opd * 1e-9;
+  const double val[3] = {5.4856e-13, 4.4201e-13, 5.2481e-13};
+  const double pos[3] = {1.6810e+06, 1.7953e+06, 2.2084e+06};
+  const double var[3] = {4.3278e+09, 9.3046e+09, 6.6121e+09};
+  double xyz[3];
+  for (int c = 0; c < 3; ++c) {
+    xyz[c] = val[c] * std::sqrt(2.0 * M_PI * var[c]) * std::cos(pos[c] * phase + shift[c]) * std::exp(-phase * phase * var[c]);
+  }
+  xyz[0] += 9.7470e-14 * std::sqrt(2.0 * M_PI * 4.5282e+09) * std::cos(2.2399e+06 * phase + shift[0]) *
+            std::exp(-4.5282e+09 * phase * phase);
+  for (double& x : xyz) x /= 1.0685e-7;
+  return {3.2404542 * xyz[0] - 1.5371385 * xyz[1] - 0.4985314 * xyz[2],
+          -0.9692660 * xyz[0] + 1.8760108 * xyz[1] + 0.0415560 * xyz[2],
+          0.0556434 * xyz[0] - 0.2040259 * xyz[1] + 1.0572252 * xyz[2]};
+}
+
+inline std::array<double, 3> IridescentFresnel(double outsideIor, double filmIor, const std::array<double, 3>& baseF0,
+                                               double thicknessNm, double cosTheta1) {
+  auto schlick = [](double f0, double c) { return f0 + (1.0 - f0) * std::pow(1.0 - c, 5.0); };
+  std::array<double, 3> out{};
+  if (thicknessNm <= 0.0) {
+    for (int c = 0; c < 3; ++c) out[c] = schlick(baseF0[c], cosTheta1);
+    return out;
+  }
+  const double r0 = std::pow((filmIor - outsideIor) / (filmIor + outsideIor), 2.0);
+  const double R12 = schlick(r0, cosTheta1), T121 = 1.0 - R12;
+  const double sin2Sq = std::pow(outsideIor / filmIor, 2.0) * (1.0 - cosTheta1 * cosTheta1);
+  const double cos2Sq = 1.0 - sin2Sq;
+  if (cos2Sq < 0.0) return {1.0, 1.0, 1.0};  // total internal reflection
+  const double cosTheta2 = std::sqrt(cos2Sq);
+  const double phi12 = filmIor < outsideIor ? M_PI : 0.0, phi21 = M_PI - phi12;
+  const double opd = 2.0 * filmIor * thicknessNm * cosTheta2;
+  std::array<double, 3> R23{}, phi{}, r123{}, Rs{}, I{};
+  for (int c = 0; c < 3; ++c) {
+    const double sq = std::sqrt(baseF0[c] + 1e-4);
+    const double baseIor = (1.0 + sq) / (1.0 - sq);
+    R23[c] = schlick(std::pow((baseIor - filmIor) / (baseIor + filmIor), 2.0), cosTheta2);
+    phi[c] = phi21 + (baseIor < filmIor ? M_PI : 0.0);
+    const double R123 = std::clamp(R12 * R23[c], 1e-5, 0.9999);
+    r123[c] = std::sqrt(R123);
+    Rs[c] = T121 * T121 * R23[c] / (1.0 - R123);
+    I[c] = R12 + Rs[c];
+  }
+  std::array<double, 3> Cm{};
+  for (int c = 0; c < 3; ++c) Cm[c] = Rs[c] - T121;
+  for (int m = 1; m <= 2; ++m) {
+    const std::array<double, 3> S = ThinFilmSensitivity(m * opd, {m * phi[0], m * phi[1], m * phi[2]});
+    for (int c = 0; c < 3; ++c) {
+      Cm[c] *= r123[c];
+      I[c] += Cm[c] * 2.0 * S[c];
+    }
+  }
+  for (int c = 0; c < 3; ++c) out[c] = std::max(I[c], 0.0);
+  return out;
+}
 
 /// Trowbridge-Reitz: D = a^2 / (pi ((N.H)^2 (a^2 - 1) + 1)^2), a = roughness^2.
 inline double DistributionGgx(double NdotH, double alpha) {
@@ -39,6 +106,10 @@ inline double VisibilitySmithGgxCorrelated(double NdotL, double NdotV, double al
 /// dielectric_brdf = (1 - w max(Fr)) diffuse_brdf + w Fr specular_brdf,
 /// Fr = F0 + (1 - F0)(1 - V.H)^5, F0 = min(((ior - 1)/(ior + 1))^2 specularColor, 1),
 /// diffuse_brdf = baseColor / pi, specular_brdf = V * D.
+/// KHR_materials_iridescence (strength k > 0) replaces the Fresnel terms, at V.H:
+/// metal Fm = mix(Schlick(baseColor), F_film(baseColor), k), metal_brdf = Fm specular_brdf;
+/// dielectric Fd = mix(w Fr, F_film(w F0), k), dielectric_brdf = (1 - max(Fd)) diffuse_brdf +
+/// Fd specular_brdf (the extension's iridescent_dielectric_layer with KHR_materials_specular).
 inline std::array<double, 3> Brdf(const BrdfInputs& in) {
   const double alpha = in.roughness * in.roughness;
   const double spec = VisibilitySmithGgxCorrelated(in.NdotL, in.NdotV, alpha) * DistributionGgx(in.NdotH, alpha);
@@ -52,6 +123,26 @@ inline std::array<double, 3> Brdf(const BrdfInputs& in) {
     maxFr = std::max(maxFr, fr[c]);
   }
   std::array<double, 3> out{};
+  if (in.iridescence > 0.0) {
+    std::array<double, 3> f0w{};
+    for (int c = 0; c < 3; ++c) f0w[c] = in.specularWeight * std::min(r * r * in.specularColor[c], 1.0);
+    const double vh = std::abs(in.VdotH);
+    const auto filmD = IridescentFresnel(1.0, in.iridescenceIor, f0w, in.iridescenceThickness, vh);
+    const auto filmM = IridescentFresnel(1.0, in.iridescenceIor, in.baseColor, in.iridescenceThickness, vh);
+    std::array<double, 3> fd{};
+    double maxFd = 0.0;
+    for (int c = 0; c < 3; ++c) {
+      fd[c] = in.specularWeight * fr[c] + (filmD[c] - in.specularWeight * fr[c]) * in.iridescence;
+      maxFd = std::max(maxFd, fd[c]);
+    }
+    for (int c = 0; c < 3; ++c) {
+      const double schlickM = in.baseColor[c] + (1.0 - in.baseColor[c]) * t5;
+      const double fm = schlickM + (filmM[c] - schlickM) * in.iridescence;
+      const double dielectric = (1.0 - maxFd) * in.baseColor[c] / M_PI + fd[c] * spec;
+      out[c] = dielectric * (1.0 - in.metallic) + fm * spec * in.metallic;
+    }
+    return out;
+  }
   for (int c = 0; c < 3; ++c) {
     const double dielectric =
         (1.0 - in.specularWeight * maxFr) * in.baseColor[c] / M_PI + in.specularWeight * fr[c] * spec;

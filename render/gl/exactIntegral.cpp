@@ -51,6 +51,29 @@ double Interpolate(const SheenCurve& curve, double mu) {
 }
 
 // f(l, v) (n.l) per material for one direction, added to sum[k] times `energy`.
+// w F0 of a material's dielectric lobe, and the thin film's reflectance over base F0 `f0`.
+std::array<double, 3> DielectricF0(const Material& m) {
+  const double q = (m.ior - 1.0) / (m.ior + 1.0);
+  std::array<double, 3> f0{};
+  for (int c = 0; c < 3; ++c) f0[c] = m.specularWeight * std::min(q * q * m.specularColor[c], 1.0);
+  return f0;
+}
+std::array<double, 3> Film(const Material& m, const std::array<double, 3>& f0, double cosTheta) {
+  return reference::IridescentFresnel(1.0, m.iridescenceIor, f0, m.iridescenceThickness, cosTheta);
+}
+// 1 - max(Fd(V.H)): what the dielectric's diffuse lobe keeps (brdfReference.h, Brdf).
+double DielectricDiffuseWeight(const Material& m, double VdotH) {
+  const double t5 = std::pow(1.0 - VdotH, 5.0);
+  const std::array<double, 3> f0 = DielectricF0(m);
+  const std::array<double, 3> film = m.iridescence > 0.0 ? Film(m, f0, VdotH) : f0;
+  double maxF = 0.0;
+  for (int c = 0; c < 3; ++c) {
+    const double fr = f0[c] + (m.specularWeight - f0[c]) * t5;  // w (F0 + (1 - F0) t5)
+    maxF = std::max(maxF, fr + (film[c] - fr) * m.iridescence);
+  }
+  return 1.0 - maxF;
+}
+
 // `curves[k]`: material k's sheen albedo curve (null without sheen).
 void Accumulate(const std::vector<Material>& materials, const std::vector<std::shared_ptr<const SheenCurve>>& curves,
                 const glm::dvec3& n, const glm::dvec3& v, const glm::dvec3& l, const glm::dvec3& energy, glm::dvec3* sum) {
@@ -78,18 +101,16 @@ void Accumulate(const std::vector<Material>& materials, const std::vector<std::s
     in.ior = m.ior;
     in.specularWeight = m.specularWeight;
     in.specularColor = m.specularColor;
+    in.iridescence = m.iridescence;
+    in.iridescenceIor = m.iridescenceIor;
+    in.iridescenceThickness = m.iridescenceThickness;
     std::array<double, 3> f;
     if (m.roughness <= 0.0) {
       // Mirror: only the dielectric's diffuse part is a function; the delta peak is added
       // by the caller.
-      const double t5 = std::pow(1.0 - in.VdotH, 5.0);
-      const double r = (m.ior - 1.0) / (m.ior + 1.0);
-      double maxFr = 0.0;
-      for (int c = 0; c < 3; ++c) {
-        const double f0 = std::min(r * r * m.specularColor[c], 1.0);
-        maxFr = std::max(maxFr, f0 + (1.0 - f0) * t5);
-      }
-      for (int c = 0; c < 3; ++c) f[c] = (1.0 - m.metallic) * (1.0 - m.specularWeight * maxFr) * m.baseColor[c] / kPi;
+      // (The BRDF at roughness 1 with the specular lobe's weight taken away: its diffuse part.)
+      const double keep = DielectricDiffuseWeight(m, in.VdotH);
+      for (int c = 0; c < 3; ++c) f[c] = (1.0 - m.metallic) * keep * m.baseColor[c] / kPi;
     } else {
       f = reference::Brdf(in);
     }
@@ -228,8 +249,13 @@ std::vector<glm::dvec3> ExactIntegrator::Radiance(const std::vector<Material>& m
       const double q = (m.ior - 1.0) / (m.ior + 1.0);
       for (int c = 0; c < 3; ++c) {
         const double f0 = std::min(q * q * m.specularColor[c], 1.0);
-        const double dielectric = m.specularWeight * (f0 + (1.0 - f0) * t5);
-        const double metal = m.baseColor[c] + (1.0 - m.baseColor[c]) * t5;
+        double dielectric = m.specularWeight * (f0 + (1.0 - f0) * t5);
+        double metal = m.baseColor[c] + (1.0 - m.baseColor[c]) * t5;
+        if (m.iridescence > 0.0) {
+          const double film = Film(m, DielectricF0(m), NdotV)[std::size_t(c)];
+          dielectric += (film - dielectric) * m.iridescence;
+          metal += (Film(m, m.baseColor, NdotV)[std::size_t(c)] - metal) * m.iridescence;
+        }
         const double e = curves[k] ? Interpolate(*curves[k], NdotV) : 0.0;
         const double scaling = reference::SheenAlbedoScaling(MaxSheen(m), e, e);
         sum[k][c] += (dielectric * (1.0 - m.metallic) + metal * m.metallic) * scaling * Lr[c];

@@ -49,7 +49,7 @@ glm::dmat3 WorldToImage(double degrees);
 /// Solid angle of row y's texels (exact band area: (2 pi / W) (cos theta0 - cos theta1)).
 double TexelSolidAngle(int y, int width, int height);
 
-/// A glTF metallic-roughness material (KHR_materials_ior / _specular / _sheen as
+/// A glTF metallic-roughness material (KHR_materials_ior / _specular / _sheen / _iridescence as
 /// brdfReference.h; sheenColor 0: no sheen layer).
 struct Material {
   std::string name;
@@ -61,6 +61,8 @@ struct Material {
   bool specularGlossiness = false;
   std::array<double, 3> sheenColor{0, 0, 0};
   double sheenRoughness = 0;
+  /// KHR_materials_iridescence: strength (0: no film), film IOR, thickness (nm).
+  double iridescence = 0, iridescenceIor = 1.3, iridescenceThickness = 400;
   bool HasSheen() const { return sheenColor[0] > 0 || sheenColor[1] > 0 || sheenColor[2] > 0; }
 };
 

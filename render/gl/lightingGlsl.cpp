@@ -18,6 +18,7 @@ struct SurfaceInputs {
   float specular; vec3 specularColor;
   float clearcoat; float clearcoatRoughness; vec3 clearcoatNormal;
   vec3 sheenColor; float sheenRoughness;
+  float iridescence; float iridescenceIor; float iridescenceThickness;
   bool unlit; bool customColor; vec3 color;
 };
 SurfaceInputs hdDefaultSurface(vec3 ng) {
@@ -27,6 +28,7 @@ SurfaceInputs hdDefaultSurface(vec3 ng) {
   s.specular = 1.0; s.specularColor = vec3(1.0);
   s.clearcoat = 0.0; s.clearcoatRoughness = 0.0; s.clearcoatNormal = ng;
   s.sheenColor = vec3(0.0); s.sheenRoughness = 0.0;
+  s.iridescence = 0.0; s.iridescenceIor = 1.3; s.iridescenceThickness = 400.0;
   s.unlit = false; s.customColor = false; s.color = vec3(0.0);
   return s;
 }
@@ -127,11 +129,72 @@ float hdBrdfV(float NdotL, float NdotV, float alpha) {
   float d = gv + gl;
   return d > 0.0 ? 0.5 / d : 0.0;
 }
+#ifdef HD_IRIDESCENCE
+// KHR_materials_iridescence (compiled only into programs of iridescent materials): the thin
+// film's reflectance, line by line brdfReference.h's ThinFilmSensitivity / IridescentFresnel,
+// converted from linear Rec.709 into the working space.
+vec3 hdThinFilmSensitivity(float opd, vec3 shift) {
+  float phase = 2.0 * HD_PI * opd * 1e-9;
+  const vec3 val = vec3(5.4856e-13, 4.4201e-13, 5.2481e-13);
+  const vec3 pos = vec3(1.6810e+06, 1.7953e+06, 2.2084e+06);
+  const vec3 var = vec3(4.3278e+09, 9.3046e+09, 6.6121e+09);
+  vec3 xyz = val * sqrt(2.0 * HD_PI * var) * cos(pos * phase + shift) * exp(-phase * phase * var);
+  xyz.x += 9.7470e-14 * sqrt(2.0 * HD_PI * 4.5282e+09) * cos(2.2399e+06 * phase + shift.x) * exp(-4.5282e+09 * phase * phase);
+  xyz /= 1.0685e-7;
+  return mat3(3.2404542, -0.9692660, 0.0556434, -1.5371385, 1.8760108, -0.2040259, -0.4985314, 0.0415560, 1.0572252) * xyz;
+}
+vec3 hdIridescentFresnel(float filmIor, vec3 baseF0, float thickness, float cosTheta1) {
+  float c1 = clamp(cosTheta1, 0.0, 1.0);
+  if (thickness <= 0.0) return baseF0 + (1.0 - baseF0) * hdPow5(1.0 - c1);
+  float r0 = (filmIor - 1.0) / (filmIor + 1.0);
+  float R12 = r0 * r0 + (1.0 - r0 * r0) * hdPow5(1.0 - c1);
+  float T121 = 1.0 - R12;
+  float sin2Sq = (1.0 - c1 * c1) / (filmIor * filmIor);
+  float cos2Sq = 1.0 - sin2Sq;
+  if (cos2Sq < 0.0) return vec3(1.0);
+  float c2 = sqrt(cos2Sq);
+  float phi21 = filmIor < 1.0 ? 0.0 : HD_PI;
+  float opd = 2.0 * filmIor * thickness * c2;
+  // The base's IOR from F0 + 1e-4, as the extension writes it: above F0 0.9999 (a white
+  // metal) it turns negative, which the extension's phase rule then reads as pi; only the
+  // pole at F0 + 1e-4 = 1 itself is moved onto that side.
+  vec3 sq = sqrt(baseF0 + 1e-4);
+  vec3 den = 1.0 - sq;
+  den = mix(den, vec3(-1e-6), lessThan(abs(den), vec3(1e-6)));
+  vec3 baseIor = (1.0 + sq) / den;
+  vec3 q = (baseIor - filmIor) / (baseIor + filmIor);
+  vec3 R23 = q * q + (1.0 - q * q) * hdPow5(1.0 - c2);
+  vec3 phi = vec3(phi21) + vec3(lessThan(baseIor, vec3(filmIor))) * HD_PI;
+  vec3 R123 = clamp(R12 * R23, 1e-5, 0.9999);
+  vec3 r123 = sqrt(R123);
+  vec3 Rs = T121 * T121 * R23 / (1.0 - R123);
+  vec3 I = R12 + Rs;
+  vec3 Cm = Rs - T121;
+  for (int m = 1; m <= 2; ++m) {
+    Cm *= r123;
+    I += Cm * 2.0 * hdThinFilmSensitivity(float(m) * opd, float(m) * phi);
+  }
+  return u_toWorking * max(I, vec3(0.0));
+}
+#endif
+// The dielectric's Fresnel at V.H as its specular lobe sees it, w Fr (Schlick on F0), or
+// with KHR_materials_iridescence (irid = strength, film IOR, thickness in nm) mix(w Fr,
+// F_film(w F0), strength); the diffuse lobe keeps 1 - max of it.
+vec3 hdDielectricFresnel(float VdotH, vec3 f0, float specularWeight, vec3 irid) {
+  float x = clamp(VdotH, 0.0, 1.0);
+  vec3 fr = specularWeight * (f0 + (1.0 - f0) * hdPow5(1.0 - x));
+#ifdef HD_IRIDESCENCE
+  if (irid.x > 0.0) fr = mix(fr, hdIridescentFresnel(irid.y, specularWeight * f0, irid.z, x), irid.x);
+#endif
+  return fr;
+}
 // The material BRDF f (without N.L): mix(dielectric, metal, metallic) with Schlick Fresnel on
 // V.H; KHR_materials_ior sets the dielectric F0, KHR_materials_specular scales it (weight w,
-// color): dielectric = (1 - w max(Fr)) diffuse + w Fr specular.
+// color): dielectric = (1 - w max(Fr)) diffuse + w Fr specular. KHR_materials_iridescence
+// (irid: strength, film IOR, thickness; strength 0 is no film) mixes each Fresnel term toward
+// the film's (brdfReference.h, Brdf).
 vec3 hdBrdf(float NdotL, float NdotV, float NdotH, float VdotH, vec3 baseColor, float metallic,
-            float roughness, float ior, float specularWeight, vec3 specularColor) {
+            float roughness, float ior, float specularWeight, vec3 specularColor, vec3 irid) {
   float alpha = roughness * roughness;
   float spec = min(hdBrdfD(NdotH, alpha) * hdBrdfV(NdotL, NdotV, alpha), HD_BIG);
   float x = clamp(VdotH, 0.0, 1.0);
@@ -146,6 +209,13 @@ vec3 hdBrdf(float NdotL, float NdotV, float NdotH, float VdotH, vec3 baseColor, 
   float diffuseWeight = (1.0 - specularWeight) + specularWeight * min(oneMinusFr.x, min(oneMinusFr.y, oneMinusFr.z));
   vec3 dielectric = diffuseWeight * (baseColor / HD_PI) + specularWeight * fr * spec;
   vec3 metal = (baseColor + (1.0 - baseColor) * t5) * spec;
+#ifdef HD_IRIDESCENCE
+  if (irid.x > 0.0) {
+    vec3 fd = hdDielectricFresnel(x, f0, specularWeight, irid);
+    dielectric = (1.0 - hdMax3(fd)) * (baseColor / HD_PI) + fd * spec;
+    metal = mix(baseColor + (1.0 - baseColor) * t5, hdIridescentFresnel(irid.y, baseColor, irid.z, x), irid.x) * spec;
+  }
+#endif
   return mix(dielectric, metal, metallic);
 }
 // KHR_materials_clearcoat layer: Fresnel on N_c.V with F0 = 0.04 (ior 1.5).
@@ -217,6 +287,15 @@ vec3 hdSafeNormalize(vec3 v, vec3 fallback) {
 // What the surface sends toward v for unit radiance arriving from l: BRDF * N.L, with the
 // clearcoat layer mixed over the base by its Fresnel (`coat`). Shared by the punctual lights,
 // and by the reference mode for every sampled direction.
+// The iridescence arguments of hdBrdf: strength (0 where the program has no film), film IOR,
+// thickness in nm.
+vec3 hdIridescence(SurfaceInputs s) {
+#ifdef HD_IRIDESCENCE
+  return vec3(clamp(s.iridescence, 0.0, 1.0), s.iridescenceIor, max(s.iridescenceThickness, 0.0));
+#else
+  return vec3(0.0);
+#endif
+}
 struct ShadeFrame {
   vec3 n, v, nc; float NdotV, NcdotV, roughness, metallic, coatRough, coat;
   float sheenRough, sheenMax;  // sheen roughness and max(sheen color); sheenMax 0: no sheen
@@ -279,7 +358,7 @@ vec3 hdSurfaceResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float minRoughness
     // reference's visible-normal sampling never draws them either.
     float VdotH = dot(f.v, h);
     c = hdBrdf(NdotL, f.NdotV, VdotH > 0.0 ? dot(f.n, h) : 0.0, VdotH, s.baseColor, f.metallic, hdSpreadRoughness(f.roughness, minRoughness, spread),
-               s.ior, s.specular, s.specularColor) * NdotL;
+               s.ior, s.specular, s.specularColor, hdIridescence(s)) * NdotL;
   }
   if (f.sheenMax > 0.0) c = c * hdSheenBaseScaling(f, NdotL) + hdSheenLobe(s, f, l, h, NdotL);
   if (f.coat > 0.0) {
@@ -303,8 +382,13 @@ vec3 hdEnvLightResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float spread, flo
   float x = clamp(dot(f.v, h), 0.0, 1.0);
   float s5 = x * (5.0 - x * (10.0 - x * (10.0 - x * (5.0 - x))));
   float r = (s.ior - 1.0) / (s.ior + 1.0);
-  vec3 oneMinusFr = (1.0 - min(vec3(r * r) * s.specularColor, vec3(1.0))) * s5;
+  vec3 f0 = min(vec3(r * r) * s.specularColor, vec3(1.0));
+  vec3 oneMinusFr = (1.0 - f0) * s5;
   float dw = (1.0 - s.specular) + s.specular * min(oneMinusFr.x, min(oneMinusFr.y, oneMinusFr.z));
+#ifdef HD_IRIDESCENCE
+  vec3 irid = hdIridescence(s);
+  if (irid.x > 0.0) dw = 1.0 - hdMax3(hdDielectricFresnel(x, f0, s.specular, irid));
+#endif
   vec3 diffuse = (1.0 - f.metallic) * dw * s.baseColor / HD_PI * NdotL * (1.0 - f.coat);
   // The sheen lobe is whole too: the samples that carry it read the maps less the lights.
   vec3 whole = diffuse;
@@ -361,8 +445,22 @@ float hdViewFrame(vec3 n, vec3 v, float NdotV, out vec3 t, out vec3 b, out vec3 
 }
 // `sheen` (KHR_materials_sheen over the lobe: max sheen color, E(N.V), sheen roughness) scales
 // each sample by the base layer's albedo scaling for its direction.
-void hdEnvSpecularSampled(vec3 n, vec3 v, float NdotV, float alpha, vec2 ab, vec3 sheen, out vec3 x, out vec3 y) {
+// KHR_materials_iridescence (programs with HD_IRIDESCENCE; `irid` as hdBrdf's, strength 0
+// skips it): the film's reflectance is no linear function of F0, so the same samples also
+// weigh each direction by the dielectric's and the metal's Fresnel at its own V.H, returned as
+// ratio estimates against the lobe's whole energy A + B: `id` and `im`.
+#ifdef HD_IRIDESCENCE
+#define HD_IRID_PARAMS , vec3 irid, vec3 f0, float specularWeight, vec3 baseColor, out vec3 id, out vec3 im
+#define HD_IRID_ARGS(irid, f0, w, base, id, im) , irid, f0, w, base, id, im
+#else
+#define HD_IRID_PARAMS
+#define HD_IRID_ARGS(irid, f0, w, base, id, im)
+#endif
+void hdEnvSpecularSampled(vec3 n, vec3 v, float NdotV, float alpha, vec2 ab, vec3 sheen, out vec3 x, out vec3 y HD_IRID_PARAMS) {
   x = vec3(0.0); y = vec3(0.0);
+#ifdef HD_IRIDESCENCE
+  id = vec3(0.0); im = vec3(0.0);
+#endif
   float wx = 0.0, wy = 0.0;
   vec3 t, b, ve;
   float nv = hdViewFrame(n, v, NdotV, t, b, ve);
@@ -403,12 +501,45 @@ void hdEnvSpecularSampled(vec3 n, vec3 v, float NdotV, float alpha, vec2 ab, vec
     y += radiance * (w * s5);
     wx += w * (1.0 - s5);
     wy += w * s5;
+#ifdef HD_IRIDESCENCE
+    if (irid.x > 0.0) {
+      id += radiance * w * hdDielectricFresnel(VdotH, f0, specularWeight, irid);
+      im += radiance * w * mix(baseColor + (1.0 - baseColor) * s5, hdIridescentFresnel(irid.y, baseColor, irid.z, VdotH), irid.x);
+    }
+#endif
   }
+#ifdef HD_IRIDESCENCE
+  float e = u_envIntensity * (ab.x + ab.y) / max(wx + wy, 1e-20);
+  id *= e;
+  im *= e;
+#endif
   // Ratio estimates: the lobe's mean radiance from the samples, its energy from the table
   // (A, B), so a uniform environment is exact whatever the sample count.
   x *= u_envIntensity * ab.x / max(wx, 1e-20);
   y *= u_envIntensity * ab.y / max(wy, 1e-20);
 }
+
+#ifdef HD_IRIDESCENCE
+// What the film adds to the dielectric diffuse lobe's Fresnel loss in the environment: the
+// cosine-weighted mean over the hemisphere of max(Fd(V.H)) - w max(Fr(V.H)) (hdDielectricFresnel
+// less its Schlick part, whose mean the table's T gives exactly), over 16 fixed directions in
+// the frame of the view (no texture reads: the loss does not depend on the environment).
+const int HD_IRID_DIFFUSE_SAMPLES = 16;
+float hdIridescentDiffuseExcess(float NdotV, vec3 f0, float specularWeight, vec3 irid) {
+  float nv = max(NdotV, 1e-4);
+  vec3 ve = vec3(sqrt(max(0.0, 1.0 - nv * nv)), 0.0, nv);
+  float f0max = hdMax3(f0), sum = 0.0;
+  for (int i = 0; i < HD_IRID_DIFFUSE_SAMPLES; ++i) {
+    vec2 xi = vec2((float(i) + 0.5) / float(HD_IRID_DIFFUSE_SAMPLES), float(bitfieldReverse(uint(i))) * 2.3283064365386963e-10);
+    float sinT = sqrt(xi.x), phi = 2.0 * HD_PI * xi.y;
+    vec3 le = vec3(sinT * cos(phi), sinT * sin(phi), sqrt(max(0.0, 1.0 - xi.x)));
+    float VdotH = clamp(dot(ve, normalize(le + ve)), 0.0, 1.0);
+    sum += hdMax3(hdDielectricFresnel(VdotH, f0, specularWeight, irid)) -
+           specularWeight * (f0max + (1.0 - f0max) * hdPow5(1.0 - VdotH));
+  }
+  return sum / float(HD_IRID_DIFFUSE_SAMPLES);
+}
+#endif
 
 #ifdef HD_SHEEN
 // The sheen lobe's environment term, per shaded point: HD_SHEEN_SAMPLES directions uniform
@@ -614,7 +745,21 @@ vec3 hdShade(SurfaceInputs s, vec3 p) {
   // the exact integral's bounds that way (docs/rendering.md#exact-integral), at no sampling
   // cost. A dielectric whose specular is a large part of it (a colored or high F0:
   // KHR_materials_specular, KHR_materials_pbrSpecularGlossiness) samples it, as a metal does.
-  bool sampled = u_envSpecularSamples > 0 && u_iblMultiScatter == 0 && (f.metallic > 0.0 || s.specular * f0max > 0.1);
+  // KHR_materials_iridescence samples it too: the film's Fresnel is no split-sum term.
+  vec3 irid = hdIridescence(s);
+  bool sampled = u_envSpecularSamples > 0 && u_iblMultiScatter == 0 && (f.metallic > 0.0 || s.specular * f0max > 0.1 || irid.x > 0.0);
+  float specularWeight = s.specular;  // of the dielectric lobe (1: the film's Fd carries it)
+#ifdef HD_IRIDESCENCE
+  // The film's directional albedo where its lobe is a mirror or prefiltered: Fd and Fm at N.V
+  // times the lobe's energy A + B (the Khronos Sample Renderer's form, at N.V).
+  vec3 irD = vec3(0.0), irM = vec3(0.0);
+  if (irid.x > 0.0) {
+    irD = hdDielectricFresnel(f.NdotV, f0, s.specular, irid) * (ab.x + ab.y);
+    irM = mix(hdIblFresnel(f.NdotV, f.roughness, s.baseColor, ab), hdIridescentFresnel(irid.y, s.baseColor, irid.z, f.NdotV) * (ab.x + ab.y), irid.x);
+    diffuseWeight -= hdIridescentDiffuseExcess(f.NdotV, f0, s.specular, irid);
+    specularWeight = 1.0;
+  }
+#endif
   float sampledWeight = sampled ? hdEnvSampledWeight(f.roughness) : hdEnvPrefilteredWeight(f.roughness);
   // KHR_materials_sheen scales the base by 1 - m max(E(N.V), E(N.L)) per direction: the
   // sampled lobe per sample, a mirror at N.L = N.V, the prefiltered lobe by its mean, which
@@ -627,18 +772,31 @@ vec3 hdShade(SurfaceInputs s, vec3 p) {
   if (sampled && sampledWeight > 0.0) {
     // The lobe for the true view, sampled per pixel; below the source cube's texel it blends
     // with the mirror image (hdEnvSampledWeight), as hdEnvironment does below the chain.
-    vec3 sx, sy;
-    hdEnvSpecularSampled(f.n, f.v, f.NdotV, f.roughness * f.roughness, ab, vec3(f.sheenMax, f.sheenE.r, f.sheenRough), sx, sy);
+    vec3 sx, sy, id, im;
+    hdEnvSpecularSampled(f.n, f.v, f.NdotV, f.roughness * f.roughness, ab, vec3(f.sheenMax, f.sheenE.r, f.sheenRough), sx, sy
+                         HD_IRID_ARGS(irid, f0, s.specular, s.baseColor, id, im));
     vec3 mirror = sampledWeight < 1.0 ? sheenMirror * u_envIntensity * textureLod(u_envEquirect, hdEquirectUv(u_envRotation * reflect(-f.v, f.n)), 0.0).rgb : vec3(0.0);
     specD = mix(mirror * specD, f0 * sx + sy, sampledWeight);
     specMetal = mix(mirror * specMetal, s.baseColor * sx + sy, sampledWeight);
+#ifdef HD_IRIDESCENCE
+    if (irid.x > 0.0) {
+      specD = mix(mirror * irD, id, sampledWeight);
+      specMetal = mix(mirror * irM, im, sampledWeight);
+    }
+#endif
   } else {
     vec3 prefiltered = hdEnvironment(hdSpecularDirection(f.n, f.v, f.roughness), f.roughness) * sheenLobe;
     specD *= prefiltered;
     specMetal *= prefiltered;
+#ifdef HD_IRIDESCENCE
+    if (irid.x > 0.0) {
+      specD = irD * prefiltered;
+      specMetal = irM * prefiltered;
+    }
+#endif
   }
   vec3 diffuseAmbient = diffuseWeight * s.baseColor * hdEnvironmentIrradiance(f.n);
-  vec3 specularAmbient = mix(s.specular * specD, specMetal, f.metallic);
+  vec3 specularAmbient = mix(specularWeight * specD, specMetal, f.metallic);
 #ifdef HD_SHEEN
   // Sheen: the diffuse base under it keeps 1 - m times the cosine-weighted mean of
   // max(E(N.V), E(N.L)) (the table's G; the specular lobe is scaled above, the environment

@@ -428,6 +428,17 @@ class Emitter {
         c << "  s.sheenColor = " << In(k, n, def, in.sheen_color) << ";\n";
         c << "  s.sheenRoughness = " << In(k, n, def, in.sheen_roughness) << ";\n";
       }
+      // And the thin film (KHR_materials_iridescence): a strength of zero disables it.
+      const Value* iridescence = Param(n, in.iridescence);
+      const bool film = n.inputConnections.count(in.iridescence) ||
+                        (iridescence && ValueGetOr(*iridescence, 0.0f) != 0.0f);
+      _sig << " " << k << ".iridescence=" << film;
+      if (film) {
+        _out.usesIridescence = true;
+        c << "  s.iridescence = " << In(k, n, def, in.iridescence) << ";\n";
+        c << "  s.iridescenceIor = " << In(k, n, def, in.iridescence_ior) << ";\n";
+        c << "  s.iridescenceThickness = " << In(k, n, def, in.iridescence_thickness) << ";\n";
+      }
     } else if (const SurfaceModel* model = FindModel(type)) {
       _out.alphaMode = model->alphaModeInput.IsEmpty() ? 0 : AsInt(Structural(k, n, def, model->alphaModeInput), 0);
       if (!model->alphaCutoffInput.IsEmpty()) {
@@ -613,6 +624,7 @@ ShaderSources GenerateShaders(const CompiledNetwork& net, const PrimFeatures& pr
   fs << "#version 410 core\n#define HD_MAX_LIGHTS " << kMaxLights << "\n" << (prim.reference ? "#define HD_REFERENCE\n" : "")
      << (prim.perSample && !prim.reference ? "#define HD_PER_SAMPLE\n" : "")
      << (net.usesSheen ? "#define HD_SHEEN\n" : "")
+     << (net.usesIridescence ? "#define HD_IRIDESCENCE\n" : "")
      << "in vec3 v_position;\n"
      << (prim.hasNormals ? "in vec3 v_normal;\n" : "") << (color0 ? "in vec4 v_color0;\n" : "")
      << (tangents ? "in vec3 v_tangent;\nin vec3 v_bitangent;\n" : "");

@@ -57,6 +57,11 @@ nlohmann::json MaterialJson(const Material& m) {
     j["extensions"]["KHR_materials_sheen"] = {{"sheenColorFactor", {m.sheenColor[0], m.sheenColor[1], m.sheenColor[2]}},
                                               {"sheenRoughnessFactor", m.sheenRoughness}};
   }
+  if (m.iridescence > 0.0) {
+    j["extensions"]["KHR_materials_iridescence"] = {{"iridescenceFactor", m.iridescence},
+                                                    {"iridescenceIor", m.iridescenceIor},
+                                                    {"iridescenceThicknessMaximum", m.iridescenceThickness}};
+  }
   return j;
 }
 
@@ -72,6 +77,7 @@ scenegen::GltfWriter SphereScene(const Material& m, double distance, double yfov
   else if (m.specularWeight != 1.0 || m.specularColor != std::array<double, 3>{1, 1, 1}) used.push_back("KHR_materials_specular");
   if (m.ior != 1.5) used.push_back("KHR_materials_ior");
   if (m.HasSheen()) used.push_back("KHR_materials_sheen");
+  if (m.iridescence > 0.0) used.push_back("KHR_materials_iridescence");
   if (!used.empty()) w.Json()["extensionsUsed"] = used;
   return w;
 }
@@ -211,6 +217,16 @@ std::vector<Material> HarnessMaterials() {
   sgGold.specularGlossiness = true;
   sgGold.name = "specgloss gold r0.20";
   m.push_back(sgGold);
+  // KHR_materials_iridescence: a soap-film-like layer (IOR 1.3, 400 nm) over a dark
+  // dielectric, and a film of IOR 1.8, 300 nm over a glossy metal.
+  Material filmDielectric = make("iridescent dielectric", {0.05, 0.05, 0.05}, 0.0, 0.3);
+  filmDielectric.iridescence = 1.0;
+  m.push_back(filmDielectric);
+  Material filmMetal = make("iridescent metal", {0.9, 0.9, 0.9}, 1.0, 0.2);
+  filmMetal.iridescence = 1.0;
+  filmMetal.iridescenceIor = 1.8;
+  filmMetal.iridescenceThickness = 300.0;
+  m.push_back(filmMetal);
   return m;
 }
 

@@ -37,7 +37,8 @@ std::vector<HarnessEnvironment> SyntheticEnvironments(int width = 256, int heigh
 /// The material set: Lambert; dielectric (base 0.8) and metal (base 1) at roughness 0, 0.05,
 /// 0.1, 0.3, 0.6, 0.8, 1; gold (colored F0) at 0.3; three sheen layers (velvet r0.30/r0.80, sheen
 /// over gold); two KHR_materials_pbrSpecularGlossiness dielectrics of a colored F0 (tinted r0.30,
-/// gold r0.20), written as that extension.
+/// gold r0.20), written as that extension; two KHR_materials_iridescence films (over a dark
+/// dielectric r0.30 and a grey metal r0.20).
 std::vector<gl::exact::Material> HarnessMaterials();
 
 struct ErrorStats {

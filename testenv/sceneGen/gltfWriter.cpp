@@ -657,6 +657,46 @@ GltfWriter BuildSpecularGlossinessScene() {
   return w;
 }
 
+GltfWriter BuildIridescenceScene() {
+  GltfWriter w;
+  const int sphere = w.AddGeometry(MakeUvSphere(64, 32, 0.45f));
+  // Checkers (linear): the strength texture's R 1 / 0; the thickness texture's G 0.2 / 0.8
+  // (240 / 660 nm between a minimum of 100 and a maximum of 800).
+  const int strengthTex = w.AddTexture(w.AddImage(MakeChecker(64, 8, {255, 0, 0, 255}, {0, 0, 0, 255}), "iridescence_strength"));
+  const int thicknessTex = w.AddTexture(w.AddImage(MakeChecker(64, 8, {0, 51, 0, 255}, {0, 204, 0, 255}), "iridescence_thickness"));
+  struct Sphere {
+    const char* name;
+    bool metal;
+    nlohmann::json film;  // null: no film
+  };
+  const Sphere spheres[] = {
+      {"dielectric", false, nullptr},
+      {"film_1.3_400", false, {{"iridescenceFactor", 1.0}}},
+      {"film_1.5_250", false, {{"iridescenceFactor", 1.0}, {"iridescenceIor", 1.5}, {"iridescenceThicknessMaximum", 250.0}}},
+      {"thickness_texture", false, {{"iridescenceFactor", 1.0}, {"iridescenceThicknessMinimum", 100.0}, {"iridescenceThicknessMaximum", 800.0},
+                                    {"iridescenceThicknessTexture", {{"index", thicknessTex}}}}},
+      {"metal", true, nullptr},
+      {"metal_film_1.8_300", true, {{"iridescenceFactor", 1.0}, {"iridescenceIor", 1.8}, {"iridescenceThicknessMaximum", 300.0}}},
+      {"strength_texture", true, {{"iridescenceFactor", 1.0}, {"iridescenceIor", 1.8}, {"iridescenceThicknessMaximum", 300.0},
+                                  {"iridescenceTexture", {{"index", strengthTex}}}}},
+      {"half_strength", true, {{"iridescenceFactor", 0.5}, {"iridescenceIor", 1.8}, {"iridescenceThicknessMaximum", 300.0}}}};
+  for (int k = 0; k < 8; ++k) {
+    const Sphere& s = spheres[k];
+    nlohmann::json material;
+    material["name"] = s.name;
+    material["pbrMetallicRoughness"] = {{"baseColorFactor", s.metal ? nlohmann::json{0.9, 0.9, 0.9, 1.0} : nlohmann::json{0.05, 0.05, 0.08, 1.0}},
+                                        {"metallicFactor", s.metal ? 1.0 : 0.0}, {"roughnessFactor", 0.25}};
+    if (!s.film.is_null()) material["extensions"]["KHR_materials_iridescence"] = s.film;
+    nlohmann::json node;
+    node["name"] = std::string("sphere_") + s.name;
+    node["mesh"] = w.AddMesh(sphere, w.AddMaterial(material));
+    node["translation"] = {(k % 4 - 1.5) * 1.0, (0.5 - k / 4) * 1.0, 0.0};
+    w.AddRootNode(node);
+  }
+  w.Json()["extensionsUsed"] = {"KHR_materials_iridescence"};
+  return w;
+}
+
 GltfWriter BuildSphereGridScene() {
   GltfWriter w;
   const int sphere = w.AddGeometry(MakeUvSphere(48, 24, 0.4f));

@@ -125,6 +125,10 @@ GltfWriter BuildMaterialVariantsScene();
 /// dark blue base without sheen, the same base under a white sheen, under a pink sheen, and a
 /// gold metal under a pale blue sheen.
 GltfWriter BuildSheenScene();
+/// KHR_materials_iridescence: a dark dielectric (top row) and a grey metal (bottom), roughness
+/// 0.25, each without a film and with films of several IORs and thicknesses, a thickness
+/// texture (G) and a strength texture (R).
+GltfWriter BuildIridescenceScene();
 /// KHR_materials_pbrSpecularGlossiness (required): 2 x 4 spheres; top row factors only
 /// (plastic, gold, a tinted specular, a rough grey), bottom row textured (a diffuse checker,
 /// a specular-glossiness checker, both, both under factors).

@@ -239,6 +239,19 @@ TEST(Convert, SheenIsKeptInMaterialXAndReportedForUsd) {
   EXPECT_NE(c.mtlx.find("<input name=\"sheen_roughness\" type=\"float\" value=\"0.800000012\" />"), std::string::npos);
 }
 
+// KHR_materials_iridescence: MaterialX's gltf_pbr keeps the film (its thickness texture through
+// the mix node of the range); UsdPreviewSurface has none, so each filmed material is reported.
+TEST(Convert, IridescenceIsKeptInMaterialXAndReportedForUsd) {
+  const Converted c = ConvertAll(FromWriter(scenegen::BuildIridescenceScene(), "iridescence"), "iridescence");
+  CheckConsistent(c);
+  const auto filmWarnings = std::count_if(c.report.warnings.begin(), c.report.warnings.end(),
+                                          [](const std::string& w) { return w.find("KHR_materials_iridescence") != std::string::npos; });
+  EXPECT_EQ(filmWarnings, 6);  // 8 materials, 2 without a film
+  EXPECT_NE(c.mtlx.find("<input name=\"iridescence_ior\" type=\"float\" value=\"1.79999995\" />"), std::string::npos);
+  EXPECT_NE(c.mtlx.find("<input name=\"iridescence_thickness\" type=\"float\" value=\"250\" />"), std::string::npos);
+  EXPECT_NE(c.mtlx.find("<mix name=\"thickness_texture_3_iridescence_thickness_range\" type=\"float\">"), std::string::npos) << c.mtlx;
+}
+
 // KHR_materials_pbrSpecularGlossiness: UsdPreviewSurface's specular workflow (specularColor =
 // F0, roughness = 1 - glossiness as a texture's A scaled by -g biased by 1); the per-texel
 // 1 - max(F0) of the diffuse is reported; MaterialX keeps the whole network.

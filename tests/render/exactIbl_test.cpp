@@ -51,6 +51,20 @@ void ExpectWithin(const harness::CaseResult& r, double meanBound, double madBoun
   EXPECT_GT(r.pixels, 100);
 }
 
+// The white furnace, and venice and royal_esplanade where the corpus has them.
+void FurnaceVeniceAndRoyal(std::vector<harness::HarnessEnvironment>& envs) {
+  for (auto& env : harness::SyntheticEnvironments(256, 128)) {
+    if (env.name == "uniform") envs.push_back(std::move(env));
+  }
+  for (const auto& [name, file] : {std::pair{"venice", "env/venice.exr"}, std::pair{"royal_esplanade", "gltf-transform/royal_esplanade_1k.hdr"}}) {
+    const fs::path path = fs::path(HDGLTF_CORPUS_DIR) / file;
+    if (!fs::exists(path)) continue;
+    auto e = harness::LoadHarnessEnvironment(name, path.string());
+    ASSERT_TRUE(e) << e.error().ToString();
+    envs.push_back(std::move(*e));
+  }
+}
+
 }  // namespace
 
 TEST(ExactIbl, RoyalEsplanadeDiffuseDielectricAndMirrorMatchTheExactIntegral) {
@@ -148,16 +162,7 @@ TEST(ExactIbl, SheenLayersMatchTheExactIntegral) {
 TEST(ExactIbl, SpecularGlossinessMatchesTheExactIntegral) {
   const std::vector<gl::exact::Material> materials = {Find("specgloss tinted r0.30"), Find("specgloss gold r0.20")};
   std::vector<harness::HarnessEnvironment> envs;
-  for (auto& env : harness::SyntheticEnvironments(256, 128)) {
-    if (env.name == "uniform") envs.push_back(std::move(env));
-  }
-  for (const auto& [name, file] : {std::pair{"venice", "env/venice.exr"}, std::pair{"royal_esplanade", "gltf-transform/royal_esplanade_1k.hdr"}}) {
-    const fs::path path = fs::path(HDGLTF_CORPUS_DIR) / file;
-    if (!fs::exists(path)) continue;
-    auto e = harness::LoadHarnessEnvironment(name, path.string());
-    ASSERT_TRUE(e) << e.error().ToString();
-    envs.push_back(std::move(*e));
-  }
+  ASSERT_NO_FATAL_FAILURE(FurnaceVeniceAndRoyal(envs));
   harness::ExactHarness splitSum;
   MakeHarness(splitSum, 0);
   int misses = 0, real = 0;
@@ -180,4 +185,29 @@ TEST(ExactIbl, SpecularGlossinessMatchesTheExactIntegral) {
     }
   }
   EXPECT_EQ(misses, real) << "the split sum should miss every HDRI bound here";
+}
+
+// KHR_materials_iridescence against the exact integral of the film's BRDF (its Fresnel at each
+// direction's V.H): a soap-like film over a dark dielectric and a film of IOR 1.8 over a glossy
+// metal. The fast path samples their lobes per pixel with the film's Fresnel per sample, and
+// the dielectric's diffuse keeps 1 - the film's mean loss. The film ignored (the fast path
+// rendering the base alone) misses by MAD 5.6-12.7/255 and up to +57 % in the mean (128^2,
+// 4x MSAA; 7.4-12.7/255 in this test); see
+// docs/rendering.md#iridescence.
+TEST(ExactIbl, IridescenceMatchesTheExactIntegral) {
+  const std::vector<gl::exact::Material> materials = {Find("iridescent dielectric r0.30"), Find("iridescent metal r0.20")};
+  std::vector<harness::HarnessEnvironment> envs;
+  ASSERT_NO_FATAL_FAILURE(FurnaceVeniceAndRoyal(envs));
+  for (const auto& env : envs) {
+    auto rows = Harness().Run(env, materials);
+    ASSERT_TRUE(rows) << rows.error().ToString();
+    for (const auto& r : *rows) {
+      std::printf("iridescence exact: %s / %s: mean %.4f, MAD %.2f/255 (Standard %.2f)\n", r.environment.c_str(), r.material.c_str(),
+                  r.fast.meanRatio, r.fast.madCompat, r.fast.madStandard);
+      // The glossy metal's lobe at one sample per pixel is the noisier (as metal r0.10's).
+      const bool metal = r.material.find("metal") != std::string::npos;
+      if (!env.real) ExpectWithin(r, 0.003, 0.3);
+      else ExpectWithin(r, 0.01, metal ? 3.0 : 1.0);
+    }
+  }
 }

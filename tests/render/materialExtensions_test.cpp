@@ -119,3 +119,60 @@ TEST(Material, SpecularGlossinessIsTheDielectricItSpellsOut) {
   EXPECT_GT(tKeep, kDiffer);
 }
 
+// KHR_materials_iridescence: strength = factor x texture.R, thickness = mix(minimum, maximum,
+// texture.G) or the maximum without it (both textures linear), the film's IOR; a strength or
+// a thickness of zero is no film. Over a metal (the film replaces its whole Fresnel) and a
+// dielectric (its specular and the diffuse's Fresnel loss).
+TEST(Material, IridescenceFilmFactorsTexturesAndOnlyWhenUsed) {
+  auto metal = [](json extra = json::object()) {
+    return Pbr({{"baseColorFactor", {0.7, 0.7, 0.7, 1}}, {"metallicFactor", 1.0}, {"roughnessFactor", 0.4}}, std::move(extra));
+  };
+  auto film = [](json body) { return Ext("KHR_materials_iridescence", std::move(body)); };
+  Scene none, zero, thin, full;
+  none.material = metal();
+  zero.material = metal(film({{"iridescenceFactor", 0.0}, {"iridescenceIor", 1.8}}));
+  thin.material = metal(film({{"iridescenceFactor", 1.0}, {"iridescenceThicknessMaximum", 0.0}}));
+  full.material = metal(film({{"iridescenceFactor", 1.0}, {"iridescenceIor", 1.8}, {"iridescenceThicknessMaximum", 300.0}}));
+  const Image n = Render(none), f = Render(full);
+  const double zeroDiff = MaxDiff(n, Render(zero)), thinDiff = MaxDiff(n, Render(thin)), filmDiff = MeanDiff(n, f);
+  std::printf("iridescence: strength 0 %.2e, thickness 0 %.2e, a film %.2e\n", zeroDiff, thinDiff, filmDiff);
+  EXPECT_LT(zeroDiff, 1e-6);
+  EXPECT_LT(thinDiff, 1e-5);
+  EXPECT_GT(filmDiff, kDiffer);
+  // The film's IOR matters, and so does the base under it.
+  Scene lowIor;
+  lowIor.material = metal(film({{"iridescenceFactor", 1.0}, {"iridescenceIor", 1.3}, {"iridescenceThicknessMaximum", 300.0}}));
+  EXPECT_GT(MeanDiff(f, Render(lowIor)), kDiffer);
+  Scene plastic, plasticFilm;
+  plastic.material = Dielectric();
+  plasticFilm.material = Dielectric(film({{"iridescenceFactor", 1.0}, {"iridescenceThicknessMaximum", 250.0}}));
+  const double dielectricDiff = MeanDiff(Render(plastic), Render(plasticFilm));
+  std::printf("iridescence over a dielectric %.2e\n", dielectricDiff);
+  EXPECT_GT(dielectricDiff, kSame);
+
+  // Strength = factor x texture.R (not G); thickness from texture.G (not R, not sRGB).
+  const sg::Rgba8Image texel = Solid(128, 64, 255, 200);
+  const double strength = 128 / 255.0, g = 64 / 255.0;
+  auto thickness = [](double t) { return 100.0 + (600.0 - 100.0) * t; };
+  Scene tex, factors, strengthFromG, thicknessFromR, thicknessSrgb;
+  tex.images = {texel};
+  tex.material = metal(film({{"iridescenceFactor", 1.0}, {"iridescenceTexture", TexIndex(0)}, {"iridescenceIor", 1.8},
+                             {"iridescenceThicknessMinimum", 100.0}, {"iridescenceThicknessMaximum", 600.0},
+                             {"iridescenceThicknessTexture", TexIndex(0)}}));
+  auto spelled = [&](double s, double t) {
+    return metal(film({{"iridescenceFactor", s}, {"iridescenceIor", 1.8}, {"iridescenceThicknessMaximum", t}}));
+  };
+  factors.material = spelled(strength, thickness(g));
+  strengthFromG.material = spelled(g, thickness(g));
+  thicknessFromR.material = spelled(strength, thickness(strength));
+  thicknessSrgb.material = spelled(strength, thickness(SrgbToLinear(g)));
+  const Image t = Render(tex);
+  const double same = MeanDiff(t, Render(factors)), sG = MeanDiff(t, Render(strengthFromG)), tR = MeanDiff(t, Render(thicknessFromR)),
+               tS = MeanDiff(t, Render(thicknessSrgb));
+  std::printf("iridescence textures vs factors %.2e; strength from G %.2e, thickness from R %.2e, thickness sRGB %.2e\n", same, sG, tR, tS);
+  EXPECT_LT(same, kSame / 4);
+  for (double d : {sG, tR, tS}) {
+    EXPECT_GT(d, 4 * same);
+    EXPECT_GT(d, kSame);
+  }
+}

@@ -42,6 +42,13 @@ T DerivedNdotH(T NdotL, T NdotV, T VdotH) {
   return std::min(T(1), (NdotL + NdotV) / (T(2) * VdotH));
 }
 
+// The next digit of a mixed-radix index: k % n, and k moves on to the remaining digits.
+std::size_t Digit(std::size_t& k, std::size_t n) {
+  const std::size_t d = k % n;
+  k /= n;
+  return d;
+}
+
 struct Combo {
   float nl, nv, vh, r, m;
 };
@@ -97,7 +104,7 @@ void main() {
   int m = i;
   float NdotV = u_angles[nv], NdotL = u_angles[nl], VdotH = u_angles[vh];
   vec3 f = hdBrdf(NdotL, NdotV, derivedNdotH(NdotL, NdotV, VdotH), VdotH, vec3(0.9, 0.5, 0.1), u_metal[m],
-                  u_rough[r], 1.5, 1.0, vec3(1.0));
+                  u_rough[r], 1.5, 1.0, vec3(1.0), vec3(0.0));
   o_color = vec4(f, 1.0);
 }
 )GLSL";
@@ -288,12 +295,7 @@ void main() {
   std::string worstAt;
   for (std::size_t i = 0; i < count; ++i) {
     std::size_t k = i;
-    const float nv = kAngles[k % na];
-    k /= na;
-    const float nl = kAngles[k % na];
-    k /= na;
-    const float vh = kAngles[k % na];
-    k /= na;
+    const float nv = kAngles[Digit(k, na)], nl = kAngles[Digit(k, na)], vh = kAngles[Digit(k, na)];
     const float r = kSheenRoughness[k];
     const double g = pixels[i * 4];
     if (!std::isfinite(g)) {
@@ -331,4 +333,199 @@ void main() {
   EXPECT_EQ(nonFinite, 0u);
   EXPECT_LE(worst, 1e-3);
   EXPECT_GT(compared, count / 2);
+}
+
+// --- KHR_materials_iridescence: the thin film's reflectance (hdIridescentFresnel) against
+// reference::IridescentFresnel in double precision over cos(theta) x film IOR x thickness x
+// base F0 (F0 up to 1, a white metal; thickness from 0, no film, to 1200 nm), and the whole
+// BRDF with a film (hdBrdf against reference::Brdf) over N.L x N.V x V.H x roughness x
+// metallic x film, under the same rules.
+namespace {
+const std::vector<float> kFilmIor = {1.0f, 1.0f + 1e-6f, 1.2f, 1.3f, 1.5f, 1.8f, 2.333f};
+const std::vector<float> kFilmThickness = {0.0f, 1e-3f, 1.0f, 10.0f, 100.0f, 250.0f, 400.0f, 800.0f, 1200.0f};
+const std::vector<float> kFilmBase = {0.0f, 0.02f, 0.04f, 0.2f, 0.5f, 0.9f, 0.9999f, 1.0f};
+std::array<double, 3> FilmBase(double f0) { return {f0, 0.7 * f0, 0.3 * f0}; }
+// Worst relative error and counts of a GPU/reference comparison under the stress rules.
+struct StressTally {
+  std::size_t nonFinite = 0, compared = 0, skipped = 0;
+  double worst = 0.0;
+  std::string worstAt;
+  double floor = 1e-6;
+  void Add(double gpu, double ref, double sensitivity, const std::string& at) {
+    if (!std::isfinite(gpu)) {
+      ++nonFinite;
+      return;
+    }
+    if (!std::isfinite(ref) || std::abs(ref) > 1e30 || (ref != 0.0 && std::abs(ref) < 1e-30) || sensitivity > 1e-4) {
+      ++skipped;
+      return;
+    }
+    ++compared;
+    // Relative, with an absolute floor (`floor`: the film's interference zeros, where a
+    // reflectance of 1e-9 computed as 1e-8 is no visible error).
+    const double rel = std::abs(gpu - ref) / std::max(std::abs(ref), floor);
+    if (rel > worst) {
+      worst = rel;
+      char values[96];
+      std::snprintf(values, sizeof values, " gpu=%.6e ref=%.6e", gpu, ref);
+      worstAt = at + values;
+    }
+  }
+};
+}  // namespace
+
+TEST(BrdfStress, IridescenceFilmMatchesDoubleReference) {
+  EglContext ctx;
+  auto ok = ctx.Create();
+  ASSERT_TRUE(ok) << ok.error().ToString();
+  const std::size_t na = kAngles.size(), ni = kFilmIor.size(), nt = kFilmThickness.size(), nb = kFilmBase.size();
+  const std::size_t count = na * ni * nt * nb;
+  const int width = 256, height = int((count + width - 1) / width);
+  std::string fs = "#version 410 core\n#define HD_MAX_LIGHTS 8\n#define HD_IRIDESCENCE\n";
+  fs += LightingGlsl();
+  fs += R"GLSL(
+uniform float u_angles[24];
+uniform float u_ior[7];
+uniform float u_thickness[9];
+uniform float u_base[8];
+uniform int u_width;
+uniform int u_count;
+layout(location = 0) out vec4 o_color;
+void main() {
+  int i = int(gl_FragCoord.y) * u_width + int(gl_FragCoord.x);
+  if (i >= u_count) { o_color = vec4(0.0); return; }
+  int c = i % 24; i /= 24;
+  int k = i % 7; i /= 7;
+  int t = i % 9; i /= 9;
+  float f0 = u_base[i];
+  o_color = vec4(hdIridescentFresnel(u_ior[k], vec3(f0, 0.7 * f0, 0.3 * f0), u_thickness[t], u_angles[c]), 1.0);
+}
+)GLSL";
+  ASSERT_EQ(na, 24u);
+  std::vector<float> pixels;
+  ASSERT_TRUE(EvaluateFullScreen(fs, width, height, pixels, [&](GLuint program) {
+    glUniform1fv(glGetUniformLocation(program, "u_angles"), GLsizei(na), kAngles.data());
+    glUniform1fv(glGetUniformLocation(program, "u_ior"), GLsizei(ni), kFilmIor.data());
+    glUniform1fv(glGetUniformLocation(program, "u_thickness"), GLsizei(nt), kFilmThickness.data());
+    glUniform1fv(glGetUniformLocation(program, "u_base"), GLsizei(nb), kFilmBase.data());
+    const float identity[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    glUniformMatrix3fv(glGetUniformLocation(program, "u_toWorking"), 1, GL_FALSE, identity);
+    glUniform1i(glGetUniformLocation(program, "u_width"), width);
+    glUniform1i(glGetUniformLocation(program, "u_count"), int(count));
+  }));
+  StressTally film;
+  for (std::size_t i = 0; i < count; ++i) {
+    std::size_t k = i;
+    const float c = kAngles[Digit(k, na)], ior = kFilmIor[Digit(k, ni)], t = kFilmThickness[Digit(k, nt)], f0 = kFilmBase[k];
+    auto ref = [&](float cc, float ii, float tt, float ff) { return reference::IridescentFresnel(1.0, ii, FilmBase(ff), tt, cc); };
+    const auto r = ref(c, ior, t, f0);
+    for (int ch = 0; ch < 3; ++ch) {
+      double sensitivity = 0.0;
+      for (int q = 0; q < 4; ++q) {
+        for (float dir : {-1.0f, 1.0f}) {
+          float v[4] = {c, ior, t, f0};
+          v[q] = std::nextafter(v[q], dir * 1e4f);
+          if (q == 0 || q == 3) v[q] = std::clamp(v[q], 0.0f, 1.0f);
+          const double moved = ref(v[0], v[1], v[2], v[3])[std::size_t(ch)];
+          const double d = std::abs(moved - r[std::size_t(ch)]) / std::max(std::abs(r[std::size_t(ch)]), 1e-6);
+          sensitivity = std::max(sensitivity, std::isfinite(d) ? d : 1e300);
+        }
+      }
+      film.Add(pixels[i * 4 + std::size_t(ch)], r[std::size_t(ch)], sensitivity,
+               "cos=" + std::to_string(c) + " ior=" + std::to_string(ior) + " t=" + std::to_string(t) + " F0=" + std::to_string(f0) +
+                   " ch" + std::to_string(ch));
+    }
+  }
+  std::printf("film stress: %zu x 3 values; NaN/Inf %zu; compared %zu; skipped %zu; worst relative error %.3e at %s\n", count,
+              film.nonFinite, film.compared, film.skipped, film.worst, film.worstAt.c_str());
+  EXPECT_EQ(film.nonFinite, 0u);
+  EXPECT_LE(film.worst, 1e-3);
+  EXPECT_GT(film.compared, count * 3 / 2);
+
+  // The whole BRDF with a film: two films (IOR 1.3 at 400 nm, IOR 1.8 at 300 nm).
+  const std::vector<float> rough = {0.0f, 1e-3f, 0.05f, 0.3f, 0.7f, 1.0f};
+  const std::vector<float> metal = {0.0f, 0.5f, 1.0f};
+  const std::size_t nr = rough.size(), nm = metal.size();
+  const std::size_t count2 = na * na * na * nr * nm * 2;
+  const int height2 = int((count2 + 1023) / 1024);
+  std::string fs2 = "#version 410 core\n#define HD_MAX_LIGHTS 8\n#define HD_IRIDESCENCE\n";
+  fs2 += LightingGlsl();
+  fs2 += R"GLSL(
+uniform float u_angles[24];
+uniform float u_rough[6];
+uniform float u_metal[3];
+uniform int u_count;
+layout(location = 0) out vec4 o_color;
+void main() {
+  int i = int(gl_FragCoord.y) * 1024 + int(gl_FragCoord.x);
+  if (i >= u_count) { o_color = vec4(0.0); return; }
+  int nv = i % 24; i /= 24;
+  int nl = i % 24; i /= 24;
+  int vh = i % 24; i /= 24;
+  int r = i % 6; i /= 6;
+  int m = i % 3; i /= 3;
+  float NdotV = u_angles[nv], NdotL = u_angles[nl], VdotH = u_angles[vh];
+  float NdotH = VdotH <= 0.0 ? 0.0 : min(1.0, (NdotL + NdotV) / (2.0 * VdotH));
+  vec3 irid = i == 0 ? vec3(1.0, 1.3, 400.0) : vec3(0.8, 1.8, 300.0);
+  o_color = vec4(hdBrdf(NdotL, NdotV, NdotH, VdotH, vec3(0.9, 0.5, 0.1), u_metal[m], u_rough[r], 1.5, 1.0, vec3(1.0), irid), 1.0);
+}
+)GLSL";
+  ASSERT_TRUE(EvaluateFullScreen(fs2, 1024, height2, pixels, [&](GLuint program) {
+    glUniform1fv(glGetUniformLocation(program, "u_angles"), GLsizei(na), kAngles.data());
+    glUniform1fv(glGetUniformLocation(program, "u_rough"), GLsizei(nr), rough.data());
+    glUniform1fv(glGetUniformLocation(program, "u_metal"), GLsizei(nm), metal.data());
+    const float identity[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    glUniformMatrix3fv(glGetUniformLocation(program, "u_toWorking"), 1, GL_FALSE, identity);
+    glUniform1i(glGetUniformLocation(program, "u_count"), int(count2));
+  }));
+  // The diffuse part 1 - max(F_film) cancels in float where the film reflects nearly all
+  // (V.H -> 0): there, values near 1e-7 carry absolute errors near 3e-8 (Schlick's part
+  // has the exact polynomial 1 - (1 - x)^5; the film's sum has none), so the relative bound
+  // holds above 1e-4 and an absolute 1e-7 below it.
+  StressTally brdf;
+  brdf.floor = 1e-4;
+  for (std::size_t i = 0; i < count2; ++i) {
+    std::size_t k = i;
+    const float nv = kAngles[Digit(k, na)], nl = kAngles[Digit(k, na)], vh = kAngles[Digit(k, na)];
+    const float r = rough[Digit(k, nr)], m = metal[Digit(k, nm)];
+    auto ref = [&](float l, float v, float nh, float h, float rr) {
+      reference::BrdfInputs in;
+      in.NdotL = l;
+      in.NdotV = v;
+      in.NdotH = nh;
+      in.VdotH = h;
+      in.roughness = rr;
+      in.metallic = m;
+      in.baseColor = kBase;
+      in.iridescence = k == 0 ? 1.0 : 0.8f;
+      in.iridescenceIor = k == 0 ? 1.3f : 1.8f;
+      in.iridescenceThickness = k == 0 ? 400.0 : 300.0;
+      return reference::Brdf(in);
+    };
+    const float nhF = DerivedNdotH(nl, nv, vh);
+    const auto rv = ref(nl, nv, nhF, vh, r);
+    double sensitivity = 0.0;
+    const float base[5] = {nl, nv, nhF, vh, r};
+    for (int q = 0; q < 5; ++q) {
+      for (float dir : {-1.0f, 1.0f}) {
+        float v[5] = {base[0], base[1], base[2], base[3], base[4]};
+        v[q] = std::clamp(std::nextafter(v[q], dir * 2.0f), 0.0f, 1.0f);
+        const auto moved = ref(v[0], v[1], v[2], v[3], v[4]);
+        for (int ch = 0; ch < 3; ++ch) {
+          const double d = std::abs(moved[std::size_t(ch)] - rv[std::size_t(ch)]) / std::max(std::abs(rv[std::size_t(ch)]), 1e-300);
+          sensitivity = std::max(sensitivity, std::isfinite(d) ? d : 1e300);
+        }
+      }
+    }
+    for (int ch = 0; ch < 3; ++ch) {
+      brdf.Add(pixels[i * 4 + std::size_t(ch)], rv[std::size_t(ch)], sensitivity,
+               "N.L=" + std::to_string(nl) + " N.V=" + std::to_string(nv) + " V.H=" + std::to_string(vh) + " r=" + std::to_string(r) +
+                   " m=" + std::to_string(m) + " film" + std::to_string(k) + " ch" + std::to_string(ch));
+    }
+  }
+  std::printf("film BRDF stress: %zu x 3 values; NaN/Inf %zu; compared %zu; skipped %zu; worst relative error %.3e at %s\n", count2,
+              brdf.nonFinite, brdf.compared, brdf.skipped, brdf.worst, brdf.worstAt.c_str());
+  EXPECT_EQ(brdf.nonFinite, 0u);
+  EXPECT_LE(brdf.worst, 1e-3);
+  EXPECT_GT(brdf.compared, count2 * 3 / 2);
 }

@@ -180,6 +180,13 @@ std::vector<MaterialNetwork> TranslatedNetworks() {
       // KHR_materials_pbrSpecularGlossiness: factors only, and both textures (the math nodes).
       {{"extensions", {{"KHR_materials_pbrSpecularGlossiness", {{"specularFactor", {0.5, 0.3, 0.1}}, {"glossinessFactor", 0.4}}}}}},
       {{"extensions", {{"KHR_materials_pbrSpecularGlossiness", {{"diffuseTexture", t}, {"specularGlossinessTexture", xf}}}}}},
+      // KHR_materials_iridescence: factors over a metal, and both textures (the thickness range
+      // node) under a sheen.
+      {{"pbrMetallicRoughness", {{"metallicFactor", 1.0}}}, {"extensions", {{"KHR_materials_iridescence", {{"iridescenceFactor", 1.0}, {"iridescenceIor", 1.8}}}}}},
+      {{"extensions", {{"KHR_materials_iridescence", {{"iridescenceFactor", 0.7}, {"iridescenceTexture", t}, {"iridescenceThicknessTexture", xf}}},
+                       {"KHR_materials_sheen", {{"sheenColorFactor", {1.0, 1.0, 1.0}}}}}}},
+      // A film of strength 0 is none.
+      {{"extensions", {{"KHR_materials_iridescence", {{"iridescenceFactor", 0.0}}}}}},
   };
   const int geo = w.AddGeometry(scenegen::MakePlane(1.0f, 1.0f));
   for (const json& m : materials) w.AddRootNode({{"mesh", w.AddMesh(geo, w.AddMaterial(m))}});
@@ -200,7 +207,7 @@ std::vector<MaterialNetwork> TranslatedNetworks() {
 TEST(ShaderGen, EveryFeatureKeyValidatesWithGlslang) {
   if (!HaveValidator()) GTEST_SKIP() << "glslangValidator not installed (testenv/setup.sh installs glslang-tools)";
   const std::vector<MaterialNetwork> nets = TranslatedNetworks();
-  ASSERT_EQ(nets.size(), 13u);
+  ASSERT_EQ(nets.size(), 16u);
   std::set<std::pair<std::uint64_t, std::uint32_t>> keys;
   const std::string dir = (std::filesystem::temp_directory_path() / ("hdgltf_glsl_" + std::to_string(::getpid()))).string();
   std::filesystem::create_directories(dir);
@@ -209,17 +216,20 @@ TEST(ShaderGen, EveryFeatureKeyValidatesWithGlslang) {
   for (const MaterialNetwork& net : nets) {
     const CompiledNetwork c = CompileNetwork(net, NodeRegistry::GetBuiltin(), AllTextures);
     ASSERT_TRUE(c.valid) << (c.errors.empty() ? "" : c.errors[0]);
-    // The sheen layer (materials 9 and 10) compiles in only where a material has one,
-    // also per MSAA sample and in the reference mode.
-    const bool sheen = &net == &nets[9] || &net == &nets[10];
+    // The sheen layer (materials 9, 10 and 14) and the thin film (13 and 14) compile in only
+    // where a material has one, also per MSAA sample and in the reference mode.
+    const bool sheen = &net == &nets[9] || &net == &nets[10] || &net == &nets[14];
+    const bool film = &net == &nets[13] || &net == &nets[14];
     EXPECT_EQ(c.usesSheen, sheen);
     EXPECT_EQ(GenerateShaders(c, {}).fragment.find("#define HD_SHEEN") != std::string::npos, sheen);
-    if (sheen) {
+    EXPECT_EQ(c.usesIridescence, film);
+    EXPECT_EQ(GenerateShaders(c, {}).fragment.find("#define HD_IRIDESCENCE") != std::string::npos, film);
+    if (sheen || film) {
       for (int variant = 0; variant < 2; ++variant) {
         PrimFeatures f;
         f.hasNormals = true;
         (variant == 0 ? f.perSample : f.reference) = true;
-        const std::string stem = dir + "/sheen" + std::to_string(&net - nets.data()) + "_" + std::to_string(variant);
+        const std::string stem = dir + "/layer" + std::to_string(&net - nets.data()) + "_" + std::to_string(variant);
         std::ofstream(stem + ".frag") << GenerateShaders(c, f).fragment;
         files.push_back(stem + ".frag");
       }
