@@ -158,3 +158,10 @@ TEST(Fidelity, SheenAgainstTheKhronosSampleRenderer) {
 TEST(Fidelity, SpecularGlossinessAgainstTheKhronosSampleRenderer) {
   Check("specular_glossiness", Generated(scenegen::BuildSpecularGlossinessScene(), "specular_glossiness"), 24.7, 22.9);
 }
+// KHR_materials_iridescence (hdgltf_scenegen iridescence): the bound is the difference measured
+// when the film was first executed, plus 0.5/255. The Khronos renderer evaluates the film's
+// Fresnel once, at N.V, where the BRDF (and so the exact integral) takes it at each
+// direction's V.H (docs/rendering.md#iridescence).
+TEST(Fidelity, IridescenceAgainstTheKhronosSampleRenderer) {
+  Check("iridescence", Generated(scenegen::BuildIridescenceScene(), "iridescence"), 5.1, 4.6);
+}
