@@ -405,6 +405,48 @@ class MetallicRoughnessTranslator : public MaterialTranslator {
         net.nodes[surfacePath].parameters[in.iridescence_thickness] = thickest;
       }
     }
+    // KHR_materials_anisotropy: strength = anisotropyStrength * anisotropyTexture.b; the
+    // direction's angle = anisotropyRotation, plus, with the texture, atan2 of its (2 rg - 1)
+    // (the direction in the tangent frame, linear), as MaterialX's gltf_anisotropy_image does.
+    if (auto it = m.extensions.find("KHR_materials_anisotropy"); it != m.extensions.end() && !specGloss) {
+      const std::string extPtr = mptr + "/extensions/KHR_materials_anisotropy";
+      const tinygltf::Value& ext = it->second;
+      factorTimesTexture(ext, extPtr, "anisotropyStrength", 0.0f, "anisotropyTexture", 2, in.anisotropy_strength);
+      const tinygltf::Value& rv = ext.Get("anisotropyRotation");
+      const float rotation = rv.IsNumber() ? float(rv.GetNumberAsDouble()) : 0.0f;
+      const TexRef ref = Ref(ext.Get("anisotropyTexture"));
+      PrimPath tex;
+      if (ref.index >= 0) tex = addTexture("anisotropy_direction_texture", n.gltf_image_vector3, ref, cs.raw, extPtr + "/anisotropyTexture");
+      if (!tex.IsEmpty()) {
+        auto node = [&](const std::string& name, const Token& type) {
+          const PrimPath p = path.AppendChild(name);
+          net.nodes[p].nodeTypeId = type;
+          return p;
+        };
+        PrimPath axis[2];
+        for (int i = 0; i < 2; ++i) {
+          const std::string c = i == 0 ? "x" : "y";
+          const PrimPath ex = node("anisotropy_direction_" + c, n.extract_vector3);
+          net.nodes[ex].parameters[in.index] = i;
+          connect(net.nodes[ex], in.in, tex, in.out);
+          const PrimPath twice = node("anisotropy_direction_" + c + "_scaled", n.multiply_float);
+          net.nodes[twice].parameters[in.in2] = 2.0f;
+          connect(net.nodes[twice], in.in1, ex, in.out);
+          axis[i] = node("anisotropy_direction_" + c + "_signed", n.subtract_float);
+          net.nodes[axis[i]].parameters[in.in2] = 1.0f;
+          connect(net.nodes[axis[i]], in.in1, twice, in.out);
+        }
+        const PrimPath angle = node("anisotropy_direction_angle", n.atan2_float);
+        connect(net.nodes[angle], in.inx, axis[0], in.out);
+        connect(net.nodes[angle], in.iny, axis[1], in.out);
+        const PrimPath rotated = node("anisotropy_rotation", n.add_float);
+        net.nodes[rotated].parameters[in.in2] = rotation;
+        connect(net.nodes[rotated], in.in1, angle, in.out);
+        connect(net.nodes[surfacePath], in.anisotropy_rotation, rotated, in.out);
+      } else {
+        net.nodes[surfacePath].parameters[in.anisotropy_rotation] = rotation;
+      }
+    }
     // KHR_materials_clearcoat: layer weight (R), roughness (G), its own normal map.
     if (auto it = m.extensions.find("KHR_materials_clearcoat"); it != m.extensions.end()) {
       const std::string extPtr = mptr + "/extensions/KHR_materials_clearcoat";

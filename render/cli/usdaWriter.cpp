@@ -169,6 +169,10 @@ class UsdMaterialWriter {
     if (_v.Conn(surface, in.sheen_color) || _v.Get<glm::vec3>(surface, in.sheen_color, glm::vec3(0.0f)) != glm::vec3(0.0f)) {
       _warnings.push_back(_id + ": KHR_materials_sheen (sheen_color, sheen_roughness) is not representable in UsdPreviewSurface; dropped");
     }
+    // KHR_materials_anisotropy: nor an anisotropic lobe (the .mtlx output keeps it).
+    if (_v.Conn(surface, in.anisotropy_strength) || _v.Get<float>(surface, in.anisotropy_strength, 0.0f) != 0.0f) {
+      _warnings.push_back(_id + ": KHR_materials_anisotropy (anisotropy_strength, anisotropy_rotation) is not representable in UsdPreviewSurface; dropped");
+    }
     // KHR_materials_iridescence: nor a thin film (the .mtlx output keeps it).
     if (_v.Conn(surface, in.iridescence) || _v.Get<float>(surface, in.iridescence, 0.0f) != 0.0f) {
       _warnings.push_back(_id + ": KHR_materials_iridescence (iridescence, iridescence_ior, iridescence_thickness) is not representable in UsdPreviewSurface; dropped");

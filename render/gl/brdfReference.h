@@ -1,5 +1,6 @@
 #pragma once
-// The glTF 2.0 BRDF (Appendix B, with KHR_materials_ior, _specular, _sheen and _iridescence) in
+// The glTF 2.0 BRDF (Appendix B, with KHR_materials_ior, _specular, _sheen, _iridescence and
+// _anisotropy) in
 // double precision, written straight from the specification's formulas with no numerical
 // guards: the reference the GLSL implementation (lightingGlsl.cpp, hdBrdf) is measured against.
 // Returns f (per color channel) without the N.L factor; NaN/Inf where the math is undefined
@@ -19,7 +20,27 @@ struct BrdfInputs {
   std::array<double, 3> specularColor{1, 1, 1};
   /// KHR_materials_iridescence: strength (0: no film), the film's IOR and thickness (nm).
   double iridescence = 0, iridescenceIor = 1.3, iridescenceThickness = 400;
+  /// KHR_materials_anisotropy: strength (0: isotropic) and the directions' projections on the
+  /// anisotropy frame (T the direction of the rougher axis, B = N x T).
+  double anisotropy = 0;
+  double TdotH = 0, BdotH = 0, TdotV = 0, BdotV = 0, TdotL = 0, BdotL = 0;
 };
+
+/// KHR_materials_anisotropy: alpha_t = mix(alpha, 1, strength^2) along T, alpha_b = alpha along B.
+inline double AnisotropicAlpha(double alpha, double strength) { return alpha + (1.0 - alpha) * strength * strength; }
+/// Anisotropic GGX: D = 1 / (pi at ab ((T.H / at)^2 + (B.H / ab)^2 + (N.H)^2)^2).
+inline double DistributionGgxAnisotropic(double NdotH, double TdotH, double BdotH, double at, double ab) {
+  const double x = TdotH / at, y = BdotH / ab;
+  const double f = x * x + y * y + NdotH * NdotH;
+  return 1.0 / (M_PI * at * ab * f * f);
+}
+/// Its height-correlated Smith visibility: 0.5 / (N.L |(at T.V, ab B.V, N.V)| + N.V |(at T.L, ab B.L, N.L)|).
+inline double VisibilitySmithGgxAnisotropic(double NdotL, double NdotV, double TdotV, double BdotV, double TdotL, double BdotL,
+                                           double at, double ab) {
+  const double gv = NdotL * std::sqrt(at * at * TdotV * TdotV + ab * ab * BdotV * BdotV + NdotV * NdotV);
+  const double gl = NdotV * std::sqrt(at * at * TdotL * TdotL + ab * ab * BdotL * BdotL + NdotL * NdotL);
+  return 0.5 / (gv + gl);
+}
 
 // KHR_materials_iridescence: the reflectance of a thin dielectric film (IOR `filmIor`,
 // `thicknessNm` thick) between the outside (IOR `outsideIor`) and a base of normal-incidence
@@ -105,14 +126,20 @@ inline double VisibilitySmithGgxCorrelated(double NdotL, double NdotV, double al
 /// metal_brdf = specular_brdf * (baseColor + (1 - baseColor) (1 - V.H)^5),
 /// dielectric_brdf = (1 - w max(Fr)) diffuse_brdf + w Fr specular_brdf,
 /// Fr = F0 + (1 - F0)(1 - V.H)^5, F0 = min(((ior - 1)/(ior + 1))^2 specularColor, 1),
-/// diffuse_brdf = baseColor / pi, specular_brdf = V * D.
+/// diffuse_brdf = baseColor / pi, specular_brdf = V * D (KHR_materials_anisotropy: the
+/// anisotropic D and V above).
 /// KHR_materials_iridescence (strength k > 0) replaces the Fresnel terms, at V.H:
 /// metal Fm = mix(Schlick(baseColor), F_film(baseColor), k), metal_brdf = Fm specular_brdf;
 /// dielectric Fd = mix(w Fr, F_film(w F0), k), dielectric_brdf = (1 - max(Fd)) diffuse_brdf +
 /// Fd specular_brdf (the extension's iridescent_dielectric_layer with KHR_materials_specular).
 inline std::array<double, 3> Brdf(const BrdfInputs& in) {
   const double alpha = in.roughness * in.roughness;
-  const double spec = VisibilitySmithGgxCorrelated(in.NdotL, in.NdotV, alpha) * DistributionGgx(in.NdotH, alpha);
+  double spec = VisibilitySmithGgxCorrelated(in.NdotL, in.NdotV, alpha) * DistributionGgx(in.NdotH, alpha);
+  if (in.anisotropy > 0.0) {
+    const double at = AnisotropicAlpha(alpha, in.anisotropy);
+    spec = VisibilitySmithGgxAnisotropic(in.NdotL, in.NdotV, in.TdotV, in.BdotV, in.TdotL, in.BdotL, at, alpha) *
+           DistributionGgxAnisotropic(in.NdotH, in.TdotH, in.BdotH, at, alpha);
+  }
   const double t5 = std::pow(1.0 - std::abs(in.VdotH), 5.0);
   const double r = (in.ior - 1.0) / (in.ior + 1.0);
   std::array<double, 3> fr{};

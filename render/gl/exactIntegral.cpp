@@ -75,8 +75,10 @@ double DielectricDiffuseWeight(const Material& m, double VdotH) {
 }
 
 // `curves[k]`: material k's sheen albedo curve (null without sheen).
+// `tangent`: the surface's tangent (KHR_materials_anisotropy's frame; unit, orthogonal to n).
 void Accumulate(const std::vector<Material>& materials, const std::vector<std::shared_ptr<const SheenCurve>>& curves,
-                const glm::dvec3& n, const glm::dvec3& v, const glm::dvec3& l, const glm::dvec3& energy, glm::dvec3* sum) {
+                const glm::dvec3& n, const glm::dvec3& v, const glm::dvec3& tangent, const glm::dvec3& l, const glm::dvec3& energy,
+                glm::dvec3* sum) {
   const double NdotL = glm::dot(n, l);
   if (NdotL <= 0.0) return;
   const glm::dvec3 h = glm::normalize(l + v);
@@ -104,6 +106,19 @@ void Accumulate(const std::vector<Material>& materials, const std::vector<std::s
     in.iridescence = m.iridescence;
     in.iridescenceIor = m.iridescenceIor;
     in.iridescenceThickness = m.iridescenceThickness;
+    in.anisotropy = m.anisotropyStrength;
+    if (m.anisotropyStrength > 0.0) {
+      // The direction at the rotation from the tangent toward the bitangent n x t.
+      const glm::dvec3 b = glm::cross(n, tangent);
+      const glm::dvec3 ta = std::cos(m.anisotropyRotation) * tangent + std::sin(m.anisotropyRotation) * b;
+      const glm::dvec3 ba = glm::cross(n, ta);
+      in.TdotH = glm::dot(ta, h);
+      in.BdotH = glm::dot(ba, h);
+      in.TdotV = glm::dot(ta, v);
+      in.BdotV = glm::dot(ba, v);
+      in.TdotL = glm::dot(ta, l);
+      in.BdotL = glm::dot(ba, l);
+    }
     std::array<double, 3> f;
     if (m.roughness <= 0.0) {
       // Mirror: only the dielectric's diffuse part is a function; the delta peak is added
@@ -198,7 +213,11 @@ glm::dvec3 ExactIntegrator::Lookup(const glm::dvec3& d) const {
 }
 
 std::vector<glm::dvec3> ExactIntegrator::Radiance(const std::vector<Material>& materials, const glm::dvec3& n,
-                                                  const glm::dvec3& v) const {
+                                                  const glm::dvec3& v, const glm::dvec3& tangentIn) const {
+  // Any tangent where none is given (only an anisotropic lobe depends on it).
+  glm::dvec3 tangent = tangentIn - n * glm::dot(n, tangentIn);
+  if (glm::dot(tangent, tangent) < 1e-20) tangent = glm::cross(std::abs(n.y) < 0.999 ? glm::dvec3(0, 1, 0) : glm::dvec3(1, 0, 0), n);
+  tangent = glm::normalize(tangent);
   std::vector<glm::dvec3> sum(materials.size(), glm::dvec3(0.0));
   const double NdotV = glm::dot(n, v);
   if (NdotV <= 0.0) return sum;
@@ -224,7 +243,7 @@ std::vector<glm::dvec3> ExactIntegrator::Radiance(const std::vector<Material>& m
       if (angle < window + 2.0 * t.halfSize) s = std::clamp(int(std::ceil(16.0 * t.halfSize / lobe)), 2, 32);
     }
     if (s == 1) {
-      Accumulate(materials, curves, n, v, t.dir, t.energy, sum.data());
+      Accumulate(materials, curves, n, v, tangent, t.dir, t.energy, sum.data());
       continue;
     }
     // Sub-grid: s x s cells in (u, theta), each with its own solid angle and centre.
@@ -235,7 +254,7 @@ std::vector<glm::dvec3> ExactIntegrator::Radiance(const std::vector<Material>& m
       const double omega = 2.0 * kPi / _width / s * (std::cos(ta) - std::cos(tb));
       for (int i = 0; i < s; ++i) {
         const double u = (t.x + (i + 0.5) / s) / _width;
-        Accumulate(materials, curves, n, v, _imageToWorld * ImageDir(u, ta + 0.5 * dTheta), L * omega, sum.data());
+        Accumulate(materials, curves, n, v, tangent, _imageToWorld * ImageDir(u, ta + 0.5 * dTheta), L * omega, sum.data());
       }
     }
   }
@@ -263,6 +282,12 @@ std::vector<glm::dvec3> ExactIntegrator::Radiance(const std::vector<Material>& m
     }
   }
   return sum;
+}
+
+glm::dvec3 UvSphereTangent(const glm::dvec3& n) {
+  const glm::dvec3 t(n.z, 0.0, -n.x);
+  const double len = glm::length(t);
+  return len > 0.0 ? t / len : glm::dvec3(1.0, 0.0, 0.0);
 }
 
 bool SphereView::Pixel(int x, int y, glm::dvec3& n, glm::dvec3& v) const {

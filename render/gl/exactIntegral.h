@@ -63,6 +63,8 @@ struct Material {
   double sheenRoughness = 0;
   /// KHR_materials_iridescence: strength (0: no film), film IOR, thickness (nm).
   double iridescence = 0, iridescenceIor = 1.3, iridescenceThickness = 400;
+  /// KHR_materials_anisotropy: strength (0: isotropic), rotation from the tangent (radians).
+  double anisotropyStrength = 0, anisotropyRotation = 0;
   bool HasSheen() const { return sheenColor[0] > 0 || sheenColor[1] > 0 || sheenColor[2] > 0; }
 };
 
@@ -77,11 +79,13 @@ class ExactIntegrator {
   /// `intensity` scales the radiance.
   ExactIntegrator(const EquirectImage& image, const glm::dmat3& worldToImage, double intensity = 1.0);
   /// Outgoing radiance (linear RGB) toward unit v from a surface with unit normal n (world),
-  /// n.v > 0, for each material (one pass over the texels serves them all).
+  /// n.v > 0, for each material (one pass over the texels serves them all). `t`: the
+  /// surface's tangent, which an anisotropic material's direction is rotated from (zero: any).
   std::vector<glm::dvec3> Radiance(const std::vector<Material>& materials, const glm::dvec3& n,
-                                   const glm::dvec3& v) const;
-  glm::dvec3 Radiance(const Material& material, const glm::dvec3& n, const glm::dvec3& v) const {
-    return Radiance(std::vector<Material>{material}, n, v)[0];
+                                   const glm::dvec3& v, const glm::dvec3& t = glm::dvec3(0.0)) const;
+  glm::dvec3 Radiance(const Material& material, const glm::dvec3& n, const glm::dvec3& v,
+                      const glm::dvec3& t = glm::dvec3(0.0)) const {
+    return Radiance(std::vector<Material>{material}, n, v, t)[0];
   }
   /// The radiance in world direction d (bilinear between texel centres).
   glm::dvec3 Lookup(const glm::dvec3& d) const;
@@ -100,6 +104,10 @@ class ExactIntegrator {
   glm::dmat3 _worldToImage, _imageToWorld;
   int _width, _height;
 };
+
+/// The tangent (dP/du, normalized) at normal n of testenv's UV sphere (MakeUvSphere: u runs
+/// with the angle atan2(x, z) about +Y), the frame the renderer derives from its TEXCOORD_0.
+glm::dvec3 UvSphereTangent(const glm::dvec3& n);
 
 /// A view of the unit sphere at the origin from a pinhole camera on +Z looking at -Z.
 struct SphereView {

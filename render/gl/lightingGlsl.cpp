@@ -19,6 +19,7 @@ struct SurfaceInputs {
   float clearcoat; float clearcoatRoughness; vec3 clearcoatNormal;
   vec3 sheenColor; float sheenRoughness;
   float iridescence; float iridescenceIor; float iridescenceThickness;
+  float anisotropy; vec3 anisotropyDirection;  // strength, and the direction (world, on the surface)
   bool unlit; bool customColor; vec3 color;
 };
 SurfaceInputs hdDefaultSurface(vec3 ng) {
@@ -29,6 +30,7 @@ SurfaceInputs hdDefaultSurface(vec3 ng) {
   s.clearcoat = 0.0; s.clearcoatRoughness = 0.0; s.clearcoatNormal = ng;
   s.sheenColor = vec3(0.0); s.sheenRoughness = 0.0;
   s.iridescence = 0.0; s.iridescenceIor = 1.3; s.iridescenceThickness = 400.0;
+  s.anisotropy = 0.0; s.anisotropyDirection = vec3(0.0);
   s.unlit = false; s.customColor = false; s.color = vec3(0.0);
   return s;
 }
@@ -193,10 +195,9 @@ vec3 hdDielectricFresnel(float VdotH, vec3 f0, float specularWeight, vec3 irid) 
 // color): dielectric = (1 - w max(Fr)) diffuse + w Fr specular. KHR_materials_iridescence
 // (irid: strength, film IOR, thickness; strength 0 is no film) mixes each Fresnel term toward
 // the film's (brdfReference.h, Brdf).
-vec3 hdBrdf(float NdotL, float NdotV, float NdotH, float VdotH, vec3 baseColor, float metallic,
-            float roughness, float ior, float specularWeight, vec3 specularColor, vec3 irid) {
-  float alpha = roughness * roughness;
-  float spec = min(hdBrdfD(NdotH, alpha) * hdBrdfV(NdotL, NdotV, alpha), HD_BIG);
+// hdBrdfLobes: the same for a specular lobe D V given as `spec` (the anisotropic lobe's).
+vec3 hdBrdfLobes(float spec, float VdotH, vec3 baseColor, float metallic, float ior, float specularWeight, vec3 specularColor,
+                 vec3 irid) {
   float x = clamp(VdotH, 0.0, 1.0);
   float t5 = hdPow5(1.0 - x);
   // 1 - (1 - x)^5 as a polynomial: no cancellation when V.H -> 0 (Fresnel -> 1).
@@ -218,6 +219,32 @@ vec3 hdBrdf(float NdotL, float NdotV, float NdotH, float VdotH, vec3 baseColor, 
 #endif
   return mix(dielectric, metal, metallic);
 }
+vec3 hdBrdf(float NdotL, float NdotV, float NdotH, float VdotH, vec3 baseColor, float metallic,
+            float roughness, float ior, float specularWeight, vec3 specularColor, vec3 irid) {
+  float alpha = roughness * roughness;
+  float spec = min(hdBrdfD(NdotH, alpha) * hdBrdfV(NdotL, NdotV, alpha), HD_BIG);
+  return hdBrdfLobes(spec, VdotH, baseColor, metallic, ior, specularWeight, specularColor, irid);
+}
+// KHR_materials_anisotropy's GGX (brdfReference.h, DistributionGgxAnisotropic and
+// VisibilitySmithGgxAnisotropic) in the frame (T, B, N), at = alpha along T, ab along B:
+// D = ab^3 at^3 / (pi |(ab T.H, at B.H, at ab N.H)|^4), the same value as the reference's form
+// without dividing by either alpha (ab = 0 gives D = 0, as the isotropic mirror does).
+float hdBrdfDAnisotropic(float NdotH, float TdotH, float BdotH, float at, float ab) {
+  float a2 = at * ab;
+  vec3 f = vec3(ab * TdotH, at * BdotH, a2 * NdotH);
+  float d = dot(f, f);
+  if (!(d > 0.0) || a2 <= 0.0) return 0.0;
+  float w2 = a2 / d;
+  return a2 * w2 * w2 / HD_PI;
+}
+float hdBrdfVAnisotropic(float NdotL, float NdotV, float TdotV, float BdotV, float TdotL, float BdotL, float at, float ab) {
+  float gv = NdotL * length(vec3(at * TdotV, ab * BdotV, NdotV));
+  float gl = NdotV * length(vec3(at * TdotL, ab * BdotL, NdotL));
+  float d = gv + gl;
+  return d > 0.0 ? 0.5 / d : 0.0;
+}
+// alpha along the anisotropy direction: mix(alpha, 1, strength^2).
+float hdAnisotropicAlpha(float alpha, float strength) { return mix(alpha, 1.0, strength * strength); }
 // KHR_materials_clearcoat layer: Fresnel on N_c.V with F0 = 0.04 (ior 1.5).
 float hdCoatFresnel(float NcdotV) { return 0.04 + 0.96 * hdPow5(1.0 - clamp(NcdotV, 0.0, 1.0)); }
 
@@ -300,6 +327,9 @@ struct ShadeFrame {
   vec3 n, v, nc; float NdotV, NcdotV, roughness, metallic, coatRough, coat;
   float sheenRough, sheenMax;  // sheen roughness and max(sheen color); sheenMax 0: no sheen
   vec2 sheenE;                 // hdSheenTable at N.V
+  float aniso;                 // KHR_materials_anisotropy strength (0: isotropic)
+  vec3 ta, ba;                 // its frame: ta along the direction (orthogonal to n), ba = n x ta
+  float alphaT;                // alpha along ta (the base alpha along ba)
 };
 ShadeFrame hdShadeFrame(SurfaceInputs s, vec3 p) {
   ShadeFrame f;
@@ -319,6 +349,18 @@ ShadeFrame hdShadeFrame(SurfaceInputs s, vec3 p) {
 #ifdef HD_SHEEN
   f.sheenMax = max(hdMax3(s.sheenColor), 0.0);
   if (f.sheenMax > 0.0) f.sheenE = hdSheenTable(f.NdotV, f.sheenRough);
+#endif
+  f.aniso = 0.0;
+  f.ta = vec3(1.0, 0.0, 0.0); f.ba = vec3(0.0, 1.0, 0.0);
+  f.alphaT = f.roughness * f.roughness;
+#ifdef HD_ANISOTROPY
+  vec3 ta = s.anisotropyDirection - f.n * dot(f.n, s.anisotropyDirection);
+  if (s.anisotropy > 0.0 && dot(ta, ta) > 1e-12) {
+    f.aniso = clamp(s.anisotropy, 0.0, 1.0);
+    f.ta = normalize(ta);
+    f.ba = cross(f.n, f.ta);
+    f.alphaT = hdAnisotropicAlpha(f.roughness * f.roughness, f.aniso);
+  }
 #endif
   return f;
 }
@@ -357,6 +399,17 @@ vec3 hdSurfaceResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float minRoughness
     // chi+(H.V) (Appendix B): microfacets facing away from the view reflect nothing; the
     // reference's visible-normal sampling never draws them either.
     float VdotH = dot(f.v, h);
+#ifdef HD_ANISOTROPY
+    if (f.aniso > 0.0) {
+      float r = hdSpreadRoughness(f.roughness, minRoughness, spread);
+      float rt = hdSpreadRoughness(sqrt(f.alphaT), minRoughness, spread);
+      float at = rt * rt, ab = r * r;
+      float spec = VdotH > 0.0 ? min(hdBrdfDAnisotropic(dot(f.n, h), dot(f.ta, h), dot(f.ba, h), at, ab) *
+                                     hdBrdfVAnisotropic(NdotL, f.NdotV, dot(f.ta, f.v), dot(f.ba, f.v), dot(f.ta, l), dot(f.ba, l), at, ab), HD_BIG)
+                               : 0.0;
+      c = hdBrdfLobes(spec, VdotH, s.baseColor, f.metallic, s.ior, s.specular, s.specularColor, hdIridescence(s)) * NdotL;
+    } else
+#endif
     c = hdBrdf(NdotL, f.NdotV, VdotH > 0.0 ? dot(f.n, h) : 0.0, VdotH, s.baseColor, f.metallic, hdSpreadRoughness(f.roughness, minRoughness, spread),
                s.ior, s.specular, s.specularColor, hdIridescence(s)) * NdotL;
   }
@@ -399,8 +452,9 @@ vec3 hdEnvLightResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float spread, flo
 // GGX visible-normal sampling (Heitz 2018) in a tangent frame: the half vector for the view
 // ve (z along the normal). The sampled direction's weight f cos / pdf stays bounded at
 // grazing views, where sampling D alone has unbounded variance.
-vec3 hdSampleVndfLocal(vec3 ve, float alpha, vec2 xi) {
-  vec3 vh = normalize(vec3(alpha * ve.x, alpha * ve.y, ve.z));
+// (alphaXY: the lobe's alpha along x and y, KHR_materials_anisotropy's at and ab in its frame.)
+vec3 hdSampleVndfLocal2(vec3 ve, vec2 alphaXY, vec2 xi) {
+  vec3 vh = normalize(vec3(alphaXY.x * ve.x, alphaXY.y * ve.y, ve.z));
   float lensq = vh.x * vh.x + vh.y * vh.y;
   vec3 t1 = lensq > 0.0 ? vec3(-vh.y, vh.x, 0.0) * inversesqrt(lensq) : vec3(1.0, 0.0, 0.0);
   vec3 t2 = cross(vh, t1);
@@ -409,8 +463,9 @@ vec3 hdSampleVndfLocal(vec3 ve, float alpha, vec2 xi) {
   float sh = 0.5 * (1.0 + vh.z);
   p2 = (1.0 - sh) * sqrt(max(0.0, 1.0 - p1 * p1)) + sh * p2;
   vec3 nh = p1 * t1 + p2 * t2 + sqrt(max(0.0, 1.0 - p1 * p1 - p2 * p2)) * vh;
-  return normalize(vec3(alpha * nh.x, alpha * nh.y, max(nh.z, 0.0)));
+  return normalize(vec3(alphaXY.x * nh.x, alphaXY.y * nh.y, max(nh.z, 0.0)));
 }
+vec3 hdSampleVndfLocal(vec3 ve, float alpha, vec2 xi) { return hdSampleVndfLocal2(ve, vec2(alpha), xi); }
 
 // The fast path's specular environment term, per pixel: the GGX lobe for the true view,
 // integrated by filtered importance sampling (Colbert and Krivanek 2007) of the energy-exact
@@ -456,7 +511,11 @@ float hdViewFrame(vec3 n, vec3 v, float NdotV, out vec3 t, out vec3 b, out vec3 
 #define HD_IRID_PARAMS
 #define HD_IRID_ARGS(irid, f0, w, base, id, im)
 #endif
-void hdEnvSpecularSampled(vec3 n, vec3 v, float NdotV, float alpha, vec2 ab, vec3 sheen, out vec3 x, out vec3 y HD_IRID_PARAMS) {
+// `aniso` (KHR_materials_anisotropy: the direction ta, orthogonal to n, and its alpha; w <=
+// alpha: isotropic) samples the anisotropic lobe in the frame (ta, n x ta, n) instead, each
+// sample weighted by its own G2 / G1: an unbiased estimate (the table's A and B are the
+// isotropic lobe's, so the ratio estimates do not apply).
+void hdEnvSpecularSampled(vec3 n, vec3 v, float NdotV, float alpha, vec2 ab, vec3 sheen, vec4 aniso, out vec3 x, out vec3 y HD_IRID_PARAMS) {
   x = vec3(0.0); y = vec3(0.0);
 #ifdef HD_IRIDESCENCE
   id = vec3(0.0); im = vec3(0.0);
@@ -466,6 +525,15 @@ void hdEnvSpecularSampled(vec3 n, vec3 v, float NdotV, float alpha, vec2 ab, vec
   float nv = hdViewFrame(n, v, NdotV, t, b, ve);
   float a = max(alpha, 1e-4), a2 = a * a;
   float lambdaV = nv + sqrt(a2 + (1.0 - a2) * nv * nv);  // 2 N.V / G1(v)
+  bool anisotropic = aniso.w > a;
+  float at = max(aniso.w, a);
+  if (anisotropic) {
+    t = aniso.xyz;
+    b = cross(n, t);
+    ve = vec3(dot(v, t), dot(v, b), nv);
+    ve = normalize(ve);
+    lambdaV = ve.z + length(vec3(at * ve.x, a * ve.y, ve.z));
+  }
   int count = u_envSpecularSamples;
   // Shaded per MSAA sample, sample s of S takes the set rotated (Cranley-Patterson) by s times
   // the R2 sequence's step: each share covers the whole lobe, the shares' errors are not
@@ -482,12 +550,12 @@ void hdEnvSpecularSampled(vec3 n, vec3 v, float NdotV, float alpha, vec2 ab, vec
   vec2 shift = fract(vec2(0.0, 0.5 / float(count)) + float(share) * vec2(0.7548776662, 0.5698402910));
   for (int i = 0; i < count; ++i) {
     vec2 xi = fract(vec2((float(i) + 0.5) / float(count), float(bitfieldReverse(uint(i))) * 2.3283064365386963e-10) + shift);
-    vec3 he = hdSampleVndfLocal(ve, a, xi);
+    vec3 he = hdSampleVndfLocal2(ve, vec2(at, a), xi);
     float VdotH = dot(ve, he);
     vec3 le = 2.0 * VdotH * he - ve;
     if (le.z <= 0.0 || VdotH <= 0.0) continue;
     // pdf(l) = D(h) G1(v) / (4 N.V) = D(h) / (2 lambdaV)
-    float pdf = hdBrdfD(he.z, a) / (2.0 * lambdaV);
+    float pdf = (anisotropic ? hdBrdfDAnisotropic(he.z, he.x, he.y, at, a) : hdBrdfD(he.z, a)) / (2.0 * lambdaV);
     float lod = clamp(0.5 * (base - log2(max(pdf, 1e-30))), 0.0, u_envSourceLevels - 1.0);
     vec3 l = t * le.x + b * le.y + n * le.z;
     vec3 radiance = textureLod(u_envSource, u_envRotation * l, lod).rgb;
@@ -495,7 +563,7 @@ void hdEnvSpecularSampled(vec3 n, vec3 v, float NdotV, float alpha, vec2 ab, vec
     if (sheen.x > 0.0) radiance *= max(0.0, 1.0 - sheen.x * max(sheen.y, hdSheenTable(le.z, sheen.z).r));
 #endif
     // G2 / G1(v) = 4 N.L N.V V / G1(v) = 2 N.L V lambdaV
-    float w = 2.0 * le.z * hdBrdfV(le.z, nv, a) * lambdaV;
+    float w = 2.0 * le.z * (anisotropic ? hdBrdfVAnisotropic(le.z, ve.z, ve.x, ve.y, le.x, le.y, at, a) : hdBrdfV(le.z, nv, a)) * lambdaV;
     float s5 = hdPow5(1.0 - VdotH);
     x += radiance * (w * (1.0 - s5));
     y += radiance * (w * s5);
@@ -507,6 +575,34 @@ void hdEnvSpecularSampled(vec3 n, vec3 v, float NdotV, float alpha, vec2 ab, vec
       im += radiance * w * mix(baseColor + (1.0 - baseColor) * s5, hdIridescentFresnel(irid.y, baseColor, irid.z, VdotH), irid.x);
     }
 #endif
+  }
+  if (anisotropic) {
+    // Ratio estimates as below, with the lobe's energy (no table holds the anisotropic one)
+    // from four times as many samples of the same lobe, without texture reads, on the
+    // unshifted set: in a uniform environment the answer is that energy estimate.
+    int m = 4 * count;
+    float ex = 0.0, ey = 0.0;
+    for (int j = 0; j < m; ++j) {
+      vec2 xi = vec2((float(j) + 0.5) / float(m), float(bitfieldReverse(uint(j))) * 2.3283064365386963e-10);
+      vec3 he = hdSampleVndfLocal2(ve, vec2(at, a), xi);
+      float VdotH = dot(ve, he);
+      vec3 le = 2.0 * VdotH * he - ve;
+      if (le.z <= 0.0 || VdotH <= 0.0) continue;
+      float w = 2.0 * le.z * hdBrdfVAnisotropic(le.z, ve.z, ve.x, ve.y, le.x, le.y, at, a) * lambdaV;
+      float s5 = hdPow5(1.0 - VdotH);
+      ex += w * (1.0 - s5);
+      ey += w * s5;
+    }
+    ex /= float(m);
+    ey /= float(m);
+#ifdef HD_IRIDESCENCE
+    float e = u_envIntensity * (ex + ey) / max(wx + wy, 1e-20);
+    id *= e;
+    im *= e;
+#endif
+    x *= u_envIntensity * ex / max(wx, 1e-20);
+    y *= u_envIntensity * ey / max(wy, 1e-20);
+    return;
   }
 #ifdef HD_IRIDESCENCE
   float e = u_envIntensity * (ab.x + ab.y) / max(wx + wy, 1e-20);
@@ -649,6 +745,9 @@ vec3 hdReferenceEnvironment(SurfaceInputs s, ShadeFrame f) {
     f.NdotV = clamp(dot(f.n, f.v), 0.0, 1.0);
   }
   float a = max(f.roughness, HD_REF_MIN_ROUGHNESS); a *= a;
+  // An anisotropic lobe is sampled as the isotropic one of its wider alpha (unbiased: the
+  // density below is that strategy's own).
+  if (f.aniso > 0.0) a = max(a, f.alphaT);
   float ac = max(f.coatRough, HD_REF_MIN_ROUGHNESS); ac *= ac;
   // Lobe probabilities: the coat when present, diffuse in proportion to the dielectric part.
   float pCoat = f.coat > 0.0 ? 0.3 : 0.0;
@@ -747,7 +846,11 @@ vec3 hdShade(SurfaceInputs s, vec3 p) {
   // KHR_materials_specular, KHR_materials_pbrSpecularGlossiness) samples it, as a metal does.
   // KHR_materials_iridescence samples it too: the film's Fresnel is no split-sum term.
   vec3 irid = hdIridescence(s);
-  bool sampled = u_envSpecularSamples > 0 && u_iblMultiScatter == 0 && (f.metallic > 0.0 || s.specular * f0max > 0.1 || irid.x > 0.0);
+  // So does KHR_materials_anisotropy: the maps are prefiltered for isotropic lobes.
+  bool sampled = u_envSpecularSamples > 0 && u_iblMultiScatter == 0 &&
+                 (f.metallic > 0.0 || s.specular * f0max > 0.1 || irid.x > 0.0 || f.aniso > 0.0);
+  // An anisotropic lobe's reach is its wider alpha's.
+  float lobeRoughness = f.aniso > 0.0 ? sqrt(f.alphaT) : f.roughness;
   float specularWeight = s.specular;  // of the dielectric lobe (1: the film's Fd carries it)
 #ifdef HD_IRIDESCENCE
   // The film's directional albedo where its lobe is a mirror or prefiltered: Fd and Fm at N.V
@@ -760,7 +863,7 @@ vec3 hdShade(SurfaceInputs s, vec3 p) {
     specularWeight = 1.0;
   }
 #endif
-  float sampledWeight = sampled ? hdEnvSampledWeight(f.roughness) : hdEnvPrefilteredWeight(f.roughness);
+  float sampledWeight = sampled ? hdEnvSampledWeight(lobeRoughness) : hdEnvPrefilteredWeight(f.roughness);
   // KHR_materials_sheen scales the base by 1 - m max(E(N.V), E(N.L)) per direction: the
   // sampled lobe per sample, a mirror at N.L = N.V, the prefiltered lobe by its mean, which
   // moves from E(N.V) (smooth) toward the cosine-weighted mean (the table's G) as alpha grows.
@@ -773,8 +876,8 @@ vec3 hdShade(SurfaceInputs s, vec3 p) {
     // The lobe for the true view, sampled per pixel; below the source cube's texel it blends
     // with the mirror image (hdEnvSampledWeight), as hdEnvironment does below the chain.
     vec3 sx, sy, id, im;
-    hdEnvSpecularSampled(f.n, f.v, f.NdotV, f.roughness * f.roughness, ab, vec3(f.sheenMax, f.sheenE.r, f.sheenRough), sx, sy
-                         HD_IRID_ARGS(irid, f0, s.specular, s.baseColor, id, im));
+    hdEnvSpecularSampled(f.n, f.v, f.NdotV, f.roughness * f.roughness, ab, vec3(f.sheenMax, f.sheenE.r, f.sheenRough),
+                         vec4(f.ta, f.aniso > 0.0 ? f.alphaT : 0.0), sx, sy HD_IRID_ARGS(irid, f0, s.specular, s.baseColor, id, im));
     vec3 mirror = sampledWeight < 1.0 ? sheenMirror * u_envIntensity * textureLod(u_envEquirect, hdEquirectUv(u_envRotation * reflect(-f.v, f.n)), 0.0).rgb : vec3(0.0);
     specD = mix(mirror * specD, f0 * sx + sy, sampledWeight);
     specMetal = mix(mirror * specMetal, s.baseColor * sx + sy, sampledWeight);
@@ -785,7 +888,23 @@ vec3 hdShade(SurfaceInputs s, vec3 p) {
     }
 #endif
   } else {
-    vec3 prefiltered = hdEnvironment(hdSpecularDirection(f.n, f.v, f.roughness), f.roughness) * sheenLobe;
+    vec3 dir = hdSpecularDirection(f.n, f.v, f.roughness);
+#ifdef HD_ANISOTROPY
+    // Without per-pixel samples (--env-specular-samples 0, --ibl-multiscatter), an anisotropic
+    // lobe reads the isotropic maps in a bent direction: the normal leans toward the one that
+    // faces the view while orthogonal to the smoother axis ba, the more the stronger and
+    // smoother the lobe (the bent-normal approximation, in the convention Filament and the
+    // Khronos Sample Renderer use; docs/rendering.md#anisotropy).
+    if (f.aniso > 0.0) {
+      vec3 across = cross(f.ba, f.v);
+      vec3 facing = cross(across, f.ba);
+      float keep = 1.0 - f.aniso * (1.0 - f.roughness);
+      keep *= keep;
+      vec3 bent = hdSafeNormalize(mix(facing, f.n, keep * keep), f.n);
+      dir = hdSpecularDirection(bent, f.v, f.roughness);
+    }
+#endif
+    vec3 prefiltered = hdEnvironment(dir, f.roughness) * sheenLobe;
     specD *= prefiltered;
     specMetal *= prefiltered;
 #ifdef HD_IRIDESCENCE

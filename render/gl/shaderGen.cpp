@@ -58,36 +58,56 @@ SamplerState::Wrap ParseWrap(const std::string& s) {
 }
 
 
-// Normal mapping. With TANGENT: the interpolated frame, bitangent = cross(N, T) * w (§3.7.2.1).
-// Without it on triangles: a frame from screen-space derivatives of position and UV. Points
-// and lines without TANGENT keep the interpolated normal (no surface to derive a frame from).
-const char* kNormalMapAttributeGlsl = R"GLSL(
-vec3 hdNormalMap(vec3 n, vec2 uv, vec3 tn) {
-  vec3 t = v_tangent.xyz - n * dot(n, v_tangent.xyz);
-  vec3 b = v_bitangent - n * dot(n, v_bitangent);
-  if (dot(t, t) <= 0.0 || dot(b, b) <= 0.0) return n;  // zero-length tangent / w = 0
+// The tangent frame (normal maps, KHR_materials_anisotropy). With TANGENT: the interpolated
+// frame, bitangent = cross(N, T) * w (§3.7.2.1). Without it on triangles: a frame from
+// screen-space derivatives of position and UV. Points and lines without TANGENT have none
+// (no surface to derive a frame from). false: no frame here.
+const char* kTangentFrameAttributeGlsl = R"GLSL(
+bool hdTangentFrame(vec3 n, vec2 uv, out vec3 t, out vec3 b) {
+  t = v_tangent.xyz - n * dot(n, v_tangent.xyz);
+  b = v_bitangent - n * dot(n, v_bitangent);
+  if (dot(t, t) <= 0.0 || dot(b, b) <= 0.0) return false;  // zero-length tangent / w = 0
   if (!gl_FrontFacing) { t = -t; b = -b; }
-  return hdSafeNormalize(mat3(normalize(t), normalize(b), n) * tn, n);
+  t = normalize(t);
+  b = normalize(b);
+  return true;
 }
 )GLSL";
-const char* kNormalMapDerivativeGlsl = R"GLSL(
-vec3 hdNormalMap(vec3 n, vec2 uv, vec3 tn) {
+const char* kTangentFrameDerivativeGlsl = R"GLSL(
+bool hdTangentFrame(vec3 n, vec2 uv, out vec3 t, out vec3 b) {
   vec3 dp1 = dFdx(v_position), dp2 = dFdy(v_position);
   vec2 duv1 = dFdx(uv), duv2 = dFdy(uv);
   float det = duv1.x * duv2.y - duv2.x * duv1.y;
-  if (det == 0.0) return n;  // degenerate UVs: no frame
-  vec3 t = (dp1 * duv2.y - dp2 * duv1.y) / det;
-  vec3 b = (dp2 * duv1.x - dp1 * duv2.x) / det;
+  t = vec3(0.0); b = vec3(0.0);
+  if (det == 0.0) return false;  // degenerate UVs: no frame
+  t = (dp1 * duv2.y - dp2 * duv1.y) / det;
+  vec3 bv = (dp2 * duv1.x - dp1 * duv2.x) / det;
   t = t - n * dot(n, t);
-  if (dot(t, t) < 1e-24) return n;
+  if (dot(t, t) < 1e-24) return false;
   t = normalize(t);
   // The image's up is -dP/dv (glTF's v points down); mirrored UVs flip the bitangent.
-  vec3 bn = cross(n, t) * (dot(cross(n, t), b) > 0.0 ? -1.0 : 1.0);
-  return hdSafeNormalize(mat3(t, bn, n) * tn, n);
+  b = cross(n, t) * (dot(cross(n, t), bv) > 0.0 ? -1.0 : 1.0);
+  return true;
 }
 )GLSL";
-const char* kNormalMapNoneGlsl = R"GLSL(
-vec3 hdNormalMap(vec3 n, vec2 uv, vec3 tn) { return n; }
+const char* kTangentFrameNoneGlsl = R"GLSL(
+bool hdTangentFrame(vec3 n, vec2 uv, out vec3 t, out vec3 b) { t = vec3(0.0); b = vec3(0.0); return false; }
+)GLSL";
+const char* kNormalMapGlsl = R"GLSL(
+vec3 hdNormalMap(vec3 n, vec2 uv, vec3 tn) {
+  vec3 t, b;
+  if (!hdTangentFrame(n, uv, t, b)) return n;
+  return hdSafeNormalize(mat3(t, b, n) * tn, n);
+}
+)GLSL";
+// KHR_materials_anisotropy: the direction at `rotation` radians from the tangent toward the
+// bitangent (zero without a frame: the lobe stays isotropic).
+const char* kAnisotropyGlsl = R"GLSL(
+vec3 hdAnisotropyDirection(vec3 n, vec2 uv, float rotation) {
+  vec3 t, b;
+  if (!hdTangentFrame(n, uv, t, b)) return vec3(0.0);
+  return t * cos(rotation) + b * sin(rotation);
+}
 )GLSL";
 // MaterialX place2d in MaterialX's texture space (v up): pivot, scale (divides), rotate
 // (degrees, counter-clockwise), offset (subtracted); operationorder 0 = SRT, 1 = TRS.
@@ -383,6 +403,13 @@ class Emitter {
       c << "  vec3 " << K << "out = " << In(k, n, def, in.in1) << " * " << In(k, n, def, in.in2) << ";\n";
     } else if (type == types.subtract_float) {
       c << "  float " << K << "out = " << In(k, n, def, in.in1) << " - " << In(k, n, def, in.in2) << ";\n";
+    } else if (type == types.add_float) {
+      c << "  float " << K << "out = " << In(k, n, def, in.in1) << " + " << In(k, n, def, in.in2) << ";\n";
+    } else if (type == types.atan2_float) {
+      // GLSL leaves atan(0, 0) undefined; MaterialX and C give 0.
+      const std::string y = In(k, n, def, in.iny), x = In(k, n, def, in.inx);
+      c << "  float " << K << "y = " << y << ", " << K << "x = " << x << ";\n";
+      c << "  float " << K << "out = (" << K << "x == 0.0 && " << K << "y == 0.0) ? 0.0 : atan(" << K << "y, " << K << "x);\n";
     } else if (type == types.max_float) {
       c << "  float " << K << "out = max(" << In(k, n, def, in.in1) << ", " << In(k, n, def, in.in2) << ");\n";
     } else if (type == types.multiply_float) {
@@ -439,6 +466,18 @@ class Emitter {
         c << "  s.iridescenceIor = " << In(k, n, def, in.iridescence_ior) << ";\n";
         c << "  s.iridescenceThickness = " << In(k, n, def, in.iridescence_thickness) << ";\n";
       }
+      // And the anisotropic lobe (KHR_materials_anisotropy): a strength of zero disables it. Its
+      // direction needs the tangent frame (TANGENT, or derivatives of TEXCOORD_0).
+      const Value* anisotropy = Param(n, in.anisotropy_strength);
+      const bool anisotropic = n.inputConnections.count(in.anisotropy_strength) ||
+                               (anisotropy && ValueGetOr(*anisotropy, 0.0f) != 0.0f);
+      _sig << " " << k << ".anisotropy=" << anisotropic;
+      if (anisotropic) {
+        _out.usesAnisotropy = true;
+        _out.texcoordSetsRead |= 1u;
+        c << "  s.anisotropy = " << In(k, n, def, in.anisotropy_strength) << ";\n";
+        c << "  s.anisotropyDirection = hdAnisotropyDirection(s.normal, HD_ST0, " << In(k, n, def, in.anisotropy_rotation) << ");\n";
+      }
     } else if (const SurfaceModel* model = FindModel(type)) {
       _out.alphaMode = model->alphaModeInput.IsEmpty() ? 0 : AsInt(Structural(k, n, def, model->alphaModeInput), 0);
       if (!model->alphaCutoffInput.IsEmpty()) {
@@ -494,7 +533,7 @@ PrimFeatures EffectiveFeatures(const CompiledNetwork& net, const PrimFeatures& p
   f.kind = prim.kind;
   f.hasNormals = prim.hasNormals;
   // glTF §3.7.2.1: without NORMAL, flat normals are used and TANGENT is ignored.
-  f.hasTangents = prim.hasTangents && prim.hasNormals && net.usesNormalMap;
+  f.hasTangents = prim.hasTangents && prim.hasNormals && (net.usesNormalMap || net.usesAnisotropy);
   f.texcoordSets = UsedTexcoordSets(net, prim);
   f.hasColor0 = prim.hasColor0 && net.usesColor0;
   f.doubleSided = prim.kind == PrimitiveKind::Triangles && prim.doubleSided;
@@ -519,7 +558,7 @@ std::string DescribeProgramKey(const CompiledNetwork& net, const PrimFeatures& p
   if (!net.textures.empty()) d += " textures:" + std::to_string(net.textures.size());
   if (f.hasNormals) d += " normals";
   if (f.hasTangents) d += " tangents";
-  else if (net.usesNormalMap) d += f.kind == PrimitiveKind::Triangles ? " derivativeFrame" : " noNormalMap";
+  else if (net.usesNormalMap || net.usesAnisotropy) d += f.kind == PrimitiveKind::Triangles ? " derivativeFrame" : " noTangentFrame";
   if (f.hasColor0) d += " color0";
   if (f.doubleSided) d += " doubleSided";
   if (f.reference) d += " reference";
@@ -625,6 +664,7 @@ ShaderSources GenerateShaders(const CompiledNetwork& net, const PrimFeatures& pr
      << (prim.perSample && !prim.reference ? "#define HD_PER_SAMPLE\n" : "")
      << (net.usesSheen ? "#define HD_SHEEN\n" : "")
      << (net.usesIridescence ? "#define HD_IRIDESCENCE\n" : "")
+     << (net.usesAnisotropy ? "#define HD_ANISOTROPY\n" : "")
      << "in vec3 v_position;\n"
      << (prim.hasNormals ? "in vec3 v_normal;\n" : "") << (color0 ? "in vec4 v_color0;\n" : "")
      << (tangents ? "in vec3 v_tangent;\nin vec3 v_bitangent;\n" : "");
@@ -638,7 +678,11 @@ ShaderSources GenerateShaders(const CompiledNetwork& net, const PrimFeatures& pr
      << "layout(location = 2) out int o_primId;\n"
      << "flat in int v_primId;\n"
      << LightingGlsl()
-     << (!net.usesNormalMap ? "" : tangents ? kNormalMapAttributeGlsl : triangles ? kNormalMapDerivativeGlsl : kNormalMapNoneGlsl)
+     << (!(net.usesNormalMap || net.usesAnisotropy) ? ""
+         : tangents  ? kTangentFrameAttributeGlsl
+         : triangles ? kTangentFrameDerivativeGlsl
+                     : kTangentFrameNoneGlsl)
+     << (net.usesNormalMap ? kNormalMapGlsl : "") << (net.usesAnisotropy ? kAnisotropyGlsl : "")
      << net.libraries << decls << "void main() {\n";
   // Geometric normal: interpolated, or flat from derivatives when NORMAL is absent (§3.7.2.1);
   // back faces of double-sided materials flip it (§3.9.6).

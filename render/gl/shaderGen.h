@@ -60,6 +60,7 @@ struct CompiledNetwork {
   bool usesNormalMap = false;         ///< a normal map is sampled (tangents matter)
   bool usesSheen = false;             ///< a sheen layer (KHR_materials_sheen): HD_SHEEN, the sheen table bound
   bool usesIridescence = false;       ///< a thin film (KHR_materials_iridescence): HD_IRIDESCENCE
+  bool usesAnisotropy = false;        ///< an anisotropic lobe (KHR_materials_anisotropy): HD_ANISOTROPY, the tangent frame
   bool usesColor0 = false;             ///< COLOR_0 is read (gltf_pbr always multiplies it)
   int alphaMode = 0;                   ///< 0 OPAQUE, 1 MASK, 2 BLEND
   bool unlit = false;

@@ -62,6 +62,10 @@ nlohmann::json MaterialJson(const Material& m) {
                                                     {"iridescenceIor", m.iridescenceIor},
                                                     {"iridescenceThicknessMaximum", m.iridescenceThickness}};
   }
+  if (m.anisotropyStrength > 0.0) {
+    j["extensions"]["KHR_materials_anisotropy"] = {{"anisotropyStrength", m.anisotropyStrength},
+                                                   {"anisotropyRotation", m.anisotropyRotation}};
+  }
   return j;
 }
 
@@ -78,6 +82,7 @@ scenegen::GltfWriter SphereScene(const Material& m, double distance, double yfov
   if (m.ior != 1.5) used.push_back("KHR_materials_ior");
   if (m.HasSheen()) used.push_back("KHR_materials_sheen");
   if (m.iridescence > 0.0) used.push_back("KHR_materials_iridescence");
+  if (m.anisotropyStrength > 0.0) used.push_back("KHR_materials_anisotropy");
   if (!used.empty()) w.Json()["extensionsUsed"] = used;
   return w;
 }
@@ -227,6 +232,19 @@ std::vector<Material> HarnessMaterials() {
   filmMetal.iridescenceIor = 1.8;
   filmMetal.iridescenceThickness = 300.0;
   m.push_back(filmMetal);
+  // KHR_materials_anisotropy: a brushed metal along the sphere's tangent (the UV sphere's u),
+  // and a dielectric whose direction is rotated 0.5 rad toward the bitangent.
+  Material brushed = make("brushed metal", {0.95, 0.95, 0.95}, 1.0, 0.3);
+  brushed.anisotropyStrength = 0.8;
+  m.push_back(brushed);
+  Material across = brushed;
+  across.anisotropyRotation = 1.5707963267948966;
+  across.name = "brushed metal r0.30 rotated 90";
+  m.push_back(across);
+  Material anisoDielectric = make("anisotropic dielectric", {0.1, 0.2, 0.5}, 0.0, 0.4);
+  anisoDielectric.anisotropyStrength = 0.6;
+  anisoDielectric.anisotropyRotation = 0.5;
+  m.push_back(anisoDielectric);
   return m;
 }
 
@@ -290,7 +308,7 @@ Expected<std::vector<CaseResult>> ExactHarness::Run(const HarnessEnvironment& en
   const gl::exact::ExactIntegrator exact(env.image, gl::exact::WorldToImage(kRotation), 1.0);
   std::vector<std::vector<glm::dvec3>> exactPx(s.pixels.size());
   tbb::parallel_for(std::size_t(0), s.pixels.size(), [&](std::size_t i) {
-    exactPx[i] = exact.Radiance(materials, s.normals[i], s.views[i]);
+    exactPx[i] = exact.Radiance(materials, s.normals[i], s.views[i], gl::exact::UvSphereTangent(s.normals[i]));
   });
 
   std::vector<CaseResult> out;

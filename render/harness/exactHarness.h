@@ -38,7 +38,9 @@ std::vector<HarnessEnvironment> SyntheticEnvironments(int width = 256, int heigh
 /// 0.1, 0.3, 0.6, 0.8, 1; gold (colored F0) at 0.3; three sheen layers (velvet r0.30/r0.80, sheen
 /// over gold); two KHR_materials_pbrSpecularGlossiness dielectrics of a colored F0 (tinted r0.30,
 /// gold r0.20), written as that extension; two KHR_materials_iridescence films (over a dark
-/// dielectric r0.30 and a grey metal r0.20).
+/// dielectric r0.30 and a grey metal r0.20); KHR_materials_anisotropy lobes (brushed metal
+/// r0.30 along the tangent at strength 0.8, and rotated 90 degrees; anisotropic dielectric
+/// r0.40, strength 0.6, rotated 0.5 rad).
 std::vector<gl::exact::Material> HarnessMaterials();
 
 struct ErrorStats {

@@ -697,6 +697,54 @@ GltfWriter BuildIridescenceScene() {
   return w;
 }
 
+GltfWriter BuildAnisotropyScene() {
+  GltfWriter w;
+  MeshData uv = MakeUvSphere(64, 32, 0.45f);
+  const int sphere = w.AddGeometry(uv);
+  // The same sphere with TANGENT along its meridians (dP/dv) rather than the u direction the
+  // renderer derives from TEXCOORD_0.
+  for (std::size_t i = 0; i < uv.normals.size(); ++i) {
+    const glm::vec3 n = uv.normals[i];
+    const float s = std::sqrt(n.x * n.x + n.z * n.z);
+    const glm::vec3 t = s > 1e-6f ? glm::vec3(n.y * n.x / s, -s, n.y * n.z / s) : glm::vec3(1, 0, 0);
+    uv.tangents.push_back(glm::vec4(t, 1.0f));
+  }
+  const int meridians = w.AddGeometry(uv);
+  // Checkers (linear): directions +x / +y in the tangent frame at strength 1 (R, G; B), and
+  // the direction +x at strength 1 / 0.
+  const int directionTex = w.AddTexture(w.AddImage(MakeChecker(64, 8, {255, 128, 255, 255}, {128, 255, 255, 255}), "anisotropy_direction"));
+  const int strengthTex = w.AddTexture(w.AddImage(MakeChecker(64, 8, {255, 128, 255, 255}, {255, 128, 0, 255}), "anisotropy_strength"));
+  struct Sphere {
+    const char* name;
+    bool metal, tangents;
+    nlohmann::json aniso;  // null: isotropic
+  };
+  const Sphere spheres[] = {
+      {"metal", true, false, nullptr},
+      {"strength_0.5", true, false, {{"anisotropyStrength", 0.5}}},
+      {"strength_1.0", true, false, {{"anisotropyStrength", 1.0}}},
+      {"rotation_90", true, false, {{"anisotropyStrength", 0.8}, {"anisotropyRotation", 1.5707963}}},
+      {"direction_texture", true, false, {{"anisotropyStrength", 0.8}, {"anisotropyTexture", {{"index", directionTex}}}}},
+      {"strength_texture", true, false, {{"anisotropyStrength", 0.8}, {"anisotropyTexture", {{"index", strengthTex}}}}},
+      {"dielectric", false, false, {{"anisotropyStrength", 0.8}}},
+      {"tangents", true, true, {{"anisotropyStrength", 0.8}}}};
+  for (int k = 0; k < 8; ++k) {
+    const Sphere& s = spheres[k];
+    nlohmann::json material;
+    material["name"] = s.name;
+    material["pbrMetallicRoughness"] = {{"baseColorFactor", s.metal ? nlohmann::json{0.9, 0.9, 0.9, 1.0} : nlohmann::json{0.3, 0.05, 0.05, 1.0}},
+                                        {"metallicFactor", s.metal ? 1.0 : 0.0}, {"roughnessFactor", 0.3}};
+    if (!s.aniso.is_null()) material["extensions"]["KHR_materials_anisotropy"] = s.aniso;
+    nlohmann::json node;
+    node["name"] = std::string("sphere_") + s.name;
+    node["mesh"] = w.AddMesh(s.tangents ? meridians : sphere, w.AddMaterial(material));
+    node["translation"] = {(k % 4 - 1.5) * 1.0, (0.5 - k / 4) * 1.0, 0.0};
+    w.AddRootNode(node);
+  }
+  w.Json()["extensionsUsed"] = {"KHR_materials_anisotropy"};
+  return w;
+}
+
 GltfWriter BuildSphereGridScene() {
   GltfWriter w;
   const int sphere = w.AddGeometry(MakeUvSphere(48, 24, 0.4f));

@@ -129,6 +129,10 @@ GltfWriter BuildSheenScene();
 /// 0.25, each without a film and with films of several IORs and thicknesses, a thickness
 /// texture (G) and a strength texture (R).
 GltfWriter BuildIridescenceScene();
+/// KHR_materials_anisotropy: grey metals (roughness 0.3) without anisotropy, at strength 0.5
+/// and 1, rotated 90 degrees (top row); through a direction checker (+x / +y) and a strength
+/// checker (1 / 0), a dark red dielectric, and a metal whose TANGENT runs along the meridians.
+GltfWriter BuildAnisotropyScene();
 /// KHR_materials_pbrSpecularGlossiness (required): 2 x 4 spheres; top row factors only
 /// (plastic, gold, a tinted specular, a rough grey), bottom row textured (a diffuse checker,
 /// a specular-glossiness checker, both, both under factors).

@@ -252,6 +252,19 @@ TEST(Convert, IridescenceIsKeptInMaterialXAndReportedForUsd) {
   EXPECT_NE(c.mtlx.find("<mix name=\"thickness_texture_3_iridescence_thickness_range\" type=\"float\">"), std::string::npos) << c.mtlx;
 }
 
+// KHR_materials_anisotropy: MaterialX's gltf_pbr keeps anisotropy_strength and
+// anisotropy_rotation (the texture's direction through atan2 of its remapped RG);
+// UsdPreviewSurface has no anisotropic lobe, so each anisotropic material is reported.
+TEST(Convert, AnisotropyIsKeptInMaterialXAndReportedForUsd) {
+  const Converted c = ConvertAll(FromWriter(scenegen::BuildAnisotropyScene(), "anisotropy"), "anisotropy");
+  CheckConsistent(c);
+  const auto warnings = std::count_if(c.report.warnings.begin(), c.report.warnings.end(),
+                                      [](const std::string& w) { return w.find("KHR_materials_anisotropy") != std::string::npos; });
+  EXPECT_EQ(warnings, 7);  // 8 materials, 1 isotropic
+  EXPECT_NE(c.mtlx.find("<input name=\"anisotropy_rotation\" type=\"float\" value=\"1.57079625\" />"), std::string::npos);
+  EXPECT_NE(c.mtlx.find("<atan2 name=\"direction_texture_4_anisotropy_direction_angle\" type=\"float\">"), std::string::npos) << c.mtlx;
+}
+
 // KHR_materials_pbrSpecularGlossiness: UsdPreviewSurface's specular workflow (specularColor =
 // F0, roughness = 1 - glossiness as a texture's A scaled by -g biased by 1); the per-texel
 // 1 - max(F0) of the diffuse is reported; MaterialX keeps the whole network.

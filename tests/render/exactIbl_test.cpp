@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <vector>
 
 #include "../support/renderHelpers.h"
@@ -51,6 +52,14 @@ void ExpectWithin(const harness::CaseResult& r, double meanBound, double madBoun
   EXPECT_GT(r.pixels, 100);
 }
 
+struct Bounds {
+  double mean, mad;
+};
+// Each material under the furnace, venice and royal_esplanade (FurnaceVeniceAndRoyal) within
+// bounds(the environment is a captured HDRI, the material is a metal).
+void ExpectUnderFurnaceVeniceAndRoyal(const char* label, const std::vector<gl::exact::Material>& materials,
+                                      const std::function<Bounds(bool, bool)>& bounds);
+
 // The white furnace, and venice and royal_esplanade where the corpus has them.
 void FurnaceVeniceAndRoyal(std::vector<harness::HarnessEnvironment>& envs) {
   for (auto& env : harness::SyntheticEnvironments(256, 128)) {
@@ -62,6 +71,22 @@ void FurnaceVeniceAndRoyal(std::vector<harness::HarnessEnvironment>& envs) {
     auto e = harness::LoadHarnessEnvironment(name, path.string());
     ASSERT_TRUE(e) << e.error().ToString();
     envs.push_back(std::move(*e));
+  }
+}
+
+void ExpectUnderFurnaceVeniceAndRoyal(const char* label, const std::vector<gl::exact::Material>& materials,
+                                      const std::function<Bounds(bool, bool)>& bounds) {
+  std::vector<harness::HarnessEnvironment> envs;
+  ASSERT_NO_FATAL_FAILURE(FurnaceVeniceAndRoyal(envs));
+  for (const auto& env : envs) {
+    auto rows = Harness().Run(env, materials);
+    ASSERT_TRUE(rows) << rows.error().ToString();
+    for (const auto& r : *rows) {
+      std::printf("%s exact: %s / %s: mean %.4f, MAD %.2f/255 (Standard %.2f)\n", label, r.environment.c_str(), r.material.c_str(),
+                  r.fast.meanRatio, r.fast.madCompat, r.fast.madStandard);
+      const Bounds b = bounds(env.real, r.material.find("metal") != std::string::npos);
+      ExpectWithin(r, b.mean, b.mad);
+    }
   }
 }
 
@@ -195,19 +220,23 @@ TEST(ExactIbl, SpecularGlossinessMatchesTheExactIntegral) {
 // 4x MSAA; 7.4-12.7/255 in this test); see
 // docs/rendering.md#iridescence.
 TEST(ExactIbl, IridescenceMatchesTheExactIntegral) {
-  const std::vector<gl::exact::Material> materials = {Find("iridescent dielectric r0.30"), Find("iridescent metal r0.20")};
-  std::vector<harness::HarnessEnvironment> envs;
-  ASSERT_NO_FATAL_FAILURE(FurnaceVeniceAndRoyal(envs));
-  for (const auto& env : envs) {
-    auto rows = Harness().Run(env, materials);
-    ASSERT_TRUE(rows) << rows.error().ToString();
-    for (const auto& r : *rows) {
-      std::printf("iridescence exact: %s / %s: mean %.4f, MAD %.2f/255 (Standard %.2f)\n", r.environment.c_str(), r.material.c_str(),
-                  r.fast.meanRatio, r.fast.madCompat, r.fast.madStandard);
-      // The glossy metal's lobe at one sample per pixel is the noisier (as metal r0.10's).
-      const bool metal = r.material.find("metal") != std::string::npos;
-      if (!env.real) ExpectWithin(r, 0.003, 0.3);
-      else ExpectWithin(r, 0.01, metal ? 3.0 : 1.0);
-    }
-  }
+  // The glossy metal's lobe at one sample per pixel is the noisier (as metal r0.10's).
+  ExpectUnderFurnaceVeniceAndRoyal("iridescence", {Find("iridescent dielectric r0.30"), Find("iridescent metal r0.20")},
+                                   [](bool real, bool metal) { return real ? Bounds{0.01, metal ? 3.0 : 1.0} : Bounds{0.003, 0.3}; });
+}
+
+// KHR_materials_anisotropy against the exact integral of the anisotropic GGX lobe (the
+// sphere's tangent is its UV's u direction, which the renderer derives from TEXCOORD_0): a
+// brushed metal along the tangent and across it, and a dielectric rotated 0.5 rad toward the
+// bitangent. The fast path samples the anisotropic lobe per pixel (visible normals of the
+// stretched lobe). The lobe rendered isotropic (measured by disabling it) is 36-40 % bright on
+// the metal and 5 % on the dielectric (MAD 16-27 and 2.2-3.9/255); see
+// docs/rendering.md#anisotropy.
+TEST(ExactIbl, AnisotropyMatchesTheExactIntegral) {
+  // At one sample per pixel a glossy metal's lobe over an HDRI is the noisy case (metal r0.30
+  // measures 5.1/255 there in the full report, and a sun's glint moves metal r0.10's mean 2 %;
+  // 4x MSAA halves it).
+  ExpectUnderFurnaceVeniceAndRoyal(
+      "anisotropy", {Find("brushed metal r0.30"), Find("brushed metal r0.30 rotated 90"), Find("anisotropic dielectric r0.40")},
+      [](bool real, bool metal) { return real ? Bounds{metal ? 0.02 : 0.01, metal ? 6.0 : 0.6} : Bounds{0.008, metal ? 0.8 : 0.2}; });
 }

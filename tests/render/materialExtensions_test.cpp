@@ -176,3 +176,52 @@ TEST(Material, IridescenceFilmFactorsTexturesAndOnlyWhenUsed) {
     EXPECT_GT(d, kSame);
   }
 }
+
+// KHR_materials_anisotropy: strength = anisotropyStrength x texture.B; the direction at
+// anisotropyRotation from the tangent toward the bitangent, plus the texture's direction
+// (2 rg - 1, linear) in that frame; the frame is TANGENT's, or without it the one the UVs
+// give (t = dP/du, b = the image's up). Over a metal under one light.
+TEST(Material, AnisotropyLobeFactorsTexturesAndTheTangentFrame) {
+  auto metal = [](json extra = json::object()) {
+    return Pbr({{"baseColorFactor", {0.8, 0.8, 0.8, 1}}, {"metallicFactor", 1.0}, {"roughnessFactor", 0.3}}, std::move(extra));
+  };
+  auto aniso = [](json body) { return Ext("KHR_materials_anisotropy", std::move(body)); };
+  Scene none, zero, strong, turned;
+  none.material = metal();
+  zero.material = metal(aniso({{"anisotropyStrength", 0.0}, {"anisotropyRotation", 1.0}}));
+  strong.material = metal(aniso({{"anisotropyStrength", 0.8}}));
+  turned.material = metal(aniso({{"anisotropyStrength", 0.8}, {"anisotropyRotation", 1.5707963}}));
+  const Image n = Render(none), s = Render(strong), t = Render(turned);
+  const double zeroDiff = MaxDiff(n, Render(zero)), strongDiff = MeanDiff(n, s), turnDiff = MeanDiff(s, t);
+  std::printf("anisotropy: strength 0 %.2e, strength 0.8 %.2e, rotated 90 degrees %.2e\n", zeroDiff, strongDiff, turnDiff);
+  EXPECT_LT(zeroDiff, 1e-6);
+  EXPECT_GT(strongDiff, kDiffer);
+  EXPECT_GT(turnDiff, kDiffer / 2);
+
+  // TANGENT along +y is the derived frame (t = +x) turned by 90 degrees; without it (the
+  // attribute ignored) the lobe would lie along +x.
+  Scene tangent;
+  tangent.mesh.tangents.assign(4, {0.0f, 1.0f, 0.0f, 1.0f});
+  tangent.material = metal(aniso({{"anisotropyStrength", 0.8}}));
+  const double tangentSame = MeanDiff(Render(tangent), t);
+  std::printf("anisotropy: TANGENT +y vs rotation 90 degrees %.2e\n", tangentSame);
+  EXPECT_LT(tangentSame, kSame / 4);
+
+  // The texture: direction (2 rg - 1) rotated by anisotropyRotation, strength x B (not R).
+  const int r = 204, g = 230, b = 128;
+  const double angle = std::atan2(2.0 * g / 255.0 - 1.0, 2.0 * r / 255.0 - 1.0), strength = 0.9 * b / 255.0;
+  Scene tex, factors, unsignedDirection, strengthFromR;
+  tex.images = {Solid(r, g, b)};
+  tex.material = metal(aniso({{"anisotropyStrength", 0.9}, {"anisotropyRotation", 0.3}, {"anisotropyTexture", TexIndex(0)}}));
+  factors.material = metal(aniso({{"anisotropyStrength", strength}, {"anisotropyRotation", angle + 0.3}}));
+  unsignedDirection.material = metal(aniso({{"anisotropyStrength", strength}, {"anisotropyRotation", std::atan2(double(g), double(r)) + 0.3}}));
+  strengthFromR.material = metal(aniso({{"anisotropyStrength", 0.9 * r / 255.0}, {"anisotropyRotation", angle + 0.3}}));
+  const Image ti = Render(tex);
+  const double same = MeanDiff(ti, Render(factors)), dir = MeanDiff(ti, Render(unsignedDirection)), str = MeanDiff(ti, Render(strengthFromR));
+  std::printf("anisotropy texture vs factors %.2e; direction not remapped %.2e, strength from R %.2e\n", same, dir, str);
+  EXPECT_LT(same, kSame / 4);
+  for (double d : {dir, str}) {
+    EXPECT_GT(d, 4 * same);
+    EXPECT_GT(d, kSame / 2);
+  }
+}

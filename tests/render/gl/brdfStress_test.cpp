@@ -17,6 +17,8 @@
 #include <vector>
 
 #include <epoxy/gl.h>
+#include <glm/geometric.hpp>
+#include <glm/vec3.hpp>
 
 #include "brdfReference.h"
 #include "eglContext.h"
@@ -528,4 +530,106 @@ void main() {
   EXPECT_EQ(brdf.nonFinite, 0u);
   EXPECT_LE(brdf.worst, 1e-3);
   EXPECT_GT(brdf.compared, count2 * 3 / 2);
+}
+
+// --- KHR_materials_anisotropy: the anisotropic lobe (hdBrdfDAnisotropic x hdBrdfVAnisotropic)
+// against reference::DistributionGgxAnisotropic x VisibilitySmithGgxAnisotropic over view
+// and half vectors on grids of polar angle (to grazing) and azimuth about the anisotropy
+// frame, roughness down to 0.01 and strength 0..1. The inputs (the dot products, as floats)
+// reach the shader through a float texture, so both sides see the same values.
+TEST(BrdfStress, AnisotropicLobeMatchesDoubleReference) {
+  EglContext ctx;
+  auto ok = ctx.Create();
+  ASSERT_TRUE(ok) << ok.error().ToString();
+  const std::vector<double> thetaV = {0.0, 1e-3, 0.3, 0.8, 1.2, 1.5, 1.5697963};
+  const std::vector<double> thetaH = {0.0, 1e-3, 0.2, 0.5, 0.9, 1.3};
+  const std::vector<double> phis = {0.0, 0.7, 1.6, 2.5};
+  const std::vector<float> rough = {0.01f, 0.1f, 0.3f, 0.6f, 1.0f};
+  const std::vector<float> strengths = {0.0f, 0.3f, 0.8f, 1.0f};
+  // 12 floats a case: (N.L, N.V, N.H, -) (T.H, B.H, T.V, B.V) (T.L, B.L, at, ab).
+  std::vector<float> cases;
+  auto dir = [](double theta, double phi) { return glm::dvec3(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)); };
+  for (double tv : thetaV) {
+    for (double pv : phis) {
+      for (double th : thetaH) {
+        for (double ph : phis) {
+          const glm::dvec3 v = dir(tv, pv), h = dir(th, ph);
+          const double vh = glm::dot(v, h);
+          const glm::dvec3 l = 2.0 * vh * h - v;
+          if (vh <= 0.0 || l.z <= 0.0) continue;
+          for (float r : rough) {
+            for (float s : strengths) {
+              const double alpha = double(r) * r;
+              cases.insert(cases.end(), {float(l.z), float(v.z), float(h.z), 0.0f, float(h.x), float(h.y), float(v.x), float(v.y), float(l.x),
+                                         float(l.y), float(reference::AnisotropicAlpha(alpha, s)), float(alpha)});
+            }
+          }
+        }
+      }
+    }
+  }
+  const std::size_t count = cases.size() / 12;
+  ASSERT_GT(count, 5000u);
+  // 256 cases (768 texels) a row, well inside any texture size limit.
+  const int width = 256, height = int((count + width - 1) / width);
+  cases.resize(std::size_t(width) * height * 12, 0.0f);
+  GLuint data = 0;
+  glGenTextures(1, &data);
+  glBindTexture(GL_TEXTURE_2D, data);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, 3 * width, height, 0, GL_RGBA, GL_FLOAT, cases.data());
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  std::string fs = "#version 410 core\n#define HD_MAX_LIGHTS 8\n#define HD_ANISOTROPY\n";
+  fs += LightingGlsl();
+  fs += R"GLSL(
+uniform sampler2D u_cases;
+uniform int u_width;
+uniform int u_count;
+layout(location = 0) out vec4 o_color;
+void main() {
+  int i = int(gl_FragCoord.y) * u_width + int(gl_FragCoord.x);
+  if (i >= u_count) { o_color = vec4(0.0); return; }
+  ivec2 p = ivec2(3 * int(gl_FragCoord.x), int(gl_FragCoord.y));
+  vec4 a = texelFetch(u_cases, p, 0), b = texelFetch(u_cases, p + ivec2(1, 0), 0), c = texelFetch(u_cases, p + ivec2(2, 0), 0);
+  float d = hdBrdfDAnisotropic(a.z, b.x, b.y, c.z, c.w);
+  float v = hdBrdfVAnisotropic(a.x, a.y, b.z, b.w, c.x, c.y, c.z, c.w);
+  o_color = vec4(min(d * v, HD_BIG), 0.0, 0.0, 1.0);
+}
+)GLSL";
+  std::vector<float> pixels;
+  ASSERT_TRUE(EvaluateFullScreen(fs, width, height, pixels, [&](GLuint program) {
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, data);
+    glUniform1i(glGetUniformLocation(program, "u_cases"), 0);
+    glUniform1i(glGetUniformLocation(program, "u_width"), width);
+    glUniform1i(glGetUniformLocation(program, "u_count"), int(count));
+  }));
+  glDeleteTextures(1, &data);
+  auto ref = [](const float* x) {
+    return reference::DistributionGgxAnisotropic(x[2], x[4], x[5], x[10], x[11]) *
+           reference::VisibilitySmithGgxAnisotropic(x[0], x[1], x[6], x[7], x[8], x[9], x[10], x[11]);
+  };
+  StressTally lobe;
+  for (std::size_t i = 0; i < count; ++i) {
+    const float* x = &cases[i * 12];
+    const double r = ref(x);
+    double sensitivity = 0.0;
+    for (int q : {0, 1, 2, 4, 5, 6, 7, 8, 9, 10, 11}) {
+      for (float d : {-1.0f, 1.0f}) {
+        float moved[12];
+        std::copy(x, x + 12, moved);
+        moved[q] = std::nextafter(moved[q], d * 2.0f);
+        const double m = ref(moved);
+        sensitivity = std::max(sensitivity, std::isfinite(m) ? std::abs(m - r) / std::max(std::abs(r), 1e-300) : 1e300);
+      }
+    }
+    char at[160];
+    std::snprintf(at, sizeof at, "N.L=%.6g N.V=%.6g N.H=%.6g at=%.6g ab=%.6g", x[0], x[1], x[2], x[10], x[11]);
+    lobe.Add(pixels[i * 4], r, sensitivity, at);
+  }
+  std::printf("anisotropic lobe stress: %zu cases; NaN/Inf %zu; compared %zu; skipped %zu; worst relative error %.3e at %s\n", count,
+              lobe.nonFinite, lobe.compared, lobe.skipped, lobe.worst, lobe.worstAt.c_str());
+  EXPECT_EQ(lobe.nonFinite, 0u);
+  EXPECT_LE(lobe.worst, 1e-3);
+  EXPECT_GT(lobe.compared, count / 2);
 }

@@ -187,6 +187,10 @@ std::vector<MaterialNetwork> TranslatedNetworks() {
                        {"KHR_materials_sheen", {{"sheenColorFactor", {1.0, 1.0, 1.0}}}}}}},
       // A film of strength 0 is none.
       {{"extensions", {{"KHR_materials_iridescence", {{"iridescenceFactor", 0.0}}}}}},
+      // KHR_materials_anisotropy: factors, and the texture (the direction's math nodes) beside a
+      // normal map (one tangent frame for both).
+      {{"extensions", {{"KHR_materials_anisotropy", {{"anisotropyStrength", 0.6}, {"anisotropyRotation", 0.4}}}}}},
+      {{"normalTexture", t}, {"extensions", {{"KHR_materials_anisotropy", {{"anisotropyStrength", 1.0}, {"anisotropyTexture", xf}}}}}},
   };
   const int geo = w.AddGeometry(scenegen::MakePlane(1.0f, 1.0f));
   for (const json& m : materials) w.AddRootNode({{"mesh", w.AddMesh(geo, w.AddMaterial(m))}});
@@ -207,7 +211,7 @@ std::vector<MaterialNetwork> TranslatedNetworks() {
 TEST(ShaderGen, EveryFeatureKeyValidatesWithGlslang) {
   if (!HaveValidator()) GTEST_SKIP() << "glslangValidator not installed (testenv/setup.sh installs glslang-tools)";
   const std::vector<MaterialNetwork> nets = TranslatedNetworks();
-  ASSERT_EQ(nets.size(), 16u);
+  ASSERT_EQ(nets.size(), 18u);
   std::set<std::pair<std::uint64_t, std::uint32_t>> keys;
   const std::string dir = (std::filesystem::temp_directory_path() / ("hdgltf_glsl_" + std::to_string(::getpid()))).string();
   std::filesystem::create_directories(dir);
@@ -224,7 +228,11 @@ TEST(ShaderGen, EveryFeatureKeyValidatesWithGlslang) {
     EXPECT_EQ(GenerateShaders(c, {}).fragment.find("#define HD_SHEEN") != std::string::npos, sheen);
     EXPECT_EQ(c.usesIridescence, film);
     EXPECT_EQ(GenerateShaders(c, {}).fragment.find("#define HD_IRIDESCENCE") != std::string::npos, film);
-    if (sheen || film) {
+    // The anisotropic lobe (materials 16 and 17) likewise.
+    const bool aniso = &net == &nets[16] || &net == &nets[17];
+    EXPECT_EQ(c.usesAnisotropy, aniso);
+    EXPECT_EQ(GenerateShaders(c, {}).fragment.find("#define HD_ANISOTROPY") != std::string::npos, aniso);
+    if (sheen || film || aniso) {
       for (int variant = 0; variant < 2; ++variant) {
         PrimFeatures f;
         f.hasNormals = true;
