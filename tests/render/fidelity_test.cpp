@@ -165,3 +165,11 @@ TEST(Fidelity, SpecularGlossinessAgainstTheKhronosSampleRenderer) {
 TEST(Fidelity, IridescenceAgainstTheKhronosSampleRenderer) {
   Check("iridescence", Generated(scenegen::BuildIridescenceScene(), "iridescence"), 5.1, 4.6);
 }
+// KHR_materials_anisotropy (hdgltf_scenegen anisotropy): the bound is the difference measured
+// when the lobe was first executed, plus 0.5/255. It is large because the Khronos renderer's
+// anisotropic environment term is far from the exact integral (brushed metal under
+// royal_esplanade: MAD 20.8/255 along the tangent, 53.0/255 and 46/255 dark rotated 90
+// degrees, where our fast path is within 2.6/255; docs/rendering.md#anisotropy).
+TEST(Fidelity, AnisotropyAgainstTheKhronosSampleRenderer) {
+  Check("anisotropy", Generated(scenegen::BuildAnisotropyScene(), "anisotropy"), 29.0, 14.8);
+}
