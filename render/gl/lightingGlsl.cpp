@@ -1,15 +1,19 @@
-// The lighting GLSL shared by every program (shaderGen.h, LightingGlsl): the glTF BRDF,
-// punctual lights, image-based lighting (the split sum, environment lights) and the
-// reference mode's Monte Carlo integrator.
+// The lighting GLSL shared by every program (shaderGen.h, LightingGlsl), in four parts kept
+// in order: the glTF BRDF, its layers, punctual lights and the environment's maps and lights
+// (here); the per-pixel sampled environment terms (environmentGlsl.cpp); the reference mode's
+// Monte Carlo integrator (referenceGlsl.cpp); and hdShade, which puts them together (here).
+#include <string>
+
+#include "lightingGlslParts.h"
 #include "shaderGen.h"
 
 namespace hdgltf::gl {
 namespace {
 
-// The glTF 2.0 BRDF (Appendix B, with KHR_materials_ior/specular/clearcoat/sheen) and lighting,
-// shared by every program. hdBrdf* mirror render/gl/brdfReference.h (C++, double) line by
-// line; the numerical guards are listed in docs/materials.md.
-const char* const kLightingGlsl = R"GLSL(
+// The glTF 2.0 BRDF (Appendix B, with KHR_materials_ior/specular/clearcoat/sheen/iridescence/
+// anisotropy) and lighting, shared by every program. hdBrdf* mirror render/gl/brdfReference.h
+// (C++, double) line by line; the numerical guards are listed in docs/materials.md.
+const char* const kBrdfGlsl = R"GLSL(
 const float HD_PI = 3.14159265358979;
 const float HD_BIG = 1e30;  // specular values above this are clamped (float range guard)
 struct SurfaceInputs {
@@ -449,355 +453,11 @@ vec3 hdEnvLightResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float spread, flo
   return whole + (full - whole) * specularWeight;
 }
 
-// GGX visible-normal sampling (Heitz 2018) in a tangent frame: the half vector for the view
-// ve (z along the normal). The sampled direction's weight f cos / pdf stays bounded at
-// grazing views, where sampling D alone has unbounded variance.
-// (alphaXY: the lobe's alpha along x and y, KHR_materials_anisotropy's at and ab in its frame.)
-vec3 hdSampleVndfLocal2(vec3 ve, vec2 alphaXY, vec2 xi) {
-  vec3 vh = normalize(vec3(alphaXY.x * ve.x, alphaXY.y * ve.y, ve.z));
-  float lensq = vh.x * vh.x + vh.y * vh.y;
-  vec3 t1 = lensq > 0.0 ? vec3(-vh.y, vh.x, 0.0) * inversesqrt(lensq) : vec3(1.0, 0.0, 0.0);
-  vec3 t2 = cross(vh, t1);
-  float r = sqrt(xi.x), phi = 2.0 * HD_PI * xi.y;
-  float p1 = r * cos(phi), p2 = r * sin(phi);
-  float sh = 0.5 * (1.0 + vh.z);
-  p2 = (1.0 - sh) * sqrt(max(0.0, 1.0 - p1 * p1)) + sh * p2;
-  vec3 nh = p1 * t1 + p2 * t2 + sqrt(max(0.0, 1.0 - p1 * p1 - p2 * p2)) * vh;
-  return normalize(vec3(alphaXY.x * nh.x, alphaXY.y * nh.y, max(nh.z, 0.0)));
-}
-vec3 hdSampleVndfLocal(vec3 ve, float alpha, vec2 xi) { return hdSampleVndfLocal2(ve, vec2(alpha), xi); }
+)GLSL";
 
-// The fast path's specular environment term, per pixel: the GGX lobe for the true view,
-// integrated by filtered importance sampling (Colbert and Krivanek 2007) of the energy-exact
-// source cube (the environment less its lights): N visible-normal samples on a fixed
-// Hammersley set in the frame of the view, each read from the source mip whose texel solid
-// angle matches the sample's, 1 / (N pdf). Returns (x, y) with the lobe's response to F0
-// equal to F0 x + y (Schlick: F = F0 (1 - s5) + s5, s5 = (1 - V.H)^5), so one pass serves the
-// metal and the dielectric lobes. Each is a ratio estimate: the weighted mean radiance of the
-// samples (weights G2/G1 (1 - s5) and G2/G1 s5) times the exact energy of that part, the
-// split-sum table's A and B; a uniform environment is exact at any sample count, and only
-// the lobe's shape is left to the samples.
-uniform samplerCube u_envSource;
-uniform float u_envSourceSize;
-uniform float u_envSourceLevels;
-uniform int u_envSpecularSamples;    // 0: the split sum
-// How much of a lobe the samples carry rather than the mirror image: linear in alpha up to
-// the alpha whose lobe spans one source texel, (pi / 2) / size, where the cube stops
-// resolving it (the environment lights' specular part is weighted the same).
-float hdEnvSampledWeight(float roughness) {
-  return clamp(roughness * roughness * u_envSourceSize / (0.5 * HD_PI), 0.0, 1.0);
-}
-// The frame of the view about n (t along v's tangential part, b = n x t) and the view in it,
-// ve = (sin, 0, cos); returns the view's cosine, at least 1e-4.
-float hdViewFrame(vec3 n, vec3 v, float NdotV, out vec3 t, out vec3 b, out vec3 ve) {
-  vec3 tv = v - n * dot(n, v);
-  float tl = dot(tv, tv);
-  t = tl > 1e-10 ? tv * inversesqrt(tl) : normalize(cross(abs(n.y) < 0.999 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0), n));
-  b = cross(n, t);
-  float nv = max(NdotV, 1e-4);
-  ve = vec3(sqrt(max(0.0, 1.0 - nv * nv)), 0.0, nv);
-  return nv;
-}
-// `sheen` (KHR_materials_sheen over the lobe: max sheen color, E(N.V), sheen roughness) scales
-// each sample by the base layer's albedo scaling for its direction.
-// KHR_materials_iridescence (programs with HD_IRIDESCENCE; `irid` as hdBrdf's, strength 0
-// skips it): the film's reflectance is no linear function of F0, so the same samples also
-// weigh each direction by the dielectric's and the metal's Fresnel at its own V.H, returned as
-// ratio estimates against the lobe's whole energy A + B: `id` and `im`.
-#ifdef HD_IRIDESCENCE
-#define HD_IRID_PARAMS , vec3 irid, vec3 f0, float specularWeight, vec3 baseColor, out vec3 id, out vec3 im
-#define HD_IRID_ARGS(irid, f0, w, base, id, im) , irid, f0, w, base, id, im
-#else
-#define HD_IRID_PARAMS
-#define HD_IRID_ARGS(irid, f0, w, base, id, im)
-#endif
-// `aniso` (KHR_materials_anisotropy: the direction ta, orthogonal to n, and its alpha; w <=
-// alpha: isotropic) samples the anisotropic lobe in the frame (ta, n x ta, n) instead, each
-// sample weighted by its own G2 / G1: an unbiased estimate (the table's A and B are the
-// isotropic lobe's, so the ratio estimates do not apply).
-void hdEnvSpecularSampled(vec3 n, vec3 v, float NdotV, float alpha, vec2 ab, vec3 sheen, vec4 aniso, out vec3 x, out vec3 y HD_IRID_PARAMS) {
-  x = vec3(0.0); y = vec3(0.0);
-#ifdef HD_IRIDESCENCE
-  id = vec3(0.0); im = vec3(0.0);
-#endif
-  float wx = 0.0, wy = 0.0;
-  vec3 t, b, ve;
-  float nv = hdViewFrame(n, v, NdotV, t, b, ve);
-  float a = max(alpha, 1e-4), a2 = a * a;
-  float lambdaV = nv + sqrt(a2 + (1.0 - a2) * nv * nv);  // 2 N.V / G1(v)
-  bool anisotropic = aniso.w > a;
-  float at = max(aniso.w, a);
-  if (anisotropic) {
-    t = aniso.xyz;
-    b = cross(n, t);
-    ve = vec3(dot(v, t), dot(v, b), nv);
-    ve = normalize(ve);
-    lambdaV = ve.z + length(vec3(at * ve.x, a * ve.y, ve.z));
-  }
-  int count = u_envSpecularSamples;
-  // Shaded per MSAA sample, sample s of S takes the set rotated (Cranley-Patterson) by s times
-  // the R2 sequence's step: each share covers the whole lobe, the shares' errors are not
-  // alike, and the pixel averages N S distinct samples for the cost of N (read at the mip
-  // that N S samples call for).
-#ifdef HD_PER_SAMPLE
-  int share = gl_SampleID, shares = max(gl_NumSamples, 1);
-#else
-  int share = 0, shares = 1;
-#endif
-  int total = count * shares;
-  // log2 of 1 / (N texel solid angle); a sample's lod is half log2 of its solid angle over a texel's.
-  float base = log2(6.0 * u_envSourceSize * u_envSourceSize / (4.0 * HD_PI * float(total)));
-  vec2 shift = fract(vec2(0.0, 0.5 / float(count)) + float(share) * vec2(0.7548776662, 0.5698402910));
-  for (int i = 0; i < count; ++i) {
-    vec2 xi = fract(vec2((float(i) + 0.5) / float(count), float(bitfieldReverse(uint(i))) * 2.3283064365386963e-10) + shift);
-    vec3 he = hdSampleVndfLocal2(ve, vec2(at, a), xi);
-    float VdotH = dot(ve, he);
-    vec3 le = 2.0 * VdotH * he - ve;
-    if (le.z <= 0.0 || VdotH <= 0.0) continue;
-    // pdf(l) = D(h) G1(v) / (4 N.V) = D(h) / (2 lambdaV)
-    float pdf = (anisotropic ? hdBrdfDAnisotropic(he.z, he.x, he.y, at, a) : hdBrdfD(he.z, a)) / (2.0 * lambdaV);
-    float lod = clamp(0.5 * (base - log2(max(pdf, 1e-30))), 0.0, u_envSourceLevels - 1.0);
-    vec3 l = t * le.x + b * le.y + n * le.z;
-    vec3 radiance = textureLod(u_envSource, u_envRotation * l, lod).rgb;
-#ifdef HD_SHEEN
-    if (sheen.x > 0.0) radiance *= max(0.0, 1.0 - sheen.x * max(sheen.y, hdSheenTable(le.z, sheen.z).r));
-#endif
-    // G2 / G1(v) = 4 N.L N.V V / G1(v) = 2 N.L V lambdaV
-    float w = 2.0 * le.z * (anisotropic ? hdBrdfVAnisotropic(le.z, ve.z, ve.x, ve.y, le.x, le.y, at, a) : hdBrdfV(le.z, nv, a)) * lambdaV;
-    float s5 = hdPow5(1.0 - VdotH);
-    x += radiance * (w * (1.0 - s5));
-    y += radiance * (w * s5);
-    wx += w * (1.0 - s5);
-    wy += w * s5;
-#ifdef HD_IRIDESCENCE
-    if (irid.x > 0.0) {
-      id += radiance * w * hdDielectricFresnel(VdotH, f0, specularWeight, irid);
-      im += radiance * w * mix(baseColor + (1.0 - baseColor) * s5, hdIridescentFresnel(irid.y, baseColor, irid.z, VdotH), irid.x);
-    }
-#endif
-  }
-  if (anisotropic) {
-    // Ratio estimates as below, with the lobe's energy (no table holds the anisotropic one)
-    // from four times as many samples of the same lobe, without texture reads, on the
-    // unshifted set: in a uniform environment the answer is that energy estimate.
-    int m = 4 * count;
-    float ex = 0.0, ey = 0.0;
-    for (int j = 0; j < m; ++j) {
-      vec2 xi = vec2((float(j) + 0.5) / float(m), float(bitfieldReverse(uint(j))) * 2.3283064365386963e-10);
-      vec3 he = hdSampleVndfLocal2(ve, vec2(at, a), xi);
-      float VdotH = dot(ve, he);
-      vec3 le = 2.0 * VdotH * he - ve;
-      if (le.z <= 0.0 || VdotH <= 0.0) continue;
-      float w = 2.0 * le.z * hdBrdfVAnisotropic(le.z, ve.z, ve.x, ve.y, le.x, le.y, at, a) * lambdaV;
-      float s5 = hdPow5(1.0 - VdotH);
-      ex += w * (1.0 - s5);
-      ey += w * s5;
-    }
-    ex /= float(m);
-    ey /= float(m);
-#ifdef HD_IRIDESCENCE
-    float e = u_envIntensity * (ex + ey) / max(wx + wy, 1e-20);
-    id *= e;
-    im *= e;
-#endif
-    x *= u_envIntensity * ex / max(wx, 1e-20);
-    y *= u_envIntensity * ey / max(wy, 1e-20);
-    return;
-  }
-#ifdef HD_IRIDESCENCE
-  float e = u_envIntensity * (ab.x + ab.y) / max(wx + wy, 1e-20);
-  id *= e;
-  im *= e;
-#endif
-  // Ratio estimates: the lobe's mean radiance from the samples, its energy from the table
-  // (A, B), so a uniform environment is exact whatever the sample count.
-  x *= u_envIntensity * ab.x / max(wx, 1e-20);
-  y *= u_envIntensity * ab.y / max(wy, 1e-20);
-}
-
-#ifdef HD_IRIDESCENCE
-// What the film adds to the dielectric diffuse lobe's Fresnel loss in the environment: the
-// cosine-weighted mean over the hemisphere of max(Fd(V.H)) - w max(Fr(V.H)) (hdDielectricFresnel
-// less its Schlick part, whose mean the table's T gives exactly), over 16 fixed directions in
-// the frame of the view (no texture reads: the loss does not depend on the environment).
-const int HD_IRID_DIFFUSE_SAMPLES = 16;
-float hdIridescentDiffuseExcess(float NdotV, vec3 f0, float specularWeight, vec3 irid) {
-  float nv = max(NdotV, 1e-4);
-  vec3 ve = vec3(sqrt(max(0.0, 1.0 - nv * nv)), 0.0, nv);
-  float f0max = hdMax3(f0), sum = 0.0;
-  for (int i = 0; i < HD_IRID_DIFFUSE_SAMPLES; ++i) {
-    vec2 xi = vec2((float(i) + 0.5) / float(HD_IRID_DIFFUSE_SAMPLES), float(bitfieldReverse(uint(i))) * 2.3283064365386963e-10);
-    float sinT = sqrt(xi.x), phi = 2.0 * HD_PI * xi.y;
-    vec3 le = vec3(sinT * cos(phi), sinT * sin(phi), sqrt(max(0.0, 1.0 - xi.x)));
-    float VdotH = clamp(dot(ve, normalize(le + ve)), 0.0, 1.0);
-    sum += hdMax3(hdDielectricFresnel(VdotH, f0, specularWeight, irid)) -
-           specularWeight * (f0max + (1.0 - f0max) * hdPow5(1.0 - VdotH));
-  }
-  return sum / float(HD_IRID_DIFFUSE_SAMPLES);
-}
-#endif
-
-#ifdef HD_SHEEN
-// The sheen lobe's environment term, per shaded point: HD_SHEEN_SAMPLES directions uniform
-// over the hemisphere (the Charlie lobe is wide and lies toward grazing directions, where a
-// cosine or visible-normal set is thin), read from the source cube at the mip of their solid
-// angle, as a ratio estimate: the samples' D V N.L-weighted mean radiance times the lobe's
-// exact albedo E(N.V) from the table, so a uniform environment is exact at any count. MSAA
-// samples take rotations of the set, as hdEnvSpecularSampled does.
-const int HD_SHEEN_SAMPLES = 32;
-vec3 hdEnvSheenSampled(vec3 n, vec3 v, float NdotV, float sheenRoughness, float E) {
-  vec3 t, b, ve;
-  float nv = hdViewFrame(n, v, NdotV, t, b, ve);
-  float a = hdSheenAlpha(sheenRoughness);
-#ifdef HD_PER_SAMPLE
-  int share = gl_SampleID, shares = max(gl_NumSamples, 1);
-#else
-  int share = 0, shares = 1;
-#endif
-  // Each sample covers 2 pi / (N S) of solid angle: the mip whose texels are that large.
-  float lod = clamp(0.5 * log2(6.0 * u_envSourceSize * u_envSourceSize / (2.0 * float(HD_SHEEN_SAMPLES * shares))) - 1.0,
-                    0.0, u_envSourceLevels - 1.0);
-  vec2 shift = fract(vec2(0.0, 0.5 / float(HD_SHEEN_SAMPLES)) + float(share) * vec2(0.7548776662, 0.5698402910));
-  vec3 sum = vec3(0.0);
-  float wsum = 0.0;
-  for (int i = 0; i < HD_SHEEN_SAMPLES; ++i) {
-    vec2 xi = fract(vec2((float(i) + 0.5) / float(HD_SHEEN_SAMPLES), float(bitfieldReverse(uint(i))) * 2.3283064365386963e-10) + shift);
-    float cosT = xi.x, sinT = sqrt(max(0.0, 1.0 - cosT * cosT)), phi = 2.0 * HD_PI * xi.y;
-    vec3 le = vec3(sinT * cos(phi), sinT * sin(phi), cosT);
-    vec3 he = normalize(le + ve);
-    float w = min(hdSheenD(he.z, a) * hdSheenV(le.z, nv, a), HD_BIG) * le.z;
-    if (!(w > 0.0)) continue;
-    vec3 l = t * le.x + b * le.y + n * le.z;
-    sum += textureLod(u_envSource, u_envRotation * l, lod).rgb * w;
-    wsum += w;
-  }
-  return wsum > 0.0 ? u_envIntensity * E * sum / wsum : E * hdEnvironmentIrradiance(n);
-}
-#endif
-
-#ifdef HD_REFERENCE
-// Reference mode: the environment term integrated by Monte Carlo, with no prefiltering and no
-// table. Each sample pairs one direction drawn from the environment's luminance and one from
-// the BRDF (cosine diffuse, GGX visible normals for the specular and clearcoat lobes),
-// combined with the balance heuristic.
-uniform sampler2D u_envMarginal;     // row CDF (H x 1)
-uniform sampler2D u_envConditional;  // per-row CDFs (W x H)
-uniform sampler2D u_envDensity;      // texel weights (3x3 max of the luminance)
-uniform float u_envPdfScale;         // 0: black environment, no environment sampling
-uniform int u_refSamples;
-uniform int u_refFrame;
-const float HD_REF_MIN_ROUGHNESS = 0.03;
-uint hdHashU(uint x) {
-  x ^= x >> 16; x *= 0x7feb352du; x ^= x >> 15; x *= 0x846ca68bu; x ^= x >> 16;
-  return x;
-}
-float hdRand(inout uint state) {
-  state = hdHashU(state + 0x9e3779b9u);
-  return float(state >> 8) * (1.0 / 16777216.0);
-}
-int hdCdfSearch(sampler2D cdf, int row, int n, float u) {
-  int lo = 0, hi = n - 1;
-  while (lo < hi) {
-    int mid = (lo + hi) / 2;
-    if (texelFetch(cdf, ivec2(mid, row), 0).r > u) hi = mid; else lo = mid + 1;
-  }
-  return lo;
-}
-vec3 hdEquirectDir(vec2 uv) {
-  float phi = (uv.x - 0.5) * 2.0 * HD_PI, theta = uv.y * HD_PI;
-  return vec3(sin(theta) * cos(phi), cos(theta), sin(theta) * sin(phi));
-}
-// Environment density (solid angle) of world direction l.
-float hdEnvPdf(vec3 l) {
-  if (u_envPdfScale <= 0.0) return 0.0;
-  ivec2 size = textureSize(u_envEquirect, 0);
-  vec3 e = u_envRotation * l;
-  vec2 uv = hdEquirectUv(e);
-  ivec2 t = ivec2(uv * vec2(size));
-  t.x = (t.x % size.x + size.x) % size.x;
-  t.y = clamp(t.y, 0, size.y - 1);
-  float sinRow = sin(HD_PI * (float(t.y) + 0.5) / float(size.y));
-  float sinT = sqrt(max(1.0 - e.y * e.y, 1e-12));
-  return texelFetch(u_envDensity, t, 0).r * sinRow / sinT * u_envPdfScale;
-}
-// Bilinear, as the fast path reads its cubemaps; the density's 3x3 maximum covers it.
-vec3 hdEnvRadiance(vec3 l) { return u_envIntensity * textureLod(u_envEquirect, hdEquirectUv(u_envRotation * l), 0.0).rgb; }
-vec3 hdSampleVndf(vec3 n, vec3 v, float alpha, vec2 xi) {
-  vec3 up = abs(n.y) < 0.999 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0);
-  vec3 t = normalize(cross(up, n)), b = cross(n, t);
-  vec3 he = hdSampleVndfLocal(vec3(dot(v, t), dot(v, b), max(dot(v, n), 1e-4)), alpha, xi);
-  return reflect(-v, t * he.x + b * he.y + n * he.z);
-}
-// Its density of l: G1(v) D(h) / (4 N.V) = D(h) / (2 (N.V + sqrt(a^2 + (1 - a^2) N.V^2))).
-float hdVndfPdf(vec3 n, vec3 v, vec3 l, float alpha) {
-  vec3 h = hdSafeNormalize(l + v, n);
-  if (dot(v, h) <= 0.0 || dot(n, l) <= 0.0) return 0.0;
-  float nv = max(dot(n, v), 1e-4), a2 = alpha * alpha;
-  return hdBrdfD(dot(n, h), alpha) / (2.0 * (nv + sqrt(a2 + (1.0 - a2) * nv * nv)));
-}
-
-vec3 hdReferenceEnvironment(SurfaceInputs s, ShadeFrame f) {
-  // A view below the shading normal's horizon (interpolated or mapped normals) is moved onto
-  // it, so sampling, density and BRDF all see one valid view direction.
-  float nv = dot(f.n, f.v);
-  if (nv < 1e-4) {
-    f.v = normalize(f.v + f.n * (1e-4 - nv));
-    f.NdotV = clamp(dot(f.n, f.v), 0.0, 1.0);
-  }
-  float a = max(f.roughness, HD_REF_MIN_ROUGHNESS); a *= a;
-  // An anisotropic lobe is sampled as the isotropic one of its wider alpha (unbiased: the
-  // density below is that strategy's own).
-  if (f.aniso > 0.0) a = max(a, f.alphaT);
-  float ac = max(f.coatRough, HD_REF_MIN_ROUGHNESS); ac *= ac;
-  // Lobe probabilities: the coat when present, diffuse in proportion to the dielectric part.
-  float pCoat = f.coat > 0.0 ? 0.3 : 0.0;
-  // The sheen lobe: directions uniform over the hemisphere (it lies toward grazing ones).
-  float pSheen = f.sheenMax > 0.0 ? 0.25 : 0.0;
-  float pDiffuse = (1.0 - pCoat - pSheen) * 0.5 * (1.0 - f.metallic);
-  float pSpec = 1.0 - pCoat - pSheen - pDiffuse;
-  uint state = hdHashU(uint(gl_FragCoord.x) * 1973u + uint(gl_FragCoord.y) * 9277u + uint(u_refFrame) * 26699u);
-  vec3 sum = vec3(0.0);
-  for (int i = 0; i < u_refSamples; ++i) {
-    for (int strategy = 0; strategy < 2; ++strategy) {
-      vec3 l;
-      if (strategy == 0) {
-        if (u_envPdfScale <= 0.0) continue;
-        ivec2 size = textureSize(u_envEquirect, 0);
-        int row = hdCdfSearch(u_envMarginal, 0, size.y, hdRand(state));
-        int col = hdCdfSearch(u_envConditional, row, size.x, hdRand(state));
-        vec2 uv = (vec2(col, row) + vec2(hdRand(state), hdRand(state))) / vec2(size);
-        l = transpose(u_envRotation) * hdEquirectDir(uv);
-      } else {
-        float pick = hdRand(state);
-        vec2 xi = vec2(hdRand(state), hdRand(state));
-        if (pick < pDiffuse) {
-          float cosT = sqrt(1.0 - xi.y), sinT = sqrt(xi.y), phi = 2.0 * HD_PI * xi.x;
-          vec3 up = abs(f.n.y) < 0.999 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0);
-          vec3 t = normalize(cross(up, f.n)), b = cross(f.n, t);
-          l = t * (sinT * cos(phi)) + b * (sinT * sin(phi)) + f.n * cosT;
-        } else if (pick < pDiffuse + pSpec) {
-          l = hdSampleVndf(f.n, f.v, a, xi);
-        } else if (pick < pDiffuse + pSpec + pSheen) {
-          float cosT = xi.y, sinT = sqrt(max(0.0, 1.0 - xi.y * xi.y)), phi = 2.0 * HD_PI * xi.x;
-          vec3 up = abs(f.n.y) < 0.999 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0);
-          vec3 t = normalize(cross(up, f.n)), b = cross(f.n, t);
-          l = t * (sinT * cos(phi)) + b * (sinT * sin(phi)) + f.n * cosT;
-        } else {
-          l = hdSampleVndf(f.nc, f.v, ac, xi);
-        }
-      }
-      float pdfBrdf = pDiffuse * max(dot(f.n, l), 0.0) / HD_PI + pSpec * hdVndfPdf(f.n, f.v, l, a) +
-                      (pCoat > 0.0 ? pCoat * hdVndfPdf(f.nc, f.v, l, ac) : 0.0) +
-                      (dot(f.n, l) > 0.0 ? pSheen / (2.0 * HD_PI) : 0.0);
-      float pdf = hdEnvPdf(l) + pdfBrdf;
-      if (!(pdf > 0.0)) continue;
-      vec3 c = hdSurfaceResponse(s, f, l, HD_REF_MIN_ROUGHNESS, 0.0) * hdEnvRadiance(l) / pdf;
-      if (all(lessThan(abs(c), vec3(HD_BIG)))) sum += c;
-    }
-  }
-  return sum / float(max(u_refSamples, 1));
-}
-#endif
+// The environment term put together: the split sum or the sampled lobes, the layers, the
+// environment's lights; then the whole shading of a point.
+const char* const kShadeGlsl = R"GLSL(
 
 // The environment's Fresnel-weighted specular albedo for F0: the split sum F0 A + B (the
 // glTF BRDF, single scattering), or, with u_iblMultiScatter, the Khronos Sample Renderer's
@@ -946,6 +606,9 @@ vec3 hdShade(SurfaceInputs s, vec3 p) {
 
 }  // namespace
 
-const char* LightingGlsl() { return kLightingGlsl; }
+const char* LightingGlsl() {
+  static const std::string kAll = std::string(kBrdfGlsl) + EnvironmentSamplingGlsl() + ReferenceModeGlsl() + kShadeGlsl;
+  return kAll.c_str();
+}
 
 }  // namespace hdgltf::gl

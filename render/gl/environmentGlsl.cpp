@@ -1,0 +1,240 @@
+// The fast path's per-pixel environment terms, part of LightingGlsl (lightingGlsl.cpp): GGX
+// visible-normal sampling (isotropic and anisotropic), the sampled specular lobe with its
+// layers (sheen scaling, the thin film), the thin film's diffuse loss, the sheen lobe's own
+// environment term.
+#include "lightingGlslParts.h"
+
+namespace hdgltf::gl {
+
+const char* EnvironmentSamplingGlsl() {
+  return R"GLSL(
+// GGX visible-normal sampling (Heitz 2018) in a tangent frame: the half vector for the view
+// ve (z along the normal). The sampled direction's weight f cos / pdf stays bounded at
+// grazing views, where sampling D alone has unbounded variance.
+// (alphaXY: the lobe's alpha along x and y, KHR_materials_anisotropy's at and ab in its frame.)
+vec3 hdSampleVndfLocal2(vec3 ve, vec2 alphaXY, vec2 xi) {
+  vec3 vh = normalize(vec3(alphaXY.x * ve.x, alphaXY.y * ve.y, ve.z));
+  float lensq = vh.x * vh.x + vh.y * vh.y;
+  vec3 t1 = lensq > 0.0 ? vec3(-vh.y, vh.x, 0.0) * inversesqrt(lensq) : vec3(1.0, 0.0, 0.0);
+  vec3 t2 = cross(vh, t1);
+  float r = sqrt(xi.x), phi = 2.0 * HD_PI * xi.y;
+  float p1 = r * cos(phi), p2 = r * sin(phi);
+  float sh = 0.5 * (1.0 + vh.z);
+  p2 = (1.0 - sh) * sqrt(max(0.0, 1.0 - p1 * p1)) + sh * p2;
+  vec3 nh = p1 * t1 + p2 * t2 + sqrt(max(0.0, 1.0 - p1 * p1 - p2 * p2)) * vh;
+  return normalize(vec3(alphaXY.x * nh.x, alphaXY.y * nh.y, max(nh.z, 0.0)));
+}
+vec3 hdSampleVndfLocal(vec3 ve, float alpha, vec2 xi) { return hdSampleVndfLocal2(ve, vec2(alpha), xi); }
+
+// The fast path's specular environment term, per pixel: the GGX lobe for the true view,
+// integrated by filtered importance sampling (Colbert and Krivanek 2007) of the energy-exact
+// source cube (the environment less its lights): N visible-normal samples on a fixed
+// Hammersley set in the frame of the view, each read from the source mip whose texel solid
+// angle matches the sample's, 1 / (N pdf). Returns (x, y) with the lobe's response to F0
+// equal to F0 x + y (Schlick: F = F0 (1 - s5) + s5, s5 = (1 - V.H)^5), so one pass serves the
+// metal and the dielectric lobes. Each is a ratio estimate: the weighted mean radiance of the
+// samples (weights G2/G1 (1 - s5) and G2/G1 s5) times the exact energy of that part, the
+// split-sum table's A and B; a uniform environment is exact at any sample count, and only
+// the lobe's shape is left to the samples.
+uniform samplerCube u_envSource;
+uniform float u_envSourceSize;
+uniform float u_envSourceLevels;
+uniform int u_envSpecularSamples;    // 0: the split sum
+// How much of a lobe the samples carry rather than the mirror image: linear in alpha up to
+// the alpha whose lobe spans one source texel, (pi / 2) / size, where the cube stops
+// resolving it (the environment lights' specular part is weighted the same).
+float hdEnvSampledWeight(float roughness) {
+  return clamp(roughness * roughness * u_envSourceSize / (0.5 * HD_PI), 0.0, 1.0);
+}
+// The frame of the view about n (t along v's tangential part, b = n x t) and the view in it,
+// ve = (sin, 0, cos); returns the view's cosine, at least 1e-4.
+float hdViewFrame(vec3 n, vec3 v, float NdotV, out vec3 t, out vec3 b, out vec3 ve) {
+  vec3 tv = v - n * dot(n, v);
+  float tl = dot(tv, tv);
+  t = tl > 1e-10 ? tv * inversesqrt(tl) : normalize(cross(abs(n.y) < 0.999 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0), n));
+  b = cross(n, t);
+  float nv = max(NdotV, 1e-4);
+  ve = vec3(sqrt(max(0.0, 1.0 - nv * nv)), 0.0, nv);
+  return nv;
+}
+// `sheen` (KHR_materials_sheen over the lobe: max sheen color, E(N.V), sheen roughness) scales
+// each sample by the base layer's albedo scaling for its direction.
+// KHR_materials_iridescence (programs with HD_IRIDESCENCE; `irid` as hdBrdf's, strength 0
+// skips it): the film's reflectance is no linear function of F0, so the same samples also
+// weigh each direction by the dielectric's and the metal's Fresnel at its own V.H, returned as
+// ratio estimates against the lobe's whole energy A + B: `id` and `im`.
+#ifdef HD_IRIDESCENCE
+#define HD_IRID_PARAMS , vec3 irid, vec3 f0, float specularWeight, vec3 baseColor, out vec3 id, out vec3 im
+#define HD_IRID_ARGS(irid, f0, w, base, id, im) , irid, f0, w, base, id, im
+#else
+#define HD_IRID_PARAMS
+#define HD_IRID_ARGS(irid, f0, w, base, id, im)
+#endif
+// `aniso` (KHR_materials_anisotropy: the direction ta, orthogonal to n, and its alpha; w <=
+// alpha: isotropic) samples the anisotropic lobe in the frame (ta, n x ta, n) instead, each
+// sample weighted by its own G2 / G1: an unbiased estimate (the table's A and B are the
+// isotropic lobe's, so the ratio estimates do not apply).
+void hdEnvSpecularSampled(vec3 n, vec3 v, float NdotV, float alpha, vec2 ab, vec3 sheen, vec4 aniso, out vec3 x, out vec3 y HD_IRID_PARAMS) {
+  x = vec3(0.0); y = vec3(0.0);
+#ifdef HD_IRIDESCENCE
+  id = vec3(0.0); im = vec3(0.0);
+#endif
+  float wx = 0.0, wy = 0.0;
+  vec3 t, b, ve;
+  float nv = hdViewFrame(n, v, NdotV, t, b, ve);
+  float a = max(alpha, 1e-4), a2 = a * a;
+  float lambdaV = nv + sqrt(a2 + (1.0 - a2) * nv * nv);  // 2 N.V / G1(v)
+  bool anisotropic = aniso.w > a;
+  float at = max(aniso.w, a);
+  if (anisotropic) {
+    t = aniso.xyz;
+    b = cross(n, t);
+    ve = vec3(dot(v, t), dot(v, b), nv);
+    ve = normalize(ve);
+    lambdaV = ve.z + length(vec3(at * ve.x, a * ve.y, ve.z));
+  }
+  int count = u_envSpecularSamples;
+  // Shaded per MSAA sample, sample s of S takes the set rotated (Cranley-Patterson) by s times
+  // the R2 sequence's step: each share covers the whole lobe, the shares' errors are not
+  // alike, and the pixel averages N S distinct samples for the cost of N (read at the mip
+  // that N S samples call for).
+#ifdef HD_PER_SAMPLE
+  int share = gl_SampleID, shares = max(gl_NumSamples, 1);
+#else
+  int share = 0, shares = 1;
+#endif
+  int total = count * shares;
+  // log2 of 1 / (N texel solid angle); a sample's lod is half log2 of its solid angle over a texel's.
+  float base = log2(6.0 * u_envSourceSize * u_envSourceSize / (4.0 * HD_PI * float(total)));
+  vec2 shift = fract(vec2(0.0, 0.5 / float(count)) + float(share) * vec2(0.7548776662, 0.5698402910));
+  for (int i = 0; i < count; ++i) {
+    vec2 xi = fract(vec2((float(i) + 0.5) / float(count), float(bitfieldReverse(uint(i))) * 2.3283064365386963e-10) + shift);
+    vec3 he = hdSampleVndfLocal2(ve, vec2(at, a), xi);
+    float VdotH = dot(ve, he);
+    vec3 le = 2.0 * VdotH * he - ve;
+    if (le.z <= 0.0 || VdotH <= 0.0) continue;
+    // pdf(l) = D(h) G1(v) / (4 N.V) = D(h) / (2 lambdaV)
+    float pdf = (anisotropic ? hdBrdfDAnisotropic(he.z, he.x, he.y, at, a) : hdBrdfD(he.z, a)) / (2.0 * lambdaV);
+    float lod = clamp(0.5 * (base - log2(max(pdf, 1e-30))), 0.0, u_envSourceLevels - 1.0);
+    vec3 l = t * le.x + b * le.y + n * le.z;
+    vec3 radiance = textureLod(u_envSource, u_envRotation * l, lod).rgb;
+#ifdef HD_SHEEN
+    if (sheen.x > 0.0) radiance *= max(0.0, 1.0 - sheen.x * max(sheen.y, hdSheenTable(le.z, sheen.z).r));
+#endif
+    // G2 / G1(v) = 4 N.L N.V V / G1(v) = 2 N.L V lambdaV
+    float w = 2.0 * le.z * (anisotropic ? hdBrdfVAnisotropic(le.z, ve.z, ve.x, ve.y, le.x, le.y, at, a) : hdBrdfV(le.z, nv, a)) * lambdaV;
+    float s5 = hdPow5(1.0 - VdotH);
+    x += radiance * (w * (1.0 - s5));
+    y += radiance * (w * s5);
+    wx += w * (1.0 - s5);
+    wy += w * s5;
+#ifdef HD_IRIDESCENCE
+    if (irid.x > 0.0) {
+      id += radiance * w * hdDielectricFresnel(VdotH, f0, specularWeight, irid);
+      im += radiance * w * mix(baseColor + (1.0 - baseColor) * s5, hdIridescentFresnel(irid.y, baseColor, irid.z, VdotH), irid.x);
+    }
+#endif
+  }
+  if (anisotropic) {
+    // Ratio estimates as below, with the lobe's energy (no table holds the anisotropic one)
+    // from four times as many samples of the same lobe, without texture reads, on the
+    // unshifted set: in a uniform environment the answer is that energy estimate.
+    int m = 4 * count;
+    float ex = 0.0, ey = 0.0;
+    for (int j = 0; j < m; ++j) {
+      vec2 xi = vec2((float(j) + 0.5) / float(m), float(bitfieldReverse(uint(j))) * 2.3283064365386963e-10);
+      vec3 he = hdSampleVndfLocal2(ve, vec2(at, a), xi);
+      float VdotH = dot(ve, he);
+      vec3 le = 2.0 * VdotH * he - ve;
+      if (le.z <= 0.0 || VdotH <= 0.0) continue;
+      float w = 2.0 * le.z * hdBrdfVAnisotropic(le.z, ve.z, ve.x, ve.y, le.x, le.y, at, a) * lambdaV;
+      float s5 = hdPow5(1.0 - VdotH);
+      ex += w * (1.0 - s5);
+      ey += w * s5;
+    }
+    ex /= float(m);
+    ey /= float(m);
+#ifdef HD_IRIDESCENCE
+    float e = u_envIntensity * (ex + ey) / max(wx + wy, 1e-20);
+    id *= e;
+    im *= e;
+#endif
+    x *= u_envIntensity * ex / max(wx, 1e-20);
+    y *= u_envIntensity * ey / max(wy, 1e-20);
+    return;
+  }
+#ifdef HD_IRIDESCENCE
+  float e = u_envIntensity * (ab.x + ab.y) / max(wx + wy, 1e-20);
+  id *= e;
+  im *= e;
+#endif
+  // Ratio estimates: the lobe's mean radiance from the samples, its energy from the table
+  // (A, B), so a uniform environment is exact whatever the sample count.
+  x *= u_envIntensity * ab.x / max(wx, 1e-20);
+  y *= u_envIntensity * ab.y / max(wy, 1e-20);
+}
+
+#ifdef HD_IRIDESCENCE
+// What the film adds to the dielectric diffuse lobe's Fresnel loss in the environment: the
+// cosine-weighted mean over the hemisphere of max(Fd(V.H)) - w max(Fr(V.H)) (hdDielectricFresnel
+// less its Schlick part, whose mean the table's T gives exactly), over 16 fixed directions in
+// the frame of the view (no texture reads: the loss does not depend on the environment).
+const int HD_IRID_DIFFUSE_SAMPLES = 16;
+float hdIridescentDiffuseExcess(float NdotV, vec3 f0, float specularWeight, vec3 irid) {
+  float nv = max(NdotV, 1e-4);
+  vec3 ve = vec3(sqrt(max(0.0, 1.0 - nv * nv)), 0.0, nv);
+  float f0max = hdMax3(f0), sum = 0.0;
+  for (int i = 0; i < HD_IRID_DIFFUSE_SAMPLES; ++i) {
+    vec2 xi = vec2((float(i) + 0.5) / float(HD_IRID_DIFFUSE_SAMPLES), float(bitfieldReverse(uint(i))) * 2.3283064365386963e-10);
+    float sinT = sqrt(xi.x), phi = 2.0 * HD_PI * xi.y;
+    vec3 le = vec3(sinT * cos(phi), sinT * sin(phi), sqrt(max(0.0, 1.0 - xi.x)));
+    float VdotH = clamp(dot(ve, normalize(le + ve)), 0.0, 1.0);
+    sum += hdMax3(hdDielectricFresnel(VdotH, f0, specularWeight, irid)) -
+           specularWeight * (f0max + (1.0 - f0max) * hdPow5(1.0 - VdotH));
+  }
+  return sum / float(HD_IRID_DIFFUSE_SAMPLES);
+}
+#endif
+
+#ifdef HD_SHEEN
+// The sheen lobe's environment term, per shaded point: HD_SHEEN_SAMPLES directions uniform
+// over the hemisphere (the Charlie lobe is wide and lies toward grazing directions, where a
+// cosine or visible-normal set is thin), read from the source cube at the mip of their solid
+// angle, as a ratio estimate: the samples' D V N.L-weighted mean radiance times the lobe's
+// exact albedo E(N.V) from the table, so a uniform environment is exact at any count. MSAA
+// samples take rotations of the set, as hdEnvSpecularSampled does.
+const int HD_SHEEN_SAMPLES = 32;
+vec3 hdEnvSheenSampled(vec3 n, vec3 v, float NdotV, float sheenRoughness, float E) {
+  vec3 t, b, ve;
+  float nv = hdViewFrame(n, v, NdotV, t, b, ve);
+  float a = hdSheenAlpha(sheenRoughness);
+#ifdef HD_PER_SAMPLE
+  int share = gl_SampleID, shares = max(gl_NumSamples, 1);
+#else
+  int share = 0, shares = 1;
+#endif
+  // Each sample covers 2 pi / (N S) of solid angle: the mip whose texels are that large.
+  float lod = clamp(0.5 * log2(6.0 * u_envSourceSize * u_envSourceSize / (2.0 * float(HD_SHEEN_SAMPLES * shares))) - 1.0,
+                    0.0, u_envSourceLevels - 1.0);
+  vec2 shift = fract(vec2(0.0, 0.5 / float(HD_SHEEN_SAMPLES)) + float(share) * vec2(0.7548776662, 0.5698402910));
+  vec3 sum = vec3(0.0);
+  float wsum = 0.0;
+  for (int i = 0; i < HD_SHEEN_SAMPLES; ++i) {
+    vec2 xi = fract(vec2((float(i) + 0.5) / float(HD_SHEEN_SAMPLES), float(bitfieldReverse(uint(i))) * 2.3283064365386963e-10) + shift);
+    float cosT = xi.x, sinT = sqrt(max(0.0, 1.0 - cosT * cosT)), phi = 2.0 * HD_PI * xi.y;
+    vec3 le = vec3(sinT * cos(phi), sinT * sin(phi), cosT);
+    vec3 he = normalize(le + ve);
+    float w = min(hdSheenD(he.z, a) * hdSheenV(le.z, nv, a), HD_BIG) * le.z;
+    if (!(w > 0.0)) continue;
+    vec3 l = t * le.x + b * le.y + n * le.z;
+    sum += textureLod(u_envSource, u_envRotation * l, lod).rgb * w;
+    wsum += w;
+  }
+  return wsum > 0.0 ? u_envIntensity * E * sum / wsum : E * hdEnvironmentIrradiance(n);
+}
+#endif
+
+)GLSL";
+}
+
+}  // namespace hdgltf::gl
