@@ -17,7 +17,7 @@
 // - on the CPU (ComputeEnvironmentData, in the background from Prefetch): the environment's
 //   lights, its brightest blocks (a sun), taken out of the image and shaded per pixel with
 //   the exact BRDF; from what remains, an energy-exact source cube (cubeSize, full mip chain;
-//   the per-pixel specular lobe reads it, lightingGlsl.cpp hdEnvSpecularSampled)
+//   the per-pixel specular lobe reads it, environmentGlsl.cpp hdEnvSpecularSampled)
 //   and 64 x 32 coarse cells with their energies and centroids;
 // - for the split sum (environmentSpecularSamples 0, --ibl-multiscatter) and clearcoat:
 //   the glossy chain: mip m of size max(cubeSize / 2, 16) / 2^m, down to 16 x 16, prefiltered with GGX
