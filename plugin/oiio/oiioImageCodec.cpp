@@ -224,6 +224,10 @@ Expected<void> OiioImageCodec::WriteFile(const std::string& path, const ImageWri
       }
     }
     if (spec.straightAlpha) s.attribute("oiio:UnassociatedAlpha", 1);
+    // A fixed timestamp unless the caller gives one: OpenImageIO would stamp the time of the
+    // write (EXR capDate), and the same pixels and attributes must give the same bytes
+    // whenever they are written.
+    s.attribute("DateTime", "1970:01:01 00:00:00");
     for (const auto& [k, v] : spec.attributes) s.attribute(k, v);
     for (const auto& [k, v] : spec.intAttributes) s.attribute(k, v);
     if (!out->open(path, s) || !out->write_image(type, pixels) || !out->close()) {

@@ -87,8 +87,7 @@ Expected<void> WriteImageTo(const std::string& path, const std::string& ext, int
   spec.format = ImageData::Format::Float32;
   spec.attributes = {{"compression", "zip"}, {"oiio:ColorSpace", colorSpace}, {"hdgltf:colorSpace", colorSpace}, {"Software", "hdgltf"}};
   for (const auto& kv : metadata) spec.attributes.push_back(kv);
-  // A fixed timestamp keeps files byte-identical run after run (OIIO would stamp "now").
-  spec.attributes.emplace_back("DateTime", "1970:01:01 00:00:00");
+  // (The codec writes a fixed timestamp, so files stay byte-identical run after run.)
   return (*codec)->WriteFile(path, spec, data.data());
 }
 }  // namespace

@@ -7,10 +7,12 @@
 
 #include <unistd.h>
 
+#include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <thread>
 
 using namespace hdgltf;
 namespace fs = std::filesystem;
@@ -134,7 +136,9 @@ TEST(ImageCodec, PixelsSurviveAWriteAndARead) {
   std::vector<float> back(rgbz.size());
   std::memcpy(back.data(), read->pixels.data(), read->pixels.size());
   EXPECT_EQ(back, rgbz);
-  // The same pixels and attributes give the same bytes.
+  // The same pixels and attributes give the same bytes, also a second later (OpenImageIO
+  // stamps the write's time unless the codec fixes it).
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));
   const fs::path exrAgain = TempPath("rgbz_again.exr");
   ASSERT_TRUE(codec.WriteFile(exrAgain.string(), exr, rgbz.data()));
   EXPECT_EQ(ReadBytes(exrPath), ReadBytes(exrAgain));
