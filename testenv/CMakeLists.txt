@@ -1,5 +1,5 @@
 # Test environment: the project's own scene generator (used by tests and to embed the demo).
-add_library(hdgltf_scenegen STATIC sceneGen/gltfWriter.cpp sceneGen/scaleScene.cpp)
+add_library(hdgltf_scenegen STATIC sceneGen/gltfWriter.cpp sceneGen/extensionScenes.cpp sceneGen/scaleScene.cpp)
 target_include_directories(hdgltf_scenegen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sceneGen)
 target_link_libraries(hdgltf_scenegen PUBLIC glm::glm nlohmann_json::nlohmann_json PRIVATE hdgltf::schema hdgltf_warnings)
 

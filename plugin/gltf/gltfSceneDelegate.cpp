@@ -79,7 +79,8 @@ const std::set<std::string>& SupportedExtensions() {
       "KHR_materials_ior", "KHR_materials_specular", "KHR_materials_clearcoat", "KHR_texture_transform",
       "KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_meshopt_compression", "EXT_mesh_gpu_instancing",
       "KHR_node_visibility", "KHR_materials_variants", "KHR_materials_sheen", "KHR_materials_pbrSpecularGlossiness",
-      "KHR_materials_iridescence", "KHR_materials_anisotropy"};
+      "KHR_materials_iridescence", "KHR_materials_anisotropy", "KHR_materials_transmission", "KHR_materials_volume",
+      "KHR_materials_dispersion"};
   return kSupported;
 }
 

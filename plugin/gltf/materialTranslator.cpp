@@ -447,6 +447,34 @@ class MetallicRoughnessTranslator : public MaterialTranslator {
         net.nodes[surfacePath].parameters[in.anisotropy_rotation] = rotation;
       }
     }
+    // KHR_materials_transmission: transmission = transmissionFactor * transmissionTexture.r
+    // (linear). KHR_materials_volume: thickness = thicknessFactor * thicknessTexture.g (the
+    // node's units), attenuationDistance (absent: +infinity, written as 0) and attenuationColor.
+    // KHR_materials_dispersion: dispersion. Volume and dispersion act only with transmission.
+    if (auto it = m.extensions.find("KHR_materials_transmission"); it != m.extensions.end()) {
+      factorTimesTexture(it->second, mptr + "/extensions/KHR_materials_transmission", "transmissionFactor", 0.0f,
+                         "transmissionTexture", 0, in.transmission);
+    }
+    if (auto it = m.extensions.find("KHR_materials_volume"); it != m.extensions.end()) {
+      const std::string extPtr = mptr + "/extensions/KHR_materials_volume";
+      const tinygltf::Value& ext = it->second;
+      factorTimesTexture(ext, extPtr, "thicknessFactor", 0.0f, "thicknessTexture", 1, in.thickness);
+      const tinygltf::Value& d = ext.Get("attenuationDistance");
+      if (d.IsNumber()) {
+        const double distance = d.GetNumberAsDouble();
+        if (distance > 0.0) {
+          surf.parameters[in.attenuation_distance] = float(distance);
+        } else {
+          diagnostics.push_back({Severity::Warning, "KHR_materials_volume attenuationDistance must be > 0; no attenuation", _file,
+                                 extPtr + "/attenuationDistance"});
+        }
+      }
+      colorTimesTexture(ext, extPtr, "attenuationColor", glm::vec3(1.0f), "", in.attenuation_color);
+    }
+    if (auto it = m.extensions.find("KHR_materials_dispersion"); it != m.extensions.end()) {
+      const tinygltf::Value& d = it->second.Get("dispersion");
+      if (d.IsNumber()) surf.parameters[in.dispersion] = float(std::max(0.0, d.GetNumberAsDouble()));
+    }
     // KHR_materials_clearcoat: layer weight (R), roughness (G), its own normal map.
     if (auto it = m.extensions.find("KHR_materials_clearcoat"); it != m.extensions.end()) {
       const std::string extPtr = mptr + "/extensions/KHR_materials_clearcoat";

@@ -177,6 +177,12 @@ class UsdMaterialWriter {
     if (_v.Conn(surface, in.iridescence) || _v.Get<float>(surface, in.iridescence, 0.0f) != 0.0f) {
       _warnings.push_back(_id + ": KHR_materials_iridescence (iridescence, iridescence_ior, iridescence_thickness) is not representable in UsdPreviewSurface; dropped");
     }
+    // KHR_materials_transmission / _volume / _dispersion: UsdPreviewSurface's opacity is
+    // coverage, not transmission, so nothing maps (the .mtlx output keeps them).
+    if (_v.Conn(surface, in.transmission) || _v.Get<float>(surface, in.transmission, 0.0f) != 0.0f) {
+      _warnings.push_back(_id + ": KHR_materials_transmission (transmission) and KHR_materials_volume (thickness, attenuation_color, "
+                                "attenuation_distance) / KHR_materials_dispersion (dispersion) are not representable in UsdPreviewSurface; dropped");
+    }
     if (_specularWorkflow) {
       const float q = (ior - 1.0f) / (ior + 1.0f);
       if (auto c = _v.Conn(surface, in.specular_color)) {

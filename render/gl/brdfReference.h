@@ -24,6 +24,9 @@ struct BrdfInputs {
   /// anisotropy frame (T the direction of the rougher axis, B = N x T).
   double anisotropy = 0;
   double TdotH = 0, BdotH = 0, TdotV = 0, BdotV = 0, TdotL = 0, BdotL = 0;
+  /// KHR_materials_transmission: the share of the dielectric's base that is the specular BTDF
+  /// rather than the diffuse lobe (Brdf keeps (1 - transmission) of the diffuse; Btdf).
+  double transmission = 0;
 };
 
 /// KHR_materials_anisotropy: alpha_t = mix(alpha, 1, strength^2) along T, alpha_b = alpha along B.
@@ -165,17 +168,42 @@ inline std::array<double, 3> Brdf(const BrdfInputs& in) {
     for (int c = 0; c < 3; ++c) {
       const double schlickM = in.baseColor[c] + (1.0 - in.baseColor[c]) * t5;
       const double fm = schlickM + (filmM[c] - schlickM) * in.iridescence;
-      const double dielectric = (1.0 - maxFd) * in.baseColor[c] / M_PI + fd[c] * spec;
+      const double dielectric = (1.0 - maxFd) * (1.0 - in.transmission) * in.baseColor[c] / M_PI + fd[c] * spec;
       out[c] = dielectric * (1.0 - in.metallic) + fm * spec * in.metallic;
     }
     return out;
   }
   for (int c = 0; c < 3; ++c) {
     const double dielectric =
-        (1.0 - in.specularWeight * maxFr) * in.baseColor[c] / M_PI + in.specularWeight * fr[c] * spec;
+        (1.0 - in.specularWeight * maxFr) * (1.0 - in.transmission) * in.baseColor[c] / M_PI + in.specularWeight * fr[c] * spec;
     const double metal = (in.baseColor[c] + (1.0 - in.baseColor[c]) * t5) * spec;
     out[c] = dielectric * (1.0 - in.metallic) + metal * in.metallic;
   }
+  return out;
+}
+
+/// KHR_materials_transmission, thin-walled: the specular BTDF for light arriving from below
+/// the surface. The glTF BTDF is the specular lobe of the light mirrored through the surface,
+/// so the inputs are the mirrored light's: NdotL = N.mirror(L) (= |N.L|), NdotH and VdotH of
+/// h = normalize(mirror(L) + V). f_t = transmission (1 - metallic) (1 - max Fd(V.H)) baseColor D V
+/// (without |N.L|), with Fd the dielectric's Fresnel (w Fr, or the film's mix with
+/// KHR_materials_iridescence), the base's share of fresnel_mix.
+inline std::array<double, 3> Btdf(const BrdfInputs& in) {
+  const double alpha = in.roughness * in.roughness;
+  const double spec = VisibilitySmithGgxCorrelated(in.NdotL, in.NdotV, alpha) * DistributionGgx(in.NdotH, alpha);
+  const double t5 = std::pow(1.0 - std::abs(in.VdotH), 5.0);
+  const double r = (in.ior - 1.0) / (in.ior + 1.0);
+  std::array<double, 3> f0w{};
+  double maxFd = 0.0;
+  for (int c = 0; c < 3; ++c) f0w[c] = in.specularWeight * std::min(r * r * in.specularColor[c], 1.0);
+  const auto film = in.iridescence > 0.0 ? IridescentFresnel(1.0, in.iridescenceIor, f0w, in.iridescenceThickness, std::abs(in.VdotH)) : f0w;
+  for (int c = 0; c < 3; ++c) {
+    const double f0 = std::min(r * r * in.specularColor[c], 1.0);
+    const double fr = in.specularWeight * (f0 + (1.0 - f0) * t5);
+    maxFd = std::max(maxFd, fr + (film[c] - fr) * in.iridescence);
+  }
+  std::array<double, 3> out{};
+  for (int c = 0; c < 3; ++c) out[c] = in.transmission * (1.0 - in.metallic) * (1.0 - maxFd) * in.baseColor[c] * spec;
   return out;
 }
 

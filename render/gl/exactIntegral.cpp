@@ -74,13 +74,48 @@ double DielectricDiffuseWeight(const Material& m, double VdotH) {
   return 1.0 - maxF;
 }
 
+// KHR_materials_transmission (thin-walled): f_t (brdfReference.h Btdf) |N.L| for light from l
+// below the surface, added to sum[k] times `energy` (no sheen scaling: 1 - m E(N.V) would
+// apply; HarnessMaterials has no transmissive sheen).
+void AccumulateTransmitted(const std::vector<Material>& materials, const glm::dvec3& n, const glm::dvec3& v, const glm::dvec3& l,
+                           const glm::dvec3& energy, glm::dvec3* sum) {
+  const double NdotL = glm::dot(n, l);
+  const glm::dvec3 lm = l - 2.0 * NdotL * n;
+  const glm::dvec3 h = glm::normalize(lm + v);
+  reference::BrdfInputs in;
+  in.NdotL = -NdotL;
+  in.NdotV = glm::dot(n, v);
+  in.NdotH = std::clamp(glm::dot(n, h), 0.0, 1.0);
+  in.VdotH = glm::dot(v, h);
+  if (in.VdotH <= 0.0) return;
+  for (std::size_t k = 0; k < materials.size(); ++k) {
+    const Material& m = materials[k];
+    if (m.transmission <= 0.0 || m.roughness <= 0.0) continue;  // a mirror's delta lobe: the caller's
+    in.baseColor = m.baseColor;
+    in.metallic = m.metallic;
+    in.roughness = m.roughness;
+    in.ior = m.ior;
+    in.specularWeight = m.specularWeight;
+    in.specularColor = m.specularColor;
+    in.iridescence = m.iridescence;
+    in.iridescenceIor = m.iridescenceIor;
+    in.iridescenceThickness = m.iridescenceThickness;
+    in.transmission = m.transmission;
+    const std::array<double, 3> f = reference::Btdf(in);
+    for (int c = 0; c < 3; ++c) sum[k][c] += f[c] * -NdotL * energy[c];
+  }
+}
+
 // `curves[k]`: material k's sheen albedo curve (null without sheen).
 // `tangent`: the surface's tangent (KHR_materials_anisotropy's frame; unit, orthogonal to n).
 void Accumulate(const std::vector<Material>& materials, const std::vector<std::shared_ptr<const SheenCurve>>& curves,
                 const glm::dvec3& n, const glm::dvec3& v, const glm::dvec3& tangent, const glm::dvec3& l, const glm::dvec3& energy,
                 glm::dvec3* sum) {
   const double NdotL = glm::dot(n, l);
-  if (NdotL <= 0.0) return;
+  if (NdotL <= 0.0) {
+    AccumulateTransmitted(materials, n, v, l, energy, sum);
+    return;
+  }
   const glm::dvec3 h = glm::normalize(l + v);
   reference::BrdfInputs in;
   in.NdotL = NdotL;
@@ -107,6 +142,7 @@ void Accumulate(const std::vector<Material>& materials, const std::vector<std::s
     in.iridescenceIor = m.iridescenceIor;
     in.iridescenceThickness = m.iridescenceThickness;
     in.anisotropy = m.anisotropyStrength;
+    in.transmission = m.transmission;
     if (m.anisotropyStrength > 0.0) {
       // The direction at the rotation from the tangent toward the bitangent n x t.
       const glm::dvec3 b = glm::cross(n, tangent);
@@ -124,7 +160,7 @@ void Accumulate(const std::vector<Material>& materials, const std::vector<std::s
       // Mirror: only the dielectric's diffuse part is a function; the delta peak is added
       // by the caller.
       // (The BRDF at roughness 1 with the specular lobe's weight taken away: its diffuse part.)
-      const double keep = DielectricDiffuseWeight(m, in.VdotH);
+      const double keep = DielectricDiffuseWeight(m, in.VdotH) * (1.0 - m.transmission);
       for (int c = 0; c < 3; ++c) f[c] = (1.0 - m.metallic) * keep * m.baseColor[c] / kPi;
     } else {
       f = reference::Brdf(in);
@@ -229,17 +265,20 @@ std::vector<glm::dvec3> ExactIntegrator::Radiance(const std::vector<Material>& m
   // The narrowest lobe among the materials (GGX, in l-space about 2 alpha wide; stretched by
   // about 1 / N.V at grazing angles): texels near r that are wide against it are subdivided.
   double alphaMin = 1e30;
-  bool anyMirror = false;
+  bool anyMirror = false, anyTransmission = false;
   for (const Material& m : materials) {
     if (m.roughness <= 0.0) anyMirror = true;
     else alphaMin = std::min(alphaMin, m.roughness * m.roughness);
+    anyTransmission = anyTransmission || m.transmission > 0.0;
   }
   const double lobe = 2.0 * alphaMin;
   const double window = 16.0 * lobe / std::max(NdotV, 0.2);
   for (const Texel& t : _texels) {
     int s = 1;
     if (alphaMin < 1e29 && 2.0 * t.halfSize * 3.0 > lobe) {
-      const double angle = std::acos(std::clamp(glm::dot(t.dir, r), -1.0, 1.0));
+      double angle = std::acos(std::clamp(glm::dot(t.dir, r), -1.0, 1.0));
+      // A transmitted lobe lies about -v (the reflection lobe mirrored through the surface).
+      if (anyTransmission) angle = std::min(angle, std::acos(std::clamp(glm::dot(t.dir, -v), -1.0, 1.0)));
       if (angle < window + 2.0 * t.halfSize) s = std::clamp(int(std::ceil(16.0 * t.halfSize / lobe)), 2, 32);
     }
     if (s == 1) {
@@ -258,9 +297,11 @@ std::vector<glm::dvec3> ExactIntegrator::Radiance(const std::vector<Material>& m
       }
     }
   }
-  // Mirrors: the delta lobe reflects the texel r falls in, weighted by Fresnel at N.V.
+  // Mirrors: the delta lobe reflects the texel r falls in, weighted by Fresnel at N.V; a
+  // transmissive mirror passes 1 - max Fd(N.V) of the light straight behind (-v).
   if (anyMirror) {
     const glm::dvec3 Lr = Lookup(r);
+    const glm::dvec3 Lt = anyTransmission ? Lookup(-v) : glm::dvec3(0.0);
     const double t5 = std::pow(1.0 - NdotV, 5.0);
     for (std::size_t k = 0; k < materials.size(); ++k) {
       const Material& m = materials[k];
@@ -278,6 +319,9 @@ std::vector<glm::dvec3> ExactIntegrator::Radiance(const std::vector<Material>& m
         const double e = curves[k] ? Interpolate(*curves[k], NdotV) : 0.0;
         const double scaling = reference::SheenAlbedoScaling(MaxSheen(m), e, e);
         sum[k][c] += (dielectric * (1.0 - m.metallic) + metal * m.metallic) * scaling * Lr[c];
+        if (m.transmission > 0.0) {
+          sum[k][c] += m.transmission * (1.0 - m.metallic) * DielectricDiffuseWeight(m, NdotV) * m.baseColor[c] * scaling * Lt[c];
+        }
       }
     }
   }

@@ -65,6 +65,9 @@ struct Material {
   double iridescence = 0, iridescenceIor = 1.3, iridescenceThickness = 400;
   /// KHR_materials_anisotropy: strength (0: isotropic), rotation from the tangent (radians).
   double anisotropyStrength = 0, anisotropyRotation = 0;
+  /// KHR_materials_transmission, thin-walled (brdfReference.h Btdf): what arrives from below
+  /// the surface is the environment along each direction.
+  double transmission = 0;
   bool HasSheen() const { return sheenColor[0] > 0 || sheenColor[1] > 0 || sheenColor[2] > 0; }
 };
 

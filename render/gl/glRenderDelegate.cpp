@@ -143,6 +143,7 @@ std::map<std::string, Value> GlRenderDelegate::GetRenderStats() const {
           {"refinerBuilds", int(_subdivision.GetRefinerBuildCount())},
           {"environmentBuilds", EnvironmentBuilds()},
           {"sheenTableUploads", _sheenTableUploads},
+          {"transmissionCaptures", double(_transmissionCaptures)},
           {"environmentMs", _environment ? _environment->GetLastPrepareMs() : 0.0},
           {"environmentsCached", int(_environments.size())},
           {"environmentEvictions", int(_environmentEvictions)},

@@ -234,6 +234,10 @@ class GlRenderDelegate : public RenderDelegate {
   /// Binds that table to SheenUnit(), uploading it on first use: a scene without a sheen
   /// material never computes or uploads it (render stat sheenTableUploads).
   void BindSheenTable();
+  /// The texture unit of the transmission capture (glTransmission.cpp): the one below the sheen table's.
+  int TransmissionUnit() const { return std::max(0, _environmentUnit - 3); }
+  /// A pass captured the opaque scene behind transmissive draws (render stat transmissionCaptures).
+  void CountTransmissionCapture() { ++_transmissionCaptures; }
   int MaxTextureSize() const { return _maxTextureSize; }
   /// Sets the environment uniforms (samplers, rotation, intensity, mip count) of `p`, as the
   /// last PrepareEnvironment resolved them.
@@ -359,6 +363,7 @@ class GlRenderDelegate : public RenderDelegate {
   std::uint64_t _committedVersion = 0;  // _param.drawVersion at the last full commit
   std::uint64_t _geometriesShared = 0, _instancesDrawn = 0, _instancesCulled = 0, _batchesBuilt = 0, _batchBuilds = 0, _instancesUpdated = 0;
   std::uint64_t _redrawnPixels = 0, _incrementalFrames = 0, _frameStamps = 0;
+  std::uint64_t _transmissionCaptures = 0;
   std::uint64_t _programsCompiled = 0, _texturesUploaded = 0, _textureBytesUploaded = 0, _textureLevelsSkipped = 0, _texturesPacked = 0, _meshesUploaded = 0, _drawCalls = 0, _textureBinds = 0;
 };
 

@@ -203,7 +203,13 @@ bool GlRenderPass::UpdateDrawLists() {
   _draws = CollectDraws();
   _opaque.clear();
   _blended.clear();
-  for (const Draw& d : _draws) (d.material->_compiled.alphaMode == 2 ? _blended : _opaque).push_back(d);
+  _transmissive.clear();
+  _captureNeeded = false;
+  for (const Draw& d : _draws) {
+    const bool transmits = d.material->_compiled.usesTransmission;
+    _captureNeeded = _captureNeeded || transmits;
+    (d.material->_compiled.alphaMode == 2 ? _blended : transmits ? _transmissive : _opaque).push_back(d);
+  }
   _batches.clear();
   _slots.clear();
   _cells.Clear();
@@ -311,8 +317,10 @@ std::vector<GlRenderPass::LightUniforms> GlRenderPass::CollectLights(const Rende
   return lights;
 }
 
-void GlRenderPass::DrawScene(const RenderPassState& state, bool colorPass) {
+void GlRenderPass::DrawScene(const RenderPassState& state, Phase phase) {
   const auto& types = PrimTypeTokens();
+  const bool colorPass = phase == Phase::Color;
+  if (colorPass && _captureNeeded) CaptureTransmissionScene(state);
   // Camera-relative matrices: world -> camera-relative world is a translation by -eye in
   // double precision (the cells' offsets, uploaded by Execute); the view keeps only its rotation.
   // Everything shaded is in the working space: light and environment colors move there.
@@ -360,6 +368,12 @@ void GlRenderPass::DrawScene(const RenderPassState& state, bool colorPass) {
     if (material._compiled.usesSheen) {
       _delegate.BindSheenTable();
       glUniform1i(program->Location("u_sheenAlbedo"), _delegate.SheenUnit());
+    }
+    if (material._compiled.usesTransmission) {
+      glActiveTexture(GL_TEXTURE0 + GLenum(_delegate.TransmissionUnit()));
+      glBindTexture(GL_TEXTURE_2D, _captureColor.Get());
+      glBindSampler(GLuint(_delegate.TransmissionUnit()), 0);
+      glUniform1i(program->Location("u_transmissionScene"), _delegate.TransmissionUnit());
     }
     glUniform1i(program->Location("u_refSamples"), _refSamplesPerFrame);
     glUniform1i(program->Location("u_refFrame"), _refFrame);
@@ -477,6 +491,11 @@ void GlRenderPass::DrawScene(const RenderPassState& state, bool colorPass) {
   glDisable(GL_BLEND);
   for (const DrawBatch& b : _batches) drawBatch(b);
   for (const Draw& d : _opaque) drawOne(d);
+  if (phase == Phase::Capture) {
+    glBindVertexArray(0);
+    return;
+  }
+  for (const Draw& d : _transmissive) drawOne(d);
   if (colorPass && !blended.empty()) {
     glDepthMask(GL_FALSE);
     glEnablei(GL_BLEND, 0);
@@ -548,7 +567,7 @@ void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector&
   _lights = CollectLights(state);
   // Single draws read their transform in place: their cells are found each frame, then
   // every cell's camera-relative offset is uploaded for this camera.
-  for (std::vector<Draw>* list : {&_opaque, &_blended}) {
+  for (std::vector<Draw>* list : {&_opaque, &_blended, &_transmissive}) {
     for (Draw& d : *list) d.cell = _cells.IndexOf(CellOrigin(*d.transform));
   }
   if (!_cells.Upload(state.cameraPosition, _delegate.CellUnit(), _delegate.MaxTextureSize())) {
@@ -567,8 +586,9 @@ void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector&
   bool ours = true;
   for (const GlRenderBuffer* rb : {_color, _normal, _primId, _depth, _displayColor}) ours = ours && (!rb || rb->_drawnStamp == _lastStamp);
   std::optional<PixelRect> rect;
+  // A transmissive draw reads the opaque scene anywhere on screen: every frame is whole.
   if (_haveLast && ours && !created && !rebuilt && !uploaded && key == _lastKey && _delegate.ReferenceSamples() == 0 &&
-      _delegate.RedrawsIncrementally()) {
+      _delegate.RedrawsIncrementally() && !_captureNeeded) {
     rect = DamageRect(_damage, state.projectionMatrix * state.viewMatrix, width, height);
     // Past half the frame a rectangle saves little.
     if (rect && 2 * std::int64_t(rect->z - rect->x) * (rect->w - rect->y) > std::int64_t(width) * height) rect.reset();
@@ -632,7 +652,7 @@ void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector&
       glEnable(GL_SAMPLE_SHADING);
       glMinSampleShading(1.0f);
     }
-    DrawScene(state, true);
+    DrawScene(state, Phase::Color);
     if (perSample) glDisable(GL_SAMPLE_SHADING);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, _msFbo.Get());
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, _fbo.Get());
@@ -653,14 +673,14 @@ void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector&
       const float one2 = 1.0f;
       glClearBufferiv(GL_COLOR, 2, noPrim);
       glClearBufferfv(GL_DEPTH, 0, &one2);
-      DrawScene(state, false);
+      DrawScene(state, Phase::Ids);
     }
   } else if (const int total = _delegate.ReferenceSamples(); total > 0 && _color) {
     RenderReference(state, total, [&] { clearAndBackground(true); });
   } else {
     glBindFramebuffer(GL_FRAMEBUFFER, _fbo.Get());
     clearAndBackground(true);
-    DrawScene(state, true);
+    DrawScene(state, Phase::Color);
   }
   // Display-referred color: the OCIO display/view transform on the GPU, from the
   // scene-linear color AOV (working space) into the displayColor AOV.
@@ -680,85 +700,6 @@ void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector&
   _redrawFrustum.reset();
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   glFinish();
-}
-
-void GlRenderPass::RenderReference(const RenderPassState& state, int totalSamples, const std::function<void()>& clear) {
-  // Frames of `perFrame` samples per pixel (up to 8, so at least 64 frames when the samples
-  // allow), each with the projection jittered inside the pixel (Halton 2,3): the average is
-  // the pixel's box-filtered value. Accumulated on the CPU in double precision; the spread of
-  // the frame means estimates the noise (standard error of the mean).
-  const int perFrame = std::clamp(totalSamples / 64, 1, 8);
-  const int frames = (totalSamples + perFrame - 1) / perFrame;
-  const std::size_t n = std::size_t(_width) * _height * 4;
-  std::vector<double> sum(n, 0.0), sumSq(n, 0.0);
-  std::vector<float> px(n);
-  auto halton = [](int i, int base) {
-    double f = 1.0, r = 0.0;
-    for (int k = i; k > 0; k /= base) {
-      f /= base;
-      r += f * (k % base);
-    }
-    return r;
-  };
-  _refSamplesPerFrame = perFrame;
-  // Noise: RMS over covered pixels (color alpha > 0) of the luminance's standard error, and
-  // that relative to the covered pixels' mean luminance.
-  int done = 0;
-  auto estimate = [&](double& relative) {
-    double se2 = 0.0, luminance = 0.0;
-    std::size_t covered = 0;
-    for (std::size_t p = 0; p < n && done > 1; p += 4) {
-      if (sum[p + 3] <= 0.0) continue;
-      double var = 0.0;
-      for (int c = 0; c < 3; ++c) {
-        const double w = c == 0 ? 0.2126 : c == 1 ? 0.7152 : 0.0722;
-        const double m = sum[p + c] / done;
-        var += w * w * std::max(0.0, sumSq[p + c] / done - m * m) * done / (done - 1);  // channels as independent
-        luminance += w * m;
-      }
-      se2 += var / done;
-      ++covered;
-    }
-    const double noise = covered ? std::sqrt(se2 / double(covered)) : 0.0;
-    relative = covered && luminance > 0.0 ? noise / (luminance / double(covered)) : 0.0;
-    return noise;
-  };
-  // With a noise target the frames stop once it is met, checked every 8 frames from the 16th
-  // (the samples asked for stay the maximum). Deterministic: the estimate is.
-  const float target = ValueGetOr(_delegate.GetRenderSetting(RenderSettingsTokens().referenceNoiseTarget, 0.0f), 0.0f);
-  glBindFramebuffer(GL_FRAMEBUFFER, _fbo.Get());
-  for (int f = 0; f < frames; ++f) {
-    RenderPassState jittered = state;
-    const double jx = halton(f + 1, 2) - 0.5, jy = halton(f + 1, 3) - 0.5;
-    jittered.projectionMatrix = glm::translate(glm::dmat4(1.0), glm::dvec3(2.0 * jx / _width, 2.0 * jy / _height, 0.0)) *
-                                state.projectionMatrix;
-    _refFrame = f;
-    clear();
-    DrawScene(jittered, true);
-    glReadBuffer(GL_COLOR_ATTACHMENT0);
-    glPixelStorei(GL_PACK_ALIGNMENT, 4);
-    glReadPixels(0, 0, _width, _height, GL_RGBA, GL_FLOAT, px.data());
-    for (std::size_t i = 0; i < n; ++i) {
-      sum[i] += px[i];
-      sumSq[i] += double(px[i]) * px[i];
-    }
-    ++done;
-    if (target > 0.0f && done >= 16 && done % 8 == 0 && done < frames) {
-      double relative = 0.0;
-      estimate(relative);
-      if (relative <= double(target)) break;
-    }
-  }
-  double relative = 0.0;
-  const double noise = estimate(relative);
-  // One unjittered frame for depth, normal and primId; the color becomes the mean.
-  _refFrame = frames;
-  clear();
-  DrawScene(state, true);
-  for (std::size_t i = 0; i < n; ++i) px[i] = float(sum[i] / done);
-  glBindTexture(GL_TEXTURE_2D, _color->_texture.Get());
-  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, _width, _height, GL_RGBA, GL_FLOAT, px.data());
-  _delegate.SetReferenceResult(done * perFrame, noise, relative);
 }
 
 std::unique_ptr<RenderPass> GlRenderDelegate::CreateRenderPass(RenderIndex& index) {

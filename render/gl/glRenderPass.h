@@ -10,8 +10,9 @@
 namespace hdgltf::gl {
 
 /// Draws every visible mesh of the index: background, opaque and mask (depth write on, as
-/// instanced batches, glBatches.h), then blend sorted back to front per primitive (depth
-/// write off), with optional MSAA. Batches and draws outside the view frustum are skipped.
+/// instanced batches, glBatches.h), then transmissive ones (KHR_materials_transmission, which
+/// read a capture of the opaque draws, glTransmission.cpp; only when a draw needs it), then
+/// blend sorted back to front per primitive (depth write off), with optional MSAA. Batches and draws outside the view frustum are skipped.
 /// Rendering is camera-relative: instances are placed relative to their cell's corner, and
 /// the cell's offset from the camera is computed in double precision per frame, so
 /// far-from-origin assets keep their precision.
@@ -48,7 +49,15 @@ class GlRenderPass : public RenderPass {
   bool EnsureTargets(int width, int height, int samples, const AovBindingVector& aovs);
   /// Scene lights, else (setting) one default key light, in the working space.
   std::vector<LightUniforms> CollectLights(const RenderPassState& state) const;
-  void DrawScene(const RenderPassState& state, bool colorPass);
+  /// What a DrawScene call draws: the color pass (every draw, and the transmission capture
+  /// first when a draw needs it), the id pass (every draw, no capture), or the capture itself
+  /// (opaque and mask draws that do not transmit).
+  enum class Phase { Color, Ids, Capture };
+  void DrawScene(const RenderPassState& state, Phase phase);
+  /// Draws the opaque scene without the background into the transmission capture and builds
+  /// its mip chain, then restores the bound framebuffer (glTransmission.cpp). Counted (render
+  /// stat transmissionCaptures).
+  void CaptureTransmissionScene(const RenderPassState& state);
   void DrawBackground(const glm::mat4& invViewRotProj, const glm::vec4& clear);
   /// Reference mode: `totalSamples` Monte Carlo samples per pixel into the color AOV.
   void RenderReference(const RenderPassState& state, int totalSamples, const std::function<void()>& clear);
@@ -70,6 +79,12 @@ class GlRenderPass : public RenderPass {
   std::vector<Draw> _draws;    // every draw (CollectDraws), cached
   std::vector<Draw> _opaque;   // opaque and mask draws not in batches (batching off)
   std::vector<Draw> _blended;  // blend draws (sorted per frame)
+  std::vector<Draw> _transmissive;  // opaque and mask draws with transmission, never batched
+  bool _captureNeeded = false;      // a draw reads the transmission capture
+  FramebufferHandle _captureFbo;
+  TextureHandle _captureColor;      // RGBA16F with its mip chain
+  RenderbufferHandle _captureDepth;
+  int _captureWidth = 0, _captureHeight = 0;
   std::vector<DrawBatch> _batches;
   CellTable _cells;  // of the batches and, per frame, of the single draws
   struct Slot {

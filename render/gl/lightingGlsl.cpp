@@ -24,6 +24,7 @@ struct SurfaceInputs {
   vec3 sheenColor; float sheenRoughness;
   float iridescence; float iridescenceIor; float iridescenceThickness;
   float anisotropy; vec3 anisotropyDirection;  // strength, and the direction (world, on the surface)
+  float transmission; float thickness; vec3 attenuationColor; float attenuationDistance; float dispersion;
   bool unlit; bool customColor; vec3 color;
 };
 SurfaceInputs hdDefaultSurface(vec3 ng) {
@@ -35,6 +36,7 @@ SurfaceInputs hdDefaultSurface(vec3 ng) {
   s.sheenColor = vec3(0.0); s.sheenRoughness = 0.0;
   s.iridescence = 0.0; s.iridescenceIor = 1.3; s.iridescenceThickness = 400.0;
   s.anisotropy = 0.0; s.anisotropyDirection = vec3(0.0);
+  s.transmission = 0.0; s.thickness = 0.0; s.attenuationColor = vec3(1.0); s.attenuationDistance = 0.0; s.dispersion = 0.0;
   s.unlit = false; s.customColor = false; s.color = vec3(0.0);
   return s;
 }
@@ -327,6 +329,11 @@ vec3 hdIridescence(SurfaceInputs s) {
   return vec3(0.0);
 #endif
 }
+)GLSL";
+
+// The shading frame, the layers and the surface's response to one direction; the environment
+// lights' response.
+const char* const kFrameGlsl = R"GLSL(
 struct ShadeFrame {
   vec3 n, v, nc; float NdotV, NcdotV, roughness, metallic, coatRough, coat;
   float sheenRough, sheenMax;  // sheen roughness and max(sheen color); sheenMax 0: no sheen
@@ -334,6 +341,12 @@ struct ShadeFrame {
   float aniso;                 // KHR_materials_anisotropy strength (0: isotropic)
   vec3 ta, ba;                 // its frame: ta along the direction (orthogonal to n), ba = n x ta
   float alphaT;                // alpha along ta (the base alpha along ba)
+  vec3 p;                      // the shaded point (camera-relative world)
+  float transmission;          // KHR_materials_transmission (0: none)
+  float transRough;            // the transmitted lobe's roughness
+  vec3 volumeRay;              // KHR_materials_volume: the path through the medium (0: thin-walled)
+  vec3 attenuation;            // Beer-Lambert along it
+  float transLightWeight;      // the environment lights' share of the transmitted lobe (as the specular's)
 };
 ShadeFrame hdShadeFrame(SurfaceInputs s, vec3 p) {
   ShadeFrame f;
@@ -366,6 +379,20 @@ ShadeFrame hdShadeFrame(SurfaceInputs s, vec3 p) {
     f.alphaT = hdAnisotropicAlpha(f.roughness * f.roughness, f.aniso);
   }
 #endif
+  f.p = p;
+  f.transmission = 0.0;
+  f.transRough = f.roughness;
+  f.volumeRay = vec3(0.0);
+  f.attenuation = vec3(1.0);
+#ifdef HD_TRANSMISSION
+  f.transmission = clamp(s.transmission, 0.0, 1.0);
+  if (f.transmission > 0.0 && s.thickness > 0.0) {
+    f.transRough = hdVolumeRoughness(f.roughness, s.ior);
+    f.volumeRay = hdVolumeRay(f.n, f.v, s.thickness, s.ior);
+    f.attenuation = hdBeerLambert(length(f.volumeRay), s.attenuationColor, s.attenuationDistance);
+  }
+#endif
+  f.transLightWeight = hdEnvPrefilteredWeight(f.transRough);
   return f;
 }
 // `minRoughness` keeps mirror lobes finite where the integrand is sampled (reference mode);
@@ -395,6 +422,36 @@ vec3 hdSheenLobe(SurfaceInputs s, ShadeFrame f, vec3 l, vec3 h, float NdotL) {
 #endif
   return vec3(0.0);
 }
+// 1 - w max Fd(V.H): what the dielectric's base (diffuse, transmitted) keeps of the light.
+float hdDielectricBaseWeight(SurfaceInputs s, float VdotH) {
+  float x = clamp(VdotH, 0.0, 1.0);
+  float s5 = x * (5.0 - x * (10.0 - x * (10.0 - x * (5.0 - x))));
+  float r = (s.ior - 1.0) / (s.ior + 1.0);
+  vec3 f0 = min(vec3(r * r) * s.specularColor, vec3(1.0));
+  vec3 oneMinusFr = (1.0 - f0) * s5;
+  float dw = (1.0 - s.specular) + s.specular * min(oneMinusFr.x, min(oneMinusFr.y, oneMinusFr.z));
+#ifdef HD_IRIDESCENCE
+  vec3 irid = hdIridescence(s);
+  if (irid.x > 0.0) dw = 1.0 - hdMax3(hdDielectricFresnel(x, f0, s.specular, irid));
+#endif
+  return dw;
+}
+// KHR_materials_transmission for unit radiance arriving from l below the surface (N.L < 0):
+// the specular BTDF, the GGX lobe of the light mirrored through the surface (microfacet normal
+// h = normalize(mirror(l) + v)), tinted by the base color, weighted by the dielectric's
+// 1 - w max Fr(V.H) and the transmission, times |N.L| and the volume's attenuation.
+vec3 hdTransmissionLobe(SurfaceInputs s, ShadeFrame f, vec3 l, float minRoughness, float spread) {
+  float NdotL = dot(f.n, l);
+  if (f.transmission <= 0.0 || NdotL >= 0.0) return vec3(0.0);
+  vec3 lm = l - 2.0 * NdotL * f.n;
+  vec3 h = hdSafeNormalize(lm + f.v, f.n);
+  float VdotH = dot(f.v, h);
+  if (VdotH <= 0.0) return vec3(0.0);
+  float r = hdSpreadRoughness(f.transRough, minRoughness, spread);
+  float a = r * r;
+  float lobe = min(hdBrdfD(dot(f.n, h), a) * hdBrdfV(-NdotL, f.NdotV, a), HD_BIG);
+  return ((1.0 - f.metallic) * f.transmission * hdDielectricBaseWeight(s, VdotH) * lobe * -NdotL) * s.baseColor * f.attenuation;
+}
 vec3 hdSurfaceResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float minRoughness, float spread) {
   float NdotL = dot(f.n, l);
   vec3 h = hdSafeNormalize(l + f.v, f.n);
@@ -416,6 +473,13 @@ vec3 hdSurfaceResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float minRoughness
 #endif
     c = hdBrdf(NdotL, f.NdotV, VdotH > 0.0 ? dot(f.n, h) : 0.0, VdotH, s.baseColor, f.metallic, hdSpreadRoughness(f.roughness, minRoughness, spread),
                s.ior, s.specular, s.specularColor, hdIridescence(s)) * NdotL;
+    // Transmission takes its share of the dielectric's diffuse lobe (the base is
+    // mix(diffuse, specular BTDF, transmission)).
+    if (f.transmission > 0.0) {
+      c -= (f.transmission * (1.0 - f.metallic) * hdDielectricBaseWeight(s, VdotH) * NdotL / HD_PI) * s.baseColor;
+    }
+  } else if (f.transmission > 0.0) {
+    c = hdTransmissionLobe(s, f, l, minRoughness, spread);
   }
   if (f.sheenMax > 0.0) c = c * hdSheenBaseScaling(f, NdotL) + hdSheenLobe(s, f, l, h, NdotL);
   if (f.coat > 0.0) {
@@ -432,20 +496,12 @@ vec3 hdSurfaceResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float minRoughness
 // diffuse part, the dielectric's (1 - w max Fr(V.H)) base / pi under the coat, always whole).
 vec3 hdEnvLightResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float spread, float specularWeight) {
   vec3 full = hdSurfaceResponse(s, f, l, 0.0, spread);
-  if (specularWeight >= 1.0) return full;
   float NdotL = dot(f.n, l);
-  if (NdotL <= 0.0) return full * specularWeight;
+  // Below the surface only the transmitted lobe answers: weighted as the maps carry it.
+  if (NdotL <= 0.0) return full * (f.transmission > 0.0 ? f.transLightWeight : specularWeight);
+  if (specularWeight >= 1.0) return full;
   vec3 h = hdSafeNormalize(l + f.v, f.n);
-  float x = clamp(dot(f.v, h), 0.0, 1.0);
-  float s5 = x * (5.0 - x * (10.0 - x * (10.0 - x * (5.0 - x))));
-  float r = (s.ior - 1.0) / (s.ior + 1.0);
-  vec3 f0 = min(vec3(r * r) * s.specularColor, vec3(1.0));
-  vec3 oneMinusFr = (1.0 - f0) * s5;
-  float dw = (1.0 - s.specular) + s.specular * min(oneMinusFr.x, min(oneMinusFr.y, oneMinusFr.z));
-#ifdef HD_IRIDESCENCE
-  vec3 irid = hdIridescence(s);
-  if (irid.x > 0.0) dw = 1.0 - hdMax3(hdDielectricFresnel(x, f0, s.specular, irid));
-#endif
+  float dw = hdDielectricBaseWeight(s, dot(f.v, h)) * (1.0 - f.transmission);
   vec3 diffuse = (1.0 - f.metallic) * dw * s.baseColor / HD_PI * NdotL * (1.0 - f.coat);
   // The sheen lobe is whole too: the samples that carry it read the maps less the lights.
   vec3 whole = diffuse;
@@ -575,6 +631,35 @@ vec3 hdShade(SurfaceInputs s, vec3 p) {
 #endif
   }
   vec3 diffuseAmbient = diffuseWeight * s.baseColor * hdEnvironmentIrradiance(f.n);
+#ifdef HD_TRANSMISSION
+  // KHR_materials_transmission: the base is mix(diffuse, specular BTDF, transmission). The
+  // BTDF is the reflection lobe mirrored through the surface, so its split sum is the lobe's:
+  // the integral of (1 - w max Fr(V.H)) D V |N.L| is (A + B) - w (max(F0) A + B) at its
+  // roughness, times the light behind (hdTransmittedRadiance) and the volume's attenuation.
+  // A thin wall's lobe is sampled per pixel as the reflection's is (the prefiltered maps
+  // assume N = V = R, which biases glossy lobes under bright regions); through a volume the
+  // light is read along the eye's ray to the exit point, prefiltered.
+  if (f.transmission > 0.0) {
+    vec2 abT = hdEnvBrdf(f.NdotV, f.transRough).xy;
+    float keepT = max(0.0, abT.x + abT.y - s.specular * (f0max * abT.x + abT.y));
+    bool sampledT = u_envSpecularSamples > 0 && u_iblMultiScatter == 0 && s.thickness <= 0.0;
+    f.transLightWeight = sampledT ? hdEnvSampledWeight(f.transRough) : hdEnvPrefilteredWeight(f.transRough);
+    vec3 envT = vec3(0.0);
+    if (s.thickness <= 0.0) {
+      vec3 d = hdSpecularDirection(f.n, f.v, f.transRough);
+      if (sampledT && f.transLightWeight > 0.0) {
+        vec3 tx, ty;
+        hdEnvTransmittedSampled(f.n, f.v, f.NdotV, f.transRough * f.transRough, abT, tx, ty);
+        vec3 straight = f.transLightWeight < 1.0 ? u_envIntensity * textureLod(u_envEquirect, hdEquirectUv(u_envRotation * -f.v), 0.0).rgb : vec3(0.0);
+        envT = mix(keepT * straight, tx * (1.0 - s.specular * f0max) + ty * (1.0 - s.specular), f.transLightWeight);
+      } else {
+        envT = keepT * hdEnvironment(d - 2.0 * dot(f.n, d) * f.n, f.transRough);
+      }
+    }
+    vec3 behind = hdTransmittedRadiance(f.n, f.v, p, f.volumeRay, f.transRough, s.ior, s.thickness, s.dispersion, keepT, envT);
+    diffuseAmbient = mix(diffuseAmbient, s.baseColor * f.attenuation * behind, f.transmission);
+  }
+#endif
   vec3 specularAmbient = mix(specularWeight * specD, specMetal, f.metallic);
 #ifdef HD_SHEEN
   // Sheen: the diffuse base under it keeps 1 - m times the cosine-weighted mean of
@@ -607,7 +692,8 @@ vec3 hdShade(SurfaceInputs s, vec3 p) {
 }  // namespace
 
 const char* LightingGlsl() {
-  static const std::string kAll = std::string(kBrdfGlsl) + EnvironmentSamplingGlsl() + ReferenceModeGlsl() + kShadeGlsl;
+  static const std::string kAll =
+      std::string(kBrdfGlsl) + EnvironmentSamplingGlsl() + TransmissionGlsl() + kFrameGlsl + ReferenceModeGlsl() + kShadeGlsl;
   return kAll.c_str();
 }
 

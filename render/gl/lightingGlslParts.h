@@ -1,10 +1,14 @@
 #pragma once
 // The parts of the shared lighting GLSL (shaderGen.h, LightingGlsl), in the order they are
-// concatenated: lightingGlsl.cpp's BRDF and lights, these two, then lightingGlsl.cpp's hdShade.
+// concatenated: lightingGlsl.cpp's BRDF and lights, the sampled environment terms, the
+// transmission part, lightingGlsl.cpp's shading frame and surface response, the reference
+// mode, then lightingGlsl.cpp's hdShade.
 // Each is GLSL source text that uses the functions of the parts before it.
 
 namespace hdgltf::gl {
 
+/// What lies behind a transmissive surface, compiled under HD_TRANSMISSION (transmissionGlsl.cpp).
+const char* TransmissionGlsl();
 /// The fast path's per-pixel sampled environment terms (environmentGlsl.cpp).
 const char* EnvironmentSamplingGlsl();
 /// The reference mode's integrator, compiled under HD_REFERENCE (referenceGlsl.cpp).

@@ -54,6 +54,23 @@ float hdEnvPdf(vec3 l) {
 }
 // Bilinear, as the fast path reads its cubemaps; the density's 3x3 maximum covers it.
 vec3 hdEnvRadiance(vec3 l) { return u_envIntensity * textureLod(u_envEquirect, hdEquirectUv(u_envRotation * l), 0.0).rgb; }
+// The radiance a direction brings: below a transmissive surface, the captured opaque scene at
+// the pixel the light leaves the medium from (unfiltered: the samples spread the lobe over
+// the environment, not over the scene behind) over the environment where it holds nothing.
+vec3 hdRefRadiance(ShadeFrame f, vec3 l) {
+#ifdef HD_TRANSMISSION
+  if (f.transmission > 0.0 && dot(f.n, l) < 0.0) {
+    vec4 clip = u_viewRotationProjection * vec4(f.p + f.volumeRay, 1.0);
+    vec4 scene = vec4(0.0);
+    if (clip.w > 0.0) {
+      vec2 uv = clip.xy / clip.w * 0.5 + 0.5;
+      if (all(greaterThanEqual(uv, vec2(0.0))) && all(lessThanEqual(uv, vec2(1.0)))) scene = textureLod(u_transmissionScene, uv, 0.0);
+    }
+    return scene.rgb + (1.0 - scene.a) * hdEnvRadiance(l);
+  }
+#endif
+  return hdEnvRadiance(l);
+}
 vec3 hdSampleVndf(vec3 n, vec3 v, float alpha, vec2 xi) {
   vec3 up = abs(n.y) < 0.999 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0);
   vec3 t = normalize(cross(up, n)), b = cross(n, t);
@@ -61,9 +78,11 @@ vec3 hdSampleVndf(vec3 n, vec3 v, float alpha, vec2 xi) {
   return reflect(-v, t * he.x + b * he.y + n * he.z);
 }
 // Its density of l: G1(v) D(h) / (4 N.V) = D(h) / (2 (N.V + sqrt(a^2 + (1 - a^2) N.V^2))).
+// (Below the surface too: a reflected sample lands there with this density, where a
+// transmitted lobe answers it.)
 float hdVndfPdf(vec3 n, vec3 v, vec3 l, float alpha) {
   vec3 h = hdSafeNormalize(l + v, n);
-  if (dot(v, h) <= 0.0 || dot(n, l) <= 0.0) return 0.0;
+  if (dot(v, h) <= 0.0 || dot(n, h) <= 0.0) return 0.0;
   float nv = max(dot(n, v), 1e-4), a2 = alpha * alpha;
   return hdBrdfD(dot(n, h), alpha) / (2.0 * (nv + sqrt(a2 + (1.0 - a2) * nv * nv)));
 }
@@ -85,8 +104,12 @@ vec3 hdReferenceEnvironment(SurfaceInputs s, ShadeFrame f) {
   float pCoat = f.coat > 0.0 ? 0.3 : 0.0;
   // The sheen lobe: directions uniform over the hemisphere (it lies toward grazing ones).
   float pSheen = f.sheenMax > 0.0 ? 0.25 : 0.0;
-  float pDiffuse = (1.0 - pCoat - pSheen) * 0.5 * (1.0 - f.metallic);
-  float pSpec = 1.0 - pCoat - pSheen - pDiffuse;
+  // The transmitted lobe (KHR_materials_transmission): visible normals of its own roughness,
+  // the reflected direction mirrored through the surface.
+  float at = max(f.transRough, HD_REF_MIN_ROUGHNESS); at *= at;
+  float pTrans = f.transmission > 0.0 ? 0.5 * f.transmission * (1.0 - f.metallic) * (1.0 - pCoat - pSheen) : 0.0;
+  float pDiffuse = (1.0 - pCoat - pSheen - pTrans) * 0.5 * (1.0 - f.metallic);
+  float pSpec = 1.0 - pCoat - pSheen - pDiffuse - pTrans;
   uint state = hdHashU(uint(gl_FragCoord.x) * 1973u + uint(gl_FragCoord.y) * 9277u + uint(u_refFrame) * 26699u);
   vec3 sum = vec3(0.0);
   for (int i = 0; i < u_refSamples; ++i) {
@@ -109,7 +132,10 @@ vec3 hdReferenceEnvironment(SurfaceInputs s, ShadeFrame f) {
           l = t * (sinT * cos(phi)) + b * (sinT * sin(phi)) + f.n * cosT;
         } else if (pick < pDiffuse + pSpec) {
           l = hdSampleVndf(f.n, f.v, a, xi);
-        } else if (pick < pDiffuse + pSpec + pSheen) {
+        } else if (pick < pDiffuse + pSpec + pTrans) {
+          l = hdSampleVndf(f.n, f.v, at, xi);
+          l -= 2.0 * dot(f.n, l) * f.n;
+        } else if (pick < pDiffuse + pSpec + pTrans + pSheen) {
           float cosT = xi.y, sinT = sqrt(max(0.0, 1.0 - xi.y * xi.y)), phi = 2.0 * HD_PI * xi.x;
           vec3 up = abs(f.n.y) < 0.999 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0);
           vec3 t = normalize(cross(up, f.n)), b = cross(f.n, t);
@@ -120,10 +146,11 @@ vec3 hdReferenceEnvironment(SurfaceInputs s, ShadeFrame f) {
       }
       float pdfBrdf = pDiffuse * max(dot(f.n, l), 0.0) / HD_PI + pSpec * hdVndfPdf(f.n, f.v, l, a) +
                       (pCoat > 0.0 ? pCoat * hdVndfPdf(f.nc, f.v, l, ac) : 0.0) +
-                      (dot(f.n, l) > 0.0 ? pSheen / (2.0 * HD_PI) : 0.0);
+                      (dot(f.n, l) > 0.0 ? pSheen / (2.0 * HD_PI) : 0.0) +
+                      (pTrans > 0.0 ? pTrans * hdVndfPdf(f.n, f.v, l - 2.0 * dot(f.n, l) * f.n, at) : 0.0);
       float pdf = hdEnvPdf(l) + pdfBrdf;
       if (!(pdf > 0.0)) continue;
-      vec3 c = hdSurfaceResponse(s, f, l, HD_REF_MIN_ROUGHNESS, 0.0) * hdEnvRadiance(l) / pdf;
+      vec3 c = hdSurfaceResponse(s, f, l, HD_REF_MIN_ROUGHNESS, 0.0) * hdRefRadiance(f, l) / pdf;
       if (all(lessThan(abs(c), vec3(HD_BIG)))) sum += c;
     }
   }

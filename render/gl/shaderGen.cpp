@@ -478,6 +478,20 @@ class Emitter {
         c << "  s.anisotropy = " << In(k, n, def, in.anisotropy_strength) << ";\n";
         c << "  s.anisotropyDirection = hdAnisotropyDirection(s.normal, HD_ST0, " << In(k, n, def, in.anisotropy_rotation) << ");\n";
       }
+      // And transmission (KHR_materials_transmission, with _volume and _dispersion): a
+      // transmission of zero disables it, and with it the pass that captures the scene behind.
+      const Value* transmission = Param(n, in.transmission);
+      const bool transmissive = n.inputConnections.count(in.transmission) ||
+                                (transmission && ValueGetOr(*transmission, 0.0f) != 0.0f);
+      _sig << " " << k << ".transmission=" << transmissive;
+      if (transmissive) {
+        _out.usesTransmission = true;
+        c << "  s.transmission = " << In(k, n, def, in.transmission) << ";\n";
+        c << "  s.thickness = " << In(k, n, def, in.thickness) << ";\n";
+        c << "  s.attenuationColor = " << In(k, n, def, in.attenuation_color) << ";\n";
+        c << "  s.attenuationDistance = " << In(k, n, def, in.attenuation_distance) << ";\n";
+        c << "  s.dispersion = " << In(k, n, def, in.dispersion) << ";\n";
+      }
     } else if (const SurfaceModel* model = FindModel(type)) {
       _out.alphaMode = model->alphaModeInput.IsEmpty() ? 0 : AsInt(Structural(k, n, def, model->alphaModeInput), 0);
       if (!model->alphaCutoffInput.IsEmpty()) {
@@ -633,7 +647,8 @@ ShaderSources GenerateShaders(const CompiledNetwork& net, const PrimFeatures& pr
      << "uniform mat4 u_viewRotationProjection;\n"
      << "out vec3 v_position;\n"
      << (prim.hasNormals ? "out vec3 v_normal;\n" : "") << (color0 ? "out vec4 v_color0;\n" : "")
-     << (tangents ? "out vec3 v_tangent;\nout vec3 v_bitangent;\n" : "");
+     << (tangents ? "out vec3 v_tangent;\nout vec3 v_bitangent;\n" : "")
+     << (net.usesTransmission ? "flat out vec3 v_modelScale;\n" : "");
   for (int s = 0; s < 4; ++s) {
     if (sets & (1u << s)) vs << "out vec2 v_st" << s << ";\n";
   }
@@ -645,7 +660,8 @@ ShaderSources GenerateShaders(const CompiledNetwork& net, const PrimFeatures& pr
      << "  v_position = p.xyz;\n"
      << "  v_primId = a_instanceIds.x;\n"
      << (prim.hasNormals ? "  v_normal = mat3(a_instanceNormal0, a_instanceNormal1, a_instanceNormal2) * a_normal;\n" : "")
-     << (color0 ? "  v_color0 = vec4(u_toWorking * a_color0.rgb, a_color0.a);\n" : "");
+     << (color0 ? "  v_color0 = vec4(u_toWorking * a_color0.rgb, a_color0.a);\n" : "")
+     << (net.usesTransmission ? "  v_modelScale = vec3(length(model[0].xyz), length(model[1].xyz), length(model[2].xyz));\n" : "");
   if (tangents) {
     // Tangent and bitangent are directions on the surface: transformed by the model matrix
     // (the bitangent built in object space, so mirrored transforms keep the frame right).
@@ -665,6 +681,7 @@ ShaderSources GenerateShaders(const CompiledNetwork& net, const PrimFeatures& pr
      << (net.usesSheen ? "#define HD_SHEEN\n" : "")
      << (net.usesIridescence ? "#define HD_IRIDESCENCE\n" : "")
      << (net.usesAnisotropy ? "#define HD_ANISOTROPY\n" : "")
+     << (net.usesTransmission ? "#define HD_TRANSMISSION\nflat in vec3 v_modelScale;\n" : "")
      << "in vec3 v_position;\n"
      << (prim.hasNormals ? "in vec3 v_normal;\n" : "") << (color0 ? "in vec4 v_color0;\n" : "")
      << (tangents ? "in vec3 v_tangent;\nin vec3 v_bitangent;\n" : "");

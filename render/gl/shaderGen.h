@@ -61,6 +61,9 @@ struct CompiledNetwork {
   bool usesSheen = false;             ///< a sheen layer (KHR_materials_sheen): HD_SHEEN, the sheen table bound
   bool usesIridescence = false;       ///< a thin film (KHR_materials_iridescence): HD_IRIDESCENCE
   bool usesAnisotropy = false;        ///< an anisotropic lobe (KHR_materials_anisotropy): HD_ANISOTROPY, the tangent frame
+  /// transmission (KHR_materials_transmission, _volume, _dispersion): HD_TRANSMISSION, and the
+  /// render pass's capture of the opaque scene behind it (glTransmission.cpp)
+  bool usesTransmission = false;
   bool usesColor0 = false;             ///< COLOR_0 is read (gltf_pbr always multiplies it)
   int alphaMode = 0;                   ///< 0 OPAQUE, 1 MASK, 2 BLEND
   bool unlit = false;

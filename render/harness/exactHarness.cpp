@@ -66,6 +66,7 @@ nlohmann::json MaterialJson(const Material& m) {
     j["extensions"]["KHR_materials_anisotropy"] = {{"anisotropyStrength", m.anisotropyStrength},
                                                    {"anisotropyRotation", m.anisotropyRotation}};
   }
+  if (m.transmission > 0.0) j["extensions"]["KHR_materials_transmission"] = {{"transmissionFactor", m.transmission}};
   return j;
 }
 
@@ -83,6 +84,7 @@ scenegen::GltfWriter SphereScene(const Material& m, double distance, double yfov
   if (m.HasSheen()) used.push_back("KHR_materials_sheen");
   if (m.iridescence > 0.0) used.push_back("KHR_materials_iridescence");
   if (m.anisotropyStrength > 0.0) used.push_back("KHR_materials_anisotropy");
+  if (m.transmission > 0.0) used.push_back("KHR_materials_transmission");
   if (!used.empty()) w.Json()["extensionsUsed"] = used;
   return w;
 }
@@ -245,6 +247,16 @@ std::vector<Material> HarnessMaterials() {
   anisoDielectric.anisotropyStrength = 0.6;
   anisoDielectric.anisotropyRotation = 0.5;
   m.push_back(anisoDielectric);
+  // KHR_materials_transmission, thin-walled: clear glass (smooth and glossy) and a frosted,
+  // tinted one, half transmissive.
+  for (double r : {0.0, 0.2}) {
+    Material glass = make("thin glass", {1.0, 1.0, 1.0}, 0.0, r);
+    glass.transmission = 1.0;
+    m.push_back(glass);
+  }
+  Material frosted = make("frosted tinted glass", {0.9, 0.5, 0.3}, 0.0, 0.5);
+  frosted.transmission = 0.6;
+  m.push_back(frosted);
   return m;
 }
 

@@ -133,6 +133,12 @@ GltfWriter BuildIridescenceScene();
 /// and 1, rotated 90 degrees (top row); through a direction checker (+x / +y) and a strength
 /// checker (1 / 0), a dark red dielectric, and a metal whose TANGENT runs along the meridians.
 GltfWriter BuildAnisotropyScene();
+/// KHR_materials_transmission, _volume and _dispersion: 2 x 4 smooth white dielectric spheres
+/// (radius 0.45) in front of an unlit orange / blue checker 1.5 behind them. Top row thin-walled:
+/// opaque, clear (transmission 1), rough 0.4, a transmission checker (R 1 / 0); bottom row: a
+/// green-tinted base color, a volume (thickness 0.9) attenuated toward red over 0.5, a thickness
+/// checker (G 1 / 0.2) attenuated toward blue, and a volume with dispersion 5.
+GltfWriter BuildTransmissionScene();
 /// KHR_materials_pbrSpecularGlossiness (required): 2 x 4 spheres; top row factors only
 /// (plastic, gold, a tinted specular, a rough grey), bottom row textured (a diffuse checker,
 /// a specular-glossiness checker, both, both under factors).

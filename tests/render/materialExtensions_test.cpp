@@ -225,3 +225,151 @@ TEST(Material, AnisotropyLobeFactorsTexturesAndTheTangentFrame) {
     EXPECT_GT(d, kSame / 2);
   }
 }
+
+// KHR_materials_transmission / _volume / _dispersion over an unlit backdrop: a transmissive
+// quad shows what lies behind it (tinted by its base color, less its Fresnel reflection),
+// transmission = factor x texture.R and thickness = factor x texture.G (linear); a volume
+// attenuates by Beer-Lambert, refracts a tilted view through its thickness (far less at IOR 1),
+// and disperses the channels.
+namespace {
+json Glass(json transmission, json extra = json::object(), double roughness = 0.0, std::array<double, 3> base = {1, 1, 1}) {
+  extra["extensions"]["KHR_materials_transmission"] = std::move(transmission);
+  return Pbr({{"baseColorFactor", {base[0], base[1], base[2], 1}}, {"metallicFactor", 0.0}, {"roughnessFactor", roughness}}, extra);
+}
+json Clear() { return json{{"transmissionFactor", 1.0}}; }
+json Volume(json body) { return Ext("KHR_materials_volume", std::move(body)); }
+// The mean of the 8 x 8 pixels at the centre.
+glm::dvec3 Centre(const Image& im) {
+  glm::dvec3 sum(0.0);
+  for (int y = kSize / 2 - 4; y < kSize / 2 + 4; ++y) {
+    for (int x = kSize / 2 - 4; x < kSize / 2 + 4; ++x) sum += glm::dvec3(im.At(x, y));
+  }
+  return sum / 64.0;
+}
+Scene OverBackdrop(json material, glm::vec3 backdrop = glm::vec3(1.0f, 0.55f, 0.1f)) {
+  Scene s;
+  s.material = std::move(material);
+  s.backdrop = true;
+  s.backdropColor = backdrop;
+  s.node = {{"scale", {0.6, 0.6, 1.0}}};
+  return s;
+}
+}  // namespace
+
+TEST(Material, TransmissionShowsTheSceneBehindThroughFactorsTexturesAndVolumes) {
+  const glm::vec3 orange(1.0f, 0.55f, 0.1f);
+  const Image opaque = Render(OverBackdrop(Dielectric())), glass = Render(OverBackdrop(Glass(Clear())));
+  const glm::dvec3 o = Centre(opaque), g = Centre(glass);
+  std::printf("transmission: opaque centre (%.3f %.3f %.3f), clear glass (%.3f %.3f %.3f)\n", o.x, o.y, o.z, g.x, g.y, g.z);
+  // Clear glass passes about 1 - F0 = 0.96 of the backdrop (plus a faint reflection); the
+  // opaque dielectric is grey.
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(g[c], 0.96 * orange[c], 0.04) << c;
+  }
+  EXPECT_GT(o.z, 0.5 * o.x);  // grey (the sky tints it blue), not orange
+  EXPECT_EQ(opaque.transmissionCaptures, 0.0);
+  EXPECT_EQ(glass.transmissionCaptures, 1.0);
+  // The base color tints what passes; transmission 0.5 keeps half the diffuse base.
+  const glm::dvec3 tinted = Centre(Render(OverBackdrop(Glass(Clear(), json::object(), 0.0, {0.2, 1.0, 0.2}))));
+  EXPECT_NEAR(tinted.x / g.x, 0.2, 0.05);
+  EXPECT_NEAR(tinted.y / g.y, 1.0, 0.05);
+  const glm::dvec3 half = Centre(Render(OverBackdrop(Glass({{"transmissionFactor", 0.5}})))),
+                   whiteGlass = Centre(Render(OverBackdrop(Glass({{"transmissionFactor", 0.0}}))));
+  std::printf("transmission: tinted (%.3f %.3f %.3f), half (%.3f %.3f %.3f)\n", tinted.x, tinted.y, tinted.z, half.x, half.y, half.z);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(half[c], 0.5 * (g[c] + whiteGlass[c]), 0.01) << c;
+
+  // transmission = factor x texture.R, thickness = factor x texture.G: the texture renders as
+  // its factors, and not as the other channel or as sRGB.
+  const sg::Rgba8Image texel = Solid(128, 64, 255);
+  const double r = 128 / 255.0, gch = 64 / 255.0;
+  Scene tex = OverBackdrop(Glass({{"transmissionFactor", 1.0}, {"transmissionTexture", TexIndex(0)}}));
+  tex.images = {texel};
+  const Image t = Render(tex);
+  const double same = MeanDiff(t, Render(OverBackdrop(Glass({{"transmissionFactor", r}})))),
+               fromG = MeanDiff(t, Render(OverBackdrop(Glass({{"transmissionFactor", gch}})))),
+               srgb = MeanDiff(t, Render(OverBackdrop(Glass({{"transmissionFactor", SrgbToLinear(r)}}))));
+  std::printf("transmission texture vs factor %.2e; from G %.2e, sRGB %.2e\n", same, fromG, srgb);
+  EXPECT_LT(same, kSame / 4);
+  EXPECT_GT(fromG, 4 * same);
+  EXPECT_GT(srgb, 4 * same);
+  EXPECT_GT(fromG, kSame);
+  EXPECT_GT(srgb, kSame);
+
+  // Beer-Lambert: through thickness 0.5 (the node's units, at normal incidence) with an
+  // attenuation distance of 0.5, the transmitted light keeps attenuationColor.
+  const json attenuated = Volume({{"thicknessFactor", 0.5}, {"attenuationColor", {1.0, 0.5, 0.25}}, {"attenuationDistance", 0.5}});
+  const glm::vec3 white(1.0f);
+  const glm::dvec3 thin = Centre(Render(OverBackdrop(Glass(Clear()), white))), att = Centre(Render(OverBackdrop(Glass(Clear(), attenuated), white)));
+  std::printf("volume: thin (%.3f %.3f %.3f), attenuated (%.3f %.3f %.3f)\n", thin.x, thin.y, thin.z, att.x, att.y, att.z);
+  EXPECT_NEAR(att.x / thin.x, 1.0, 0.03);
+  EXPECT_NEAR(att.y / thin.y, 0.5, 0.04);
+  EXPECT_NEAR(att.z / thin.z, 0.25, 0.04);
+  Scene thickTex = OverBackdrop(Glass(Clear(), Volume({{"thicknessFactor", 1.0}, {"thicknessTexture", TexIndex(0)},
+                                                         {"attenuationColor", {1.0, 0.5, 0.25}}, {"attenuationDistance", 0.5}})), white);
+  thickTex.images = {texel};
+  const Image tt = Render(thickTex);
+  auto thickness = [&](double d) {
+    return Render(OverBackdrop(Glass(Clear(), Volume({{"thicknessFactor", d}, {"attenuationColor", {1.0, 0.5, 0.25}}, {"attenuationDistance", 0.5}})), white));
+  };
+  const double thickSame = MeanDiff(tt, thickness(gch)), thickFromR = MeanDiff(tt, thickness(r));
+  std::printf("thickness texture vs factor %.2e; from R %.2e\n", thickSame, thickFromR);
+  EXPECT_LT(thickSame, kSame / 4);
+  EXPECT_GT(thickFromR, 4 * thickSame);
+  EXPECT_GT(thickFromR, kSame);
+
+  // Refraction: a quad turned 35 degrees about Y over a checker backdrop. A volume shifts the
+  // backdrop by its refracted path, not at IOR 1 (the ray goes straight through), and
+  // dispersion separates the channels.
+  sg::Rgba8Image checker = sg::MakeChecker(64, 8, {255, 255, 255, 255}, {0, 0, 0, 255});
+  auto tilted = [&](json material) {
+    Scene s = OverBackdrop(std::move(material), white);
+    s.images = {checker};
+    s.backdropImage = 0;
+    s.node = {{"scale", {0.6, 0.6, 1.0}}, {"rotation", {0.0, 0.3007058, 0.0, 0.9537170}}};
+    s.light = false;
+    return Render(s);
+  };
+  auto volume = [](double ior, double dispersion) {
+    json e = Volume({{"thicknessFactor", 1.0}});
+    e["extensions"]["KHR_materials_ior"] = {{"ior", ior}};
+    if (dispersion > 0.0) e["extensions"]["KHR_materials_dispersion"] = {{"dispersion", dispersion}};
+    return e;
+  };
+  auto ior = [](double v) { return Ext("KHR_materials_ior", {{"ior", v}}); };
+  const Image thinIor1 = tilted(Glass(Clear(), ior(1.0))), straight = tilted(Glass(Clear(), volume(1.0, 0.0)));
+  const Image refracted = tilted(Glass(Clear(), volume(1.5, 0.0))), dispersed = tilted(Glass(Clear(), volume(1.5, 10.0)));
+  const double straightDiff = MeanDiff(thinIor1, straight), refractDiff = MeanDiff(straight, refracted),
+               dispersionDiff = MeanDiff(refracted, dispersed);
+  std::printf("refraction: IOR 1 volume vs thin %.2e; IOR 1.5 vs IOR 1 volume %.2e; dispersion 10 %.2e\n", straightDiff, refractDiff, dispersionDiff);
+  // (At IOR 1 the path runs along the view ray, which under this orthographic camera still
+  // leans by the pixel's offset over the camera distance: a shift, not none.)
+  EXPECT_GT(refractDiff, straightDiff);
+  EXPECT_GT(refractDiff, 2 * kDiffer);
+  EXPECT_GT(dispersionDiff, kSame);
+  // Rough transmission blurs the checker behind: less contrast at the centre.
+  auto contrast = [](const Image& im) {
+    double lo = 1e9, hi = -1e9;
+    for (int y = kSize / 2 - 6; y < kSize / 2 + 6; ++y) {
+      for (int x = kSize / 2 - 6; x < kSize / 2 + 6; ++x) lo = std::min(lo, double(im.At(x, y).g)), hi = std::max(hi, double(im.At(x, y).g));
+    }
+    return hi - lo;
+  };
+  const double sharp = contrast(thinIor1), blurred = contrast(tilted(Glass(Clear(), ior(1.0), 0.6)));
+  std::printf("rough transmission: contrast %.3f smooth, %.3f at roughness 0.6\n", sharp, blurred);
+  EXPECT_LT(blurred, 0.5 * sharp);
+}
+
+TEST(Material, TransmissionPassRunsOnlyWhenADrawTransmits) {
+  // A transmission of 0 is no transmission: the same pixels, no capture of the scene behind.
+  const Image none = Render(OverBackdrop(Dielectric())), zero = Render(OverBackdrop(Dielectric(Ext("KHR_materials_transmission", {{"transmissionFactor", 0.0}}))));
+  EXPECT_LT(MaxDiff(none, zero), 1e-6);
+  EXPECT_EQ(none.transmissionCaptures, 0.0);
+  EXPECT_EQ(zero.transmissionCaptures, 0.0);
+  // A volume without transmission changes nothing either (the extension acts through it).
+  const Image volumeOnly = Render(OverBackdrop(Dielectric(Ext("KHR_materials_volume", {{"thicknessFactor", 1.0}, {"attenuationColor", {1.0, 0.2, 0.2}}}))));
+  EXPECT_LT(MaxDiff(none, volumeOnly), 1e-6);
+  EXPECT_EQ(volumeOnly.transmissionCaptures, 0.0);
+  // With MSAA a transmissive draw still takes one capture per frame.
+  const Image msaa = Render(OverBackdrop(Glass(Clear())), 4);
+  EXPECT_EQ(msaa.transmissionCaptures, 1.0);
+}

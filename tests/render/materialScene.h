@@ -71,6 +71,11 @@ struct Scene {
   glm::vec3 lightDir{-0.4f, -0.5f, -0.75f};
   bool withMaterial = true;
   bool backView = false;            ///< camera behind the quad (looking +Z)
+  /// An unlit 3 x 3 quad 1 behind the object (KHR_materials_transmission tests): its color,
+  /// times image `backdropImage` of `images` when >= 0. No backdrop when `backdrop` is false.
+  bool backdrop = false;
+  glm::vec3 backdropColor{1.0f};
+  int backdropImage = -1;
 };
 
 inline sg::GltfWriter Build(const Scene& s) {
@@ -83,6 +88,13 @@ inline sg::GltfWriter Build(const Scene& s) {
     else w.AddTexture(image, 9729, 9729, 10497, 10497);  // no mipmaps: constant lookups stay exact
   }
   const int mat = s.withMaterial ? w.AddMaterial(s.material) : -1;
+  if (s.backdrop) {
+    json unlit = {{"name", "backdrop"}, {"pbrMetallicRoughness", {{"baseColorFactor", {s.backdropColor.r, s.backdropColor.g, s.backdropColor.b, 1.0}}}}};
+    if (s.backdropImage >= 0) unlit["pbrMetallicRoughness"]["baseColorTexture"] = {{"index", s.backdropImage}};
+    unlit["extensions"]["KHR_materials_unlit"] = json::object();
+    w.AddRootNode({{"name", "backdrop"}, {"mesh", w.AddMesh(w.AddGeometry(FacingQuad()), w.AddMaterial(unlit))}, {"translation", {0.0, 0.0, -1.0}},
+                   {"scale", {1.5, 1.5, 1.0}}});
+  }
   json node = s.node;
   node["name"] = "object";
   node["mesh"] = w.AddMesh(w.AddGeometry(s.mesh), mat);
@@ -105,6 +117,7 @@ struct Image {
   std::vector<float> rgba;  // linear color AOV, rows top to bottom
   std::string errors;
   int sheenTableUploads = 0;  // render stat: the sheen albedo table computed and uploaded
+  double transmissionCaptures = 0;  // render stat: captures of the opaque scene behind transmissive draws
   glm::vec4 At(int x, int y) const {
     const std::size_t i = (std::size_t(y) * kSize + x) * 4;
     return {rgba[i], rgba[i + 1], rgba[i + 2], rgba[i + 3]};
@@ -132,6 +145,7 @@ inline Image Render(const Scene& s, int msaa = 1) {
   out.rgba = frame->aovs.at(0).pixels;
   out.errors = ValueGetOr(host.GetRenderDelegate()->GetRenderStats()["errors"], std::string());
   out.sheenTableUploads = ValueGetOr(host.GetRenderDelegate()->GetRenderStats()["sheenTableUploads"], -1);
+  out.transmissionCaptures = ValueGetOr(host.GetRenderDelegate()->GetRenderStats()["transmissionCaptures"], -1.0);
   EXPECT_EQ(out.errors, "");
   for (const Diagnostic& d : host.GetSceneDelegate()->GetDiagnostics()) ADD_FAILURE() << d.ToString();
   return out;

@@ -191,6 +191,15 @@ std::vector<MaterialNetwork> TranslatedNetworks() {
       // normal map (one tangent frame for both).
       {{"extensions", {{"KHR_materials_anisotropy", {{"anisotropyStrength", 0.6}, {"anisotropyRotation", 0.4}}}}}},
       {{"normalTexture", t}, {"extensions", {{"KHR_materials_anisotropy", {{"anisotropyStrength", 1.0}, {"anisotropyTexture", xf}}}}}},
+      // KHR_materials_transmission thin-walled with its texture and a clearcoat; a volume with
+      // its thickness texture, attenuation and dispersion beside a sheen.
+      {{"extensions", {{"KHR_materials_transmission", {{"transmissionFactor", 1.0}, {"transmissionTexture", xf}}},
+                       {"KHR_materials_clearcoat", {{"clearcoatFactor", 1.0}}}}}},
+      {{"extensions", {{"KHR_materials_transmission", {{"transmissionFactor", 0.8}}},
+                       {"KHR_materials_volume", {{"thicknessFactor", 0.5}, {"thicknessTexture", t}, {"attenuationColor", {0.9, 0.5, 0.3}},
+                                                 {"attenuationDistance", 0.3}}},
+                       {"KHR_materials_dispersion", {{"dispersion", 1.0}}},
+                       {"KHR_materials_sheen", {{"sheenColorFactor", {0.5, 0.5, 0.5}}}}}}},
   };
   const int geo = w.AddGeometry(scenegen::MakePlane(1.0f, 1.0f));
   for (const json& m : materials) w.AddRootNode({{"mesh", w.AddMesh(geo, w.AddMaterial(m))}});
@@ -211,7 +220,7 @@ std::vector<MaterialNetwork> TranslatedNetworks() {
 TEST(ShaderGen, EveryFeatureKeyValidatesWithGlslang) {
   if (!HaveValidator()) GTEST_SKIP() << "glslangValidator not installed (testenv/setup.sh installs glslang-tools)";
   const std::vector<MaterialNetwork> nets = TranslatedNetworks();
-  ASSERT_EQ(nets.size(), 18u);
+  ASSERT_EQ(nets.size(), 20u);
   std::set<std::pair<std::uint64_t, std::uint32_t>> keys;
   const std::string dir = (std::filesystem::temp_directory_path() / ("hdgltf_glsl_" + std::to_string(::getpid()))).string();
   std::filesystem::create_directories(dir);
@@ -220,9 +229,9 @@ TEST(ShaderGen, EveryFeatureKeyValidatesWithGlslang) {
   for (const MaterialNetwork& net : nets) {
     const CompiledNetwork c = CompileNetwork(net, NodeRegistry::GetBuiltin(), AllTextures);
     ASSERT_TRUE(c.valid) << (c.errors.empty() ? "" : c.errors[0]);
-    // The sheen layer (materials 9, 10 and 14) and the thin film (13 and 14) compile in only
+    // The sheen layer (materials 9, 10, 14 and 19) and the thin film (13 and 14) compile in only
     // where a material has one, also per MSAA sample and in the reference mode.
-    const bool sheen = &net == &nets[9] || &net == &nets[10] || &net == &nets[14];
+    const bool sheen = &net == &nets[9] || &net == &nets[10] || &net == &nets[14] || &net == &nets[19];
     const bool film = &net == &nets[13] || &net == &nets[14];
     EXPECT_EQ(c.usesSheen, sheen);
     EXPECT_EQ(GenerateShaders(c, {}).fragment.find("#define HD_SHEEN") != std::string::npos, sheen);
@@ -232,7 +241,12 @@ TEST(ShaderGen, EveryFeatureKeyValidatesWithGlslang) {
     const bool aniso = &net == &nets[16] || &net == &nets[17];
     EXPECT_EQ(c.usesAnisotropy, aniso);
     EXPECT_EQ(GenerateShaders(c, {}).fragment.find("#define HD_ANISOTROPY") != std::string::npos, aniso);
-    if (sheen || film || aniso) {
+    // Transmission (materials 18 and 19; the second with a volume, dispersion and a sheen).
+    const bool transmission = &net == &nets[18] || &net == &nets[19];
+    EXPECT_EQ(c.usesTransmission, transmission);
+    EXPECT_EQ(GenerateShaders(c, {}).fragment.find("#define HD_TRANSMISSION") != std::string::npos, transmission);
+    EXPECT_EQ(GenerateShaders(c, {}).vertex.find("v_modelScale") != std::string::npos, transmission);
+    if (sheen || film || aniso || transmission) {
       for (int variant = 0; variant < 2; ++variant) {
         PrimFeatures f;
         f.hasNormals = true;
