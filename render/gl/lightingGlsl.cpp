@@ -225,6 +225,19 @@ vec3 hdBrdfLobes(float spec, float VdotH, vec3 baseColor, float metallic, float 
 #endif
   return mix(dielectric, metal, metallic);
 }
+// KHR_materials_transmission, thin-walled: the specular BTDF (brdfReference.h Btdf) for light
+// from below, given the cosines of the light mirrored through the surface and of h =
+// normalize(mirror(l) + v): transmission (1 - metallic) (1 - max Fd(V.H)) baseColor D V.
+vec3 hdBtdf(float NdotL, float NdotV, float NdotH, float VdotH, vec3 baseColor, float metallic, float roughness, float ior,
+            float specularWeight, vec3 specularColor, vec3 irid, float transmission) {
+  float alpha = roughness * roughness;
+  float lobe = min(hdBrdfD(NdotH, alpha) * hdBrdfV(NdotL, NdotV, alpha), HD_BIG);
+  float x = clamp(VdotH, 0.0, 1.0);
+  float r = (ior - 1.0) / (ior + 1.0);
+  vec3 f0 = min(vec3(r * r) * specularColor, vec3(1.0));
+  float keep = 1.0 - hdMax3(hdDielectricFresnel(x, f0, specularWeight, irid));
+  return (transmission * (1.0 - metallic) * keep * lobe) * baseColor;
+}
 vec3 hdBrdf(float NdotL, float NdotV, float NdotH, float VdotH, vec3 baseColor, float metallic,
             float roughness, float ior, float specularWeight, vec3 specularColor, vec3 irid) {
   float alpha = roughness * roughness;
@@ -448,9 +461,8 @@ vec3 hdTransmissionLobe(SurfaceInputs s, ShadeFrame f, vec3 l, float minRoughnes
   float VdotH = dot(f.v, h);
   if (VdotH <= 0.0) return vec3(0.0);
   float r = hdSpreadRoughness(f.transRough, minRoughness, spread);
-  float a = r * r;
-  float lobe = min(hdBrdfD(dot(f.n, h), a) * hdBrdfV(-NdotL, f.NdotV, a), HD_BIG);
-  return ((1.0 - f.metallic) * f.transmission * hdDielectricBaseWeight(s, VdotH) * lobe * -NdotL) * s.baseColor * f.attenuation;
+  return hdBtdf(-NdotL, f.NdotV, dot(f.n, h), VdotH, s.baseColor, f.metallic, r, s.ior, s.specular, s.specularColor, hdIridescence(s),
+                f.transmission) * (-NdotL) * f.attenuation;
 }
 vec3 hdSurfaceResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float minRoughness, float spread) {
   float NdotL = dot(f.n, l);

@@ -93,7 +93,11 @@ void hdEnvTransmittedSampled(vec3 n, vec3 v, float NdotV, float alpha, vec2 ab, 
     vec3 le = 2.0 * VdotH * he - ve;
     if (le.z <= 0.0 || VdotH <= 0.0) continue;
     float pdf = hdBrdfD(he.z, a) / (2.0 * lambdaV);
-    float lod = clamp(0.5 * (base - log2(max(pdf, 1e-30))), 0.0, u_envSourceLevels - 1.0);
+    // One level sharper than the sample's solid angle asks: every pixel of a transmissive
+    // surface looks at much the same region behind it, where the reads' blur adds to the lobe
+    // alike and biases the image (venice, 32 samples: +7.8 % in the mean at the nominal
+    // level, +2.1 % one level down; docs/rendering.md#transmission).
+    float lod = clamp(0.5 * (base - log2(max(pdf, 1e-30))) - 1.0, 0.0, u_envSourceLevels - 1.0);
     vec3 l = t * le.x + b * le.y - n * le.z;  // mirrored through the surface
     vec3 radiance = textureLod(u_envSource, u_envRotation * l, lod).rgb;
     float w = 2.0 * le.z * hdBrdfV(le.z, nv, a) * lambdaV;

@@ -240,3 +240,14 @@ TEST(ExactIbl, AnisotropyMatchesTheExactIntegral) {
       "anisotropy", {Find("brushed metal r0.30"), Find("brushed metal r0.30 rotated 90"), Find("anisotropic dielectric r0.40")},
       [](bool real, bool metal) { return real ? Bounds{metal ? 0.02 : 0.01, metal ? 6.0 : 0.6} : Bounds{0.008, metal ? 0.8 : 0.2}; });
 }
+
+// KHR_materials_transmission (thin-walled) against the exact integral of the BTDF over the
+// environment behind the sphere's surface: clear glass, smooth and at roughness 0.2 (its lobe
+// sampled per pixel, mirrored through the surface), and a frosted tinted glass at
+// transmission 0.6. Transmission ignored, the spheres render as white or tinted dielectrics;
+// see docs/rendering.md#transmission.
+TEST(ExactIbl, TransmissionMatchesTheExactIntegral) {
+  ExpectUnderFurnaceVeniceAndRoyal("transmission",
+                                   {Find("thin glass r0.00"), Find("thin glass r0.20"), Find("frosted tinted glass r0.50")},
+                                   [](bool real, bool) { return real ? Bounds{0.03, 3.5} : Bounds{0.003, 0.3}; });
+}

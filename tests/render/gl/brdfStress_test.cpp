@@ -633,3 +633,113 @@ void main() {
   EXPECT_LE(lobe.worst, 1e-3);
   EXPECT_GT(lobe.compared, count / 2);
 }
+
+// --- KHR_materials_transmission: the thin-walled BTDF (hdBtdf, the specular lobe of the light
+// mirrored through the surface, weighted by 1 - max Fd(V.H) and the transmission) against
+// reference::Btdf in double precision over the mirrored configuration's N.L x N.V x N.H x V.H
+// x roughness x metallic x IOR x transmission, under the same rules.
+TEST(BrdfStress, TransmissionBtdfMatchesDoubleReference) {
+  EglContext ctx;
+  auto ok = ctx.Create();
+  ASSERT_TRUE(ok) << ok.error().ToString();
+  const std::vector<double> thetaV = {0.0, 1e-3, 0.3, 0.8, 1.2, 1.5, 1.5697963};
+  const std::vector<double> thetaH = {0.0, 1e-3, 0.2, 0.5, 0.9, 1.3};
+  const std::vector<double> phis = {0.0, 0.7, 1.6, 2.5};
+  const std::vector<float> metallic = {0.0f, 0.3f, 1.0f};
+  const std::vector<float> iors = {1.0f, 1.0001f, 1.5f, 2.5f};
+  const std::vector<float> transmission = {0.0f, 1e-7f, 0.5f, 1.0f};
+  // 8 floats a case: (N.L, N.V, N.H, V.H) (roughness, metallic, ior, transmission).
+  std::vector<float> cases;
+  auto dir = [](double theta, double phi) { return glm::dvec3(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)); };
+  for (double tv : thetaV) {
+    for (double th : thetaH) {
+      for (double ph : phis) {
+        const glm::dvec3 v = dir(tv, 0.0), h = dir(th, ph);
+        const double vh = glm::dot(v, h);
+        const glm::dvec3 l = 2.0 * vh * h - v;  // the mirrored light, above the surface
+        if (vh <= 0.0 || l.z <= 0.0) continue;
+        for (float r : kRoughness) {
+          for (float m : metallic) {
+            for (float ior : iors) {
+              for (float t : transmission) cases.insert(cases.end(), {float(l.z), float(v.z), float(h.z), float(vh), r, m, ior, t});
+            }
+          }
+        }
+      }
+    }
+  }
+  const std::size_t count = cases.size() / 8;
+  ASSERT_GT(count, 20000u);
+  const int width = 256, height = int((count + width - 1) / width);
+  cases.resize(std::size_t(width) * height * 8, 0.0f);
+  GLuint data = 0;
+  glGenTextures(1, &data);
+  glBindTexture(GL_TEXTURE_2D, data);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, 2 * width, height, 0, GL_RGBA, GL_FLOAT, cases.data());
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  std::string fs = "#version 410 core\n#define HD_MAX_LIGHTS 8\n";
+  fs += LightingGlsl();
+  fs += R"GLSL(
+uniform sampler2D u_cases;
+uniform int u_width;
+uniform int u_count;
+layout(location = 0) out vec4 o_color;
+void main() {
+  int i = int(gl_FragCoord.y) * u_width + int(gl_FragCoord.x);
+  if (i >= u_count) { o_color = vec4(0.0); return; }
+  ivec2 p = ivec2(2 * int(gl_FragCoord.x), int(gl_FragCoord.y));
+  vec4 a = texelFetch(u_cases, p, 0), b = texelFetch(u_cases, p + ivec2(1, 0), 0);
+  o_color = vec4(hdBtdf(a.x, a.y, a.z, a.w, vec3(0.9, 0.5, 0.1), b.y, b.x, b.z, 1.0, vec3(1.0), vec3(0.0), b.w), 1.0);
+}
+)GLSL";
+  std::vector<float> pixels;
+  ASSERT_TRUE(EvaluateFullScreen(fs, width, height, pixels, [&](GLuint program) {
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, data);
+    glUniform1i(glGetUniformLocation(program, "u_cases"), 0);
+    glUniform1i(glGetUniformLocation(program, "u_width"), width);
+    glUniform1i(glGetUniformLocation(program, "u_count"), int(count));
+  }));
+  glDeleteTextures(1, &data);
+  auto ref = [](const float* x) {
+    reference::BrdfInputs in;
+    in.NdotL = x[0];
+    in.NdotV = x[1];
+    in.NdotH = x[2];
+    in.VdotH = x[3];
+    in.roughness = x[4];
+    in.metallic = x[5];
+    in.ior = x[6];
+    in.transmission = x[7];
+    in.baseColor = kBase;
+    return reference::Btdf(in);
+  };
+  StressTally btdf;
+  btdf.floor = 1e-7;  // the weight 1 - max Fd vanishes at grazing V.H
+  for (std::size_t i = 0; i < count; ++i) {
+    const float* x = &cases[i * 8];
+    const auto r = ref(x);
+    for (int c = 0; c < 3; ++c) {
+      double sensitivity = 0.0;
+      for (int q = 0; q < 8; ++q) {
+        for (float d : {-1.0f, 1.0f}) {
+          float moved[8];
+          std::copy(x, x + 8, moved);
+          moved[q] = std::nextafter(moved[q], d * 4.0f);
+          const double m = ref(moved)[std::size_t(c)];
+          sensitivity = std::max(sensitivity, std::isfinite(m) ? std::abs(m - r[std::size_t(c)]) / std::max(std::abs(r[std::size_t(c)]), 1e-300) : 1e300);
+        }
+      }
+      char at[160];
+      std::snprintf(at, sizeof at, "N.L=%.6g N.V=%.6g N.H=%.6g V.H=%.6g r=%.6g m=%.3g ior=%.6g t=%.3g c%d", x[0], x[1], x[2], x[3], x[4], x[5], x[6],
+                    x[7], c);
+      btdf.Add(pixels[i * 4 + std::size_t(c)], r[std::size_t(c)], sensitivity, at);
+    }
+  }
+  std::printf("transmission BTDF stress: %zu cases x 3 channels; NaN/Inf %zu; compared %zu; skipped %zu; worst relative error %.3e at %s\n",
+              count, btdf.nonFinite, btdf.compared, btdf.skipped, btdf.worst, btdf.worstAt.c_str());
+  EXPECT_EQ(btdf.nonFinite, 0u);
+  EXPECT_LE(btdf.worst, 1e-3);
+  EXPECT_GT(btdf.compared, count);
+}
