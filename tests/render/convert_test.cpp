@@ -265,6 +265,26 @@ TEST(Convert, AnisotropyIsKeptInMaterialXAndReportedForUsd) {
   EXPECT_NE(c.mtlx.find("<atan2 name=\"direction_texture_4_anisotropy_direction_angle\" type=\"float\">"), std::string::npos) << c.mtlx;
 }
 
+// KHR_materials_transmission / _volume / _dispersion: MaterialX's gltf_pbr keeps transmission,
+// thickness, attenuation_color, attenuation_distance and dispersion (with their textures);
+// UsdPreviewSurface's opacity is coverage, not transmission, so each transmissive material is
+// reported.
+TEST(Convert, TransmissionAndVolumeAreKeptInMaterialXAndReportedForUsd) {
+  const Converted c = ConvertAll(FromWriter(scenegen::BuildTransmissionScene(), "transmission"), "transmission");
+  CheckConsistent(c);
+  const auto warnings = std::count_if(c.report.warnings.begin(), c.report.warnings.end(),
+                                      [](const std::string& w) { return w.find("KHR_materials_transmission") != std::string::npos; });
+  EXPECT_EQ(warnings, 7);  // 8 spheres, 1 opaque; the backdrop is unlit
+  EXPECT_NE(c.mtlx.find("<input name=\"transmission\" type=\"float\" value=\"1\" />"), std::string::npos) << c.mtlx;
+  EXPECT_NE(c.mtlx.find("<input name=\"thickness\" type=\"float\" value=\"0.899999976\" />"), std::string::npos);
+  EXPECT_NE(c.mtlx.find("<input name=\"attenuation_distance\" type=\"float\" value=\"0.5\" />"), std::string::npos);
+  EXPECT_NE(c.mtlx.find("<input name=\"attenuation_color\" type=\"color3\" value=\"0.899999976, 0.300000012, 0.200000003\" />"),
+            std::string::npos);
+  EXPECT_NE(c.mtlx.find("<input name=\"dispersion\" type=\"float\" value=\"5\" />"), std::string::npos);
+  EXPECT_NE(c.mtlx.find("transmission_texture"), std::string::npos);
+  EXPECT_NE(c.mtlx.find("thickness_texture"), std::string::npos);
+}
+
 // KHR_materials_pbrSpecularGlossiness: UsdPreviewSurface's specular workflow (specularColor =
 // F0, roughness = 1 - glossiness as a texture's A scaled by -g biased by 1); the per-texel
 // 1 - max(F0) of the diffuse is reported; MaterialX keeps the whole network.
