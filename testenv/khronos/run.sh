@@ -19,7 +19,8 @@ trap 'rm -rf "$work"' EXIT
 "$build/bin/hdgltf_scenegen" specgloss "$work/specular_glossiness.glb"
 "$build/bin/hdgltf_scenegen" iridescence "$work/iridescence.glb"
 "$build/bin/hdgltf_scenegen" anisotropy "$work/anisotropy.glb"
+"$build/bin/hdgltf_scenegen" transmission "$work/transmission.glb"
 node render.mjs --out "$root/testenv/baselines/khronos" --env "$corpus/gltf-transform/royal_esplanade_1k.hdr" \
   --luts "$corpus/khronos-luts" --width 256 --height 256 \
   damaged_helmet="$corpus/gltf-transform/DamagedHelmet.glb" sphere_grid="$work/sphere_grid.glb" alpha_modes="$work/alpha_modes.glb" sheen="$work/sheen.glb" specular_glossiness="$work/specular_glossiness.glb" \
-  iridescence="$work/iridescence.glb" anisotropy="$work/anisotropy.glb"
+  iridescence="$work/iridescence.glb" anisotropy="$work/anisotropy.glb" transmission="$work/transmission.glb"

@@ -173,3 +173,12 @@ TEST(Fidelity, IridescenceAgainstTheKhronosSampleRenderer) {
 TEST(Fidelity, AnisotropyAgainstTheKhronosSampleRenderer) {
   Check("anisotropy", Generated(scenegen::BuildAnisotropyScene(), "anisotropy"), 29.0, 14.8);
 }
+
+// KHR_materials_transmission / _volume / _dispersion (hdgltf_scenegen transmission): the bound
+// is the difference measured when transmission was first executed (5.67/255), plus 0.5/255.
+// Both renderers read a capture of the opaque scene at the exit point of the refracted path;
+// the rough sphere differs most (the Khronos renderer blurs a 1024^2 capture by its mip chain
+// alone, docs/rendering.md#transmission).
+TEST(Fidelity, TransmissionAgainstTheKhronosSampleRenderer) {
+  Check("transmission", Generated(scenegen::BuildTransmissionScene(), "transmission"), 6.2, 6.3);
+}
