@@ -220,4 +220,77 @@ GltfWriter BuildTransmissionScene() {
   return w;
 }
 
+GltfWriter BuildExtensionSheetScene() {
+  using json = nlohmann::json;
+  GltfWriter w;
+  const int sphere = w.AddGeometry(MakeUvSphere(64, 32, 0.42f));
+  // A grey / white checker behind the spheres (unlit), which the transmissive ones show.
+  const int backdropTex = w.AddTexture(w.AddImage(MakeChecker(256, 24, {200, 200, 200, 255}, {90, 90, 90, 255}), "backdrop"));
+  json backdrop = {{"name", "backdrop"}, {"pbrMetallicRoughness", {{"baseColorTexture", {{"index", backdropTex}}}}}};
+  backdrop["extensions"]["KHR_materials_unlit"] = json::object();
+  w.AddRootNode({{"name", "backdrop"}, {"mesh", w.AddMesh(w.AddGeometry(MakePlane(8.0f, 1.0f)), w.AddMaterial(backdrop), "backdrop")},
+                 {"translation", {0.0, 0.0, -1.2}}, {"rotation", {0.7071068, 0.0, 0.0, 0.7071068}}});
+  auto pbr = [](std::array<double, 3> c, double metallic, double roughness) {
+    return json{{"baseColorFactor", {c[0], c[1], c[2], 1.0}}, {"metallicFactor", metallic}, {"roughnessFactor", roughness}};
+  };
+  struct Sphere {
+    const char* name;
+    json material;
+  };
+  auto with = [&](const char* ext, json body, json base) {
+    json m = {{"pbrMetallicRoughness", std::move(base)}};
+    m["extensions"][ext] = std::move(body);
+    return m;
+  };
+  const Sphere spheres[] = {
+      {"KHR_materials_clearcoat", with("KHR_materials_clearcoat", {{"clearcoatFactor", 1.0}, {"clearcoatRoughnessFactor", 0.05}}, pbr({0.6, 0.05, 0.05}, 0.0, 0.7))},
+      {"KHR_materials_specular", with("KHR_materials_specular", {{"specularColorFactor", {8.0, 4.0, 1.0}}}, pbr({0.05, 0.05, 0.1}, 0.0, 0.3))},
+      {"KHR_materials_ior", with("KHR_materials_ior", {{"ior", 2.4}}, pbr({0.05, 0.2, 0.1}, 0.0, 0.15))},
+      {"KHR_materials_sheen", with("KHR_materials_sheen", {{"sheenColorFactor", {1.0, 0.6, 0.8}}, {"sheenRoughnessFactor", 0.4}}, pbr({0.1, 0.05, 0.2}, 0.0, 0.8))},
+      {"KHR_materials_iridescence", with("KHR_materials_iridescence", {{"iridescenceFactor", 1.0}, {"iridescenceIor", 1.8}, {"iridescenceThicknessMaximum", 300.0}},
+                                         pbr({0.9, 0.9, 0.9}, 1.0, 0.2))},
+      {"KHR_materials_anisotropy", with("KHR_materials_anisotropy", {{"anisotropyStrength", 0.8}}, pbr({0.9, 0.9, 0.9}, 1.0, 0.3))},
+      {"KHR_materials_transmission", with("KHR_materials_transmission", {{"transmissionFactor", 1.0}}, pbr({1.0, 1.0, 1.0}, 0.0, 0.1))},
+      {"KHR_materials_volume", [&] {
+         json m = with("KHR_materials_transmission", {{"transmissionFactor", 1.0}}, pbr({1.0, 1.0, 1.0}, 0.0, 0.0));
+         m["extensions"]["KHR_materials_volume"] = {{"thicknessFactor", 0.8}, {"attenuationColor", {0.3, 0.6, 0.9}}, {"attenuationDistance", 0.4}};
+         return m;
+       }()},
+      {"KHR_materials_dispersion", [&] {
+         json m = with("KHR_materials_transmission", {{"transmissionFactor", 1.0}}, pbr({1.0, 1.0, 1.0}, 0.0, 0.0));
+         m["extensions"]["KHR_materials_volume"] = {{"thicknessFactor", 0.8}};
+         m["extensions"]["KHR_materials_dispersion"] = {{"dispersion", 8.0}};
+         return m;
+       }()},
+      {"KHR_materials_pbrSpecularGlossiness",
+       {{"extensions", {{"KHR_materials_pbrSpecularGlossiness", {{"diffuseFactor", {0.05, 0.05, 0.05, 1.0}}, {"specularFactor", {1.0, 0.77, 0.34}},
+                                                                 {"glossinessFactor", 0.75}}}}}}},
+      {"KHR_materials_emissive_strength", [&] {
+         json m = with("KHR_materials_emissive_strength", {{"emissiveStrength", 1.5}}, pbr({0.1, 0.1, 0.1}, 0.0, 0.5));
+         m["emissiveFactor"] = {0.2, 0.6, 1.0};
+         return m;
+       }()},
+      {"KHR_materials_unlit", with("KHR_materials_unlit", json::object(), pbr({0.95, 0.55, 0.1}, 0.0, 1.0))}};
+  // KHR_materials_variants: the last sphere's "red" variant (selected with --variant red).
+  const int red = w.AddMaterial({{"name", "variant red"}, {"pbrMetallicRoughness", pbr({0.8, 0.05, 0.05}, 0.0, 0.4)}});
+  w.Json()["extensions"]["KHR_materials_variants"] = {{"variants", {{{"name", "red"}}}}};
+  const int n = int(sizeof spheres / sizeof spheres[0]);
+  for (int k = 0; k < n; ++k) {
+    json material = spheres[k].material;
+    material["name"] = spheres[k].name;
+    const int mesh = w.AddMesh(sphere, w.AddMaterial(material), spheres[k].name);
+    if (k == n - 1) {
+      w.Json()["meshes"][std::size_t(mesh)]["primitives"][0]["extensions"]["KHR_materials_variants"]["mappings"] = {{{"material", red}, {"variants", {0}}}};
+    }
+    w.AddRootNode({{"name", std::string("sphere_") + spheres[k].name}, {"mesh", mesh}, {"translation", {(k % 6 - 2.5) * 1.0, (0.5 - k / 6) * 1.0, 0.0}}});
+  }
+  const int light = w.AddLight({{"type", "directional"}, {"intensity", 2.0}, {"color", {1.0, 1.0, 1.0}}});
+  w.AddRootNode({{"name", "key"}, {"extensions", {{"KHR_lights_punctual", {{"light", light}}}}}, {"rotation", {-0.2705981, 0.2705981, 0.0, 0.9238795}}});
+  w.Json()["extensionsUsed"] = {"KHR_materials_clearcoat", "KHR_materials_specular", "KHR_materials_ior", "KHR_materials_sheen",
+                                "KHR_materials_iridescence", "KHR_materials_anisotropy", "KHR_materials_transmission", "KHR_materials_volume",
+                                "KHR_materials_dispersion", "KHR_materials_pbrSpecularGlossiness", "KHR_materials_emissive_strength",
+                                "KHR_materials_unlit", "KHR_materials_variants", "KHR_lights_punctual"};
+  return w;
+}
+
 }  // namespace hdgltf::scenegen

@@ -139,6 +139,12 @@ GltfWriter BuildAnisotropyScene();
 /// green-tinted base color, a volume (thickness 0.9) attenuated toward red over 0.5, a thickness
 /// checker (G 1 / 0.2) attenuated toward blue, and a volume with dispersion 5.
 GltfWriter BuildTransmissionScene();
+/// One sphere per material extension (2 x 6, radius 0.42) in front of an unlit grey checker,
+/// under one directional light: clearcoat, specular (an orange F0), ior 2.4, sheen,
+/// iridescence, anisotropy (top row); transmission, volume (attenuated toward blue),
+/// dispersion, pbrSpecularGlossiness (a gold F0), emissive_strength 1.5, unlit, whose primitive
+/// maps KHR_materials_variants' variant "red" (bottom row).
+GltfWriter BuildExtensionSheetScene();
 /// KHR_materials_pbrSpecularGlossiness (required): 2 x 4 spheres; top row factors only
 /// (plastic, gold, a tinted specular, a rough grey), bottom row textured (a diffuse checker,
 /// a specular-glossiness checker, both, both under factors).

@@ -1,5 +1,5 @@
 // hdgltf_scenegen: writes the project's generated test scenes.
-// Usage: hdgltf_scenegen (demo|quad|hierarchy|subdiv|materials|spheres|alpha|variants|sheen|iridescence|anisotropy|transmission|specgloss|large) OUT.(glb|gltf)
+// Usage: hdgltf_scenegen (demo|quad|hierarchy|subdiv|materials|spheres|alpha|variants|sheen|iridescence|anisotropy|transmission|extensions|specgloss|large) OUT.(glb|gltf)
 //        hdgltf_scenegen (flat|chain|tree) NODES OUT.gltf [MESHES [MATERIALS]]
 //                                                   (scaleScene.h: large-scene benchmarks)
 #include <cstdio>
@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
       {"iridescence", BuildIridescenceScene},
       {"anisotropy", BuildAnisotropyScene},
       {"transmission", BuildTransmissionScene},
+      {"extensions", BuildExtensionSheetScene},
       {"specgloss", BuildSpecularGlossinessScene},
       {"large", [] { return BuildLargeScene(); }}};
   ScaleSceneSpec spec;
@@ -45,7 +46,7 @@ int main(int argc, char** argv) {
   }
   auto it = argc == 3 ? scenes.find(argv[1]) : scenes.end();
   if (it == scenes.end()) {
-    std::fprintf(stderr, "usage: hdgltf_scenegen (demo|quad|hierarchy|subdiv|materials|spheres|alpha|variants|sheen|iridescence|anisotropy|transmission|specgloss|large) OUT.(glb|gltf)\n"
+    std::fprintf(stderr, "usage: hdgltf_scenegen (demo|quad|hierarchy|subdiv|materials|spheres|alpha|variants|sheen|iridescence|anisotropy|transmission|extensions|specgloss|large) OUT.(glb|gltf)\n"
                          "       hdgltf_scenegen (flat|chain|tree) NODES OUT.gltf [MESHES [MATERIALS]]\n");
     return 2;
   }

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <set>
 
 #include "materialScene.h"
 
@@ -372,4 +373,38 @@ TEST(Material, TransmissionPassRunsOnlyWhenADrawTransmits) {
   // With MSAA a transmissive draw still takes one capture per frame.
   const Image msaa = Render(OverBackdrop(Glass(Clear())), 4);
   EXPECT_EQ(msaa.transmissionCaptures, 1.0);
+}
+
+// hdgltf_scenegen extensions (docs/materials.md's sheet): one sphere per material extension
+// loads without a warning, compiles each extension's feature only where its sphere uses it,
+// takes the transmission capture once, and renders every sphere apart from the backdrop.
+TEST(Material, ExtensionSheetRendersEveryExtensionWithoutAWarning) {
+  cli::Host host(BuildRegistry());
+  auto ok = host.Open(FromWriter(sg::BuildExtensionSheetScene(), "extensions"), {});
+  ASSERT_TRUE(ok) << ok.error().ToString();
+  for (const Diagnostic& d : host.GetSceneDelegate()->GetDiagnostics()) ADD_FAILURE() << d.ToString();
+  auto r = host.CreateRenderer();
+  ASSERT_TRUE(r) << r.error().ToString();
+  cli::RenderOptions o;
+  o.width = 240;
+  o.height = 80;
+  o.displayColor = false;
+  o.aovs = {"color", "primId"};
+  o.orbit = glm::dvec3(0.0, 90.0, 5.0);
+  o.yfovDegrees = 30.0;
+  auto frame = host.Render(o);
+  ASSERT_TRUE(frame) << frame.error().ToString();
+  auto stats = host.GetRenderDelegate()->GetRenderStats();
+  EXPECT_EQ(ValueGetOr(stats["errors"], std::string("?")), "");
+  EXPECT_EQ(ValueGetOr(stats["transmissionCaptures"], -1.0), 1.0);
+  EXPECT_EQ(ValueGetOr(stats["sheenTableUploads"], -1), 1);
+  // Every sphere is in view: the prim ids at the spheres' centres are twelve different ones.
+  const std::vector<float>& ids = frame->aovs.at(1).pixels;
+  std::set<float> seen;
+  const double pxPerUnit = 80.0 / (2.0 * 5.0 * std::tan(15.0 * 3.14159265358979 / 180.0));
+  for (int k = 0; k < 12; ++k) {
+    const int x = int(std::lround(120 + (k % 6 - 2.5) * pxPerUnit)), y = int(std::lround(40 - (0.5 - k / 6) * pxPerUnit));
+    seen.insert(ids[std::size_t(y) * 240 + x]);
+  }
+  EXPECT_EQ(seen.size(), 12u);
 }
