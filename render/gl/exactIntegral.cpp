@@ -301,12 +301,13 @@ std::vector<glm::dvec3> ExactIntegrator::Radiance(const std::vector<Material>& m
   // transmissive mirror passes 1 - max Fd(N.V) of the light straight behind (-v).
   if (anyMirror) {
     const glm::dvec3 Lr = Lookup(r);
-    const glm::dvec3 Lt = anyTransmission ? Lookup(-v) : glm::dvec3(0.0);
+    const glm::dvec3 Lt0 = anyTransmission ? Lookup(-v) : glm::dvec3(0.0);
     const double t5 = std::pow(1.0 - NdotV, 5.0);
     for (std::size_t k = 0; k < materials.size(); ++k) {
       const Material& m = materials[k];
       if (m.roughness > 0.0) continue;
       const double q = (m.ior - 1.0) / (m.ior + 1.0);
+      const glm::dvec3 Lt = m.transmission > 0.0 && m.thickness > 0.0 ? ThroughSolidSphere(m, n, v) : Lt0;
       for (int c = 0; c < 3; ++c) {
         const double f0 = std::min(q * q * m.specularColor[c], 1.0);
         double dielectric = m.specularWeight * (f0 + (1.0 - f0) * t5);
@@ -324,6 +325,35 @@ std::vector<glm::dvec3> ExactIntegrator::Radiance(const std::vector<Material>& m
         }
       }
     }
+  }
+  return sum;
+}
+
+glm::dvec3 ExactIntegrator::ThroughSolidSphere(const Material& m, const glm::dvec3& n, const glm::dvec3& v) const {
+  const double eta = 1.0 / m.ior, cosI = glm::dot(n, v);
+  const double k = 1.0 - eta * eta * (1.0 - cosI * cosI);
+  if (k < 0.0) return glm::dvec3(0.0);  // (an IOR below 1 can reflect totally on the way in)
+  glm::dvec3 dir = glm::normalize(-eta * v + (eta * cosI - std::sqrt(k)) * n), pos = n;
+  const double q = (m.ior - 1.0) / (m.ior + 1.0), f0 = q * q;
+  glm::dvec3 weight(1.0), sum(0.0);
+  for (int bounce = 0; bounce < 64 && std::max({weight.x, weight.y, weight.z}) > 1e-7; ++bounce) {
+    const double chord = std::max(0.0, -2.0 * glm::dot(pos, dir));
+    const glm::dvec3 exitPoint = pos + chord * dir, nq = glm::normalize(exitPoint);
+    if (m.attenuationDistance > 0.0) {
+      for (int c = 0; c < 3; ++c) weight[c] *= std::pow(std::clamp(m.attenuationColor[c], 0.0, 1.0), chord / m.attenuationDistance);
+    }
+    const double cosIn = glm::dot(dir, nq);
+    const glm::dvec3 reflected = dir - 2.0 * cosIn * nq;
+    const double sin2Out = m.ior * m.ior * (1.0 - cosIn * cosIn);
+    if (sin2Out < 1.0) {
+      const double cosOut = std::sqrt(1.0 - sin2Out);
+      const glm::dvec3 out = glm::normalize(m.ior * dir - (m.ior * cosIn - cosOut) * nq);
+      const double f = f0 + (1.0 - f0) * std::pow(1.0 - cosOut, 5.0);
+      sum += weight * (1.0 - f) * Lookup(out);
+      weight *= f;
+    }
+    pos = exitPoint;
+    dir = reflected;
   }
   return sum;
 }

@@ -68,6 +68,12 @@ struct Material {
   /// KHR_materials_transmission, thin-walled (brdfReference.h Btdf): what arrives from below
   /// the surface is the environment along each direction.
   double transmission = 0;
+  /// KHR_materials_volume: with a thickness > 0 the sphere is solid glass (smooth only): what
+  /// the surface transmits is traced through the unit sphere, refracting in and out (Schlick's
+  /// Fresnel at the outside angle, total internal reflection, internal reflections summed),
+  /// attenuated by Beer-Lambert over each chord. `thickness` is what the fast path is given.
+  double thickness = 0, attenuationDistance = 0;
+  std::array<double, 3> attenuationColor{1, 1, 1};
   bool HasSheen() const { return sheenColor[0] > 0 || sheenColor[1] > 0 || sheenColor[2] > 0; }
 };
 
@@ -100,6 +106,10 @@ class ExactIntegrator {
     double halfSize;      // half the texel's larger angular extent (radians)
     int x, y;
   };
+  /// The radiance a solid unit sphere at the origin (KHR_materials_volume) sends back out along
+  /// the view ray refracted in at unit normal n (= the entry point) toward v, per unit of light
+  /// that enters (the entry's Fresnel and tint are the caller's).
+  glm::dvec3 ThroughSolidSphere(const Material& m, const glm::dvec3& n, const glm::dvec3& v) const;
   glm::dvec3 SubTexelIntegral(const Texel& t, const Material& m, const glm::dvec3& n, const glm::dvec3& v,
                               int subdivisions) const;
   std::vector<Texel> _texels;  // those with radiance > 0

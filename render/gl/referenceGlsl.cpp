@@ -66,6 +66,14 @@ vec3 hdRefRadiance(ShadeFrame f, vec3 l) {
       vec2 uv = clip.xy / clip.w * 0.5 + 0.5;
       if (all(greaterThanEqual(uv, vec2(0.0))) && all(lessThanEqual(uv, vec2(1.0)))) scene = textureLod(u_transmissionScene, uv, 0.0);
     }
+    // Through a volume the fast path reads the environment along the eye's ray to the exit
+    // point; the sampled lobe (about -v) is turned the same way, so both integrate one model.
+    vec3 q = hdSafeNormalize(f.p + f.volumeRay, -f.v);
+    float c = dot(-f.v, q);
+    if (dot(f.volumeRay, f.volumeRay) > 0.0 && c > -0.999) {
+      vec3 axis = cross(-f.v, q);
+      l = l * c + cross(axis, l) + axis * (dot(axis, l) / (1.0 + c));
+    }
     return scene.rgb + (1.0 - scene.a) * hdEnvRadiance(l);
   }
 #endif

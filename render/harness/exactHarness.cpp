@@ -67,6 +67,13 @@ nlohmann::json MaterialJson(const Material& m) {
                                                    {"anisotropyRotation", m.anisotropyRotation}};
   }
   if (m.transmission > 0.0) j["extensions"]["KHR_materials_transmission"] = {{"transmissionFactor", m.transmission}};
+  if (m.thickness > 0.0) {
+    j["extensions"]["KHR_materials_volume"] = {{"thicknessFactor", m.thickness}};
+    if (m.attenuationDistance > 0.0) {
+      j["extensions"]["KHR_materials_volume"]["attenuationDistance"] = m.attenuationDistance;
+      j["extensions"]["KHR_materials_volume"]["attenuationColor"] = {m.attenuationColor[0], m.attenuationColor[1], m.attenuationColor[2]};
+    }
+  }
   return j;
 }
 
@@ -85,6 +92,7 @@ scenegen::GltfWriter SphereScene(const Material& m, double distance, double yfov
   if (m.iridescence > 0.0) used.push_back("KHR_materials_iridescence");
   if (m.anisotropyStrength > 0.0) used.push_back("KHR_materials_anisotropy");
   if (m.transmission > 0.0) used.push_back("KHR_materials_transmission");
+  if (m.thickness > 0.0) used.push_back("KHR_materials_volume");
   if (!used.empty()) w.Json()["extensionsUsed"] = used;
   return w;
 }
@@ -257,6 +265,18 @@ std::vector<Material> HarnessMaterials() {
   Material frosted = make("frosted tinted glass", {0.9, 0.5, 0.3}, 0.0, 0.5);
   frosted.transmission = 0.6;
   m.push_back(frosted);
+  // KHR_materials_volume: solid smooth glass spheres (the exact answer traced through the
+  // sphere), clear and attenuated toward blue; the fast path is given the sphere's mean chord,
+  // 4/3, as the thickness.
+  Material solid = make("solid glass", {1.0, 1.0, 1.0}, 0.0, 0.0);
+  solid.transmission = 1.0;
+  solid.thickness = 4.0 / 3.0;
+  m.push_back(solid);
+  Material blueSolid = solid;
+  blueSolid.name = "solid blue glass r0.00";
+  blueSolid.attenuationColor = {0.4, 0.7, 0.95};
+  blueSolid.attenuationDistance = 1.0;
+  m.push_back(blueSolid);
   return m;
 }
 
