@@ -251,3 +251,33 @@ TEST(ExactIbl, TransmissionMatchesTheExactIntegral) {
                                    {Find("thin glass r0.00"), Find("thin glass r0.20"), Find("frosted tinted glass r0.50")},
                                    [](bool real, bool) { return real ? Bounds{0.03, 3.5} : Bounds{0.003, 0.3}; });
 }
+
+// KHR_materials_volume: the fast path and the reference mode integrate one screen-space model
+// (the light read along the eye's ray to the exit point of the refracted path), so on solid
+// glass spheres they agree in the mean — where both stand far from the sphere traced exactly
+// (docs/rendering.md#transmission: 40-52/255 under the HDRIs). In the white furnace the clear
+// ball keeps its energy in all three.
+TEST(ExactIbl, VolumeFastPathAndReferenceModeIntegrateOneModel) {
+  static harness::ExactHarness h;
+  harness::HarnessOptions o;
+  o.size = 64;
+  o.stride = 3;
+  o.referenceSamples = 128;
+  o.registry = &test::BuildRegistry();
+  auto ok = h.Init(o);
+  ASSERT_TRUE(ok) << ok.error().ToString();
+  std::vector<harness::HarnessEnvironment> envs;
+  ASSERT_NO_FATAL_FAILURE(FurnaceVeniceAndRoyal(envs));
+  for (const auto& env : envs) {
+    auto rows = h.Run(env, {Find("solid glass r0.00"), Find("solid blue glass r0.00")});
+    ASSERT_TRUE(rows) << rows.error().ToString();
+    for (const auto& r : *rows) {
+      ASSERT_TRUE(r.hasReference);
+      const double ratio = r.fast.meanRatio / r.reference.meanRatio;
+      std::printf("volume: %s / %s: fast %.4f, reference %.4f of exact (MAD %.2f, %.2f/255); fast / reference %.4f\n", r.environment.c_str(),
+                  r.material.c_str(), r.fast.meanRatio, r.reference.meanRatio, r.fast.madCompat, r.reference.madCompat, ratio);
+      EXPECT_NEAR(ratio, 1.0, 0.03) << r.environment << " / " << r.material;
+      if (!env.real && r.material == "solid glass r0.00") EXPECT_NEAR(r.fast.meanRatio, 1.0, 0.003);
+    }
+  }
+}
