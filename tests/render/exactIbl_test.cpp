@@ -277,7 +277,9 @@ TEST(ExactIbl, VolumeFastPathAndReferenceModeIntegrateOneModel) {
       std::printf("volume: %s / %s: fast %.4f, reference %.4f of exact (MAD %.2f, %.2f/255); fast / reference %.4f\n", r.environment.c_str(),
                   r.material.c_str(), r.fast.meanRatio, r.reference.meanRatio, r.fast.madCompat, r.reference.madCompat, ratio);
       EXPECT_NEAR(ratio, 1.0, 0.03) << r.environment << " / " << r.material;
-      if (!env.real && r.material == "solid glass r0.00") EXPECT_NEAR(r.fast.meanRatio, 1.0, 0.003);
+      if (!env.real && r.material == "solid glass r0.00") {
+        EXPECT_NEAR(r.fast.meanRatio, 1.0, 0.003);
+      }
     }
   }
 }
