@@ -74,6 +74,21 @@ double DielectricDiffuseWeight(const Material& m, double VdotH) {
   return 1.0 - maxF;
 }
 
+// A material's inputs of the BRDF and BTDF (the directions' cosines are the caller's).
+void SetMaterialInputs(const Material& m, reference::BrdfInputs& in) {
+  in.baseColor = m.baseColor;
+  in.metallic = m.metallic;
+  in.roughness = m.roughness;
+  in.ior = m.ior;
+  in.specularWeight = m.specularWeight;
+  in.specularColor = m.specularColor;
+  in.iridescence = m.iridescence;
+  in.iridescenceIor = m.iridescenceIor;
+  in.iridescenceThickness = m.iridescenceThickness;
+  in.anisotropy = m.anisotropyStrength;
+  in.transmission = m.transmission;
+}
+
 // KHR_materials_transmission (thin-walled): f_t (brdfReference.h Btdf) |N.L| for light from l
 // below the surface, added to sum[k] times `energy` (no sheen scaling: 1 - m E(N.V) would
 // apply; HarnessMaterials has no transmissive sheen).
@@ -91,16 +106,7 @@ void AccumulateTransmitted(const std::vector<Material>& materials, const glm::dv
   for (std::size_t k = 0; k < materials.size(); ++k) {
     const Material& m = materials[k];
     if (m.transmission <= 0.0 || m.roughness <= 0.0) continue;  // a mirror's delta lobe: the caller's
-    in.baseColor = m.baseColor;
-    in.metallic = m.metallic;
-    in.roughness = m.roughness;
-    in.ior = m.ior;
-    in.specularWeight = m.specularWeight;
-    in.specularColor = m.specularColor;
-    in.iridescence = m.iridescence;
-    in.iridescenceIor = m.iridescenceIor;
-    in.iridescenceThickness = m.iridescenceThickness;
-    in.transmission = m.transmission;
+    SetMaterialInputs(m, in);
     const std::array<double, 3> f = reference::Btdf(in);
     for (int c = 0; c < 3; ++c) sum[k][c] += f[c] * -NdotL * energy[c];
   }
@@ -132,17 +138,7 @@ void Accumulate(const std::vector<Material>& materials, const std::vector<std::s
       const double lobe = reference::SheenBrdf(NdotL, in.NdotV, in.NdotH, m.sheenRoughness);
       for (int c = 0; c < 3; ++c) sheen[c] = m.sheenColor[c] * lobe;
     }
-    in.baseColor = m.baseColor;
-    in.metallic = m.metallic;
-    in.roughness = m.roughness;
-    in.ior = m.ior;
-    in.specularWeight = m.specularWeight;
-    in.specularColor = m.specularColor;
-    in.iridescence = m.iridescence;
-    in.iridescenceIor = m.iridescenceIor;
-    in.iridescenceThickness = m.iridescenceThickness;
-    in.anisotropy = m.anisotropyStrength;
-    in.transmission = m.transmission;
+    SetMaterialInputs(m, in);
     if (m.anisotropyStrength > 0.0) {
       // The direction at the rotation from the tangent toward the bitangent n x t.
       const glm::dvec3 b = glm::cross(n, tangent);

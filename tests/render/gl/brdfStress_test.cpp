@@ -374,6 +374,36 @@ struct StressTally {
     }
   }
 };
+// Evaluates `body` (GLSL statements that read case i's texels as `t[0]`..`t[texels - 1]` and
+// write o_color) for every case of `cases` (`texels` RGBA32F texels a case, 256 cases a row,
+// padded) with LightingGlsl and `defines`; `pixels` gets one RGBA result a case.
+::testing::AssertionResult EvaluateCases(const std::string& defines, const std::string& body, int texels, std::vector<float>& cases,
+                                         std::vector<float>& pixels) {
+  const std::size_t count = cases.size() / std::size_t(4 * texels);
+  const int width = 256, height = int((count + width - 1) / width);
+  cases.resize(std::size_t(width) * height * 4 * texels, 0.0f);
+  GLuint data = 0;
+  glGenTextures(1, &data);
+  glBindTexture(GL_TEXTURE_2D, data);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, texels * width, height, 0, GL_RGBA, GL_FLOAT, cases.data());
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  std::string fs = "#version 410 core\n#define HD_MAX_LIGHTS 8\n" + defines + LightingGlsl();
+  fs += "uniform sampler2D u_cases;\nuniform int u_width;\nuniform int u_count;\nlayout(location = 0) out vec4 o_color;\n"
+        "void main() {\n  int i = int(gl_FragCoord.y) * u_width + int(gl_FragCoord.x);\n"
+        "  if (i >= u_count) { o_color = vec4(0.0); return; }\n  vec4 t[" + std::to_string(texels) + "];\n"
+        "  for (int k = 0; k < " + std::to_string(texels) + "; ++k) t[k] = texelFetch(u_cases, ivec2(" + std::to_string(texels) +
+        " * int(gl_FragCoord.x) + k, int(gl_FragCoord.y)), 0);\n" + body + "}\n";
+  auto result = EvaluateFullScreen(fs, width, height, pixels, [&](GLuint program) {
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, data);
+    glUniform1i(glGetUniformLocation(program, "u_cases"), 0);
+    glUniform1i(glGetUniformLocation(program, "u_width"), width);
+    glUniform1i(glGetUniformLocation(program, "u_count"), int(count));
+  });
+  glDeleteTextures(1, &data);
+  return result;
+}
 }  // namespace
 
 TEST(BrdfStress, IridescenceFilmMatchesDoubleReference) {
@@ -570,41 +600,12 @@ TEST(BrdfStress, AnisotropicLobeMatchesDoubleReference) {
   }
   const std::size_t count = cases.size() / 12;
   ASSERT_GT(count, 5000u);
-  // 256 cases (768 texels) a row, well inside any texture size limit.
-  const int width = 256, height = int((count + width - 1) / width);
-  cases.resize(std::size_t(width) * height * 12, 0.0f);
-  GLuint data = 0;
-  glGenTextures(1, &data);
-  glBindTexture(GL_TEXTURE_2D, data);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, 3 * width, height, 0, GL_RGBA, GL_FLOAT, cases.data());
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  std::string fs = "#version 410 core\n#define HD_MAX_LIGHTS 8\n#define HD_ANISOTROPY\n";
-  fs += LightingGlsl();
-  fs += R"GLSL(
-uniform sampler2D u_cases;
-uniform int u_width;
-uniform int u_count;
-layout(location = 0) out vec4 o_color;
-void main() {
-  int i = int(gl_FragCoord.y) * u_width + int(gl_FragCoord.x);
-  if (i >= u_count) { o_color = vec4(0.0); return; }
-  ivec2 p = ivec2(3 * int(gl_FragCoord.x), int(gl_FragCoord.y));
-  vec4 a = texelFetch(u_cases, p, 0), b = texelFetch(u_cases, p + ivec2(1, 0), 0), c = texelFetch(u_cases, p + ivec2(2, 0), 0);
-  float d = hdBrdfDAnisotropic(a.z, b.x, b.y, c.z, c.w);
-  float v = hdBrdfVAnisotropic(a.x, a.y, b.z, b.w, c.x, c.y, c.z, c.w);
-  o_color = vec4(min(d * v, HD_BIG), 0.0, 0.0, 1.0);
-}
-)GLSL";
   std::vector<float> pixels;
-  ASSERT_TRUE(EvaluateFullScreen(fs, width, height, pixels, [&](GLuint program) {
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, data);
-    glUniform1i(glGetUniformLocation(program, "u_cases"), 0);
-    glUniform1i(glGetUniformLocation(program, "u_width"), width);
-    glUniform1i(glGetUniformLocation(program, "u_count"), int(count));
-  }));
-  glDeleteTextures(1, &data);
+  ASSERT_TRUE(EvaluateCases("#define HD_ANISOTROPY\n", R"GLSL(
+  float d = hdBrdfDAnisotropic(t[0].z, t[1].x, t[1].y, t[2].z, t[2].w);
+  float v = hdBrdfVAnisotropic(t[0].x, t[0].y, t[1].z, t[1].w, t[2].x, t[2].y, t[2].z, t[2].w);
+  o_color = vec4(min(d * v, HD_BIG), 0.0, 0.0, 1.0);
+)GLSL", 3, cases, pixels));
   auto ref = [](const float* x) {
     return reference::DistributionGgxAnisotropic(x[2], x[4], x[5], x[10], x[11]) *
            reference::VisibilitySmithGgxAnisotropic(x[0], x[1], x[6], x[7], x[8], x[9], x[10], x[11]);
@@ -670,38 +671,10 @@ TEST(BrdfStress, TransmissionBtdfMatchesDoubleReference) {
   }
   const std::size_t count = cases.size() / 8;
   ASSERT_GT(count, 20000u);
-  const int width = 256, height = int((count + width - 1) / width);
-  cases.resize(std::size_t(width) * height * 8, 0.0f);
-  GLuint data = 0;
-  glGenTextures(1, &data);
-  glBindTexture(GL_TEXTURE_2D, data);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, 2 * width, height, 0, GL_RGBA, GL_FLOAT, cases.data());
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  std::string fs = "#version 410 core\n#define HD_MAX_LIGHTS 8\n";
-  fs += LightingGlsl();
-  fs += R"GLSL(
-uniform sampler2D u_cases;
-uniform int u_width;
-uniform int u_count;
-layout(location = 0) out vec4 o_color;
-void main() {
-  int i = int(gl_FragCoord.y) * u_width + int(gl_FragCoord.x);
-  if (i >= u_count) { o_color = vec4(0.0); return; }
-  ivec2 p = ivec2(2 * int(gl_FragCoord.x), int(gl_FragCoord.y));
-  vec4 a = texelFetch(u_cases, p, 0), b = texelFetch(u_cases, p + ivec2(1, 0), 0);
-  o_color = vec4(hdBtdf(a.x, a.y, a.z, a.w, vec3(0.9, 0.5, 0.1), b.y, b.x, b.z, 1.0, vec3(1.0), vec3(0.0), b.w), 1.0);
-}
-)GLSL";
   std::vector<float> pixels;
-  ASSERT_TRUE(EvaluateFullScreen(fs, width, height, pixels, [&](GLuint program) {
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, data);
-    glUniform1i(glGetUniformLocation(program, "u_cases"), 0);
-    glUniform1i(glGetUniformLocation(program, "u_width"), width);
-    glUniform1i(glGetUniformLocation(program, "u_count"), int(count));
-  }));
-  glDeleteTextures(1, &data);
+  ASSERT_TRUE(EvaluateCases("", R"GLSL(
+  o_color = vec4(hdBtdf(t[0].x, t[0].y, t[0].z, t[0].w, vec3(0.9, 0.5, 0.1), t[1].y, t[1].x, t[1].z, 1.0, vec3(1.0), vec3(0.0), t[1].w), 1.0);
+)GLSL", 2, cases, pixels));
   auto ref = [](const float* x) {
     reference::BrdfInputs in;
     in.NdotL = x[0];
