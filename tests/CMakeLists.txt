@@ -17,7 +17,7 @@ add_executable(hdgltf_unit_tests
   schema/nodeRegistry_test.cpp schema/changeTracker_test.cpp schema/renderIndex_test.cpp schema/engine_test.cpp
   schema/pluginRegistry_test.cpp schema/imageCache_test.cpp cli/manifest_test.cpp
   plugin/gltf/accessorReader_test.cpp plugin/gltf/gltfSceneDelegate_test.cpp plugin/gltf/lenientLoad_test.cpp plugin/gltf/validator_test.cpp plugin/gltf/validatorCorpus_test.cpp plugin/gltf/splitLoad_test.cpp plugin/gltf/coverage_test.cpp plugin/oiio/oiioImageCodec_test.cpp
-  render/gl/shaderGen_test.cpp render/gl/ibl_test.cpp render/gl/exactIntegral_test.cpp render/gl/sheen_test.cpp render/gl/textureLevels_test.cpp render/color/colorConfig_test.cpp render/osd/subdivision_test.cpp)
+  render/gl/shaderGen_test.cpp render/gl/ibl_test.cpp render/gl/exactIntegral_test.cpp render/gl/sheen_test.cpp render/gl/textureLevels_test.cpp render/gl/traceMesh_test.cpp render/color/colorConfig_test.cpp render/osd/subdivision_test.cpp)
 target_link_libraries(hdgltf_unit_tests PRIVATE hdgltf::schema hdgltf_batch hdgltf_gltf_core hdgltf_gl_core hdgltf_shadergen hdgltf_color hdgltf_osd_core hdgltf_scenegen
   TinyGLTF::TinyGLTF PkgConfig::OIIO draco::draco meshoptimizer::meshoptimizer GTest::gtest_main hdgltf_warnings)
 target_compile_definitions(hdgltf_unit_tests PRIVATE

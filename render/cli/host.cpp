@@ -42,6 +42,7 @@ void ApplyRenderSettings(RenderDelegate& renderer, const RenderOptions& options)
   renderer.SetRenderSetting(settings.brdfLutSize, options.brdfLutSize);
   renderer.SetRenderSetting(settings.referenceSamples, options.referenceSamples);
   renderer.SetRenderSetting(settings.referenceNoiseTarget, options.referenceNoiseTarget);
+  renderer.SetRenderSetting(Token("referenceTracesVolumes"), options.referenceTracesVolumes);
   renderer.SetRenderSetting(settings.iblMultiScatter, options.iblMultiScatter);
   renderer.SetRenderSetting(settings.skipUnsampledTextureLevels, !options.allTextureLevels);
   renderer.SetRenderSetting(settings.clearColor, options.background);

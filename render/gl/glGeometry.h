@@ -35,6 +35,11 @@ struct GlGeometry {
   GLsizei indexCount = 0;
   PrimitiveKind kind = PrimitiveKind::Triangles;
   std::uint32_t bits = 0;
+  // The reference mode's ray-tracing copy of the triangles (traceMesh.h), made on the first
+  // traced draw of a volume (glVolumeTrace.cpp): two buffer textures, nodes and triangles.
+  BufferHandle traceNodes, traceTriangles;
+  TextureHandle traceNodeTexture, traceTriangleTexture;
+  int traceNodeCount = -1;  // -1: not built; 0: nothing to trace
   // The identity (and owners of the source arrays, so their addresses stay unique).
   ValueArray<glm::vec3> srcPoints, srcNormals;
   ValueArray<glm::vec4> srcTangents, srcColor0;

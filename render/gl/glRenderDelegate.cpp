@@ -105,6 +105,7 @@ std::vector<RenderSettingDescriptor> GlRenderDelegate::GetRenderSettingDescripto
           {"Specular environment samples per shaded point, the lobe for the true view (0: the split sum)", Token("environmentSpecularSamples"), kDefaultSpecularSamples},
           {"Split-sum BRDF table size", t.brdfLutSize, 64},
           {"Reference mode: Monte Carlo samples per pixel (0: the fast path)", t.referenceSamples, 0},
+          {"Reference mode: trace the light through a KHR_materials_volume draw's own mesh (false: the fast path's screen-space model)", Token("referenceTracesVolumes"), true},
           {"Reference mode: stop once the estimated noise, relative to the mean luminance, is at most this (0: take every sample)", t.referenceNoiseTarget, 0.0f},
           {"Environment light with the Khronos Sample Renderer's multiple-scattering compensation", t.iblMultiScatter, false},
           {"Upload textures only from the finest mip level the view can sample (the image is unchanged)", t.skipUnsampledTextureLevels, true},
@@ -115,6 +116,7 @@ std::vector<RenderSettingDescriptor> GlRenderDelegate::GetRenderSettingDescripto
 }
 
 bool GlRenderDelegate::BatchesDraws() const { return ValueGetOr(GetRenderSetting(Token("drawBatching"), true), true); }
+bool GlRenderDelegate::ReferenceTracesVolumes() const { return ValueGetOr(GetRenderSetting(Token("referenceTracesVolumes"), true), true); }
 bool GlRenderDelegate::CullsToFrustum() const { return ValueGetOr(GetRenderSetting(Token("frustumCulling"), true), true); }
 bool GlRenderDelegate::RedrawsIncrementally() const { return ValueGetOr(GetRenderSetting(Token("incrementalRedraw"), true), true); }
 
@@ -144,6 +146,7 @@ std::map<std::string, Value> GlRenderDelegate::GetRenderStats() const {
           {"environmentBuilds", EnvironmentBuilds()},
           {"sheenTableUploads", _sheenTableUploads},
           {"transmissionCaptures", double(_transmissionCaptures)},
+          {"volumeTraceBuilds", double(_volumeTraceBuilds)},
           {"environmentMs", _environment ? _environment->GetLastPrepareMs() : 0.0},
           {"environmentsCached", int(_environments.size())},
           {"environmentEvictions", int(_environmentEvictions)},

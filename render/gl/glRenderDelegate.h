@@ -238,6 +238,14 @@ class GlRenderDelegate : public RenderDelegate {
   int TransmissionUnit() const { return std::max(0, _environmentUnit - 3); }
   /// A pass captured the opaque scene behind transmissive draws (render stat transmissionCaptures).
   void CountTransmissionCapture() { ++_transmissionCaptures; }
+  /// The texture units of the reference mode's traced volume meshes (glVolumeTrace.cpp): the
+  /// two below the capture's, nodes then triangles.
+  int TraceNodeUnit() const { return std::max(0, _environmentUnit - 4); }
+  int TraceTriangleUnit() const { return std::max(0, _environmentUnit - 5); }
+  /// A geometry's triangles were put in a hierarchy for tracing (render stat volumeTraceBuilds).
+  void CountVolumeTraceBuild() { ++_volumeTraceBuilds; }
+  /// Render setting referenceTracesVolumes (default true).
+  bool ReferenceTracesVolumes() const;
   int MaxTextureSize() const { return _maxTextureSize; }
   /// Sets the environment uniforms (samplers, rotation, intensity, mip count) of `p`, as the
   /// last PrepareEnvironment resolved them.
@@ -364,6 +372,7 @@ class GlRenderDelegate : public RenderDelegate {
   std::uint64_t _geometriesShared = 0, _instancesDrawn = 0, _instancesCulled = 0, _batchesBuilt = 0, _batchBuilds = 0, _instancesUpdated = 0;
   std::uint64_t _redrawnPixels = 0, _incrementalFrames = 0, _frameStamps = 0;
   std::uint64_t _transmissionCaptures = 0;
+  std::uint64_t _volumeTraceBuilds = 0;
   std::uint64_t _programsCompiled = 0, _texturesUploaded = 0, _textureBytesUploaded = 0, _textureLevelsSkipped = 0, _texturesPacked = 0, _meshesUploaded = 0, _drawCalls = 0, _textureBinds = 0;
 };
 

@@ -334,6 +334,7 @@ void GlRenderPass::DrawScene(const RenderPassState& state, Phase phase) {
   // Blend draws sorted back to front (most negative view z first); ties keep path order.
   const glm::dmat4 viewProjection = state.projectionMatrix * state.viewMatrix;
   const bool cull = _delegate.CullsToFrustum();
+  const bool reference = _delegate.ReferenceSamples() > 0;
   for (Draw& d : _blended) {
     const glm::dvec3 center = d.mesh->_extent.IsEmpty() ? glm::dvec3(0.0) : (d.mesh->_extent.min + d.mesh->_extent.max) * 0.5;
     d.depth = (state.viewMatrix * *d.transform * glm::dvec4(center, 1.0)).z;
@@ -418,6 +419,7 @@ void GlRenderPass::DrawScene(const RenderPassState& state, Phase phase) {
     GlProgram* program = _delegate.ProgramFor(*d.material, *d.mesh);
     if (!program || !program->program) return;
     bindMaterial(program, *d.material);
+    if (reference && d.material->_compiled.usesTransmission) BindVolumeTrace(d, *program, state.cameraPosition);
     const GLenum mode = bindGeometry(*d.mesh, d.leftHanded);
     // The instance record as constant attributes (the same values a batch's buffer holds).
     const InstanceRecord r = MakeInstanceRecord(*d.transform, _cells.Origin(d.cell), d.mesh->_primId, d.cell);

@@ -58,6 +58,11 @@ class GlRenderPass : public RenderPass {
   /// its mip chain, then restores the bound framebuffer (glTransmission.cpp). Counted (render
   /// stat transmissionCaptures).
   void CaptureTransmissionScene(const RenderPassState& state);
+  /// Reference mode, a transmissive draw: for a volume (CompiledNetwork::usesVolume), binds its
+  /// mesh's trace buffers (built on first use, render stat volumeTraceBuilds) and the
+  /// camera-relative world -> object matrix; otherwise marks the draw untraced
+  /// (glVolumeTrace.cpp). `eye`: the camera position the frame is relative to.
+  void BindVolumeTrace(const Draw& d, GlProgram& program, const glm::dvec3& eye);
   void DrawBackground(const glm::mat4& invViewRotProj, const glm::vec4& clear);
   /// Reference mode: `totalSamples` Monte Carlo samples per pixel into the color AOV.
   void RenderReference(const RenderPassState& state, int totalSamples, const std::function<void()>& clear);

@@ -705,7 +705,7 @@ vec3 hdShade(SurfaceInputs s, vec3 p) {
 
 const char* LightingGlsl() {
   static const std::string kAll =
-      std::string(kBrdfGlsl) + EnvironmentSamplingGlsl() + TransmissionGlsl() + kFrameGlsl + ReferenceModeGlsl() + kShadeGlsl;
+      std::string(kBrdfGlsl) + EnvironmentSamplingGlsl() + TransmissionGlsl() + kFrameGlsl + ReferenceModeGlsl() + VolumeTraceGlsl() + kShadeGlsl;
   return kAll.c_str();
 }
 

@@ -19,6 +19,11 @@ uniform float u_envPdfScale;         // 0: black environment, no environment sam
 uniform int u_refSamples;
 uniform int u_refFrame;
 const float HD_REF_MIN_ROUGHNESS = 0.03;
+#ifdef HD_TRANSMISSION
+// A volume's draw traced through its mesh (volumeTraceGlsl.cpp, after this part).
+bool hdTracesVolume(ShadeFrame f);
+vec3 hdTracedVolumeRadiance(SurfaceInputs s, ShadeFrame f, vec3 l, inout uint state);
+#endif
 uint hdHashU(uint x) {
   x ^= x >> 16; x *= 0x7feb352du; x ^= x >> 15; x *= 0x846ca68bu; x ^= x >> 16;
   return x;
@@ -56,10 +61,12 @@ float hdEnvPdf(vec3 l) {
 vec3 hdEnvRadiance(vec3 l) { return u_envIntensity * textureLod(u_envEquirect, hdEquirectUv(u_envRotation * l), 0.0).rgb; }
 // The radiance a direction brings: below a transmissive surface, the captured opaque scene at
 // the pixel the light leaves the medium from (unfiltered: the samples spread the lobe over
-// the environment, not over the scene behind) over the environment where it holds nothing.
-vec3 hdRefRadiance(ShadeFrame f, vec3 l) {
+// the environment, not over the scene behind) over the environment where it holds nothing;
+// below a volume whose mesh is traced, the light traced through it.
+vec3 hdRefRadiance(SurfaceInputs s, ShadeFrame f, vec3 l, inout uint state) {
 #ifdef HD_TRANSMISSION
   if (f.transmission > 0.0 && dot(f.n, l) < 0.0) {
+    if (hdTracesVolume(f)) return hdTracedVolumeRadiance(s, f, l, state);
     vec4 clip = u_viewRotationProjection * vec4(f.p + f.volumeRay, 1.0);
     vec4 scene = vec4(0.0);
     if (clip.w > 0.0) {
@@ -103,6 +110,10 @@ vec3 hdReferenceEnvironment(SurfaceInputs s, ShadeFrame f) {
     f.v = normalize(f.v + f.n * (1e-4 - nv));
     f.NdotV = clamp(dot(f.n, f.v), 0.0, 1.0);
   }
+#ifdef HD_TRANSMISSION
+  // A traced volume attenuates along its chords, not by the screen-space model's path.
+  if (hdTracesVolume(f)) f.attenuation = vec3(1.0);
+#endif
   float a = max(f.roughness, HD_REF_MIN_ROUGHNESS); a *= a;
   // An anisotropic lobe is sampled as the isotropic one of its wider alpha (unbiased: the
   // density below is that strategy's own).
@@ -158,7 +169,11 @@ vec3 hdReferenceEnvironment(SurfaceInputs s, ShadeFrame f) {
                       (pTrans > 0.0 ? pTrans * hdVndfPdf(f.n, f.v, l - 2.0 * dot(f.n, l) * f.n, at) : 0.0);
       float pdf = hdEnvPdf(l) + pdfBrdf;
       if (!(pdf > 0.0)) continue;
-      vec3 c = hdSurfaceResponse(s, f, l, HD_REF_MIN_ROUGHNESS, 0.0) * hdRefRadiance(f, l) / pdf;
+      vec3 response = hdSurfaceResponse(s, f, l, HD_REF_MIN_ROUGHNESS, 0.0);
+      // A direction the surface does not answer brings nothing: no radiance read (below an
+      // opaque surface, or far outside a narrow lobe: under 1e-9 of its density).
+      if (!(hdMax3(response) >= 1e-9 * pdf)) continue;
+      vec3 c = response * hdRefRadiance(s, f, l, state) / pdf;
       if (all(lessThan(abs(c), vec3(HD_BIG)))) sum += c;
     }
   }

@@ -486,6 +486,8 @@ class Emitter {
       _sig << " " << k << ".transmission=" << transmissive;
       if (transmissive) {
         _out.usesTransmission = true;
+        const Value* thickness = Param(n, in.thickness);
+        _out.usesVolume = _out.usesVolume || n.inputConnections.count(in.thickness) || (thickness && ValueGetOr(*thickness, 0.0f) > 0.0f);
         c << "  s.transmission = " << In(k, n, def, in.transmission) << ";\n";
         c << "  s.thickness = " << In(k, n, def, in.thickness) << ";\n";
         c << "  s.attenuationColor = " << In(k, n, def, in.attenuation_color) << ";\n";

@@ -64,6 +64,8 @@ struct CompiledNetwork {
   /// transmission (KHR_materials_transmission, _volume, _dispersion): HD_TRANSMISSION, and the
   /// render pass's capture of the opaque scene behind it (glTransmission.cpp)
   bool usesTransmission = false;
+  /// with a thickness (KHR_materials_volume): the reference mode traces its draws' meshes (traceMesh.h)
+  bool usesVolume = false;
   bool usesColor0 = false;             ///< COLOR_0 is read (gltf_pbr always multiplies it)
   int alphaMode = 0;                   ///< 0 OPAQUE, 1 MASK, 2 BLEND
   bool unlit = false;

@@ -378,6 +378,7 @@ Expected<std::vector<CaseResult>> ExactHarness::Run(const HarnessEnvironment& en
       if (auto ok = host.CreateRenderer(); !ok) return ok.error();
       cli::RenderOptions o = ro;
       if (pass == 1) o.referenceSamples = s.options.referenceSamples;
+      o.referenceTracesVolumes = s.options.referenceTracesVolumes;
       const auto t0 = std::chrono::steady_clock::now();
       auto frame = host.Render(o);
       if (!frame) return frame.error();

@@ -75,6 +75,7 @@ struct HarnessOptions {
   int stride = 4;
   double minNdotV = 0.3;
   int referenceSamples = 0;  ///< > 0: also render the reference mode at this many samples
+  bool referenceTracesVolumes = true;  ///< false: the reference reads volumes through the fast path's screen-space model
   int cubeSize = 128, samples = 64;  ///< the fast path's environment knobs
   int specularSamples = 32;          ///< its per-pixel specular samples (0: the split sum)
   int msaa = 1;                      ///< samples per pixel, shaded per sample (`hdgltf render` uses 4)

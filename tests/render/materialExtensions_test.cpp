@@ -375,6 +375,28 @@ TEST(Material, TransmissionPassRunsOnlyWhenADrawTransmits) {
   EXPECT_EQ(msaa.transmissionCaptures, 1.0);
 }
 
+// The reference mode traces a volume through its mesh (volumeTraceGlsl.cpp): the hierarchy is
+// built for a volume's draw in the reference mode only, and the traced image departs from the
+// screen-space model's (the fast path's, and the reference's with tracing off): a glass ball
+// in the default sky over ground turns the sky over, which no screen-space shift does.
+TEST(Material, ReferenceModeTracesOnlyVolumes) {
+  Scene solid;
+  solid.material = Glass(Clear(), Volume({{"thicknessFactor", 1.6}}));
+  solid.mesh = sg::MakeUvSphere(64, 32, 0.8f);
+  solid.light = false;
+  Scene thin = solid;
+  thin.material = Glass(Clear());
+  const Image fast = Render(solid), thinReference = Render(thin, 1, 16);
+  EXPECT_EQ(fast.volumeTraceBuilds, 0.0);
+  EXPECT_EQ(thinReference.volumeTraceBuilds, 0.0);
+  const Image traced = Render(solid, 1, 16), screenSpace = Render(solid, 1, 16, false);
+  EXPECT_EQ(traced.volumeTraceBuilds, 1.0);
+  EXPECT_EQ(screenSpace.volumeTraceBuilds, 0.0);
+  const double modelDiff = MeanDiff(traced, screenSpace), sameModel = MeanDiff(fast, screenSpace);
+  std::printf("volume: traced vs screen-space reference %.3e, fast vs screen-space reference %.3e\n", modelDiff, sameModel);
+  EXPECT_GT(modelDiff, 2.0 * sameModel);
+}
+
 // hdgltf_scenegen extensions (docs/materials.md's sheet): one sphere per material extension
 // loads without a warning, compiles each extension's feature only where its sphere uses it,
 // takes the transmission capture once, and renders every sphere apart from the backdrop.

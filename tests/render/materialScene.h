@@ -118,13 +118,16 @@ struct Image {
   std::string errors;
   int sheenTableUploads = 0;  // render stat: the sheen albedo table computed and uploaded
   double transmissionCaptures = 0;  // render stat: captures of the opaque scene behind transmissive draws
+  double volumeTraceBuilds = 0;     // render stat: meshes put in a hierarchy for the reference's volume tracing
   glm::vec4 At(int x, int y) const {
     const std::size_t i = (std::size_t(y) * kSize + x) * 4;
     return {rgba[i], rgba[i + 1], rgba[i + 2], rgba[i + 3]};
   }
 };
 
-inline Image Render(const Scene& s, int msaa = 1) {
+// `reference` > 0: the reference mode at that many samples per pixel; `traceVolumes` its
+// render setting referenceTracesVolumes.
+inline Image Render(const Scene& s, int msaa = 1, int reference = 0, bool traceVolumes = true) {
   Image out;
   cli::Host host(BuildRegistry());
   auto ok = host.Open(FromWriter(Build(s), "material"), {});
@@ -137,6 +140,8 @@ inline Image Render(const Scene& s, int msaa = 1) {
   cli::RenderOptions o;
   o.width = o.height = kSize;
   o.msaa = msaa;
+  o.referenceSamples = reference;
+  o.referenceTracesVolumes = traceVolumes;
   o.camera = "0";
   o.displayColor = false;
   auto frame = host.Render(o);
@@ -146,6 +151,7 @@ inline Image Render(const Scene& s, int msaa = 1) {
   out.errors = ValueGetOr(host.GetRenderDelegate()->GetRenderStats()["errors"], std::string());
   out.sheenTableUploads = ValueGetOr(host.GetRenderDelegate()->GetRenderStats()["sheenTableUploads"], -1);
   out.transmissionCaptures = ValueGetOr(host.GetRenderDelegate()->GetRenderStats()["transmissionCaptures"], -1.0);
+  out.volumeTraceBuilds = ValueGetOr(host.GetRenderDelegate()->GetRenderStats()["volumeTraceBuilds"], -1.0);
   EXPECT_EQ(out.errors, "");
   for (const Diagnostic& d : host.GetSceneDelegate()->GetDiagnostics()) ADD_FAILURE() << d.ToString();
   return out;

@@ -246,6 +246,8 @@ TEST(ShaderGen, EveryFeatureKeyValidatesWithGlslang) {
     EXPECT_EQ(c.usesTransmission, transmission);
     EXPECT_EQ(GenerateShaders(c, {}).fragment.find("#define HD_TRANSMISSION") != std::string::npos, transmission);
     EXPECT_EQ(GenerateShaders(c, {}).vertex.find("v_modelScale") != std::string::npos, transmission);
+    // Only the volume's draws are traced in the reference mode (glVolumeTrace.cpp).
+    EXPECT_EQ(c.usesVolume, &net == &nets[19]);
     if (sheen || film || aniso || transmission) {
       for (int variant = 0; variant < 2; ++variant) {
         PrimFeatures f;
