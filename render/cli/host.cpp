@@ -43,6 +43,7 @@ void ApplyRenderSettings(RenderDelegate& renderer, const RenderOptions& options)
   renderer.SetRenderSetting(settings.referenceSamples, options.referenceSamples);
   renderer.SetRenderSetting(settings.referenceNoiseTarget, options.referenceNoiseTarget);
   renderer.SetRenderSetting(Token("referenceTracesVolumes"), options.referenceTracesVolumes);
+  renderer.SetRenderSetting(Token("referencePixelJitter"), options.referencePixelJitter);
   renderer.SetRenderSetting(settings.iblMultiScatter, options.iblMultiScatter);
   renderer.SetRenderSetting(settings.skipUnsampledTextureLevels, !options.allTextureLevels);
   renderer.SetRenderSetting(settings.clearColor, options.background);

@@ -45,6 +45,7 @@ struct RenderOptions {
   int referenceSamples = 0;            ///< > 0: the brute-force reference mode
   float referenceNoiseTarget = 0.0f;   ///< > 0: stop the reference once its relative noise is this low
   bool referenceTracesVolumes = true;  ///< the reference traces volumes through their meshes (render setting referenceTracesVolumes)
+  bool referencePixelJitter = true;    ///< the reference's samples spread over each pixel (render setting referencePixelJitter)
   bool iblMultiScatter = false;        ///< the Khronos renderer's IBL energy compensation
   bool allTextureLevels = false;       ///< upload every mip level, also those the view cannot sample
   glm::vec4 background{0.0f};          ///< linear RGBA behind the asset; alpha 0: the environment

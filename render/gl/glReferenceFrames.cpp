@@ -56,10 +56,12 @@ void GlRenderPass::RenderReference(const RenderPassState& state, int totalSample
   // With a noise target the frames stop once it is met, checked every 8 frames from the 16th
   // (the samples asked for stay the maximum). Deterministic: the estimate is.
   const float target = ValueGetOr(_delegate.GetRenderSetting(RenderSettingsTokens().referenceNoiseTarget, 0.0f), 0.0f);
+  // Render setting referencePixelJitter off: every frame at the pixel centres.
+  const bool jitter = ValueGetOr(_delegate.GetRenderSetting(Token("referencePixelJitter"), true), true);
   glBindFramebuffer(GL_FRAMEBUFFER, _fbo.Get());
   for (int f = 0; f < frames; ++f) {
     RenderPassState jittered = state;
-    const double jx = halton(f + 1, 2) - 0.5, jy = halton(f + 1, 3) - 0.5;
+    const double jx = jitter ? halton(f + 1, 2) - 0.5 : 0.0, jy = jitter ? halton(f + 1, 3) - 0.5 : 0.0;
     jittered.projectionMatrix = glm::translate(glm::dmat4(1.0), glm::dvec3(2.0 * jx / _width, 2.0 * jy / _height, 0.0)) *
                                 state.projectionMatrix;
     _refFrame = f;

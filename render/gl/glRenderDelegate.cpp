@@ -106,6 +106,7 @@ std::vector<RenderSettingDescriptor> GlRenderDelegate::GetRenderSettingDescripto
           {"Split-sum BRDF table size", t.brdfLutSize, 64},
           {"Reference mode: Monte Carlo samples per pixel (0: the fast path)", t.referenceSamples, 0},
           {"Reference mode: trace the light through a KHR_materials_volume draw's own mesh (false: the fast path's screen-space model)", Token("referenceTracesVolumes"), true},
+          {"Reference mode: jitter the samples over each pixel (false: every sample at the pixel's centre, as the exact-integral harness compares)", Token("referencePixelJitter"), true},
           {"Reference mode: stop once the estimated noise, relative to the mean luminance, is at most this (0: take every sample)", t.referenceNoiseTarget, 0.0f},
           {"Environment light with the Khronos Sample Renderer's multiple-scattering compensation", t.iblMultiScatter, false},
           {"Upload textures only from the finest mip level the view can sample (the image is unchanged)", t.skipUnsampledTextureLevels, true},

@@ -360,6 +360,8 @@ struct ShadeFrame {
   vec3 volumeRay;              // KHR_materials_volume: the path through the medium (0: thin-walled)
   vec3 attenuation;            // Beer-Lambert along it
   float transLightWeight;      // the environment lights' share of the transmitted lobe (as the specular's)
+  bool transDelta;             // reference mode: the smooth transmitted lobe is taken as a delta, not sampled
+  bool specDelta;              // reference mode: the mirror's specular lobe likewise
 };
 ShadeFrame hdShadeFrame(SurfaceInputs s, vec3 p) {
   ShadeFrame f;
@@ -406,6 +408,8 @@ ShadeFrame hdShadeFrame(SurfaceInputs s, vec3 p) {
   }
 #endif
   f.transLightWeight = hdEnvPrefilteredWeight(f.transRough);
+  f.transDelta = false;
+  f.specDelta = false;
   return f;
 }
 // `minRoughness` keeps mirror lobes finite where the integrand is sampled (reference mode);
@@ -455,7 +459,7 @@ float hdDielectricBaseWeight(SurfaceInputs s, float VdotH) {
 // 1 - w max Fr(V.H) and the transmission, times |N.L| and the volume's attenuation.
 vec3 hdTransmissionLobe(SurfaceInputs s, ShadeFrame f, vec3 l, float minRoughness, float spread) {
   float NdotL = dot(f.n, l);
-  if (f.transmission <= 0.0 || NdotL >= 0.0) return vec3(0.0);
+  if (f.transmission <= 0.0 || NdotL >= 0.0 || f.transDelta) return vec3(0.0);
   vec3 lm = l - 2.0 * NdotL * f.n;
   vec3 h = hdSafeNormalize(lm + f.v, f.n);
   float VdotH = dot(f.v, h);
@@ -483,6 +487,8 @@ vec3 hdSurfaceResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float minRoughness
       c = hdBrdfLobes(spec, VdotH, s.baseColor, f.metallic, s.ior, s.specular, s.specularColor, hdIridescence(s)) * NdotL;
     } else
 #endif
+    if (f.specDelta) c = hdBrdfLobes(0.0, VdotH, s.baseColor, f.metallic, s.ior, s.specular, s.specularColor, hdIridescence(s)) * NdotL;
+    else
     c = hdBrdf(NdotL, f.NdotV, VdotH > 0.0 ? dot(f.n, h) : 0.0, VdotH, s.baseColor, f.metallic, hdSpreadRoughness(f.roughness, minRoughness, spread),
                s.ior, s.specular, s.specularColor, hdIridescence(s)) * NdotL;
     // Transmission takes its share of the dielectric's diffuse lobe (the base is

@@ -126,12 +126,43 @@ vec3 hdReferenceEnvironment(SurfaceInputs s, ShadeFrame f) {
   // The transmitted lobe (KHR_materials_transmission): visible normals of its own roughness,
   // the reflected direction mirrored through the surface.
   float at = max(f.transRough, HD_REF_MIN_ROUGHNESS); at *= at;
-  float pTrans = f.transmission > 0.0 ? 0.5 * f.transmission * (1.0 - f.metallic) * (1.0 - pCoat - pSheen) : 0.0;
-  float pDiffuse = (1.0 - pCoat - pSheen - pTrans) * 0.5 * (1.0 - f.metallic);
-  float pSpec = 1.0 - pCoat - pSheen - pDiffuse - pTrans;
   uint state = hdHashU(uint(gl_FragCoord.x) * 1973u + uint(gl_FragCoord.y) * 9277u + uint(u_refFrame) * 26699u);
-  vec3 sum = vec3(0.0);
+  // A mirror's specular lobe (roughness 0, isotropic) is a delta: taken in its one direction
+  // with its exact weight, the lobes' specular part at V.H = N.V (the GGX lobe's integral is 1
+  // as alpha goes to 0), and left out of the samples. (Widened to HD_REF_MIN_ROUGHNESS, a
+  // mirror read 3-10 % bright under a small sun.)
+  vec3 deltaWeight = vec3(0.0), delta = vec3(0.0);
+  if (f.roughness <= 0.0 && f.aniso <= 0.0) {
+    vec3 irid = hdIridescence(s);
+    vec3 w = hdBrdfLobes(1.0, f.NdotV, s.baseColor, f.metallic, s.ior, s.specular, s.specularColor, irid) -
+             hdBrdfLobes(0.0, f.NdotV, s.baseColor, f.metallic, s.ior, s.specular, s.specularColor, irid);
+    w *= hdSheenBaseScaling(f, f.NdotV) * (1.0 - f.coat);
+    delta += w * hdRefRadiance(s, f, reflect(-f.v, f.n), state) * float(u_refSamples);
+    f.specDelta = true;
+  }
+  // A smooth transmitted lobe likewise, in the direction -v (refracted into a volume): its
+  // weight the BTDF's integral as the roughness goes to 0, transmission (1 - w max Fd(N.V))
+  // times the base color, under the sheen's albedo scaling and the coat. (Widened, clear glass
+  // read -0.8 % in the white furnace, and noisily.)
+#ifdef HD_TRANSMISSION
+  if (f.transmission > 0.0 && f.transRough <= 0.0) {
+    float q = (s.ior - 1.0) / (s.ior + 1.0);
+    vec3 f0 = min(vec3(q * q) * s.specularColor, vec3(1.0));
+    float keep = 1.0 - hdMax3(hdDielectricFresnel(f.NdotV, f0, s.specular, hdIridescence(s)));
+    deltaWeight = f.transmission * (1.0 - f.metallic) * keep * s.baseColor * f.attenuation * hdSheenBaseScaling(f, -1.0) * (1.0 - f.coat);
+    // (Traced, each sample follows its own path through the medium; else one read is exact.)
+    if (!hdTracesVolume(f)) delta += deltaWeight * hdRefRadiance(s, f, -f.v, state) * float(u_refSamples);
+    f.transDelta = true;
+  }
+#endif
+  float pTrans = f.transmission > 0.0 && !f.transDelta ? 0.5 * f.transmission * (1.0 - f.metallic) * (1.0 - pCoat - pSheen) : 0.0;
+  float pDiffuse = (1.0 - pCoat - pSheen - pTrans) * (f.specDelta ? 1.0 : 0.5 * (1.0 - f.metallic));
+  float pSpec = 1.0 - pCoat - pSheen - pDiffuse - pTrans;
+  vec3 sum = delta;
   for (int i = 0; i < u_refSamples; ++i) {
+#ifdef HD_TRANSMISSION
+    if (f.transDelta && hdTracesVolume(f)) sum += deltaWeight * hdRefRadiance(s, f, -f.v, state);
+#endif
     for (int strategy = 0; strategy < 2; ++strategy) {
       vec3 l;
       if (strategy == 0) {

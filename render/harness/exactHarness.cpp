@@ -379,6 +379,10 @@ Expected<std::vector<CaseResult>> ExactHarness::Run(const HarnessEnvironment& en
       cli::RenderOptions o = ro;
       if (pass == 1) o.referenceSamples = s.options.referenceSamples;
       o.referenceTracesVolumes = s.options.referenceTracesVolumes;
+      // At the pixel centres, where the exact answer is taken (a mirror or a lens maps a
+      // pixel's footprint onto a wide cone of the environment: averaged over it, a small
+      // bright source is seen by pixels whose centres miss it).
+      o.referencePixelJitter = false;
       const auto t0 = std::chrono::steady_clock::now();
       auto frame = host.Render(o);
       if (!frame) return frame.error();

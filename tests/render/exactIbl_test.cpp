@@ -256,8 +256,8 @@ TEST(ExactIbl, TransmissionMatchesTheExactIntegral) {
 // sphere's own mesh (refraction at entry and exit, internal reflections, Beer-Lambert per
 // chord), where the exact harness traces the analytic sphere. Before the trace the reference
 // read the screen-space model, 0.35-1.98 of exact in the mean here (MAD 50-73/255); see
-// docs/rendering.md#transmission. (Under royal_esplanade its sun converges slowly: -2.4 % at
-// 48 samples, within 1 % at 128; the full report has it.)
+// docs/rendering.md#transmission. The smooth glass's lobe is taken as a delta and the
+// samples at the pixel centres (the harness's), so what remains is the exits' sampling noise.
 TEST(ExactIbl, VolumeReferenceTracesTheMeshToTheExactAnswer) {
   static harness::ExactHarness h;
   harness::HarnessOptions o;
@@ -270,17 +270,17 @@ TEST(ExactIbl, VolumeReferenceTracesTheMeshToTheExactAnswer) {
   std::vector<harness::HarnessEnvironment> envs;
   ASSERT_NO_FATAL_FAILURE(FurnaceVeniceAndRoyal(envs));
   for (const auto& env : envs) {
-    if (env.name == "royal_esplanade") continue;
     auto rows = h.Run(env, {Find("solid glass r0.00"), Find("solid blue glass r0.00")});
     ASSERT_TRUE(rows) << rows.error().ToString();
     for (const auto& r : *rows) {
       ASSERT_TRUE(r.hasReference);
       std::printf("volume traced: %s / %s: reference %.4f of exact (MAD %.2f/255), fast %.4f (MAD %.2f/255)\n", r.environment.c_str(),
                   r.material.c_str(), r.reference.meanRatio, r.reference.madCompat, r.fast.meanRatio, r.fast.madCompat);
-      EXPECT_NEAR(r.reference.meanRatio, 1.0, 0.015) << r.environment << " / " << r.material;
-      // The per-pixel distance is the reference's noise at 48 samples (4.2-8.4/255 measured),
-      // not a shift: the screen-space model is 36-73/255 away.
-      EXPECT_LT(r.reference.madCompat, env.real ? 12.0 : 7.0) << r.environment << " / " << r.material;
+      EXPECT_NEAR(r.reference.meanRatio, 1.0, 0.01) << r.environment << " / " << r.material;
+      // The per-pixel distance is the reference's noise at 48 samples (0-0.7/255 in the
+      // furnace, 2.2-3.9/255 under venice measured), not a shift: the screen-space model is
+      // 36-73/255 away.
+      EXPECT_LT(r.reference.madCompat, env.real ? 6.0 : 1.5) << r.environment << " / " << r.material;
       if (!env.real && r.material == "solid glass r0.00") {
         EXPECT_NEAR(r.fast.meanRatio, 1.0, 0.003);
       }
@@ -290,8 +290,9 @@ TEST(ExactIbl, VolumeReferenceTracesTheMeshToTheExactAnswer) {
 
 // The fast path's screen-space volume model (the light read along the eye's ray to the exit
 // point of the refracted path) against the reference mode integrating the same model
-// (render setting referenceTracesVolumes off): they agree in the mean on solid glass spheres,
-// so the gap to the traced reference above is the model's, not its implementation's.
+// (render setting referenceTracesVolumes off): they agree on solid glass spheres (both take
+// the smooth lobe in its one direction: measured within 0.01 % in the mean), so the gap to the
+// traced reference above is the model's, not its implementation's.
 TEST(ExactIbl, VolumeFastPathAndTheScreenSpaceReferenceIntegrateOneModel) {
   static harness::ExactHarness h;
   harness::HarnessOptions o;
@@ -312,7 +313,7 @@ TEST(ExactIbl, VolumeFastPathAndTheScreenSpaceReferenceIntegrateOneModel) {
       const double ratio = r.fast.meanRatio / r.reference.meanRatio;
       std::printf("volume screen-space: %s / %s: fast %.4f, reference %.4f of exact; fast / reference %.4f\n", r.environment.c_str(),
                   r.material.c_str(), r.fast.meanRatio, r.reference.meanRatio, ratio);
-      EXPECT_NEAR(ratio, 1.0, 0.03) << r.environment << " / " << r.material;
+      EXPECT_NEAR(ratio, 1.0, 0.005) << r.environment << " / " << r.material;
     }
   }
 }
