@@ -252,18 +252,16 @@ TEST(ExactIbl, TransmissionMatchesTheExactIntegral) {
                                    [](bool real, bool) { return real ? Bounds{0.03, 3.5} : Bounds{0.003, 0.3}; });
 }
 
-// KHR_materials_volume, the reference mode against the truth: it traces the light through the
-// sphere's own mesh (refraction at entry and exit, internal reflections, Beer-Lambert per
-// chord), where the exact harness traces the analytic sphere. Before the trace the reference
-// read the screen-space model, 0.35-1.98 of exact in the mean here (MAD 50-73/255); see
-// docs/rendering.md#transmission. The smooth glass's lobe is taken as a delta and the
-// samples at the pixel centres (the harness's), so what remains is the exits' sampling noise.
-TEST(ExactIbl, VolumeReferenceTracesTheMeshToTheExactAnswer) {
-  static harness::ExactHarness h;
+namespace {
+// The solid glass spheres under the white furnace, venice and royal_esplanade (64², one
+// sample per pixel), with the reference mode at `samples`, tracing volumes or not.
+void ForEachVolumeCase(int samples, bool traced, const std::function<void(const harness::HarnessEnvironment&, const harness::CaseResult&)>& check) {
+  harness::ExactHarness h;
   harness::HarnessOptions o;
   o.size = 64;
   o.stride = 3;
-  o.referenceSamples = 48;
+  o.referenceSamples = samples;
+  o.referenceTracesVolumes = traced;
   o.registry = &test::BuildRegistry();
   auto ok = h.Init(o);
   ASSERT_TRUE(ok) << ok.error().ToString();
@@ -274,18 +272,31 @@ TEST(ExactIbl, VolumeReferenceTracesTheMeshToTheExactAnswer) {
     ASSERT_TRUE(rows) << rows.error().ToString();
     for (const auto& r : *rows) {
       ASSERT_TRUE(r.hasReference);
-      std::printf("volume traced: %s / %s: reference %.4f of exact (MAD %.2f/255), fast %.4f (MAD %.2f/255)\n", r.environment.c_str(),
-                  r.material.c_str(), r.reference.meanRatio, r.reference.madCompat, r.fast.meanRatio, r.fast.madCompat);
-      EXPECT_NEAR(r.reference.meanRatio, 1.0, 0.01) << r.environment << " / " << r.material;
-      // The per-pixel distance is the reference's noise at 48 samples (0-0.7/255 in the
-      // furnace, 2.2-3.9/255 under venice measured), not a shift: the screen-space model is
-      // 36-73/255 away.
-      EXPECT_LT(r.reference.madCompat, env.real ? 6.0 : 1.5) << r.environment << " / " << r.material;
-      if (!env.real && r.material == "solid glass r0.00") {
-        EXPECT_NEAR(r.fast.meanRatio, 1.0, 0.003);
-      }
+      check(env, r);
     }
   }
+}
+}  // namespace
+
+// KHR_materials_volume, the reference mode against the truth: it traces the light through the
+// sphere's own mesh (refraction at entry and exit, internal reflections, Beer-Lambert per
+// chord), where the exact harness traces the analytic sphere. Before the trace the reference
+// read the screen-space model, 0.35-1.98 of exact in the mean here (MAD 50-73/255); see
+// docs/rendering.md#transmission. The smooth glass's lobe is taken as a delta and the
+// samples at the pixel centres (the harness's), so what remains is the exits' sampling noise.
+TEST(ExactIbl, VolumeReferenceTracesTheMeshToTheExactAnswer) {
+  ForEachVolumeCase(48, true, [](const harness::HarnessEnvironment& env, const harness::CaseResult& r) {
+    std::printf("volume traced: %s / %s: reference %.4f of exact (MAD %.2f/255), fast %.4f (MAD %.2f/255)\n", r.environment.c_str(),
+                r.material.c_str(), r.reference.meanRatio, r.reference.madCompat, r.fast.meanRatio, r.fast.madCompat);
+    EXPECT_NEAR(r.reference.meanRatio, 1.0, 0.01) << r.environment << " / " << r.material;
+    // The per-pixel distance is the reference's noise at 48 samples (0-0.7/255 in the
+    // furnace, 2.2-3.9/255 under venice measured), not a shift: the screen-space model is
+    // 36-73/255 away.
+    EXPECT_LT(r.reference.madCompat, env.real ? 6.0 : 1.5) << r.environment << " / " << r.material;
+    if (!env.real && r.material == "solid glass r0.00") {
+      EXPECT_NEAR(r.fast.meanRatio, 1.0, 0.003);
+    }
+  });
 }
 
 // The fast path's screen-space volume model (the light read along the eye's ray to the exit
@@ -294,26 +305,10 @@ TEST(ExactIbl, VolumeReferenceTracesTheMeshToTheExactAnswer) {
 // the smooth lobe in its one direction: measured within 0.01 % in the mean), so the gap to the
 // traced reference above is the model's, not its implementation's.
 TEST(ExactIbl, VolumeFastPathAndTheScreenSpaceReferenceIntegrateOneModel) {
-  static harness::ExactHarness h;
-  harness::HarnessOptions o;
-  o.size = 64;
-  o.stride = 3;
-  o.referenceSamples = 128;
-  o.referenceTracesVolumes = false;
-  o.registry = &test::BuildRegistry();
-  auto ok = h.Init(o);
-  ASSERT_TRUE(ok) << ok.error().ToString();
-  std::vector<harness::HarnessEnvironment> envs;
-  ASSERT_NO_FATAL_FAILURE(FurnaceVeniceAndRoyal(envs));
-  for (const auto& env : envs) {
-    auto rows = h.Run(env, {Find("solid glass r0.00"), Find("solid blue glass r0.00")});
-    ASSERT_TRUE(rows) << rows.error().ToString();
-    for (const auto& r : *rows) {
-      ASSERT_TRUE(r.hasReference);
-      const double ratio = r.fast.meanRatio / r.reference.meanRatio;
-      std::printf("volume screen-space: %s / %s: fast %.4f, reference %.4f of exact; fast / reference %.4f\n", r.environment.c_str(),
-                  r.material.c_str(), r.fast.meanRatio, r.reference.meanRatio, ratio);
-      EXPECT_NEAR(ratio, 1.0, 0.005) << r.environment << " / " << r.material;
-    }
-  }
+  ForEachVolumeCase(16, false, [](const harness::HarnessEnvironment&, const harness::CaseResult& r) {
+    const double ratio = r.fast.meanRatio / r.reference.meanRatio;
+    std::printf("volume screen-space: %s / %s: fast %.4f, reference %.4f of exact; fast / reference %.4f\n", r.environment.c_str(),
+                r.material.c_str(), r.fast.meanRatio, r.reference.meanRatio, ratio);
+    EXPECT_NEAR(ratio, 1.0, 0.005) << r.environment << " / " << r.material;
+  });
 }
