@@ -26,6 +26,23 @@ vec3 hdSampleVndfLocal2(vec3 ve, vec2 alphaXY, vec2 xi) {
 }
 vec3 hdSampleVndfLocal(vec3 ve, float alpha, vec2 xi) { return hdSampleVndfLocal2(ve, vec2(alpha), xi); }
 
+// A pixel's sample sets: point i of a set of `count` is ((i + 1/2) / N, radical inverse of i),
+// rotated (Cranley-Patterson) by `shift`. Shaded per MSAA sample, sample s of S takes the set
+// rotated by s times the R2 sequence's step: each share covers the whole lobe, the shares'
+// errors are not alike, and the pixel averages N S distinct samples for the cost of N (read at
+// the mip that N S samples call for). hdSampleShares returns S and this sample's rotation.
+int hdSampleShares(int count, out vec2 shift) {
+#ifdef HD_PER_SAMPLE
+  int share = gl_SampleID, shares = max(gl_NumSamples, 1);
+#else
+  int share = 0, shares = 1;
+#endif
+  shift = fract(vec2(0.0, 0.5 / float(count)) + float(share) * vec2(0.7548776662, 0.5698402910));
+  return shares;
+}
+vec2 hdSetPoint(int i, int count, vec2 shift) {
+  return fract(vec2((float(i) + 0.5) / float(count), float(bitfieldReverse(uint(i))) * 2.3283064365386963e-10) + shift);
+}
 // The fast path's specular environment term, per pixel: the GGX lobe for the true view,
 // integrated by filtered importance sampling (Colbert and Krivanek 2007) of the energy-exact
 // source cube (the environment less its lights): N visible-normal samples on a fixed
@@ -94,21 +111,12 @@ void hdEnvSpecularSampled(vec3 n, vec3 v, float NdotV, float alpha, vec2 ab, vec
     lambdaV = ve.z + length(vec3(at * ve.x, a * ve.y, ve.z));
   }
   int count = u_envSpecularSamples;
-  // Shaded per MSAA sample, sample s of S takes the set rotated (Cranley-Patterson) by s times
-  // the R2 sequence's step: each share covers the whole lobe, the shares' errors are not
-  // alike, and the pixel averages N S distinct samples for the cost of N (read at the mip
-  // that N S samples call for).
-#ifdef HD_PER_SAMPLE
-  int share = gl_SampleID, shares = max(gl_NumSamples, 1);
-#else
-  int share = 0, shares = 1;
-#endif
-  int total = count * shares;
+  vec2 shift;
+  int total = count * hdSampleShares(count, shift);
   // log2 of 1 / (N texel solid angle); a sample's lod is half log2 of its solid angle over a texel's.
   float base = log2(6.0 * u_envSourceSize * u_envSourceSize / (4.0 * HD_PI * float(total)));
-  vec2 shift = fract(vec2(0.0, 0.5 / float(count)) + float(share) * vec2(0.7548776662, 0.5698402910));
   for (int i = 0; i < count; ++i) {
-    vec2 xi = fract(vec2((float(i) + 0.5) / float(count), float(bitfieldReverse(uint(i))) * 2.3283064365386963e-10) + shift);
+    vec2 xi = hdSetPoint(i, count, shift);
     vec3 he = hdSampleVndfLocal2(ve, vec2(at, a), xi);
     float VdotH = dot(ve, he);
     vec3 le = 2.0 * VdotH * he - ve;
@@ -142,7 +150,7 @@ void hdEnvSpecularSampled(vec3 n, vec3 v, float NdotV, float alpha, vec2 ab, vec
     int m = 4 * count;
     float ex = 0.0, ey = 0.0;
     for (int j = 0; j < m; ++j) {
-      vec2 xi = vec2((float(j) + 0.5) / float(m), float(bitfieldReverse(uint(j))) * 2.3283064365386963e-10);
+      vec2 xi = hdSetPoint(j, m, vec2(0.0));
       vec3 he = hdSampleVndfLocal2(ve, vec2(at, a), xi);
       float VdotH = dot(ve, he);
       vec3 le = 2.0 * VdotH * he - ve;
@@ -185,7 +193,7 @@ float hdIridescentDiffuseExcess(float NdotV, vec3 f0, float specularWeight, vec3
   vec3 ve = vec3(sqrt(max(0.0, 1.0 - nv * nv)), 0.0, nv);
   float f0max = hdMax3(f0), sum = 0.0;
   for (int i = 0; i < HD_IRID_DIFFUSE_SAMPLES; ++i) {
-    vec2 xi = vec2((float(i) + 0.5) / float(HD_IRID_DIFFUSE_SAMPLES), float(bitfieldReverse(uint(i))) * 2.3283064365386963e-10);
+    vec2 xi = hdSetPoint(i, HD_IRID_DIFFUSE_SAMPLES, vec2(0.0));
     float sinT = sqrt(xi.x), phi = 2.0 * HD_PI * xi.y;
     vec3 le = vec3(sinT * cos(phi), sinT * sin(phi), sqrt(max(0.0, 1.0 - xi.x)));
     float VdotH = clamp(dot(ve, normalize(le + ve)), 0.0, 1.0);
@@ -208,19 +216,15 @@ vec3 hdEnvSheenSampled(vec3 n, vec3 v, float NdotV, float sheenRoughness, float 
   vec3 t, b, ve;
   float nv = hdViewFrame(n, v, NdotV, t, b, ve);
   float a = hdSheenAlpha(sheenRoughness);
-#ifdef HD_PER_SAMPLE
-  int share = gl_SampleID, shares = max(gl_NumSamples, 1);
-#else
-  int share = 0, shares = 1;
-#endif
+  vec2 shift;
+  int shares = hdSampleShares(HD_SHEEN_SAMPLES, shift);
   // Each sample covers 2 pi / (N S) of solid angle: the mip whose texels are that large.
   float lod = clamp(0.5 * log2(6.0 * u_envSourceSize * u_envSourceSize / (2.0 * float(HD_SHEEN_SAMPLES * shares))) - 1.0,
                     0.0, u_envSourceLevels - 1.0);
-  vec2 shift = fract(vec2(0.0, 0.5 / float(HD_SHEEN_SAMPLES)) + float(share) * vec2(0.7548776662, 0.5698402910));
   vec3 sum = vec3(0.0);
   float wsum = 0.0;
   for (int i = 0; i < HD_SHEEN_SAMPLES; ++i) {
-    vec2 xi = fract(vec2((float(i) + 0.5) / float(HD_SHEEN_SAMPLES), float(bitfieldReverse(uint(i))) * 2.3283064365386963e-10) + shift);
+    vec2 xi = hdSetPoint(i, HD_SHEEN_SAMPLES, shift);
     float cosT = xi.x, sinT = sqrt(max(0.0, 1.0 - cosT * cosT)), phi = 2.0 * HD_PI * xi.y;
     vec3 le = vec3(sinT * cos(phi), sinT * sin(phi), cosT);
     vec3 he = normalize(le + ve);

@@ -79,15 +79,10 @@ void hdEnvTransmittedSampled(vec3 n, vec3 v, float NdotV, float alpha, vec2 ab, 
   float a = max(alpha, 1e-4), a2 = a * a;
   float lambdaV = nv + sqrt(a2 + (1.0 - a2) * nv * nv);
   int count = u_envSpecularSamples;
-#ifdef HD_PER_SAMPLE
-  int share = gl_SampleID, shares = max(gl_NumSamples, 1);
-#else
-  int share = 0, shares = 1;
-#endif
-  float base = log2(6.0 * u_envSourceSize * u_envSourceSize / (4.0 * HD_PI * float(count * shares)));
-  vec2 shift = fract(vec2(0.0, 0.5 / float(count)) + float(share) * vec2(0.7548776662, 0.5698402910));
+  vec2 shift;
+  float base = log2(6.0 * u_envSourceSize * u_envSourceSize / (4.0 * HD_PI * float(count * hdSampleShares(count, shift))));
   for (int i = 0; i < count; ++i) {
-    vec2 xi = fract(vec2((float(i) + 0.5) / float(count), float(bitfieldReverse(uint(i))) * 2.3283064365386963e-10) + shift);
+    vec2 xi = hdSetPoint(i, count, shift);
     vec3 he = hdSampleVndfLocal(ve, a, xi);
     float VdotH = dot(ve, he);
     vec3 le = 2.0 * VdotH * he - ve;
