@@ -59,6 +59,13 @@ float hdEnvPdf(vec3 l) {
 }
 // Bilinear, as the fast path reads its cubemaps; the density's 3x3 maximum covers it.
 vec3 hdEnvRadiance(vec3 l) { return u_envIntensity * textureLod(u_envEquirect, hdEquirectUv(u_envRotation * l), 0.0).rgb; }
+// l turned by the rotation that takes unit `from` to unit `to` (c = from.to; none when they
+// are nearly opposite).
+vec3 hdTurn(vec3 l, vec3 from, vec3 to, float c) {
+  if (c <= -0.999) return l;
+  vec3 axis = cross(from, to);
+  return l * c + cross(axis, l) + axis * (dot(axis, l) / (1.0 + c));
+}
 // The radiance a direction brings: below a transmissive surface, the captured opaque scene at
 // the pixel the light leaves the medium from (unfiltered: the samples spread the lobe over
 // the environment, not over the scene behind) over the environment where it holds nothing;
@@ -76,11 +83,7 @@ vec3 hdRefRadiance(SurfaceInputs s, ShadeFrame f, vec3 l, inout uint state) {
     // Through a volume the fast path reads the environment along the eye's ray to the exit
     // point; the sampled lobe (about -v) is turned the same way, so both integrate one model.
     vec3 q = hdSafeNormalize(f.p + f.volumeRay, -f.v);
-    float c = dot(-f.v, q);
-    if (dot(f.volumeRay, f.volumeRay) > 0.0 && c > -0.999) {
-      vec3 axis = cross(-f.v, q);
-      l = l * c + cross(axis, l) + axis * (dot(axis, l) / (1.0 + c));
-    }
+    if (dot(f.volumeRay, f.volumeRay) > 0.0) l = hdTurn(l, -f.v, q, dot(-f.v, q));
     return scene.rgb + (1.0 - scene.a) * hdEnvRadiance(l);
   }
 #endif

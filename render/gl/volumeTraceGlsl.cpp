@@ -111,12 +111,7 @@ vec3 hdTracedVolumeRadiance(SurfaceInputs s, ShadeFrame f, vec3 l, inout uint st
     if (i > 0 && s.dispersion <= 0.0) break;
     float ior = s.ior + (s.dispersion > 0.0 ? (float(i) - 1.0) * halfSpread : 0.0);
     vec3 r = hdSafeNormalize(refract(-f.v, f.n, 1.0 / max(ior, 1e-4)), -f.n);
-    float cr = dot(-f.v, r);
-    vec3 d = l;
-    if (cr > -0.999) {
-      vec3 axis = cross(-f.v, r);
-      d = l * cr + cross(axis, l) + axis * (dot(axis, l) / (1.0 + cr));
-    }
+    vec3 d = hdTurn(l, -f.v, r, dot(-f.v, r));
     vec3 traced = hdTraceMedium(f.p, hdSafeNormalize(d, r), gl_PrimitiveID, ior, s.attenuationColor, s.attenuationDistance,
                                  length(f.volumeRay), state);
     if (s.dispersion <= 0.0) return traced;
