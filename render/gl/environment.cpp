@@ -226,14 +226,30 @@ std::vector<float> DefaultEnvironmentImage(int width, int height) {
 
 EnvironmentData ComputeEnvironmentData(std::vector<float> rgb, int width, int height, int cubeSize) {
   EnvironmentData d;
-  d.lights = ExtractEnvironmentLights(rgb, width, height, kMaxLights);
-  d.cube = ResampleEquirectToCube(rgb.data(), width, height, cubeSize);
+  std::vector<float> extended;
+  d.lights = ExtractEnvironmentLights(rgb, width, height, kMaxLights, 16.0, &extended);
+  glm::dvec3 rgbEnergy(0.0);
+  double luminanceEnergy = 0.0;
+  for (const EnvironmentLight& l : d.lights) {
+    if (!l.extended) continue;
+    rgbEnergy += glm::dvec3(l.energy);
+    luminanceEnergy += 0.2126 * l.energy.r + 0.7152 * l.energy.g + 0.0722 * l.energy.b;
+  }
+  // A holds the extended lights' luminance over its largest value (half floats end at 65504;
+  // a sun's texels may not), extendedColor the RGB of one unit of it.
+  const float peak = extended.empty() ? 0.0f : *std::max_element(extended.begin(), extended.end());
+  if (luminanceEnergy > 0.0 && peak > 0.0f) {
+    for (float& v : extended) v /= peak;
+    d.extendedColor = glm::vec3(rgbEnergy / luminanceEnergy) * peak;
+  }
+  d.cube = ResampleEquirectToCube(rgb.data(), width, height, cubeSize, luminanceEnergy > 0.0 && peak > 0.0f ? extended.data() : nullptr);
   d.patches = EnvironmentPatches(rgb.data(), width, height, kPatchesX, kPatchesY);
   return d;
 }
 
 void ToWorkingSpace(EnvironmentData& d, const glm::mat3& m) {
   for (EnvironmentLight& l : d.lights) l.energy = glm::max(m * l.energy, glm::vec3(0.0f));
+  d.extendedColor = glm::max(m * d.extendedColor, glm::vec3(0.0f));
   for (auto& level : d.cube.levels) {
     for (auto& face : level) {
       for (glm::vec4& t : face) t = glm::vec4(glm::max(m * glm::vec3(t), glm::vec3(0.0f)), t.a);

@@ -61,11 +61,15 @@ std::vector<float> DefaultEnvironmentImage(int width, int height);
 
 /// What the GPU resources are built from, on the CPU: the lights taken out of the image
 /// (ExtractEnvironmentLights), and from what remains the energy-exact source cube and the
-/// coarse cells the wide lobes are summed over.
+/// coarse cells the wide lobes are summed over. The source cube's A holds the luminance of
+/// the extended lights' texels over the largest; `extendedColor` is the RGB of one unit of A
+/// (their RGB energy per unit of luminance energy times that largest; 0 without one), so that
+/// A x extendedColor is their radiance.
 struct EnvironmentData {
   std::vector<EnvironmentLight> lights;
   CubeLevels cube;
   std::vector<EnvironmentPatch> patches;
+  glm::vec3 extendedColor{0.0f};
 };
 EnvironmentData ComputeEnvironmentData(std::vector<float> rgb, int width, int height, int cubeSize);
 /// Applies a linear color conversion (linear Rec.709 -> working space) to every radiance in `d`.
@@ -103,6 +107,8 @@ class GlEnvironment {
   int GetRoughLayers() const;
   /// The environment's lights (image frame, working space; intensity not applied).
   const std::vector<EnvironmentLight>& GetLights() const { return _data.lights; }
+  /// RGB (working space) of the extended lights per unit of the source cube's A.
+  glm::vec3 GetExtendedColor() const { return _data.extendedColor; }
   /// W*H / (2 pi^2 * sum of weight * sin(theta)): pdf = weight * sin(theta_row)/sin(theta) * this,
   /// where a texel's weight is the largest luminance of its 3x3 neighbourhood (the density
   /// texture), so the bilinearly filtered radiance never exceeds what the density expects.

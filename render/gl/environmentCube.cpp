@@ -53,7 +53,7 @@ double CubeTexelSolidAngle(int i, int j, int size) {
   return AreaElement(x1, y1) - AreaElement(x0, y1) - AreaElement(x1, y0) + AreaElement(x0, y0);
 }
 
-CubeLevels ResampleEquirectToCube(const float* rgb, int width, int height, int size) {
+CubeLevels ResampleEquirectToCube(const float* rgb, int width, int height, int size, const float* extra) {
   // Sub-cells at most half the smallest cube texel's angular size (0.94 / size radians, at
   // the face corners), so that the tent-weighted coverage of every cube texel is smooth;
   // each sub-cell's energy goes to the four nearest texel centres (bilinear weights), and
@@ -63,6 +63,7 @@ CubeLevels ResampleEquirectToCube(const float* rgb, int width, int height, int s
   const std::size_t faceTexels = std::size_t(size) * size;
   struct Acc {
     std::vector<glm::vec4> sum;  // rgb * omega * w, omega * w (float: about 1e-7 relative)
+    std::vector<float> extra;    // extra * omega * w, where `extra` is given
   };
   // Per sub-column count: cos and sin of each sub-column's azimuth (a few distinct counts).
   std::vector<std::vector<glm::dvec2>> trig(64);
@@ -85,7 +86,9 @@ CubeLevels ResampleEquirectToCube(const float* rgb, int width, int height, int s
     rowSub[std::size_t(y)] = std::clamp(int(std::ceil(sinMid * 2.0 * kPi / width / maxCell)), 1, 63);
     trigFor(rowSub[std::size_t(y)]);
   }
-  tbb::combinable<Acc> acc([&] { return Acc{std::vector<glm::vec4>(6 * faceTexels, glm::vec4(0.0f))}; });
+  tbb::combinable<Acc> acc([&] {
+    return Acc{std::vector<glm::vec4>(6 * faceTexels, glm::vec4(0.0f)), std::vector<float>(extra ? 6 * faceTexels : 0, 0.0f)};
+  });
   tbb::parallel_for(0, height, [&](int y) {
     Acc& a = acc.local();
     const double theta0 = kPi * y / height, dTheta = kPi / height;
@@ -100,6 +103,7 @@ CubeLevels ResampleEquirectToCube(const float* rgb, int width, int height, int s
       for (int x = 0; x < width; ++x) {
         const float* c = &rgb[(std::size_t(y) * width + x) * 3];
         const glm::vec4 L(c[0], c[1], c[2], 1.0f);
+        const float X = extra ? extra[std::size_t(y) * width + x] : 0.0f;
         for (int i = 0; i < sP; ++i) {
           const glm::dvec2 cs = t[std::size_t(x) * sP + i];
           const glm::dvec3 d(st * cs.x, ct, st * cs.y);
@@ -115,13 +119,22 @@ CubeLevels ResampleEquirectToCube(const float* rgb, int width, int height, int s
           f[std::size_t(ja) * size + ib] += L * (wx * (1.0f - wy) * omega);
           f[std::size_t(jb) * size + ia] += L * ((1.0f - wx) * wy * omega);
           f[std::size_t(jb) * size + ib] += L * (wx * wy * omega);
+          if (X != 0.0f) {
+            float* g = &a.extra[face * faceTexels];
+            g[std::size_t(ja) * size + ia] += X * ((1.0f - wx) * (1.0f - wy) * omega);
+            g[std::size_t(ja) * size + ib] += X * (wx * (1.0f - wy) * omega);
+            g[std::size_t(jb) * size + ia] += X * ((1.0f - wx) * wy * omega);
+            g[std::size_t(jb) * size + ib] += X * (wx * wy * omega);
+          }
         }
       }
     }
   });
   std::vector<glm::dvec4> total(6 * faceTexels, glm::dvec4(0.0));
+  std::vector<double> totalExtra(extra ? 6 * faceTexels : 0, 0.0);
   acc.combine_each([&](const Acc& a) {
     for (std::size_t k = 0; k < total.size(); ++k) total[k] += glm::dvec4(a.sum[k]);
+    for (std::size_t k = 0; k < totalExtra.size(); ++k) totalExtra[k] += double(a.extra[k]);
   });
 
   CubeLevels out;
@@ -132,12 +145,14 @@ CubeLevels ResampleEquirectToCube(const float* rgb, int width, int height, int s
   out.coverage.resize(levels);
   // Level 0, then each level from its children weighted by their coverage: the radiance
   // times coverage summed over a level is the image's energy at every level.
-  std::vector<std::vector<glm::dvec3>> radiance(6, std::vector<glm::dvec3>(faceTexels));
+  // radiance: rgb, and in w the extra image's (or 1).
+  std::vector<std::vector<glm::dvec4>> radiance(6, std::vector<glm::dvec4>(faceTexels));
   std::vector<std::vector<double>> coverage(6, std::vector<double>(faceTexels));
   for (int f = 0; f < 6; ++f) {
     for (std::size_t k = 0; k < faceTexels; ++k) {
       const glm::dvec4& t = total[f * faceTexels + k];
-      radiance[f][k] = t.w > 0.0 ? glm::dvec3(t) / t.w : glm::dvec3(0.0);
+      const double x = extra ? totalExtra[f * faceTexels + k] : t.w;
+      radiance[f][k] = t.w > 0.0 ? glm::dvec4(glm::dvec3(t), x) / t.w : glm::dvec4(0.0);
       coverage[f][k] = t.w;
     }
   }
@@ -147,25 +162,25 @@ CubeLevels ResampleEquirectToCube(const float* rgb, int width, int height, int s
     out.coverage[m].assign(6, std::vector<float>(std::size_t(s) * s));
     for (int f = 0; f < 6; ++f) {
       for (std::size_t k = 0; k < std::size_t(s) * s; ++k) {
-        out.levels[m][f][k] = glm::vec4(glm::vec3(radiance[f][k]), 1.0f);
+        out.levels[m][f][k] = glm::vec4(radiance[f][k]);
         out.coverage[m][f][k] = float(coverage[f][k]);
       }
     }
     if (m + 1 == levels) break;
     const int h = s / 2;
-    std::vector<std::vector<glm::dvec3>> next(6, std::vector<glm::dvec3>(std::size_t(h) * h));
+    std::vector<std::vector<glm::dvec4>> next(6, std::vector<glm::dvec4>(std::size_t(h) * h));
     std::vector<std::vector<double>> nextCoverage(6, std::vector<double>(std::size_t(h) * h));
     for (int f = 0; f < 6; ++f) {
       for (int j = 0; j < h; ++j) {
         for (int i = 0; i < h; ++i) {
-          glm::dvec3 e(0.0);
+          glm::dvec4 e(0.0);
           double w = 0.0;
           for (int k = 0; k < 4; ++k) {
             const std::size_t c = std::size_t(2 * j + (k >> 1)) * s + std::size_t(2 * i + (k & 1));
             e += radiance[f][c] * coverage[f][c];
             w += coverage[f][c];
           }
-          next[f][std::size_t(j) * h + i] = w > 0.0 ? e / w : glm::dvec3(0.0);
+          next[f][std::size_t(j) * h + i] = w > 0.0 ? e / w : glm::dvec4(0.0);
           nextCoverage[f][std::size_t(j) * h + i] = w;
         }
       }
@@ -212,14 +227,18 @@ std::vector<EnvironmentPatch> EnvironmentPatches(const float* rgb, int width, in
 }
 
 std::vector<EnvironmentLight> ExtractEnvironmentLights(std::vector<float>& rgb, int width, int height, int maxLights,
-                                                       double contrast) {
+                                                       double contrast, std::vector<float>* extended) {
   std::vector<EnvironmentLight> lights;
+  if (extended) extended->assign(std::size_t(std::max(width, 0)) * std::size_t(std::max(height, 0)), 0.0f);
   if (maxLights <= 0 || width <= 0 || height <= 0) return lights;
   int block = 1;
   while (width / (block * 2) >= 256 && height % (block * 2) == 0 && width % (block * 2) == 0) block *= 2;
   const int bx = width / block, by = height / block;
   auto luminance = [&](std::size_t p) { return 0.2126 * rgb[p * 3] + 0.7152 * rgb[p * 3 + 1] + 0.0722 * rgb[p * 3 + 2]; };
   auto omegaRow = [&](int y) { return 2.0 * kPi / width * (std::cos(kPi * y / height) - std::cos(kPi * (y + 1) / height)); };
+  auto direction = [](double theta, double phi) {
+    return glm::dvec3(std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi));
+  };
   // Each block's luminous energy and solid angle; the image's mean luminance.
   std::vector<double> energy(std::size_t(bx) * by, 0.0), omega(std::size_t(bx) * by, 0.0);
   double total = 0.0;
@@ -240,25 +259,44 @@ std::vector<EnvironmentLight> ExtractEnvironmentLights(std::vector<float>& rgb, 
     if (energy[b] > contrast * mean * omega[b]) order.push_back(b);
   }
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return energy[a] > energy[b]; });
-  if (int(order.size()) > maxLights) order.resize(std::size_t(maxLights));
+  // Brightest first: a block joins the light whose first block is near it, or starts one.
+  const double cosRadius = std::cos(kLightClusterDegrees * kPi / 180.0);
+  std::vector<std::vector<std::size_t>> members;
+  std::vector<glm::dvec3> seeds;
   for (std::size_t b : order) {
-    const int x0 = int(b % bx) * block, y0 = int(b / bx) * block;
+    const glm::dvec3 d = direction(kPi * (double(b / bx) + 0.5) / by, ((double(b % bx) + 0.5) / bx - 0.5) * 2.0 * kPi);
+    std::size_t c = 0;
+    while (c < seeds.size() && glm::dot(d, seeds[c]) < cosRadius) ++c;
+    if (c < seeds.size()) {
+      members[c].push_back(b);
+    } else if (int(seeds.size()) < maxLights) {
+      members.push_back({b});
+      seeds.push_back(d);
+    }
+  }
+  struct T {
+    glm::dvec3 d;
+    double w, o;
+    std::size_t p;
+  };
+  std::vector<T> texels;
+  for (const std::vector<std::size_t>& light : members) {
     glm::dvec3 e(0.0), c(0.0);
     double wsum = 0.0;
-    struct T { glm::dvec3 d; double w, o; };
-    std::vector<T> texels;
-    for (int y = y0; y < y0 + block; ++y) {
-      const double theta = kPi * (y + 0.5) / height, o = omegaRow(y);
-      for (int x = x0; x < x0 + block; ++x) {
-        const std::size_t p = std::size_t(y) * width + x;
-        const double phi = ((x + 0.5) / width - 0.5) * 2.0 * kPi;
-        const glm::dvec3 d(std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi));
-        const double w = luminance(p) * o;
-        e += glm::dvec3(rgb[p * 3], rgb[p * 3 + 1], rgb[p * 3 + 2]) * o;
-        c += w * d;
-        wsum += w;
-        texels.push_back({d, w, o});
-        for (int k = 0; k < 3; ++k) rgb[p * 3 + k] = 0.0f;
+    texels.clear();
+    for (std::size_t b : light) {
+      const int x0 = int(b % bx) * block, y0 = int(b / bx) * block;
+      for (int y = y0; y < y0 + block; ++y) {
+        const double theta = kPi * (y + 0.5) / height, o = omegaRow(y);
+        for (int x = x0; x < x0 + block; ++x) {
+          const std::size_t p = std::size_t(y) * width + x;
+          const double w = luminance(p) * o;
+          e += glm::dvec3(rgb[p * 3], rgb[p * 3 + 1], rgb[p * 3 + 2]) * o;
+          const glm::dvec3 d = direction(theta, ((x + 0.5) / width - 0.5) * 2.0 * kPi);
+          c += w * d;
+          wsum += w;
+          texels.push_back({d, w, o, p});
+        }
       }
     }
     const glm::dvec3 dir = glm::normalize(c);
@@ -270,6 +308,11 @@ std::vector<EnvironmentLight> ExtractEnvironmentLights(std::vector<float>& rgb, 
     l.direction = glm::vec3(dir);
     l.energy = glm::vec3(e);
     l.spreadAlpha = float(0.5 * std::sqrt(var));
+    l.extended = l.spreadAlpha > kExtendedLightSpread;
+    for (const T& t : texels) {
+      if (l.extended && extended) (*extended)[t.p] = float(luminance(t.p));
+      for (int k = 0; k < 3; ++k) rgb[t.p * 3 + k] = 0.0f;
+    }
     lights.push_back(l);
   }
   return lights;

@@ -30,15 +30,17 @@ double CubeTexelSolidAngle(int i, int j, int size);
 
 struct CubeLevels {
   int size = 0;  ///< level 0 edge
-  /// levels[m][face] holds (size >> m)^2 RGBA texels (A = 1), row-major.
+  /// levels[m][face] holds (size >> m)^2 RGBA texels, row-major; A is the second image's
+  /// radiance where one was resampled with it (ResampleEquirectToCube's `extra`), else 1.
   std::vector<std::vector<std::vector<glm::vec4>>> levels;
   /// coverage[m][face]: each texel's coverage (steradians), same layout.
   std::vector<std::vector<std::vector<float>>> coverage;
 };
 
 /// The energy-exact cube of `rgb` (width x height equirect, image frame) with every mip level
-/// down to 1 x 1. Work: O(texels x sub-cells); rows in parallel.
-CubeLevels ResampleEquirectToCube(const float* rgb, int width, int height, int size);
+/// down to 1 x 1. `extra` (optional, one channel, same layout) is resampled alike into A.
+/// Work: O(texels x sub-cells); rows in parallel.
+CubeLevels ResampleEquirectToCube(const float* rgb, int width, int height, int size, const float* extra = nullptr);
 
 /// One coarse cell of the environment: radiance x solid angle (RGB) and the unit direction
 /// of its luminance-weighted centroid (the cell centre where it is black).
@@ -50,21 +52,37 @@ struct EnvironmentPatch {
 /// (x cellsX / width, y cellsY / height).
 std::vector<EnvironmentPatch> EnvironmentPatches(const float* rgb, int width, int height, int cellsX, int cellsY);
 
-/// A small bright region of the environment shaded per pixel with the exact BRDF instead of
-/// through the prefiltered maps (a sun, a lamp): image-frame unit direction of its
+/// A bright region of the environment shaded per pixel with the exact BRDF instead of
+/// through the prefiltered maps (a sun, a lamp, a window): image-frame unit direction of its
 /// luminance centroid, radiance x solid angle, and the GGX alpha its angular spread adds to a
 /// lobe (alpha' = sqrt(alpha^2 + spread^2): half its RMS angular radius, a texel at least).
+/// An `extended` one (a panel, a window: spread over kExtendedLightSpread) is a poor point
+/// for a lobe narrower than itself; such a lobe reads it from the source cube instead (its
+/// texels' luminance, ExtractEnvironmentLights' `extended` image, in the cube's A).
 struct EnvironmentLight {
   glm::vec3 direction{0.0f, 1.0f, 0.0f};
   glm::vec3 energy{0.0f};
   float spreadAlpha = 0.0f;
+  bool extended = false;
 };
+/// Blocks whose direction lies within this angle of a light's first (brightest) block join
+/// that light.
+inline constexpr double kLightClusterDegrees = 4.0;
+/// A light whose spread alpha is over this is extended (a single block's is about 0.005).
+inline constexpr float kExtendedLightSpread = 0.012f;
+/// Of an extended light's specular, a sampled lobe of GGX alpha up to the first takes none
+/// from the light (all from the source cube), from the second all, linear between.
+inline constexpr float kExtendedLightShareFrom = 0.01f;
+inline constexpr float kExtendedLightShareTo = 0.04f;
 
 /// Takes the brightest regions out of `rgb` (width x height equirect): the image is cut into
-/// blocks about 1.4 degrees across; of the blocks whose mean radiance is over `contrast`
-/// times the image's mean (luminance), the `maxLights` with the most energy become lights and
-/// their texels are set to 0 in `rgb`, so that lights + what remains is the whole image.
+/// blocks about 1.4 degrees across; the blocks whose mean radiance is over `contrast` times
+/// the image's mean (luminance) are taken brightest first, each joining the light whose first
+/// block is within kLightClusterDegrees of it, or starting a new one while there are fewer than
+/// `maxLights`; the lights' texels are set to 0 in `rgb`, so that lights + what remains is the
+/// whole image. `extended`, if given, is resized to width x height and receives the luminance
+/// (Rec.709 weights) of the texels of the extended lights, 0 elsewhere.
 std::vector<EnvironmentLight> ExtractEnvironmentLights(std::vector<float>& rgb, int width, int height, int maxLights,
-                                                       double contrast = 16.0);
+                                                       double contrast = 16.0, std::vector<float>* extended = nullptr);
 
 }  // namespace hdgltf::gl

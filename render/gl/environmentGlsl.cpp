@@ -63,6 +63,15 @@ uniform int u_envSpecularSamples;    // 0: the split sum
 float hdEnvSampledWeight(float roughness) {
   return clamp(roughness * roughness * u_envSourceSize / (0.5 * HD_PI), 0.0, 1.0);
 }
+// The extended lights (panels, windows: environment.h) are points a narrow lobe would see as
+// blobs: of their specular, the lights carry the share hdEnvExtendedLightShare(alpha) (0 up
+// to u_envExtendedShare.x, 1 from .y, linear between) and the samples the rest, reading their
+// luminance from the source cube's A (u_envExtendedColor: their RGB per unit of it).
+uniform vec3 u_envExtendedColor;
+uniform vec2 u_envExtendedShare;
+float hdEnvExtendedLightShare(float alpha) {
+  return clamp((alpha - u_envExtendedShare.x) / max(u_envExtendedShare.y - u_envExtendedShare.x, 1e-6), 0.0, 1.0);
+}
 // The frame of the view about n (t along v's tangential part, b = n x t) and the view in it,
 // ve = (sin, 0, cos); returns the view's cosine, at least 1e-4.
 float hdViewFrame(vec3 n, vec3 v, float NdotV, out vec3 t, out vec3 b, out vec3 ve) {
@@ -115,6 +124,7 @@ void hdEnvSpecularSampled(vec3 n, vec3 v, float NdotV, float alpha, vec2 ab, vec
   int total = count * hdSampleShares(count, shift);
   // log2 of 1 / (N texel solid angle); a sample's lod is half log2 of its solid angle over a texel's.
   float base = log2(6.0 * u_envSourceSize * u_envSourceSize / (4.0 * HD_PI * float(total)));
+  vec3 extended = (1.0 - hdEnvExtendedLightShare(at)) * u_envExtendedColor;  // the lights use the wider alpha too
   for (int i = 0; i < count; ++i) {
     vec2 xi = hdSetPoint(i, count, shift);
     vec3 he = hdSampleVndfLocal2(ve, vec2(at, a), xi);
@@ -125,7 +135,8 @@ void hdEnvSpecularSampled(vec3 n, vec3 v, float NdotV, float alpha, vec2 ab, vec
     float pdf = (anisotropic ? hdBrdfDAnisotropic(he.z, he.x, he.y, at, a) : hdBrdfD(he.z, a)) / (2.0 * lambdaV);
     float lod = clamp(0.5 * (base - log2(max(pdf, 1e-30))), 0.0, u_envSourceLevels - 1.0);
     vec3 l = t * le.x + b * le.y + n * le.z;
-    vec3 radiance = textureLod(u_envSource, u_envRotation * l, lod).rgb;
+    vec4 texel = textureLod(u_envSource, u_envRotation * l, lod);
+    vec3 radiance = texel.rgb + texel.a * extended;
 #ifdef HD_SHEEN
     if (sheen.x > 0.0) radiance *= max(0.0, 1.0 - sheen.x * max(sheen.y, hdSheenTable(le.z, sheen.z).r));
 #endif

@@ -75,10 +75,12 @@ Expected<void> GlRenderDelegate::PrepareEnvironment() {
   _envLightDir.clear();
   _envLightEnergy.clear();
   _envLightSpread.clear();
+  _envLightExtended.clear();
   for (const EnvironmentLight& l : _environment->GetLights()) {
     _envLightDir.push_back(glm::transpose(_envRotation) * l.direction);
     _envLightEnergy.push_back(l.energy * _envIntensity);
     _envLightSpread.push_back(l.spreadAlpha);
+    _envLightExtended.push_back(l.extended ? 1.0f : 0.0f);
   }
   return ok;
 }
@@ -114,7 +116,11 @@ void GlRenderDelegate::SetEnvironmentUniforms(GlProgram& p) const {
     glUniform3fv(p.Location("u_envLightDir"), count, &_envLightDir[0].x);
     glUniform3fv(p.Location("u_envLightEnergy"), count, &_envLightEnergy[0].x);
     glUniform1fv(p.Location("u_envLightSpread"), count, _envLightSpread.data());
+    glUniform1fv(p.Location("u_envLightExtended"), count, _envLightExtended.data());
   }
+  const glm::vec3 extendedColor = _environment->GetExtendedColor();
+  glUniform3fv(p.Location("u_envExtendedColor"), 1, &extendedColor.x);
+  glUniform2f(p.Location("u_envExtendedShare"), kExtendedLightShareFrom, kExtendedLightShareTo);
 }
 
 void GlRenderDelegate::BindSheenTable() {

@@ -351,7 +351,7 @@ class GlRenderDelegate : public RenderDelegate {
   float _envIntensity = 1.0f;
   glm::mat3 _envRotation{1.0f};
   std::vector<glm::vec3> _envLightDir, _envLightEnergy;  // world, per pass (PrepareEnvironment)
-  std::vector<float> _envLightSpread;
+  std::vector<float> _envLightSpread, _envLightExtended;
   bool _iblMultiScatter = false;
   int _envSpecularSamples = kDefaultSpecularSamples;
   int _referenceSamplesTaken = 0;

@@ -101,6 +101,7 @@ uniform int u_envLightCount;
 uniform vec3 u_envLightDir[HD_MAX_ENV_LIGHTS];     // world, unit
 uniform vec3 u_envLightEnergy[HD_MAX_ENV_LIGHTS];  // radiance x solid angle, intensity applied
 uniform float u_envLightSpread[HD_MAX_ENV_LIGHTS]; // GGX alpha its angular spread adds
+uniform float u_envLightExtended[HD_MAX_ENV_LIGHTS]; // 1: an extended light (hdEnvExtendedLightShare)
 vec3 hdEnvironmentIrradiance(vec3 n) { return u_envIntensity * texture(u_envIrradiance, u_envRotation * n).rgb; }
 // The table's entries sit at N.V, roughness = i / (size - 1) (ibl.h).
 // (A, B, T): the split-sum scale and bias, and the dielectric diffuse lobe's mean Fresnel loss.
@@ -697,9 +698,13 @@ vec3 hdShade(SurfaceInputs s, vec3 p) {
     ambient = mix(ambient, hdEnvironment(hdSpecularDirection(f.nc, f.v, f.coatRough), f.coatRough) * (abc.x + abc.y), f.coat);
   }
   // The lights' specular part counts where the maps, not the image, carry the lobe.
+  // An extended light's, where the lobe is sampled, only as far as it is not read from the
+  // source cube (hdEnvExtendedLightShare).
   float lightSpecular = sampledWeight;
+  float extendedSpecular = sampled ? sampledWeight * hdEnvExtendedLightShare(lobeRoughness * lobeRoughness) : sampledWeight;
   for (int i = 0; i < min(u_envLightCount, HD_MAX_ENV_LIGHTS); ++i) {
-    ambient += hdEnvLightResponse(s, f, u_envLightDir[i], u_envLightSpread[i], lightSpecular) * u_envLightEnergy[i];
+    ambient += hdEnvLightResponse(s, f, u_envLightDir[i], u_envLightSpread[i], u_envLightExtended[i] > 0.0 ? extendedSpecular : lightSpecular) *
+               u_envLightEnergy[i];
   }
 #endif
   color += ambient * s.occlusion;

@@ -149,6 +149,38 @@ TEST(ExactIbl, MetalsFollowTheLobeOfTheTrueView) {
   EXPECT_EQ(splitSumMisses, count) << "the split sum should miss every bound here";
 }
 
+// Bright regions larger than a block (environment.h) are groups of blocks, the extended
+// lights: the wide lobes take them from the lights, a narrow lobe from the source cube's A.
+// Under a sun 10 texels across (14 degrees), when its blocks were lights or in the cube one by
+// one, the wide lobes read 1.02-1.05 of exact and 1.5-2.5/255 (r0.30, r0.60, r1.00). Under
+// warehouse's windows r0.60 and r1.00 read 0.989 / 2.9 and 0.964 / 4.8. With the lights
+// answering the narrow lobe as well (no share for the cube), studio's r0.10 read 1.048.
+TEST(ExactIbl, ExtendedLightsServeWideLobesAndTheCubeNarrowOnes) {
+  bool found = false;
+  for (const auto& env : harness::SyntheticEnvironments(256, 128)) {
+    if (env.name != "sun mid 10px") continue;
+    found = true;
+    auto rows = Harness().Run(env, {Find("metal r0.10"), Find("metal r0.30"), Find("metal r0.60"), Find("metal r1.00"), Find("gold r0.30")});
+    ASSERT_TRUE(rows) << rows.error().ToString();
+    for (const auto& r : *rows) {
+      std::printf("extended lights exact: %s / %s: mean %.4f, MAD %.2f/255\n", r.environment.c_str(), r.material.c_str(), r.fast.meanRatio, r.fast.madCompat);
+      ExpectWithin(r, 0.005, 0.3);
+    }
+  }
+  EXPECT_TRUE(found) << "no \"sun mid 10px\" among the synthetic environments";
+  const fs::path studio = fs::path(HDGLTF_CORPUS_DIR) / "env" / "studio.exr";
+  const fs::path warehouse = fs::path(HDGLTF_CORPUS_DIR) / "env" / "warehouse.exr";
+  if (!fs::exists(studio) || !fs::exists(warehouse)) GTEST_SKIP() << "corpus not found at " << HDGLTF_CORPUS_DIR;
+  auto s = harness::LoadHarnessEnvironment("studio", studio.string());
+  auto w = harness::LoadHarnessEnvironment("warehouse", warehouse.string());
+  ASSERT_TRUE(s && w);
+  auto narrow = Harness().Run(*s, {Find("metal r0.10")});
+  auto wide = Harness().Run(*w, {Find("metal r0.60"), Find("metal r1.00")});
+  ASSERT_TRUE(narrow && wide);
+  ExpectWithin((*narrow)[0], 0.03, 4.0);
+  for (const auto& r : *wide) ExpectWithin(r, 0.01, 2.0);
+}
+
 // KHR_materials_sheen against the exact integral of the layered BRDF (the Charlie lobe plus the
 // base scaled per direction by min(1 - m E(N.V), 1 - m E(N.L))): in the white furnace, where
 // the sampled lobe's ratio estimate and the tabulated albedo decide, and under venice. Ignoring

@@ -152,6 +152,48 @@ TEST(EnvironmentCube, LightsAndWhatRemainsAreTheWholeImage) {
   EXPECT_TRUE(ExtractEnvironmentLights(flat.rgb, flat.width, flat.height, 16).empty());
 }
 
+TEST(EnvironmentCube, ExtendedLightsAreClusteredAndKeptInTheCubesAlpha) {
+  // A panel about 8 degrees across (12 texels of 512 x 256: 36 blocks) becomes a few lights,
+  // each of blocks within kLightClusterDegrees of its first; they are extended, and their
+  // texels' luminance is the `extended` image, which the cube resamples into A.
+  exact::EquirectImage img = exact::MakeSunEnvironment(512, 256, glm::vec3(0.2f, 0.25f, 0.3f), 50.0, 0.4, 12, glm::vec3(300.0f, 200.0f, 100.0f));
+  const double total = EquirectEnergy(img, 1);
+  std::vector<float> extended;
+  const std::vector<EnvironmentLight> lights = ExtractEnvironmentLights(img.rgb, img.width, img.height, 16, 16.0, &extended);
+  ASSERT_EQ(extended.size(), std::size_t(img.width) * img.height);
+  ASSERT_FALSE(lights.empty());
+  EXPECT_LE(lights.size(), 8u) << "36 blocks in a few lights, not one light a block";
+  double lightEnergy = 0.0, extendedEnergy = 0.0, extendedLuminance = 0.0;
+  for (const EnvironmentLight& l : lights) {
+    lightEnergy += l.energy.g;
+    EXPECT_NEAR(std::acos(double(l.direction.y)) * 180.0 / kPi, 50.0, 6.0);
+    EXPECT_EQ(l.extended, l.spreadAlpha > kExtendedLightSpread);
+    if (!l.extended) continue;
+    extendedEnergy += l.energy.g;
+    extendedLuminance += 0.2126 * l.energy.r + 0.7152 * l.energy.g + 0.0722 * l.energy.b;
+  }
+  EXPECT_NEAR((lightEnergy + EquirectEnergy(img, 1)) / total, 1.0, 1e-5);
+  EXPECT_GT(extendedEnergy, 0.75 * lightEnergy) << "most of the panel is in extended lights";
+  double imageLuminance = 0.0;
+  for (int y = 0; y < img.height; ++y) {
+    for (int x = 0; x < img.width; ++x) imageLuminance += extended[std::size_t(y) * img.width + x] * exact::TexelSolidAngle(y, img.width, img.height);
+  }
+  EXPECT_NEAR(imageLuminance / extendedLuminance, 1.0, 1e-5);
+  // A is resampled as energy-exactly as RGB, at every level; RGB is as without it.
+  const CubeLevels with = ResampleEquirectToCube(img.rgb.data(), img.width, img.height, 64, extended.data());
+  const CubeLevels without = ResampleEquirectToCube(img.rgb.data(), img.width, img.height, 64);
+  for (int level : {0, 3, 6}) {
+    EXPECT_NEAR(CubeEnergy(with, level, 3) / imageLuminance, 1.0, 1e-4) << "level " << level;
+    EXPECT_NEAR(CubeEnergy(with, level, 1), CubeEnergy(without, level, 1), 1e-6 * total) << "level " << level;
+  }
+  // A sun of one texel is a compact light: no A.
+  exact::EquirectImage sun = exact::MakeSunEnvironment(512, 256, glm::vec3(0.2f), 30.0, 0.7, 1, glm::vec3(50000.0f));
+  const std::vector<EnvironmentLight> one = ExtractEnvironmentLights(sun.rgb, sun.width, sun.height, 16, 16.0, &extended);
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_FALSE(one[0].extended);
+  EXPECT_TRUE(std::all_of(extended.begin(), extended.end(), [](float v) { return v == 0.0f; }));
+}
+
 TEST(EnvironmentCube, PatchesKeepEnergyAtTheirCentroids) {
   const exact::EquirectImage sun = exact::MakeSunEnvironment(512, 256, glm::vec3(0.0f), 40.0, 0.6, 2, glm::vec3(500.0f));
   const std::vector<EnvironmentPatch> p = EnvironmentPatches(sun.rgb.data(), sun.width, sun.height, 64, 32);
