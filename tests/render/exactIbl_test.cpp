@@ -52,6 +52,24 @@ void ExpectWithin(const harness::CaseResult& r, double meanBound, double madBoun
   EXPECT_GT(r.pixels, 100);
 }
 
+// The corpus environments (name, path under ../shared/corpus) in order, or none if any file is
+// absent (the caller skips); a file that does not load fails the test.
+std::vector<harness::HarnessEnvironment> CorpusEnvironments(const std::vector<std::pair<const char*, const char*>>& files) {
+  std::vector<harness::HarnessEnvironment> envs;
+  for (const auto& [name, file] : files) {
+    if (!fs::exists(fs::path(HDGLTF_CORPUS_DIR) / file)) return {};
+  }
+  for (const auto& [name, file] : files) {
+    auto e = harness::LoadHarnessEnvironment(name, (fs::path(HDGLTF_CORPUS_DIR) / file).string());
+    if (!e) {
+      ADD_FAILURE() << e.error().ToString();
+      return {};
+    }
+    envs.push_back(std::move(*e));
+  }
+  return envs;
+}
+
 struct Bounds {
   double mean, mad;
 };
@@ -119,16 +137,12 @@ TEST(ExactIbl, SunsAndFurnacesKeepTheirEnergy) {
 // bounds (venice r0.10 2.4/255, r0.60 2.6, r1.00 2.4; royal_esplanade r0.10 9.1/255 and
 // 5 % dark), so the test fails when the per-pixel lobe is lost.
 TEST(ExactIbl, MetalsFollowTheLobeOfTheTrueView) {
-  const fs::path venice = fs::path(HDGLTF_CORPUS_DIR) / "env" / "venice.exr";
-  const fs::path royal = fs::path(HDGLTF_CORPUS_DIR) / "gltf-transform" / "royal_esplanade_1k.hdr";
-  if (!fs::exists(venice) || !fs::exists(royal)) GTEST_SKIP() << "corpus not found at " << HDGLTF_CORPUS_DIR;
-  auto v = harness::LoadHarnessEnvironment("venice", venice.string());
-  auto r = harness::LoadHarnessEnvironment("royal_esplanade", royal.string());
-  ASSERT_TRUE(v && r);
+  const auto envs = CorpusEnvironments({{"venice", "env/venice.exr"}, {"royal_esplanade", "gltf-transform/royal_esplanade_1k.hdr"}});
+  if (envs.empty()) GTEST_SKIP() << "corpus not found at " << HDGLTF_CORPUS_DIR;
   // (environment, materials, mean bound, MAD bound); one exact pass per environment.
   struct Case { const harness::HarnessEnvironment* env; std::vector<std::string> materials; std::vector<std::pair<double, double>> bounds; };
-  const std::vector<Case> cases = {{&*v, {"metal r0.10", "metal r0.60", "metal r1.00"}, {{0.01, 1.0}, {0.01, 2.0}, {0.01, 2.0}}},
-                                   {&*r, {"metal r0.10"}, {{0.02, 3.0}}}};
+  const std::vector<Case> cases = {{&envs[0], {"metal r0.10", "metal r0.60", "metal r1.00"}, {{0.01, 1.0}, {0.01, 2.0}, {0.01, 2.0}}},
+                                   {&envs[1], {"metal r0.10"}, {{0.02, 3.0}}}};
   harness::ExactHarness splitSum;
   MakeHarness(splitSum, 0);
   int splitSumMisses = 0, count = 0;
@@ -168,14 +182,10 @@ TEST(ExactIbl, ExtendedLightsServeWideLobesAndTheCubeNarrowOnes) {
     }
   }
   EXPECT_TRUE(found) << "no \"sun mid 10px\" among the synthetic environments";
-  const fs::path studio = fs::path(HDGLTF_CORPUS_DIR) / "env" / "studio.exr";
-  const fs::path warehouse = fs::path(HDGLTF_CORPUS_DIR) / "env" / "warehouse.exr";
-  if (!fs::exists(studio) || !fs::exists(warehouse)) GTEST_SKIP() << "corpus not found at " << HDGLTF_CORPUS_DIR;
-  auto s = harness::LoadHarnessEnvironment("studio", studio.string());
-  auto w = harness::LoadHarnessEnvironment("warehouse", warehouse.string());
-  ASSERT_TRUE(s && w);
-  auto narrow = Harness().Run(*s, {Find("metal r0.10")});
-  auto wide = Harness().Run(*w, {Find("metal r0.60"), Find("metal r1.00")});
+  const auto envs = CorpusEnvironments({{"studio", "env/studio.exr"}, {"warehouse", "env/warehouse.exr"}});
+  if (envs.empty()) GTEST_SKIP() << "corpus not found at " << HDGLTF_CORPUS_DIR;
+  auto narrow = Harness().Run(envs[0], {Find("metal r0.10")});
+  auto wide = Harness().Run(envs[1], {Find("metal r0.60"), Find("metal r1.00")});
   ASSERT_TRUE(narrow && wide);
   ExpectWithin((*narrow)[0], 0.03, 4.0);
   for (const auto& r : *wide) ExpectWithin(r, 0.01, 2.0);
