@@ -23,12 +23,19 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr int kIrradianceSize = 16;
 constexpr int kLowestMipSize = 16;  // the glossy chain stops at 16x16
 constexpr int kRoughSize = 16, kRoughLayers = 6;
-// 512 visible-normal samples: within 0.2 % of a converged table (ibl.cpp).
-constexpr int kLutSamples = 512;
+#include "brdfLutBaked.inc"  // kBakedBrdfLut: the default size's table, made at build time
 
-// The BRDF table depends only on its size: computed once per process and size, shared by
-// every environment (a batch's jobs under different HDRIs), at most a few sizes held.
-std::vector<glm::vec3> SharedBrdfLut(int size) {
+}  // namespace
+
+// The BRDF table depends only on its size: the default size's is baked in at build time
+// (makeBrdfLut.cpp), any other is computed once per process and shared by every environment
+// (a batch's jobs under different HDRIs), at most a few sizes held.
+std::vector<glm::vec3> BrdfLut(int size) {
+  if (size == kBakedBrdfLutSize && kBakedBrdfLutSamples == kBrdfLutSamples) {
+    std::vector<glm::vec3> lut(std::size_t(size) * std::size_t(size));
+    for (std::size_t i = 0; i < lut.size(); ++i) lut[i] = glm::vec3(kBakedBrdfLut[3 * i], kBakedBrdfLut[3 * i + 1], kBakedBrdfLut[3 * i + 2]);
+    return lut;
+  }
   static std::mutex mutex;
   static std::list<std::pair<int, std::shared_ptr<const std::vector<glm::vec3>>>> tables;  // most recent first
   std::unique_lock lock(mutex);
@@ -39,12 +46,14 @@ std::vector<glm::vec3> SharedBrdfLut(int size) {
     }
   }
   lock.unlock();
-  auto table = std::make_shared<const std::vector<glm::vec3>>(GenerateBrdfLut(size, kLutSamples));
+  auto table = std::make_shared<const std::vector<glm::vec3>>(GenerateBrdfLut(size, kBrdfLutSamples));
   lock.lock();
   tables.emplace_front(size, table);
   if (tables.size() > 4) tables.pop_back();
   return *table;
 }
+
+namespace {
 
 // Diffuse irradiance is summed over every coarse cell of the environment (kPatchesX x
 // kPatchesY, energy-exact, at their centroids) instead of importance-sampled.
@@ -318,7 +327,7 @@ void GlEnvironment::Prefetch(const EnvironmentSettings& sIn) {
   p.lutSize = lutSize;
   const int cubeSize = 1 << Log2Floor(std::clamp(sIn.cubeSize, 16, 2048));
   if (needImage) p.image = std::async(std::launch::async, [file = sIn.file, cubeSize] { return LoadImage(file, cubeSize); });
-  if (needLut) p.lut = std::async(std::launch::async, [lutSize] { return SharedBrdfLut(lutSize); });
+  if (needLut) p.lut = std::async(std::launch::async, [lutSize] { return BrdfLut(lutSize); });
   _pending = std::move(p);
 }
 
@@ -394,7 +403,7 @@ Expected<void> GlEnvironment::Prepare(const EnvironmentSettings& sIn, const glm:
   if (s.lutSize != _lutSizeBuilt) {
     const std::vector<glm::vec3> lut = _pending && _pending->lutSize == s.lutSize && _pending->lut.valid()
                                            ? _pending->lut.get()
-                                           : SharedBrdfLut(s.lutSize);
+                                           : BrdfLut(s.lutSize);
     Upload2D(_lut, GL_RGB32F, GL_RGB, s.lutSize, s.lutSize, &lut[0].x, false, false);
     glBindTexture(GL_TEXTURE_2D, _lut.Get());
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);

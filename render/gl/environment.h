@@ -47,13 +47,17 @@ struct EnvironmentSettings {
   std::string file;     ///< .hdr/.exr (any image OIIO reads); empty: the default environment
   int cubeSize = 128;   ///< source cube size (power of two, 16..2048); the glossy chain starts at half
   int samples = 64;     ///< importance samples per prefiltered texel (specular and diffuse)
-  int lutSize = 64;     ///< BRDF table size (its samples: 256 per entry)
+  int lutSize = 64;     ///< BRDF table size (its samples: kBrdfLutSamples per entry)
   bool reference = false;  ///< also build the sampling CDFs for the reference mode
   bool operator==(const EnvironmentSettings& o) const {
     return file == o.file && cubeSize == o.cubeSize && samples == o.samples && lutSize == o.lutSize &&
            reference == o.reference;
   }
 };
+
+/// The split-sum BRDF table of `size` (GenerateBrdfLut at kBrdfLutSamples): the default
+/// size's built in at build time, others computed on first use and cached per process.
+std::vector<glm::vec3> BrdfLut(int size);
 
 /// The default environment when no --env is given: a soft blue sky over a warm ground
 /// (linear Rec.709; the horizon blends over +-0.02 in the direction's y), as an equirect image.

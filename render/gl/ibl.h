@@ -12,6 +12,10 @@
 
 namespace hdgltf::gl {
 
+/// Visible-normal samples per entry of the table the GL delegate uses: within 0.2 % of a
+/// converged table (tests/render/gl/ibl_test.cpp).
+constexpr int kBrdfLutSamples = 512;
+
 /// (A, B) at one point, with `samples` importance samples (N.V and roughness in [0, 1]).
 glm::dvec2 IntegrateBrdfLut(double NdotV, double roughness, int samples);
 

@@ -4,10 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include <cmath>
 #include <filesystem>
 
 #include <OpenImageIO/imageio.h>
+
+#include "environment.h"
 
 using namespace hdgltf;
 namespace fs = std::filesystem;
@@ -25,6 +29,19 @@ TEST(BrdfLut, MatchesAnalyticLimits) {
     EXPECT_LE(ab.x + ab.y, 1.0 + 1e-3) << "roughness " << r;
     EXPECT_LE(ab.x + ab.y, previous + 1e-3) << "roughness " << r;
     previous = ab.x + ab.y;
+  }
+}
+
+// The GL delegate's tables: the default size's is made at build time (makeBrdfLut.cpp), the
+// others at run time; both must be GenerateBrdfLut's, bit for bit.
+TEST(BrdfLut, TheDelegatesTablesAreGenerateBrdfLutsBitForBit) {
+  for (int size : {64, 16}) {
+    const std::vector<glm::vec3> used = gl::BrdfLut(size);
+    const std::vector<glm::vec3> generated = gl::GenerateBrdfLut(size, gl::kBrdfLutSamples);
+    ASSERT_EQ(used.size(), generated.size()) << "size " << size;
+    std::size_t differing = 0;
+    for (std::size_t i = 0; i < used.size(); ++i) differing += std::memcmp(&used[i], &generated[i], sizeof(glm::vec3)) != 0;
+    EXPECT_EQ(differing, 0u) << "size " << size;
   }
 }
 
