@@ -182,6 +182,17 @@ inline std::array<double, 3> Brdf(const BrdfInputs& in) {
   return out;
 }
 
+/// KHR_materials_clearcoat over the material (the coat's normal the base's): coated =
+/// mix(material, D V of the coat's alpha, clearcoat Fc), Fc = 0.04 + 0.96 (1 - V.H)^5 (the
+/// extension's layering; the coat's IOR is 1.5). Returns the mix weight clearcoat Fc and the
+/// coat's lobe D V (without N.L) in `lobe`.
+inline double ClearcoatLayer(double clearcoat, double clearcoatRoughness, double NdotL, double NdotV, double NdotH, double VdotH,
+                             double* lobe) {
+  const double a = clearcoatRoughness * clearcoatRoughness;
+  *lobe = DistributionGgx(NdotH, a) * VisibilitySmithGgxCorrelated(NdotL, NdotV, a);
+  return clearcoat * (0.04 + 0.96 * std::pow(1.0 - std::abs(VdotH), 5.0));
+}
+
 /// KHR_materials_transmission, thin-walled: the specular BTDF for light arriving from below
 /// the surface. The glTF BTDF is the specular lobe of the light mirrored through the surface,
 /// so the inputs are the mirrored light's: NdotL = N.mirror(L) (= |N.L|), NdotH and VdotH of

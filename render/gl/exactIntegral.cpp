@@ -161,7 +161,10 @@ void Accumulate(const std::vector<Material>& materials, const std::vector<std::s
     } else {
       f = reference::Brdf(in);
     }
-    for (int c = 0; c < 3; ++c) sum[k][c] += (f[c] * scaling + sheen[c]) * NdotL * energy[c];
+    // KHR_materials_clearcoat: the coated material mixes toward the coat's lobe by clearcoat Fc(V.H).
+    double coatMix = 0.0, coatLobe = 0.0;
+    if (m.clearcoat > 0.0) coatMix = reference::ClearcoatLayer(m.clearcoat, m.clearcoatRoughness, NdotL, in.NdotV, in.NdotH, in.VdotH, &coatLobe);
+    for (int c = 0; c < 3; ++c) sum[k][c] += ((1.0 - coatMix) * (f[c] * scaling + sheen[c]) + coatMix * coatLobe) * NdotL * energy[c];
   }
 }
 

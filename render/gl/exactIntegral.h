@@ -74,6 +74,9 @@ struct Material {
   /// attenuated by Beer-Lambert over each chord. `thickness` is what the fast path is given.
   double thickness = 0, attenuationDistance = 0;
   std::array<double, 3> attenuationColor{1, 1, 1};
+  /// KHR_materials_clearcoat: strength (0: no coat) and the coat's roughness (> 0: the coat's
+  /// lobe is summed over the texels, no delta); not over a transmissive or mirror base.
+  double clearcoat = 0, clearcoatRoughness = 0;
   bool HasSheen() const { return sheenColor[0] > 0 || sheenColor[1] > 0 || sheenColor[2] > 0; }
 };
 

@@ -67,6 +67,9 @@ nlohmann::json MaterialJson(const Material& m) {
                                                    {"anisotropyRotation", m.anisotropyRotation}};
   }
   if (m.transmission > 0.0) j["extensions"]["KHR_materials_transmission"] = {{"transmissionFactor", m.transmission}};
+  if (m.clearcoat > 0.0) {
+    j["extensions"]["KHR_materials_clearcoat"] = {{"clearcoatFactor", m.clearcoat}, {"clearcoatRoughnessFactor", m.clearcoatRoughness}};
+  }
   if (m.thickness > 0.0) {
     j["extensions"]["KHR_materials_volume"] = {{"thicknessFactor", m.thickness}};
     if (m.attenuationDistance > 0.0) {
@@ -92,6 +95,7 @@ scenegen::GltfWriter SphereScene(const Material& m, double distance, double yfov
   if (m.iridescence > 0.0) used.push_back("KHR_materials_iridescence");
   if (m.anisotropyStrength > 0.0) used.push_back("KHR_materials_anisotropy");
   if (m.transmission > 0.0) used.push_back("KHR_materials_transmission");
+  if (m.clearcoat > 0.0) used.push_back("KHR_materials_clearcoat");
   if (m.thickness > 0.0) used.push_back("KHR_materials_volume");
   if (!used.empty()) w.Json()["extensionsUsed"] = used;
   return w;
@@ -277,6 +281,26 @@ std::vector<Material> HarnessMaterials() {
   blueSolid.attenuationColor = {0.4, 0.7, 0.95};
   blueSolid.attenuationDistance = 1.0;
   m.push_back(blueSolid);
+  // KHR_materials_clearcoat: a glossy coat alone (over a black base without specular: the
+  // coat's Fresnel at N.V, which the fast path takes, is its Fresnel at V.H for a lobe this
+  // narrow), over a rough red paint, and a rough coat over a glossy metal (the coat's lobe
+  // and the base's read the environment at different widths).
+  Material coatOnly = make("coat", {0.0, 0.0, 0.0}, 0.0, 1.0);
+  coatOnly.specularWeight = 0.0;
+  coatOnly.clearcoat = 1.0;
+  coatOnly.clearcoatRoughness = 0.1;
+  coatOnly.name = "clear coat r0.10 over black";
+  m.push_back(coatOnly);
+  Material paint = make("red paint", {0.6, 0.05, 0.05}, 0.0, 0.5);
+  paint.clearcoat = 1.0;
+  paint.clearcoatRoughness = 0.1;
+  paint.name = "red paint r0.50 coat r0.10";
+  m.push_back(paint);
+  Material coatedMetal = make("metal", {1.0, 1.0, 1.0}, 1.0, 0.1);
+  coatedMetal.clearcoat = 1.0;
+  coatedMetal.clearcoatRoughness = 0.5;
+  coatedMetal.name = "metal r0.10 coat r0.50";
+  m.push_back(coatedMetal);
   return m;
 }
 
