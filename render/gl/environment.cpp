@@ -100,6 +100,9 @@ uniform int u_lambertian;
 uniform int u_bruteForce;     // 1: irradiance summed over every cell of the environment (u_patch*)
 uniform sampler2D u_patchEnergy;  // rgb: radiance x solid angle of a coarse cell, a: its solid angle
 uniform sampler2D u_patchDir;     // xyz: the cell's luminance centroid
+// The extended lights' radiance per unit of the source's A that this level keeps (1 - the
+// share the lights carry at its alpha, ExtendedLightShare).
+uniform vec3 u_extendedKeep;
 out vec4 o_color;
 float hdRadicalInverse(uint i) { return float(bitfieldReverse(i)) * 2.3283064365386963e-10; }
 // Irradiance / pi: the cosine-weighted sum of every cell's energy at its centroid.
@@ -149,7 +152,8 @@ void main() {
     float lod = u_lambertian == 0 && a2 == 0.0
                     ? 0.0
                     : 0.5 * log2(max(1.0 / (float(u_samples) * max(pdf, 1e-8)) / texelSolidAngle, 1.0)) + 1.0;
-    vec3 c = textureLod(u_source, l, lod).rgb;
+    vec4 texel = textureLod(u_source, l, lod);
+    vec3 c = texel.rgb + texel.a * u_extendedKeep;
     float w = u_lambertian == 1 ? 1.0 : NdotL;
     sum += c * w;
     weight += w;
@@ -236,9 +240,17 @@ std::vector<float> DefaultEnvironmentImage(int width, int height) {
 EnvironmentData ComputeEnvironmentData(std::vector<float> rgb, int width, int height, int cubeSize) {
   EnvironmentData d;
   std::vector<float> extended;
-  d.lights = ExtractEnvironmentLights(rgb, width, height, kMaxLights, 16.0, &extended);
+  d.lights = ExtractEnvironmentLights(rgb, width, height, kMaxLights, 16.0, &extended, &d.compactSpread);
   glm::dvec3 rgbEnergy(0.0);
-  double luminanceEnergy = 0.0;
+  double luminanceEnergy = 0.0, compactEnergy = 0.0, compactSpread = 0.0;
+  for (const EnvironmentLight& l : d.lights) {
+    if (!l.extended) {
+      const double e = 0.2126 * l.energy.r + 0.7152 * l.energy.g + 0.0722 * l.energy.b;
+      compactEnergy += e;
+      compactSpread += e * l.spreadAlpha;
+    }
+  }
+  if (compactEnergy > 0.0) d.compactLightSpread = float(compactSpread / compactEnergy);
   for (const EnvironmentLight& l : d.lights) {
     if (!l.extended) continue;
     rgbEnergy += glm::dvec3(l.energy);
@@ -341,7 +353,7 @@ std::size_t GlEnvironment::GetResidentBytes() const {
   const std::size_t edge = std::size_t(_settings.cubeSize);
   const std::size_t sourceGpu = 6 * edge * edge * 8 * 4 / 3;         // RGBA16F-sized, mipmapped
   const std::size_t chainGpu = sourceGpu / 4 + 6 * 16 * 16 * 8 * 7;   // glossy chain, rough layers, irradiance
-  return image + image * 4 / 3 + cube + sourceGpu + chainGpu;       // the equirect on the GPU, mipmapped
+  return image + image * 4 / 3 + cube + sourceGpu + chainGpu;       // the equirect on the GPU (RGBA)
 }
 
 Expected<void> GlEnvironment::Prepare(const EnvironmentSettings& sIn, const glm::mat3& toWorking) {
@@ -358,7 +370,7 @@ Expected<void> GlEnvironment::Prepare(const EnvironmentSettings& sIn, const glm:
   const bool imageChanged = s.file != _loadedFile || toWorking != _toWorking;
   bool pendingData = false;
   if (imageChanged) {
-    // Read (or generate) the image, move it to the working space, upload it mipmapped.
+    // Read (or generate) the image, move it to the working space (uploaded with its lights' spread below).
     {
       LoadedImage img;
       if (_pending && _pending->file == s.file && _pending->image.valid()) {
@@ -387,7 +399,6 @@ Expected<void> GlEnvironment::Prepare(const EnvironmentSettings& sIn, const glm:
         for (int k = 0; k < 3; ++k) _image[p + k] = std::max(0.0f, c[k]);
       }
     }
-    Upload2D(_equirect, GL_RGB32F, GL_RGB, _width, _height, _image.data(), true, true);
     _dataCubeSize = pendingData ? s.cubeSize : 0;
     _loadedFile = s.file;
     _toWorking = toWorking;
@@ -399,6 +410,7 @@ Expected<void> GlEnvironment::Prepare(const EnvironmentSettings& sIn, const glm:
     _dataCubeSize = s.cubeSize;
     _valid = false;
   }
+  if (!_data.compactSpread.empty() || imageChanged) UploadEquirect();
   if (!_valid || s.cubeSize != _settings.cubeSize || s.samples != _settings.samples) BuildCubes(s.cubeSize, s.samples);
   if (s.lutSize != _lutSizeBuilt) {
     const std::vector<glm::vec3> lut = _pending && _pending->lutSize == s.lutSize && _pending->lut.valid()
@@ -418,6 +430,26 @@ Expected<void> GlEnvironment::Prepare(const EnvironmentSettings& sIn, const glm:
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   _lastPrepareMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return {};
+}
+
+void GlEnvironment::UploadEquirect() {
+  // RGB: the image; A: the luminance (Rec.709 weights, of the working-space values, as the
+  // shader weighs them) of the texels the compact lights took, 0 elsewhere: filtered like the
+  // RGB, A over the filtered luminance is the compact lights' part of any lookup. Read at its
+  // finest level only (the background, the mirror-like lobes, the reference mode): no mips.
+  const std::size_t texels = std::size_t(_width) * std::size_t(_height);
+  const bool compact = _data.compactSpread.size() == texels;
+  std::vector<float> rgba(texels * 4);
+  for (std::size_t i = 0; i < texels; ++i) {
+    const float* c = &_image[3 * i];
+    for (int k = 0; k < 3; ++k) rgba[4 * i + std::size_t(k)] = c[k];
+    rgba[4 * i + 3] = compact && _data.compactSpread[i] > 0.0f ? 0.2126f * c[0] + 0.7152f * c[1] + 0.0722f * c[2] : 0.0f;
+  }
+  Upload2D(_equirect, GL_RGBA32F, GL_RGBA, _width, _height, rgba.data(), false, true);
+  glBindTexture(GL_TEXTURE_2D, _equirect.Get());
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  _data.compactSpread = std::vector<float>();  // on the GPU now
 }
 
 void GlEnvironment::BuildCubes(int cubeSize, int samples) {
@@ -494,17 +526,26 @@ void GlEnvironment::BuildCubes(int cubeSize, int samples) {
   glUniform1i(glGetUniformLocation(f, "u_lambertian"), 0);
   glUniform1i(glGetUniformLocation(f, "u_bruteForce"), 0);
   glUniform1i(glGetUniformLocation(f, "u_samples"), samples);
+  // Each level and layer keeps the part of the extended lights that the lights do not carry
+  // at its alpha (the shader's hdEnvPrefilteredExtendedWeight interpolates the same shares).
+  auto keepExtended = [&](float alpha) {
+    const glm::vec3 keep = (1.0f - ExtendedLightShare(alpha)) * _data.extendedColor;
+    glUniform3fv(glGetUniformLocation(f, "u_extendedKeep"), 1, &keep.x);
+  };
   for (int m = 0; m < _mipCount; ++m) {
     const int size = chainSize >> m;
     glUniform1i(glGetUniformLocation(f, "u_size"), size);
     glUniform1f(glGetUniformLocation(f, "u_roughness"), std::sqrt(_glossyAlphas[std::size_t(m)]));
+    keepExtended(_glossyAlphas[std::size_t(m)]);
     drawFaces(_specular, m, size, f);
   }
   glViewport(0, 0, kRoughSize, kRoughSize);
   glUniform1i(glGetUniformLocation(f, "u_size"), kRoughSize);
   _roughStart = std::sqrt(_glossyAlphas.back());
   for (int layer = 0; layer < kRoughLayers; ++layer) {
-    glUniform1f(glGetUniformLocation(f, "u_roughness"), _roughStart + (1.0f - _roughStart) * float(layer) / float(kRoughLayers - 1));
+    const float roughness = _roughStart + (1.0f - _roughStart) * float(layer) / float(kRoughLayers - 1);
+    glUniform1f(glGetUniformLocation(f, "u_roughness"), roughness);
+    keepExtended(roughness * roughness);
     for (int face = 0; face < 6; ++face) {
       glFramebufferTextureLayer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, _rough.Get(), 0, layer * 6 + face);
       glUniform1i(glGetUniformLocation(f, "u_face"), face);
@@ -513,7 +554,7 @@ void GlEnvironment::BuildCubes(int cubeSize, int samples) {
   }
   glUniform1i(glGetUniformLocation(f, "u_size"), kIrradianceSize);
   glUniform1i(glGetUniformLocation(f, "u_lambertian"), 1);
-  glUniform1i(glGetUniformLocation(f, "u_bruteForce"), 1);
+  glUniform1i(glGetUniformLocation(f, "u_bruteForce"), 1);  // the cells hold the image less every light
   glUniform1i(glGetUniformLocation(f, "u_samples"), samples);
   drawFaces(_irradiance, 0, kIrradianceSize, f);
   glBindVertexArray(0);

@@ -68,12 +68,18 @@ std::vector<float> DefaultEnvironmentImage(int width, int height);
 /// coarse cells the wide lobes are summed over. The source cube's A holds the luminance of
 /// the extended lights' texels over the largest; `extendedColor` is the RGB of one unit of A
 /// (their RGB energy per unit of luminance energy times that largest; 0 without one), so that
-/// A x extendedColor is their radiance.
+/// A x extendedColor is their radiance. `compactSpread` is, per texel of the image, the spread
+/// alpha of the compact (not extended) light that took it, 0 elsewhere (the image's A on the
+/// GPU holds those texels' luminance, so that a lobe's mirror-like part can leave a share of
+/// them to the lights; cleared once uploaded); `compactLightSpread` the compact lights'
+/// spread, their energy-weighted mean, which sets that share.
 struct EnvironmentData {
   std::vector<EnvironmentLight> lights;
   CubeLevels cube;
   std::vector<EnvironmentPatch> patches;
   glm::vec3 extendedColor{0.0f};
+  std::vector<float> compactSpread;
+  float compactLightSpread = 0.0f;
 };
 EnvironmentData ComputeEnvironmentData(std::vector<float> rgb, int width, int height, int cubeSize);
 /// Applies a linear color conversion (linear Rec.709 -> working space) to every radiance in `d`.
@@ -113,6 +119,8 @@ class GlEnvironment {
   const std::vector<EnvironmentLight>& GetLights() const { return _data.lights; }
   /// RGB (working space) of the extended lights per unit of the source cube's A.
   glm::vec3 GetExtendedColor() const { return _data.extendedColor; }
+  /// The compact lights' spread alpha (energy-weighted mean; 0 without one).
+  float GetCompactLightSpread() const { return _data.compactLightSpread; }
   /// W*H / (2 pi^2 * sum of weight * sin(theta)): pdf = weight * sin(theta_row)/sin(theta) * this,
   /// where a texel's weight is the largest luminance of its 3x3 neighbourhood (the density
   /// texture), so the bilinearly filtered radiance never exceeds what the density expects.
@@ -128,6 +136,7 @@ class GlEnvironment {
 
  private:
   Expected<void> EnsurePrograms();
+  void UploadEquirect();
   void BuildCubes(int cubeSize, int samples);
   void BuildCdf();
 

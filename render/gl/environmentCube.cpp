@@ -227,9 +227,10 @@ std::vector<EnvironmentPatch> EnvironmentPatches(const float* rgb, int width, in
 }
 
 std::vector<EnvironmentLight> ExtractEnvironmentLights(std::vector<float>& rgb, int width, int height, int maxLights,
-                                                       double contrast, std::vector<float>* extended) {
+                                                       double contrast, std::vector<float>* extended, std::vector<float>* compactSpread) {
   std::vector<EnvironmentLight> lights;
   if (extended) extended->assign(std::size_t(std::max(width, 0)) * std::size_t(std::max(height, 0)), 0.0f);
+  if (compactSpread) compactSpread->assign(std::size_t(std::max(width, 0)) * std::size_t(std::max(height, 0)), 0.0f);
   if (maxLights <= 0 || width <= 0 || height <= 0) return lights;
   int block = 1;
   while (width / (block * 2) >= 256 && height % (block * 2) == 0 && width % (block * 2) == 0) block *= 2;
@@ -311,6 +312,7 @@ std::vector<EnvironmentLight> ExtractEnvironmentLights(std::vector<float>& rgb, 
     l.extended = l.spreadAlpha > kExtendedLightSpread;
     for (const T& t : texels) {
       if (l.extended && extended) (*extended)[t.p] = float(luminance(t.p));
+      if (!l.extended && compactSpread) (*compactSpread)[t.p] = l.spreadAlpha;
       for (int k = 0; k < 3; ++k) rgb[t.p * 3 + k] = 0.0f;
     }
     lights.push_back(l);

@@ -74,6 +74,12 @@ inline constexpr float kExtendedLightSpread = 0.012f;
 /// from the light (all from the source cube), from the second all, linear between.
 inline constexpr float kExtendedLightShareFrom = 0.01f;
 inline constexpr float kExtendedLightShareTo = 0.04f;
+/// That share for a lobe of GGX alpha `alpha` (the GLSL's hdEnvExtendedLightShare). The
+/// prefiltered maps hold the rest: each glossy level and rough layer 1 - share of its alpha.
+inline float ExtendedLightShare(float alpha) {
+  const float t = (alpha - kExtendedLightShareFrom) / (kExtendedLightShareTo - kExtendedLightShareFrom);
+  return t < 0.0f ? 0.0f : t > 1.0f ? 1.0f : t;
+}
 
 /// Takes the brightest regions out of `rgb` (width x height equirect): the image is cut into
 /// blocks about 1.4 degrees across; the blocks whose mean radiance is over `contrast` times
@@ -81,8 +87,11 @@ inline constexpr float kExtendedLightShareTo = 0.04f;
 /// block is within kLightClusterDegrees of it, or starting a new one while there are fewer than
 /// `maxLights`; the lights' texels are set to 0 in `rgb`, so that lights + what remains is the
 /// whole image. `extended`, if given, is resized to width x height and receives the luminance
-/// (Rec.709 weights) of the texels of the extended lights, 0 elsewhere.
+/// (Rec.709 weights) of the texels of the extended lights, 0 elsewhere; `compactSpread`, if
+/// given, likewise receives the spread alpha of the compact (not extended) light of each of its
+/// texels.
 std::vector<EnvironmentLight> ExtractEnvironmentLights(std::vector<float>& rgb, int width, int height, int maxLights,
-                                                       double contrast = 16.0, std::vector<float>* extended = nullptr);
+                                                       double contrast = 16.0, std::vector<float>* extended = nullptr,
+                                                       std::vector<float>* compactSpread = nullptr);
 
 }  // namespace hdgltf::gl

@@ -59,7 +59,7 @@ uniform float u_envSourceLevels;
 uniform int u_envSpecularSamples;    // 0: the split sum
 // How much of a lobe the samples carry rather than the mirror image: linear in alpha up to
 // the alpha whose lobe spans one source texel, (pi / 2) / size, where the cube stops
-// resolving it (the environment lights' specular part is weighted the same).
+// resolving it (the lights carry the rest of their part: hdEnvLightTake, hdEnvExtendedLightShare).
 float hdEnvSampledWeight(float roughness) {
   return clamp(roughness * roughness * u_envSourceSize / (0.5 * HD_PI), 0.0, 1.0);
 }

@@ -120,6 +120,7 @@ void GlRenderDelegate::SetEnvironmentUniforms(GlProgram& p) const {
   }
   const glm::vec3 extendedColor = _environment->GetExtendedColor();
   glUniform3fv(p.Location("u_envExtendedColor"), 1, &extendedColor.x);
+  glUniform1f(p.Location("u_envCompactSpread"), _environment->GetCompactLightSpread());
   glUniform2f(p.Location("u_envExtendedShare"), kExtendedLightShareFrom, kExtendedLightShareTo);
 }
 

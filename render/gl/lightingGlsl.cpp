@@ -56,7 +56,8 @@ uniform samplerCube u_envSpecular;   // glossy chain: mip m prefiltered at alpha
 uniform samplerCubeArray u_envRough; // rough layers: roughness sqrt(last glossy alpha) .. 1
 uniform samplerCube u_envIrradiance; // cosine-weighted mean radiance (irradiance / pi)
 uniform sampler2D u_brdfLut;         // split-sum (A, B) and diffuse Fresnel T at (N.V, roughness)
-uniform sampler2D u_envEquirect;     // the source image (background, mirrors, reference mode)
+uniform sampler2D u_envEquirect;     // the source image; A: the luminance of the compact lights' texels (0 elsewhere)
+uniform float u_envCompactSpread;    // the compact lights' spread alpha (their energy-weighted mean)
 uniform int u_envGlossyLevels;
 uniform float u_envGlossyAlpha[8];
 uniform int u_envRoughLayers;
@@ -64,38 +65,63 @@ uniform float u_envIntensity;
 uniform mat3 u_envRotation;
 // How much of a lobe of this roughness comes from the prefiltered maps (which hold the
 // environment less its lights) rather than from the image itself (a mirror): linear in alpha
-// up to the first glossy level. The environment lights' specular part is weighted the same.
+// up to the first glossy level. The lights carry the rest of their part (hdEnvLightTake).
 float hdEnvPrefilteredWeight(float roughness) {
   return clamp(roughness * roughness / u_envGlossyAlpha[0], 0.0, 1.0);
 }
 vec2 hdEquirectUv(vec3 e) {
   return vec2(0.5 + atan(e.z, e.x) / (2.0 * HD_PI), acos(clamp(e.y, -1.0, 1.0)) / HD_PI);
 }
-vec3 hdEnvironment(vec3 dir, float roughness) {
-  vec3 e = u_envRotation * dir;
+// Of the compact lights' part of the mirror image, what a lobe of GGX alpha `alpha` leaves to
+// the lights themselves (shaded with the exact BRDF, the lobe widened by each one's spread):
+// alpha^2 / (alpha^2 + spread^2), all of it once the lobe is much wider than the lights, none
+// for a mirror, which sees their own shape in the image.
+float hdEnvLightTake(float alpha) {
+  float a2 = alpha * alpha, s2 = u_envCompactSpread * u_envCompactSpread;
+  return s2 > 0.0 ? a2 / (a2 + s2) : 1.0;
+}
+// The image as the mirror-like part of a lobe of alpha `alpha` sees it (e in the image's frame).
+vec3 hdEnvMirror(vec3 e, float alpha) {
+  vec4 m = textureLod(u_envEquirect, hdEquirectUv(e), 0.0);
+  float lum = dot(m.rgb, vec3(0.2126, 0.7152, 0.0722));
+  float compact = m.a > 0.0 ? clamp(m.a / max(lum, 1e-30), 0.0, 1.0) : 0.0;
+  return m.rgb * (1.0 - compact * hdEnvLightTake(alpha));
+}
+// Where a lobe of this roughness reads the maps: the rough layers (linear in roughness), at
+// layer coordinate `at`, when it returns true; else the glossy chain (linear in alpha between
+// its levels) at mip `at`.
+bool hdEnvMapsAt(float roughness, out float at) {
   float a = roughness * roughness;
   float last = u_envGlossyAlpha[u_envGlossyLevels - 1];
-  vec3 prefiltered;
   if (a >= last) {
-    // Rough layers, linear in roughness.
     float start = sqrt(last);
-    float fl = clamp((roughness - start) / max(1.0 - start, 1e-6), 0.0, 1.0) * float(u_envRoughLayers - 1);
-    float l0 = min(floor(fl), float(u_envRoughLayers - 2));
-    prefiltered = mix(textureLod(u_envRough, vec4(e, l0), 0.0).rgb, textureLod(u_envRough, vec4(e, l0 + 1.0), 0.0).rgb, fl - l0);
+    at = clamp((roughness - start) / max(1.0 - start, 1e-6), 0.0, 1.0) * float(u_envRoughLayers - 1);
+    return true;
+  }
+  at = 0.0;
+  for (int i = 0; i + 1 < u_envGlossyLevels; ++i) {
+    if (a > u_envGlossyAlpha[i]) at = float(i) + clamp((a - u_envGlossyAlpha[i]) / (u_envGlossyAlpha[i + 1] - u_envGlossyAlpha[i]), 0.0, 1.0);
+  }
+  return false;
+}
+vec3 hdEnvironment(vec3 dir, float roughness) {
+  vec3 e = u_envRotation * dir;
+  float at;
+  vec3 prefiltered;
+  if (hdEnvMapsAt(roughness, at)) {
+    float l0 = min(floor(at), float(u_envRoughLayers - 2));
+    prefiltered = mix(textureLod(u_envRough, vec4(e, l0), 0.0).rgb, textureLod(u_envRough, vec4(e, l0 + 1.0), 0.0).rgb, at - l0);
   } else {
-    // Glossy chain, linear in alpha between its levels.
-    float lod = 0.0;
-    for (int i = 0; i + 1 < u_envGlossyLevels; ++i) {
-      if (a > u_envGlossyAlpha[i]) lod = float(i) + clamp((a - u_envGlossyAlpha[i]) / (u_envGlossyAlpha[i + 1] - u_envGlossyAlpha[i]), 0.0, 1.0);
-    }
-    prefiltered = textureLod(u_envSpecular, e, lod).rgb;
+    prefiltered = textureLod(u_envSpecular, e, at).rgb;
   }
   float t = hdEnvPrefilteredWeight(roughness);
-  vec3 mirror = t < 1.0 ? textureLod(u_envEquirect, hdEquirectUv(e), 0.0).rgb : vec3(0.0);
+  vec3 mirror = t < 1.0 ? hdEnvMirror(e, roughness * roughness) : vec3(0.0);
   return u_envIntensity * mix(mirror, prefiltered, t);
 }
 // The environment's brightest regions (a sun), taken out of the maps above and shaded per
-// pixel with the exact BRDF, each lobe widened by the region's angular spread.
+// pixel with the exact BRDF, each lobe widened by the region's angular spread. Of an
+// extended light (a panel, a window) the maps keep, level by level, what a lobe that narrow
+// would see as a blob (environment.cpp: 1 - hdEnvExtendedLightShare of the level's alpha).
 const int HD_MAX_ENV_LIGHTS = 16;
 uniform int u_envLightCount;
 uniform vec3 u_envLightDir[HD_MAX_ENV_LIGHTS];     // world, unit
@@ -348,6 +374,24 @@ vec3 hdIridescence(SurfaceInputs s) {
 // The shading frame, the layers and the surface's response to one direction; the environment
 // lights' response.
 const char* const kFrameGlsl = R"GLSL(
+// The share of an extended light's specular that the lights carry where a lobe of this
+// roughness reads the prefiltered maps (hdEnvironment): hdEnvPrefilteredWeight (the rest is
+// the mirror image, which holds the light whole) times the share the maps leave out, the
+// levels' (or layers') shares interpolated as the lookup interpolates them.
+float hdEnvPrefilteredExtendedWeight(float roughness) {
+  float at, share;
+  if (hdEnvMapsAt(roughness, at)) {
+    float start = sqrt(u_envGlossyAlpha[u_envGlossyLevels - 1]);
+    float l0 = min(floor(at), float(u_envRoughLayers - 2));
+    float step = (1.0 - start) / float(u_envRoughLayers - 1);
+    float r0 = start + l0 * step, r1 = r0 + step;
+    share = mix(hdEnvExtendedLightShare(r0 * r0), hdEnvExtendedLightShare(r1 * r1), at - l0);
+  } else {
+    int i0 = int(floor(at)), i1 = min(i0 + 1, u_envGlossyLevels - 1);
+    share = mix(hdEnvExtendedLightShare(u_envGlossyAlpha[i0]), hdEnvExtendedLightShare(u_envGlossyAlpha[i1]), at - float(i0));
+  }
+  return hdEnvPrefilteredWeight(roughness) * share;
+}
 struct ShadeFrame {
   vec3 n, v, nc; float NdotV, NcdotV, roughness, metallic, coatRough, coat;
   float sheenRough, sheenMax;  // sheen roughness and max(sheen color); sheenMax 0: no sheen
@@ -360,7 +404,8 @@ struct ShadeFrame {
   float transRough;            // the transmitted lobe's roughness
   vec3 volumeRay;              // KHR_materials_volume: the path through the medium (0: thin-walled)
   vec3 attenuation;            // Beer-Lambert along it
-  float transLightWeight;      // the environment lights' share of the transmitted lobe (as the specular's)
+  float transLightWeight;      // how much of the transmitted lobe the samples or maps carry rather than the mirror image
+  float transExtendedWeight;   // the share of an extended light's transmitted lobe the lights carry
   bool transDelta;             // reference mode: the smooth transmitted lobe is taken as a delta, not sampled
   bool specDelta;              // reference mode: the mirror's specular lobe likewise
 };
@@ -409,6 +454,7 @@ ShadeFrame hdShadeFrame(SurfaceInputs s, vec3 p) {
   }
 #endif
   f.transLightWeight = hdEnvPrefilteredWeight(f.transRough);
+  f.transExtendedWeight = hdEnvPrefilteredExtendedWeight(f.transRough);
   f.transDelta = false;
   f.specDelta = false;
   return f;
@@ -469,6 +515,13 @@ vec3 hdTransmissionLobe(SurfaceInputs s, ShadeFrame f, vec3 l, float minRoughnes
   return hdBtdf(-NdotL, f.NdotV, dot(f.n, h), VdotH, s.baseColor, f.metallic, r, s.ior, s.specular, s.specularColor, hdIridescence(s),
                 f.transmission) * (-NdotL) * f.attenuation;
 }
+// The clear coat's specular lobe times N.L for direction l (h = normalize(l + v)).
+float hdCoatLayer(ShadeFrame f, vec3 l, vec3 h, float minRoughness, float spread) {
+  float NcdotL = dot(f.nc, l);
+  float cr = hdSpreadRoughness(f.coatRough, minRoughness, spread);
+  float a = cr * cr;
+  return NcdotL > 0.0 ? min(hdBrdfD(dot(f.nc, h), a) * hdBrdfV(NcdotL, f.NcdotV, a), HD_BIG) * NcdotL : 0.0;
+}
 vec3 hdSurfaceResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float minRoughness, float spread) {
   float NdotL = dot(f.n, l);
   vec3 h = hdSafeNormalize(l + f.v, f.n);
@@ -501,31 +554,29 @@ vec3 hdSurfaceResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float minRoughness
     c = hdTransmissionLobe(s, f, l, minRoughness, spread);
   }
   if (f.sheenMax > 0.0) c = c * hdSheenBaseScaling(f, NdotL) + hdSheenLobe(s, f, l, h, NdotL);
-  if (f.coat > 0.0) {
-    float NcdotL = dot(f.nc, l);
-    float cr = hdSpreadRoughness(f.coatRough, minRoughness, spread);
-    float a = cr * cr;
-    float layer = NcdotL > 0.0 ? min(hdBrdfD(dot(f.nc, h), a) * hdBrdfV(NcdotL, f.NcdotV, a), HD_BIG) * NcdotL : 0.0;
-    c = mix(c, vec3(layer), f.coat);
-  }
+  if (f.coat > 0.0) c = mix(c, vec3(hdCoatLayer(f, l, h, minRoughness, spread)), f.coat);
   return c;
 }
 
-// An environment light's response with its specular part weighted by `specularWeight` (the
-// diffuse part, the dielectric's (1 - w max Fr(V.H)) base / pi under the coat, always whole).
-vec3 hdEnvLightResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float spread, float specularWeight) {
+// An environment light's response with the base's specular part weighted by `specularWeight`,
+// the clear coat's by `coatWeight` and the transmitted lobe by `transWeight`, each the share
+// of the light that the lobe's environment term leaves to the lights (the diffuse part, the
+// dielectric's (1 - w max Fr(V.H)) base / pi under the coat, always whole).
+vec3 hdEnvLightResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float spread, float specularWeight, float coatWeight, float transWeight) {
   vec3 full = hdSurfaceResponse(s, f, l, 0.0, spread);
   float NdotL = dot(f.n, l);
   // Below the surface only the transmitted lobe answers: weighted as the maps carry it.
-  if (NdotL <= 0.0) return full * (f.transmission > 0.0 ? f.transLightWeight : specularWeight);
-  if (specularWeight >= 1.0) return full;
+  if (NdotL <= 0.0) return full * (f.transmission > 0.0 ? transWeight : specularWeight);
   vec3 h = hdSafeNormalize(l + f.v, f.n);
+  // The coat's lobe, weighted apart: its environment term reads the maps at its own roughness.
+  vec3 coatLobe = f.coat > 0.0 ? vec3(f.coat * hdCoatLayer(f, l, h, 0.0, spread)) : vec3(0.0);
+  if (specularWeight >= 1.0) return full + coatLobe * (coatWeight - 1.0);
   float dw = hdDielectricBaseWeight(s, dot(f.v, h)) * (1.0 - f.transmission);
   vec3 diffuse = (1.0 - f.metallic) * dw * s.baseColor / HD_PI * NdotL * (1.0 - f.coat);
   // The sheen lobe is whole too: the samples that carry it read the maps less the lights.
   vec3 whole = diffuse;
   if (f.sheenMax > 0.0) whole = diffuse * hdSheenBaseScaling(f, NdotL) + hdSheenLobe(s, f, l, h, NdotL) * (1.0 - f.coat);
-  return whole + (full - whole) * specularWeight;
+  return whole + (full - coatLobe - whole) * specularWeight + coatLobe * coatWeight;
 }
 
 )GLSL";
@@ -613,7 +664,7 @@ vec3 hdShade(SurfaceInputs s, vec3 p) {
     vec3 sx, sy, id, im;
     hdEnvSpecularSampled(f.n, f.v, f.NdotV, f.roughness * f.roughness, ab, vec3(f.sheenMax, f.sheenE.r, f.sheenRough),
                          vec4(f.ta, f.aniso > 0.0 ? f.alphaT : 0.0), sx, sy HD_IRID_ARGS(irid, f0, s.specular, s.baseColor, id, im));
-    vec3 mirror = sampledWeight < 1.0 ? sheenMirror * u_envIntensity * textureLod(u_envEquirect, hdEquirectUv(u_envRotation * reflect(-f.v, f.n)), 0.0).rgb : vec3(0.0);
+    vec3 mirror = sampledWeight < 1.0 ? sheenMirror * u_envIntensity * hdEnvMirror(u_envRotation * reflect(-f.v, f.n), lobeRoughness * lobeRoughness) : vec3(0.0);
     specD = mix(mirror * specD, f0 * sx + sy, sampledWeight);
     specMetal = mix(mirror * specMetal, s.baseColor * sx + sy, sampledWeight);
 #ifdef HD_IRIDESCENCE
@@ -663,13 +714,15 @@ vec3 hdShade(SurfaceInputs s, vec3 p) {
     float keepT = max(0.0, abT.x + abT.y - s.specular * (f0max * abT.x + abT.y));
     bool sampledT = u_envSpecularSamples > 0 && u_iblMultiScatter == 0 && s.thickness <= 0.0;
     f.transLightWeight = sampledT ? hdEnvSampledWeight(f.transRough) : hdEnvPrefilteredWeight(f.transRough);
+    // The sampled thin lobe reads the source cube's RGB only: the lights carry all of an extended one.
+    f.transExtendedWeight = sampledT ? f.transLightWeight : hdEnvPrefilteredExtendedWeight(f.transRough);
     vec3 envT = vec3(0.0);
     if (s.thickness <= 0.0) {
       vec3 d = hdSpecularDirection(f.n, f.v, f.transRough);
       if (sampledT && f.transLightWeight > 0.0) {
         vec3 tx, ty;
         hdEnvTransmittedSampled(f.n, f.v, f.NdotV, f.transRough * f.transRough, abT, tx, ty);
-        vec3 straight = f.transLightWeight < 1.0 ? u_envIntensity * textureLod(u_envEquirect, hdEquirectUv(u_envRotation * -f.v), 0.0).rgb : vec3(0.0);
+        vec3 straight = f.transLightWeight < 1.0 ? u_envIntensity * hdEnvMirror(u_envRotation * -f.v, f.transRough * f.transRough) : vec3(0.0);
         envT = mix(keepT * straight, tx * (1.0 - s.specular * f0max) + ty * (1.0 - s.specular), f.transLightWeight);
       } else {
         envT = keepT * hdEnvironment(d - 2.0 * dot(f.n, d) * f.n, f.transRough);
@@ -697,14 +750,29 @@ vec3 hdShade(SurfaceInputs s, vec3 p) {
     vec2 abc = hdEnvBrdf(f.NcdotV, f.coatRough).xy;
     ambient = mix(ambient, hdEnvironment(hdSpecularDirection(f.nc, f.v, f.coatRough), f.coatRough) * (abc.x + abc.y), f.coat);
   }
-  // The lights' specular part counts where the maps, not the image, carry the lobe.
-  // An extended light's, where the lobe is sampled, only as far as it is not read from the
-  // source cube (hdEnvExtendedLightShare).
-  float lightSpecular = sampledWeight;
-  float extendedSpecular = sampled ? sampledWeight * hdEnvExtendedLightShare(lobeRoughness * lobeRoughness) : sampledWeight;
+  // Each lobe's specular part of a light is what the images it reads leave out. A compact
+  // light is in none of the source cube and the prefiltered maps, and in the mirror image
+  // less hdEnvLightTake: the light carries the samples' or the maps' share of the lobe and
+  // that take of the rest. An extended light is in the mirror image whole and in the maps
+  // and the source cube in part: the light carries the share of its specular that the
+  // lobe's samples (hdEnvExtendedLightShare) or the maps at its roughness
+  // (hdEnvPrefilteredExtendedWeight) leave out. The coat and the transmitted lobe likewise,
+  // at their own roughness.
+  float extendedSpecular = sampled ? sampledWeight * hdEnvExtendedLightShare(lobeRoughness * lobeRoughness)
+                                   : hdEnvPrefilteredExtendedWeight(f.roughness);
+  float coatWeight = hdEnvPrefilteredWeight(f.coatRough), coatExtended = hdEnvPrefilteredExtendedWeight(f.coatRough);
+  float compactSpecular = mix(hdEnvLightTake(lobeRoughness * lobeRoughness), 1.0, sampledWeight);
+  float compactCoat = mix(hdEnvLightTake(f.coatRough * f.coatRough), 1.0, coatWeight);
+  float compactTrans = mix(hdEnvLightTake(f.transRough * f.transRough), 1.0, f.transLightWeight);
   for (int i = 0; i < min(u_envLightCount, HD_MAX_ENV_LIGHTS); ++i) {
-    ambient += hdEnvLightResponse(s, f, u_envLightDir[i], u_envLightSpread[i], u_envLightExtended[i] > 0.0 ? extendedSpecular : lightSpecular) *
-               u_envLightEnergy[i];
+    float spread = u_envLightSpread[i];
+    vec3 response;
+    if (u_envLightExtended[i] > 0.0) {
+      response = hdEnvLightResponse(s, f, u_envLightDir[i], spread, extendedSpecular, coatExtended, f.transExtendedWeight);
+    } else {
+      response = hdEnvLightResponse(s, f, u_envLightDir[i], spread, compactSpecular, compactCoat, compactTrans);
+    }
+    ambient += response * u_envLightEnergy[i];
   }
 #endif
   color += ambient * s.occlusion;

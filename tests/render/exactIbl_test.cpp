@@ -191,6 +191,39 @@ TEST(ExactIbl, ExtendedLightsServeWideLobesAndTheCubeNarrowOnes) {
   for (const auto& r : *wide) ExpectWithin(r, 0.01, 2.0);
 }
 
+// Each lobe reads a light partly from the images (the mirror image, the source cube, the
+// prefiltered maps) and the rest from the light; the parts must add up to the light once,
+// whatever the lobe's width. At 5ad8195 they did not (64^2, every third pixel): a compact
+// sun's specular was split between the mirror image and the light by the maps' weight, not
+// by how wide the lobe is against the sun (sun zenith 1px: dielectric r0.10 0.9897, metal
+// r0.05 0.9872, metal r0.10 0.9555; royal_esplanade metal r0.10 0.9821); the clear coat's
+// share of every light followed the base lobe's, so a glossy coat over a rough base saw a sun
+// in the mirror image and again through the light (sun zenith 1px 1.0083), and the glossy
+// maps held no part of an extended light (studio: a glossy coat alone 1.264, a coated red
+// paint 1.024).
+TEST(ExactIbl, EveryLobeTakesEachLightOnce) {
+  const gl::exact::Material coat = Find("clear coat r0.10 over black");
+  bool found = false;
+  for (const auto& env : harness::SyntheticEnvironments(256, 128)) {
+    if (env.name != "sun zenith 1px") continue;
+    found = true;
+    auto rows = Harness().Run(env, {Find("dielectric r0.10"), Find("metal r0.05"), Find("metal r0.10"), coat});
+    ASSERT_TRUE(rows) << rows.error().ToString();
+    for (const auto& r : *rows) {
+      std::printf("lights once exact: %s / %s: mean %.4f, MAD %.2f/255\n", r.environment.c_str(), r.material.c_str(), r.fast.meanRatio, r.fast.madCompat);
+      ExpectWithin(r, r.material == "metal r0.10" ? 0.015 : 0.005, 0.3);
+    }
+  }
+  EXPECT_TRUE(found) << "no \"sun zenith 1px\" among the synthetic environments";
+  const auto envs = CorpusEnvironments({{"royal_esplanade_1k", "gltf-transform/royal_esplanade_1k.hdr"}, {"studio", "env/studio.exr"}});
+  if (envs.empty()) GTEST_SKIP() << "corpus not found at " << HDGLTF_CORPUS_DIR;
+  auto royal = Harness().Run(envs[0], {Find("metal r0.10")});
+  auto studio = Harness().Run(envs[1], {coat, Find("red paint r0.50 coat r0.10")});
+  ASSERT_TRUE(royal && studio);
+  ExpectWithin((*royal)[0], 0.01, 2.5);
+  for (const auto& r : *studio) ExpectWithin(r, 0.02, 3.0);
+}
+
 // KHR_materials_sheen against the exact integral of the layered BRDF (the Charlie lobe plus the
 // base scaled per direction by min(1 - m E(N.V), 1 - m E(N.L))): in the white furnace, where
 // the sampled lobe's ratio estimate and the tabulated albedo decide, and under venice. Ignoring
