@@ -285,22 +285,20 @@ std::vector<Material> HarnessMaterials() {
   // coat's Fresnel at N.V, which the fast path takes, is its Fresnel at V.H for a lobe this
   // narrow), over a rough red paint, and a rough coat over a glossy metal (the coat's lobe
   // and the base's read the environment at different widths).
-  Material coatOnly = make("coat", {0.0, 0.0, 0.0}, 0.0, 1.0);
-  coatOnly.specularWeight = 0.0;
-  coatOnly.clearcoat = 1.0;
-  coatOnly.clearcoatRoughness = 0.1;
-  coatOnly.name = "clear coat r0.10 over black";
-  m.push_back(coatOnly);
-  Material paint = make("red paint", {0.6, 0.05, 0.05}, 0.0, 0.5);
-  paint.clearcoat = 1.0;
-  paint.clearcoatRoughness = 0.1;
-  paint.name = "red paint r0.50 coat r0.10";
-  m.push_back(paint);
-  Material coatedMetal = make("metal", {1.0, 1.0, 1.0}, 1.0, 0.1);
-  coatedMetal.clearcoat = 1.0;
-  coatedMetal.clearcoatRoughness = 0.5;
-  coatedMetal.name = "metal r0.10 coat r0.50";
-  m.push_back(coatedMetal);
+  auto coated = [&](const char* name, std::array<double, 3> base, double metallic, double baseRoughness, double coatRoughness) {
+    Material c = make(name, base, metallic, baseRoughness);
+    c.clearcoat = 1.0;
+    c.clearcoatRoughness = coatRoughness;
+    char full[96];
+    std::snprintf(full, sizeof full, "%s coat r%.2f", c.name.c_str(), coatRoughness);
+    c.name = full;
+    return c;
+  };
+  m.push_back(coated("clear", {0.0, 0.0, 0.0}, 0.0, 1.0, 0.1));
+  m.back().specularWeight = 0.0;
+  m.back().name = "clear coat r0.10 over black";
+  m.push_back(coated("red paint", {0.6, 0.05, 0.05}, 0.0, 0.5, 0.1));
+  m.push_back(coated("metal", {1.0, 1.0, 1.0}, 1.0, 0.1, 0.5));
   return m;
 }
 
