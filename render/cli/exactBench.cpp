@@ -30,6 +30,7 @@ int RunExactBench(const BenchOptions& o) {
   ho.samples = o.exactSamples;
   ho.specularSamples = o.exactSpecularSamples;
   ho.msaa = o.exactMsaa;
+  ho.sampleShading = !o.exactPixelShading;
   ho.exportDir = o.exactExport;
   ho.externalDir = o.exactExternal;
   harness::ExactHarness h;
@@ -106,10 +107,12 @@ int RunExactBench(const BenchOptions& o) {
     }
     t << "\n";
   }
-  char summary[256];
+  char summary[320];
+  const int points = rows.empty() ? 1 : rows[0].exactPoints;
   std::snprintf(summary, sizeof summary,
-                "\nCaptured HDRIs: %d of %d cases within 1 %% and 1/255; worst |mean - 1| %.2f %%, worst MAD %.2f/255; %d pixels per case.\n",
-                realMet, realCases, 100 * worstRatio, worstMad, rows.empty() ? 0 : rows[0].pixels);
+                "\nCaptured HDRIs: %d of %d cases within 1 %% and 1/255; worst |mean - 1| %.2f %%, worst MAD %.2f/255; %d pixels per case%s.\n",
+                realMet, realCases, 100 * worstRatio, worstMad, rows.empty() ? 0 : rows[0].pixels,
+                points > 1 ? (", the exact answer the mean over the " + std::to_string(points) + " MSAA sample positions").c_str() : "");
   t << summary;
   std::fputs(t.str().c_str(), stdout);
   if (!o.table.empty()) std::ofstream(o.table) << t.str();

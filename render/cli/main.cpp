@@ -283,6 +283,7 @@ int main(int argc, char** argv) {
   bench->add_option("--exact-external", benchOptions.exactExternal, "render --exact: compare another renderer's images DIR/ENV/MATERIAL.png "
                     "(display-referred, Khronos SR Compat encoding) with the exact answer too");
   bench->add_option("--exact-msaa", benchOptions.exactMsaa, "render --exact: the fast path's --msaa (shaded per sample)")->capture_default_str()->check(CLI::Range(1, 16));
+  bench->add_flag("--exact-msaa-pixel-shading", benchOptions.exactPixelShading, "render --exact: with --exact-msaa, shade once per pixel (--msaa-pixel-shading)");
   bench->add_option("--exact-specular-samples", benchOptions.exactSpecularSamples, "render --exact: the fast path's --env-specular-samples")->capture_default_str()->check(CLI::Range(0, 1024));
 
   try {

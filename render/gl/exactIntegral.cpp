@@ -363,11 +363,11 @@ glm::dvec3 UvSphereTangent(const glm::dvec3& n) {
   return len > 0.0 ? t / len : glm::dvec3(1.0, 0.0, 0.0);
 }
 
-bool SphereView::Pixel(int x, int y, glm::dvec3& n, glm::dvec3& v) const {
+bool SphereView::Pixel(int x, int y, glm::dvec3& n, glm::dvec3& v, double ox, double oy) const {
   const double t = std::tan(0.5 * yfov);
   const double aspect = double(width) / double(height);
-  const glm::dvec3 d = glm::normalize(glm::dvec3((2.0 * (x + 0.5) / width - 1.0) * t * aspect,
-                                                 (1.0 - 2.0 * (y + 0.5) / height) * t, -1.0));
+  const glm::dvec3 d = glm::normalize(glm::dvec3((2.0 * (x + ox) / width - 1.0) * t * aspect,
+                                                 (1.0 - 2.0 * (y + oy) / height) * t, -1.0));
   const glm::dvec3 o(0.0, 0.0, distance);
   const double b = glm::dot(o, d), c = glm::dot(o, o) - 1.0;
   const double disc = b * b - c;

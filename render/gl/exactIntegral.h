@@ -130,9 +130,10 @@ struct SphereView {
   int width = 128, height = 128;
   double distance = 3.2;  ///< camera position (0, 0, distance)
   double yfov = 0.7;      ///< radians
-  /// The surface under pixel (x, y) (row 0 at the top) through its centre: false off the
-  /// sphere; else the exact normal n and unit direction v toward the camera.
-  bool Pixel(int x, int y, glm::dvec3& n, glm::dvec3& v) const;
+  /// The surface under pixel (x, y) (row 0 at the top) through the point (ox, oy) of it
+  /// (pixel units from its top-left corner; the centre by default): false off the sphere;
+  /// else the exact normal n and unit direction v toward the camera.
+  bool Pixel(int x, int y, glm::dvec3& n, glm::dvec3& v, double ox = 0.5, double oy = 0.5) const;
 };
 
 }  // namespace hdgltf::gl::exact

@@ -140,6 +140,7 @@ std::map<std::string, Value> GlRenderDelegate::GetRenderStats() const {
           {"geometriesShared", double(_geometriesShared)},
           {"geometriesLive", int(_geometries.LiveCount())},
           {"textureBinds", int(_textureBinds)},
+          {"samplePositions", ValueArray<glm::vec2>(_samplePositions)},
           {"context", _context.Describe()},
           {"workingSpace", _workingSpace},
           {"displayPrograms", int(_displayTransform.GetProgramCount())},

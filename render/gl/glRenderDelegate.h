@@ -288,6 +288,9 @@ class GlRenderDelegate : public RenderDelegate {
   }
   GlRenderParam& Param() { return _param; }
   void CountTextureBind() { ++_textureBinds; }
+  /// The multisampled targets' sample positions (pixel units from the lower-left corner, as
+  /// GL_SAMPLE_POSITION gives them; empty without MSAA): render stat samplePositions.
+  void SetSamplePositions(std::vector<glm::vec2> positions) { _samplePositions = std::move(positions); }
   /// Records an error once (shown by hosts through GetRenderStats()["errors"]).
   void ReportError(const std::string& message) {
     if (std::find(_errors.begin(), _errors.end(), message) == _errors.end()) _errors.push_back(message);
@@ -371,6 +374,7 @@ class GlRenderDelegate : public RenderDelegate {
   std::uint64_t _committedVersion = 0;  // _param.drawVersion at the last full commit
   std::uint64_t _geometriesShared = 0, _instancesDrawn = 0, _instancesCulled = 0, _batchesBuilt = 0, _batchBuilds = 0, _instancesUpdated = 0;
   std::uint64_t _redrawnPixels = 0, _incrementalFrames = 0, _frameStamps = 0;
+  std::vector<glm::vec2> _samplePositions;
   std::uint64_t _transmissionCaptures = 0;
   std::uint64_t _volumeTraceBuilds = 0;
   std::uint64_t _programsCompiled = 0, _texturesUploaded = 0, _textureBytesUploaded = 0, _textureLevelsSkipped = 0, _texturesPacked = 0, _meshesUploaded = 0, _drawCalls = 0, _textureBinds = 0;

@@ -128,8 +128,15 @@ bool GlRenderPass::EnsureTargets(int width, int height, int samples, const AovBi
     glBindRenderbuffer(GL_RENDERBUFFER, d);
     glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT32F, width, height);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, d);
+    // Where the driver puts the samples (the exact harness takes its answer there too).
+    GLint count = 0;
+    glGetIntegerv(GL_SAMPLES, &count);
+    std::vector<glm::vec2> positions(std::size_t(std::max(count, 0)));
+    for (GLint i = 0; i < count; ++i) glGetMultisamplefv(GL_SAMPLE_POSITION, GLuint(i), &positions[std::size_t(i)].x);
+    _delegate.SetSamplePositions(std::move(positions));
     created = true;
   }
+  if (samples <= 1) _delegate.SetSamplePositions({});
   return created;
 }
 

@@ -358,12 +358,42 @@ Expected<std::vector<CaseResult>> ExactHarness::Run(const HarnessEnvironment& en
     io::ImageLayer layer{"color", {"R", "G", "B"}, 3, env.image.rgb};
     if (auto ok = io::WriteImage(file, env.image.width, env.image.height, {layer}, {}, ""); !ok) return ok.error();
   }
-  // The exact answers, every material per pixel in one pass over the texels.
+  // The exact answers, every material per pixel in one pass over the texels: at the pixel
+  // centres, and where the fast path shades every MSAA sample, the mean over the driver's
+  // sample positions (what its resolved pixel averages), taken once its first frame says
+  // where they are.
   const gl::exact::ExactIntegrator exact(env.image, gl::exact::WorldToImage(kRotation), 1.0);
-  std::vector<std::vector<glm::dvec3>> exactPx(s.pixels.size());
-  tbb::parallel_for(std::size_t(0), s.pixels.size(), [&](std::size_t i) {
-    exactPx[i] = exact.Radiance(materials, s.normals[i], s.views[i], gl::exact::UvSphereTangent(s.normals[i]));
-  });
+  std::vector<std::vector<glm::dvec3>> exactPx, exactSamples;
+  auto centres = [&]() -> const std::vector<std::vector<glm::dvec3>>& {
+    if (exactPx.empty()) {
+      exactPx.resize(s.pixels.size());
+      tbb::parallel_for(std::size_t(0), s.pixels.size(), [&](std::size_t i) {
+        exactPx[i] = exact.Radiance(materials, s.normals[i], s.views[i], gl::exact::UvSphereTangent(s.normals[i]));
+      });
+    }
+    return exactPx;
+  };
+  const bool perSample = s.options.msaa > 1 && s.options.sampleShading;
+  auto atSamples = [&](const std::vector<glm::vec2>& positions) -> const std::vector<std::vector<glm::dvec3>>& {
+    if (exactSamples.empty()) {
+      exactSamples.resize(s.pixels.size());
+      tbb::parallel_for(std::size_t(0), s.pixels.size(), [&](std::size_t i) {
+        std::vector<glm::dvec3> sum(materials.size(), glm::dvec3(0.0));
+        int taken = 0;
+        for (const glm::vec2& p : positions) {
+          glm::dvec3 n, v;
+          // GL's positions count up from the pixel's lower edge; the view's rows run down.
+          if (!s.view.Pixel(s.pixels[i].first, s.pixels[i].second, n, v, p.x, 1.0 - p.y)) continue;
+          const std::vector<glm::dvec3> l = exact.Radiance(materials, n, v, gl::exact::UvSphereTangent(n));
+          for (std::size_t k = 0; k < l.size(); ++k) sum[k] += l[k];
+          ++taken;
+        }
+        for (glm::dvec3& l : sum) l /= double(std::max(taken, 1));
+        exactSamples[i] = std::move(sum);
+      });
+    }
+    return exactSamples;
+  };
 
   std::vector<CaseResult> out;
   for (std::size_t k = 0; k < materials.size(); ++k) {
@@ -380,6 +410,7 @@ Expected<std::vector<CaseResult>> ExactHarness::Run(const HarnessEnvironment& en
     cli::RenderOptions ro;
     ro.width = ro.height = s.options.size;
     ro.msaa = s.options.msaa;
+    ro.sampleShading = s.options.sampleShading;
     ro.aovs = {"color"};
     ro.displayColor = false;
     ro.environmentMap = file;
@@ -392,8 +423,12 @@ Expected<std::vector<CaseResult>> ExactHarness::Run(const HarnessEnvironment& en
     r.material = materials[k].name;
     r.real = env.real;
     r.pixels = int(s.pixels.size());
-    std::vector<glm::dvec3> exactK(s.pixels.size());
-    for (std::size_t i = 0; i < s.pixels.size(); ++i) exactK[i] = exactPx[i][k];
+    std::vector<glm::dvec3> exactK;
+    auto exactOf = [&](const std::vector<std::vector<glm::dvec3>>& all) {
+      std::vector<glm::dvec3> e(s.pixels.size());
+      for (std::size_t i = 0; i < s.pixels.size(); ++i) e[i] = all[i][k];
+      return e;
+    };
     for (int pass = 0; pass < (s.options.referenceSamples > 0 ? 2 : 1); ++pass) {
       cli::Host host(s.options.registry ? *s.options.registry : PluginRegistry::GetInstance());
       if (auto ok = host.Open(SceneSource{glb.string(), nullptr, {}}, {}); !ok) return ok.error();
@@ -419,6 +454,17 @@ Expected<std::vector<CaseResult>> ExactHarness::Run(const HarnessEnvironment& en
         const float* c = &color->pixels[(std::size_t(s.pixels[i].second) * s.options.size + s.pixels[i].first) * color->channels];
         px[i] = glm::dvec3(c[0], c[1], c[2]);
       }
+      std::vector<glm::vec2> positions;
+      if (pass == 0 && perSample) {
+        const auto stats = host.GetRenderDelegate()->GetRenderStats();
+        auto it = stats.find("samplePositions");
+        if (it != stats.end()) {
+          if (const auto* p = ValueGet<ValueArray<glm::vec2>>(it->second)) positions = p->vector();
+        }
+      }
+      const bool footprint = positions.size() > 1;
+      exactK = exactOf(footprint ? atSamples(positions) : centres());
+      if (pass == 0) r.exactPoints = footprint ? int(positions.size()) : 1;
       const ErrorStats e = Compare(px, exactK, s.compat, s.standard);
       if (pass == 0) {
         r.fast = e;
@@ -449,7 +495,7 @@ Expected<std::vector<CaseResult>> ExactHarness::Run(const HarnessEnvironment& en
           const float* p = &img->pixels[(std::size_t(s.pixels[i].second) * std::size_t(img->width) + std::size_t(s.pixels[i].first)) * 3];
           display[i] = glm::dvec3(p[0], p[1], p[2]);
         }
-        r.externalBias = DisplayBias(display, exactK, s.compat, &r.externalMad);
+        r.externalBias = DisplayBias(display, exactOf(centres()), s.compat, &r.externalMad);
         r.hasExternal = true;
       }
     }

@@ -1,7 +1,7 @@
 #pragma once
 // The exact-integral harness: renders a unit sphere of one material under an environment
 // with the GL fast path (and optionally the reference mode) and compares its pixels with the
-// exact integral (render/gl/exactIntegral.h) at the same pixel centres. Used by
+// exact integral (render/gl/exactIntegral.h) at the same points (below). Used by
 // `hdgltf bench render --exact` and by tests/render/exactIbl_test.cpp.
 //   ExactHarness harness;
 //   if (auto ok = harness.Init({}); !ok) ...;
@@ -11,7 +11,8 @@
 // Scene (docs/rendering.md#exact-integral): a 192 x 96 UV sphere of radius 1 at the origin, a
 // perspective camera on +Z at 3.2 (yfov 0.7 rad), size x size pixels, one sample per pixel (options.msaa),
 // the environment at rotation -90 degrees (the image read unrotated). Compared: interior
-// pixels (exact n.v > minNdotV) on a stride x stride lattice.
+// pixels (exact n.v > minNdotV) on a stride x stride lattice, against the exact answer at
+// the pixel centre, or shaded per MSAA sample, its mean over the driver's sample positions.
 #include <memory>
 #include <string>
 #include <vector>
@@ -54,6 +55,9 @@ struct CaseResult {
   std::string environment, material;
   bool real = false;
   int pixels = 0;
+  /// Points per pixel the fast path's exact answer averages: the MSAA sample positions when
+  /// every sample is shaded (HarnessOptions::msaa, sampleShading), else 1 (the centre).
+  int exactPoints = 1;
   double renderMs = 0;
   ErrorStats fast;
   bool hasReference = false;
@@ -78,7 +82,8 @@ struct HarnessOptions {
   bool referenceTracesVolumes = true;  ///< false: the reference reads volumes through the fast path's screen-space model
   int cubeSize = 128, samples = 64;  ///< the fast path's environment knobs
   int specularSamples = 32;          ///< its per-pixel specular samples (0: the split sum)
-  int msaa = 1;                      ///< samples per pixel, shaded per sample (`hdgltf render` uses 4)
+  int msaa = 1;                      ///< samples per pixel (`hdgltf render` uses 4)
+  bool sampleShading = true;         ///< with msaa > 1: shade every sample (false: once per pixel, `--msaa-pixel-shading`)
   /// Non-empty: each case's sphere scene is also written to this folder as MATERIAL.glb
   /// (CaseFileStem), for another renderer to render (testenv/khronos/exact.sh).
   std::string exportDir;

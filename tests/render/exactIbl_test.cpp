@@ -387,3 +387,38 @@ TEST(ExactIbl, VolumeFastPathAndTheScreenSpaceReferenceIntegrateOneModel) {
     EXPECT_NEAR(ratio, 1.0, 0.005) << r.environment << " / " << r.material;
   });
 }
+
+// Shaded per MSAA sample (as `hdgltf render` does by default), the fast path's pixel is the
+// mean of its samples, so the exact answer it is held to is the mean over the driver's sample
+// positions (render stat samplePositions), not the value at the pixel centre: a glossy lobe's
+// reflection of a sharp environment moves across a pixel. Held to the centres (before the
+// harness read the positions), the same renders measured metal r0.05 14.49/255 and r0.10
+// 8.66/255 (1.98 and 0.94 against the sample positions).
+TEST(ExactIbl, ShadedPerSampleIsHeldToTheMeanOverTheSamplePositions) {
+  harness::ExactHarness h;
+  harness::HarnessOptions o;
+  o.size = 64;
+  o.stride = 3;
+  o.msaa = 4;
+  o.registry = &test::BuildRegistry();
+  ASSERT_TRUE(h.Init(o));
+  // A checkerboard sky: 16 x 8 cells of 0.2 and 2.0, edges a pixel's footprint crosses.
+  harness::HarnessEnvironment checker;
+  checker.name = "checker";
+  checker.image.width = 256;
+  checker.image.height = 128;
+  checker.image.rgb.resize(256 * 128 * 3);
+  for (int y = 0; y < 128; ++y) {
+    for (int x = 0; x < 256; ++x) {
+      const float v = ((x / 16 + y / 16) % 2) ? 2.0f : 0.2f;
+      for (int c = 0; c < 3; ++c) checker.image.rgb[(std::size_t(y) * 256 + x) * 3 + c] = v;
+    }
+  }
+  auto rows = h.Run(checker, {Find("metal r0.05"), Find("metal r0.10")});
+  ASSERT_TRUE(rows) << rows.error().ToString();
+  for (const auto& r : *rows) {
+    std::printf("per sample exact: %s / %s: %d points, mean %.4f, MAD %.2f/255\n", r.environment.c_str(), r.material.c_str(), r.exactPoints, r.fast.meanRatio, r.fast.madCompat);
+    EXPECT_EQ(r.exactPoints, 4);
+    ExpectWithin(r, 0.005, r.material == "metal r0.05" ? 3.0 : 1.5);
+  }
+}
