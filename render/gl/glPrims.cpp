@@ -41,16 +41,21 @@ void GlTexture::BuildChain() {
   }
   const bool srgb = _image->colorSpace == cs.srgb_texture;
   const std::size_t pixels = std::size_t(_image->width) * _image->height;
-  if (_image->channels >= 3) {
-    _chain = BuildMipChain(_image, _image->pixels.data(), _image->width, _image->height, MipChain::Format::UInt8, _image->channels, srgb);
+  if (_image->channels == 4) {
+    _chain = BuildMipChain(_image, _image->pixels.data(), _image->width, _image->height, MipChain::Format::UInt8, 4, srgb);
   } else {
-    // Gray and gray + alpha expand to RGBA, so hardware sRGB decode applies to them too.
+    // Gray, gray + alpha and RGB expand to RGBA: hardware sRGB decode applies to gray too,
+    // and the upload is a copy (llvmpipe converts GL_RGB to its RGBA storage texel by texel,
+    // about 40 ms for a 2048^2 chain, on the render thread; here it runs with the other syncs).
+    const int c = _image->channels;
     auto rgba = std::make_shared<std::vector<std::uint8_t>>(pixels * 4);
-    for (std::size_t p = 0; p < pixels; ++p) {
-      const std::uint8_t* src = &_image->pixels[p * _image->channels];
-      std::uint8_t* d = &(*rgba)[p * 4];
-      d[0] = d[1] = d[2] = src[0];
-      d[3] = _image->channels == 2 ? src[1] : 255;
+    const std::uint8_t* src = _image->pixels.data();
+    std::uint8_t* d = rgba->data();
+    for (std::size_t p = 0; p < pixels; ++p, src += c, d += 4) {
+      d[0] = src[0];
+      d[1] = c >= 3 ? src[1] : src[0];
+      d[2] = c >= 3 ? src[2] : src[0];
+      d[3] = c == 2 ? src[1] : 255;
     }
     const std::uint8_t* base = rgba->data();
     _chain = BuildMipChain(std::move(rgba), base, _image->width, _image->height, MipChain::Format::UInt8, 4, srgb);
