@@ -26,22 +26,52 @@ vec3 hdSampleVndfLocal2(vec3 ve, vec2 alphaXY, vec2 xi) {
 }
 vec3 hdSampleVndfLocal(vec3 ve, float alpha, vec2 xi) { return hdSampleVndfLocal2(ve, vec2(alpha), xi); }
 
-// A pixel's sample sets: point i of a set of `count` is ((i + 1/2) / N, radical inverse of i),
-// rotated (Cranley-Patterson) by `shift`. Shaded per MSAA sample, sample s of S takes the set
-// rotated by s times the R2 sequence's step: each share covers the whole lobe, the shares'
-// errors are not alike, and the pixel averages N S distinct samples for the cost of N (read at
-// the mip that N S samples call for). hdSampleShares returns S and this sample's rotation.
-int hdSampleShares(int count, out vec2 shift) {
-#ifdef HD_PER_SAMPLE
-  int share = gl_SampleID, shares = max(gl_NumSamples, 1);
-#else
-  int share = 0, shares = 1;
-#endif
-  shift = fract(vec2(0.0, 0.5 / float(count)) + float(share) * vec2(0.7548776662, 0.5698402910));
-  return shares;
-}
+// A fixed set of `count` points: point i is ((i + 1/2) / N, radical inverse of i) (Hammersley),
+// rotated (Cranley-Patterson) by `shift`.
 vec2 hdSetPoint(int i, int count, vec2 shift) {
   return fract(vec2((float(i) + 0.5) / float(count), float(bitfieldReverse(uint(i))) * 2.3283064365386963e-10) + shift);
+}
+// Point j of the two-dimensional Sobol sequence, a (0,2)-sequence in base 2: x the radical
+// inverse of j, y its second dimension, whose generator matrix is Pascal's triangle mod 2:
+// bit r of y (from the top) is the parity of the bits c of j with C(c, r) odd, that is (Lucas)
+// with r a subset of c, the superset-parity transform of j's bits, five shift-and-xor steps
+// without branches. Every block of 2^m consecutive points from a multiple of 2^m is a
+// (0,m,2)-net, one point in each of the unit square's elementary intervals of area 2^-m, and
+// so is any run of such blocks.
+vec2 hdSobol2(uint j) {
+  uint z = j;
+  z ^= (z >> 1) & 0x55555555u;
+  z ^= (z >> 2) & 0x33333333u;
+  z ^= (z >> 4) & 0x0F0F0F0Fu;
+  z ^= (z >> 8) & 0x00FF00FFu;
+  z ^= (z >> 16) & 0x0000FFFFu;
+  return vec2(float(bitfieldReverse(j)), float(bitfieldReverse(z))) * 2.3283064365386963e-10;
+}
+// A pixel's sample sets. Shaded once per pixel, the centred Hammersley set of `count`
+// points. Shaded per MSAA sample, sample s of S takes the s-th block of `count` consecutive
+// points of hdSobol2: each sample's share is a net of its own (for a power-of-two count)
+// that covers the whole lobe, and the S shares together are the net of N S points, so the
+// pixel averages N S stratified samples for the cost of N (read at the mip that N S samples
+// call for). The shares used to be rotations of the Hammersley set by the R2 sequence's step,
+// which are no net together (the rough metals as rendered: 1.65/255, against 1.37 now and
+// 1.10 for one set of 128 shaded per pixel); interleaved subsets of one set are strips, not
+// nets (each share sees part of the lobe). Alone, a Sobol block of 32 is a worse quadrature
+// than the Hammersley set (the iridescent film in a uniform environment 1.0058 against
+// 1.0009), hence the two. hdSampleShares returns S and sets this sample's share.
+int hdSampleShares(out int share) {
+#ifdef HD_PER_SAMPLE
+  share = gl_SampleID;
+  return max(gl_NumSamples, 1);
+#else
+  share = 0;
+  return 1;
+#endif
+}
+// Point i of share `share` of `shares`, each of `count` points, centred in its cell of the
+// N S grid.
+vec2 hdSharePoint(int i, int count, int share, int shares) {
+  if (shares == 1) return hdSetPoint(i, count, vec2(0.0, 0.5 / float(count)));
+  return hdSobol2(uint(share * count + i)) + 0.5 / float(count * shares);
 }
 // The fast path's specular environment term, per pixel: the GGX lobe for the true view,
 // integrated by filtered importance sampling (Colbert and Krivanek 2007) of the energy-exact
@@ -120,13 +150,13 @@ void hdEnvSpecularSampled(vec3 n, vec3 v, float NdotV, float alpha, vec2 ab, vec
     lambdaV = ve.z + length(vec3(at * ve.x, a * ve.y, ve.z));
   }
   int count = u_envSpecularSamples;
-  vec2 shift;
-  int total = count * hdSampleShares(count, shift);
+  int share;
+  int shares = hdSampleShares(share), total = count * shares;
   // log2 of 1 / (N texel solid angle); a sample's lod is half log2 of its solid angle over a texel's.
   float base = log2(6.0 * u_envSourceSize * u_envSourceSize / (4.0 * HD_PI * float(total)));
   vec3 extended = (1.0 - hdEnvExtendedLightShare(at)) * u_envExtendedColor;  // the lights use the wider alpha too
   for (int i = 0; i < count; ++i) {
-    vec2 xi = hdSetPoint(i, count, shift);
+    vec2 xi = hdSharePoint(i, count, share, shares);
     vec3 he = hdSampleVndfLocal2(ve, vec2(at, a), xi);
     float VdotH = dot(ve, he);
     vec3 le = 2.0 * VdotH * he - ve;
@@ -221,21 +251,21 @@ float hdIridescentDiffuseExcess(float NdotV, vec3 f0, float specularWeight, vec3
 // cosine or visible-normal set is thin), read from the source cube at the mip of their solid
 // angle, as a ratio estimate: the samples' D V N.L-weighted mean radiance times the lobe's
 // exact albedo E(N.V) from the table, so a uniform environment is exact at any count. MSAA
-// samples take rotations of the set, as hdEnvSpecularSampled does.
+// samples take shares of one sequence, as hdEnvSpecularSampled does.
 const int HD_SHEEN_SAMPLES = 32;
 vec3 hdEnvSheenSampled(vec3 n, vec3 v, float NdotV, float sheenRoughness, float E) {
   vec3 t, b, ve;
   float nv = hdViewFrame(n, v, NdotV, t, b, ve);
   float a = hdSheenAlpha(sheenRoughness);
-  vec2 shift;
-  int shares = hdSampleShares(HD_SHEEN_SAMPLES, shift);
+  int share;
+  int shares = hdSampleShares(share);
   // Each sample covers 2 pi / (N S) of solid angle: the mip whose texels are that large.
   float lod = clamp(0.5 * log2(6.0 * u_envSourceSize * u_envSourceSize / (2.0 * float(HD_SHEEN_SAMPLES * shares))) - 1.0,
                     0.0, u_envSourceLevels - 1.0);
   vec3 sum = vec3(0.0);
   float wsum = 0.0;
   for (int i = 0; i < HD_SHEEN_SAMPLES; ++i) {
-    vec2 xi = hdSetPoint(i, HD_SHEEN_SAMPLES, shift);
+    vec2 xi = hdSharePoint(i, HD_SHEEN_SAMPLES, share, shares);
     float cosT = xi.x, sinT = sqrt(max(0.0, 1.0 - cosT * cosT)), phi = 2.0 * HD_PI * xi.y;
     vec3 le = vec3(sinT * cos(phi), sinT * sin(phi), cosT);
     vec3 he = normalize(le + ve);

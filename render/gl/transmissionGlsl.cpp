@@ -79,10 +79,11 @@ void hdEnvTransmittedSampled(vec3 n, vec3 v, float NdotV, float alpha, vec2 ab, 
   float a = max(alpha, 1e-4), a2 = a * a;
   float lambdaV = nv + sqrt(a2 + (1.0 - a2) * nv * nv);
   int count = u_envSpecularSamples;
-  vec2 shift;
-  float base = log2(6.0 * u_envSourceSize * u_envSourceSize / (4.0 * HD_PI * float(count * hdSampleShares(count, shift))));
+  int share;
+  int shares = hdSampleShares(share);
+  float base = log2(6.0 * u_envSourceSize * u_envSourceSize / (4.0 * HD_PI * float(count * shares)));
   for (int i = 0; i < count; ++i) {
-    vec2 xi = hdSetPoint(i, count, shift);
+    vec2 xi = hdSharePoint(i, count, share, shares);
     vec3 he = hdSampleVndfLocal(ve, a, xi);
     float VdotH = dot(ve, he);
     vec3 le = 2.0 * VdotH * he - ve;

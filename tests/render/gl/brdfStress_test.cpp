@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -715,4 +716,55 @@ TEST(BrdfStress, TransmissionBtdfMatchesDoubleReference) {
   EXPECT_EQ(btdf.nonFinite, 0u);
   EXPECT_LE(btdf.worst, 1e-3);
   EXPECT_GT(btdf.compared, count);
+}
+
+// The lobe's sample sets (environmentGlsl.cpp hdSharePoint): shaded per MSAA sample, each of
+// a pixel's S samples takes its own share of N points of one (0,2)-sequence. Each share of 32
+// must be a (0,5,2)-net (one point in every elementary interval of area 1/32: the share alone
+// covers the whole lobe) and the four together a (0,7,2)-net of 128 (the pixel's union is
+// stratified as one set of 128 is). Rotated copies of one Hammersley set, the scheme before,
+// fail both (share 3 is no net, and the four are not one); interleaved subsets of one set are
+// strips, not nets.
+TEST(BrdfStress, SampleSharesAreNetsAndTogetherOneNet) {
+  EglContext ctx;
+  auto ok = ctx.Create();
+  ASSERT_TRUE(ok) << ok.error().ToString();
+  constexpr int kCount = 32, kShares = 4, kTotal = kCount * kShares;
+  std::string fs = "#version 410 core\n#define HD_MAX_LIGHTS 8\n";
+  fs += LightingGlsl();
+  fs += R"GLSL(
+layout(location = 0) out vec4 o_color;
+void main() {
+  int k = int(gl_FragCoord.x);
+  o_color = vec4(hdSharePoint(k % 32, 32, k / 32, 4), 0.0, 1.0);
+}
+)GLSL";
+  std::vector<float> pixels;
+  ASSERT_TRUE(EvaluateFullScreen(fs, kTotal, 1, pixels, [](GLuint) {}));
+  std::vector<std::array<double, 2>> points(kTotal);
+  for (int k = 0; k < kTotal; ++k) {
+    for (int c = 0; c < 2; ++c) {
+      const double v = pixels[std::size_t(k) * 4 + std::size_t(c)];
+      ASSERT_GT(v, 0.0);
+      ASSERT_LT(v, 1.0);
+      points[std::size_t(k)][std::size_t(c)] = v;
+    }
+  }
+  // One point in each box [p / 2^a, (p + 1) / 2^a) x [q / 2^(m - a), ...) for every a.
+  auto isNet = [](const std::vector<std::array<double, 2>>& pts, int m) {
+    for (int a = 0; a <= m; ++a) {
+      std::vector<int> boxes(std::size_t(1) << m, 0);
+      for (const auto& p : pts) {
+        const int x = int(p[0] * double(1 << a)), y = int(p[1] * double(1 << (m - a)));
+        ++boxes[std::size_t(x) * (std::size_t(1) << (m - a)) + std::size_t(y)];
+      }
+      if (std::any_of(boxes.begin(), boxes.end(), [](int n) { return n != 1; })) return false;
+    }
+    return true;
+  };
+  for (int s = 0; s < kShares; ++s) {
+    const std::vector<std::array<double, 2>> share(points.begin() + s * kCount, points.begin() + (s + 1) * kCount);
+    EXPECT_TRUE(isNet(share, 5)) << "share " << s;
+  }
+  EXPECT_TRUE(isNet(points, 7)) << "the four shares together";
 }
