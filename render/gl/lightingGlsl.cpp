@@ -522,9 +522,9 @@ float hdCoatLayer(ShadeFrame f, vec3 l, vec3 h, float minRoughness, float spread
   float a = cr * cr;
   return NcdotL > 0.0 ? min(hdBrdfD(dot(f.nc, h), a) * hdBrdfV(NcdotL, f.NcdotV, a), HD_BIG) * NcdotL : 0.0;
 }
-vec3 hdSurfaceResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float minRoughness, float spread) {
+// Everything of hdSurfaceResponse but the clear coat over it (h = normalize(l + v)).
+vec3 hdBaseResponse(SurfaceInputs s, ShadeFrame f, vec3 l, vec3 h, float minRoughness, float spread) {
   float NdotL = dot(f.n, l);
-  vec3 h = hdSafeNormalize(l + f.v, f.n);
   vec3 c = vec3(0.0);
   if (NdotL > 0.0) {
     // chi+(H.V) (Appendix B): microfacets facing away from the view reflect nothing; the
@@ -554,6 +554,11 @@ vec3 hdSurfaceResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float minRoughness
     c = hdTransmissionLobe(s, f, l, minRoughness, spread);
   }
   if (f.sheenMax > 0.0) c = c * hdSheenBaseScaling(f, NdotL) + hdSheenLobe(s, f, l, h, NdotL);
+  return c;
+}
+vec3 hdSurfaceResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float minRoughness, float spread) {
+  vec3 h = hdSafeNormalize(l + f.v, f.n);
+  vec3 c = hdBaseResponse(s, f, l, h, minRoughness, spread);
   if (f.coat > 0.0) c = mix(c, vec3(hdCoatLayer(f, l, h, minRoughness, spread)), f.coat);
   return c;
 }
@@ -563,13 +568,16 @@ vec3 hdSurfaceResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float minRoughness
 // of the light that the lobe's environment term leaves to the lights (the diffuse part, the
 // dielectric's (1 - w max Fr(V.H)) base / pi under the coat, always whole).
 vec3 hdEnvLightResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float spread, float specularWeight, float coatWeight, float transWeight) {
-  vec3 full = hdSurfaceResponse(s, f, l, 0.0, spread);
+  vec3 h = hdSafeNormalize(l + f.v, f.n);
+  // The coat's lobe (evaluated once), weighted apart: its environment term reads the maps at
+  // its own roughness.
+  float coatLayer = f.coat > 0.0 ? hdCoatLayer(f, l, h, 0.0, spread) : 0.0;
+  vec3 base = hdBaseResponse(s, f, l, h, 0.0, spread);
+  vec3 full = f.coat > 0.0 ? mix(base, vec3(coatLayer), f.coat) : base;
   float NdotL = dot(f.n, l);
   // Below the surface only the transmitted lobe answers: weighted as the maps carry it.
   if (NdotL <= 0.0) return full * (f.transmission > 0.0 ? transWeight : specularWeight);
-  vec3 h = hdSafeNormalize(l + f.v, f.n);
-  // The coat's lobe, weighted apart: its environment term reads the maps at its own roughness.
-  vec3 coatLobe = f.coat > 0.0 ? vec3(f.coat * hdCoatLayer(f, l, h, 0.0, spread)) : vec3(0.0);
+  vec3 coatLobe = vec3(f.coat * coatLayer);
   if (specularWeight >= 1.0) return full + coatLobe * (coatWeight - 1.0);
   float dw = hdDielectricBaseWeight(s, dot(f.v, h)) * (1.0 - f.transmission);
   vec3 diffuse = (1.0 - f.metallic) * dw * s.baseColor / HD_PI * NdotL * (1.0 - f.coat);
