@@ -339,7 +339,9 @@ void GlEnvironment::Prefetch(const EnvironmentSettings& sIn) {
   p.lutSize = lutSize;
   const int cubeSize = 1 << Log2Floor(std::clamp(sIn.cubeSize, 16, 2048));
   if (needImage) p.image = std::async(std::launch::async, [file = sIn.file, cubeSize] { return LoadImage(file, cubeSize); });
-  if (needLut) p.lut = std::async(std::launch::async, [lutSize] { return BrdfLut(lutSize); });
+  // The built-in table is a copy of static data: it is made where it is taken, on no thread.
+  const bool baked = lutSize == kBakedBrdfLutSize && kBakedBrdfLutSamples == kBrdfLutSamples;
+  if (needLut) p.lut = std::async(baked ? std::launch::deferred : std::launch::async, [lutSize] { return BrdfLut(lutSize); });
   _pending = std::move(p);
 }
 
