@@ -6,6 +6,9 @@
 #include <cmath>
 #include <cstring>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "glBatches.h"
 #include "hdgltf/schema/tokens.h"
 
@@ -47,16 +50,21 @@ void GlTexture::BuildChain() {
     // Gray, gray + alpha and RGB expand to RGBA: hardware sRGB decode applies to gray too,
     // and the upload is a copy (llvmpipe converts GL_RGB to its RGBA storage texel by texel,
     // about 40 ms for a 2048^2 chain, on the render thread; here it runs with the other syncs).
+    // In bands on TBB's workers (the syncs of the other textures share them).
     const int c = _image->channels;
     auto rgba = std::make_shared<std::vector<std::uint8_t>>(pixels * 4);
-    const std::uint8_t* src = _image->pixels.data();
-    std::uint8_t* d = rgba->data();
-    for (std::size_t p = 0; p < pixels; ++p, src += c, d += 4) {
-      d[0] = src[0];
-      d[1] = c >= 3 ? src[1] : src[0];
-      d[2] = c >= 3 ? src[2] : src[0];
-      d[3] = c == 2 ? src[1] : 255;
-    }
+    const std::uint8_t* in = _image->pixels.data();
+    std::uint8_t* out = rgba->data();
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pixels, std::size_t(1) << 18), [&](const tbb::blocked_range<std::size_t>& r) {
+      const std::uint8_t* src = in + r.begin() * std::size_t(c);
+      std::uint8_t* d = out + r.begin() * 4;
+      for (std::size_t p = r.begin(); p < r.end(); ++p, src += c, d += 4) {
+        d[0] = src[0];
+        d[1] = c >= 3 ? src[1] : src[0];
+        d[2] = c >= 3 ? src[2] : src[0];
+        d[3] = c == 2 ? src[1] : 255;
+      }
+    });
     const std::uint8_t* base = rgba->data();
     _chain = BuildMipChain(std::move(rgba), base, _image->width, _image->height, MipChain::Format::UInt8, 4, srgb);
   }
