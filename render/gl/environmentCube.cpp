@@ -275,6 +275,46 @@ std::vector<EnvironmentLight> ExtractEnvironmentLights(std::vector<float>& rgb, 
       seeds.push_back(d);
     }
   }
+  // A lamp's soft edge: blocks over kLightHaloContrast of `contrast` that touch a light join
+  // it, ring by ring, while within kLightHaloDegrees of its first block. Left in the source
+  // cube, such an edge (studio's ring light: 10 to 40 times the image's mean, beside a
+  // ceiling a hundred times darker) is read through the coarse mips of a rough lobe's samples
+  // into the dark around it. Each ring is decided from the rings before it (the brightest
+  // owned neighbour wins), so the result does not depend on the scan order.
+  if (!members.empty()) {
+    std::vector<int> owner(energy.size(), -1);
+    for (std::size_t c = 0; c < members.size(); ++c) {
+      for (std::size_t b : members[c]) owner[b] = int(c);
+    }
+    const double haloThreshold = kLightHaloContrast * contrast * mean, cosHalo = std::cos(kLightHaloDegrees * kPi / 180.0);
+    std::vector<std::pair<std::size_t, int>> ring;
+    do {
+      ring.clear();
+      for (std::size_t b = 0; b < energy.size(); ++b) {
+        if (owner[b] >= 0 || !(energy[b] > haloThreshold * omega[b])) continue;
+        const int x = int(b % bx), y = int(b / bx);
+        int best = -1;
+        double bestEnergy = 0.0;
+        for (int dy = -1; dy <= 1; ++dy) {
+          if (y + dy < 0 || y + dy >= by) continue;
+          for (int dx = -1; dx <= 1; ++dx) {
+            const std::size_t n = std::size_t(y + dy) * bx + std::size_t((x + dx + bx) % bx);
+            if (owner[n] >= 0 && energy[n] > bestEnergy) {
+              best = owner[n];
+              bestEnergy = energy[n];
+            }
+          }
+        }
+        if (best < 0) continue;
+        const glm::dvec3 d = direction(kPi * (double(y) + 0.5) / by, ((double(x) + 0.5) / bx - 0.5) * 2.0 * kPi);
+        if (glm::dot(d, seeds[std::size_t(best)]) >= cosHalo) ring.emplace_back(b, best);
+      }
+      for (const auto& [b, c] : ring) {
+        owner[b] = c;
+        members[std::size_t(c)].push_back(b);
+      }
+    } while (!ring.empty());
+  }
   struct T {
     glm::dvec3 d;
     double w, o;

@@ -68,6 +68,10 @@ struct EnvironmentLight {
 /// Blocks whose direction lies within this angle of a light's first (brightest) block join
 /// that light.
 inline constexpr double kLightClusterDegrees = 4.0;
+/// A light's halo: the blocks over this fraction of the contrast that touch it join it, out
+/// to this angle from its first block (ExtractEnvironmentLights).
+inline constexpr double kLightHaloContrast = 0.25;
+inline constexpr double kLightHaloDegrees = 2.0 * kLightClusterDegrees;
 /// A light whose spread alpha is over this is extended (a single block's is about 0.005).
 inline constexpr float kExtendedLightSpread = 0.012f;
 /// Of an extended light's specular, a sampled lobe of GGX alpha up to the first takes none
@@ -85,7 +89,8 @@ inline float ExtendedLightShare(float alpha) {
 /// blocks about 1.4 degrees across; the blocks whose mean radiance is over `contrast` times
 /// the image's mean (luminance) are taken brightest first, each joining the light whose first
 /// block is within kLightClusterDegrees of it, or starting a new one while there are fewer than
-/// `maxLights`; the lights' texels are set to 0 in `rgb`, so that lights + what remains is the
+/// `maxLights`; then each light grows by its halo (kLightHaloContrast, kLightHaloDegrees), ring
+/// by ring of touching blocks; the lights' texels are set to 0 in `rgb`, so that lights + what remains is the
 /// whole image. `extended`, if given, is resized to width x height and receives the luminance
 /// (Rec.709 weights) of the texels of the extended lights, 0 elsewhere; `compactSpread`, if
 /// given, likewise receives the spread alpha of the compact (not extended) light of each of its

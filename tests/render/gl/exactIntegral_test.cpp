@@ -152,6 +152,64 @@ TEST(EnvironmentCube, LightsAndWhatRemainsAreTheWholeImage) {
   EXPECT_TRUE(ExtractEnvironmentLights(flat.rgb, flat.width, flat.height, 16).empty());
 }
 
+TEST(EnvironmentCube, ALightTakesItsHaloOutToTwiceTheClusterRadius) {
+  // A lamp of 3 x 3 texels with a glow along its row: 5 texels tall, 60 long (about 40 degrees
+  // at 40 degrees from +Y), too dim to start a light (under `contrast` times the mean), over a
+  // quarter of it. The glow joins the lamp's light out to kLightHaloDegrees from its first
+  // block, ring by ring of touching blocks; the rest stays in the image, and so does a glow as
+  // bright that touches no light.
+  const int w = 512, h = 256;
+  const glm::vec3 sky(0.3f), glow(12.0f);
+  auto make = [&](int gap) {
+    exact::EquirectImage img = exact::MakeSunEnvironment(w, h, sky, 40.0, 0.3, 3, glm::vec3(20000.0f));
+    const int cy = int(std::floor(40.0 / 180.0 * h)), cx = int(std::floor(0.3 * w));
+    for (int y = cy - 2; y <= cy + 2; ++y) {
+      for (int x = cx + 2 + gap; x < cx + 62 + gap; ++x) {
+        for (int c = 0; c < 3; ++c) img.rgb[(std::size_t(y) * w + x) * 3 + c] = glow[c];
+      }
+    }
+    return std::make_pair(img, cx);
+  };
+  auto [img, cx] = make(0);
+  const int cy = int(std::floor(40.0 / 180.0 * h));
+  const double total = EquirectEnergy(img, 0);
+  const std::vector<EnvironmentLight> lights = ExtractEnvironmentLights(img.rgb, w, h, 16);
+  ASSERT_EQ(lights.size(), 1u);
+  EXPECT_NEAR((lights[0].energy.r + EquirectEnergy(img, 0)) / total, 1.0, 1e-5);
+  // Texel x along the glow's middle row is this far from the lamp (same row, so only the
+  // difference in longitude counts).
+  auto degreesFromLamp = [&](int x) {
+    const double theta = kPi * (cy + 0.5) / h, dphi = 2.0 * kPi * (x - cx) / w;
+    const double c = std::cos(theta) * std::cos(theta) + std::sin(theta) * std::sin(theta) * std::cos(dphi);
+    return std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / kPi;
+  };
+  int taken = 0, kept = 0;
+  for (int x = cx + 2; x < cx + 62; ++x) {
+    const float v = img.rgb[(std::size_t(cy) * w + x) * 3];
+    const double d = degreesFromLamp(x);
+    if (d < kLightHaloDegrees - 2.0) {
+      EXPECT_EQ(v, 0.0f) << "glow texel " << d << " degrees from the lamp is in its light";
+      ++taken;
+    } else if (d > kLightHaloDegrees + 3.0) {
+      EXPECT_EQ(v, glow.r) << "glow texel " << d << " degrees from the lamp stays";
+      ++kept;
+    }
+  }
+  EXPECT_GT(taken, 8);
+  EXPECT_GT(kept, 20);
+  // The glow moved the light's centroid by little: the lamp holds nearly all its energy.
+  const double lampTheta = kPi * (cy + 0.5) / h, lampPhi = ((cx + 0.5) / w - 0.5) * 2.0 * kPi;
+  const glm::dvec3 lampDir(std::sin(lampTheta) * std::cos(lampPhi), std::cos(lampTheta), std::sin(lampTheta) * std::sin(lampPhi));
+  EXPECT_LT(std::acos(std::clamp(glm::dot(glm::dvec3(lights[0].direction), lampDir), -1.0, 1.0)) * 180.0 / kPi, 0.5);
+  // Two blocks of sky between them: the glow touches no light and stays whole.
+  auto [apart, cx2] = make(4);
+  const double glowEnergy = EquirectEnergy(apart, 0);
+  const std::vector<EnvironmentLight> one = ExtractEnvironmentLights(apart.rgb, w, h, 16);
+  ASSERT_EQ(one.size(), 1u);
+  for (int x = cx2 + 6; x < cx2 + 66; ++x) EXPECT_EQ(apart.rgb[(std::size_t(cy) * w + x) * 3], glow.r);
+  EXPECT_NEAR((one[0].energy.r + EquirectEnergy(apart, 0)) / glowEnergy, 1.0, 1e-5);
+}
+
 TEST(EnvironmentCube, ExtendedLightsAreClusteredAndKeptInTheCubesAlpha) {
   // A panel about 8 degrees across (12 texels of 512 x 256: 36 blocks) becomes a few lights,
   // each of blocks within kLightClusterDegrees of its first; they are extended, and their
