@@ -3,8 +3,10 @@
 # integral): the harness's spheres exported by `hdgltf bench render --exact --exact-export`,
 # rendered by the Khronos renderer through the scene's camera with its environment rotation
 # at 0 (hdgltf's -90: the image read unrotated), then compared with the exact answer at the
-# same pixels by `--exact-external`. About 2-3 minutes per sphere on 2 cores.
-# Usage: testenv/khronos/exact.sh BUILD_DIR OUT_DIR ENV.hdr... [-- "material" ...]
+# same pixels by `--exact-external`. About 2-3 minutes per sphere on 2 cores. The Khronos
+# renderer reads Radiance .hdr only: any other environment (.exr) is first written as
+# OUT_DIR/env/NAME.hdr by oiiotool, and both renderers and the exact answer use that file.
+# Usage: testenv/khronos/exact.sh BUILD_DIR OUT_DIR ENV.hdr|ENV.exr... [-- "material" ...]
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
@@ -13,7 +15,16 @@ mkdir -p "$2"
 out=$(cd "$2" && pwd)
 shift 2
 envs=() materials=()
-while [ $# -gt 0 ] && [ "$1" != "--" ]; do envs+=("$1"); shift; done
+mkdir -p "$out/env"
+while [ $# -gt 0 ] && [ "$1" != "--" ]; do
+  case "$1" in
+    *.hdr) envs+=("$(cd "$(dirname "$1")" && pwd)/$(basename "$1")") ;;
+    *) hdr="$out/env/$(basename "${1%.*}").hdr"
+       oiiotool "$1" -d float -o "$hdr"
+       envs+=("$hdr") ;;
+  esac
+  shift
+done
 [ "${1:-}" = "--" ] && shift
 materials=("$@")
 [ ${#materials[@]} -gt 0 ] || materials=("lambert" "dielectric r0.30" "metal r0.30" "metal r1.00" "velvet sheen r0.30")
