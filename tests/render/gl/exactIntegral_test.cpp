@@ -203,11 +203,11 @@ TEST(EnvironmentCube, ALightTakesItsHaloOutToTwiceTheClusterRadius) {
   EXPECT_LT(std::acos(std::clamp(glm::dot(glm::dvec3(lights[0].direction), lampDir), -1.0, 1.0)) * 180.0 / kPi, 0.5);
   // Two blocks of sky between them: the glow touches no light and stays whole.
   auto [apart, cx2] = make(4);
-  const double glowEnergy = EquirectEnergy(apart, 0);
+  const double apartTotal = EquirectEnergy(apart, 0);
   const std::vector<EnvironmentLight> one = ExtractEnvironmentLights(apart.rgb, w, h, 16);
   ASSERT_EQ(one.size(), 1u);
   for (int x = cx2 + 6; x < cx2 + 66; ++x) EXPECT_EQ(apart.rgb[(std::size_t(cy) * w + x) * 3], glow.r);
-  EXPECT_NEAR((one[0].energy.r + EquirectEnergy(apart, 0)) / glowEnergy, 1.0, 1e-5);
+  EXPECT_NEAR((one[0].energy.r + EquirectEnergy(apart, 0)) / apartTotal, 1.0, 1e-5);
 }
 
 TEST(EnvironmentCube, ExtendedLightsAreClusteredAndKeptInTheCubesAlpha) {
