@@ -159,10 +159,11 @@ int main(int argc, char** argv) {
   render->add_option("--yfov", options.yfovDegrees, "vertical field of view in degrees for orbit/automatic cameras")
       ->capture_default_str()->check(CLI::Range(1.0, 179.0));
   render->add_option("--aov", aovList, "comma-separated AOVs: color,depth,normal,primId (EXR holds all)")->capture_default_str();
-  render->add_option("--msaa", options.msaa, "MSAA samples (1 = off)")->capture_default_str()->check(CLI::Range(1, 16));
+  render->add_option("--msaa", options.msaa, "antialiasing samples per pixel (1 = off), each shaded: as many frames at the "
+                     "sample positions")->capture_default_str()->check(CLI::Range(1, 16));
   bool pixelShading = false;
-  render->add_flag("--msaa-pixel-shading", pixelShading, "with MSAA, shade once per pixel instead of per sample (faster, "
-                   "less accurate at silhouettes and grazing rims)");
+  render->add_flag("--msaa-pixel-shading", pixelShading, "shade once per pixel into the driver's multisampled targets instead "
+                   "(faster; up to its limit, 4 on llvmpipe; less accurate at silhouettes and grazing rims)");
   render->add_option("--scene", sceneArg, "glTF scene by index or name (default: the asset's default scene)");
   std::string variant;
   render->add_option("--variant", variant, "material variant by name (KHR_materials_variants; `hdgltf info` lists them; "

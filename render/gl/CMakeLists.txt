@@ -15,7 +15,7 @@ add_custom_command(OUTPUT ${brdf_lut_inc}
   DEPENDS hdgltf_make_brdf_lut
   COMMENT "Generating the default-size split-sum BRDF table")
 
-add_library(hdgltf_gl_core STATIC eglContext.cpp glRenderDelegate.cpp glPrims.cpp glEnvironmentBinding.cpp glRenderPass.cpp glReferenceFrames.cpp glTransmission.cpp glVolumeTrace.cpp glGeometry.cpp glBatches.cpp glRedraw.cpp glDisplayTransform.cpp glShader.cpp environment.cpp ${brdf_lut_inc})
+add_library(hdgltf_gl_core STATIC eglContext.cpp glRenderDelegate.cpp glPrims.cpp glEnvironmentBinding.cpp glRenderPass.cpp glReferenceFrames.cpp glSampleFrames.cpp glTransmission.cpp glVolumeTrace.cpp glGeometry.cpp glBatches.cpp glRedraw.cpp glDisplayTransform.cpp glShader.cpp environment.cpp ${brdf_lut_inc})
 target_include_directories(hdgltf_gl_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(hdgltf_gl_core PUBLIC hdgltf::schema hdgltf_shadergen hdgltf_color hdgltf_osd_core PkgConfig::EPOXY PRIVATE hdgltf_io TBB::tbb hdgltf_warnings)
 

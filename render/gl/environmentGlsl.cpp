@@ -48,7 +48,8 @@ vec2 hdSobol2(uint j) {
   return vec2(float(bitfieldReverse(j)), float(bitfieldReverse(z))) * 2.3283064365386963e-10;
 }
 // A pixel's sample sets. Shaded once per pixel, the centred Hammersley set of `count`
-// points. Shaded per MSAA sample, sample s of S takes the s-th block of `count` consecutive
+// points. Shaded per sample (S sample frames, glSampleFrames.cpp: u_sampleShare is the
+// frame's index s, u_sampleShares S), sample s takes the s-th block of `count` consecutive
 // points of hdSobol2: each sample's share is a net of its own (for a power-of-two count)
 // that covers the whole lobe, and the S shares together are the net of N S points, so the
 // pixel averages N S stratified samples for the cost of N (read at the mip that N S samples
@@ -58,10 +59,13 @@ vec2 hdSobol2(uint j) {
 // nets (each share sees part of the lobe). Alone, a Sobol block of 32 is a worse quadrature
 // than the Hammersley set (the iridescent film in a uniform environment 1.0058 against
 // 1.0009), hence the two. hdSampleShares returns S and sets this sample's share.
+#ifdef HD_PER_SAMPLE
+uniform int u_sampleShare, u_sampleShares;
+#endif
 int hdSampleShares(out int share) {
 #ifdef HD_PER_SAMPLE
-  share = gl_SampleID;
-  return max(gl_NumSamples, 1);
+  share = u_sampleShare;
+  return max(u_sampleShares, 1);
 #else
   share = 0;
   return 1;

@@ -88,8 +88,10 @@ std::unique_ptr<Bprim> GlRenderDelegate::CreateBprim(const Token& typeId, const 
 
 std::vector<RenderSettingDescriptor> GlRenderDelegate::GetRenderSettingDescriptors() const {
   const auto& t = RenderSettingsTokens();
-  return {{"MSAA samples (1 = off)", t.msaaSamples, 1},
-          {"With MSAA, shade every sample (silhouettes and grazing rims averaged like the reference)", t.sampleShading, true},
+  return {{"Antialiasing samples per pixel (1 = off)", t.msaaSamples, 1},
+          {"Shade every sample, as that many frames at the sample positions (silhouettes and grazing rims averaged like the "
+           "reference); off: multisampled targets shaded once per pixel",
+           t.sampleShading, true},
           {"OCIO config file (empty: $OCIO, else the shipped config)", t.ocioConfig, std::string()},
           {"OCIO display (empty: the config's default)", t.ocioDisplay, std::string()},
           {"OCIO view (empty: the display's default)", t.ocioView, std::string()},

@@ -327,7 +327,7 @@ std::vector<GlRenderPass::LightUniforms> GlRenderPass::CollectLights(const Rende
 void GlRenderPass::DrawScene(const RenderPassState& state, Phase phase) {
   const auto& types = PrimTypeTokens();
   const bool colorPass = phase == Phase::Color;
-  if (colorPass && _captureNeeded) CaptureTransmissionScene(state);
+  if (colorPass && _captureNeeded && !_reuseCapture) CaptureTransmissionScene(state);
   // Camera-relative matrices: world -> camera-relative world is a translation by -eye in
   // double precision (the cells' offsets, uploaded by Execute); the view keeps only its rotation.
   // Everything shaded is in the working space: light and environment colors move there.
@@ -385,6 +385,8 @@ void GlRenderPass::DrawScene(const RenderPassState& state, Phase phase) {
     }
     glUniform1i(program->Location("u_refSamples"), _refSamplesPerFrame);
     glUniform1i(program->Location("u_refFrame"), _refFrame);
+    glUniform1i(program->Location("u_sampleShare"), _frameShare);
+    glUniform1i(program->Location("u_sampleShares"), _frameShares);
     for (const auto& u : material._compiled.uniforms) SetUniform(*program, u, toWorking);
     glUniformMatrix3fv(program->Location("u_toWorking"), 1, GL_FALSE, glm::value_ptr(toWorking));
     const auto& slots = material._compiled.textures;
@@ -533,6 +535,11 @@ void GlRenderPass::DrawBackground(const glm::mat4& invViewRotProj, const glm::ve
   glUniformMatrix4fv(bg.Location("u_inverseViewRotationProjection"), 1, GL_FALSE, glm::value_ptr(invViewRotProj));
   _delegate.SetEnvironmentUniforms(bg);
   glUniform4fv(bg.Location("u_clearColor"), 1, glm::value_ptr(clear));
+  DrawFullScreenTriangle();
+  glDepthMask(GL_TRUE);
+}
+
+void GlRenderPass::DrawFullScreenTriangle() {
   if (!_emptyVao) {
     GLuint vao = 0;
     glGenVertexArrays(1, &vao);
@@ -541,7 +548,6 @@ void GlRenderPass::DrawBackground(const glm::mat4& invViewRotProj, const glm::ve
   glBindVertexArray(_emptyVao.Get());
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glBindVertexArray(0);
-  glDepthMask(GL_TRUE);
 }
 
 void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector& aovs) {
@@ -554,14 +560,19 @@ void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector&
   }
   if (width <= 0 || height <= 0) return;
   const int requested = std::clamp(ValueGetOr(_delegate.GetRenderSetting(RenderSettingsTokens().msaaSamples, 1), 1), 1, 16);
-  // The driver's limit (llvmpipe: 4); more would leave the framebuffer incomplete.
+  // Shaded per sample (the default), the samples are frames (RenderSampleFrames): as many as
+  // asked for. Shaded per pixel, they are the driver's multisampled targets, up to its limit
+  // (llvmpipe: 4; more would leave the framebuffer incomplete).
+  const bool perSample = ValueGetOr(_delegate.GetRenderSetting(RenderSettingsTokens().sampleShading, true), true);
+  const bool frames = requested > 1 && perSample && _delegate.ReferenceSamples() == 0;
   GLint maxSamples = 1;
-  glGetIntegerv(GL_MAX_SAMPLES, &maxSamples);
-  const int samples = std::min(requested, std::max(1, int(maxSamples)));
+  if (!frames) glGetIntegerv(GL_MAX_SAMPLES, &maxSamples);
+  const int samples = frames ? requested : std::min(requested, std::max(1, int(maxSamples)));
   if (samples < requested) {
     _delegate.ReportError("MSAA " + std::to_string(requested) + " is more than this GL driver supports; using " + std::to_string(samples));
   }
-  const bool created = EnsureTargets(width, height, samples, aovs);
+  const bool created = EnsureTargets(width, height, frames ? 1 : samples, aovs);
+  if (frames) _delegate.SetSamplePositions(SampleFramePositions(samples));
   // Collected once per Execute: the MSAA id pass and the reference frames (their jitter
   // moves only the projection) draw the same list.
   const bool rebuilt = UpdateDrawLists();
@@ -639,9 +650,11 @@ void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector&
     }
   };
 
-  if (samples > 1 && _msFbo && _delegate.ReferenceSamples() == 0) {
-    // MSAA: color and normal at N samples, then resolved; primId is drawn single-sampled
-    // in a second pass (integer ids cannot be averaged).
+  if (frames) {
+    RenderSampleFrames(state, samples, [&] { clearAndBackground(true); });
+  } else if (samples > 1 && _msFbo && _delegate.ReferenceSamples() == 0) {
+    // MSAA shaded per pixel: color and normal at N samples, then resolved; primId is drawn
+    // single-sampled in a second pass (integer ids cannot be averaged).
     glBindFramebuffer(GL_FRAMEBUFFER, _msFbo.Get());
     const GLenum bufs[2] = {GL_COLOR_ATTACHMENT0, GLenum(_msNormal ? GL_COLOR_ATTACHMENT1 : GL_NONE)};
     glDrawBuffers(2, bufs);
@@ -654,15 +667,7 @@ void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector&
     // Background into the multisampled color, as in the single-sample path.
     DrawBackground(invViewRotProj, clear);
     glDrawBuffers(2, bufs);
-    // Shading per sample, not per pixel: silhouettes and grazing Fresnel rims, where shading
-    // changes within a pixel, are then averaged like the reference's box filter.
-    const bool perSample = ValueGetOr(_delegate.GetRenderSetting(RenderSettingsTokens().sampleShading, true), true);
-    if (perSample) {
-      glEnable(GL_SAMPLE_SHADING);
-      glMinSampleShading(1.0f);
-    }
     DrawScene(state, Phase::Color);
-    if (perSample) glDisable(GL_SAMPLE_SHADING);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, _msFbo.Get());
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, _fbo.Get());
     for (int i = 0; i < 2; ++i) {

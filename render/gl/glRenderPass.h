@@ -1,5 +1,6 @@
 #pragma once
 #include <functional>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -20,6 +21,10 @@ namespace hdgltf::gl {
 /// (membership, geometry, materials), while a transform edit rewrites only its instances.
 /// After transform edits alone, only the pixels the moved prims cover before or after are
 /// redrawn (glRedraw.h).
+/// The sample positions (window space, in [0, 1) of a pixel, y up) of `count` sample frames:
+/// the standard multisample patterns for 2, 4, 8 and 16, Halton (2, 3) points otherwise.
+std::vector<glm::vec2> SampleFramePositions(int count);
+
 class GlRenderPass : public RenderPass {
  public:
   GlRenderPass(RenderIndex& index, GlRenderDelegate& delegate) : _index(index), _delegate(delegate) {}
@@ -64,8 +69,18 @@ class GlRenderPass : public RenderPass {
   /// (glVolumeTrace.cpp). `eye`: the camera position the frame is relative to.
   void BindVolumeTrace(const Draw& d, GlProgram& program, const glm::dvec3& eye);
   void DrawBackground(const glm::mat4& invViewRotProj, const glm::vec4& clear);
+  /// One triangle over the viewport, no attributes (the bound program places it).
+  void DrawFullScreenTriangle();
   /// Reference mode: `totalSamples` Monte Carlo samples per pixel into the color AOV.
   void RenderReference(const RenderPassState& state, int totalSamples, const std::function<void()>& clear);
+  /// Shaded per sample with `count` samples a pixel (glSampleFrames.cpp): `count` frames of the
+  /// draws, frame f with the pixel centres moved onto sample position f (SampleFramePositions)
+  /// and the specular samples' share f of `count`, averaged into the color and normal AOVs;
+  /// `clear` clears the targets and draws the background. Ids at the pixel centres.
+  void RenderSampleFrames(const RenderPassState& state, int count, const std::function<void()>& clear);
+  bool EnsureAccumulation();
+  /// Draws `weight` times the two textures' pixels into the bound framebuffer's first two outputs.
+  void Accumulate(GLuint color, GLuint normal, float weight);
 
   RenderIndex& _index;          // held weakly
   GlRenderDelegate& _delegate;  // held weakly
@@ -102,6 +117,13 @@ class GlRenderPass : public RenderPass {
   std::uint64_t _builtSettings = ~0ull;
   std::uint64_t _movedApplied = 0;  // moved-log sequence number applied up to
   int _refSamplesPerFrame = 0, _refFrame = 0;  // reference-mode uniforms of the frame drawn
+  int _frameShare = 0, _frameShares = 1;       // sample frames: the frame drawn, of how many
+  bool _reuseCapture = false;                  // sample frames after the first: the capture stands
+  FramebufferHandle _accumFbo;                 // sample frames: their sum (RGBA32F)
+  TextureHandle _accumColor, _accumNormal;
+  int _accumWidth = 0, _accumHeight = 0;
+  bool _accumHasNormal = false;
+  std::unique_ptr<GlProgram> _accumProgram;
   std::vector<LightUniforms> _lights;          // of the frame being drawn
   // Incremental redraw: the last frame's key (valid once a frame was drawn), the world
   // boxes moved prims covered and cover since, and the sub-frustum of this frame's rectangle.

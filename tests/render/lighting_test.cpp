@@ -359,6 +359,30 @@ TEST(Render, MsaaResolvesPartiallyCoveredPixels) {
   EXPECT_GT(count(4), 40);
 }
 
+TEST(Render, ShadedPerSampleTakesAsManySamplesAsAskedFor) {
+  // Shaded per sample, the samples are frames, not the driver's multisampled targets: 16
+  // samples give coverage fractions of sixteenths on the unlit sphere's silhouette, which 4
+  // (llvmpipe's multisampling limit, which 16 used to be clamped to) cannot.
+  json m = Pbr(glm::vec3(1.0f), 0.0, 1.0);
+  m["extensions"]["KHR_materials_unlit"] = json::object();
+  auto offQuarters = [&](int msaa) {
+    cli::RenderOptions o = FrontView(48);
+    o.environmentIntensity = 0.0f;
+    o.msaa = msaa;
+    const Rendered r = RenderScene(SphereScene(m), o);
+    int off = 0;
+    for (int y = 0; y < 48; ++y) {
+      for (int x = 0; x < 48; ++x) {
+        const float v = r.Color(x, y).r;
+        if (std::abs(v * 4.0f - std::round(v * 4.0f)) > 0.1f) ++off;
+      }
+    }
+    return off;
+  };
+  EXPECT_EQ(offQuarters(4), 0);
+  EXPECT_GT(offQuarters(16), 20);
+}
+
 TEST(Render, FarFromTheOriginRendersLikeAtTheOrigin) {
   // The same sphere at the origin and 1e5 units away, the orbit target following it: camera-
   // relative rendering keeps the silhouette within half a pixel.
