@@ -24,7 +24,7 @@ struct BenchOptions {
   std::vector<std::string> exactMaterials;  ///< material names to keep (empty: all)
   bool exactRealOnly = false;               ///< skip the synthetic environments
   int exactSize = 128, exactStride = 4, exactReference = 0;
-  int exactCubeSize = 128, exactSamples = 64, exactSpecularSamples = 32, exactMsaa = 1;
+  int exactCubeSize = 128, exactSamples = 64, exactSpecularSamples = 64, exactMsaa = 1;
   bool exactPixelShading = false;
   std::string exactExport;    ///< write each case's sphere scene there (MATERIAL.glb)
   std::string exactExternal;  ///< another renderer's images of them (ENV/MATERIAL.png), compared too

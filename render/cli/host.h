@@ -40,7 +40,7 @@ struct RenderOptions {
   float environmentRotation = 0.0f;    ///< degrees about +Y
   int environmentCubeSize = 128;
   int environmentSamples = 64;
-  int environmentSpecularSamples = 32; ///< per-pixel specular environment samples (0: the split sum)
+  int environmentSpecularSamples = 64; ///< specular environment samples per shaded sample (0: the split sum)
   int brdfLutSize = 64;
   int referenceSamples = 0;            ///< > 0: the brute-force reference mode
   float referenceNoiseTarget = 0.0f;   ///< > 0: stop the reference once its relative noise is this low

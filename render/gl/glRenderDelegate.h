@@ -190,7 +190,7 @@ class GlRenderDelegate : public RenderDelegate {
  public:
   /// Render setting environmentSpecularSamples: per-pixel samples of the specular environment
   /// lobe (docs/rendering.md#image-based-lighting); 0 reads the split-sum prefiltered maps.
-  static constexpr int kDefaultSpecularSamples = 32;
+  static constexpr int kDefaultSpecularSamples = 64;
   GlRenderDelegate();
   ~GlRenderDelegate() override;
 

@@ -81,7 +81,7 @@ struct HarnessOptions {
   int referenceSamples = 0;  ///< > 0: also render the reference mode at this many samples
   bool referenceTracesVolumes = true;  ///< false: the reference reads volumes through the fast path's screen-space model
   int cubeSize = 128, samples = 64;  ///< the fast path's environment knobs
-  int specularSamples = 32;          ///< its per-pixel specular samples (0: the split sum)
+  int specularSamples = 64;          ///< its specular samples per shaded sample (0: the split sum)
   int msaa = 1;                      ///< samples per pixel (`hdgltf render` uses 4)
   bool sampleShading = true;         ///< with msaa > 1: shade every sample (false: once per pixel, `--msaa-pixel-shading`)
   /// Non-empty: each case's sphere scene is also written to this folder as MATERIAL.glb

@@ -33,7 +33,7 @@ harness::ExactHarness& MakeHarness(harness::ExactHarness& h, int specularSamples
 // The defaults.
 harness::ExactHarness& Harness() {
   static harness::ExactHarness h;
-  static harness::ExactHarness& ready = MakeHarness(h, 32);
+  static harness::ExactHarness& ready = MakeHarness(h, 64);
   return ready;
 }
 
