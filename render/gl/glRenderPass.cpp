@@ -539,6 +539,17 @@ void GlRenderPass::DrawBackground(const glm::mat4& invViewRotProj, const glm::ve
   glDepthMask(GL_TRUE);
 }
 
+void GlRenderPass::DrawIds(const RenderPassState& state) {
+  glBindFramebuffer(GL_FRAMEBUFFER, _fbo.Get());
+  const GLenum idOnly[3] = {GL_NONE, GL_NONE, GL_COLOR_ATTACHMENT2};
+  glDrawBuffers(3, idOnly);
+  const GLint noPrim[4] = {-1, -1, -1, -1};
+  const float one = 1.0f;
+  glClearBufferiv(GL_COLOR, 2, noPrim);
+  glClearBufferfv(GL_DEPTH, 0, &one);
+  DrawScene(state, Phase::Ids);
+}
+
 void GlRenderPass::DrawFullScreenTriangle() {
   if (!_emptyVao) {
     GLuint vao = 0;
@@ -679,16 +690,7 @@ void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector&
       glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     }
     glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_DEPTH_BUFFER_BIT, GL_NEAREST);
-    if (_primId) {
-      glBindFramebuffer(GL_FRAMEBUFFER, _fbo.Get());
-      const GLenum idOnly[3] = {GL_NONE, GL_NONE, GL_COLOR_ATTACHMENT2};
-      glDrawBuffers(3, idOnly);
-      const GLint noPrim[4] = {-1, -1, -1, -1};
-      const float one2 = 1.0f;
-      glClearBufferiv(GL_COLOR, 2, noPrim);
-      glClearBufferfv(GL_DEPTH, 0, &one2);
-      DrawScene(state, Phase::Ids);
-    }
+    if (_primId) DrawIds(state);
   } else if (const int total = _delegate.ReferenceSamples(); total > 0 && _color) {
     RenderReference(state, total, [&] { clearAndBackground(true); });
   } else {

@@ -69,6 +69,9 @@ class GlRenderPass : public RenderPass {
   /// (glVolumeTrace.cpp). `eye`: the camera position the frame is relative to.
   void BindVolumeTrace(const Draw& d, GlProgram& program, const glm::dvec3& eye);
   void DrawBackground(const glm::mat4& invViewRotProj, const glm::vec4& clear);
+  /// The primId AOV (and depth) redrawn single-sampled at the pixel centres into the AOVs'
+  /// framebuffer: ids are not averaged.
+  void DrawIds(const RenderPassState& state);
   /// One triangle over the viewport, no attributes (the bound program places it).
   void DrawFullScreenTriangle();
   /// Reference mode: `totalSamples` Monte Carlo samples per pixel into the color AOV.

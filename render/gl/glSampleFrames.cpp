@@ -175,16 +175,7 @@ void GlRenderPass::RenderSampleFrames(const RenderPassState& state, int count, c
   const GLenum into[3] = {GLenum(_color ? GL_COLOR_ATTACHMENT0 : GL_NONE), GLenum(_normal ? GL_COLOR_ATTACHMENT1 : GL_NONE), GL_NONE};
   glDrawBuffers(3, into);
   Accumulate(_accumColor.Get(), _normal ? _accumNormal.Get() : 0, 1.0f);
-  if (_primId) {
-    // Ids are not averaged: one frame of them at the pixel centres.
-    const GLenum idOnly[3] = {GL_NONE, GL_NONE, GL_COLOR_ATTACHMENT2};
-    glDrawBuffers(3, idOnly);
-    const GLint noPrim[4] = {-1, -1, -1, -1};
-    const float one = 1.0f;
-    glClearBufferiv(GL_COLOR, 2, noPrim);
-    glClearBufferfv(GL_DEPTH, 0, &one);
-    DrawScene(state, Phase::Ids);
-  }
+  if (_primId) DrawIds(state);  // ids are not averaged: one frame of them at the pixel centres
 }
 
 }  // namespace hdgltf::gl
