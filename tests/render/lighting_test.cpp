@@ -336,51 +336,40 @@ TEST(Lighting, ReferenceModeStopsOnceItsNoiseTargetIsMet) {
               loose.frame.referenceRelativeNoise, tight.frame.referenceSamples, tight.frame.referenceRelativeNoise);
 }
 
-TEST(Render, MsaaResolvesPartiallyCoveredPixels) {
-  // An unlit white sphere on black: without MSAA every pixel is 0 or 1; with 4 samples the
-  // silhouette has coverage fractions in between.
+namespace {
+// An unlit white sphere on black at 48 x 48 with `msaa` samples a pixel: how many pixels'
+// linear red `counts`.
+template <class Pred>
+int CountSilhouettePixels(int msaa, Pred counts) {
   json m = Pbr(glm::vec3(1.0f), 0.0, 1.0);
   m["extensions"]["KHR_materials_unlit"] = json::object();
-  auto count = [&](int msaa) {
-    cli::RenderOptions o = FrontView(48);
-    o.environmentIntensity = 0.0f;
-    o.msaa = msaa;
-    const Rendered r = RenderScene(SphereScene(m), o);
-    int between = 0;
-    for (int y = 0; y < 48; ++y) {
-      for (int x = 0; x < 48; ++x) {
-        const float v = r.Color(x, y).r;
-        if (v > 0.01f && v < 0.99f) ++between;
-      }
-    }
-    return between;
-  };
-  EXPECT_EQ(count(1), 0);
-  EXPECT_GT(count(4), 40);
+  cli::RenderOptions o = FrontView(48);
+  o.environmentIntensity = 0.0f;
+  o.msaa = msaa;
+  const Rendered r = RenderScene(SphereScene(m), o);
+  int n = 0;
+  for (int y = 0; y < 48; ++y) {
+    for (int x = 0; x < 48; ++x) n += counts(r.Color(x, y).r) ? 1 : 0;
+  }
+  return n;
+}
+}  // namespace
+
+TEST(Render, MsaaResolvesPartiallyCoveredPixels) {
+  // Without MSAA every pixel is 0 or 1; with 4 samples the silhouette has coverage fractions
+  // in between.
+  auto between = [](float v) { return v > 0.01f && v < 0.99f; };
+  EXPECT_EQ(CountSilhouettePixels(1, between), 0);
+  EXPECT_GT(CountSilhouettePixels(4, between), 40);
 }
 
 TEST(Render, ShadedPerSampleTakesAsManySamplesAsAskedFor) {
   // Shaded per sample, the samples are frames, not the driver's multisampled targets: 16
-  // samples give coverage fractions of sixteenths on the unlit sphere's silhouette, which 4
-  // (llvmpipe's multisampling limit, which 16 used to be clamped to) cannot.
-  json m = Pbr(glm::vec3(1.0f), 0.0, 1.0);
-  m["extensions"]["KHR_materials_unlit"] = json::object();
-  auto offQuarters = [&](int msaa) {
-    cli::RenderOptions o = FrontView(48);
-    o.environmentIntensity = 0.0f;
-    o.msaa = msaa;
-    const Rendered r = RenderScene(SphereScene(m), o);
-    int off = 0;
-    for (int y = 0; y < 48; ++y) {
-      for (int x = 0; x < 48; ++x) {
-        const float v = r.Color(x, y).r;
-        if (std::abs(v * 4.0f - std::round(v * 4.0f)) > 0.1f) ++off;
-      }
-    }
-    return off;
-  };
-  EXPECT_EQ(offQuarters(4), 0);
-  EXPECT_GT(offQuarters(16), 20);
+  // samples give coverage fractions of sixteenths on the silhouette, which 4 (llvmpipe's
+  // multisampling limit, which 16 used to be clamped to) cannot.
+  auto offQuarters = [](float v) { return std::abs(v * 4.0f - std::round(v * 4.0f)) > 0.1f; };
+  EXPECT_EQ(CountSilhouettePixels(4, offQuarters), 0);
+  EXPECT_GT(CountSilhouettePixels(16, offQuarters), 20);
 }
 
 TEST(Render, FarFromTheOriginRendersLikeAtTheOrigin) {
