@@ -136,7 +136,14 @@ bool GlRenderPass::EnsureTargets(int width, int height, int samples, const AovBi
     _delegate.SetSamplePositions(std::move(positions));
     created = true;
   }
-  if (samples <= 1) _delegate.SetSamplePositions({});
+  if (samples <= 1) {
+    // Single-sampled (or sample frames): multisampled targets of an earlier frame go.
+    _msFbo.Reset();
+    _msColor[0].Reset();
+    _msColor[1].Reset();
+    _msDepth.Reset();
+    _delegate.SetSamplePositions({});
+  }
   return created;
 }
 
