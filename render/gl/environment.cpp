@@ -240,7 +240,7 @@ std::vector<float> DefaultEnvironmentImage(int width, int height) {
 EnvironmentData ComputeEnvironmentData(std::vector<float> rgb, int width, int height, int cubeSize) {
   EnvironmentData d;
   std::vector<float> extended;
-  d.lights = ExtractEnvironmentLights(rgb, width, height, kMaxLights, 16.0, &extended, &d.compactSpread);
+  d.lights = ExtractEnvironmentLights(rgb, width, height, kMaxLights, 16.0, &extended, &d.compactSpread, GlEnvironment::kMaxLightParts);
   glm::dvec3 rgbEnergy(0.0);
   double luminanceEnergy = 0.0, compactEnergy = 0.0, compactSpread = 0.0;
   for (const EnvironmentLight& l : d.lights) {
@@ -252,7 +252,7 @@ EnvironmentData ComputeEnvironmentData(std::vector<float> rgb, int width, int he
   }
   if (compactEnergy > 0.0) d.compactLightSpread = float(compactSpread / compactEnergy);
   for (const EnvironmentLight& l : d.lights) {
-    if (!l.extended) continue;
+    if (!l.extended || l.part) continue;
     rgbEnergy += glm::dvec3(l.energy);
     luminanceEnergy += 0.2126 * l.energy.r + 0.7152 * l.energy.g + 0.0722 * l.energy.b;
   }

@@ -106,7 +106,10 @@ class GlEnvironment {
   /// Binds the textures to units firstUnit + kUnit*.
   void Bind(int firstUnit) const;
 
-  static constexpr int kMaxLights = 16;
+  /// Lights taken out of the image (ExtractEnvironmentLights' maxLights) and the extended
+  /// ones' parts (its maxParts); the shaders' HD_MAX_ENV_LIGHTS is their sum.
+  static constexpr int kMaxLights = 32;
+  static constexpr int kMaxLightParts = 48;
   int GetSpecularMipCount() const { return _mipCount; }
   /// The energy-exact source cube (the image less its lights): size and mip levels.
   int GetSourceSize() const { return _settings.cubeSize; }

@@ -33,6 +33,72 @@ int FaceOf(const glm::dvec3& d, double& cx, double& cy) {
 
 double AreaElement(double x, double y) { return std::atan2(x * y, std::sqrt(x * x + y * y + 1.0)); }
 
+// One texel of a light: its direction, RGB and luminous energy (radiance x solid angle), its
+// solid angle and its index in the image.
+struct LightTexel {
+  glm::dvec3 d, e;
+  double w, o;
+  std::size_t p;
+};
+
+// The light made of [first, last): direction at the luminance centroid, the RGB energy, and
+// the spread alpha, half the RMS angular radius about the centroid (each texel a uniform
+// square of variance omega / 6).
+EnvironmentLight LightOf(const LightTexel* first, const LightTexel* last) {
+  glm::dvec3 e(0.0), c(0.0);
+  double wsum = 0.0;
+  for (const LightTexel* t = first; t != last; ++t) {
+    e += t->e;
+    c += t->w * t->d;
+    wsum += t->w;
+  }
+  const glm::dvec3 dir = glm::dot(c, c) > 0.0 ? glm::normalize(c) : first->d;
+  double var = 0.0;
+  for (const LightTexel* t = first; t != last; ++t) var += t->w * (glm::dot(t->d - dir, t->d - dir) + t->o / 6.0);
+  EnvironmentLight l;
+  l.direction = glm::vec3(dir);
+  l.energy = glm::vec3(e);
+  l.spreadAlpha = float(0.5 * std::sqrt(wsum > 0.0 ? var / wsum : 0.0));
+  return l;
+}
+
+// Reorders [first, last) (two texels at least) along the principal axis of their
+// luminance-weighted spread about `centre` and returns where the first half of the luminous
+// energy ends: both halves nonempty.
+std::size_t SplitAtEnergyMedian(LightTexel* first, LightTexel* last, const glm::dvec3& centre) {
+  double m[3][3] = {};
+  for (const LightTexel* t = first; t != last; ++t) {
+    const glm::dvec3 r = t->d - centre;
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) m[i][j] += t->w * r[i] * r[j];
+    }
+  }
+  // Power iteration from the largest diagonal's axis.
+  int k = 0;
+  for (int i = 1; i < 3; ++i) {
+    if (m[i][i] > m[k][k]) k = i;
+  }
+  glm::dvec3 axis(0.0);
+  axis[k] = 1.0;
+  for (int it = 0; it < 32; ++it) {
+    glm::dvec3 next(0.0);
+    for (int i = 0; i < 3; ++i) next[i] = m[i][0] * axis.x + m[i][1] * axis.y + m[i][2] * axis.z;
+    const double len = glm::length(next);
+    if (!(len > 0.0)) break;
+    axis = next / len;
+  }
+  std::sort(first, last, [&](const LightTexel& a, const LightTexel& b) { return glm::dot(a.d, axis) < glm::dot(b.d, axis); });
+  double total = 0.0;
+  for (const LightTexel* t = first; t != last; ++t) total += t->w;
+  double run = 0.0;
+  std::size_t n = std::size_t(last - first), half = 1;
+  for (; half < n - 1; ++half) {
+    run += first[half - 1].w;
+    if (run >= 0.5 * total) break;
+  }
+  return half;
+}
+
 }  // namespace
 
 glm::dvec3 CubeFaceDirection(int face, double s, double t) {
@@ -227,7 +293,8 @@ std::vector<EnvironmentPatch> EnvironmentPatches(const float* rgb, int width, in
 }
 
 std::vector<EnvironmentLight> ExtractEnvironmentLights(std::vector<float>& rgb, int width, int height, int maxLights,
-                                                       double contrast, std::vector<float>* extended, std::vector<float>* compactSpread) {
+                                                       double contrast, std::vector<float>* extended, std::vector<float>* compactSpread,
+                                                       int maxParts) {
   std::vector<EnvironmentLight> lights;
   if (extended) extended->assign(std::size_t(std::max(width, 0)) * std::size_t(std::max(height, 0)), 0.0f);
   if (compactSpread) compactSpread->assign(std::size_t(std::max(width, 0)) * std::size_t(std::max(height, 0)), 0.0f);
@@ -315,48 +382,68 @@ std::vector<EnvironmentLight> ExtractEnvironmentLights(std::vector<float>& rgb, 
       }
     } while (!ring.empty());
   }
-  struct T {
-    glm::dvec3 d;
-    double w, o;
-    std::size_t p;
-  };
-  std::vector<T> texels;
-  for (const std::vector<std::size_t>& light : members) {
-    glm::dvec3 e(0.0), c(0.0);
-    double wsum = 0.0;
-    texels.clear();
-    for (std::size_t b : light) {
+  // Each light's texels: its energy, its luminance centroid and its spread (the angular
+  // variance about the centroid, each texel a uniform square of variance omega / 6).
+  std::vector<std::vector<LightTexel>> texelsOf(members.size());
+  for (std::size_t c = 0; c < members.size(); ++c) {
+    std::vector<LightTexel>& texels = texelsOf[c];
+    for (std::size_t b : members[c]) {
       const int x0 = int(b % bx) * block, y0 = int(b / bx) * block;
       for (int y = y0; y < y0 + block; ++y) {
         const double theta = kPi * (y + 0.5) / height, o = omegaRow(y);
         for (int x = x0; x < x0 + block; ++x) {
           const std::size_t p = std::size_t(y) * width + x;
-          const double w = luminance(p) * o;
-          e += glm::dvec3(rgb[p * 3], rgb[p * 3 + 1], rgb[p * 3 + 2]) * o;
-          const glm::dvec3 d = direction(theta, ((x + 0.5) / width - 0.5) * 2.0 * kPi);
-          c += w * d;
-          wsum += w;
-          texels.push_back({d, w, o, p});
+          texels.push_back({direction(theta, ((x + 0.5) / width - 0.5) * 2.0 * kPi),
+                            glm::dvec3(rgb[p * 3], rgb[p * 3 + 1], rgb[p * 3 + 2]) * o, luminance(p) * o, o, p});
         }
       }
     }
-    const glm::dvec3 dir = glm::normalize(c);
-    // Angular variance about the centroid, each texel a uniform square (variance omega / 6).
-    double var = 0.0;
-    for (const T& t : texels) var += t.w * (glm::dot(t.d - dir, t.d - dir) + t.o / 6.0);
-    var /= wsum;
-    EnvironmentLight l;
-    l.direction = glm::vec3(dir);
-    l.energy = glm::vec3(e);
-    l.spreadAlpha = float(0.5 * std::sqrt(var));
+    EnvironmentLight l = LightOf(texels.data(), texels.data() + texels.size());
     l.extended = l.spreadAlpha > kExtendedLightSpread;
-    for (const T& t : texels) {
+    for (const LightTexel& t : texels) {
       if (l.extended && extended) (*extended)[t.p] = float(luminance(t.p));
       if (!l.extended && compactSpread) (*compactSpread)[t.p] = l.spreadAlpha;
       for (int k = 0; k < 3; ++k) rgb[t.p * 3 + k] = 0.0f;
     }
     lights.push_back(l);
   }
+  // The extended lights in parts, after the lights: each extended light starts as one part;
+  // then, while there are fewer than maxParts, the part with the most luminous energy x
+  // angular variance whose spread is over kLightPartSpread is cut in two at its energy median
+  // along its principal axis. A part's lobe is widened by its own spread: a panel wide against
+  // a lobe is shaded as several small lights rather than one blob.
+  struct Part {
+    std::size_t light, begin, end;
+    EnvironmentLight l;
+    double mass;  // luminous energy x variance: what cutting it reduces
+  };
+  auto partOf = [&](std::size_t c, std::size_t begin, std::size_t end) {
+    Part q{c, begin, end, LightOf(texelsOf[c].data() + begin, texelsOf[c].data() + end), 0.0};
+    q.l.extended = q.l.part = true;
+    double w = 0.0;
+    for (std::size_t i = begin; i < end; ++i) w += texelsOf[c][i].w;
+    q.mass = (end - begin > 1 && q.l.spreadAlpha > kLightPartSpread) ? w * double(q.l.spreadAlpha) * double(q.l.spreadAlpha) : 0.0;
+    return q;
+  };
+  std::vector<Part> parts;
+  for (std::size_t c = 0; c < lights.size() && maxParts > 0; ++c) {
+    if (lights[c].extended) parts.push_back(partOf(c, 0, texelsOf[c].size()));
+  }
+  while (!parts.empty() && int(parts.size()) < maxParts) {
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < parts.size(); ++i) {
+      if (parts[i].mass > parts[best].mass) best = i;
+    }
+    if (!(parts[best].mass > 0.0)) break;
+    const Part q = parts[best];
+    LightTexel* first = texelsOf[q.light].data() + q.begin;
+    LightTexel* last = texelsOf[q.light].data() + q.end;
+    const std::size_t half = SplitAtEnergyMedian(first, last, glm::dvec3(q.l.direction));
+    parts[best] = partOf(q.light, q.begin, q.begin + half);
+    parts.push_back(partOf(q.light, q.begin + half, q.end));
+  }
+  std::stable_sort(parts.begin(), parts.end(), [](const Part& x, const Part& y) { return x.light < y.light; });
+  for (const Part& q : parts) lights.push_back(q.l);
   return lights;
 }
 

@@ -64,6 +64,7 @@ struct EnvironmentLight {
   glm::vec3 energy{0.0f};
   float spreadAlpha = 0.0f;
   bool extended = false;
+  bool part = false;  ///< a part of an extended light (listed after the lights: kLightPartsFrom)
 };
 /// Blocks whose direction lies within this angle of a light's first (brightest) block join
 /// that light.
@@ -78,6 +79,15 @@ inline constexpr float kExtendedLightSpread = 0.012f;
 /// from the light (all from the source cube), from the second all, linear between.
 inline constexpr float kExtendedLightShareFrom = 0.01f;
 inline constexpr float kExtendedLightShareTo = 0.04f;
+/// An extended light is also cut into parts (ExtractEnvironmentLights' maxParts): pieces cut
+/// along their longest axis until each one's spread is at most this (or the parts run out).
+/// A lobe of GGX alpha up to kLightPartsFrom takes its extended lights whole, from
+/// kLightPartsTo in parts, linear between: a wide lobe sees a panel's shape, which one blob
+/// widened by the whole panel's spread does not have; a narrow one would see the parts as
+/// separate glints.
+inline constexpr float kLightPartSpread = 0.006f;
+inline constexpr float kLightPartsFrom = 0.02f;
+inline constexpr float kLightPartsTo = 0.05f;
 /// That share for a lobe of GGX alpha `alpha` (the GLSL's hdEnvExtendedLightShare). The
 /// prefiltered maps hold the rest: each glossy level and rough layer 1 - share of its alpha.
 inline float ExtendedLightShare(float alpha) {
@@ -94,9 +104,11 @@ inline float ExtendedLightShare(float alpha) {
 /// whole image. `extended`, if given, is resized to width x height and receives the luminance
 /// (Rec.709 weights) of the texels of the extended lights, 0 elsewhere; `compactSpread`, if
 /// given, likewise receives the spread alpha of the compact (not extended) light of each of its
-/// texels.
+/// texels. With `maxParts` > 0, the extended lights' parts (kLightPartSpread) follow the lights
+/// in the result, at most maxParts of them (but one for each extended light at least), each
+/// `extended` and `part`, a light's parts together, the lights in their order.
 std::vector<EnvironmentLight> ExtractEnvironmentLights(std::vector<float>& rgb, int width, int height, int maxLights,
                                                        double contrast = 16.0, std::vector<float>* extended = nullptr,
-                                                       std::vector<float>* compactSpread = nullptr);
+                                                       std::vector<float>* compactSpread = nullptr, int maxParts = 0);
 
 }  // namespace hdgltf::gl

@@ -72,15 +72,11 @@ Expected<void> GlRenderDelegate::PrepareEnvironment() {
   auto ok = SelectEnvironment(e).Prepare(e, _toWorking);
   _environmentError = ok ? std::string() : ok.error().ToString();
   // Lights: image frame -> world (the rotation's transpose), intensity applied.
-  _envLightDir.clear();
-  _envLightEnergy.clear();
-  _envLightSpread.clear();
-  _envLightExtended.clear();
+  _envLightDirSpread.clear();
+  _envLightEnergyExtended.clear();
   for (const EnvironmentLight& l : _environment->GetLights()) {
-    _envLightDir.push_back(glm::transpose(_envRotation) * l.direction);
-    _envLightEnergy.push_back(l.energy * _envIntensity);
-    _envLightSpread.push_back(l.spreadAlpha);
-    _envLightExtended.push_back(l.extended ? 1.0f : 0.0f);
+    _envLightDirSpread.emplace_back(glm::transpose(_envRotation) * l.direction, l.spreadAlpha);
+    _envLightEnergyExtended.emplace_back(l.energy * _envIntensity, l.part ? 2.0f : l.extended ? 1.0f : 0.0f);
   }
   return ok;
 }
@@ -110,18 +106,18 @@ void GlRenderDelegate::SetEnvironmentUniforms(GlProgram& p) const {
   glUniformMatrix3fv(p.Location("u_envRotation"), 1, GL_FALSE, &_envRotation[0][0]);
   // The environment's lights in world space, intensity applied.
   const auto& lights = _environment->GetLights();
-  const int count = std::min(int(lights.size()), GlEnvironment::kMaxLights);
+  static_assert(GlEnvironment::kMaxLights + GlEnvironment::kMaxLightParts == 80, "HD_MAX_ENV_LIGHTS (lightingGlsl.cpp)");
+  const int count = std::min(int(lights.size()), GlEnvironment::kMaxLights + GlEnvironment::kMaxLightParts);
   glUniform1i(p.Location("u_envLightCount"), count);
   if (count > 0) {
-    glUniform3fv(p.Location("u_envLightDir"), count, &_envLightDir[0].x);
-    glUniform3fv(p.Location("u_envLightEnergy"), count, &_envLightEnergy[0].x);
-    glUniform1fv(p.Location("u_envLightSpread"), count, _envLightSpread.data());
-    glUniform1fv(p.Location("u_envLightExtended"), count, _envLightExtended.data());
+    glUniform4fv(p.Location("u_envLightDirSpread"), count, &_envLightDirSpread[0].x);
+    glUniform4fv(p.Location("u_envLightEnergyExtended"), count, &_envLightEnergyExtended[0].x);
   }
   const glm::vec3 extendedColor = _environment->GetExtendedColor();
   glUniform3fv(p.Location("u_envExtendedColor"), 1, &extendedColor.x);
   glUniform1f(p.Location("u_envCompactSpread"), _environment->GetCompactLightSpread());
   glUniform2f(p.Location("u_envExtendedShare"), kExtendedLightShareFrom, kExtendedLightShareTo);
+  glUniform2f(p.Location("u_envLightParts"), kLightPartsFrom, kLightPartsTo);
 }
 
 void GlRenderDelegate::BindSheenTable() {

@@ -353,8 +353,8 @@ class GlRenderDelegate : public RenderDelegate {
   std::string _environmentError;
   float _envIntensity = 1.0f;
   glm::mat3 _envRotation{1.0f};
-  std::vector<glm::vec3> _envLightDir, _envLightEnergy;  // world, per pass (PrepareEnvironment)
-  std::vector<float> _envLightSpread, _envLightExtended;
+  // world, per pass (PrepareEnvironment): direction and spread, energy and extended (0/1)
+  std::vector<glm::vec4> _envLightDirSpread, _envLightEnergyExtended;
   bool _iblMultiScatter = false;
   int _envSpecularSamples = kDefaultSpecularSamples;
   int _referenceSamplesTaken = 0;

@@ -122,12 +122,20 @@ vec3 hdEnvironment(vec3 dir, float roughness) {
 // pixel with the exact BRDF, each lobe widened by the region's angular spread. Of an
 // extended light (a panel, a window) the maps keep, level by level, what a lobe that narrow
 // would see as a blob (environment.cpp: 1 - hdEnvExtendedLightShare of the level's alpha).
-const int HD_MAX_ENV_LIGHTS = 16;
+// An extended light is listed whole and in parts after the lights (environmentCube.h): a lobe
+// takes it whole up to alpha u_envLightParts.x, in parts from .y, linear between
+// (hdEnvLightPartShare); the parts carry its diffuse.
+const int HD_MAX_ENV_LIGHTS = 80;  // GlEnvironment::kMaxLights + kMaxLightParts
 uniform int u_envLightCount;
-uniform vec3 u_envLightDir[HD_MAX_ENV_LIGHTS];     // world, unit
-uniform vec3 u_envLightEnergy[HD_MAX_ENV_LIGHTS];  // radiance x solid angle, intensity applied
-uniform float u_envLightSpread[HD_MAX_ENV_LIGHTS]; // GGX alpha its angular spread adds
-uniform float u_envLightExtended[HD_MAX_ENV_LIGHTS]; // 1: an extended light (hdEnvExtendedLightShare)
+// xyz: world, unit; w: the GGX alpha its angular spread adds
+uniform vec4 u_envLightDirSpread[HD_MAX_ENV_LIGHTS];
+// rgb: radiance x solid angle, intensity applied; a: 0 a compact light, 1 an extended one
+// whole (hdEnvExtendedLightShare), 2 a part of one
+uniform vec4 u_envLightEnergyExtended[HD_MAX_ENV_LIGHTS];
+uniform vec2 u_envLightParts;
+float hdEnvLightPartShare(float alpha) {
+  return clamp((alpha - u_envLightParts.x) / max(u_envLightParts.y - u_envLightParts.x, 1e-6), 0.0, 1.0);
+}
 vec3 hdEnvironmentIrradiance(vec3 n) { return u_envIntensity * texture(u_envIrradiance, u_envRotation * n).rgb; }
 // The table's entries sit at N.V, roughness = i / (size - 1) (ibl.h).
 // (A, B, T): the split-sum scale and bias, and the dielectric diffuse lobe's mean Fresnel loss.
@@ -565,9 +573,11 @@ vec3 hdSurfaceResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float minRoughness
 
 // An environment light's response with the base's specular part weighted by `specularWeight`,
 // the clear coat's by `coatWeight` and the transmitted lobe by `transWeight`, each the share
-// of the light that the lobe's environment term leaves to the lights (the diffuse part, the
-// dielectric's (1 - w max Fr(V.H)) base / pi under the coat, always whole).
-vec3 hdEnvLightResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float spread, float specularWeight, float coatWeight, float transWeight) {
+// of the light that the lobe's environment term leaves to the lights, and the diffuse part
+// (the dielectric's (1 - w max Fr(V.H)) base / pi under the coat, whole in no image) by
+// `diffuseWeight` (an extended light's: 0 whole, 1 in parts).
+vec3 hdEnvLightResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float spread, float specularWeight, float coatWeight, float transWeight,
+                        float diffuseWeight) {
   vec3 h = hdSafeNormalize(l + f.v, f.n);
   // The coat's lobe (evaluated once), weighted apart: its environment term reads the maps at
   // its own roughness.
@@ -578,13 +588,13 @@ vec3 hdEnvLightResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float spread, flo
   // Below the surface only the transmitted lobe answers: weighted as the maps carry it.
   if (NdotL <= 0.0) return full * (f.transmission > 0.0 ? transWeight : specularWeight);
   vec3 coatLobe = vec3(f.coat * coatLayer);
-  if (specularWeight >= 1.0) return full + coatLobe * (coatWeight - 1.0);
+  if (specularWeight >= 1.0 && diffuseWeight >= 1.0) return full + coatLobe * (coatWeight - 1.0);
   float dw = hdDielectricBaseWeight(s, dot(f.v, h)) * (1.0 - f.transmission);
   vec3 diffuse = (1.0 - f.metallic) * dw * s.baseColor / HD_PI * NdotL * (1.0 - f.coat);
   // The sheen lobe is whole too: the samples that carry it read the maps less the lights.
   vec3 whole = diffuse;
   if (f.sheenMax > 0.0) whole = diffuse * hdSheenBaseScaling(f, NdotL) + hdSheenLobe(s, f, l, h, NdotL) * (1.0 - f.coat);
-  return whole + (full - coatLobe - whole) * specularWeight + coatLobe * coatWeight;
+  return whole * diffuseWeight + (full - coatLobe - whole) * specularWeight + coatLobe * coatWeight;
 }
 
 )GLSL";
@@ -772,15 +782,21 @@ vec3 hdShade(SurfaceInputs s, vec3 p) {
   float compactSpecular = mix(hdEnvLightTake(lobeRoughness * lobeRoughness), 1.0, sampledWeight);
   float compactCoat = mix(hdEnvLightTake(f.coatRough * f.coatRough), 1.0, coatWeight);
   float compactTrans = mix(hdEnvLightTake(f.transRough * f.transRough), 1.0, f.transLightWeight);
+  // An extended light's parts take hdEnvLightPartShare of each lobe's share, the whole light the rest.
+  float partBase = hdEnvLightPartShare(lobeRoughness * lobeRoughness), partCoat = hdEnvLightPartShare(f.coatRough * f.coatRough),
+        partTrans = hdEnvLightPartShare(f.transRough * f.transRough);
   for (int i = 0; i < min(u_envLightCount, HD_MAX_ENV_LIGHTS); ++i) {
-    float spread = u_envLightSpread[i];
+    vec4 ds = u_envLightDirSpread[i], ee = u_envLightEnergyExtended[i];
     vec3 response;
-    if (u_envLightExtended[i] > 0.0) {
-      response = hdEnvLightResponse(s, f, u_envLightDir[i], spread, extendedSpecular, coatExtended, f.transExtendedWeight);
+    if (ee.a > 1.5) {
+      response = hdEnvLightResponse(s, f, ds.xyz, ds.w, extendedSpecular * partBase, coatExtended * partCoat, f.transExtendedWeight * partTrans, 1.0);
+    } else if (ee.a > 0.5) {
+      response = hdEnvLightResponse(s, f, ds.xyz, ds.w, extendedSpecular * (1.0 - partBase), coatExtended * (1.0 - partCoat),
+                                    f.transExtendedWeight * (1.0 - partTrans), 0.0);
     } else {
-      response = hdEnvLightResponse(s, f, u_envLightDir[i], spread, compactSpecular, compactCoat, compactTrans);
+      response = hdEnvLightResponse(s, f, ds.xyz, ds.w, compactSpecular, compactCoat, compactTrans, 1.0);
     }
-    ambient += response * u_envLightEnergy[i];
+    ambient += response * ee.rgb;
   }
 #endif
   color += ambient * s.occlusion;

@@ -191,6 +191,28 @@ TEST(ExactIbl, ExtendedLightsServeWideLobesAndTheCubeNarrowOnes) {
   for (const auto& r : *wide) ExpectWithin(r, 0.01, 2.0);
 }
 
+// An extended light wide against a lobe is shaded in parts (kLightPartSpread), each a light
+// of its own whose spread widens the lobe, not as one light: one blob of studio's ring light,
+// widened by the whole ring's spread, made its glossy and rough metals off per pixel by
+// several percent (brighter beside the ring, darker on it). At 64^2, one sample per pixel,
+// every third pixel, the extended lights whole for every lobe (kLightPartsFrom past 1):
+// metal r0.30 4.09/255 (Standard 4.18), gold r0.30 3.02 (3.56), metal r0.60 1.25 (1.19); in
+// parts 3.35 (3.45), 2.39 (2.90), 1.03 (0.99). As rendered (128^2, 4 samples) the same three
+// went from 1.40, 1.19, 1.13 to 0.57, 0.47, 0.83 (docs/rendering.md#exact-integral).
+TEST(ExactIbl, ExtendedLightsAreShadedInParts) {
+  const auto envs = CorpusEnvironments({{"studio", "env/studio.exr"}});
+  if (envs.empty()) GTEST_SKIP() << "corpus not found at " << HDGLTF_CORPUS_DIR;
+  auto rows = Harness().Run(envs[0], {Find("metal r0.30"), Find("gold r0.30"), Find("metal r0.60")});
+  ASSERT_TRUE(rows) << rows.error().ToString();
+  const double bounds[] = {3.7, 3.2, 1.15};
+  for (std::size_t k = 0; k < rows->size(); ++k) {
+    const auto& r = (*rows)[k];
+    std::printf("light parts exact: %s / %s: mean %.4f, MAD %.2f/255 (Standard %.2f)\n", r.environment.c_str(), r.material.c_str(), r.fast.meanRatio,
+                r.fast.madCompat, r.fast.madStandard);
+    ExpectWithin(r, 0.01, bounds[k]);
+  }
+}
+
 // Each lobe reads a light partly from the images (the mirror image, the source cube, the
 // prefiltered maps) and the rest from the light; the parts must add up to the light once,
 // whatever the lobe's width. At 5ad8195 they did not (64^2, every third pixel): a compact

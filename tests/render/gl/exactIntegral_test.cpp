@@ -150,6 +150,7 @@ TEST(EnvironmentCube, LightsAndWhatRemainsAreTheWholeImage) {
   // A uniform sky has no light to take out.
   exact::EquirectImage flat = exact::MakeUniformEnvironment(256, 128, glm::vec3(1.0f));
   EXPECT_TRUE(ExtractEnvironmentLights(flat.rgb, flat.width, flat.height, 16).empty());
+  EXPECT_TRUE(ExtractEnvironmentLights(flat.rgb, flat.width, flat.height, 16, 16.0, nullptr, nullptr, 64).empty());
 }
 
 TEST(EnvironmentCube, ALightTakesItsHaloOutToTwiceTheClusterRadius) {
@@ -250,6 +251,56 @@ TEST(EnvironmentCube, ExtendedLightsAreClusteredAndKeptInTheCubesAlpha) {
   ASSERT_EQ(one.size(), 1u);
   EXPECT_FALSE(one[0].extended);
   EXPECT_TRUE(std::all_of(extended.begin(), extended.end(), [](float v) { return v == 0.0f; }));
+}
+
+TEST(EnvironmentCube, ExtendedLightsAreCutIntoPartsOfSmallSpread) {
+  // A panel about 8 degrees across and a one-texel sun: with parts asked for, the lights are
+  // as without, and after them come the extended lights' parts, cut along their longest axis
+  // to a spread of at most kLightPartSpread, each `extended` and `part`, together the extended
+  // lights' energy and luminance centroid. The sun, compact, has none; the image keeps what
+  // it keeps without parts.
+  exact::EquirectImage img = exact::MakeSunEnvironment(512, 256, glm::vec3(0.2f, 0.25f, 0.3f), 50.0, 0.4, 12, glm::vec3(300.0f, 200.0f, 100.0f));
+  const exact::EquirectImage sun = exact::MakeSunEnvironment(512, 256, glm::vec3(0.0f), 120.0, 0.8, 1, glm::vec3(50000.0f));
+  for (std::size_t p = 0; p < img.rgb.size(); ++p) img.rgb[p] += sun.rgb[p];
+  std::vector<float> rgbWhole = img.rgb, rgbParts = img.rgb, extendedWhole, extendedParts;
+  const std::vector<EnvironmentLight> whole = ExtractEnvironmentLights(rgbWhole, img.width, img.height, 16, 16.0, &extendedWhole);
+  const std::vector<EnvironmentLight> all = ExtractEnvironmentLights(rgbParts, img.width, img.height, 16, 16.0, &extendedParts, nullptr, 48);
+  EXPECT_EQ(rgbParts, rgbWhole);
+  EXPECT_EQ(extendedParts, extendedWhole);
+  ASSERT_GT(all.size(), whole.size());
+  glm::dvec3 wholeEnergy(0.0), partsEnergy(0.0), wholeCentroid(0.0), partsCentroid(0.0);
+  bool sunFound = false;
+  for (std::size_t i = 0; i < whole.size(); ++i) {
+    EXPECT_EQ(all[i].energy, whole[i].energy);
+    EXPECT_EQ(all[i].direction, whole[i].direction);
+    EXPECT_FALSE(all[i].part);
+    if (!whole[i].extended) {
+      if (std::abs(std::acos(double(whole[i].direction.y)) * 180.0 / kPi - 120.0) < 0.5) sunFound = true;
+      continue;
+    }
+    wholeEnergy += glm::dvec3(whole[i].energy);
+    wholeCentroid += double(whole[i].energy.g) * glm::dvec3(whole[i].direction);
+  }
+  EXPECT_TRUE(sunFound);
+  const std::size_t parts = all.size() - whole.size();
+  EXPECT_GT(parts, 16u) << "the panel in parts";
+  EXPECT_LE(parts, 48u);
+  int wide = 0;
+  for (std::size_t i = whole.size(); i < all.size(); ++i) {
+    EXPECT_TRUE(all[i].part && all[i].extended);
+    partsEnergy += glm::dvec3(all[i].energy);
+    partsCentroid += double(all[i].energy.g) * glm::dvec3(all[i].direction);
+    if (all[i].spreadAlpha > kLightPartSpread) ++wide;
+  }
+  EXPECT_EQ(wide, 0) << "every part within kLightPartSpread (the parts did not run out)";
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(partsEnergy[k] / wholeEnergy[k], 1.0, 1e-5);
+  // Each part's direction is its own centroid, so their energy-weighted sum (the panel's
+  // first moment) is nearly the lights' it was cut from (unit directions: up to the parts'
+  // curvature, a spread squared).
+  EXPECT_LT(glm::length(partsCentroid - wholeCentroid) / glm::length(wholeCentroid), 1e-3);
+  // Parts run out: the lights, then maxParts parts.
+  std::vector<float> few = img.rgb;
+  EXPECT_EQ(ExtractEnvironmentLights(few, img.width, img.height, 16, 16.0, nullptr, nullptr, 12).size(), whole.size() + 12);
 }
 
 TEST(EnvironmentCube, PatchesKeepEnergyAtTheirCentroids) {
