@@ -1,7 +1,7 @@
 # hdGl: the OpenGL render delegate plugin (EGL headless context, libepoxy for GL entry points).
 # Depends on hdgltf::schema only; never on plugin/.
 # Network -> GLSL and program keys: CPU only (no GL), also used by `hdgltf info`.
-add_library(hdgltf_shadergen STATIC shaderGen.cpp lightingGlsl.cpp environmentGlsl.cpp referenceGlsl.cpp transmissionGlsl.cpp volumeTraceGlsl.cpp traceMesh.cpp programKeys.cpp ibl.cpp sheen.cpp textureLevels.cpp exactIntegral.cpp environmentCube.cpp)
+add_library(hdgltf_shadergen STATIC shaderGen.cpp lightingGlsl.cpp shadeGlsl.cpp environmentGlsl.cpp referenceGlsl.cpp transmissionGlsl.cpp volumeTraceGlsl.cpp traceMesh.cpp programKeys.cpp ibl.cpp sheen.cpp textureLevels.cpp exactIntegral.cpp environmentCube.cpp)
 target_include_directories(hdgltf_shadergen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hdgltf_shadergen PUBLIC hdgltf::schema PRIVATE TBB::tbb hdgltf_warnings)
 
