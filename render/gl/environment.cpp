@@ -240,7 +240,7 @@ std::vector<float> DefaultEnvironmentImage(int width, int height) {
 EnvironmentData ComputeEnvironmentData(std::vector<float> rgb, int width, int height, int cubeSize) {
   EnvironmentData d;
   std::vector<float> extended;
-  d.lights = ExtractEnvironmentLights(rgb, width, height, kMaxLights, 16.0, &extended, &d.compactSpread, GlEnvironment::kMaxLightParts);
+  d.lights = ExtractEnvironmentLights(rgb, width, height, kMaxLights, kLightContrast, &extended, &d.compactSpread, GlEnvironment::kMaxLightParts);
   glm::dvec3 rgbEnergy(0.0);
   double luminanceEnergy = 0.0, compactEnergy = 0.0, compactSpread = 0.0;
   for (const EnvironmentLight& l : d.lights) {

@@ -73,6 +73,11 @@ inline constexpr double kLightClusterDegrees = 4.0;
 /// to this angle from its first block (ExtractEnvironmentLights).
 inline constexpr double kLightHaloContrast = 0.25;
 inline constexpr double kLightHaloDegrees = 2.0 * kLightClusterDegrees;
+/// The lights' threshold: blocks brighter than this many times the image's mean luminance
+/// start or join a light (ExtractEnvironmentLights' `contrast` in ComputeEnvironmentData;
+/// 16 until session 26: what lay between 8 and 16 times the mean stayed in the source cube,
+/// the samples' noise under royal_esplanade and studio).
+inline constexpr double kLightContrast = 8.0;
 /// A light whose spread alpha is over this is extended (a single block's is about 0.005).
 inline constexpr float kExtendedLightSpread = 0.012f;
 /// Of an extended light's specular, a sampled lobe of GGX alpha up to the first takes none

@@ -279,8 +279,9 @@ TEST(ExactIbl, SheenLayersMatchTheExactIntegral) {
 // translation: dielectrics of a colored F0 (a tinted specular over blue, and the workflow's
 // "metal", gold F0 without diffuse), against the exact integral of the inputs it defines. Their
 // specular is most of their light, so the fast path samples its lobe as it does a metal's: the
-// split sum (what a dielectric got before) misses each HDRI bound (MAD 2.9-5.0/255, gold under
-// royal_esplanade +2.5 %).
+// split sum (what a dielectric got before) misses each HDRI bound of 2/255 (MAD 2.9-5.0/255,
+// gold under royal_esplanade +2.5 %, when the lights' threshold was 16 times the mean; at 8,
+// 2.3-4.3/255).
 TEST(ExactIbl, SpecularGlossinessMatchesTheExactIntegral) {
   const std::vector<gl::exact::Material> materials = {Find("specgloss tinted r0.30"), Find("specgloss gold r0.20")};
   std::vector<harness::HarnessEnvironment> envs;
@@ -301,9 +302,9 @@ TEST(ExactIbl, SpecularGlossinessMatchesTheExactIntegral) {
         ExpectWithin(r, 0.003, 0.1);
         continue;
       }
-      ExpectWithin(r, 0.01, 2.5);
+      ExpectWithin(r, 0.01, 2.0);
       ++real;
-      if (std::abs(e.meanRatio - 1.0) > 0.01 || e.madCompat > 2.5) ++misses;
+      if (std::abs(e.meanRatio - 1.0) > 0.01 || e.madCompat > 2.0) ++misses;
     }
   }
   EXPECT_EQ(misses, real) << "the split sum should miss every HDRI bound here";
