@@ -81,12 +81,20 @@ float hdEnvLightTake(float alpha) {
   float a2 = alpha * alpha, s2 = u_envCompactSpread * u_envCompactSpread;
   return s2 > 0.0 ? a2 / (a2 + s2) : 1.0;
 }
+// The mass of hdSpreadD's tail (below) for a light of spread `spread`: (1 - sqrt(1 - alpha^2 / w)) / 2.
+float hdSpreadTail(float alpha, float spread) {
+  float a2 = alpha * alpha, w = a2 + 2.0 * spread * spread;
+  return w > 0.0 ? 0.5 * (1.0 - sqrt(max(1.0 - a2 / w, 0.0))) : 0.0;
+}
 // The image as the mirror-like part of a lobe of alpha `alpha` sees it (e in the image's frame).
 vec3 hdEnvMirror(vec3 e, float alpha) {
   vec4 m = textureLod(u_envEquirect, hdEquirectUv(e), 0.0);
   float lum = dot(m.rgb, vec3(0.2126, 0.7152, 0.0722));
   float compact = m.a > 0.0 ? clamp(m.a / max(lum, 1e-30), 0.0, 1.0) : 0.0;
-  return m.rgb * (1.0 - compact * hdEnvLightTake(alpha));
+  float take = hdEnvLightTake(alpha);
+  // The lights give their whole tail (hdSpreadD's `core`): the image keeps the rest of its share.
+  take += (1.0 - take) * hdSpreadTail(alpha, u_envCompactSpread);
+  return m.rgb * (1.0 - compact * take);
 }
 // Where a lobe of this roughness reads the maps: the rough layers (linear in roughness), at
 // layer coordinate `at`, when it returns true; else the glossy chain (linear in alpha between
@@ -417,6 +425,7 @@ struct ShadeFrame {
   float transExtendedWeight;   // the share of an extended light's transmitted lobe the lights carry
   bool transDelta;             // reference mode: the smooth transmitted lobe is taken as a delta, not sampled
   bool specDelta;              // reference mode: the mirror's specular lobe likewise
+  float lightCore, coatLightCore;  // a compact environment light's core weight in hdSpreadD (base lobe, coat; -1: widened)
 };
 ShadeFrame hdShadeFrame(SurfaceInputs s, vec3 p) {
   ShadeFrame f;
@@ -466,6 +475,8 @@ ShadeFrame hdShadeFrame(SurfaceInputs s, vec3 p) {
   f.transExtendedWeight = hdEnvPrefilteredExtendedWeight(f.transRough);
   f.transDelta = false;
   f.specDelta = false;
+  f.lightCore = -1.0;
+  f.coatLightCore = -1.0;
   return f;
 }
 // `minRoughness` keeps mirror lobes finite where the integrand is sampled (reference mode);
@@ -474,6 +485,34 @@ ShadeFrame hdShadeFrame(SurfaceInputs s, vec3 p) {
 float hdSpreadRoughness(float roughness, float minRoughness, float spread) {
   float a = roughness * roughness;
   return max(spread > 0.0 ? sqrt(sqrt(a * a + spread * spread)) : roughness, minRoughness);
+}
+// The GGX D of a lobe of alpha `alpha` for a light of angular spread `spread` (GGX alpha:
+// half the light's RMS angle), as a function of N.H. The lobe convolved with the light is
+// taken, in the slope domain (u = tan^2 of the half vector's angle), as the density
+//   q(u) = (alpha^2 u + A C) / (pi (u + A)^3),  A = w (1 + sqrt(1 - alpha^2 / w)), C = A^2 / w,
+// w = alpha^2 + 2 spread^2 (a uniform disc of the light's RMS radius, convolved with GGX,
+// peaks at 1 / (pi w)). It integrates to 1 (the light's energy kept), peaks at 1 / (pi w)
+// and falls off as alpha^2 / (pi u^2), the lobe's own tail: far from its glint a light is
+// seen through the lobe, not through the lobe widened by it (the widened lobe, GGX of alpha
+// sqrt(w), spreads (w - alpha^2) / w of a sun over the rest of a glossy surface). With no
+// spread it is GGX (A = C = alpha^2). Of its two terms the first is the tail (of mass
+// hdSpreadTail) and the second the core; `core` weights the core only (a compact light whose
+// core the mirror image carries in part still gives its whole tail).
+// A negative `core` is the lobe widened: GGX of alpha sqrt(alpha^2 + spread^2) (the extended
+// lights and their parts: a panel is no disc, and what they leave to the lobes' other terms
+// is measured with that form). A lobe much wider than the light (alpha^2 over 50 spread^2)
+// takes GGX of alpha sqrt(w): its tail is then within 4 % of the lobe's own, and it costs
+// what the widened lobe costs.
+float hdSpreadD(float NdotH, float alpha, float spread, float core) {
+  float x = clamp(NdotH, 0.0, 1.0);
+  float a2 = alpha * alpha, s2 = spread * spread;
+  if (core < 0.0) return hdBrdfD(x, sqrt(a2 + s2));
+  float w = a2 + 2.0 * s2;
+  if (a2 > 50.0 * s2) return core * hdBrdfD(x, sqrt(w));
+  float A = w * (1.0 + sqrt(max(1.0 - a2 / w, 0.0))), C = A * A / w;
+  float u1 = (1.0 - x) * (1.0 + x), x2 = x * x;
+  float f = u1 + A * x2;
+  return f > 0.0 ? (a2 * u1 + core * A * C * x2) / (HD_PI * f * f * f) : 0.0;
 }
 // KHR_materials_sheen over the base, for unit radiance from l: the base layer's albedo
 // scaling min(1 - m E(N.V), 1 - m E(N.L)) (m = max sheen color) and the sheen lobe D V N.L.
@@ -529,7 +568,9 @@ float hdCoatLayer(ShadeFrame f, vec3 l, vec3 h, float minRoughness, float spread
   float NcdotL = dot(f.nc, l);
   float cr = hdSpreadRoughness(f.coatRough, minRoughness, spread);
   float a = cr * cr;
-  return NcdotL > 0.0 ? min(hdBrdfD(dot(f.nc, h), a) * hdBrdfV(NcdotL, f.NcdotV, a), HD_BIG) * NcdotL : 0.0;
+  if (NcdotL <= 0.0) return 0.0;
+  float d = spread > 0.0 ? hdSpreadD(dot(f.nc, h), max(f.coatRough * f.coatRough, minRoughness * minRoughness), spread, f.coatLightCore) : hdBrdfD(dot(f.nc, h), a);
+  return min(d * hdBrdfV(NcdotL, f.NcdotV, a), HD_BIG) * NcdotL;
 }
 // Everything of hdSurfaceResponse but the clear coat over it (h = normalize(l + v)).
 vec3 hdBaseResponse(SurfaceInputs s, ShadeFrame f, vec3 l, vec3 h, float minRoughness, float spread) {
@@ -551,7 +592,12 @@ vec3 hdBaseResponse(SurfaceInputs s, ShadeFrame f, vec3 l, vec3 h, float minRoug
     } else
 #endif
     if (f.specDelta) c = hdBrdfLobes(0.0, VdotH, s.baseColor, f.metallic, s.ior, s.specular, s.specularColor, hdIridescence(s)) * NdotL;
-    else
+    else if (spread > 0.0) {
+      float a = max(f.roughness * f.roughness, minRoughness * minRoughness);
+      float spec = VdotH > 0.0 ? min(hdSpreadD(dot(f.n, h), a, spread, f.lightCore) * hdBrdfV(NdotL, f.NdotV, sqrt(a * a + spread * spread)), HD_BIG)
+                               : 0.0;
+      c = hdBrdfLobes(spec, VdotH, s.baseColor, f.metallic, s.ior, s.specular, s.specularColor, hdIridescence(s)) * NdotL;
+    } else
     c = hdBrdf(NdotL, f.NdotV, VdotH > 0.0 ? dot(f.n, h) : 0.0, VdotH, s.baseColor, f.metallic, hdSpreadRoughness(f.roughness, minRoughness, spread),
                s.ior, s.specular, s.specularColor, hdIridescence(s)) * NdotL;
     // Transmission takes its share of the dielectric's diffuse lobe (the base is

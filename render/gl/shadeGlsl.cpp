@@ -199,7 +199,12 @@ vec3 hdShade(SurfaceInputs s, vec3 p) {
       response = hdEnvLightResponse(s, f, ds.xyz, ds.w, extendedSpecular * (1.0 - partBase), coatExtended * (1.0 - partCoat),
                                     f.transExtendedWeight * (1.0 - partTrans), 0.0);
     } else {
-      response = hdEnvLightResponse(s, f, ds.xyz, ds.w, compactSpecular, compactCoat, compactTrans, 1.0);
+      // The lobes' share of the light weights its core, not its tail (hdSpreadD, hdEnvMirror).
+      f.lightCore = compactSpecular;
+      f.coatLightCore = compactCoat;
+      response = hdEnvLightResponse(s, f, ds.xyz, ds.w, 1.0, 1.0, compactTrans, 1.0);
+      f.lightCore = -1.0;
+      f.coatLightCore = -1.0;
     }
     ambient += response * ee.rgb;
   }

@@ -246,6 +246,26 @@ TEST(ExactIbl, EveryLobeTakesEachLightOnce) {
   for (const auto& r : *studio) ExpectWithin(r, 0.02, 3.0);
 }
 
+// A compact light's glint on a glossy metal is the lobe convolved with the light: wide as the
+// light where it peaks, and beyond it the lobe's own tail. Under a black sky with one sun of
+// 2 x 2 texels (1024 x 512: a spread alpha of about 0.0025, as royal_esplanade's sun) nearly
+// every pixel sees only that tail, so the median per-pixel error measures it. With the lobe
+// widened by the light (GGX of alpha sqrt(alpha^2 + spread^2), before hdSpreadD) the tail was
+// the widened lobe's, (alpha^2 + spread^2) / alpha^2 times too bright, less the mirror image's
+// share of the light: median error 15.1 % for r0.05 and 3.7 % for r0.10 (now 0.1 and 0.03 %).
+TEST(ExactIbl, ACompactLightsGlintKeepsTheLobesTail) {
+  const double omega = gl::exact::TexelSolidAngle(int(45.0 / 180.0 * 512), 1024, 512) * 4.0;
+  harness::HarnessEnvironment env{"black sky, sun mid 2px", {},
+                                  gl::exact::MakeSunEnvironment(1024, 512, glm::vec3(0.0f), 45.0, 0.75, 2, glm::vec3(float(0.5 / omega))), false};
+  auto rows = Harness().Run(env, {Find("metal r0.05"), Find("metal r0.10")});
+  ASSERT_TRUE(rows) << rows.error().ToString();
+  for (const auto& r : *rows) {
+    std::printf("glint tail: %s / %s: median error %.2f %%, mean %.4f, MAD %.2f/255\n", r.environment.c_str(), r.material.c_str(),
+                r.fast.relMedian * 100.0, r.fast.meanRatio, r.fast.madCompat);
+    EXPECT_LE(r.fast.relMedian, 0.02) << r.material;
+  }
+}
+
 // KHR_materials_sheen against the exact integral of the layered BRDF (the Charlie lobe plus the
 // base scaled per direction by min(1 - m E(N.V), 1 - m E(N.L))): in the white furnace, where
 // the sampled lobe's ratio estimate and the tabulated albedo decide, and under venice. Ignoring
