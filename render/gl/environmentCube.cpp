@@ -43,8 +43,9 @@ struct LightTexel {
 
 // The light made of [first, last): direction at the luminance centroid, the RGB energy, and
 // the spread alpha, half the RMS angular radius about the centroid (each texel a uniform
-// square of variance omega / 6).
-EnvironmentLight LightOf(const LightTexel* first, const LightTexel* last) {
+// square of variance omega / 6); `luminousEnergy`, if given, receives the texels' summed
+// luminous energy.
+EnvironmentLight LightOf(const LightTexel* first, const LightTexel* last, double* luminousEnergy = nullptr) {
   glm::dvec3 e(0.0), c(0.0);
   double wsum = 0.0;
   for (const LightTexel* t = first; t != last; ++t) {
@@ -59,6 +60,7 @@ EnvironmentLight LightOf(const LightTexel* first, const LightTexel* last) {
   l.direction = glm::vec3(dir);
   l.energy = glm::vec3(e);
   l.spreadAlpha = float(0.5 * std::sqrt(wsum > 0.0 ? var / wsum : 0.0));
+  if (luminousEnergy) *luminousEnergy = wsum;
   return l;
 }
 
@@ -418,10 +420,9 @@ std::vector<EnvironmentLight> ExtractEnvironmentLights(std::vector<float>& rgb, 
     double mass;  // luminous energy x variance: what cutting it reduces
   };
   auto partOf = [&](std::size_t c, std::size_t begin, std::size_t end) {
-    Part q{c, begin, end, LightOf(texelsOf[c].data() + begin, texelsOf[c].data() + end), 0.0};
-    q.l.extended = q.l.part = true;
     double w = 0.0;
-    for (std::size_t i = begin; i < end; ++i) w += texelsOf[c][i].w;
+    Part q{c, begin, end, LightOf(texelsOf[c].data() + begin, texelsOf[c].data() + end, &w), 0.0};
+    q.l.extended = q.l.part = true;
     q.mass = (end - begin > 1 && q.l.spreadAlpha > kLightPartSpread) ? w * double(q.l.spreadAlpha) * double(q.l.spreadAlpha) : 0.0;
     return q;
   };

@@ -566,11 +566,10 @@ vec3 hdTransmissionLobe(SurfaceInputs s, ShadeFrame f, vec3 l, float minRoughnes
 // The clear coat's specular lobe times N.L for direction l (h = normalize(l + v)).
 float hdCoatLayer(ShadeFrame f, vec3 l, vec3 h, float minRoughness, float spread) {
   float NcdotL = dot(f.nc, l);
-  float cr = hdSpreadRoughness(f.coatRough, minRoughness, spread);
-  float a = cr * cr;
   if (NcdotL <= 0.0) return 0.0;
-  float d = spread > 0.0 ? hdSpreadD(dot(f.nc, h), max(f.coatRough * f.coatRough, minRoughness * minRoughness), spread, f.coatLightCore) : hdBrdfD(dot(f.nc, h), a);
-  return min(d * hdBrdfV(NcdotL, f.NcdotV, a), HD_BIG) * NcdotL;
+  float a = max(f.coatRough * f.coatRough, minRoughness * minRoughness);
+  if (spread <= 0.0) return min(hdBrdfD(dot(f.nc, h), a) * hdBrdfV(NcdotL, f.NcdotV, a), HD_BIG) * NcdotL;
+  return min(hdSpreadD(dot(f.nc, h), a, spread, f.coatLightCore) * hdBrdfV(NcdotL, f.NcdotV, sqrt(a * a + spread * spread)), HD_BIG) * NcdotL;
 }
 // Everything of hdSurfaceResponse but the clear coat over it (h = normalize(l + v)).
 vec3 hdBaseResponse(SurfaceInputs s, ShadeFrame f, vec3 l, vec3 h, float minRoughness, float spread) {
