@@ -58,6 +58,7 @@ uniform samplerCubeArray u_envRough; // rough layers: roughness sqrt(last glossy
 uniform samplerCube u_envIrradiance; // cosine-weighted mean radiance (irradiance / pi)
 uniform sampler2D u_brdfLut;         // split-sum (A, B) and diffuse Fresnel T at (N.V, roughness)
 uniform sampler2D u_envEquirect;     // the source image; A: the luminance of the compact lights' texels (0 elsewhere)
+uniform sampler2D u_envEquirectLevels;  // the same with its 2x2 box chain (hdEnvLobeImage)
 uniform float u_envCompactSpread;    // the compact lights' spread alpha (their energy-weighted mean)
 uniform int u_envGlossyLevels;
 uniform float u_envGlossyAlpha[8];
@@ -73,13 +74,16 @@ float hdEnvPrefilteredWeight(float roughness) {
 vec2 hdEquirectUv(vec3 e) {
   return vec2(0.5 + atan(e.z, e.x) / (2.0 * HD_PI), acos(clamp(e.y, -1.0, 1.0)) / HD_PI);
 }
-// Of the compact lights' part of the mirror image, what a lobe of GGX alpha `alpha` leaves to
-// the lights themselves (shaded with the exact BRDF, the lobe widened by each one's spread):
-// alpha^2 / (alpha^2 + spread^2), all of it once the lobe is much wider than the lights, none
-// for a mirror, which sees their own shape in the image.
+// Of the compact lights' part of the image, what a lobe of GGX alpha `alpha` leaves to the
+// lights themselves (shaded with the exact BRDF, hdSpreadD's lobe of width w = alpha^2 +
+// 2 spread^2): alpha^2 / w, all of it once the lobe is much wider than the lights, none for a
+// mirror, which sees their own shape in the image (hdEnvMirror, hdEnvLobeImage). Until
+// session 28 alpha^2 / (alpha^2 + spread^2): the lights carried more of a glossy lobe's glint
+// than their radially even lobe can shape (royal_esplanade's metal r0.10 0.995 of exact now,
+// 0.986 so).
 float hdEnvLightTake(float alpha) {
   float a2 = alpha * alpha, s2 = u_envCompactSpread * u_envCompactSpread;
-  return s2 > 0.0 ? a2 / (a2 + s2) : 1.0;
+  return s2 > 0.0 ? a2 / (a2 + 2.0 * s2) : 1.0;
 }
 // The mass of hdSpreadD's tail (below) for a light of spread `spread`: (1 - sqrt(1 - alpha^2 / w)) / 2.
 float hdSpreadTail(float alpha, float spread) {
@@ -95,6 +99,61 @@ vec3 hdEnvMirror(vec3 e, float alpha) {
   // The lights give their whole tail (hdSpreadD's `core`): the image keeps the rest of its share.
   take += (1.0 - take) * hdSpreadTail(alpha, u_envCompactSpread);
   return m.rgb * (1.0 - compact * take);
+}
+// The part of the compact lights' light a sampled lobe of alpha `alpha` takes from their image
+// (hdEnvLobeImage) rather than from the lights: what hdSpreadD's core and tail leave,
+// (1 - take)(1 - tail), down to nothing as that falls from 0.1 to 0.05 (a lobe over about four
+// times the lights' spread, whose glint the light's own lobe shapes well: the image's grid
+// would cost its reads for little there).
+float hdEnvCompactImageShare(float alpha) {
+  float keep = (1.0 - hdEnvLightTake(alpha)) * (1.0 - hdSpreadTail(alpha, u_envCompactSpread));
+  return keep * clamp((keep - 0.05) / 0.05, 0.0, 1.0);
+}
+// The image as a narrow lobe of alpha `alpha` about n sees it from v (world), in two parts:
+// `skyWeight` times the image without the compact lights' texels, plus their own texels times
+// hdEnvCompactImageShare. Each is the lobe's mean over a grid of half vectors (HD_GLINT_GRID^2,
+// spaced alpha in slope about n, each read at the mip of its spacing and
+// weighted by the GGX slope density there): a lookup at the mirror direction alone misses the
+// bright texels the lobe's core reaches (a sun's halo beside a dark sky), and where the lobe is
+// as narrow as the compact lights their shape is what it shows, which a light's radially even
+// lobe has not. A lobe narrower than a tenth of a texel reads the mirror direction only.
+const int HD_GLINT_GRID = 5;
+vec3 hdEnvLobeImage(vec3 n, vec3 v, float alpha, float skyWeight) {
+  float compactWeight = hdEnvCompactImageShare(alpha);
+  if (skyWeight <= 0.0 && compactWeight <= 0.0) return vec3(0.0);
+  float rows = float(textureSize(u_envEquirectLevels, 0).y);
+  float step = alpha;
+  float texels = 2.0 * step * rows / HD_PI;
+  vec3 r = reflect(-v, n);
+  float mid = 0.5 * float(HD_GLINT_GRID - 1);
+  if (skyWeight <= 0.0) {
+    // Only the compact lights: none of them within the grid's reach, nothing to add.
+    float reach = log2(max(2.0 * (mid + 1.0) * texels, 1.0));
+    if (textureLod(u_envEquirectLevels, hdEquirectUv(u_envRotation * r), reach + 1.0).a <= 0.0) return vec3(0.0);
+  }
+  int grid = texels < 0.1 ? 1 : HD_GLINT_GRID;
+  if (grid == 1) mid = 0.0;
+  float lod = log2(max(texels, 1.0));
+  vec3 t = normalize(cross(abs(n.y) < 0.999 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0), n));
+  vec3 b = cross(n, t);
+  vec3 sky = vec3(0.0), compact = vec3(0.0);
+  float weight = 0.0;
+  for (int j = 0; j < grid; ++j) {
+    for (int i = 0; i < grid; ++i) {
+      vec2 sl = (vec2(float(i), float(j)) - mid) * step;
+      vec3 l = reflect(-v, normalize(n + sl.x * t + sl.y * b));
+      if (dot(n, l) <= 0.0 && grid > 1) continue;
+      float q = grid > 1 ? 1.0 + dot(sl, sl) / (alpha * alpha) : 1.0;
+      float w = 1.0 / (q * q);
+      vec4 m = textureLod(u_envEquirectLevels, hdEquirectUv(u_envRotation * l), lod);
+      float lum = dot(m.rgb, vec3(0.2126, 0.7152, 0.0722));
+      vec3 c = m.a > 0.0 ? m.rgb * clamp(m.a / max(lum, 1e-30), 0.0, 1.0) : vec3(0.0);
+      compact += w * c;
+      sky += w * (m.rgb - c);
+      weight += w;
+    }
+  }
+  return weight > 0.0 ? (skyWeight * sky + compactWeight * compact) / weight : vec3(0.0);
 }
 // Where a lobe of this roughness reads the maps: the rough layers (linear in roughness), at
 // layer coordinate `at`, when it returns true; else the glossy chain (linear in alpha between

@@ -87,13 +87,16 @@ vec3 hdShade(SurfaceInputs s, vec3 p) {
     vec3 sx, sy, id, im;
     hdEnvSpecularSampled(f.n, f.v, f.NdotV, f.roughness * f.roughness, ab, vec3(f.sheenMax, f.sheenE.r, f.sheenRough),
                          vec4(f.ta, f.aniso > 0.0 ? f.alphaT : 0.0), sx, sy HD_IRID_ARGS(irid, f0, s.specular, s.baseColor, id, im));
-    vec3 mirror = sampledWeight < 1.0 ? sheenMirror * u_envIntensity * hdEnvMirror(u_envRotation * reflect(-f.v, f.n), lobeRoughness * lobeRoughness) : vec3(0.0);
-    specD = mix(mirror * specD, f0 * sx + sy, sampledWeight);
-    specMetal = mix(mirror * specMetal, s.baseColor * sx + sy, sampledWeight);
+    // The samples read the source cube, which holds none of the compact lights; the image as
+    // the lobe sees it carries the part below the cube's texel and the part of the compact
+    // lights the lights leave.
+    vec3 image = sheenMirror * u_envIntensity * hdEnvLobeImage(f.n, f.v, lobeRoughness * lobeRoughness, 1.0 - sampledWeight);
+    specD = sampledWeight * (f0 * sx + sy) + image * specD;
+    specMetal = sampledWeight * (s.baseColor * sx + sy) + image * specMetal;
 #ifdef HD_IRIDESCENCE
     if (irid.x > 0.0) {
-      specD = mix(mirror * irD, id, sampledWeight);
-      specMetal = mix(mirror * irM, im, sampledWeight);
+      specD = sampledWeight * id + image * irD;
+      specMetal = sampledWeight * im + image * irM;
     }
 #endif
   } else {
@@ -184,7 +187,10 @@ vec3 hdShade(SurfaceInputs s, vec3 p) {
   float extendedSpecular = sampled ? sampledWeight * hdEnvExtendedLightShare(lobeRoughness * lobeRoughness)
                                    : hdEnvPrefilteredExtendedWeight(f.roughness);
   float coatWeight = hdEnvPrefilteredWeight(f.coatRough), coatExtended = hdEnvPrefilteredExtendedWeight(f.coatRough);
-  float compactSpecular = mix(hdEnvLightTake(lobeRoughness * lobeRoughness), 1.0, sampledWeight);
+  // A sampled lobe takes hdEnvCompactImageShare of the compact lights from their image, the core the rest.
+  float lobeAlpha = lobeRoughness * lobeRoughness;
+  float compactSpecular = sampled ? 1.0 - hdEnvCompactImageShare(lobeAlpha) / max(1.0 - hdSpreadTail(lobeAlpha, u_envCompactSpread), 1e-6)
+                                  : mix(hdEnvLightTake(lobeAlpha), 1.0, sampledWeight);
   float compactCoat = mix(hdEnvLightTake(f.coatRough * f.coatRough), 1.0, coatWeight);
   float compactTrans = mix(hdEnvLightTake(f.transRough * f.transRough), 1.0, f.transLightWeight);
   // An extended light's parts take hdEnvLightPartShare of each lobe's share, the whole light the rest.

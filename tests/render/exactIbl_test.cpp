@@ -266,6 +266,30 @@ TEST(ExactIbl, ACompactLightsGlintKeepsTheLobesTail) {
   }
 }
 
+// A glossy metal's lobe under royal_esplanade as rendered (4 samples a pixel, each shaded):
+// below the source cube's texel it read the image at the mirror direction alone, and the
+// compact lights' part of it came from their radially even lobe; the texels a lobe of alpha
+// 0.0025 or 0.01 reaches (a sun's halo beside a darker sky, the sun's own shape) were missed:
+// MAD 1.83 and 1.30/255, r0.05's mean 0.962, before hdEnvLobeImage (now 0.80 and 0.81, 1.001).
+TEST(ExactIbl, ANarrowLobeReadsTheImageItsCoreReaches) {
+  const auto envs = CorpusEnvironments({{"royal_esplanade", "gltf-transform/royal_esplanade_1k.hdr"}});
+  if (envs.empty()) GTEST_SKIP() << "corpus not found at " << HDGLTF_CORPUS_DIR;
+  harness::ExactHarness h;
+  harness::HarnessOptions o;
+  o.size = 64;
+  o.stride = 3;
+  o.msaa = 4;
+  o.registry = &test::BuildRegistry();
+  auto ok = h.Init(o);
+  ASSERT_TRUE(ok) << ok.error().ToString();
+  auto rows = h.Run(envs[0], {Find("metal r0.05"), Find("metal r0.10")});
+  ASSERT_TRUE(rows) << rows.error().ToString();
+  for (const auto& r : *rows) {
+    std::printf("narrow lobe: %s / %s: mean %.4f, MAD %.2f/255\n", r.environment.c_str(), r.material.c_str(), r.fast.meanRatio, r.fast.madCompat);
+    ExpectWithin(r, 0.01, 1.0);
+  }
+}
+
 // KHR_materials_sheen against the exact integral of the layered BRDF (the Charlie lobe plus the
 // base scaled per direction by min(1 - m E(N.V), 1 - m E(N.L))): in the white furnace, where
 // the sampled lobe's ratio estimate and the tabulated albedo decide, and under venice. Ignoring
