@@ -438,7 +438,8 @@ void GlEnvironment::UploadEquirect() {
   // RGB: the image; A: the luminance (Rec.709 weights, of the working-space values, as the
   // shader weighs them) of the texels the compact lights took, 0 elsewhere: filtered like the
   // RGB, A over the filtered luminance is the compact lights' part of any lookup. Read at its
-  // finest level only (the background, the mirrors, the reference mode): no mips.
+  // finest level by the background, the mirrors and the reference mode, and by narrow lobes
+  // at the mip of their width (hdEnvLobeImage): with the 2x2 box chain.
   const std::size_t texels = std::size_t(_width) * std::size_t(_height);
   const bool compact = _data.compactSpread.size() == texels;
   std::vector<float> rgba(texels * 4);
@@ -447,14 +448,10 @@ void GlEnvironment::UploadEquirect() {
     for (int k = 0; k < 3; ++k) rgba[4 * i + std::size_t(k)] = c[k];
     rgba[4 * i + 3] = compact && _data.compactSpread[i] > 0.0f ? 0.2126f * c[0] + 0.7152f * c[1] + 0.0722f * c[2] : 0.0f;
   }
-  Upload2D(_equirect, GL_RGBA32F, GL_RGBA, _width, _height, rgba.data(), false, true);
+  Upload2D(_equirect, GL_RGBA32F, GL_RGBA, _width, _height, rgba.data(), true, true);
   glBindTexture(GL_TEXTURE_2D, _equirect.Get());
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  // The same with its 2x2 box chain, for the narrow lobes (hdEnvLobeImage): a texture apart,
-  // so that the finest-level reads above stay plain bilinear ones (a third more memory than
-  // the image twice: 11 MiB for a 1024 x 512 one).
-  Upload2D(_equirectLevels, GL_RGBA32F, GL_RGBA, _width, _height, rgba.data(), true, true);
   _data.compactSpread = std::vector<float>();  // on the GPU now
 }
 
@@ -632,7 +629,6 @@ void GlEnvironment::Bind(int firstUnit) const {
   bind(kUnitIrradiance, GL_TEXTURE_CUBE_MAP, _irradiance);
   bind(kUnitLut, GL_TEXTURE_2D, _lut);
   bind(kUnitEquirect, GL_TEXTURE_2D, _equirect);
-  bind(kUnitEquirectLevels, GL_TEXTURE_2D, _equirectLevels);
   bind(kUnitMarginal, GL_TEXTURE_2D, _marginal);
   bind(kUnitConditional, GL_TEXTURE_2D, _conditional);
   bind(kUnitDensity, GL_TEXTURE_2D, _density);

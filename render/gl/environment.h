@@ -93,8 +93,7 @@ class GlEnvironment {
  public:
   // Texture units (offsets from the first unit given to Bind).
   static constexpr int kUnitSpecular = 0, kUnitIrradiance = 1, kUnitLut = 2, kUnitEquirect = 3, kUnitMarginal = 4,
-                       kUnitConditional = 5, kUnitDensity = 6, kUnitRough = 7, kUnitSource = 8, kUnitEquirectLevels = 9,
-                       kUnitCount = 10;
+                       kUnitConditional = 5, kUnitDensity = 6, kUnitRough = 7, kUnitSource = 8, kUnitCount = 9;
 
   /// Builds what `s` needs, reusing whatever is unchanged (the decoded image, the table).
   /// `toWorking` converts the image (linear Rec.709) into the working space.
@@ -176,7 +175,7 @@ class GlEnvironment {
   bool _cdfBuilt = false;
   EnvironmentData _data;
   int _dataCubeSize = 0;  // what _data was built for (0: not built)
-  TextureHandle _equirect, _equirectLevels, _source, _specular, _irradiance, _lut, _marginal, _conditional, _density, _patchEnergy, _patchDir, _rough;
+  TextureHandle _equirect, _source, _specular, _irradiance, _lut, _marginal, _conditional, _density, _patchEnergy, _patchDir, _rough;
   ProgramHandle _filter;
   FramebufferHandle _fbo;
   VertexArrayHandle _vao;

@@ -87,7 +87,6 @@ void GlRenderDelegate::SetEnvironmentUniforms(GlProgram& p) const {
   glUniform1i(p.Location("u_envIrradiance"), u + GlEnvironment::kUnitIrradiance);
   glUniform1i(p.Location("u_brdfLut"), u + GlEnvironment::kUnitLut);
   glUniform1i(p.Location("u_envEquirect"), u + GlEnvironment::kUnitEquirect);
-  glUniform1i(p.Location("u_envEquirectLevels"), u + GlEnvironment::kUnitEquirectLevels);
   glUniform1i(p.Location("u_envMarginal"), u + GlEnvironment::kUnitMarginal);
   glUniform1i(p.Location("u_envConditional"), u + GlEnvironment::kUnitConditional);
   glUniform1i(p.Location("u_envDensity"), u + GlEnvironment::kUnitDensity);

@@ -57,8 +57,7 @@ uniform samplerCube u_envSpecular;   // glossy chain: mip m prefiltered at alpha
 uniform samplerCubeArray u_envRough; // rough layers: roughness sqrt(last glossy alpha) .. 1
 uniform samplerCube u_envIrradiance; // cosine-weighted mean radiance (irradiance / pi)
 uniform sampler2D u_brdfLut;         // split-sum (A, B) and diffuse Fresnel T at (N.V, roughness)
-uniform sampler2D u_envEquirect;     // the source image; A: the luminance of the compact lights' texels (0 elsewhere)
-uniform sampler2D u_envEquirectLevels;  // the same with its 2x2 box chain (hdEnvLobeImage)
+uniform sampler2D u_envEquirect;     // the source image (its 2x2 box chain); A: the luminance of the compact lights' texels (0 elsewhere)
 uniform float u_envCompactSpread;    // the compact lights' spread alpha (their energy-weighted mean)
 uniform int u_envGlossyLevels;
 uniform float u_envGlossyAlpha[8];
@@ -121,7 +120,7 @@ const int HD_GLINT_GRID = 5;
 vec3 hdEnvLobeImage(vec3 n, vec3 v, float alpha, float skyWeight) {
   float compactWeight = hdEnvCompactImageShare(alpha);
   if (skyWeight <= 0.0 && compactWeight <= 0.0) return vec3(0.0);
-  float rows = float(textureSize(u_envEquirectLevels, 0).y);
+  float rows = float(textureSize(u_envEquirect, 0).y);
   float step = alpha;
   float texels = 2.0 * step * rows / HD_PI;
   vec3 r = reflect(-v, n);
@@ -129,7 +128,7 @@ vec3 hdEnvLobeImage(vec3 n, vec3 v, float alpha, float skyWeight) {
   if (skyWeight <= 0.0) {
     // Only the compact lights: none of them within the grid's reach, nothing to add.
     float reach = log2(max(2.0 * (mid + 1.0) * texels, 1.0));
-    if (textureLod(u_envEquirectLevels, hdEquirectUv(u_envRotation * r), reach + 1.0).a <= 0.0) return vec3(0.0);
+    if (textureLod(u_envEquirect, hdEquirectUv(u_envRotation * r), reach + 1.0).a <= 0.0) return vec3(0.0);
   }
   int grid = texels < 0.1 ? 1 : HD_GLINT_GRID;
   if (grid == 1) mid = 0.0;
@@ -145,7 +144,7 @@ vec3 hdEnvLobeImage(vec3 n, vec3 v, float alpha, float skyWeight) {
       if (dot(n, l) <= 0.0 && grid > 1) continue;
       float q = grid > 1 ? 1.0 + dot(sl, sl) / (alpha * alpha) : 1.0;
       float w = 1.0 / (q * q);
-      vec4 m = textureLod(u_envEquirectLevels, hdEquirectUv(u_envRotation * l), lod);
+      vec4 m = textureLod(u_envEquirect, hdEquirectUv(u_envRotation * l), lod);
       float lum = dot(m.rgb, vec3(0.2126, 0.7152, 0.0722));
       vec3 c = m.a > 0.0 ? m.rgb * clamp(m.a / max(lum, 1e-30), 0.0, 1.0) : vec3(0.0);
       compact += w * c;
