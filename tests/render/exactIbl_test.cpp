@@ -19,11 +19,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// 64 x 64 pixels, every third one compared: a few hundred pixels a case.
-harness::ExactHarness& MakeHarness(harness::ExactHarness& h, int specularSamples) {
+// 64 x 64 pixels, every third one compared: a few hundred pixels a case; `msaa` samples a
+// pixel, each shaded (4: as `hdgltf render` does).
+harness::ExactHarness& MakeHarness(harness::ExactHarness& h, int specularSamples, int msaa = 1) {
   harness::HarnessOptions o;
   o.size = 64;
   o.stride = 3;
+  o.msaa = msaa;
   o.specularSamples = specularSamples;
   o.registry = &test::BuildRegistry();
   auto ok = h.Init(o);
@@ -275,14 +277,7 @@ TEST(ExactIbl, ANarrowLobeReadsTheImageItsCoreReaches) {
   const auto envs = CorpusEnvironments({{"royal_esplanade", "gltf-transform/royal_esplanade_1k.hdr"}});
   if (envs.empty()) GTEST_SKIP() << "corpus not found at " << HDGLTF_CORPUS_DIR;
   harness::ExactHarness h;
-  harness::HarnessOptions o;
-  o.size = 64;
-  o.stride = 3;
-  o.msaa = 4;
-  o.registry = &test::BuildRegistry();
-  auto ok = h.Init(o);
-  ASSERT_TRUE(ok) << ok.error().ToString();
-  auto rows = h.Run(envs[0], {Find("metal r0.05"), Find("metal r0.10")});
+  auto rows = MakeHarness(h, 64, 4).Run(envs[0], {Find("metal r0.05"), Find("metal r0.10")});
   ASSERT_TRUE(rows) << rows.error().ToString();
   for (const auto& r : *rows) {
     std::printf("narrow lobe: %s / %s: mean %.4f, MAD %.2f/255\n", r.environment.c_str(), r.material.c_str(), r.fast.meanRatio, r.fast.madCompat);
@@ -463,12 +458,7 @@ TEST(ExactIbl, VolumeFastPathAndTheScreenSpaceReferenceIntegrateOneModel) {
 // 8.66/255 (1.98 and 0.94 against the sample positions).
 TEST(ExactIbl, ShadedPerSampleIsHeldToTheMeanOverTheSamplePositions) {
   harness::ExactHarness h;
-  harness::HarnessOptions o;
-  o.size = 64;
-  o.stride = 3;
-  o.msaa = 4;
-  o.registry = &test::BuildRegistry();
-  ASSERT_TRUE(h.Init(o));
+  MakeHarness(h, 64, 4);
   // A checkerboard sky: 16 x 8 cells of 0.2 and 2.0, edges a pixel's footprint crosses.
   harness::HarnessEnvironment checker;
   checker.name = "checker";
