@@ -46,6 +46,7 @@ void ApplyRenderSettings(RenderDelegate& renderer, const RenderOptions& options)
   renderer.SetRenderSetting(Token("referencePixelJitter"), options.referencePixelJitter);
   renderer.SetRenderSetting(settings.iblMultiScatter, options.iblMultiScatter);
   renderer.SetRenderSetting(settings.skipUnsampledTextureLevels, !options.allTextureLevels);
+  renderer.SetRenderSetting(Token("depthPrepass"), !options.noDepthPrepass);
   renderer.SetRenderSetting(settings.clearColor, options.background);
   renderer.SetRenderSetting(Token("environmentCacheMiB"), options.environmentCacheMiB);
 }

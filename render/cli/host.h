@@ -48,6 +48,7 @@ struct RenderOptions {
   bool referencePixelJitter = true;    ///< the reference's samples spread over each pixel (render setting referencePixelJitter)
   bool iblMultiScatter = false;        ///< the Khronos renderer's IBL energy compensation
   bool allTextureLevels = false;       ///< upload every mip level, also those the view cannot sample
+  bool noDepthPrepass = false;         ///< shade every rasterized fragment (render setting depthPrepass off)
   glm::vec4 background{0.0f};          ///< linear RGBA behind the asset; alpha 0: the environment
   int environmentCacheMiB = 0;         ///< other prepared environments kept (render setting environmentCacheMiB)
 };

@@ -203,6 +203,8 @@ int main(int argc, char** argv) {
                    "integrates the single-scattering glTF BRDF)");
   render->add_flag("--all-texture-levels", options.allTextureLevels, "upload every texture mip level, also those finer "
                    "than the view can sample (by default they stay on the CPU; the image is the same)");
+  render->add_flag("--no-depth-prepass", options.noDepthPrepass, "shade every fragment the opaque prims rasterize, also "
+                   "those a nearer one hides (by default their depth is drawn first; the image is the same)");
   render->add_flag("-q,--quiet", quiet, "print nothing on success");
 
   // convert

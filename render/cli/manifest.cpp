@@ -60,6 +60,7 @@ const std::vector<KeySpec>& Keys() {
       {"reference-noise", Type::Number, 1e-6, 1.0},
       {"ibl-multiscatter", Type::Bool},
       {"all-texture-levels", Type::Bool},
+      {"no-depth-prepass", Type::Bool},
   };
   return keys;
 }
@@ -200,6 +201,7 @@ void ApplyRender(const json& o, BatchJob& job) {
     else if (key == "reference-noise") r.referenceNoiseTarget = v.get<float>();
     else if (key == "ibl-multiscatter") r.iblMultiScatter = v.get<bool>();
     else if (key == "all-texture-levels") r.allTextureLevels = v.get<bool>();
+    else if (key == "no-depth-prepass") r.noDepthPrepass = v.get<bool>();
   }
 }
 

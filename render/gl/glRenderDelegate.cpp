@@ -115,17 +115,20 @@ std::vector<RenderSettingDescriptor> GlRenderDelegate::GetRenderSettingDescripto
           {"Store raw textures read in one or two channels as R/RG (the image is unchanged)", t.packTextureChannels, true},
           {"Draw opaque and mask prims that share geometry and material as instanced batches (the image is unchanged)", Token("drawBatching"), true},
           {"Skip prims and batches whose bounds lie outside the view frustum (the image is unchanged)", Token("frustumCulling"), true},
-          {"After transform edits alone, redraw only the pixels the moved prims covered or cover (the image is unchanged)", Token("incrementalRedraw"), true}};
+          {"After transform edits alone, redraw only the pixels the moved prims covered or cover (the image is unchanged)", Token("incrementalRedraw"), true},
+          {"Draw the opaque prims' depth first, so that only the fragments in front are shaded (the image is unchanged)", Token("depthPrepass"), true}};
 }
 
 bool GlRenderDelegate::BatchesDraws() const { return ValueGetOr(GetRenderSetting(Token("drawBatching"), true), true); }
 bool GlRenderDelegate::ReferenceTracesVolumes() const { return ValueGetOr(GetRenderSetting(Token("referenceTracesVolumes"), true), true); }
 bool GlRenderDelegate::CullsToFrustum() const { return ValueGetOr(GetRenderSetting(Token("frustumCulling"), true), true); }
 bool GlRenderDelegate::RedrawsIncrementally() const { return ValueGetOr(GetRenderSetting(Token("incrementalRedraw"), true), true); }
+bool GlRenderDelegate::DrawsDepthFirst() const { return ValueGetOr(GetRenderSetting(Token("depthPrepass"), true), true); }
 
 std::map<std::string, Value> GlRenderDelegate::GetRenderStats() const {
   return {{"programsCompiled", int(_programsCompiled)},
           {"programsCached", int(_programs.size())},
+          {"depthProgramsCached", int(_depthPrograms.size())},
           {"texturesUploaded", int(_texturesUploaded)},
           {"textureBytesUploaded", double(_textureBytesUploaded)},
           {"textureLevelsSkipped", int(_textureLevelsSkipped)},
@@ -478,6 +481,7 @@ void GlRenderDelegate::CommitResources(RenderIndex& index) {
     if (m->_control && !m->_control->refineWarning.empty()) ReportError(std::exchange(m->_control->refineWarning, std::string()));
     UploadMesh(*m, material);
     ProgramFor(material, *m);  // compile now, not mid-pass
+    if (DrawsDepthFirst() && material._compiled.alphaMode == 0) DepthProgramFor(material, *m);
   }
   _geometries.Purge();
 }
@@ -508,6 +512,18 @@ GlProgram* GlRenderDelegate::ProgramFor(const GlMaterial& material, const GlMesh
   ++_programsCompiled;
   GlProgram* raw = program.get();
   _programs[key] = std::move(program);
+  return raw;
+}
+
+GlProgram* GlRenderDelegate::DepthProgramFor(const GlMaterial& material, const GlMesh& mesh) {
+  const PrimFeatures f = FeaturesOf(mesh);
+  const ProgramKey key = MakeProgramKey(material._compiled, f);
+  auto it = _depthPrograms.find(key);
+  if (it != _depthPrograms.end()) return it->second.get();
+  std::string log;
+  auto program = Link(GenerateDepthShaders(material._compiled, f), log);
+  GlProgram* raw = program.get();
+  _depthPrograms[key] = std::move(program);  // a failure is kept too: its draws skip the pre-pass
   return raw;
 }
 

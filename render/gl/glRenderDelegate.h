@@ -210,6 +210,8 @@ class GlRenderDelegate : public RenderDelegate {
 
   // Used by the render pass.
   GlProgram* ProgramFor(const GlMaterial& material, const GlMesh& mesh);
+  /// The depth pre-pass's program for the pair (GenerateDepthShaders); null if it failed.
+  GlProgram* DepthProgramFor(const GlMaterial& material, const GlMesh& mesh);
   const GlMaterial& FallbackMaterial() const { return *_fallbackMaterial; }
   GLuint SamplerFor(const SamplerState& s);
   GlProgram& BackgroundProgram();
@@ -277,6 +279,8 @@ class GlRenderDelegate : public RenderDelegate {
   bool BatchesDraws() const;
   /// Render setting frustumCulling (default on).
   bool CullsToFrustum() const;
+  /// Render setting depthPrepass (default on).
+  bool DrawsDepthFirst() const;
   /// Render setting incrementalRedraw (default on): glRedraw.h.
   bool RedrawsIncrementally() const;
   /// A frame drew `pixels` pixels of `total`; `incremental`: only what moved (glRedraw.h).
@@ -326,6 +330,7 @@ class GlRenderDelegate : public RenderDelegate {
   osd::SubdivisionCache _subdivision;
   std::unique_ptr<GlMaterial> _fallbackMaterial;
   std::unordered_map<ProgramKey, std::unique_ptr<GlProgram>, ProgramKeyHash> _programs;
+  std::unordered_map<ProgramKey, std::unique_ptr<GlProgram>, ProgramKeyHash> _depthPrograms;
   std::vector<std::pair<SamplerState, SamplerHandle>> _samplers;
   std::unique_ptr<GlProgram> _background;
   /// Prepared environments by file and settings, most recently used first; _environment is

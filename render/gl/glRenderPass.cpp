@@ -360,6 +360,22 @@ void GlRenderPass::DrawScene(const RenderPassState& state, Phase phase) {
 
   const GlProgram* lastProgram = nullptr;
   const GlMaterial* lastMaterial = nullptr;
+  // The depth pre-pass draws through vertex-only programs (DepthProgramFor), counting nothing.
+  bool depthOnly = false;
+  auto bindDepthProgram = [&](GlProgram* program) {
+    glUseProgram(program->program.Get());
+    if (program == lastProgram) return;
+    lastProgram = program;
+    lastMaterial = nullptr;
+    glUniformMatrix4fv(program->Location("u_viewRotationProjection"), 1, GL_FALSE, glm::value_ptr(viewRotProj));
+    glUniform1i(program->Location("u_cellOffsets"), _delegate.CellUnit());
+    glUniformMatrix3fv(program->Location("u_toWorking"), 1, GL_FALSE, glm::value_ptr(toWorking));
+  };
+  // The program a draw of `material` uses in this pass (null: it skips the pass).
+  auto programFor = [&](const GlMaterial& material, const GlMesh& mesh) -> GlProgram* {
+    if (!depthOnly) return _delegate.ProgramFor(material, mesh);
+    return material._compiled.alphaMode == 0 ? _delegate.DepthProgramFor(material, mesh) : nullptr;
+  };
   // Program, lights, environment, material uniforms and textures: once per run of draws
   // with the same program and material.
   auto bindMaterial = [&](GlProgram* program, const GlMaterial& material) {
@@ -406,6 +422,10 @@ void GlRenderPass::DrawScene(const RenderPassState& state, Phase phase) {
       _delegate.CountTextureBind();
     }
   };
+  auto bind = [&](GlProgram* program, const GlMaterial& material) {
+    if (depthOnly) bindDepthProgram(program);
+    else bindMaterial(program, material);
+  };
   // Culling: back faces unless double-sided; mirrored transforms flip the front face.
   // Points and lines are 1 pixel wide and never culled. Returns the draw mode.
   auto bindGeometry = [&](const GlMesh& mesh, bool leftHanded) {
@@ -425,17 +445,17 @@ void GlRenderPass::DrawScene(const RenderPassState& state, Phase phase) {
   // draws (not counted: it is drawn, in the frames that hold its pixels).
   auto skip = [&](const Range3d& bound, std::size_t instances) {
     if (cull && OutsideFrustum(bound, viewProjection)) {
-      _delegate.CountCulled(instances);
+      if (!depthOnly) _delegate.CountCulled(instances);
       return true;
     }
     return _redrawFrustum && OutsideFrustum(bound, *_redrawFrustum);
   };
   auto drawOne = [&](const Draw& d) {
     if ((cull || _redrawFrustum) && skip(TransformedBounds(d.mesh->_extent, *d.transform), 1)) return;
-    GlProgram* program = _delegate.ProgramFor(*d.material, *d.mesh);
+    GlProgram* program = programFor(*d.material, *d.mesh);
     if (!program || !program->program) return;
-    bindMaterial(program, *d.material);
-    if (reference && d.material->_compiled.usesTransmission) BindVolumeTrace(d, *program, state.cameraPosition);
+    bind(program, *d.material);
+    if (reference && !depthOnly && d.material->_compiled.usesTransmission) BindVolumeTrace(d, *program, state.cameraPosition);
     const GLenum mode = bindGeometry(*d.mesh, d.leftHanded);
     // The instance record as constant attributes (the same values a batch's buffer holds).
     const InstanceRecord r = MakeInstanceRecord(*d.transform, _cells.Origin(d.cell), d.mesh->_primId, d.cell);
@@ -444,7 +464,7 @@ void GlRenderPass::DrawScene(const RenderPassState& state, Phase phase) {
     for (GLuint c = 0; c < 3; ++c) glVertexAttrib3fv(kNormal + c, r.normal + 3 * c);
     glVertexAttribI2i(kIds, r.primId, r.cell);
     glDrawElements(mode, d.mesh->_geometry->indexCount, GL_UNSIGNED_INT, nullptr);
-    _delegate.CountDraw();
+    if (!depthOnly) _delegate.CountDraw();
   };
   // The batch's records from instance `first` on, as per-instance attributes.
   auto pointRecords = [&](const DrawBatch& b, std::size_t first) {
@@ -470,20 +490,20 @@ void GlRenderPass::DrawScene(const RenderPassState& state, Phase phase) {
   // A batch: one draw for each run of consecutive cell ranges in view (one draw when all are).
   auto drawBatch = [&](const DrawBatch& b) {
     if (skip(b.bound, b.members.size())) return;
-    GlProgram* program = _delegate.ProgramFor(*b.material, *b.mesh);
+    GlProgram* program = programFor(*b.material, *b.mesh);
     if (!program || !program->program) return;
     bool bound = false;
     GLenum mode = GL_TRIANGLES;
     auto draw = [&](std::size_t first, std::size_t count) {
       if (count == 0) return;
       if (!bound) {
-        bindMaterial(program, *b.material);
+        bind(program, *b.material);
         mode = bindGeometry(*b.mesh, b.leftHanded);
         bound = true;
       }
       pointRecords(b, first);
       glDrawElementsInstanced(mode, b.geometry->indexCount, GL_UNSIGNED_INT, nullptr, GLsizei(count));
-      _delegate.CountDraw(count);
+      if (!depthOnly) _delegate.CountDraw(count);
     };
     const bool whole = b.ranges.size() == 1 || !(cull || _redrawFrustum);
     if (whole) {
@@ -507,8 +527,24 @@ void GlRenderPass::DrawScene(const RenderPassState& state, Phase phase) {
   glDepthFunc(GL_LESS);
   glDepthMask(GL_TRUE);
   glDisable(GL_BLEND);
+  // The depth pre-pass: the OPAQUE prims' depth first, through vertex-only programs, so that
+  // the shaded draws run their fragment stage only where they are in front (GL_LEQUAL: the
+  // same invariant positions give the same depths). On a software rasterizer the fragment
+  // stage is most of a frame. MASK prims' coverage needs their alpha: they skip it.
+  const bool depthFirst = colorPass && _delegate.DrawsDepthFirst();
+  if (depthFirst) {
+    depthOnly = true;
+    glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    for (const DrawBatch& b : _batches) drawBatch(b);
+    for (const Draw& d : _opaque) drawOne(d);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    depthOnly = false;
+    lastProgram = nullptr;
+    glDepthFunc(GL_LEQUAL);
+  }
   for (const DrawBatch& b : _batches) drawBatch(b);
   for (const Draw& d : _opaque) drawOne(d);
+  glDepthFunc(GL_LESS);
   if (phase == Phase::Capture) {
     glBindVertexArray(0);
     return;

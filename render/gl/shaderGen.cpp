@@ -654,7 +654,8 @@ ShaderSources GenerateShaders(const CompiledNetwork& net, const PrimFeatures& pr
   for (int s = 0; s < 4; ++s) {
     if (sets & (1u << s)) vs << "out vec2 v_st" << s << ";\n";
   }
-  vs << "void main() {\n"
+  vs << "invariant gl_Position;  // the depth pre-pass's program (GenerateDepthShaders) shares this stage\n"
+     << "void main() {\n"
      << "  mat4 model = a_instanceModel;  // object -> camera-relative world\n"
      << "  const int cellWidth = " << kCellTextureWidth << ";\n"
      << "  model[3].xyz += texelFetch(u_cellOffsets, ivec2(a_instanceIds.y % cellWidth, a_instanceIds.y / cellWidth), 0).xyz;\n"
@@ -721,6 +722,12 @@ ShaderSources GenerateShaders(const CompiledNetwork& net, const PrimFeatures& pr
   else fs << "  o_color = vec4(c, 1.0);\n";
   fs << "  o_normal = vec4(s.normal, 1.0);\n  o_primId = v_primId;\n}\n";
   return {vs.str(), fs.str()};
+}
+
+ShaderSources GenerateDepthShaders(const CompiledNetwork& net, const PrimFeatures& prim) {
+  ShaderSources src = GenerateShaders(net, prim);
+  src.fragment = "#version 410 core\nvoid main() {}\n";
+  return src;
 }
 
 }  // namespace hdgltf::gl

@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <set>
+
+#include <glm/gtc/quaternion.hpp>
 
 #include "../support/imageCompare.h"
 #include "gltfWriter.h"
@@ -443,4 +446,99 @@ TEST(Render, PackedTextureChannelsChangeNoPixel) {
   EXPECT_EQ(packedG.uploads, uploads + 1);
   EXPECT_GT(MaxAbsDifference(packedG.pixels, packed.pixels), 0.01f);  // the edit shows
   EXPECT_EQ(MaxAbsDifference(packedG.pixels, fullG.pixels), 0.0f);
+}
+
+// The depth pre-pass (render setting depthPrepass) shades only the fragments in front; the
+// image is the same bit for bit: every AOV, shaded once per pixel, per sample (sample frames)
+// and into multisampled targets, with OPAQUE prims hidden behind others drawn after them, a
+// tilted prim through a wall (equal depths along the cut), a MASK prim (which must keep its
+// cut-out coverage: it skips the pre-pass) and a BLEND one.
+namespace {
+
+scenegen::GltfWriter OverdrawScene() {
+  scenegen::GltfWriter w;
+  scenegen::Rgba8Image ramp;
+  ramp.width = 64;
+  ramp.height = 8;
+  for (int y = 0; y < ramp.height; ++y) {
+    for (int x = 0; x < ramp.width; ++x) ramp.pixels.insert(ramp.pixels.end(), {200, 90, 40, std::uint8_t(x * 255 / 63)});
+  }
+  const int rampTex = w.AddTexture(w.AddImage(ramp, "ramp"), 9729, 9729, 33071, 33071);
+  const int checker = w.AddTexture(w.AddImage(scenegen::MakeChecker(64, 8, {220, 220, 220, 255}, {30, 30, 30, 255}), "checker"));
+  const int quad = w.AddGeometry(scenegen::MakePlane(1.0f, 1.0f));
+  const int big = w.AddGeometry(scenegen::MakePlane(3.0f, 2.0f));
+  auto material = [&](const char* name, const char* mode, int texture, double metallic, double roughness) {
+    nlohmann::json pbr = {{"baseColorTexture", {{"index", texture}}}, {"metallicFactor", metallic}, {"roughnessFactor", roughness}};
+    return w.AddMaterial({{"name", name}, {"alphaMode", mode}, {"alphaCutoff", 0.5}, {"pbrMetallicRoughness", pbr}});
+  };
+  const int wall = material("wall", "OPAQUE", checker, 0.0, 0.6);
+  const int metal = material("metal", "OPAQUE", checker, 1.0, 0.3);
+  const int mask = material("mask", "MASK", rampTex, 0.0, 1.0);
+  const int blend = material("blend", "BLEND", rampTex, 0.0, 1.0);
+  const double upright[4] = {0.7071068, 0.0, 0.0, 0.7071068};
+  auto node = [&](const char* name, int geometry, int mat, glm::dvec3 t, nlohmann::json rotation) {
+    w.AddRootNode({{"name", name}, {"mesh", w.AddMesh(geometry, mat, name)}, {"translation", {t.x, t.y, t.z}}, {"rotation", rotation}});
+  };
+  const nlohmann::json facing = {upright[0], upright[1], upright[2], upright[3]};
+  // Nearest first, so that without the pre-pass the hidden ones are shaded over them.
+  node("front_mask", quad, mask, {-0.6, 0.3, 0.6}, facing);
+  node("front", quad, metal, {0.5, -0.2, 0.4}, facing);
+  node("wall", big, wall, {0.0, 0.0, 0.0}, facing);
+  node("behind_a", quad, metal, {0.3, 0.2, -0.4}, facing);
+  node("behind_b", quad, wall, {-0.4, -0.3, -0.8}, facing);
+  // Through the wall: turned 60 degrees about Y from upright.
+  const glm::dquat tilt = glm::angleAxis(glm::radians(60.0), glm::dvec3(0, 1, 0)) * glm::dquat(upright[3], upright[0], upright[1], upright[2]);
+  node("through", quad, metal, {-0.9, -0.4, 0.0}, nlohmann::json{tilt.x, tilt.y, tilt.z, tilt.w});
+  node("front_blend", quad, blend, {0.9, 0.5, 0.8}, facing);
+  const int cam = w.AddCamera({{"type", "perspective"}, {"perspective", {{"yfov", 0.8}, {"znear", 0.1}, {"zfar", 20.0}}}});
+  w.AddRootNode({{"name", "camera"}, {"camera", cam}, {"translation", {0.3, 0.2, 3.0}}});
+  return w;
+}
+
+}  // namespace
+
+TEST(Render, DepthPrepassChangesNoPixel) {
+  const SceneSource src = FromWriter(OverdrawScene(), "overdraw");
+  struct Mode {
+    int msaa;
+    bool sampleShading;
+  };
+  for (const Mode m : {Mode{1, true}, Mode{4, true}, Mode{4, false}}) {
+    std::vector<cli::Frame> frames;
+    for (const bool prepass : {true, false}) {
+      cli::Host host(BuildRegistry());
+      ASSERT_TRUE(host.Open(src, {}));
+      ASSERT_TRUE(host.CreateRenderer());
+      cli::RenderOptions o = Small(120, 90);
+      o.camera = "0";
+      o.msaa = m.msaa;
+      o.sampleShading = m.sampleShading;
+      o.aovs = {"color", "depth", "normal", "primId"};
+      o.noDepthPrepass = !prepass;  // render setting depthPrepass
+      auto f = host.Render(o);
+      ASSERT_TRUE(f) << f.error().ToString();
+      const auto stats = host.GetRenderDelegate()->GetRenderStats();
+      EXPECT_EQ(ValueGetOr(stats.at("depthProgramsCached"), -1), prepass ? 1 : 0) << "the wall's and the metals' (one program key), not the MASK's or BLEND's";
+      EXPECT_EQ(ValueGetOr(stats.at("errors"), std::string()), "");
+      frames.push_back(std::move(*f));
+    }
+    const std::string what = "msaa " + std::to_string(m.msaa) + (m.sampleShading ? " per sample" : " per pixel");
+    ASSERT_EQ(frames[0].aovs.size(), frames[1].aovs.size());
+    for (std::size_t i = 0; i < frames[0].aovs.size(); ++i) {
+      const auto& a = frames[0].aovs[i].pixels;
+      const auto& b = frames[1].aovs[i].pixels;
+      ASSERT_EQ(a.size(), b.size());
+      std::size_t differ = 0;
+      for (std::size_t p = 0; p < a.size(); ++p) differ += a[p] != b[p];
+      EXPECT_EQ(differ, 0u) << what << ": AOV " << frames[0].aovs[i].name << " differs in " << differ << " values";
+    }
+    // The frame holds what the test is about: the wall, the prims in front of it and the one
+    // through it (the two behind it are hidden), and the background.
+    std::set<int> ids;
+    for (const auto& aov : frames[0].aovs) {
+      if (aov.name != "primId") continue;
+      for (float v : aov.pixels) ids.insert(int(v));
+    }
+    EXPECT_GE(ids.size(), 5u) << what;
+  }
 }
