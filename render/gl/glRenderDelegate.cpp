@@ -129,6 +129,7 @@ std::map<std::string, Value> GlRenderDelegate::GetRenderStats() const {
   return {{"programsCompiled", int(_programsCompiled)},
           {"programsCached", int(_programs.size())},
           {"depthProgramsCached", int(_depthPrograms.size())},
+          {"depthPrepassDraws", double(_depthPrepassDraws)},
           {"texturesUploaded", int(_texturesUploaded)},
           {"textureBytesUploaded", double(_textureBytesUploaded)},
           {"textureLevelsSkipped", int(_textureLevelsSkipped)},

@@ -273,6 +273,8 @@ class GlRenderDelegate : public RenderDelegate {
     _instancesDrawn += instances;
   }
   void CountCulled(std::size_t instances) { _instancesCulled += instances; }
+  /// Draws of the depth pre-pass (glRenderPass.cpp), all frames: render stat depthPrepassDraws.
+  void CountDepthPrepassDraw() { ++_depthPrepassDraws; }
   void CountBatchesBuilt(std::size_t batches) { _batchesBuilt += batches, ++_batchBuilds; }
   void CountInstancesUpdated(std::size_t n) { _instancesUpdated += n; }
   /// Render setting drawBatching (default on): instanced batches for opaque and mask draws.
@@ -378,7 +380,7 @@ class GlRenderDelegate : public RenderDelegate {
   GlGeometryCache _geometries;
   std::uint64_t _committedVersion = 0;  // _param.drawVersion at the last full commit
   std::uint64_t _geometriesShared = 0, _instancesDrawn = 0, _instancesCulled = 0, _batchesBuilt = 0, _batchBuilds = 0, _instancesUpdated = 0;
-  std::uint64_t _redrawnPixels = 0, _incrementalFrames = 0, _frameStamps = 0;
+  std::uint64_t _redrawnPixels = 0, _incrementalFrames = 0, _frameStamps = 0, _depthPrepassDraws = 0;
   std::vector<glm::vec2> _samplePositions;
   std::uint64_t _transmissionCaptures = 0;
   std::uint64_t _volumeTraceBuilds = 0;

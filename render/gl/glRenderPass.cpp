@@ -464,7 +464,8 @@ void GlRenderPass::DrawScene(const RenderPassState& state, Phase phase) {
     for (GLuint c = 0; c < 3; ++c) glVertexAttrib3fv(kNormal + c, r.normal + 3 * c);
     glVertexAttribI2i(kIds, r.primId, r.cell);
     glDrawElements(mode, d.mesh->_geometry->indexCount, GL_UNSIGNED_INT, nullptr);
-    if (!depthOnly) _delegate.CountDraw();
+    if (depthOnly) _delegate.CountDepthPrepassDraw();
+    else _delegate.CountDraw();
   };
   // The batch's records from instance `first` on, as per-instance attributes.
   auto pointRecords = [&](const DrawBatch& b, std::size_t first) {
@@ -503,7 +504,8 @@ void GlRenderPass::DrawScene(const RenderPassState& state, Phase phase) {
       }
       pointRecords(b, first);
       glDrawElementsInstanced(mode, b.geometry->indexCount, GL_UNSIGNED_INT, nullptr, GLsizei(count));
-      if (!depthOnly) _delegate.CountDraw(count);
+      if (depthOnly) _delegate.CountDepthPrepassDraw();
+      else _delegate.CountDraw(count);
     };
     const bool whole = b.ranges.size() == 1 || !(cull || _redrawFrustum);
     if (whole) {
@@ -530,8 +532,9 @@ void GlRenderPass::DrawScene(const RenderPassState& state, Phase phase) {
   // The depth pre-pass: the OPAQUE prims' depth first, through vertex-only programs, so that
   // the shaded draws run their fragment stage only where they are in front (GL_LEQUAL: the
   // same invariant positions give the same depths). On a software rasterizer the fragment
-  // stage is most of a frame. MASK prims' coverage needs their alpha: they skip it.
-  const bool depthFirst = colorPass && _delegate.DrawsDepthFirst();
+  // stage is most of a frame. MASK prims' coverage needs their alpha: they skip it. The
+  // background follows it, where no opaque prim is.
+  const bool depthFirst = colorPass && DrawsDepthFirst();
   if (depthFirst) {
     depthOnly = true;
     glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
@@ -540,8 +543,18 @@ void GlRenderPass::DrawScene(const RenderPassState& state, Phase phase) {
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     depthOnly = false;
     lastProgram = nullptr;
+    if (_pendingBackground) {
+      GLint buffers[3] = {GL_NONE, GL_NONE, GL_NONE};
+      for (int i = 0; i < 3; ++i) glGetIntegerv(GL_DRAW_BUFFER0 + GLenum(i), &buffers[i]);
+      DrawBackground(_pendingBackground->invViewRotProj, _pendingBackground->clear, true);
+      const GLenum restore[3] = {GLenum(buffers[0]), GLenum(buffers[1]), GLenum(buffers[2])};
+      glDrawBuffers(3, restore);
+      glEnable(GL_DEPTH_TEST);
+      glDepthMask(GL_TRUE);
+    }
     glDepthFunc(GL_LEQUAL);
   }
+  _pendingBackground.reset();
   for (const DrawBatch& b : _batches) drawBatch(b);
   for (const Draw& d : _opaque) drawOne(d);
   glDepthFunc(GL_LESS);
@@ -565,13 +578,32 @@ void GlRenderPass::DrawScene(const RenderPassState& state, Phase phase) {
   glBindVertexArray(0);
 }
 
-void GlRenderPass::DrawBackground(const glm::mat4& invViewRotProj, const glm::vec4& clear) {
+bool GlRenderPass::DrawsDepthFirst() const {
+  // Each draw of the pre-pass costs what a draw's state and vertices cost (about 10 us on
+  // llvmpipe, per sample frame), so a frame of more than this many opaque draws goes without
+  // (a scene of 10^4 materials: 0.3-0.5 s more with it; docs/rendering.md#many-prims).
+  constexpr std::size_t kDepthPrepassMaxDraws = 64;
+  return _delegate.DrawsDepthFirst() && _batches.size() + _opaque.size() <= kDepthPrepassMaxDraws;
+}
+
+void GlRenderPass::Background(const glm::mat4& invViewRotProj, const glm::vec4& clear) {
+  if (DrawsDepthFirst()) _pendingBackground = PendingBackground{invViewRotProj, clear};
+  else DrawBackground(invViewRotProj, clear);
+}
+
+void GlRenderPass::DrawBackground(const glm::mat4& invViewRotProj, const glm::vec4& clear, bool behindDepth) {
   GlProgram& bg = _delegate.BackgroundProgram();
   if (!bg.program) return;
-  // Color attachment 0 only, no depth: the environment seen through each pixel.
+  // Color attachment 0 only, no depth writes: the environment seen through each pixel (at
+  // the far plane: behind any depth the pre-pass wrote).
   const GLenum colorOnly[1] = {GL_COLOR_ATTACHMENT0};
   glDrawBuffers(1, colorOnly);
-  glDisable(GL_DEPTH_TEST);
+  if (behindDepth) {
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LEQUAL);
+  } else {
+    glDisable(GL_DEPTH_TEST);
+  }
   glDepthMask(GL_FALSE);
   glDisable(GL_CULL_FACE);
   glUseProgram(bg.program.Get());
@@ -699,7 +731,7 @@ void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector&
     const float one = 1.0f;
     glClearBufferfv(GL_DEPTH, 0, &one);
     if (withBackground && _color) {
-      DrawBackground(invViewRotProj, clear);
+      Background(invViewRotProj, clear);
       glDrawBuffers(3, bufs);
     }
   };
@@ -719,7 +751,7 @@ void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector&
     if (_msNormal) glClearBufferfv(GL_COLOR, 1, zero);
     glClearBufferfv(GL_DEPTH, 0, &one);
     // Background into the multisampled color, as in the single-sample path.
-    DrawBackground(invViewRotProj, clear);
+    Background(invViewRotProj, clear);
     glDrawBuffers(2, bufs);
     DrawScene(state, Phase::Color);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, _msFbo.Get());

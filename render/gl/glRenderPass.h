@@ -68,7 +68,13 @@ class GlRenderPass : public RenderPass {
   /// camera-relative world -> object matrix; otherwise marks the draw untraced
   /// (glVolumeTrace.cpp). `eye`: the camera position the frame is relative to.
   void BindVolumeTrace(const Draw& d, GlProgram& program, const glm::dvec3& eye);
-  void DrawBackground(const glm::mat4& invViewRotProj, const glm::vec4& clear);
+  /// `behindDepth`: only where the depth buffer still holds the clear value (after the depth
+  /// pre-pass: the pixels no opaque prim covers).
+  void DrawBackground(const glm::mat4& invViewRotProj, const glm::vec4& clear, bool behindDepth = false);
+  /// Whether this frame's color draws begin with the depth pre-pass (DrawScene).
+  bool DrawsDepthFirst() const;
+  /// The background, or where the pre-pass runs it after the pre-pass (DrawScene draws it).
+  void Background(const glm::mat4& invViewRotProj, const glm::vec4& clear);
   /// The primId AOV (and depth) redrawn single-sampled at the pixel centres into the AOVs'
   /// framebuffer: ids are not averaged.
   void DrawIds(const RenderPassState& state);
@@ -122,6 +128,11 @@ class GlRenderPass : public RenderPass {
   int _refSamplesPerFrame = 0, _refFrame = 0;  // reference-mode uniforms of the frame drawn
   int _frameShare = 0, _frameShares = 1;       // sample frames: the frame drawn, of how many
   bool _reuseCapture = false;                  // sample frames after the first: the capture stands
+  struct PendingBackground {
+    glm::mat4 invViewRotProj;
+    glm::vec4 clear;
+  };
+  std::optional<PendingBackground> _pendingBackground;  // drawn by DrawScene after the depth pre-pass
   FramebufferHandle _accumFbo;                 // sample frames: their sum (RGBA32F)
   TextureHandle _accumColor, _accumNormal;
   int _accumWidth = 0, _accumHeight = 0;

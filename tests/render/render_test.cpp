@@ -16,6 +16,7 @@
 #include "hdgltf/schema/renderIndex.h"
 #include "hdgltf/schema/tokens.h"
 #include "programKeys.h"
+#include "scaleScene.h"
 #include "../support/renderHelpers.h"
 #include "imageOutput.h"
 
@@ -519,6 +520,9 @@ TEST(Render, DepthPrepassChangesNoPixel) {
       ASSERT_TRUE(f) << f.error().ToString();
       const auto stats = host.GetRenderDelegate()->GetRenderStats();
       EXPECT_EQ(ValueGetOr(stats.at("depthProgramsCached"), -1), prepass ? 1 : 0) << "the wall's and the metals' (one program key), not the MASK's or BLEND's";
+      // Three OPAQUE draws a frame (the three metal quads one batch, the wall, the quad behind
+      // it), in every sample frame.
+      EXPECT_EQ(ValueGetOr(stats.at("depthPrepassDraws"), -1.0), prepass ? 3.0 * (m.sampleShading ? m.msaa : 1) : 0.0);
       EXPECT_EQ(ValueGetOr(stats.at("errors"), std::string()), "");
       frames.push_back(std::move(*f));
     }
@@ -541,4 +545,24 @@ TEST(Render, DepthPrepassChangesNoPixel) {
     }
     EXPECT_GE(ids.size(), 5u) << what;
   }
+}
+
+// A frame of more opaque draws than the pre-pass pays for (64) goes without it.
+TEST(Render, DepthPrepassSkipsAFrameOfManyDraws) {
+  scenegen::ScaleSceneSpec spec;
+  spec.nodes = 400;
+  spec.materials = 100;  // 100 draws: a batch per material
+  SceneSource src;
+  src.path = "many.gltf";
+  const std::string text = scenegen::BuildScaleSceneText(spec);
+  src.bytes = std::make_shared<std::vector<std::uint8_t>>(text.begin(), text.end());
+  cli::Host host(BuildRegistry());
+  ASSERT_TRUE(host.Open(src, {}));
+  ASSERT_TRUE(host.CreateRenderer());
+  cli::RenderOptions o = Small(64, 64);
+  o.msaa = 1;
+  ASSERT_TRUE(host.Render(o));
+  const auto stats = host.GetRenderDelegate()->GetRenderStats();
+  EXPECT_EQ(ValueGetOr(stats.at("drawCalls"), -1), 100);
+  EXPECT_EQ(ValueGetOr(stats.at("depthPrepassDraws"), -1.0), 0.0);
 }
