@@ -128,7 +128,7 @@ bool GlRenderDelegate::DrawsDepthFirst() const { return ValueGetOr(GetRenderSett
 std::map<std::string, Value> GlRenderDelegate::GetRenderStats() const {
   return {{"programsCompiled", int(_programsCompiled)},
           {"programsCached", int(_programs.size())},
-          {"depthProgramsCached", int(_depthPrograms.size())},
+          {"depthProgramsCached", int(_depthProgram != nullptr)},
           {"depthPrepassDraws", double(_depthPrepassDraws)},
           {"texturesUploaded", int(_texturesUploaded)},
           {"textureBytesUploaded", double(_textureBytesUploaded)},
@@ -482,7 +482,7 @@ void GlRenderDelegate::CommitResources(RenderIndex& index) {
     if (m->_control && !m->_control->refineWarning.empty()) ReportError(std::exchange(m->_control->refineWarning, std::string()));
     UploadMesh(*m, material);
     ProgramFor(material, *m);  // compile now, not mid-pass
-    if (DrawsDepthFirst() && material._compiled.alphaMode == 0) DepthProgramFor(material, *m);
+    if (DrawsDepthFirst() && material._compiled.alphaMode == 0) DepthProgram();
   }
   _geometries.Purge();
 }
@@ -516,16 +516,14 @@ GlProgram* GlRenderDelegate::ProgramFor(const GlMaterial& material, const GlMesh
   return raw;
 }
 
-GlProgram* GlRenderDelegate::DepthProgramFor(const GlMaterial& material, const GlMesh& mesh) {
-  const PrimFeatures f = FeaturesOf(mesh);
-  const ProgramKey key = MakeProgramKey(material._compiled, f);
-  auto it = _depthPrograms.find(key);
-  if (it != _depthPrograms.end()) return it->second.get();
-  std::string log;
-  auto program = Link(GenerateDepthShaders(material._compiled, f), log);
-  GlProgram* raw = program.get();
-  _depthPrograms[key] = std::move(program);  // a failure is kept too: its draws skip the pre-pass
-  return raw;
+GlProgram* GlRenderDelegate::DepthProgram() {
+  if (!_depthProgramTried) {
+    _depthProgramTried = true;  // a failure is kept too: the pre-pass then draws nothing
+    std::string log;
+    _depthProgram = Link(GenerateDepthShaders(), log);
+    if (!_depthProgram) _errors.push_back("the depth pre-pass's program failed to compile: " + log.substr(0, log.find('\n')));
+  }
+  return _depthProgram.get();
 }
 
 GLuint GlRenderDelegate::SamplerFor(const SamplerState& s) {

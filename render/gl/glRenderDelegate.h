@@ -210,8 +210,8 @@ class GlRenderDelegate : public RenderDelegate {
 
   // Used by the render pass.
   GlProgram* ProgramFor(const GlMaterial& material, const GlMesh& mesh);
-  /// The depth pre-pass's program for the pair (GenerateDepthShaders); null if it failed.
-  GlProgram* DepthProgramFor(const GlMaterial& material, const GlMesh& mesh);
+  /// The depth pre-pass's program (GenerateDepthShaders), linked on first use; null if it failed.
+  GlProgram* DepthProgram();
   const GlMaterial& FallbackMaterial() const { return *_fallbackMaterial; }
   GLuint SamplerFor(const SamplerState& s);
   GlProgram& BackgroundProgram();
@@ -332,7 +332,8 @@ class GlRenderDelegate : public RenderDelegate {
   osd::SubdivisionCache _subdivision;
   std::unique_ptr<GlMaterial> _fallbackMaterial;
   std::unordered_map<ProgramKey, std::unique_ptr<GlProgram>, ProgramKeyHash> _programs;
-  std::unordered_map<ProgramKey, std::unique_ptr<GlProgram>, ProgramKeyHash> _depthPrograms;
+  std::unique_ptr<GlProgram> _depthProgram;
+  bool _depthProgramTried = false;
   std::vector<std::pair<SamplerState, SamplerHandle>> _samplers;
   std::unique_ptr<GlProgram> _background;
   /// Prepared environments by file and settings, most recently used first; _environment is

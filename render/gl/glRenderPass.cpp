@@ -360,7 +360,7 @@ void GlRenderPass::DrawScene(const RenderPassState& state, Phase phase) {
 
   const GlProgram* lastProgram = nullptr;
   const GlMaterial* lastMaterial = nullptr;
-  // The depth pre-pass draws through vertex-only programs (DepthProgramFor), counting nothing.
+  // The depth pre-pass draws through its vertex-only program (DepthProgram), counted apart.
   bool depthOnly = false;
   auto bindDepthProgram = [&](GlProgram* program) {
     glUseProgram(program->program.Get());
@@ -369,12 +369,12 @@ void GlRenderPass::DrawScene(const RenderPassState& state, Phase phase) {
     lastMaterial = nullptr;
     glUniformMatrix4fv(program->Location("u_viewRotationProjection"), 1, GL_FALSE, glm::value_ptr(viewRotProj));
     glUniform1i(program->Location("u_cellOffsets"), _delegate.CellUnit());
-    glUniformMatrix3fv(program->Location("u_toWorking"), 1, GL_FALSE, glm::value_ptr(toWorking));
   };
   // The program a draw of `material` uses in this pass (null: it skips the pass).
   auto programFor = [&](const GlMaterial& material, const GlMesh& mesh) -> GlProgram* {
     if (!depthOnly) return _delegate.ProgramFor(material, mesh);
-    return material._compiled.alphaMode == 0 ? _delegate.DepthProgramFor(material, mesh) : nullptr;
+    (void)mesh;
+    return material._compiled.alphaMode == 0 ? _delegate.DepthProgram() : nullptr;
   };
   // Program, lights, environment, material uniforms and textures: once per run of draws
   // with the same program and material.
@@ -529,7 +529,7 @@ void GlRenderPass::DrawScene(const RenderPassState& state, Phase phase) {
   glDepthFunc(GL_LESS);
   glDepthMask(GL_TRUE);
   glDisable(GL_BLEND);
-  // The depth pre-pass: the OPAQUE prims' depth first, through vertex-only programs, so that
+  // The depth pre-pass: the OPAQUE prims' depth first, through a position-only program, so that
   // the shaded draws run their fragment stage only where they are in front (GL_LEQUAL: the
   // same invariant positions give the same depths). On a software rasterizer the fragment
   // stage is most of a frame. MASK prims' coverage needs their alpha: they skip it. The

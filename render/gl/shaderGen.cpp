@@ -617,6 +617,31 @@ std::uint32_t UsedTexcoordSets(const CompiledNetwork& net, const PrimFeatures& p
   return net.texcoordSetsRead & prim.texcoordSets;
 }
 
+namespace {
+// The vertex stage's position, the same declarations and statements in GenerateShaders and
+// GenerateDepthShaders, gl_Position invariant in both: the two programs rasterize the same
+// depths (GLSL 4.10 section 4.6.1), which the depth pre-pass's GL_LEQUAL test relies on.
+// Per instance (an instanced batch's buffer, or constant attributes for a single draw): the
+// model matrix relative to the instance's cell origin, and the prim id and cell; the cell's
+// camera-relative offset (u_cellOffsets, per frame) moves it to camera-relative world (see
+// glBatches.h). The statements leave `model` and `p` (camera-relative world) for the rest.
+std::string PositionDeclarations() {
+  return "layout(location = 0) in vec3 a_position;\n"
+         "layout(location = 8) in mat4 a_instanceModel;\n"
+         "layout(location = 15) in ivec2 a_instanceIds;  // prim id, cell\n"
+         "uniform sampler2D u_cellOffsets;\n"
+         "uniform mat4 u_viewRotationProjection;\n"
+         "invariant gl_Position;\n";
+}
+std::string PositionStatements() {
+  return "  mat4 model = a_instanceModel;  // object -> camera-relative world\n"
+         "  const int cellWidth = " + std::to_string(kCellTextureWidth) + ";\n"
+         "  model[3].xyz += texelFetch(u_cellOffsets, ivec2(a_instanceIds.y % cellWidth, a_instanceIds.y / cellWidth), 0).xyz;\n"
+         "  vec4 p = model * vec4(a_position, 1.0);\n"
+         "  gl_Position = u_viewRotationProjection * p;\n";
+}
+}  // namespace
+
 ShaderSources GenerateShaders(const CompiledNetwork& net, const PrimFeatures& primIn) {
   const PrimFeatures prim = EffectiveFeatures(net, primIn);
   const std::uint32_t sets = prim.texcoordSets;
@@ -626,27 +651,19 @@ ShaderSources GenerateShaders(const CompiledNetwork& net, const PrimFeatures& pr
   // Points and lines without NORMAL are drawn unlit, in their color (glTF §3.7.2.1).
   const bool unlit = net.unlit || (!triangles && !prim.hasNormals);
   std::ostringstream vs, fs;
-  vs << "#version 410 core\n"
-     << "layout(location = 0) in vec3 a_position;\n"
+  vs << "#version 410 core\n" << PositionDeclarations()
      << (prim.hasNormals ? "layout(location = 1) in vec3 a_normal;\n" : "")
      << (color0 ? "layout(location = 2) in vec4 a_color0;\n" : "")
      << (tangents ? "layout(location = 7) in vec4 a_tangent;\n" : "");
   for (int s = 0; s < 4; ++s) {
     if (sets & (1u << s)) vs << "layout(location = " << 3 + s << ") in vec2 a_st" << s << ";\n";
   }
-  // Per instance (an instanced batch's buffer, or constant attributes for a single draw):
-  // the model matrix relative to the instance's cell origin, its normal matrix, prim id and
-  // cell; the cell's camera-relative offset (u_cellOffsets, per frame) moves it to
-  // camera-relative world (see glBatches.h).
-  vs << "layout(location = 8) in mat4 a_instanceModel;\n"
-     << "layout(location = 12) in vec3 a_instanceNormal0;\n"
+  // Per instance, besides PositionDeclarations': the normal matrix.
+  vs << "layout(location = 12) in vec3 a_instanceNormal0;\n"
      << "layout(location = 13) in vec3 a_instanceNormal1;\n"
      << "layout(location = 14) in vec3 a_instanceNormal2;\n"
-     << "layout(location = 15) in ivec2 a_instanceIds;  // prim id, cell\n"
-     << "uniform sampler2D u_cellOffsets;\n"
      << "uniform mat3 u_toWorking;  // linear Rec.709 -> working space (COLOR_0 is linear Rec.709)\n"
      << "flat out int v_primId;\n"
-     << "uniform mat4 u_viewRotationProjection;\n"
      << "out vec3 v_position;\n"
      << (prim.hasNormals ? "out vec3 v_normal;\n" : "") << (color0 ? "out vec4 v_color0;\n" : "")
      << (tangents ? "out vec3 v_tangent;\nout vec3 v_bitangent;\n" : "")
@@ -654,12 +671,7 @@ ShaderSources GenerateShaders(const CompiledNetwork& net, const PrimFeatures& pr
   for (int s = 0; s < 4; ++s) {
     if (sets & (1u << s)) vs << "out vec2 v_st" << s << ";\n";
   }
-  vs << "invariant gl_Position;  // the depth pre-pass's program (GenerateDepthShaders) shares this stage\n"
-     << "void main() {\n"
-     << "  mat4 model = a_instanceModel;  // object -> camera-relative world\n"
-     << "  const int cellWidth = " << kCellTextureWidth << ";\n"
-     << "  model[3].xyz += texelFetch(u_cellOffsets, ivec2(a_instanceIds.y % cellWidth, a_instanceIds.y / cellWidth), 0).xyz;\n"
-     << "  vec4 p = model * vec4(a_position, 1.0);\n"
+  vs << "void main() {\n" << PositionStatements()
      << "  v_position = p.xyz;\n"
      << "  v_primId = a_instanceIds.x;\n"
      << (prim.hasNormals ? "  v_normal = mat3(a_instanceNormal0, a_instanceNormal1, a_instanceNormal2) * a_normal;\n" : "")
@@ -674,7 +686,7 @@ ShaderSources GenerateShaders(const CompiledNetwork& net, const PrimFeatures& pr
   for (int s = 0; s < 4; ++s) {
     if (sets & (1u << s)) vs << "  v_st" << s << " = a_st" << s << ";\n";
   }
-  vs << "  gl_Position = u_viewRotationProjection * p;\n}\n";
+  vs << "}\n";
 
   const std::size_t split = net.surfaceCode.find('\x1f');
   const std::string decls = split == std::string::npos ? std::string() : net.surfaceCode.substr(0, split);
@@ -724,10 +736,9 @@ ShaderSources GenerateShaders(const CompiledNetwork& net, const PrimFeatures& pr
   return {vs.str(), fs.str()};
 }
 
-ShaderSources GenerateDepthShaders(const CompiledNetwork& net, const PrimFeatures& prim) {
-  ShaderSources src = GenerateShaders(net, prim);
-  src.fragment = "#version 410 core\nvoid main() {}\n";
-  return src;
+ShaderSources GenerateDepthShaders() {
+  return {std::string("#version 410 core\n") + PositionDeclarations() + "void main() {\n" + PositionStatements() + "}\n",
+          "#version 410 core\nvoid main() {}\n"};
 }
 
 }  // namespace hdgltf::gl

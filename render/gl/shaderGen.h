@@ -143,10 +143,11 @@ struct ShaderSources {
 };
 /// Complete GLSL 4.10 core sources for one (network, primitive) pair.
 ShaderSources GenerateShaders(const CompiledNetwork& net, const PrimFeatures& prim);
-/// The depth pre-pass's program for the same pair: GenerateShaders' vertex stage (its
-/// gl_Position is invariant, so both programs rasterize the same depths) and an empty
-/// fragment stage. For OPAQUE networks only: a MASK one's coverage needs its alpha.
-ShaderSources GenerateDepthShaders(const CompiledNetwork& net, const PrimFeatures& prim);
+/// The depth pre-pass's program, one for every (network, primitive) pair: of GenerateShaders'
+/// vertex stage only its position (the same declarations and statements, gl_Position
+/// invariant in both, so both programs rasterize the same depths), and an empty fragment
+/// stage. For OPAQUE prims only: a MASK one's coverage needs its alpha.
+ShaderSources GenerateDepthShaders();
 
 /// The shared GLSL lighting library (SurfaceInputs, hdBrdf, hdShade, lights, environment);
 /// it expects `#define HD_MAX_LIGHTS` first. Used by the BRDF stress test as-is.

@@ -519,7 +519,7 @@ TEST(Render, DepthPrepassChangesNoPixel) {
       auto f = host.Render(o);
       ASSERT_TRUE(f) << f.error().ToString();
       const auto stats = host.GetRenderDelegate()->GetRenderStats();
-      EXPECT_EQ(ValueGetOr(stats.at("depthProgramsCached"), -1), prepass ? 1 : 0) << "the wall's and the metals' (one program key), not the MASK's or BLEND's";
+      EXPECT_EQ(ValueGetOr(stats.at("depthProgramsCached"), -1), prepass ? 1 : 0) << "one for every prim";
       // Three OPAQUE draws a frame (the three metal quads one batch, the wall, the quad behind
       // it), in every sample frame.
       EXPECT_EQ(ValueGetOr(stats.at("depthPrepassDraws"), -1.0), prepass ? 3.0 * (m.sampleShading ? m.msaa : 1) : 0.0);
