@@ -89,11 +89,15 @@ float hdSpreadTail(float alpha, float spread) {
   float a2 = alpha * alpha, w = a2 + 2.0 * spread * spread;
   return w > 0.0 ? 0.5 * (1.0 - sqrt(max(1.0 - a2 / w, 0.0))) : 0.0;
 }
+// The compact lights' share of a read of the image (RGB, and A their filtered luminance).
+float hdEnvCompactShare(vec4 m) {
+  float lum = dot(m.rgb, vec3(0.2126, 0.7152, 0.0722));
+  return m.a > 0.0 ? clamp(m.a / max(lum, 1e-30), 0.0, 1.0) : 0.0;
+}
 // The image as the mirror-like part of a lobe of alpha `alpha` sees it (e in the image's frame).
 vec3 hdEnvMirror(vec3 e, float alpha) {
   vec4 m = textureLod(u_envEquirect, hdEquirectUv(e), 0.0);
-  float lum = dot(m.rgb, vec3(0.2126, 0.7152, 0.0722));
-  float compact = m.a > 0.0 ? clamp(m.a / max(lum, 1e-30), 0.0, 1.0) : 0.0;
+  float compact = hdEnvCompactShare(m);
   float take = hdEnvLightTake(alpha);
   // The lights give their whole tail (hdSpreadD's `core`): the image keeps the rest of its share.
   take += (1.0 - take) * hdSpreadTail(alpha, u_envCompactSpread);
@@ -145,8 +149,7 @@ vec3 hdEnvLobeImage(vec3 n, vec3 v, float alpha, float skyWeight) {
       float q = grid > 1 ? 1.0 + dot(sl, sl) / (alpha * alpha) : 1.0;
       float w = 1.0 / (q * q);
       vec4 m = textureLod(u_envEquirect, hdEquirectUv(u_envRotation * l), lod);
-      float lum = dot(m.rgb, vec3(0.2126, 0.7152, 0.0722));
-      vec3 c = m.a > 0.0 ? m.rgb * clamp(m.a / max(lum, 1e-30), 0.0, 1.0) : vec3(0.0);
+      vec3 c = m.rgb * hdEnvCompactShare(m);
       compact += w * c;
       sky += w * (m.rgb - c);
       weight += w;
