@@ -554,7 +554,8 @@ void GlRenderPass::DrawScene(const RenderPassState& state, Phase phase) {
     }
     glDepthFunc(GL_LEQUAL);
   }
-  _pendingBackground.reset();
+  // (A transmission capture, drawn from within the color pass above, leaves it for the color pass.)
+  if (colorPass) _pendingBackground.reset();
   for (const DrawBatch& b : _batches) drawBatch(b);
   for (const Draw& d : _opaque) drawOne(d);
   glDepthFunc(GL_LESS);
@@ -637,6 +638,7 @@ void GlRenderPass::DrawFullScreenTriangle() {
 }
 
 void GlRenderPass::Execute(const RenderPassState& state, const AovBindingVector& aovs) {
+  _pendingBackground.reset();
   int width = state.viewport.z, height = state.viewport.w;
   for (const AovBinding& b : aovs) {
     if (b.renderBuffer && (width <= 0 || height <= 0)) {

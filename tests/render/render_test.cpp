@@ -453,7 +453,8 @@ TEST(Render, PackedTextureChannelsChangeNoPixel) {
 // image is the same bit for bit: every AOV, shaded once per pixel, per sample (sample frames)
 // and into multisampled targets, with OPAQUE prims hidden behind others drawn after them, a
 // tilted prim through a wall (equal depths along the cut), a MASK prim (which must keep its
-// cut-out coverage: it skips the pre-pass) and a BLEND one.
+// cut-out coverage: it skips the pre-pass), a BLEND one and a transmissive one (whose capture
+// of the opaque scene is drawn from within the color pass), the background around them.
 namespace {
 
 scenegen::GltfWriter OverdrawScene() {
@@ -476,6 +477,11 @@ scenegen::GltfWriter OverdrawScene() {
   const int metal = material("metal", "OPAQUE", checker, 1.0, 0.3);
   const int mask = material("mask", "MASK", rampTex, 0.0, 1.0);
   const int blend = material("blend", "BLEND", rampTex, 0.0, 1.0);
+  // A transmissive prim makes the color pass capture the opaque scene first (glTransmission.cpp).
+  const int glass = w.AddMaterial({{"name", "glass"},
+                                   {"pbrMetallicRoughness", {{"metallicFactor", 0.0}, {"roughnessFactor", 0.2}}},
+                                   {"extensions", {{"KHR_materials_transmission", {{"transmissionFactor", 1.0}}}}}});
+  w.Json()["extensionsUsed"] = {"KHR_materials_transmission"};
   const double upright[4] = {0.7071068, 0.0, 0.0, 0.7071068};
   auto node = [&](const char* name, int geometry, int mat, glm::dvec3 t, nlohmann::json rotation) {
     w.AddRootNode({{"name", name}, {"mesh", w.AddMesh(geometry, mat, name)}, {"translation", {t.x, t.y, t.z}}, {"rotation", rotation}});
@@ -491,6 +497,7 @@ scenegen::GltfWriter OverdrawScene() {
   const glm::dquat tilt = glm::angleAxis(glm::radians(60.0), glm::dvec3(0, 1, 0)) * glm::dquat(upright[3], upright[0], upright[1], upright[2]);
   node("through", quad, metal, {-0.9, -0.4, 0.0}, nlohmann::json{tilt.x, tilt.y, tilt.z, tilt.w});
   node("front_blend", quad, blend, {0.9, 0.5, 0.8}, facing);
+  node("glass", quad, glass, {-1.2, 0.9, 0.7}, facing);  // half over the wall, half over the background
   const int cam = w.AddCamera({{"type", "perspective"}, {"perspective", {{"yfov", 0.8}, {"znear", 0.1}, {"zfar", 20.0}}}});
   w.AddRootNode({{"name", "camera"}, {"camera", cam}, {"translation", {0.3, 0.2, 3.0}}});
   return w;
