@@ -73,7 +73,8 @@ class GlRenderPass : public RenderPass {
   void DrawBackground(const glm::mat4& invViewRotProj, const glm::vec4& clear, bool behindDepth = false);
   /// Whether this frame's color draws begin with the depth pre-pass (DrawScene).
   bool DrawsDepthFirst() const;
-  /// The background, or where the pre-pass runs it after the pre-pass (DrawScene draws it).
+  /// Draws the background now, or leaves it to DrawScene to draw after the depth pre-pass
+  /// when this frame has one.
   void Background(const glm::mat4& invViewRotProj, const glm::vec4& clear);
   /// The primId AOV (and depth) redrawn single-sampled at the pixel centres into the AOVs'
   /// framebuffer: ids are not averaged.
