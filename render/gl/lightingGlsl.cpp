@@ -472,6 +472,7 @@ float hdEnvPrefilteredExtendedWeight(float roughness) {
 }
 struct ShadeFrame {
   vec3 n, v, nc; float NdotV, NcdotV, roughness, metallic, coatRough, coat;
+  float clearcoat;             // KHR_materials_clearcoat's factor (coat: it times the coat's Fresnel at N_c.V)
   float sheenRough, sheenMax;  // sheen roughness and max(sheen color); sheenMax 0: no sheen
   vec2 sheenE;                 // hdSheenTable at N.V
   float aniso;                 // KHR_materials_anisotropy strength (0: isotropic)
@@ -499,7 +500,8 @@ ShadeFrame hdShadeFrame(SurfaceInputs s, vec3 p) {
   f.nc = s.clearcoatNormal;
   f.coatRough = clamp(s.clearcoatRoughness, 0.0, 1.0);
   f.NcdotV = clamp(dot(f.nc, f.v), 0.0, 1.0);
-  f.coat = clamp(s.clearcoat, 0.0, 1.0) * hdCoatFresnel(f.NcdotV);
+  f.clearcoat = clamp(s.clearcoat, 0.0, 1.0);
+  f.coat = f.clearcoat * hdCoatFresnel(f.NcdotV);
   f.sheenRough = clamp(s.sheenRoughness, 0.0, 1.0);
   f.sheenMax = 0.0;
   f.sheenE = vec2(0.0);
@@ -632,6 +634,10 @@ float hdCoatLayer(ShadeFrame f, vec3 l, vec3 h, float minRoughness, float spread
   if (spread <= 0.0) return min(hdBrdfD(dot(f.nc, h), a) * hdBrdfV(NcdotL, f.NcdotV, a), HD_BIG) * NcdotL;
   return min(hdSpreadD(dot(f.nc, h), a, spread, f.coatLightCore) * hdBrdfV(NcdotL, f.NcdotV, sqrt(a * a + spread * spread)), HD_BIG) * NcdotL;
 }
+// The clear coat's mix weight for the light of half vector h: clearcoat Fc(V.H), the
+// extension's layering (the coated material is mix(material, coat, clearcoat Fc(V.H)) per
+// direction; f.coat takes it at N_c.V, for the emission and the Khronos-compatible mode).
+float hdCoatMix(ShadeFrame f, vec3 h) { return f.clearcoat * hdCoatFresnel(dot(f.v, h)); }
 // Everything of hdSurfaceResponse but the clear coat over it (h = normalize(l + v)).
 vec3 hdBaseResponse(SurfaceInputs s, ShadeFrame f, vec3 l, vec3 h, float minRoughness, float spread) {
   float NdotL = dot(f.n, l);
@@ -674,7 +680,7 @@ vec3 hdBaseResponse(SurfaceInputs s, ShadeFrame f, vec3 l, vec3 h, float minRoug
 vec3 hdSurfaceResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float minRoughness, float spread) {
   vec3 h = hdSafeNormalize(l + f.v, f.n);
   vec3 c = hdBaseResponse(s, f, l, h, minRoughness, spread);
-  if (f.coat > 0.0) c = mix(c, vec3(hdCoatLayer(f, l, h, minRoughness, spread)), f.coat);
+  if (f.coat > 0.0) c = mix(c, vec3(hdCoatLayer(f, l, h, minRoughness, spread)), hdCoatMix(f, h));
   return c;
 }
 
@@ -689,18 +695,19 @@ vec3 hdEnvLightResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float spread, flo
   // The coat's lobe (evaluated once), weighted apart: its environment term reads the maps at
   // its own roughness.
   float coatLayer = f.coat > 0.0 ? hdCoatLayer(f, l, h, 0.0, spread) : 0.0;
+  float coatMix = f.coat > 0.0 ? hdCoatMix(f, h) : 0.0;
   vec3 base = hdBaseResponse(s, f, l, h, 0.0, spread);
-  vec3 full = f.coat > 0.0 ? mix(base, vec3(coatLayer), f.coat) : base;
+  vec3 full = f.coat > 0.0 ? mix(base, vec3(coatLayer), coatMix) : base;
   float NdotL = dot(f.n, l);
   // Below the surface only the transmitted lobe answers: weighted as the maps carry it.
   if (NdotL <= 0.0) return full * (f.transmission > 0.0 ? transWeight : specularWeight);
-  vec3 coatLobe = vec3(f.coat * coatLayer);
+  vec3 coatLobe = vec3(coatMix * coatLayer);
   if (specularWeight >= 1.0 && diffuseWeight >= 1.0) return full + coatLobe * (coatWeight - 1.0);
   float dw = hdDielectricBaseWeight(s, dot(f.v, h)) * (1.0 - f.transmission);
-  vec3 diffuse = (1.0 - f.metallic) * dw * s.baseColor / HD_PI * NdotL * (1.0 - f.coat);
+  vec3 diffuse = (1.0 - f.metallic) * dw * s.baseColor / HD_PI * NdotL * (1.0 - coatMix);
   // The sheen lobe is whole too: the samples that carry it read the maps less the lights.
   vec3 whole = diffuse;
-  if (f.sheenMax > 0.0) whole = diffuse * hdSheenBaseScaling(f, NdotL) + hdSheenLobe(s, f, l, h, NdotL) * (1.0 - f.coat);
+  if (f.sheenMax > 0.0) whole = diffuse * hdSheenBaseScaling(f, NdotL) + hdSheenLobe(s, f, l, h, NdotL) * (1.0 - coatMix);
   return whole * diffuseWeight + (full - coatLobe - whole) * specularWeight + coatLobe * coatWeight;
 }
 

@@ -23,6 +23,14 @@ vec3 hdIblFresnel(float NdotV, float roughness, vec3 F0, vec2 ab) {
   return FssEss + Ems * FssEss * Favg / (1.0 - Favg * Ems);
 }
 
+// The weight of a compact light's core (hdSpreadD) for a lobe of alpha `alpha`: a sampled lobe
+// takes hdEnvCompactImageShare of the light from its image and the core the rest; a lobe of
+// the maps takes the light where the maps carry it (`weight`) and hdEnvLightTake elsewhere.
+float hdEnvCompactCore(float alpha, bool sampled, float weight) {
+  if (sampled) return 1.0 - hdEnvCompactImageShare(alpha) / max(1.0 - hdSpreadTail(alpha, u_envCompactSpread), 1e-6);
+  return mix(hdEnvLightTake(alpha), 1.0, weight);
+}
+
 vec3 hdShade(SurfaceInputs s, vec3 p) {
   ShadeFrame f = hdShadeFrame(s, p);
   vec3 color = vec3(0.0);
@@ -168,13 +176,45 @@ vec3 hdShade(SurfaceInputs s, vec3 p) {
     diffuseAmbient *= max(0.0, 1.0 - f.sheenMax * f.sheenE.g);
     sheenAmbient = s.sheenColor * hdEnvSheenSampled(f.n, f.v, f.NdotV, f.sheenRough, f.sheenE.r);
   }
-  vec3 ambient = (1.0 - f.metallic) * diffuseAmbient + specularAmbient + sheenAmbient;
+  vec3 wide = (1.0 - f.metallic) * diffuseAmbient + sheenAmbient;
 #else
-  vec3 ambient = (1.0 - f.metallic) * diffuseAmbient + specularAmbient;
+  vec3 wide = (1.0 - f.metallic) * diffuseAmbient;
 #endif
+  vec3 ambient = wide + specularAmbient;
+  // KHR_materials_clearcoat: the coated material is mix(material, coat, clearcoat Fc(V.H)) per
+  // direction (F0 0.04). The coat's lobe is the split sum 0.04 A + B of its own roughness
+  // (sampled per pixel as a metal's lobe is: over black it is a glossy lobe alone), and what
+  // the base keeps is 1 - clearcoat times Fc's mean over the base's lobe: over the cosine-
+  // weighted hemisphere 0.04 + 0.96 T (the table's T, at N_c.V) for the diffuse and sheen,
+  // over the specular lobe 0.04 + 0.96 B / (A + B). The Khronos-compatible mode keeps that
+  // renderer's Fc(N_c.V) for all of it.
+  float coatSampledWeight = 0.0;
+  bool coatSampled = false;
   if (f.coat > 0.0) {
-    vec2 abc = hdEnvBrdf(f.NcdotV, f.coatRough).xy;
-    ambient = mix(ambient, hdEnvironment(hdSpecularDirection(f.nc, f.v, f.coatRough), f.coatRough) * (abc.x + abc.y), f.coat);
+    vec3 abtc = hdEnvBrdf(f.NcdotV, f.coatRough);
+    vec3 dirC = hdSpecularDirection(f.nc, f.v, f.coatRough);
+    if (u_iblMultiScatter != 0) {
+      ambient = mix(ambient, hdEnvironment(dirC, f.coatRough) * (abtc.x + abtc.y), f.coat);
+      coatSampledWeight = hdEnvPrefilteredWeight(f.coatRough);
+    } else {
+      float alphaC = f.coatRough * f.coatRough;
+      float coatScale = 0.04 * abtc.x + abtc.y;
+      coatSampled = u_envSpecularSamples > 0;
+      coatSampledWeight = coatSampled ? hdEnvSampledWeight(f.coatRough) : hdEnvPrefilteredWeight(f.coatRough);
+      vec3 coatEnv;
+      if (coatSampled && coatSampledWeight > 0.0) {
+        vec3 cx, cy, cid, cim;
+        hdEnvSpecularSampled(f.nc, f.v, f.NcdotV, alphaC, abtc.xy, vec3(0.0), vec4(f.ta, 0.0), cx, cy
+                             HD_IRID_ARGS(vec3(0.0), vec3(0.04), 1.0, vec3(0.0), cid, cim));
+        vec3 imageC = u_envIntensity * hdEnvLobeImage(f.nc, f.v, alphaC, 1.0 - coatSampledWeight);
+        coatEnv = coatSampledWeight * (0.04 * cx + cy) + imageC * coatScale;
+      } else {
+        coatEnv = hdEnvironment(dirC, f.coatRough) * coatScale;
+      }
+      float keepWide = 1.0 - f.clearcoat * (0.04 + 0.96 * abtc.z);
+      float keepSpecular = 1.0 - f.clearcoat * (0.04 + 0.96 * ab.y / max(ab.x + ab.y, 1e-6));
+      ambient = keepWide * wide + keepSpecular * specularAmbient + f.clearcoat * coatEnv;
+    }
   }
   // Each lobe's specular part of a light is what the images it reads leave out. A compact
   // light is in none of the source cube and the prefiltered maps, and in the mirror image
@@ -186,12 +226,11 @@ vec3 hdShade(SurfaceInputs s, vec3 p) {
   // at their own roughness.
   float extendedSpecular = sampled ? sampledWeight * hdEnvExtendedLightShare(lobeRoughness * lobeRoughness)
                                    : hdEnvPrefilteredExtendedWeight(f.roughness);
-  float coatWeight = hdEnvPrefilteredWeight(f.coatRough), coatExtended = hdEnvPrefilteredExtendedWeight(f.coatRough);
-  // A sampled lobe takes hdEnvCompactImageShare of the compact lights from their image, the core the rest.
+  float coatAlpha = f.coatRough * f.coatRough;
+  float coatExtended = coatSampled ? coatSampledWeight * hdEnvExtendedLightShare(coatAlpha) : hdEnvPrefilteredExtendedWeight(f.coatRough);
   float lobeAlpha = lobeRoughness * lobeRoughness;
-  float compactSpecular = sampled ? 1.0 - hdEnvCompactImageShare(lobeAlpha) / max(1.0 - hdSpreadTail(lobeAlpha, u_envCompactSpread), 1e-6)
-                                  : mix(hdEnvLightTake(lobeAlpha), 1.0, sampledWeight);
-  float compactCoat = mix(hdEnvLightTake(f.coatRough * f.coatRough), 1.0, coatWeight);
+  float compactSpecular = hdEnvCompactCore(lobeAlpha, sampled, sampledWeight);
+  float compactCoat = hdEnvCompactCore(coatAlpha, coatSampled, coatSampledWeight);
   float compactTrans = mix(hdEnvLightTake(f.transRough * f.transRough), 1.0, f.transLightWeight);
   // An extended light's parts take hdEnvLightPartShare of each lobe's share, the whole light the rest.
   float partBase = hdEnvLightPartShare(lobeRoughness * lobeRoughness), partCoat = hdEnvLightPartShare(f.coatRough * f.coatRough),

@@ -281,10 +281,10 @@ std::vector<Material> HarnessMaterials() {
   blueSolid.attenuationColor = {0.4, 0.7, 0.95};
   blueSolid.attenuationDistance = 1.0;
   m.push_back(blueSolid);
-  // KHR_materials_clearcoat: a glossy coat alone (over a black base without specular: the
-  // coat's Fresnel at N.V, which the fast path takes, is its Fresnel at V.H for a lobe this
-  // narrow), over a rough red paint, and a rough coat over a glossy metal (the coat's lobe
-  // and the base's read the environment at different widths).
+  // KHR_materials_clearcoat: a glossy coat alone (over a black base without specular: a
+  // glossy dielectric lobe with nothing under it), over a rough red paint (what the base
+  // keeps under the coat's Fresnel at V.H), and a rough coat over a glossy metal (the coat's
+  // lobe and the base's read the environment at different widths).
   auto coated = [&](const char* name, std::array<double, 3> base, double metallic, double baseRoughness, double coatRoughness) {
     Material c = make(name, base, metallic, baseRoughness);
     c.clearcoat = 1.0;

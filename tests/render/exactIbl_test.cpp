@@ -235,7 +235,10 @@ TEST(ExactIbl, EveryLobeTakesEachLightOnce) {
     ASSERT_TRUE(rows) << rows.error().ToString();
     for (const auto& r : *rows) {
       std::printf("lights once exact: %s / %s: mean %.4f, MAD %.2f/255\n", r.environment.c_str(), r.material.c_str(), r.fast.meanRatio, r.fast.madCompat);
-      ExpectWithin(r, r.material == "metal r0.10" ? 0.015 : 0.005, 0.3);
+      // The lobes of alpha 0.01 sampled per pixel (the metal's and, since session 30, the
+      // coat's) read 0.989 of this one-texel sun at 64^2 (both within 0.2 % at 128^2).
+      const bool sampledGlossy = r.material == "metal r0.10" || r.material == coat.name;
+      ExpectWithin(r, sampledGlossy ? 0.015 : 0.005, 0.3);
     }
   }
   EXPECT_TRUE(found) << "no \"sun zenith 1px\" among the synthetic environments";
@@ -246,6 +249,20 @@ TEST(ExactIbl, EveryLobeTakesEachLightOnce) {
   ASSERT_TRUE(royal && studio);
   ExpectWithin((*royal)[0], 0.01, 2.5);
   for (const auto& r : *studio) ExpectWithin(r, 0.02, 3.0);
+}
+
+// KHR_materials_clearcoat as the extension layers it: mix(material, coat, clearcoat Fc(V.H))
+// per direction. Until session 30 the fast path took Fc at N_c.V for all of it (the Khronos
+// Sample Renderer's form) and read the coat's lobe from the prefiltered maps, at N = V = R:
+// here (64^2) the coated red paint was 0.9916 of exact in the white furnace and the coated
+// metal 1.0040; under royal_esplanade a glossy coat alone 0.9878 (MAD 2.22/255), the coated
+// paint 0.9868 (1.58/255), the coated metal 1.0188 (2.19/255). Now the coat's lobe is sampled
+// per pixel as a metal's is, and the base keeps 1 - clearcoat times Fc's mean over its lobe:
+// 1.0023, 1.0001; 1.0067 (0.43/255), 1.0008 (0.84/255), 1.0066 (1.38/255).
+TEST(ExactIbl, TheClearCoatIsMixedByItsFresnelPerDirection) {
+  ExpectUnderFurnaceVeniceAndRoyal("clear coat",
+                                   {Find("clear coat r0.10 over black"), Find("red paint r0.50 coat r0.10"), Find("metal r0.10 coat r0.50")},
+                                   [](bool real, bool metal) { return real ? Bounds{0.01, metal ? 1.5 : 1.0} : Bounds{0.004, 0.2}; });
 }
 
 // A compact light's glint on a glossy metal is the lobe convolved with the light: wide as the
