@@ -255,9 +255,15 @@ float hdIridescentDiffuseExcess(float NdotV, vec3 f0, float specularWeight, vec3
 // cosine or visible-normal set is thin), read from the source cube at the mip of their solid
 // angle, as a ratio estimate: the samples' D V N.L-weighted mean radiance times the lobe's
 // exact albedo E(N.V) from the table, so a uniform environment is exact at any count. MSAA
-// samples take shares of one sequence, as hdEnvSpecularSampled does.
-const int HD_SHEEN_SAMPLES = 32;
-vec3 hdEnvSheenSampled(vec3 n, vec3 v, float NdotV, float sheenRoughness, float E) {
+// samples take shares of one sequence, as hdEnvSpecularSampled does. The same samples give
+// `baseKeep`: what the base under the sheen keeps of the light they see, 1 - m max(E(N.V),
+// E(N.L)) per direction (m = max sheen color) weighted by N.L and the radiance, against the
+// same weighting in a uniform light, per channel; the caller's cosine-weighted mean (the
+// table's G) times it is the light-weighted mean, and exactly G in a uniform environment.
+// (G alone put the velvet spheres under city 2.2-2.5 % bright; 64 samples, 32 until session 30:
+// at 32, 4x as rendered, city's velvet r0.80 read 1.0102 of exact, at 64 1.0087.)
+const int HD_SHEEN_SAMPLES = 64;
+vec3 hdEnvSheenSampled(vec3 n, vec3 v, float NdotV, float sheenRoughness, float E, float m, out vec3 baseKeep) {
   vec3 t, b, ve;
   float nv = hdViewFrame(n, v, NdotV, t, b, ve);
   float a = hdSheenAlpha(sheenRoughness);
@@ -266,18 +272,31 @@ vec3 hdEnvSheenSampled(vec3 n, vec3 v, float NdotV, float sheenRoughness, float 
   // Each sample covers 2 pi / (N S) of solid angle: the mip whose texels are that large.
   float lod = clamp(0.5 * log2(6.0 * u_envSourceSize * u_envSourceSize / (2.0 * float(HD_SHEEN_SAMPLES * shares))) - 1.0,
                     0.0, u_envSourceLevels - 1.0);
-  vec3 sum = vec3(0.0);
-  float wsum = 0.0;
+  vec3 sum = vec3(0.0), lit = vec3(0.0), litKept = vec3(0.0);
+  float wsum = 0.0, cosines = 0.0, cosinesKept = 0.0;
   for (int i = 0; i < HD_SHEEN_SAMPLES; ++i) {
     vec2 xi = hdSharePoint(i, HD_SHEEN_SAMPLES, share, shares);
     float cosT = xi.x, sinT = sqrt(max(0.0, 1.0 - cosT * cosT)), phi = 2.0 * HD_PI * xi.y;
     vec3 le = vec3(sinT * cos(phi), sinT * sin(phi), cosT);
     vec3 he = normalize(le + ve);
+    vec3 l = t * le.x + b * le.y + n * le.z;
+    vec3 radiance = textureLod(u_envSource, u_envRotation * l, lod).rgb;
+    // What the base keeps of this direction's light, against its cosine-weighted mean.
+    float keep = max(0.0, 1.0 - m * max(E, hdSheenTable(le.z, sheenRoughness).r)) * le.z;
+    lit += radiance * le.z;
+    litKept += radiance * keep;
+    cosines += le.z;
+    cosinesKept += keep;
     float w = min(hdSheenD(he.z, a) * hdSheenV(le.z, nv, a), HD_BIG) * le.z;
     if (!(w > 0.0)) continue;
-    vec3 l = t * le.x + b * le.y + n * le.z;
-    sum += textureLod(u_envSource, u_envRotation * l, lod).rgb * w;
+    sum += radiance * w;
     wsum += w;
+  }
+  baseKeep = vec3(1.0);
+  if (cosinesKept > 0.0) {
+    for (int c = 0; c < 3; ++c) {
+      if (lit[c] > 0.0) baseKeep[c] = (litKept[c] / lit[c]) * (cosines / cosinesKept);
+    }
   }
   return wsum > 0.0 ? u_envIntensity * E * sum / wsum : E * hdEnvironmentIrradiance(n);
 }

@@ -169,12 +169,14 @@ vec3 hdShade(SurfaceInputs s, vec3 p) {
   vec3 specularAmbient = mix(specularWeight * specD, specMetal, f.metallic);
 #ifdef HD_SHEEN
   // Sheen: the diffuse base under it keeps 1 - m times the cosine-weighted mean of
-  // max(E(N.V), E(N.L)) (the table's G; the specular lobe is scaled above, the environment
-  // lights per direction); the sheen lobe's own environment term is sampled.
+  // max(E(N.V), E(N.L)) (the table's G), weighted by the light each direction brings (the
+  // sheen samples' baseKeep; the specular lobe is scaled above, the environment lights per
+  // direction); the sheen lobe's own environment term is sampled.
   vec3 sheenAmbient = vec3(0.0);
   if (f.sheenMax > 0.0) {
-    diffuseAmbient *= max(0.0, 1.0 - f.sheenMax * f.sheenE.g);
-    sheenAmbient = s.sheenColor * hdEnvSheenSampled(f.n, f.v, f.NdotV, f.sheenRough, f.sheenE.r);
+    vec3 baseKeep;
+    sheenAmbient = s.sheenColor * hdEnvSheenSampled(f.n, f.v, f.NdotV, f.sheenRough, f.sheenE.r, f.sheenMax, baseKeep);
+    diffuseAmbient *= max(0.0, 1.0 - f.sheenMax * f.sheenE.g) * baseKeep;
   }
   vec3 wide = (1.0 - f.metallic) * diffuseAmbient + sheenAmbient;
 #else

@@ -331,6 +331,27 @@ TEST(ExactIbl, SheenLayersMatchTheExactIntegral) {
   }
 }
 
+// What the base keeps under a sheen is 1 - m max(E(N.V), E(N.L)) of each direction's light. The
+// environment's diffuse took it as the cosine-weighted mean (the table's G) times the
+// irradiance: exact in the furnace, but where the light comes from matters (grazing light
+// keeps less). Now the sheen lobe's own samples weigh it by the light they see, against the
+// same samples' mean in a uniform light (so the furnace stays exact). Under city, where it
+// mattered most, here (64^2, 4x as rendered): velvet r0.30 and r0.80 read 1.0254 (MAD
+// 1.50/255) and 1.0225 (1.66/255) of exact before, 1.0099 (0.64) and 1.0108 (0.98) with it
+// at 32 samples, 1.0094 (0.54) and 1.0093 (0.71) at 64 (the default since).
+TEST(ExactIbl, TheBaseUnderASheenKeepsWhatEachDirectionLeaves) {
+  const auto envs = CorpusEnvironments({{"city", "env/city.exr"}});
+  if (envs.empty()) GTEST_SKIP() << "corpus not found at " << HDGLTF_CORPUS_DIR;
+  harness::ExactHarness h;
+  auto rows = MakeHarness(h, 64, 4).Run(envs[0], {Find("velvet sheen r0.30"), Find("velvet sheen r0.80")});
+  ASSERT_TRUE(rows) << rows.error().ToString();
+  for (const auto& r : *rows) {
+    std::printf("sheen base exact: %s / %s: mean %.4f, MAD %.2f/255\n", r.environment.c_str(), r.material.c_str(), r.fast.meanRatio,
+                r.fast.madCompat);
+    ExpectWithin(r, 0.012, 1.0);
+  }
+}
+
 // KHR_materials_pbrSpecularGlossiness, written as the extension and rendered through its
 // translation: dielectrics of a colored F0 (a tinted specular over blue, and the workflow's
 // "metal", gold F0 without diffuse), against the exact integral of the inputs it defines. Their
