@@ -262,12 +262,14 @@ std::vector<glm::dvec3> ExactIntegrator::Radiance(const std::vector<Material>& m
   }
   const glm::dvec3 r = 2.0 * NdotV * n - v;
   // The narrowest lobe among the materials (GGX, in l-space about 2 alpha wide; stretched by
-  // about 1 / N.V at grazing angles): texels near r that are wide against it are subdivided.
+  // about 1 / N.V at grazing angles), a clear coat's among them: texels near r that are wide
+  // against it are subdivided.
   double alphaMin = 1e30;
   bool anyMirror = false, anyTransmission = false;
   for (const Material& m : materials) {
     if (m.roughness <= 0.0) anyMirror = true;
     else alphaMin = std::min(alphaMin, m.roughness * m.roughness);
+    if (m.clearcoat > 0.0 && m.clearcoatRoughness > 0.0) alphaMin = std::min(alphaMin, m.clearcoatRoughness * m.clearcoatRoughness);
     anyTransmission = anyTransmission || m.transmission > 0.0;
   }
   const double lobe = 2.0 * alphaMin;

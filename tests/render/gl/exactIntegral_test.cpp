@@ -84,6 +84,35 @@ TEST(ExactIntegral, MirrorReflectsTheRadianceInTheReflectionDirection) {
   EXPECT_NEAR(exact.Lookup(r).x, 2.0, 0.02);
 }
 
+// Texels wide against the narrowest lobe are integrated over sub-grids; a clear coat's lobe
+// counts among them. Until session 30 only the base's roughness did, so a glossy coat over a
+// rough base was integrated at the texels' centres unless another, narrower material shared
+// the call: the coat alone under warehouse read 1.0152 of "exact" as rendered, 1.0118 beside
+// the coated metal (whose base is r0.10).
+TEST(ExactIntegral, AGlossyCoatsLobeIsIntegratedAsFinelyAsAnyOther) {
+  const exact::ExactIntegrator sun(exact::MakeSunEnvironment(512, 256, glm::vec3(0.0f), 45.0, 0.75, 2, glm::vec3(100.0f)),
+                                   exact::WorldToImage(-90.0));
+  exact::Material coat;
+  coat.baseColor = {0.0, 0.0, 0.0};
+  coat.specularWeight = 0.0;
+  coat.clearcoat = 1.0;
+  coat.clearcoatRoughness = 0.1;
+  exact::Material narrow;
+  narrow.metallic = 1.0;
+  narrow.roughness = 0.1;
+  // The sun's direction (u 0.75, 45 degrees from the zenith) and views of its glint's core and edge.
+  const glm::dvec3 d(0.0, std::sqrt(0.5), std::sqrt(0.5)), v(0.0, 0.0, 1.0);
+  int compared = 0;
+  for (double off : {0.0, 0.004, 0.008, 0.012, 0.02}) {
+    const glm::dvec3 n = glm::normalize(d + v + glm::dvec3(off, 0.5 * off, 0.0));
+    const double alone = sun.Radiance(std::vector<exact::Material>{coat}, n, v, glm::dvec3(1.0, 0.0, 0.0))[0].x;
+    const double beside = sun.Radiance(std::vector<exact::Material>{coat, narrow}, n, v, glm::dvec3(1.0, 0.0, 0.0))[0].x;
+    EXPECT_NEAR(alone, beside, 1e-3 * std::max(alone, beside) + 1e-9) << "offset " << off;
+    compared += alone > 1e-3;
+  }
+  EXPECT_GE(compared, 3);  // the views do see the glint
+}
+
 TEST(ExactIntegral, WorldToImageMatchesTheRendererOrientation) {
   // The renderer's EnvironmentRotation turns world directions about +Y by (degrees + 90):
   // -90 reads the image unrotated, 0 takes world +X to the image's -Z.
