@@ -89,10 +89,13 @@ inline constexpr float kExtendedLightShareTo = 0.04f;
 /// A lobe of GGX alpha up to kLightPartsFrom takes its extended lights whole, from
 /// kLightPartsTo in parts, linear between: a wide lobe sees a panel's shape, which one blob
 /// widened by the whole panel's spread does not have; a narrow one would see the parts as
-/// separate glints.
+/// separate glints. From the source cube's texel, (pi / 2) / 128 (the lobes below it read
+/// the extended lights from the images), to 0.03; until session 30 from 0.02 to 0.05, which
+/// left a lobe of alpha 0.04 a third of each panel as one blob (4x as rendered, studio's
+/// specular-glossiness gold r0.20 2.05/255 then, 1.70 now; warehouse's 0.988 of exact, 0.998).
 inline constexpr float kLightPartSpread = 0.006f;
-inline constexpr float kLightPartsFrom = 0.02f;
-inline constexpr float kLightPartsTo = 0.05f;
+inline constexpr float kLightPartsFrom = 0.012f;
+inline constexpr float kLightPartsTo = 0.03f;
 /// That share for a lobe of GGX alpha `alpha` (the GLSL's hdEnvExtendedLightShare). The
 /// prefiltered maps hold the rest: each glossy level and rough layer 1 - share of its alpha.
 inline float ExtendedLightShare(float alpha) {

@@ -352,6 +352,23 @@ TEST(ExactIbl, TheBaseUnderASheenKeepsWhatEachDirectionLeaves) {
   }
 }
 
+// A lobe of alpha 0.04 (specular-glossiness gold r0.20) against warehouse's windows, as
+// rendered: until session 30 it took a third of each extended light as one blob widened by
+// the whole window's spread (the parts only from alpha 0.05); now in parts from 0.03. Here
+// (64^2, 4x): 1.0081 of exact (MAD 0.77/255) before, 1.0031 (0.55) now.
+TEST(ExactIbl, ALobeWiderThanACubeTexelSeesTheWindowsInParts) {
+  const auto envs = CorpusEnvironments({{"warehouse", "env/warehouse.exr"}});
+  if (envs.empty()) GTEST_SKIP() << "corpus not found at " << HDGLTF_CORPUS_DIR;
+  harness::ExactHarness h;
+  auto rows = MakeHarness(h, 64, 4).Run(envs[0], {Find("specgloss gold r0.20")});
+  ASSERT_TRUE(rows) << rows.error().ToString();
+  for (const auto& r : *rows) {
+    std::printf("lobe in parts exact: %s / %s: mean %.4f, MAD %.2f/255\n", r.environment.c_str(), r.material.c_str(), r.fast.meanRatio,
+                r.fast.madCompat);
+    ExpectWithin(r, 0.006, 1.0);
+  }
+}
+
 // KHR_materials_pbrSpecularGlossiness, written as the extension and rendered through its
 // translation: dielectrics of a colored F0 (a tinted specular over blue, and the workflow's
 // "metal", gold F0 without diffuse), against the exact integral of the inputs it defines. Their
