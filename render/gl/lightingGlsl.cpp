@@ -634,10 +634,12 @@ float hdCoatLayer(ShadeFrame f, vec3 l, vec3 h, float minRoughness, float spread
   if (spread <= 0.0) return min(hdBrdfD(dot(f.nc, h), a) * hdBrdfV(NcdotL, f.NcdotV, a), HD_BIG) * NcdotL;
   return min(hdSpreadD(dot(f.nc, h), a, spread, f.coatLightCore) * hdBrdfV(NcdotL, f.NcdotV, sqrt(a * a + spread * spread)), HD_BIG) * NcdotL;
 }
-// The clear coat's mix weight for the light of half vector h: clearcoat Fc(V.H), the
+// The clear coat's mix weight for the light from l of half vector h: clearcoat Fc(V.H), the
 // extension's layering (the coated material is mix(material, coat, clearcoat Fc(V.H)) per
-// direction; f.coat takes it at N_c.V, for the emission and the Khronos-compatible mode).
-float hdCoatMix(ShadeFrame f, vec3 h) { return f.clearcoat * hdCoatFresnel(dot(f.v, h)); }
+// direction). Light from below the surface (transmitted) leaves through the coat toward v:
+// Fc(N_c.V), f.coat (l + v is near 0 about -v, no half vector); so do the emission and the
+// Khronos-compatible mode.
+float hdCoatMix(ShadeFrame f, vec3 l, vec3 h) { return dot(f.n, l) > 0.0 ? f.clearcoat * hdCoatFresnel(dot(f.v, h)) : f.coat; }
 // Everything of hdSurfaceResponse but the clear coat over it (h = normalize(l + v)).
 vec3 hdBaseResponse(SurfaceInputs s, ShadeFrame f, vec3 l, vec3 h, float minRoughness, float spread) {
   float NdotL = dot(f.n, l);
@@ -680,7 +682,7 @@ vec3 hdBaseResponse(SurfaceInputs s, ShadeFrame f, vec3 l, vec3 h, float minRoug
 vec3 hdSurfaceResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float minRoughness, float spread) {
   vec3 h = hdSafeNormalize(l + f.v, f.n);
   vec3 c = hdBaseResponse(s, f, l, h, minRoughness, spread);
-  if (f.coat > 0.0) c = mix(c, vec3(hdCoatLayer(f, l, h, minRoughness, spread)), hdCoatMix(f, h));
+  if (f.coat > 0.0) c = mix(c, vec3(hdCoatLayer(f, l, h, minRoughness, spread)), hdCoatMix(f, l, h));
   return c;
 }
 
@@ -695,7 +697,7 @@ vec3 hdEnvLightResponse(SurfaceInputs s, ShadeFrame f, vec3 l, float spread, flo
   // The coat's lobe (evaluated once), weighted apart: its environment term reads the maps at
   // its own roughness.
   float coatLayer = f.coat > 0.0 ? hdCoatLayer(f, l, h, 0.0, spread) : 0.0;
-  float coatMix = f.coat > 0.0 ? hdCoatMix(f, h) : 0.0;
+  float coatMix = f.coat > 0.0 ? hdCoatMix(f, l, h) : 0.0;
   vec3 base = hdBaseResponse(s, f, l, h, 0.0, spread);
   vec3 full = f.coat > 0.0 ? mix(base, vec3(coatLayer), coatMix) : base;
   float NdotL = dot(f.n, l);
