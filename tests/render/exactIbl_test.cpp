@@ -110,6 +110,21 @@ void ExpectUnderFurnaceVeniceAndRoyal(const char* label, const std::vector<gl::e
   }
 }
 
+// The materials under one corpus HDRI (name, path under ../shared/corpus) as rendered: 64^2,
+// 4 samples a pixel, each shaded, every case within the bounds; skips when the corpus is absent.
+void ExpectAsRenderedUnder(const char* label, const char* name, const char* file, const std::vector<gl::exact::Material>& materials,
+                           double meanBound, double madBound) {
+  const auto envs = CorpusEnvironments({{name, file}});
+  if (envs.empty()) GTEST_SKIP() << "corpus not found at " << HDGLTF_CORPUS_DIR;
+  harness::ExactHarness h;
+  auto rows = MakeHarness(h, 64, 4).Run(envs[0], materials);
+  ASSERT_TRUE(rows) << rows.error().ToString();
+  for (const auto& r : *rows) {
+    std::printf("%s: %s / %s: mean %.4f, MAD %.2f/255\n", label, r.environment.c_str(), r.material.c_str(), r.fast.meanRatio, r.fast.madCompat);
+    ExpectWithin(r, meanBound, madBound);
+  }
+}
+
 }  // namespace
 
 TEST(ExactIbl, RoyalEsplanadeDiffuseDielectricAndMirrorMatchTheExactIntegral) {
@@ -291,15 +306,8 @@ TEST(ExactIbl, ACompactLightsGlintKeepsTheLobesTail) {
 // 0.0025 or 0.01 reaches (a sun's halo beside a darker sky, the sun's own shape) were missed:
 // MAD 1.83 and 1.30/255, r0.05's mean 0.962, before hdEnvLobeImage (now 0.80 and 0.81, 1.001).
 TEST(ExactIbl, ANarrowLobeReadsTheImageItsCoreReaches) {
-  const auto envs = CorpusEnvironments({{"royal_esplanade", "gltf-transform/royal_esplanade_1k.hdr"}});
-  if (envs.empty()) GTEST_SKIP() << "corpus not found at " << HDGLTF_CORPUS_DIR;
-  harness::ExactHarness h;
-  auto rows = MakeHarness(h, 64, 4).Run(envs[0], {Find("metal r0.05"), Find("metal r0.10")});
-  ASSERT_TRUE(rows) << rows.error().ToString();
-  for (const auto& r : *rows) {
-    std::printf("narrow lobe: %s / %s: mean %.4f, MAD %.2f/255\n", r.environment.c_str(), r.material.c_str(), r.fast.meanRatio, r.fast.madCompat);
-    ExpectWithin(r, 0.01, 1.0);
-  }
+  ExpectAsRenderedUnder("narrow lobe", "royal_esplanade", "gltf-transform/royal_esplanade_1k.hdr", {Find("metal r0.05"), Find("metal r0.10")},
+                        0.01, 1.0);
 }
 
 // KHR_materials_sheen against the exact integral of the layered BRDF (the Charlie lobe plus the
@@ -340,16 +348,7 @@ TEST(ExactIbl, SheenLayersMatchTheExactIntegral) {
 // 1.50/255) and 1.0225 (1.66/255) of exact before, 1.0099 (0.64) and 1.0108 (0.98) with it
 // at 32 samples, 1.0094 (0.54) and 1.0093 (0.71) at 64 (the default since).
 TEST(ExactIbl, TheBaseUnderASheenKeepsWhatEachDirectionLeaves) {
-  const auto envs = CorpusEnvironments({{"city", "env/city.exr"}});
-  if (envs.empty()) GTEST_SKIP() << "corpus not found at " << HDGLTF_CORPUS_DIR;
-  harness::ExactHarness h;
-  auto rows = MakeHarness(h, 64, 4).Run(envs[0], {Find("velvet sheen r0.30"), Find("velvet sheen r0.80")});
-  ASSERT_TRUE(rows) << rows.error().ToString();
-  for (const auto& r : *rows) {
-    std::printf("sheen base exact: %s / %s: mean %.4f, MAD %.2f/255\n", r.environment.c_str(), r.material.c_str(), r.fast.meanRatio,
-                r.fast.madCompat);
-    ExpectWithin(r, 0.012, 1.0);
-  }
+  ExpectAsRenderedUnder("sheen base exact", "city", "env/city.exr", {Find("velvet sheen r0.30"), Find("velvet sheen r0.80")}, 0.012, 1.0);
 }
 
 // A lobe of alpha 0.04 (specular-glossiness gold r0.20) against warehouse's windows, as
@@ -357,16 +356,7 @@ TEST(ExactIbl, TheBaseUnderASheenKeepsWhatEachDirectionLeaves) {
 // the whole window's spread (the parts only from alpha 0.05); now in parts from 0.03. Here
 // (64^2, 4x): 1.0081 of exact (MAD 0.77/255) before, 1.0031 (0.55) now.
 TEST(ExactIbl, ALobeWiderThanACubeTexelSeesTheWindowsInParts) {
-  const auto envs = CorpusEnvironments({{"warehouse", "env/warehouse.exr"}});
-  if (envs.empty()) GTEST_SKIP() << "corpus not found at " << HDGLTF_CORPUS_DIR;
-  harness::ExactHarness h;
-  auto rows = MakeHarness(h, 64, 4).Run(envs[0], {Find("specgloss gold r0.20")});
-  ASSERT_TRUE(rows) << rows.error().ToString();
-  for (const auto& r : *rows) {
-    std::printf("lobe in parts exact: %s / %s: mean %.4f, MAD %.2f/255\n", r.environment.c_str(), r.material.c_str(), r.fast.meanRatio,
-                r.fast.madCompat);
-    ExpectWithin(r, 0.006, 1.0);
-  }
+  ExpectAsRenderedUnder("lobe in parts exact", "warehouse", "env/warehouse.exr", {Find("specgloss gold r0.20")}, 0.006, 1.0);
 }
 
 // KHR_materials_pbrSpecularGlossiness, written as the extension and rendered through its
