@@ -27,6 +27,7 @@ struct BenchOptions {
   int exactCubeSize = 128, exactSamples = 64, exactSpecularSamples = 64, exactMsaa = 1;
   bool exactPixelShading = false;
   std::string exactExport;    ///< write each case's sphere scene there (MATERIAL.glb)
+  std::string exactDump;      ///< write each case's compared pixels there (ENV/MATERIAL.tsv)
   std::string exactExternal;  ///< another renderer's images of them (ENV/MATERIAL.png), compared too
   // bench scale (scaleBench.cpp)
   long long scaleMax = 1000000;  ///< largest generated scene (nodes)

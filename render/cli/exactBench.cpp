@@ -32,6 +32,7 @@ int RunExactBench(const BenchOptions& o) {
   ho.msaa = o.exactMsaa;
   ho.sampleShading = !o.exactPixelShading;
   ho.exportDir = o.exactExport;
+  ho.dumpDir = o.exactDump;
   ho.externalDir = o.exactExternal;
   harness::ExactHarness h;
   if (auto ok = h.Init(ho); !ok) {

@@ -283,6 +283,8 @@ int main(int argc, char** argv) {
   bench->add_option("--exact-cube-size", benchOptions.exactCubeSize, "render --exact: the fast path's --env-cube-size")->capture_default_str()->check(CLI::Range(16, 2048));
   bench->add_option("--exact-samples", benchOptions.exactSamples, "render --exact: the fast path's --env-samples")->capture_default_str()->check(CLI::Range(1, 65536));
   bench->add_option("--exact-export", benchOptions.exactExport, "render --exact: also write each case's sphere scene to DIR/MATERIAL.glb");
+  bench->add_option("--exact-dump", benchOptions.exactDump,
+                    "render --exact: also write each case's compared pixels to DIR/ENV/MATERIAL.tsv (x, y, N.V, exact and fast linear RGB, display difference x 255)");
   bench->add_option("--exact-external", benchOptions.exactExternal, "render --exact: compare another renderer's images DIR/ENV/MATERIAL.png "
                     "(display-referred, Khronos SR Compat encoding) with the exact answer too");
   bench->add_option("--exact-msaa", benchOptions.exactMsaa, "render --exact: the fast path's --msaa (shaded per sample)")->capture_default_str()->check(CLI::Range(1, 16));

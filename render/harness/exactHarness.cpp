@@ -5,6 +5,7 @@
 #include <cctype>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include <unistd.h>
@@ -315,6 +316,31 @@ struct ExactHarness::State {
   }
 };
 
+// The compared pixels of one case, one row each (HarnessOptions::dumpDir).
+static Expected<void> DumpPixels(const std::string& dumpDir, const gl::exact::SphereView& view, const std::vector<std::pair<int, int>>& pixels,
+                          const color::CpuTransform& compat, const std::string& env, const std::string& material,
+                          const std::vector<glm::dvec3>& fast, const std::vector<glm::dvec3>& exact) {
+  const fs::path dir = fs::path(dumpDir) / CaseFileStem(env);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  const fs::path file = dir / (CaseFileStem(material) + ".tsv");
+  std::FILE* f = ec ? nullptr : std::fopen(file.string().c_str(), "w");
+  if (!f) return MakeError(ErrorCode::ImageIO, file.string() + ": cannot write the pixel dump");
+  std::fprintf(f, "# x\ty\tNdotV\texact_r\texact_g\texact_b\tfast_r\tfast_g\tfast_b\tdisplay_mad_x255\n");
+  for (std::size_t i = 0; i < fast.size(); ++i) {
+    glm::dvec3 n, v;
+    view.Pixel(pixels[i].first, pixels[i].second, n, v);
+    const glm::vec3 df = compat.Apply(glm::vec3(fast[i])), de = compat.Apply(glm::vec3(exact[i]));
+    double d = 0;
+    for (int c = 0; c < 3; ++c) d += std::abs(double(std::clamp(df[c], 0.0f, 1.0f)) - std::clamp(de[c], 0.0f, 1.0f));
+    std::fprintf(f, "%d\t%d\t%.5f\t%.6g\t%.6g\t%.6g\t%.6g\t%.6g\t%.6g\t%.4f\n", pixels[i].first, pixels[i].second, glm::dot(n, v),
+                 exact[i].x, exact[i].y, exact[i].z, fast[i].x, fast[i].y, fast[i].z, d / 3.0 * 255.0);
+  }
+  const bool ok = std::fclose(f) == 0;
+  if (!ok) return MakeError(ErrorCode::ImageIO, file.string() + ": cannot write the pixel dump");
+  return {};
+}
+
 ExactHarness::ExactHarness() = default;
 ExactHarness::~ExactHarness() = default;
 
@@ -474,6 +500,9 @@ Expected<std::vector<CaseResult>> ExactHarness::Run(const HarnessEnvironment& en
           display[i] = glm::clamp(glm::dvec3(d), 0.0, 1.0);
         }
         r.fastBias = DisplayBias(display, exactK, s.compat, nullptr);
+        if (!s.options.dumpDir.empty()) {
+          if (auto ok = DumpPixels(s.options.dumpDir, s.view, s.pixels, s.compat, env.name, materials[k].name, px, exactK); !ok) return ok.error();
+        }
       } else {
         r.reference = e;
         r.hasReference = true;

@@ -87,6 +87,10 @@ struct HarnessOptions {
   /// Non-empty: each case's sphere scene is also written to this folder as MATERIAL.glb
   /// (CaseFileStem), for another renderer to render (testenv/khronos/exact.sh).
   std::string exportDir;
+  /// Non-empty: each case's compared pixels are written to DIR/ENV/MATERIAL.tsv, one row a
+  /// pixel: x, y, N.V at its centre, the exact and the fast linear RGB, and the mean absolute
+  /// display difference x 255 (Khronos SR Compat), for finding where a case's error lies.
+  std::string dumpDir;
   /// Non-empty: images another renderer made of those scenes, ENV/MATERIAL.png in this
   /// folder, display-referred in the `Khronos SR Compat` view's encoding (8 bits), compared
   /// with the exact answer at the same pixels where present (CaseResult::external).
