@@ -106,6 +106,17 @@ uniform vec2 u_envExtendedShare;
 float hdEnvExtendedLightShare(float alpha) {
   return clamp((alpha - u_envExtendedShare.x) / max(u_envExtendedShare.y - u_envExtendedShare.x, 1e-6), 0.0, 1.0);
 }
+// The image less its compact lights' texels in direction l (world), for a sample standing for
+// the solid angle 1 / (total pdf): read at the level whose texel at the equator spans that
+// angle. An equirect's texels narrow toward the poles in azimuth only, so the level follows
+// their height, not their solid angle (by solid angle a studio's ceiling panels near the zenith
+// were read blurred: its metal r0.10 2.68/255 against 2.04).
+vec3 hdEnvImageSky(vec3 l, float total, float pdf) {
+  ivec2 size = textureSize(u_envEquirect, 0);
+  float perTexel = float(size.x) * float(size.y) / (2.0 * HD_PI * HD_PI);  // 1 / an equator texel's solid angle
+  vec4 m = textureLod(u_envEquirect, hdEquirectUv(u_envRotation * l), max(0.5 * log2(max(perTexel / (total * pdf), 1e-30)), 0.0));
+  return m.rgb * (1.0 - hdEnvCompactShare(m));
+}
 // The frame of the view about n (t along v's tangential part, b = n x t) and the view in it,
 // ve = (sin, 0, cos); returns the view's cosine, at least 1e-4.
 float hdViewFrame(vec3 n, vec3 v, float NdotV, out vec3 t, out vec3 b, out vec3 ve) {
@@ -116,6 +127,50 @@ float hdViewFrame(vec3 n, vec3 v, float NdotV, out vec3 t, out vec3 b, out vec3 
   float nv = max(NdotV, 1e-4);
   ve = vec3(sqrt(max(0.0, 1.0 - nv * nv)), 0.0, nv);
   return nv;
+}
+// One sample of hdEnvSpecularSampled's lobe (xi: its point of the set), added to the sums
+// (xw: the F0 part's weighted radiance and weight, yw: the Schlick part's), its light read from
+// the image less its compact lights (`image`) or from the source cube. `image` is a constant
+// at each call, so each of the caller's two loops reads one texture: a CPU rasterizer
+// (llvmpipe) runs both sides of a branch that differs within a SIMD block, masked, and with a
+// branch here every sampled pixel paid 64 more reads (a metal r0.60 sphere at 512^2 under
+// royal_esplanade, none of whose lobes reads the image: 2.27 -> 3.00 s).
+#ifdef HD_IRIDESCENCE
+#define HD_IRID_SUMS , vec3 irid, vec3 f0, float specularWeight, vec3 baseColor, inout vec3 id, inout vec3 im
+#else
+#define HD_IRID_SUMS
+#endif
+void hdEnvLobeSampleAdd(bool image, vec2 xi, vec3 n, vec3 t, vec3 b, vec3 ve, float nv, float at, float a, bool anisotropic, float lambdaV,
+                        float base, float total, vec3 extended, vec3 sheen, inout vec4 xw, inout vec4 yw HD_IRID_SUMS) {
+  vec3 he = hdSampleVndfLocal2(ve, vec2(at, a), xi);
+  float VdotH = dot(ve, he);
+  vec3 le = 2.0 * VdotH * he - ve;
+  if (le.z <= 0.0 || VdotH <= 0.0) return;
+  // pdf(l) = D(h) G1(v) / (4 N.V) = D(h) / (2 lambdaV)
+  float pdf = (anisotropic ? hdBrdfDAnisotropic(he.z, he.x, he.y, at, a) : hdBrdfD(he.z, a)) / (2.0 * lambdaV);
+  vec3 l = t * le.x + b * le.y + n * le.z;
+  vec3 radiance;
+  if (image) {
+    radiance = hdEnvImageSky(l, total, pdf);
+  } else {
+    float lod = clamp(0.5 * (base - log2(max(pdf, 1e-30))), 0.0, u_envSourceLevels - 1.0);
+    vec4 texel = textureLod(u_envSource, u_envRotation * l, lod);
+    radiance = texel.rgb + texel.a * extended;
+  }
+#ifdef HD_SHEEN
+  if (sheen.x > 0.0) radiance *= max(0.0, 1.0 - sheen.x * max(sheen.y, hdSheenTable(le.z, sheen.z).r));
+#endif
+  // G2 / G1(v) = 4 N.L N.V V / G1(v) = 2 N.L V lambdaV
+  float w = 2.0 * le.z * (anisotropic ? hdBrdfVAnisotropic(le.z, ve.z, ve.x, ve.y, le.x, le.y, at, a) : hdBrdfV(le.z, nv, a)) * lambdaV;
+  float s5 = hdPow5(1.0 - VdotH);
+  xw += vec4(radiance, 1.0) * (w * (1.0 - s5));
+  yw += vec4(radiance, 1.0) * (w * s5);
+#ifdef HD_IRIDESCENCE
+  if (irid.x > 0.0) {
+    id += radiance * w * hdDielectricFresnel(VdotH, f0, specularWeight, irid);
+    im += radiance * w * mix(baseColor + (1.0 - baseColor) * s5, hdIridescentFresnel(irid.y, baseColor, irid.z, VdotH), irid.x);
+  }
+#endif
 }
 // `sheen` (KHR_materials_sheen over the lobe: max sheen color, E(N.V), sheen roughness) scales
 // each sample by the base layer's albedo scaling for its direction.
@@ -139,7 +194,6 @@ void hdEnvSpecularSampled(vec3 n, vec3 v, float NdotV, float alpha, vec2 ab, vec
 #ifdef HD_IRIDESCENCE
   id = vec3(0.0); im = vec3(0.0);
 #endif
-  float wx = 0.0, wy = 0.0;
   vec3 t, b, ve;
   float nv = hdViewFrame(n, v, NdotV, t, b, ve);
   float a = max(alpha, 1e-4), a2 = a * a;
@@ -159,35 +213,25 @@ void hdEnvSpecularSampled(vec3 n, vec3 v, float NdotV, float alpha, vec2 ab, vec
   // log2 of 1 / (N texel solid angle); a sample's lod is half log2 of its solid angle over a texel's.
   float base = log2(6.0 * u_envSourceSize * u_envSourceSize / (4.0 * HD_PI * float(total)));
   vec3 extended = (1.0 - hdEnvExtendedLightShare(at)) * u_envExtendedColor;  // the lights use the wider alpha too
-  for (int i = 0; i < count; ++i) {
-    vec2 xi = hdSharePoint(i, count, share, shares);
-    vec3 he = hdSampleVndfLocal2(ve, vec2(at, a), xi);
-    float VdotH = dot(ve, he);
-    vec3 le = 2.0 * VdotH * he - ve;
-    if (le.z <= 0.0 || VdotH <= 0.0) continue;
-    // pdf(l) = D(h) G1(v) / (4 N.V) = D(h) / (2 lambdaV)
-    float pdf = (anisotropic ? hdBrdfDAnisotropic(he.z, he.x, he.y, at, a) : hdBrdfD(he.z, a)) / (2.0 * lambdaV);
-    float lod = clamp(0.5 * (base - log2(max(pdf, 1e-30))), 0.0, u_envSourceLevels - 1.0);
-    vec3 l = t * le.x + b * le.y + n * le.z;
-    vec4 texel = textureLod(u_envSource, u_envRotation * l, lod);
-    vec3 radiance = texel.rgb + texel.a * extended;
-#ifdef HD_SHEEN
-    if (sheen.x > 0.0) radiance *= max(0.0, 1.0 - sheen.x * max(sheen.y, hdSheenTable(le.z, sheen.z).r));
-#endif
-    // G2 / G1(v) = 4 N.L N.V V / G1(v) = 2 N.L V lambdaV
-    float w = 2.0 * le.z * (anisotropic ? hdBrdfVAnisotropic(le.z, ve.z, ve.x, ve.y, le.x, le.y, at, a) : hdBrdfV(le.z, nv, a)) * lambdaV;
-    float s5 = hdPow5(1.0 - VdotH);
-    x += radiance * (w * (1.0 - s5));
-    y += radiance * (w * s5);
-    wx += w * (1.0 - s5);
-    wy += w * s5;
-#ifdef HD_IRIDESCENCE
-    if (irid.x > 0.0) {
-      id += radiance * w * hdDielectricFresnel(VdotH, f0, specularWeight, irid);
-      im += radiance * w * mix(baseColor + (1.0 - baseColor) * s5, hdIridescentFresnel(irid.y, baseColor, irid.z, VdotH), irid.x);
-    }
-#endif
+  // A lobe the lights leave the extended ones to (hdEnvExtendedLightShare 0: alpha up to
+  // u_envExtendedShare.x, 0.01) reads the image itself, as sharp as it is, rather than the
+  // source cube resampled from it (a second blur as wide as the lobe: royal_esplanade's metal
+  // r0.10 0.95 -> 0.69/255 with hdEnvLobeTail, as rendered; sunset's 0.42 -> 0.22, venice's
+  // 0.40 -> 0.21).
+  bool fromImage = at <= 1.001 * u_envExtendedShare.x;
+  vec4 xw = vec4(0.0), yw = vec4(0.0);
+  int cubeCount = fromImage ? 0 : count, imageCount = fromImage ? count : 0;
+  for (int i = 0; i < cubeCount; ++i) {
+    hdEnvLobeSampleAdd(false, hdSharePoint(i, count, share, shares), n, t, b, ve, nv, at, a, anisotropic, lambdaV, base, float(total), extended,
+                       sheen, xw, yw HD_IRID_ARGS(irid, f0, specularWeight, baseColor, id, im));
   }
+  for (int i = 0; i < imageCount; ++i) {
+    hdEnvLobeSampleAdd(true, hdSharePoint(i, count, share, shares), n, t, b, ve, nv, at, a, anisotropic, lambdaV, base, float(total), extended,
+                       sheen, xw, yw HD_IRID_ARGS(irid, f0, specularWeight, baseColor, id, im));
+  }
+  x = xw.rgb;
+  y = yw.rgb;
+  float wx = xw.a, wy = yw.a;
   if (anisotropic) {
     // Ratio estimates as below, with the lobe's energy (no table holds the anisotropic one)
     // from four times as many samples of the same lobe, without texture reads, on the
@@ -225,6 +269,108 @@ void hdEnvSpecularSampled(vec3 n, vec3 v, float NdotV, float alpha, vec2 ab, vec
   // (A, B), so a uniform environment is exact whatever the sample count.
   x *= u_envIntensity * ab.x / max(wx, 1e-20);
   y *= u_envIntensity * ab.y / max(wy, 1e-20);
+}
+
+// The tail of a narrow lobe beyond the core a grid of half vectors covers (hdEnvLobeImage):
+// GGX's slope density falls only as alpha^2 / |s|^4, so a lobe of alpha 0.0025 still sends a
+// seventh of its energy beyond the grid's 3.5 alpha, where a window a few degrees from the
+// mirror direction lights it (warehouse's metal r0.05, as rendered: 0.98 -> 0.61/255 with the
+// tail alone; the pixels beside its windows read half of exact without it).
+// HD_GLINT_TAIL_SAMPLES slopes from the GGX density restricted to |s| > rc (mass
+// alpha^2 / (alpha^2 + rc^2)), about n in the frame (t, b), each read from the image less its
+// compact lights (hdEnvImageSky; the lights give their own tail, hdSpreadTail) and weighted
+// by the rest of the lobe's integrand, G2 V.H / (N.V cos theta_h) (1 at the lobe's centre). Returns the weighted sum over the samples, per
+// unit of the tail's mass; `weight` the sum of the weights. MSAA samples take shares of one
+// sequence, as hdEnvSpecularSampled does.
+const int HD_GLINT_TAIL_SAMPLES = 32;
+vec3 hdEnvLobeTail(vec3 n, vec3 v, vec3 t, vec3 b, float alpha, float rc, out float weight) {
+  vec3 sum = vec3(0.0);
+  weight = 0.0;
+  float a2 = alpha * alpha;
+  float nv = max(dot(n, v), 1e-4);
+  float from = rc * rc / (a2 + rc * rc), mass = 1.0 - from;
+  int share;
+  int shares = hdSampleShares(share), total = HD_GLINT_TAIL_SAMPLES * shares;
+  for (int i = 0; i < HD_GLINT_TAIL_SAMPLES; ++i) {
+    vec2 xi = hdSharePoint(i, HD_GLINT_TAIL_SAMPLES, share, shares);
+    float u = min(from + mass * xi.x, 0.999999);
+    float sl = alpha * sqrt(u / (1.0 - u)), phi = 2.0 * HD_PI * xi.y;
+    vec3 h = normalize(n + sl * (cos(phi) * t + sin(phi) * b));
+    float VdotH = dot(v, h);
+    vec3 l = 2.0 * VdotH * h - v;
+    float nl = dot(n, l);
+    if (nl <= 0.0 || VdotH <= 0.0) continue;
+    float cosH = dot(n, h);
+    // pdf(l) = D(h) cos theta_h / (4 mass V.H): the restricted density over half vectors,
+    // D cos theta_h / mass, through dl = 4 V.H dh.
+    float pdf = hdBrdfD(cosH, alpha) * cosH / (4.0 * mass * VdotH);
+    float w = 4.0 * nl * nv * hdBrdfV(nl, nv, alpha) * VdotH / (nv * cosH);
+    sum += w * hdEnvImageSky(l, float(total), pdf);
+    weight += w;
+  }
+  sum /= float(HD_GLINT_TAIL_SAMPLES);
+  weight /= float(HD_GLINT_TAIL_SAMPLES);
+  return sum;
+}
+// The image as a narrow lobe of alpha `alpha` about n sees it from v (world), in two parts:
+// `skyWeight` times the image without the compact lights' texels, plus their own texels times
+// hdEnvCompactImageShare. Each is the lobe's mean over a grid of half vectors (HD_GLINT_GRID^2,
+// spaced alpha in slope about n, each read at the mip of its spacing and
+// weighted by the GGX slope density there): a lookup at the mirror direction alone misses the
+// bright texels the lobe's core reaches (a sun's halo beside a dark sky), and where the lobe is
+// as narrow as the compact lights their shape is what it shows, which a light's radially even
+// lobe has not. The grid covers the lobe's core, slopes up to HD_GLINT_CORE alpha; the sky's
+// part beyond it is the lobe's tail, sampled (hdEnvLobeTail; the compact lights give their own
+// tail, hdSpreadTail). A lobe narrower than a tenth of a texel reads the
+// mirror direction only for its core.
+const int HD_GLINT_GRID = 5;
+const float HD_GLINT_CORE = 3.5355;  // the grid's corners, 2.5 sqrt(2): its cells reach 2.5 alpha along each axis
+vec3 hdEnvLobeImage(vec3 n, vec3 v, float alpha, float skyWeight) {
+  float compactWeight = hdEnvCompactImageShare(alpha);
+  if (skyWeight <= 0.0 && compactWeight <= 0.0) return vec3(0.0);
+  float rows = float(textureSize(u_envEquirect, 0).y);
+  float step = alpha;
+  float texels = 2.0 * step * rows / HD_PI;
+  vec3 r = reflect(-v, n);
+  float mid = 0.5 * float(HD_GLINT_GRID - 1);
+  if (skyWeight <= 0.0) {
+    // Only the compact lights: none of them within the grid's reach, nothing to add.
+    float reach = log2(max(2.0 * (mid + 1.0) * texels, 1.0));
+    if (textureLod(u_envEquirect, hdEquirectUv(u_envRotation * r), reach + 1.0).a <= 0.0) return vec3(0.0);
+  }
+  int grid = texels < 0.1 ? 1 : HD_GLINT_GRID;
+  if (grid == 1) mid = 0.0;
+  float lod = log2(max(texels, 1.0));
+  vec3 t = normalize(cross(abs(n.y) < 0.999 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0), n));
+  vec3 b = cross(n, t);
+  vec3 sky = vec3(0.0), compact = vec3(0.0);
+  float weight = 0.0;
+  float core = HD_GLINT_CORE * alpha;
+  for (int j = 0; j < grid; ++j) {
+    for (int i = 0; i < grid; ++i) {
+      vec2 sl = (vec2(float(i), float(j)) - mid) * step;
+      vec3 l = reflect(-v, normalize(n + sl.x * t + sl.y * b));
+      if (dot(n, l) <= 0.0 && grid > 1) continue;
+      float q = grid > 1 ? 1.0 + dot(sl, sl) / (alpha * alpha) : 1.0;
+      float w = 1.0 / (q * q);
+      vec4 m = textureLod(u_envEquirect, hdEquirectUv(u_envRotation * l), lod);
+      vec3 c = m.rgb * hdEnvCompactShare(m);
+      compact += w * c;
+      sky += w * (m.rgb - c);
+      weight += w;
+    }
+  }
+  if (weight <= 0.0) return vec3(0.0);
+  sky /= weight;
+  compact /= weight;
+  if (skyWeight > 0.0) {
+    // The core holds 1 - tail of the lobe's mass (its own weight about 1); the tail's samples
+    // their weighted share of the rest.
+    float tail = alpha * alpha / (alpha * alpha + core * core), tailWeight;
+    vec3 tailSum = hdEnvLobeTail(n, v, t, b, alpha, core, tailWeight);
+    sky = ((1.0 - tail) * sky + tail * tailSum) / max((1.0 - tail) + tail * tailWeight, 1e-6);
+  }
+  return skyWeight * sky + compactWeight * compact;
 }
 
 #ifdef HD_IRIDESCENCE

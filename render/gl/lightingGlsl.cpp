@@ -112,51 +112,6 @@ float hdEnvCompactImageShare(float alpha) {
   float keep = (1.0 - hdEnvLightTake(alpha)) * (1.0 - hdSpreadTail(alpha, u_envCompactSpread));
   return keep * clamp((keep - 0.05) / 0.05, 0.0, 1.0);
 }
-// The image as a narrow lobe of alpha `alpha` about n sees it from v (world), in two parts:
-// `skyWeight` times the image without the compact lights' texels, plus their own texels times
-// hdEnvCompactImageShare. Each is the lobe's mean over a grid of half vectors (HD_GLINT_GRID^2,
-// spaced alpha in slope about n, each read at the mip of its spacing and
-// weighted by the GGX slope density there): a lookup at the mirror direction alone misses the
-// bright texels the lobe's core reaches (a sun's halo beside a dark sky), and where the lobe is
-// as narrow as the compact lights their shape is what it shows, which a light's radially even
-// lobe has not. A lobe narrower than a tenth of a texel reads the mirror direction only.
-const int HD_GLINT_GRID = 5;
-vec3 hdEnvLobeImage(vec3 n, vec3 v, float alpha, float skyWeight) {
-  float compactWeight = hdEnvCompactImageShare(alpha);
-  if (skyWeight <= 0.0 && compactWeight <= 0.0) return vec3(0.0);
-  float rows = float(textureSize(u_envEquirect, 0).y);
-  float step = alpha;
-  float texels = 2.0 * step * rows / HD_PI;
-  vec3 r = reflect(-v, n);
-  float mid = 0.5 * float(HD_GLINT_GRID - 1);
-  if (skyWeight <= 0.0) {
-    // Only the compact lights: none of them within the grid's reach, nothing to add.
-    float reach = log2(max(2.0 * (mid + 1.0) * texels, 1.0));
-    if (textureLod(u_envEquirect, hdEquirectUv(u_envRotation * r), reach + 1.0).a <= 0.0) return vec3(0.0);
-  }
-  int grid = texels < 0.1 ? 1 : HD_GLINT_GRID;
-  if (grid == 1) mid = 0.0;
-  float lod = log2(max(texels, 1.0));
-  vec3 t = normalize(cross(abs(n.y) < 0.999 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0), n));
-  vec3 b = cross(n, t);
-  vec3 sky = vec3(0.0), compact = vec3(0.0);
-  float weight = 0.0;
-  for (int j = 0; j < grid; ++j) {
-    for (int i = 0; i < grid; ++i) {
-      vec2 sl = (vec2(float(i), float(j)) - mid) * step;
-      vec3 l = reflect(-v, normalize(n + sl.x * t + sl.y * b));
-      if (dot(n, l) <= 0.0 && grid > 1) continue;
-      float q = grid > 1 ? 1.0 + dot(sl, sl) / (alpha * alpha) : 1.0;
-      float w = 1.0 / (q * q);
-      vec4 m = textureLod(u_envEquirect, hdEquirectUv(u_envRotation * l), lod);
-      vec3 c = m.rgb * hdEnvCompactShare(m);
-      compact += w * c;
-      sky += w * (m.rgb - c);
-      weight += w;
-    }
-  }
-  return weight > 0.0 ? (skyWeight * sky + compactWeight * compact) / weight : vec3(0.0);
-}
 // Where a lobe of this roughness reads the maps: the rough layers (linear in roughness), at
 // layer coordinate `at`, when it returns true; else the glossy chain (linear in alpha between
 // its levels) at mip `at`.

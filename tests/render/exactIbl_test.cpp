@@ -310,6 +310,18 @@ TEST(ExactIbl, ANarrowLobeReadsTheImageItsCoreReaches) {
                         0.01, 1.0);
 }
 
+// A lobe of alpha 0.01 (metal r0.10) the lights leave the extended lights to: its samples read
+// the source cube, resampled from the image (a second blur about as wide as the lobe), and the
+// grid of its image part stopped at 3.5 alpha, though GGX sends a fourteenth of the lobe
+// beyond it (a window a few degrees off lights it). Now the samples read the image itself and
+// the grid's part takes its tail from samples of it (hdEnvLobeTail). Here (64^2, 4x): sunset
+// 0.9911 of exact (MAD 0.35/255) before, 0.9956 (0.18) now; warehouse 1.0104 (1.36) before,
+// 1.0056 (1.10) now.
+TEST(ExactIbl, AGlossyLobeReadsTheImageAndItsTail) {
+  ExpectAsRenderedUnder("glossy lobe from the image", "sunset", "env/sunset.exr", {Find("metal r0.10")}, 0.006, 0.25);
+  ExpectAsRenderedUnder("glossy lobe from the image", "warehouse", "env/warehouse.exr", {Find("metal r0.10")}, 0.008, 1.2);
+}
+
 // KHR_materials_sheen against the exact integral of the layered BRDF (the Charlie lobe plus the
 // base scaled per direction by min(1 - m E(N.V), 1 - m E(N.L))): in the white furnace, where
 // the sampled lobe's ratio estimate and the tabulated albedo decide, and under venice. Ignoring
