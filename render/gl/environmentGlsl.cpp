@@ -218,7 +218,7 @@ void hdEnvSpecularSampled(vec3 n, vec3 v, float NdotV, float alpha, vec2 ab, vec
   // source cube resampled from it (a second blur as wide as the lobe: royal_esplanade's metal
   // r0.10 0.95 -> 0.69/255 with hdEnvLobeTail, as rendered; sunset's 0.42 -> 0.22, venice's
   // 0.40 -> 0.21).
-  bool fromImage = at <= 1.001 * u_envExtendedShare.x;
+  bool fromImage = at <= 1.001 * u_envExtendedShare.x;  // 1.001: roughness 0.1 squared in float is over 0.01
   vec4 xw = vec4(0.0), yw = vec4(0.0);
   int cubeCount = fromImage ? 0 : count, imageCount = fromImage ? count : 0;
   for (int i = 0; i < cubeCount; ++i) {
