@@ -106,6 +106,15 @@ uniform vec2 u_envExtendedShare;
 float hdEnvExtendedLightShare(float alpha) {
   return clamp((alpha - u_envExtendedShare.x) / max(u_envExtendedShare.y - u_envExtendedShare.x, 1e-6), 0.0, 1.0);
 }
+// A lobe the lights leave the extended ones to (hdEnvExtendedLightShare 0: alpha up to
+// u_envExtendedShare.x, 0.01; 1.001 because roughness 0.1 squared in float is over 0.01) is
+// left whole to the image as it sees it (hdEnvLobeImage), not sampled from the source cube:
+// the cube, box-splatted from the image and read bilinearly, blurs such a lobe by its own
+// width. Session 31 sampled it from the image instead; on a CPU rasterizer a SIMD block
+// holding both kinds of pixel then ran both loops (DamagedHelmet, whose roughness texture is
+// a quarter at most 0.1: +0.12 s), and a warehouse window's glints made those samples' means
+// 1.5-1.9 % high, where the grid's are within 0.4 %.
+bool hdEnvNarrowLobe(float alpha) { return alpha > 0.0 && alpha <= 1.001 * u_envExtendedShare.x; }
 // The image less its compact lights' texels in direction l (world), for a sample standing for
 // the solid angle 1 / (total pdf): read at the level whose texel at the equator spans that
 // angle. An equirect's texels narrow toward the poles in azimuth only, so the level follows
@@ -130,18 +139,14 @@ float hdViewFrame(vec3 n, vec3 v, float NdotV, out vec3 t, out vec3 b, out vec3 
 }
 // One sample of hdEnvSpecularSampled's lobe (xi: its point of the set), added to the sums
 // (xw: the F0 part's weighted radiance and weight, yw: the Schlick part's), its light read from
-// the image less its compact lights (`image`) or from the source cube. `image` is a constant
-// at each call, so each of the caller's two loops reads one texture: a CPU rasterizer
-// (llvmpipe) runs both sides of a branch that differs within a SIMD block, masked, and with a
-// branch here every sampled pixel paid 64 more reads (a metal r0.60 sphere at 512^2 under
-// royal_esplanade, none of whose lobes reads the image: 2.27 -> 3.00 s).
+// the source cube.
 #ifdef HD_IRIDESCENCE
 #define HD_IRID_SUMS , vec3 irid, vec3 f0, float specularWeight, vec3 baseColor, inout vec3 id, inout vec3 im
 #else
 #define HD_IRID_SUMS
 #endif
-void hdEnvLobeSampleAdd(bool image, vec2 xi, vec3 n, vec3 t, vec3 b, vec3 ve, float nv, float at, float a, bool anisotropic, float lambdaV,
-                        float base, float total, vec3 extended, vec3 sheen, inout vec4 xw, inout vec4 yw HD_IRID_SUMS) {
+void hdEnvLobeSampleAdd(vec2 xi, vec3 n, vec3 t, vec3 b, vec3 ve, float nv, float at, float a, bool anisotropic, float lambdaV,
+                        float base, vec3 extended, vec3 sheen, inout vec4 xw, inout vec4 yw HD_IRID_SUMS) {
   vec3 he = hdSampleVndfLocal2(ve, vec2(at, a), xi);
   float VdotH = dot(ve, he);
   vec3 le = 2.0 * VdotH * he - ve;
@@ -149,14 +154,9 @@ void hdEnvLobeSampleAdd(bool image, vec2 xi, vec3 n, vec3 t, vec3 b, vec3 ve, fl
   // pdf(l) = D(h) G1(v) / (4 N.V) = D(h) / (2 lambdaV)
   float pdf = (anisotropic ? hdBrdfDAnisotropic(he.z, he.x, he.y, at, a) : hdBrdfD(he.z, a)) / (2.0 * lambdaV);
   vec3 l = t * le.x + b * le.y + n * le.z;
-  vec3 radiance;
-  if (image) {
-    radiance = hdEnvImageSky(l, total, pdf);
-  } else {
-    float lod = clamp(0.5 * (base - log2(max(pdf, 1e-30))), 0.0, u_envSourceLevels - 1.0);
-    vec4 texel = textureLod(u_envSource, u_envRotation * l, lod);
-    radiance = texel.rgb + texel.a * extended;
-  }
+  float lod = clamp(0.5 * (base - log2(max(pdf, 1e-30))), 0.0, u_envSourceLevels - 1.0);
+  vec4 texel = textureLod(u_envSource, u_envRotation * l, lod);
+  vec3 radiance = texel.rgb + texel.a * extended;
 #ifdef HD_SHEEN
   if (sheen.x > 0.0) radiance *= max(0.0, 1.0 - sheen.x * max(sheen.y, hdSheenTable(le.z, sheen.z).r));
 #endif
@@ -213,20 +213,11 @@ void hdEnvSpecularSampled(vec3 n, vec3 v, float NdotV, float alpha, vec2 ab, vec
   // log2 of 1 / (N texel solid angle); a sample's lod is half log2 of its solid angle over a texel's.
   float base = log2(6.0 * u_envSourceSize * u_envSourceSize / (4.0 * HD_PI * float(total)));
   vec3 extended = (1.0 - hdEnvExtendedLightShare(at)) * u_envExtendedColor;  // the lights use the wider alpha too
-  // A lobe the lights leave the extended ones to (hdEnvExtendedLightShare 0: alpha up to
-  // u_envExtendedShare.x, 0.01) reads the image itself, as sharp as it is, rather than the
-  // source cube resampled from it (a second blur as wide as the lobe: royal_esplanade's metal
-  // r0.10 0.95 -> 0.69/255 with hdEnvLobeTail, as rendered; sunset's 0.42 -> 0.22, venice's
-  // 0.40 -> 0.21).
-  bool fromImage = at <= 1.001 * u_envExtendedShare.x;  // 1.001: roughness 0.1 squared in float is over 0.01
+  // A narrow lobe takes no samples (hdEnvNarrowLobe): the caller gives it to the image whole.
+  if (hdEnvNarrowLobe(at)) count = 0;
   vec4 xw = vec4(0.0), yw = vec4(0.0);
-  int cubeCount = fromImage ? 0 : count, imageCount = fromImage ? count : 0;
-  for (int i = 0; i < cubeCount; ++i) {
-    hdEnvLobeSampleAdd(false, hdSharePoint(i, count, share, shares), n, t, b, ve, nv, at, a, anisotropic, lambdaV, base, float(total), extended,
-                       sheen, xw, yw HD_IRID_ARGS(irid, f0, specularWeight, baseColor, id, im));
-  }
-  for (int i = 0; i < imageCount; ++i) {
-    hdEnvLobeSampleAdd(true, hdSharePoint(i, count, share, shares), n, t, b, ve, nv, at, a, anisotropic, lambdaV, base, float(total), extended,
+  for (int i = 0; i < count; ++i) {
+    hdEnvLobeSampleAdd(hdSharePoint(i, count, share, shares), n, t, b, ve, nv, at, a, anisotropic, lambdaV, base, extended,
                        sheen, xw, yw HD_IRID_ARGS(irid, f0, specularWeight, baseColor, id, im));
   }
   x = xw.rgb;
@@ -315,21 +306,25 @@ vec3 hdEnvLobeTail(vec3 n, vec3 v, vec3 t, vec3 b, float alpha, float rc, out fl
 // The image as a narrow lobe of alpha `alpha` about n sees it from v (world), in two parts:
 // `skyWeight` times the image without the compact lights' texels, plus their own texels times
 // hdEnvCompactImageShare. Each is the lobe's mean over a grid of half vectors (HD_GLINT_GRID^2,
-// spaced alpha in slope about n, each read at the mip of its spacing and
+// spaced 5 alpha / HD_GLINT_GRID in slope about n, each read at the mip of its spacing and
 // weighted by the GGX slope density there): a lookup at the mirror direction alone misses the
 // bright texels the lobe's core reaches (a sun's halo beside a dark sky), and where the lobe is
 // as narrow as the compact lights their shape is what it shows, which a light's radially even
 // lobe has not. The grid covers the lobe's core, slopes up to HD_GLINT_CORE alpha; the sky's
 // part beyond it is the lobe's tail, sampled (hdEnvLobeTail; the compact lights give their own
-// tail, hdSpreadTail). A lobe narrower than a tenth of a texel reads the
-// mirror direction only for its core.
-const int HD_GLINT_GRID = 5;
+// tail, hdSpreadTail). Each sample frame (hdSampleShares) moves the grid by its own fraction of
+// a cell, so that the frames of a pixel sum a finer grid than any one of them reads. A lobe
+// narrower than a tenth of a texel reads the mirror direction only for its core.
+// Measured as rendered (4x) for the lobes hdEnvNarrowLobe gives it whole (session 32): 5^2 ->
+// 7^2 points royal_esplanade's metal r0.10 1.29 -> 0.85/255, the moving grid its mean 0.9867
+// -> 0.9915 (the sun's glint, 40 % of the light at 12 of 380 pixels, read short by the grid).
+const int HD_GLINT_GRID = 7;
 const float HD_GLINT_CORE = 3.5355;  // the grid's corners, 2.5 sqrt(2): its cells reach 2.5 alpha along each axis
 vec3 hdEnvLobeImage(vec3 n, vec3 v, float alpha, float skyWeight) {
   float compactWeight = hdEnvCompactImageShare(alpha);
   if (skyWeight <= 0.0 && compactWeight <= 0.0) return vec3(0.0);
   float rows = float(textureSize(u_envEquirect, 0).y);
-  float step = alpha;
+  float step = alpha * 5.0 / float(HD_GLINT_GRID);
   float texels = 2.0 * step * rows / HD_PI;
   vec3 r = reflect(-v, n);
   float mid = 0.5 * float(HD_GLINT_GRID - 1);
@@ -346,9 +341,12 @@ vec3 hdEnvLobeImage(vec3 n, vec3 v, float alpha, float skyWeight) {
   vec3 sky = vec3(0.0), compact = vec3(0.0);
   float weight = 0.0;
   float core = HD_GLINT_CORE * alpha;
+  int share;
+  int shares = hdSampleShares(share);
+  vec2 offset = grid > 1 ? fract(float(share) * vec2(0.7548776662, 0.5698402910) + 0.5) - 0.5 : vec2(0.0);
   for (int j = 0; j < grid; ++j) {
     for (int i = 0; i < grid; ++i) {
-      vec2 sl = (vec2(float(i), float(j)) - mid) * step;
+      vec2 sl = (vec2(float(i), float(j)) - mid + offset) * step;
       vec3 l = reflect(-v, normalize(n + sl.x * t + sl.y * b));
       if (dot(n, l) <= 0.0 && grid > 1) continue;
       float q = grid > 1 ? 1.0 + dot(sl, sl) / (alpha * alpha) : 1.0;

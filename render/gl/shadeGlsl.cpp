@@ -80,7 +80,9 @@ vec3 hdShade(SurfaceInputs s, vec3 p) {
     specularWeight = 1.0;
   }
 #endif
-  float sampledWeight = sampled ? hdEnvSampledWeight(lobeRoughness) : hdEnvPrefilteredWeight(f.roughness);
+  // A narrow lobe (hdEnvNarrowLobe) is the image's whole: no samples of the source cube.
+  bool narrow = sampled && hdEnvNarrowLobe(lobeRoughness * lobeRoughness);
+  float sampledWeight = narrow ? 0.0 : sampled ? hdEnvSampledWeight(lobeRoughness) : hdEnvPrefilteredWeight(f.roughness);
   // KHR_materials_sheen scales the base by 1 - m max(E(N.V), E(N.L)) per direction: the
   // sampled lobe per sample, a mirror at N.L = N.V, the prefiltered lobe by its mean, which
   // moves from E(N.V) (smooth) toward the cosine-weighted mean (the table's G) as alpha grows.
@@ -89,7 +91,7 @@ vec3 hdShade(SurfaceInputs s, vec3 p) {
     sheenMirror = max(0.0, 1.0 - f.sheenMax * f.sheenE.r);
     sheenLobe = max(0.0, 1.0 - f.sheenMax * mix(f.sheenE.r, f.sheenE.g, f.roughness * f.roughness));
   }
-  if (sampled && sampledWeight > 0.0) {
+  if (sampled && (sampledWeight > 0.0 || narrow)) {
     // The lobe for the true view, sampled per pixel; below the source cube's texel it blends
     // with the mirror image (hdEnvSampledWeight), as hdEnvironment does below the chain.
     vec3 sx, sy, id, im;
@@ -202,9 +204,10 @@ vec3 hdShade(SurfaceInputs s, vec3 p) {
       float alphaC = f.coatRough * f.coatRough;
       float coatScale = 0.04 * abtc.x + abtc.y;
       coatSampled = u_envSpecularSamples > 0;
-      coatSampledWeight = coatSampled ? hdEnvSampledWeight(f.coatRough) : hdEnvPrefilteredWeight(f.coatRough);
+      bool coatNarrow = coatSampled && hdEnvNarrowLobe(alphaC);
+      coatSampledWeight = coatNarrow ? 0.0 : coatSampled ? hdEnvSampledWeight(f.coatRough) : hdEnvPrefilteredWeight(f.coatRough);
       vec3 coatEnv;
-      if (coatSampled && coatSampledWeight > 0.0) {
+      if (coatSampled && (coatSampledWeight > 0.0 || coatNarrow)) {
         vec3 cx, cy, cid, cim;
         hdEnvSpecularSampled(f.nc, f.v, f.NcdotV, alphaC, abtc.xy, vec3(0.0), vec4(f.ta, 0.0), cx, cy
                              HD_IRID_ARGS(vec3(0.0), vec3(0.04), 1.0, vec3(0.0), cid, cim));

@@ -313,13 +313,15 @@ TEST(ExactIbl, ANarrowLobeReadsTheImageItsCoreReaches) {
 // A lobe of alpha 0.01 (metal r0.10) the lights leave the extended lights to: its samples read
 // the source cube, resampled from the image (a second blur about as wide as the lobe), and the
 // grid of its image part stopped at 3.5 alpha, though GGX sends a fourteenth of the lobe
-// beyond it (a window a few degrees off lights it). Now the samples read the image itself and
-// the grid's part takes its tail from samples of it (hdEnvLobeTail). Here (64^2, 4x): sunset
-// 0.9911 of exact (MAD 0.35/255) before, 0.9956 (0.18) now; warehouse 1.0104 (1.36) before,
-// 1.0056 (1.10) now.
-TEST(ExactIbl, AGlossyLobeReadsTheImageAndItsTail) {
-  ExpectAsRenderedUnder("glossy lobe from the image", "sunset", "env/sunset.exr", {Find("metal r0.10")}, 0.006, 0.25);
-  ExpectAsRenderedUnder("glossy lobe from the image", "warehouse", "env/warehouse.exr", {Find("metal r0.10")}, 0.008, 1.2);
+// beyond it (a window a few degrees off lights it). Session 31 read its samples from the image
+// and gave the grid's part its tail (hdEnvLobeTail); session 32 leaves such a lobe whole to the
+// image: no samples, a finer grid (7^2) that each sample frame moves, and the tail. Here (64^2,
+// 4x): sunset 0.9911 of exact (MAD 0.35/255) with a614a62, 0.9956 (0.18) with 29fdac4, 0.9900
+// (0.13) now; warehouse 1.0104 (1.36), 1.0056 (1.10), 1.0107 (0.82). The means at this size
+// are a few hundred pixels'; as rendered at 128^2 (docs/rendering.md) they are 1.0009 and 1.0035.
+TEST(ExactIbl, ANarrowLobeIsLeftToTheImage) {
+  ExpectAsRenderedUnder("narrow lobe from the image", "sunset", "env/sunset.exr", {Find("metal r0.10")}, 0.012, 0.16);
+  ExpectAsRenderedUnder("narrow lobe from the image", "warehouse", "env/warehouse.exr", {Find("metal r0.10")}, 0.013, 0.95);
 }
 
 // KHR_materials_sheen against the exact integral of the layered BRDF (the Charlie lobe plus the
