@@ -93,7 +93,7 @@ void SetMaterialInputs(const Material& m, reference::BrdfInputs& in) {
 // below the surface, added to sum[k] times `energy` (no sheen scaling: 1 - m E(N.V) would
 // apply; HarnessMaterials has no transmissive sheen).
 void AccumulateTransmitted(const std::vector<Material>& materials, const glm::dvec3& n, const glm::dvec3& v, const glm::dvec3& l,
-                           const glm::dvec3& energy, glm::dvec3* sum) {
+                           const glm::dvec3& energy, glm::dvec3* sum, std::size_t begin, std::size_t end) {
   const double NdotL = glm::dot(n, l);
   const glm::dvec3 lm = l - 2.0 * NdotL * n;
   const glm::dvec3 h = glm::normalize(lm + v);
@@ -103,7 +103,7 @@ void AccumulateTransmitted(const std::vector<Material>& materials, const glm::dv
   in.NdotH = std::clamp(glm::dot(n, h), 0.0, 1.0);
   in.VdotH = glm::dot(v, h);
   if (in.VdotH <= 0.0) return;
-  for (std::size_t k = 0; k < materials.size(); ++k) {
+  for (std::size_t k = begin; k < end; ++k) {
     const Material& m = materials[k];
     if (m.transmission <= 0.0 || m.roughness <= 0.0) continue;  // a mirror's delta lobe: the caller's
     SetMaterialInputs(m, in);
@@ -114,12 +114,13 @@ void AccumulateTransmitted(const std::vector<Material>& materials, const glm::dv
 
 // `curves[k]`: material k's sheen albedo curve (null without sheen).
 // `tangent`: the surface's tangent (KHR_materials_anisotropy's frame; unit, orthogonal to n).
+// Materials [begin, end) only.
 void Accumulate(const std::vector<Material>& materials, const std::vector<std::shared_ptr<const SheenCurve>>& curves,
                 const glm::dvec3& n, const glm::dvec3& v, const glm::dvec3& tangent, const glm::dvec3& l, const glm::dvec3& energy,
-                glm::dvec3* sum) {
+                glm::dvec3* sum, std::size_t begin, std::size_t end) {
   const double NdotL = glm::dot(n, l);
   if (NdotL <= 0.0) {
-    AccumulateTransmitted(materials, n, v, l, energy, sum);
+    AccumulateTransmitted(materials, n, v, l, energy, sum, begin, end);
     return;
   }
   const glm::dvec3 h = glm::normalize(l + v);
@@ -128,7 +129,7 @@ void Accumulate(const std::vector<Material>& materials, const std::vector<std::s
   in.NdotV = glm::dot(n, v);
   in.NdotH = std::clamp(glm::dot(n, h), 0.0, 1.0);
   in.VdotH = std::clamp(glm::dot(v, h), 0.0, 1.0);
-  for (std::size_t k = 0; k < materials.size(); ++k) {
+  for (std::size_t k = begin; k < end; ++k) {
     const Material& m = materials[k];
     // KHR_materials_sheen: the base scaled by min(1 - m E(N.V), 1 - m E(N.L)), plus the lobe.
     double scaling = 1.0;
@@ -261,40 +262,68 @@ std::vector<glm::dvec3> ExactIntegrator::Radiance(const std::vector<Material>& m
     if (materials[k].HasSheen()) curves[k] = SheenCurveFor(materials[k].sheenRoughness);
   }
   const glm::dvec3 r = 2.0 * NdotV * n - v;
-  // The narrowest lobe among the materials (GGX, in l-space about 2 alpha wide; stretched by
-  // about 1 / N.V at grazing angles), a clear coat's among them: texels near r that are wide
-  // against it are subdivided.
-  double alphaMin = 1e30;
+  // Each material's lobe (GGX, in l-space about 2 alpha wide, a clear coat's the narrower of
+  // its two; stretched by about 1 / N.V at grazing angles): the texels near r that are wide
+  // against it are subdivided for that material, so that its answer does not depend on the
+  // materials integrated beside it. Until session 32 the narrowest lobe of the set decided for
+  // all: metal r0.10's exact mean under royal_esplanade read 0.37 % lower alone than beside
+  // r0.05 (its texels, 0.3 of its lobe wide, were not subdivided alone). Now a texel wider
+  // than a sixth of the lobe (kT) within 16 lobes of r (kW) is cut into cells at most an eighth
+  // of it (kD): there metal r0.10 and r0.30 read 0.03 % and 0.002 % below their answers with
+  // limits seven and four times finer (a fortieth, cells of a 32nd, a window of 32 lobes).
+  constexpr double kT = 6.0, kD = 16.0, kW = 16.0;
+  const std::size_t count = materials.size();
+  std::vector<double> lobes(count, 0.0);  // 0: not subdivided (a mirror's delta lobe is the caller's)
+  double lobeMin = 1e30;
   bool anyMirror = false, anyTransmission = false;
-  for (const Material& m : materials) {
+  for (std::size_t k = 0; k < count; ++k) {
+    const Material& m = materials[k];
+    double alpha = 1e30;
     if (m.roughness <= 0.0) anyMirror = true;
-    else alphaMin = std::min(alphaMin, m.roughness * m.roughness);
-    if (m.clearcoat > 0.0 && m.clearcoatRoughness > 0.0) alphaMin = std::min(alphaMin, m.clearcoatRoughness * m.clearcoatRoughness);
+    else alpha = m.roughness * m.roughness;
+    if (m.clearcoat > 0.0 && m.clearcoatRoughness > 0.0) alpha = std::min(alpha, m.clearcoatRoughness * m.clearcoatRoughness);
+    if (alpha < 1e29) lobes[k] = 2.0 * alpha;
+    if (alpha < 1e29) lobeMin = std::min(lobeMin, 2.0 * alpha);
     anyTransmission = anyTransmission || m.transmission > 0.0;
   }
-  const double lobe = 2.0 * alphaMin;
-  const double window = 16.0 * lobe / std::max(NdotV, 0.2);
+  std::vector<int> cells(count, 1);
   for (const Texel& t : _texels) {
-    int s = 1;
-    if (alphaMin < 1e29 && 2.0 * t.halfSize * 3.0 > lobe) {
+    int most = 1;
+    if (lobeMin < 1e29 && 2.0 * t.halfSize * kT > lobeMin) {
       double angle = std::acos(std::clamp(glm::dot(t.dir, r), -1.0, 1.0));
       // A transmitted lobe lies about -v (the reflection lobe mirrored through the surface).
       if (anyTransmission) angle = std::min(angle, std::acos(std::clamp(glm::dot(t.dir, -v), -1.0, 1.0)));
-      if (angle < window + 2.0 * t.halfSize) s = std::clamp(int(std::ceil(16.0 * t.halfSize / lobe)), 2, 32);
+      for (std::size_t k = 0; k < count; ++k) {
+        const double lobe = lobes[k];
+        cells[k] = 1;
+        if (lobe <= 0.0 || 2.0 * t.halfSize * kT <= lobe) continue;
+        if (angle < kW * lobe / std::max(NdotV, 0.2) + 2.0 * t.halfSize) {
+          cells[k] = std::clamp(int(std::ceil(kD * t.halfSize / lobe)), 2, 32);
+          most = std::max(most, cells[k]);
+        }
+      }
     }
-    if (s == 1) {
-      Accumulate(materials, curves, n, v, tangent, t.dir, t.energy, sum.data());
+    if (most == 1) {
+      Accumulate(materials, curves, n, v, tangent, t.dir, t.energy, sum.data(), 0, count);
       continue;
     }
-    // Sub-grid: s x s cells in (u, theta), each with its own solid angle and centre.
-    const double theta0 = kPi * t.y / _height, dTheta = kPi / _height / s;
+    const double theta0 = kPi * t.y / _height;
     const glm::dvec3 L = _radiance[std::size_t(t.y) * _width + t.x];
-    for (int j = 0; j < s; ++j) {
-      const double ta = theta0 + j * dTheta, tb = ta + dTheta;
-      const double omega = 2.0 * kPi / _width / s * (std::cos(ta) - std::cos(tb));
-      for (int i = 0; i < s; ++i) {
-        const double u = (t.x + (i + 0.5) / s) / _width;
-        Accumulate(materials, curves, n, v, tangent, _imageToWorld * ImageDir(u, ta + 0.5 * dTheta), L * omega, sum.data());
+    for (std::size_t k = 0; k < count; ++k) {
+      const int s = cells[k];
+      if (s == 1) {
+        Accumulate(materials, curves, n, v, tangent, t.dir, t.energy, sum.data(), k, k + 1);
+        continue;
+      }
+      // Sub-grid: s x s cells in (u, theta), each with its own solid angle and centre.
+      const double dTheta = kPi / _height / s;
+      for (int j = 0; j < s; ++j) {
+        const double ta = theta0 + j * dTheta, tb = ta + dTheta;
+        const double omega = 2.0 * kPi / _width / s * (std::cos(ta) - std::cos(tb));
+        for (int i = 0; i < s; ++i) {
+          const double u = (t.x + (i + 0.5) / s) / _width;
+          Accumulate(materials, curves, n, v, tangent, _imageToWorld * ImageDir(u, ta + 0.5 * dTheta), L * omega, sum.data(), k, k + 1);
+        }
       }
     }
   }

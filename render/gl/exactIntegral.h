@@ -8,8 +8,9 @@
 //   Lo = sum over texels i of  L_i * integral over texel i of f(l, v) (n.l) dl,
 // which this evaluates texel by texel with each texel's own solid angle. Where the lobe is
 // narrow against a texel (small roughness) a texel's integral is taken over a sub-grid of it,
-// finer the closer the texel lies to the reflection direction, so roughness 0.05 stays a
-// converged integral rather than a point sample of a peak. Roughness 0 (a mirror) is the
+// near the reflection direction and for that material alone (its answer does not depend on
+// the others integrated in the same pass), so roughness 0.05 stays a converged integral
+// rather than a point sample of a peak. Roughness 0 (a mirror) is the
 // delta lobe: F(n.v) times the radiance in the reflection direction, read bilinearly as the
 // renderer reads the image for its background and mirrors (a point sample of the
 // piecewise-constant image would make every mirror pixel a coin toss at a sun's edge).

@@ -113,6 +113,29 @@ TEST(ExactIntegral, AGlossyCoatsLobeIsIntegratedAsFinelyAsAnyOther) {
   EXPECT_GE(compared, 3);  // the views do see the glint
 }
 
+// Each material's texels are subdivided for its own lobe: its answer does not depend on the
+// materials integrated beside it. Until session 32 the narrowest lobe of the call decided for
+// all; a 1024 x 512 image's texels are 0.3 of metal r0.10's lobe wide, too few to subdivide
+// alone, so its exact answer under royal_esplanade read 0.37 % lower alone than beside r0.05.
+TEST(ExactIntegral, AMaterialsAnswerDoesNotDependOnTheOthersBesideIt) {
+  const exact::ExactIntegrator sun(exact::MakeSunEnvironment(1024, 512, glm::vec3(0.2f), 45.0, 0.75, 3, glm::vec3(200.0f)),
+                                   exact::WorldToImage(-90.0));
+  exact::Material glossy, narrow;
+  glossy.metallic = narrow.metallic = 1.0;
+  glossy.roughness = 0.1;
+  narrow.roughness = 0.05;
+  const glm::dvec3 d(0.0, std::sqrt(0.5), std::sqrt(0.5)), v(0.0, 0.0, 1.0);
+  int compared = 0;
+  for (double off : {0.0, 0.006, 0.012, 0.02, 0.04}) {
+    const glm::dvec3 n = glm::normalize(d + v + glm::dvec3(off, 0.5 * off, 0.0));
+    const double alone = sun.Radiance(std::vector<exact::Material>{glossy}, n, v, glm::dvec3(1.0, 0.0, 0.0))[0].x;
+    const double beside = sun.Radiance(std::vector<exact::Material>{narrow, glossy}, n, v, glm::dvec3(1.0, 0.0, 0.0))[1].x;
+    EXPECT_NEAR(alone, beside, 1e-9 * std::max(alone, beside)) << "offset " << off;
+    compared += alone > 0.5;
+  }
+  EXPECT_GE(compared, 3);  // the views do see the glint
+}
+
 TEST(ExactIntegral, WorldToImageMatchesTheRendererOrientation) {
   // The renderer's EnvironmentRotation turns world directions about +Y by (degrees + 90):
   // -90 reads the image unrotated, 0 takes world +X to the image's -Z.
