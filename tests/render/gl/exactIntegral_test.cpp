@@ -84,6 +84,26 @@ TEST(ExactIntegral, MirrorReflectsTheRadianceInTheReflectionDirection) {
   EXPECT_NEAR(exact.Lookup(r).x, 2.0, 0.02);
 }
 
+namespace {
+// Material `m` integrated alone against the same material as element `at` of `beside`, for
+// views of the glint of a sun at u 0.75, 45 degrees from the zenith (normals offset from its
+// half vector by `offsets`): each pair within `relative` of the larger plus `absolute`, and at
+// least three of the views brighter than `seen` alone.
+void ExpectAloneAsBeside(const exact::ExactIntegrator& sun, const exact::Material& m, const std::vector<exact::Material>& beside,
+                         std::size_t at, std::initializer_list<double> offsets, double relative, double absolute, double seen) {
+  const glm::dvec3 d(0.0, std::sqrt(0.5), std::sqrt(0.5)), v(0.0, 0.0, 1.0);
+  int compared = 0;
+  for (double off : offsets) {
+    const glm::dvec3 n = glm::normalize(d + v + glm::dvec3(off, 0.5 * off, 0.0));
+    const double alone = sun.Radiance(std::vector<exact::Material>{m}, n, v, glm::dvec3(1.0, 0.0, 0.0))[0].x;
+    const double next = sun.Radiance(beside, n, v, glm::dvec3(1.0, 0.0, 0.0))[at].x;
+    EXPECT_NEAR(alone, next, relative * std::max(alone, next) + absolute) << "offset " << off;
+    compared += alone > seen;
+  }
+  EXPECT_GE(compared, 3);  // the views do see the glint
+}
+}  // namespace
+
 // Texels wide against the narrowest lobe are integrated over sub-grids; a clear coat's lobe
 // counts among them. Until session 30 only the base's roughness did, so a glossy coat over a
 // rough base was integrated at the texels' centres unless another, narrower material shared
@@ -100,17 +120,7 @@ TEST(ExactIntegral, AGlossyCoatsLobeIsIntegratedAsFinelyAsAnyOther) {
   exact::Material narrow;
   narrow.metallic = 1.0;
   narrow.roughness = 0.1;
-  // The sun's direction (u 0.75, 45 degrees from the zenith) and views of its glint's core and edge.
-  const glm::dvec3 d(0.0, std::sqrt(0.5), std::sqrt(0.5)), v(0.0, 0.0, 1.0);
-  int compared = 0;
-  for (double off : {0.0, 0.004, 0.008, 0.012, 0.02}) {
-    const glm::dvec3 n = glm::normalize(d + v + glm::dvec3(off, 0.5 * off, 0.0));
-    const double alone = sun.Radiance(std::vector<exact::Material>{coat}, n, v, glm::dvec3(1.0, 0.0, 0.0))[0].x;
-    const double beside = sun.Radiance(std::vector<exact::Material>{coat, narrow}, n, v, glm::dvec3(1.0, 0.0, 0.0))[0].x;
-    EXPECT_NEAR(alone, beside, 1e-3 * std::max(alone, beside) + 1e-9) << "offset " << off;
-    compared += alone > 1e-3;
-  }
-  EXPECT_GE(compared, 3);  // the views do see the glint
+  ExpectAloneAsBeside(sun, coat, {coat, narrow}, 0, {0.0, 0.004, 0.008, 0.012, 0.02}, 1e-3, 1e-9, 1e-3);
 }
 
 // Each material's texels are subdivided for its own lobe: its answer does not depend on the
@@ -124,16 +134,7 @@ TEST(ExactIntegral, AMaterialsAnswerDoesNotDependOnTheOthersBesideIt) {
   glossy.metallic = narrow.metallic = 1.0;
   glossy.roughness = 0.1;
   narrow.roughness = 0.05;
-  const glm::dvec3 d(0.0, std::sqrt(0.5), std::sqrt(0.5)), v(0.0, 0.0, 1.0);
-  int compared = 0;
-  for (double off : {0.0, 0.006, 0.012, 0.02, 0.04}) {
-    const glm::dvec3 n = glm::normalize(d + v + glm::dvec3(off, 0.5 * off, 0.0));
-    const double alone = sun.Radiance(std::vector<exact::Material>{glossy}, n, v, glm::dvec3(1.0, 0.0, 0.0))[0].x;
-    const double beside = sun.Radiance(std::vector<exact::Material>{narrow, glossy}, n, v, glm::dvec3(1.0, 0.0, 0.0))[1].x;
-    EXPECT_NEAR(alone, beside, 1e-9 * std::max(alone, beside)) << "offset " << off;
-    compared += alone > 0.5;
-  }
-  EXPECT_GE(compared, 3);  // the views do see the glint
+  ExpectAloneAsBeside(sun, glossy, {narrow, glossy}, 1, {0.0, 0.006, 0.012, 0.02, 0.04}, 1e-9, 0.0, 0.5);
 }
 
 TEST(ExactIntegral, WorldToImageMatchesTheRendererOrientation) {
