@@ -317,7 +317,7 @@ vec3 hdEnvLobeTail(vec3 n, vec3 v, vec3 t, vec3 b, float alpha, float rc, out fl
 // narrower than a tenth of a texel reads the mirror direction only for its core.
 // Measured as rendered (4x) for the lobes hdEnvNarrowLobe gives it whole (session 32): 5^2 ->
 // 7^2 points royal_esplanade's metal r0.10 1.29 -> 0.85/255, the moving grid its mean 0.9867
-// -> 0.9915 (the sun's glint, 40 % of the light at 12 of 380 pixels, read short by the grid).
+// -> 0.9877 (the sun's glint, 40 % of the light at 12 of 380 pixels, still read short).
 const int HD_GLINT_GRID = 7;
 const float HD_GLINT_CORE = 3.5355;  // the grid's corners, 2.5 sqrt(2): its cells reach 2.5 alpha along each axis
 vec3 hdEnvLobeImage(vec3 n, vec3 v, float alpha, float skyWeight) {
@@ -342,7 +342,7 @@ vec3 hdEnvLobeImage(vec3 n, vec3 v, float alpha, float skyWeight) {
   float weight = 0.0;
   float core = HD_GLINT_CORE * alpha;
   int share;
-  int shares = hdSampleShares(share);
+  hdSampleShares(share);
   vec2 offset = grid > 1 ? fract(float(share) * vec2(0.7548776662, 0.5698402910) + 0.5) - 0.5 : vec2(0.0);
   for (int j = 0; j < grid; ++j) {
     for (int i = 0; i < grid; ++i) {

@@ -282,8 +282,10 @@ std::vector<glm::dvec3> ExactIntegrator::Radiance(const std::vector<Material>& m
     if (m.roughness <= 0.0) anyMirror = true;
     else alpha = m.roughness * m.roughness;
     if (m.clearcoat > 0.0 && m.clearcoatRoughness > 0.0) alpha = std::min(alpha, m.clearcoatRoughness * m.clearcoatRoughness);
-    if (alpha < 1e29) lobes[k] = 2.0 * alpha;
-    if (alpha < 1e29) lobeMin = std::min(lobeMin, 2.0 * alpha);
+    if (alpha < 1e29) {
+      lobes[k] = 2.0 * alpha;
+      lobeMin = std::min(lobeMin, lobes[k]);
+    }
     anyTransmission = anyTransmission || m.transmission > 0.0;
   }
   std::vector<int> cells(count, 1);
