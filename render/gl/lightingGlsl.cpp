@@ -105,12 +105,15 @@ vec3 hdEnvMirror(vec3 e, float alpha) {
 }
 // The part of the compact lights' light a sampled lobe of alpha `alpha` takes from their image
 // (hdEnvLobeImage) rather than from the lights: what hdSpreadD's core and tail leave,
-// (1 - take)(1 - tail), down to nothing as that falls from 0.1 to 0.05 (a lobe over about four
-// times the lights' spread, whose glint the light's own lobe shapes well: the image's grid
-// would cost its reads for little there).
+// (1 - take)(1 - tail), down to nothing as that falls from 0.25 to 0.15 (a lobe over about
+// twice the lights' spread, alpha 0.006 for royal_esplanade's, whose glint the light as a disc
+// seen from the view shapes well, hdSpreadDDisc; the grid reads the light through a mip as wide
+// as its cells, a blur that made up part of hdSpreadD's shortfall at grazing until session 33,
+// and left royal_esplanade's metal r0.10 and glossy coat 0.9 % and 2.2 % long once the disc
+// took the light: from 0.1 to 0.05 until then).
 float hdEnvCompactImageShare(float alpha) {
   float keep = (1.0 - hdEnvLightTake(alpha)) * (1.0 - hdSpreadTail(alpha, u_envCompactSpread));
-  return keep * clamp((keep - 0.05) / 0.05, 0.0, 1.0);
+  return keep * clamp((keep - 0.15) / 0.1, 0.0, 1.0);
 }
 // Where a lobe of this roughness reads the maps: the rough layers (linear in roughness), at
 // layer coordinate `at`, when it returns true; else the glossy chain (linear in alpha between
@@ -532,6 +535,40 @@ float hdSpreadD(float NdotH, float alpha, float spread, float core) {
   float f = u1 + A * x2;
   return f > 0.0 ? (a2 * u1 + core * A * C * x2) / (HD_PI * f * f * f) : 0.0;
 }
+// hdSpreadD for a compact light seen from v (world) about n, the light a uniform disc of its
+// RMS radius (2 spread, in the light's own directions) about its centroid l: the lobe's D is
+// averaged over seven points of the disc (its centre and a hexagon at sqrt(7/12) of its radius,
+// which keeps the disc's second moment), each at its own half vector. A disc's image in the
+// half-vector domain is halved along the plane of incidence and, across it, halved and divided
+// by V.H, so near grazing it is an ellipse that hdSpreadD's radially even form cannot be: a disc of
+// royal_esplanade's lights (spread 0.003-0.004) seen by a lobe of alpha 0.01 at N.V 0.37 read
+// 1.6 times its exact value at its centre and half of it 0.01 rad across (docs/rendering.md#exact-integral).
+// `core` weights what the points add to hdSpreadD's tail, as it weights hdSpreadD's core.
+float hdSpreadDDisc(vec3 n, vec3 v, vec3 l, float alpha, float spread, float core) {
+  float a2 = alpha * alpha, s2 = spread * spread;
+  // Seven points resolve a disc up to about as wide as the lobe: a wider one (warehouse's
+  // lamps, spread up to 0.012) would be seven glints; hdSpreadD from spread alpha on, the
+  // points up to 0.7 alpha, linear between.
+  float points = alpha > 0.0 ? clamp((alpha - spread) / (0.3 * alpha), 0.0, 1.0) : 0.0;
+  float plain = hdSpreadD(dot(n, hdSafeNormalize(l + v, n)), alpha, spread, core);
+  if (a2 > 50.0 * s2 || spread <= 0.0 || points <= 0.0) return plain;
+  // Far from the glint (the light over three times its radius and the lobe's reach from the
+  // mirror direction) the disc is seen through the lobe's tail, which hdSpreadD's form keeps.
+  float radius = 2.0 * sqrt(2.0) * spread, reach = 3.0 * (radius + 2.0 * alpha);
+  if (1.0 - dot(l, reflect(-v, n)) > 0.5 * reach * reach) return plain;
+  vec3 e1 = normalize(cross(l, abs(l.y) < 0.9 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0)));
+  vec3 e2 = cross(l, e1);
+  float r = radius * sqrt(7.0 / 12.0);
+  float d = hdBrdfD(dot(n, hdSafeNormalize(l + v, n)), alpha);
+  for (int k = 0; k < 6; ++k) {
+    float phi = float(k) * (HD_PI / 3.0);
+    vec3 lk = normalize(l + r * (cos(phi) * e1 + sin(phi) * e2));
+    d += hdBrdfD(dot(n, hdSafeNormalize(lk + v, n)), alpha);
+  }
+  d /= 7.0;
+  float tail = hdSpreadD(dot(n, hdSafeNormalize(l + v, n)), alpha, spread, 0.0);
+  return mix(plain, tail + core * max(d - tail, 0.0), points);
+}
 // KHR_materials_sheen over the base, for unit radiance from l: the base layer's albedo
 // scaling min(1 - m E(N.V), 1 - m E(N.L)) (m = max sheen color) and the sheen lobe D V N.L.
 float hdSheenBaseScaling(ShadeFrame f, float NdotL) {
@@ -587,7 +624,7 @@ float hdCoatLayer(ShadeFrame f, vec3 l, vec3 h, float minRoughness, float spread
   if (NcdotL <= 0.0) return 0.0;
   float a = max(f.coatRough * f.coatRough, minRoughness * minRoughness);
   if (spread <= 0.0) return min(hdBrdfD(dot(f.nc, h), a) * hdBrdfV(NcdotL, f.NcdotV, a), HD_BIG) * NcdotL;
-  return min(hdSpreadD(dot(f.nc, h), a, spread, f.coatLightCore) * hdBrdfV(NcdotL, f.NcdotV, sqrt(a * a + spread * spread)), HD_BIG) * NcdotL;
+  return min((f.coatLightCore >= 0.0 ? hdSpreadDDisc(f.nc, f.v, l, a, spread, f.coatLightCore) : hdSpreadD(dot(f.nc, h), a, spread, f.coatLightCore)) * hdBrdfV(NcdotL, f.NcdotV, sqrt(a * a + spread * spread)), HD_BIG) * NcdotL;
 }
 // The clear coat's mix weight for the light from l of half vector h: clearcoat Fc(V.H), the
 // extension's layering (the coated material is mix(material, coat, clearcoat Fc(V.H)) per
@@ -617,7 +654,7 @@ vec3 hdBaseResponse(SurfaceInputs s, ShadeFrame f, vec3 l, vec3 h, float minRoug
     if (f.specDelta) c = hdBrdfLobes(0.0, VdotH, s.baseColor, f.metallic, s.ior, s.specular, s.specularColor, hdIridescence(s)) * NdotL;
     else if (spread > 0.0) {
       float a = max(f.roughness * f.roughness, minRoughness * minRoughness);
-      float spec = VdotH > 0.0 ? min(hdSpreadD(dot(f.n, h), a, spread, f.lightCore) * hdBrdfV(NdotL, f.NdotV, sqrt(a * a + spread * spread)), HD_BIG)
+      float spec = VdotH > 0.0 ? min((f.lightCore >= 0.0 ? hdSpreadDDisc(f.n, f.v, l, a, spread, f.lightCore) : hdSpreadD(dot(f.n, h), a, spread, f.lightCore)) * hdBrdfV(NdotL, f.NdotV, sqrt(a * a + spread * spread)), HD_BIG)
                                : 0.0;
       c = hdBrdfLobes(spec, VdotH, s.baseColor, f.metallic, s.ior, s.specular, s.specularColor, hdIridescence(s)) * NdotL;
     } else

@@ -300,6 +300,37 @@ TEST(ExactIbl, ACompactLightsGlintKeepsTheLobesTail) {
   }
 }
 
+// A compact light about as wide as a glossy lobe, seen near grazing. Its footprint in the
+// half-vector domain is its own along the plane of incidence and 1 / V.H wider across it, an
+// ellipse at N.V 0.37, which the radially even hdSpreadD of its centroid is not (1.6 times the
+// exact value at a disc's centre there, half of it 0.01 rad across). Royal_esplanade as the
+// report renders it (128^2, every fifth pixel, 4 samples a pixel): one rim pixel, (77, 12),
+// whose lobe meets a light of 24 texels 1.2 degrees off its mirror direction, held the whole
+// of metal r0.10's and the glossy coat's missing light. hdSpreadD: 0.9881 and 0.9745 of exact
+// (the image's share of the light read a level too blurred made up part of it); the light as
+// a disc of seven points, each at its own half vector, and left to the image only where the
+// lobe is narrow against it: 1.0009 and 1.0067.
+TEST(ExactIbl, ACompactLightIsADiscSeenFromTheView) {
+  const auto envs = CorpusEnvironments({{"royal_esplanade", "gltf-transform/royal_esplanade_1k.hdr"}});
+  if (envs.empty()) GTEST_SKIP() << "corpus not found at " << HDGLTF_CORPUS_DIR;
+  harness::ExactHarness h;
+  harness::HarnessOptions o;
+  o.size = 128;
+  o.stride = 5;
+  o.msaa = 4;
+  o.specularSamples = 64;
+  o.registry = &test::BuildRegistry();
+  auto ok = h.Init(o);
+  ASSERT_TRUE(ok) << ok.error().ToString();
+  auto rows = h.Run(envs[0], {Find("metal r0.10"), Find("clear coat r0.10 over black")});
+  ASSERT_TRUE(rows) << rows.error().ToString();
+  for (const auto& r : *rows) {
+    std::printf("compact disc: %s / %s: mean %.4f, MAD %.2f/255 (Standard %.2f)\n", r.environment.c_str(), r.material.c_str(), r.fast.meanRatio,
+                r.fast.madCompat, r.fast.madStandard);
+    ExpectWithin(r, 0.01, 1.0);
+  }
+}
+
 // A glossy metal's lobe under royal_esplanade as rendered (4 samples a pixel, each shaded):
 // below the source cube's texel it read the image at the mirror direction alone, and the
 // compact lights' part of it came from their radially even lobe; the texels a lobe of alpha
