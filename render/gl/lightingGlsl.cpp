@@ -537,20 +537,21 @@ float hdSpreadD(float NdotH, float alpha, float spread, float core) {
 }
 // hdSpreadD for a compact light seen from v (world) about n, the light a uniform disc of its
 // RMS radius (2 spread, in the light's own directions) about its centroid l: the lobe's D is
-// averaged over seven points of the disc (its centre and a hexagon at sqrt(7/12) of its radius,
+// averaged over seven points of the disc (h its centre's half vector; its centre and a hexagon at sqrt(7/12) of its radius,
 // which keeps the disc's second moment), each at its own half vector. A disc's image in the
 // half-vector domain is halved along the plane of incidence and, across it, halved and divided
 // by V.H, so near grazing it is an ellipse that hdSpreadD's radially even form cannot be: a disc of
 // royal_esplanade's lights (spread 0.003-0.004) seen by a lobe of alpha 0.01 at N.V 0.37 read
 // 1.6 times its exact value at its centre and half of it 0.01 rad across (docs/rendering.md#exact-integral).
 // `core` weights what the points add to hdSpreadD's tail, as it weights hdSpreadD's core.
-float hdSpreadDDisc(vec3 n, vec3 v, vec3 l, float alpha, float spread, float core) {
+float hdSpreadDDisc(vec3 n, vec3 v, vec3 l, vec3 h, float alpha, float spread, float core) {
   float a2 = alpha * alpha, s2 = spread * spread;
   // Seven points resolve a disc up to about as wide as the lobe: a wider one (warehouse's
   // lamps, spread up to 0.012) would be seven glints; hdSpreadD from spread alpha on, the
   // points up to 0.7 alpha, linear between.
   float points = alpha > 0.0 ? clamp((alpha - spread) / (0.3 * alpha), 0.0, 1.0) : 0.0;
-  float plain = hdSpreadD(dot(n, hdSafeNormalize(l + v, n)), alpha, spread, core);
+  float x = dot(n, h);
+  float plain = hdSpreadD(x, alpha, spread, core);
   if (a2 > 50.0 * s2 || spread <= 0.0 || points <= 0.0) return plain;
   // Far from the glint (the light over three times its radius and the lobe's reach from the
   // mirror direction) the disc is seen through the lobe's tail, which hdSpreadD's form keeps.
@@ -559,14 +560,14 @@ float hdSpreadDDisc(vec3 n, vec3 v, vec3 l, float alpha, float spread, float cor
   vec3 e1 = normalize(cross(l, abs(l.y) < 0.9 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0)));
   vec3 e2 = cross(l, e1);
   float r = radius * sqrt(7.0 / 12.0);
-  float d = hdBrdfD(dot(n, hdSafeNormalize(l + v, n)), alpha);
+  float d = hdBrdfD(x, alpha);
   for (int k = 0; k < 6; ++k) {
     float phi = float(k) * (HD_PI / 3.0);
     vec3 lk = normalize(l + r * (cos(phi) * e1 + sin(phi) * e2));
     d += hdBrdfD(dot(n, hdSafeNormalize(lk + v, n)), alpha);
   }
   d /= 7.0;
-  float tail = hdSpreadD(dot(n, hdSafeNormalize(l + v, n)), alpha, spread, 0.0);
+  float tail = hdSpreadD(x, alpha, spread, 0.0);
   return mix(plain, tail + core * max(d - tail, 0.0), points);
 }
 // KHR_materials_sheen over the base, for unit radiance from l: the base layer's albedo
@@ -624,7 +625,7 @@ float hdCoatLayer(ShadeFrame f, vec3 l, vec3 h, float minRoughness, float spread
   if (NcdotL <= 0.0) return 0.0;
   float a = max(f.coatRough * f.coatRough, minRoughness * minRoughness);
   if (spread <= 0.0) return min(hdBrdfD(dot(f.nc, h), a) * hdBrdfV(NcdotL, f.NcdotV, a), HD_BIG) * NcdotL;
-  return min((f.coatLightCore >= 0.0 ? hdSpreadDDisc(f.nc, f.v, l, a, spread, f.coatLightCore) : hdSpreadD(dot(f.nc, h), a, spread, f.coatLightCore)) * hdBrdfV(NcdotL, f.NcdotV, sqrt(a * a + spread * spread)), HD_BIG) * NcdotL;
+  return min((f.coatLightCore >= 0.0 ? hdSpreadDDisc(f.nc, f.v, l, h, a, spread, f.coatLightCore) : hdSpreadD(dot(f.nc, h), a, spread, f.coatLightCore)) * hdBrdfV(NcdotL, f.NcdotV, sqrt(a * a + spread * spread)), HD_BIG) * NcdotL;
 }
 // The clear coat's mix weight for the light from l of half vector h: clearcoat Fc(V.H), the
 // extension's layering (the coated material is mix(material, coat, clearcoat Fc(V.H)) per
@@ -654,7 +655,7 @@ vec3 hdBaseResponse(SurfaceInputs s, ShadeFrame f, vec3 l, vec3 h, float minRoug
     if (f.specDelta) c = hdBrdfLobes(0.0, VdotH, s.baseColor, f.metallic, s.ior, s.specular, s.specularColor, hdIridescence(s)) * NdotL;
     else if (spread > 0.0) {
       float a = max(f.roughness * f.roughness, minRoughness * minRoughness);
-      float spec = VdotH > 0.0 ? min((f.lightCore >= 0.0 ? hdSpreadDDisc(f.n, f.v, l, a, spread, f.lightCore) : hdSpreadD(dot(f.n, h), a, spread, f.lightCore)) * hdBrdfV(NdotL, f.NdotV, sqrt(a * a + spread * spread)), HD_BIG)
+      float spec = VdotH > 0.0 ? min((f.lightCore >= 0.0 ? hdSpreadDDisc(f.n, f.v, l, h, a, spread, f.lightCore) : hdSpreadD(dot(f.n, h), a, spread, f.lightCore)) * hdBrdfV(NdotL, f.NdotV, sqrt(a * a + spread * spread)), HD_BIG)
                                : 0.0;
       c = hdBrdfLobes(spec, VdotH, s.baseColor, f.metallic, s.ior, s.specular, s.specularColor, hdIridescence(s)) * NdotL;
     } else
